@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(htetro VERSION 0.1.0 LANGUAGES C CXX)
+
+# One tree, two targets:
+#  - the desktop build (default): core, host library and CLI, native firmware
+#    application, tests; it also cross-builds the AVR firmware as a sub-build
+#    when avr-gcc is installed (option HTETRO_BUILD_AVR);
+#  - the AVR build (toolchain file cmake/avr-toolchain.cmake, preset "avr"):
+#    only the firmware, for flashing.
+
+set(CMAKE_CXX_STANDARD 14)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Strict warnings on the project's own code.
+set(HTETRO_WARNINGS -Wall -Wextra -Wshadow -Werror)
+
+add_subdirectory(common)
+
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  # Cross build for the ATmega2560: firmware only.
+  add_subdirectory(firmware)
+  return()
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+option(HTETRO_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HTETRO_BUILD_AVR "Cross-build the AVR firmware as a sub-build" ON)
+
+add_subdirectory(firmware)
+add_subdirectory(host)
+add_subdirectory(tools)
+
+if(HTETRO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# Firmware: placeholder until the firmware issue lands.

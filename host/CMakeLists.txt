@@ -1,0 +1,1 @@
+# Host library and CLI: placeholder until the simulator issue lands.

@@ -1,0 +1,39 @@
+# Compiles each core header on its own, and all of them together with a
+# float instantiation of the module controller, for the ATmega2560.
+# Inputs: AVR_GXX, INCLUDE_DIR, HEADERS (;-list), WORK_DIR.
+file(MAKE_DIRECTORY ${WORK_DIR})
+set(FLAGS -std=c++14 -mmcu=atmega2560 -Os -Wall -Wextra -Werror -Wshadow -fno-exceptions -fno-rtti)
+set(all "")
+foreach(h ${HEADERS})
+  get_filename_component(name ${h} NAME_WE)
+  file(RELATIVE_PATH rel ${INCLUDE_DIR} ${h})
+  file(WRITE ${WORK_DIR}/${name}.cpp "#include \"${rel}\"\n")
+  string(APPEND all "#include \"${rel}\"\n")
+  execute_process(COMMAND ${AVR_GXX} ${FLAGS} -I${INCLUDE_DIR} -c ${WORK_DIR}/${name}.cpp -o ${WORK_DIR}/${name}.o
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "core header ${rel} does not compile for atmega2560:\n${err}")
+  endif()
+endforeach()
+string(APPEND all "
+int main() {
+  htetro::ModuleController<float> c;
+  c.set_shape(htetro::Shape::S);
+  const float beta[4] = {0.1f, 0.2f, -0.3f, 0.4f};
+  htetro::ModuleCommand<float> o = c.step(htetro::BodyTwist<float>{0.2f, 0.05f, 0.3f}, beta, 0.02f);
+  htetro::BodyTwist<float> fk;
+  const float phi[4] = {0, 0, 0, 0};
+  htetro::forward_kinematics(c.geometry(), phi, o.speed, &fk);
+  htetro::RobotParams<float> p;
+  htetro::IcrCommand<float> ic = htetro::locate_icr(htetro::Vec2<float>{0.1f, 0.2f}, 0.3f, p);
+  return static_cast<int>(o.wheels.left[0] + fk.vx + ic.radius_d);
+}
+")
+file(WRITE ${WORK_DIR}/all.cpp "${all}")
+execute_process(COMMAND ${AVR_GXX} ${FLAGS} -I${INCLUDE_DIR} ${WORK_DIR}/all.cpp -o ${WORK_DIR}/all.elf -lm
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "core does not link for atmega2560:\n${err}")
+endif()
+list(LENGTH HEADERS n)
+message(STATUS "core: ${n} headers compile for atmega2560")
