@@ -1,1 +1,32 @@
-# Host library and CLI: placeholder until the simulator issue lands.
+# Host side: the simulated hTetro, the waypoint tracker and the `htetro` CLI.
+# C++17 (host only; the core stays C++14). Eigen is used by the plant's
+# cross-check and the tests.
+add_library(htetro_host
+  src/rng.cpp
+  src/course.cpp
+  src/plant.cpp
+  src/sensors.cpp
+  src/sim_robot.cpp
+  src/trapezoid.cpp
+  src/tracker.cpp
+  src/metrics.cpp
+  src/log_writer.cpp
+  src/runner.cpp
+  src/plotting.cpp
+  src/cli.cpp
+  src/experiment.cpp
+)
+add_library(htetro::host ALIAS htetro_host)
+target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(htetro_host PUBLIC htetro::core Eigen3::Eigen)
+target_compile_features(htetro_host PUBLIC cxx_std_17)
+target_compile_options(htetro_host PRIVATE ${HTETRO_WARNINGS})
+# Where `htetro` looks for tools/plot_*.py (overridable with HTETRO_TOOLS_DIR).
+target_compile_definitions(htetro_host PRIVATE HTETRO_TOOLS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools")
+find_package(Threads REQUIRED)
+target_link_libraries(htetro_host PUBLIC Threads::Threads)
+
+add_executable(htetro app/main.cpp)
+target_link_libraries(htetro PRIVATE htetro_host)
+target_compile_features(htetro PRIVATE cxx_std_17)
+target_compile_options(htetro PRIVATE ${HTETRO_WARNINGS})

@@ -1,0 +1,27 @@
+// The `htetro` command line, callable in-process (tests) and from main().
+//   htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]
+//              [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]
+//   htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]
+// Exit status: 0 completed, 1 not completed (timeout), 2 bad input.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace htetro::host {
+
+constexpr int kExitOk = 0;
+constexpr int kExitTimeout = 1;
+constexpr int kExitBadInput = 2;
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
+
+int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                    bool err_is_tty);
+int run_experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// "x,y;x,y;..." of the start and the waypoints, for the plot scripts.
+std::string waypoint_argument(double start_x, double start_y, const std::vector<std::pair<double, double>>& w);
+
+}  // namespace htetro::host

@@ -1,0 +1,43 @@
+// Course files: CSV with the header `x,y,theta` (metres, metres, degrees);
+// lines whose first non-blank character is `#` are comments, blank lines are
+// skipped. Every problem is reported as one line "FILE:LINE: problem".
+#pragma once
+
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace htetro::host {
+
+struct Waypoint {
+  double x = 0.0;      ///< [m]
+  double y = 0.0;      ///< [m]
+  double theta = 0.0;  ///< orientation [rad] (degrees in the file)
+};
+
+struct Course {
+  std::vector<Waypoint> waypoints;
+};
+
+struct CourseResult {
+  bool ok = false;
+  Course course;
+  std::string error;  ///< "FILE:LINE: problem" when !ok
+};
+
+/// Limits beyond which a value is "absurd" for a floor-cleaning course.
+constexpr double kCourseCoordinateMax = 1000.0;  ///< |x|, |y| [m]
+constexpr double kCourseThetaMaxDeg = 360.0;     ///< |theta| [deg]
+constexpr size_t kCourseWaypointsMax = 10000;
+
+/// Parses a course from a stream; `name` is used in messages.
+CourseResult parse_course(std::istream& in, const std::string& name);
+/// Opens and parses a course file.
+CourseResult load_course(const std::string& path);
+/// The paper's course (section IV): (0,1.2), (0.5,1.2), (0.8,2.5), (0.3,2.5), (0,5), theta 0.
+Course default_course();
+
+/// Parses "x,y,theta_deg" (a start pose); false with a message on error.
+bool parse_pose_triplet(const std::string& text, Waypoint* out, std::string* error);
+
+}  // namespace htetro::host

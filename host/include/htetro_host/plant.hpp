@@ -1,0 +1,92 @@
+// The simulated hTetro body: four differential-drive modules on one rigid
+// chassis (hinges locked in one shape).
+//
+// Per physics step dt [s]:
+//   1. each wheel follows its commanded rate through a first-order lag with a
+//      rate limit and an acceleration limit (the RoboClaw velocity loop);
+//   2. module i moves along its wheel heading psi_i (world) at
+//      v_i = r_w (w_L + w_R)/2 and turns in the world at
+//      r_w (w_R - w_L)/(2 d)  (conventions.md E1, E2), i.e. psi_i integrates
+//      from the wheel difference;
+//   3. the body twist is the least-squares fit of the four module velocity
+//      vectors (core forward_kinematics); each module's slip velocity is its
+//      own velocity minus the fitted body's velocity at its axis;
+//   4. the pose integrates the fitted twist (midpoint rule on theta).
+// beta_i = psi_i - theta - alpha_i, wrapped to (-pi, pi].
+#pragma once
+
+#include <array>
+
+#include "htetro/htetro.hpp"
+#include "htetro_host/sim_config.hpp"
+
+namespace htetro::host {
+
+struct Pose2 {
+  double x = 0.0;      ///< [m], world
+  double y = 0.0;      ///< [m], world
+  double theta = 0.0;  ///< yaw [rad], CCW
+};
+
+/// One wheel motor: first-order lag + rate and acceleration limits.
+class WheelMotor {
+ public:
+  void set_command(double rate) { command_ = rate; }  ///< [rad/s]
+  void step(double dt, const MotorConfig& c);
+  double rate() const { return rate_; }  ///< actual wheel rate [rad/s]
+  double command() const { return command_; }
+
+ private:
+  double command_ = 0.0;
+  double rate_ = 0.0;
+};
+
+struct ModuleState {
+  double heading = 0.0;         ///< psi_i: wheel heading in the world [rad]
+  double speed = 0.0;           ///< v_i along the heading [m/s]
+  double yaw_rate = 0.0;        ///< psi_i dot [rad/s]
+  htetro::Vec2<double> slip{0.0, 0.0};  ///< module velocity minus body velocity at the axis, world [m/s]
+};
+
+class Plant {
+ public:
+  Plant(htetro::Shape shape, const htetro::RobotParams<double>& params, const MotorConfig& motor);
+
+  /// Places the body at pose with steering angles beta[i] [rad]; wheels at rest.
+  void reset(const Pose2& pose, const std::array<double, 4>& beta);
+  /// Wheel commands [rad/s], positive drives forward.
+  void set_wheel_commands(const std::array<double, 4>& left, const std::array<double, 4>& right);
+  void step(double dt);
+
+  const Pose2& pose() const { return pose_; }
+  const htetro::BodyTwist<double>& twist() const { return twist_; }  ///< fitted twist, F_b
+  const ModuleState& module(int i) const { return modules_[static_cast<size_t>(i)]; }
+  const WheelMotor& left(int i) const { return left_[static_cast<size_t>(i)]; }
+  const WheelMotor& right(int i) const { return right_[static_cast<size_t>(i)]; }
+  /// True steering angle beta_i [rad], (-pi, pi].
+  double beta(int i) const;
+  /// Module i's steering-axis position in the world [m].
+  htetro::Vec2<double> axis_world(int i) const;
+  const htetro::ShapeGeometry<double>& geometry() const { return geometry_; }
+  const htetro::RobotParams<double>& params() const { return params_; }
+
+ private:
+  void update_module_kinematics();
+
+  htetro::RobotParams<double> params_;
+  MotorConfig motor_;
+  htetro::ShapeGeometry<double> geometry_;
+  Pose2 pose_;
+  htetro::BodyTwist<double> twist_{0.0, 0.0, 0.0};
+  std::array<ModuleState, 4> modules_{};
+  std::array<WheelMotor, 4> left_{};
+  std::array<WheelMotor, 4> right_{};
+};
+
+/// The same least-squares body twist by Eigen's QR on the 8x3 system, for
+/// cross-checking the core's closed form. phi in F_b [rad], v [m/s].
+htetro::BodyTwist<double> fit_twist_eigen(const htetro::ShapeGeometry<double>& g,
+                                          const std::array<double, 4>& phi,
+                                          const std::array<double, 4>& v);
+
+}  // namespace htetro::host

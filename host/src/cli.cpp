@@ -1,0 +1,164 @@
+#include "htetro_host/cli.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <sstream>
+
+#include "htetro_host/course.hpp"
+#include "htetro_host/log_writer.hpp"
+#include "htetro_host/plotting.hpp"
+#include "htetro_host/runner.hpp"
+
+namespace htetro::host {
+
+namespace {
+
+const char* kUsage =
+    "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]\n"
+    "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
+    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]\n";
+
+bool parse_u64(const std::string& s, uint64_t* out) {
+  if (s.empty() || s[0] == '-') return false;
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+  if (errno != 0 || end != s.c_str() + s.size()) return false;
+  *out = v;
+  return true;
+}
+
+bool parse_positive(const std::string& s, double* out) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !(v > 0.0) || !(v < 1e7)) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+std::string waypoint_argument(double sx, double sy, const std::vector<std::pair<double, double>>& w) {
+  std::ostringstream s;
+  s.precision(6);
+  s << sx << ',' << sy;
+  for (const auto& p : w) s << ';' << p.first << ',' << p.second;
+  return s.str();
+}
+
+int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                    bool err_is_tty) {
+  RunOptions o;
+  o.course = default_course();
+  std::string course_path, log_path, plot_path;
+  uint64_t seed = 1;
+  bool ideal = false, quiet = false;
+  for (size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    auto value = [&](std::string* v) {
+      if (k + 1 >= args.size()) return false;
+      *v = args[++k];
+      return true;
+    };
+    std::string v;
+    if (a == "--ideal") {
+      ideal = true;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a == "--shape") {
+      if (!value(&v) || v.size() != 1 || !htetro::shape_from_letter(v[0], &o.shape)) {
+        err << "htetro sim: --shape needs one of I L Z O T S J\n";
+        return kExitBadInput;
+      }
+    } else if (a == "--course") {
+      if (!value(&course_path)) return err << "htetro sim: --course needs a FILE\n", kExitBadInput;
+    } else if (a == "--log") {
+      if (!value(&log_path)) return err << "htetro sim: --log needs a FILE\n", kExitBadInput;
+    } else if (a == "--plot") {
+      if (!value(&plot_path)) return err << "htetro sim: --plot needs a FILE\n", kExitBadInput;
+    } else if (a == "--seed") {
+      if (!value(&v) || !parse_u64(v, &seed)) {
+        return err << "htetro sim: --seed needs a non-negative integer\n", kExitBadInput;
+      }
+    } else if (a == "--timeout") {
+      if (!value(&v) || !parse_positive(v, &o.timeout)) {
+        return err << "htetro sim: --timeout needs a positive number of seconds\n", kExitBadInput;
+      }
+    } else if (a == "--start") {
+      Waypoint w;
+      std::string e;
+      if (!value(&v) || !parse_pose_triplet(v, &w, &e)) {
+        return err << "htetro sim: " << (e.empty() ? "--start needs X,Y,THETA_DEG" : e) << '\n', kExitBadInput;
+      }
+      o.start = {w.x, w.y, w.theta};
+    } else if (a == "-h" || a == "--help") {
+      out << kUsage;
+      return kExitOk;
+    } else {
+      err << "htetro sim: unknown option '" << a << "'\n" << kUsage;
+      return kExitBadInput;
+    }
+  }
+  if (!course_path.empty()) {
+    const CourseResult c = load_course(course_path);
+    if (!c.ok) {
+      err << "htetro sim: " << c.error << '\n';
+      return kExitBadInput;
+    }
+    o.course = c.course;
+  }
+  LogWriter log;
+  std::string tmp_log;
+  if (log_path.empty() && !plot_path.empty()) log_path = tmp_log = plot_path + ".csv";
+  if (!log_path.empty()) {
+    if (!log.open(log_path)) {
+      err << "htetro sim: " << log_path << ":0: cannot write the log\n";
+      return kExitBadInput;
+    }
+    o.log = &log;
+  }
+  SimConfig sim = ideal ? SimConfig::ideal() : SimConfig::disturbed();
+  sim.seed = seed;
+  if (!quiet) {
+    o.progress = &err;
+    o.progress_tty = err_is_tty;
+  }
+  const RunSummary s = run_simulation(o, sim);
+  log.close();
+  out << (ideal ? "ideal" : "disturbed") << " simulation, seed " << seed << '\n';
+  print_summary(out, s, o.shape);
+  if (!plot_path.empty()) {
+    std::vector<std::pair<double, double>> w;
+    for (const Waypoint& p : o.course.waypoints) w.emplace_back(p.x, p.y);
+    std::string e;
+    const std::string title = std::string("shape ") + htetro::shape_letter(o.shape) +
+                              (ideal ? ", ideal" : ", disturbed") + ", seed " + std::to_string(seed);
+    if (run_plot_script("plot_run.py", {log_path, plot_path, "--title", title, "--waypoints",
+                                        waypoint_argument(o.start.x, o.start.y, w)},
+                        &e) != 0) {
+      err << "htetro sim: plot failed: " << e << '\n';
+    } else {
+      out << "plot written to " << plot_path << '\n';
+    }
+    if (!tmp_log.empty()) std::remove(tmp_log.c_str());
+  }
+  return s.completed ? kExitOk : kExitTimeout;
+}
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
+  if (args.empty()) {
+    err << kUsage;
+    return kExitBadInput;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "sim") return run_sim_command(rest, out, err, err_is_tty);
+  if (args[0] == "experiment") return run_experiment_command(rest, out, err);
+  if (args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
+    out << kUsage;
+    return kExitOk;
+  }
+  err << "htetro: unknown command '" << args[0] << "'\n" << kUsage;
+  return kExitBadInput;
+}
+
+}  // namespace htetro::host

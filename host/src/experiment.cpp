@@ -1,0 +1,155 @@
+// `htetro experiment`: the paper's section IV for all seven shapes.
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "htetro_host/cli.hpp"
+#include "htetro_host/course.hpp"
+#include "htetro_host/plotting.hpp"
+#include "htetro_host/runner.hpp"
+
+namespace htetro::host {
+
+namespace {
+
+struct Job {
+  htetro::Shape shape;
+  bool ideal;
+  std::string log_path;  // empty: no log
+  RunSummary summary;
+};
+
+void run_job(Job& j, uint64_t seed) {
+  RunOptions o;
+  o.course = default_course();
+  o.shape = j.shape;
+  LogWriter log;
+  if (!j.log_path.empty() && log.open(j.log_path)) o.log = &log;
+  SimConfig sim = j.ideal ? SimConfig::ideal() : SimConfig::disturbed();
+  sim.seed = seed;
+  j.summary = run_simulation(o, sim);
+}
+
+void write_row(std::ostream& f, const Job& j, const char* paper_x, const char* paper_y) {
+  char b[400];
+  const RunSummary& s = j.summary;
+  std::snprintf(b, sizeof b, "| %c | %s | %.1f | %.4f | %.4f | %s | %s | %.4f | %.4f | %.2f | %.3f |\n",
+                htetro::shape_letter(j.shape), s.completed ? "yes" : "NO", s.time, s.rms_x, s.rms_y, paper_x,
+                paper_y, s.slip_rms, s.slip_max, s.wheel_rate_peak, s.residual_max_m);
+  f << b;
+}
+
+void write_table(std::ostream& f, const std::vector<Job>& jobs, bool ideal) {
+  f << "| shape | completed | time [s] | RMS X [m] | RMS Y [m] | paper RMS X [m] | paper RMS Y [m] "
+       "| slip RMS [m/s] | slip max [m/s] | peak wheel rate [rad/s] | max non-concurrency [m] |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Job& j : jobs) {
+    if (j.ideal != ideal) continue;
+    const char* px = j.shape == htetro::Shape::O ? "0.108" : j.shape == htetro::Shape::S ? "0.129" : "-";
+    const char* py = j.shape == htetro::Shape::O ? "0.0623" : j.shape == htetro::Shape::S ? "0.16" : "-";
+    write_row(f, j, px, py);
+  }
+}
+
+}  // namespace
+
+int run_experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::string dir = "experiment";
+  uint64_t seed = 1;
+  unsigned jobs_n = 2;
+  bool plots = true;
+  for (size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    const bool has = k + 1 < args.size();
+    if (a == "--out" && has) {
+      dir = args[++k];
+    } else if (a == "--seed" && has) {
+      const std::string& v = args[++k];
+      char* end = nullptr;
+      seed = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || v[0] == '-' || end != v.c_str() + v.size()) {
+        return err << "htetro experiment: --seed needs a non-negative integer\n", kExitBadInput;
+      }
+    } else if (a == "--jobs" && has) {
+      const int n = std::atoi(args[++k].c_str());
+      if (n < 1 || n > 64) return err << "htetro experiment: --jobs needs 1..64\n", kExitBadInput;
+      jobs_n = static_cast<unsigned>(n);
+    } else if (a == "--no-plots") {
+      plots = false;
+    } else {
+      err << "htetro experiment: unknown or incomplete option '" << a << "'\n";
+      return kExitBadInput;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
+
+  const htetro::Shape order[7] = {htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z, htetro::Shape::O,
+                                  htetro::Shape::T, htetro::Shape::S, htetro::Shape::J};
+  std::vector<Job> jobs;
+  for (bool ideal : {false, true}) {
+    for (htetro::Shape s : order) {
+      const std::string log = ideal ? "" : dir + "/" + std::string(1, htetro::shape_letter(s)) + ".csv";
+      jobs.push_back({s, ideal, log, {}});
+    }
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> pool;
+  for (unsigned w = 0; w < jobs_n; ++w) {
+    pool.emplace_back([&] {
+      for (size_t k = next++; k < jobs.size(); k = next++) run_job(jobs[k], seed);
+    });
+  }
+  for (std::thread& t : pool) t.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  double sim_time = 0.0, cpu = 0.0;
+  bool all = true;
+  for (const Job& j : jobs) {
+    sim_time += j.summary.time;
+    cpu += j.summary.wall_seconds;
+    all = all && j.summary.completed;
+  }
+
+  std::ofstream course(dir + "/course.csv");
+  course << "x,y,theta\n0,0,0\n";
+  for (const Waypoint& w : default_course().waypoints) course << w.x << ',' << w.y << ',' << w.theta << '\n';
+  course.close();
+
+  std::ofstream f(dir + "/results.md");
+  f << "# hTetro path tracking: the paper's experiment in simulation\n\n"
+       "Course (paper section IV): start (0, 0, 0), waypoints (0, 1.2), (0.5, 1.2), (0.8, 2.5), (0.3, 2.5),\n"
+       "(0, 5), orientation 0. Seed "
+    << seed
+    << ". RMS X / Y: error of the true centroid against the nearest point of the\n"
+       "active reference segment, split into world X and Y (docs/simulation.md). Paper figures are the\n"
+       "hardware results it quotes (only O and S are given).\n\n"
+       "## Default disturbed simulation\n\n";
+  write_table(f, jobs, false);
+  f << "\n## Ideal simulation (`--ideal`: no noise, latency, encoder error or motor lag)\n\n";
+  write_table(f, jobs, true);
+  char b[300];
+  std::snprintf(b, sizeof b,
+                "\nSimulated %.1f s in %.2f s wall clock with %u worker thread(s): sim/wall ratio %.1f "
+                "(%.1f per thread).\n",
+                sim_time, wall, jobs_n, sim_time / wall, sim_time / cpu);
+  f << b << "\nFigures: trajectories.png, steering.png, wheels.png; logs: <shape>.csv.\n";
+  f.close();
+  out << "results written to " << dir << "/results.md\n" << b;
+
+  if (plots) {
+    std::string e;
+    if (run_plot_script("plot_experiment.py", {dir}, &e) != 0) {
+      err << "htetro experiment: plots failed: " << e << '\n';
+    } else {
+      out << "figures written to " << dir << "/trajectories.png, steering.png, wheels.png\n";
+    }
+  }
+  return all ? kExitOk : kExitTimeout;
+}
+
+}  // namespace htetro::host

@@ -1,0 +1,169 @@
+#include "htetro_host/runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "htetro_host/plant.hpp"
+#include "htetro_host/sim_robot.hpp"
+
+namespace htetro::host {
+
+namespace {
+
+void show_progress(const RunOptions& o, const WaypointTracker& tr, double t, bool final_line) {
+  if (o.progress == nullptr) return;
+  char buf[128];
+  const size_t k = std::min(tr.waypoint_index() + 1, tr.waypoint_count());
+  std::snprintf(buf, sizeof buf, "[%c] waypoint %zu of %zu  t = %6.1f s", htetro::shape_letter(o.shape), k,
+                tr.waypoint_count(), t);
+  if (o.progress_tty) {
+    *o.progress << '\r' << buf << (final_line ? "\n" : "") << std::flush;
+  } else {
+    *o.progress << buf << '\n' << std::flush;
+  }
+}
+
+LogRow make_row(double t, const Plant* truth, const WaypointTracker& tr, const ModuleTelemetry& tel) {
+  LogRow r;
+  r.t = t;
+  const Reference ref = tr.reference(t);
+  r.x_ref = ref.x;
+  r.y_ref = ref.y;
+  r.theta_ref = ref.theta;
+  r.waypoint = static_cast<int>(std::min(tr.waypoint_index() + 1, tr.waypoint_count()));
+  const Pose2 est = tr.estimate();
+  r.pose_x = est.x;
+  r.pose_y = est.y;
+  r.pose_theta = est.theta;
+  const Pose2 p = truth ? truth->pose() : est;
+  r.x = p.x;
+  r.y = p.y;
+  r.theta = p.theta;
+  const htetro::Vec2<double> e = cross_track_error(tr.segment(), p.x, p.y);
+  r.ex = e.x;
+  r.ey = e.y;
+  for (size_t i = 0; i < 4; ++i) {
+    const int m = static_cast<int>(i);
+    r.beta_d[i] = tel.beta_d[i];
+    r.beta_meas[i] = tel.beta[i];
+    r.wl_cmd[i] = tel.wheel_left[i];
+    r.wr_cmd[i] = tel.wheel_right[i];
+    if (truth != nullptr) {
+      r.beta[i] = truth->beta(m);
+      r.v[i] = truth->module(m).speed;
+      r.wl[i] = truth->left(m).rate();
+      r.wr[i] = truth->right(m).rate();
+      const htetro::Vec2<double> a = truth->axis_world(m);
+      r.m_x[i] = a.x;
+      r.m_y[i] = a.y;
+      r.m_heading[i] = truth->module(m).heading;
+      r.slip[i] = std::hypot(truth->module(m).slip.x, truth->module(m).slip.y);
+    } else {
+      r.beta[i] = tel.beta[i];
+      r.v[i] = tel.speed[i];
+      r.wl[i] = tel.wheel_left[i];
+      r.wr[i] = tel.wheel_right[i];
+    }
+  }
+  r.mode = tel.mode;
+  r.residual_m = tel.residual_m;
+  r.residual_rad = tel.residual_rad;
+  r.scale = tel.propulsion_scale;
+  r.phase = static_cast<int>(tr.phase());
+  return r;
+}
+
+void accumulate(RunMetrics& m, const LogRow& r) {
+  m.err_x.add(r.ex);
+  m.err_y.add(r.ey);
+  m.err_max = std::max(m.err_max, std::hypot(r.ex, r.ey));
+  m.track_x.add(r.x - r.x_ref);
+  m.track_y.add(r.y - r.y_ref);
+  for (size_t i = 0; i < 4; ++i) {
+    m.slip.add(r.slip[i]);
+    m.slip_max = std::max(m.slip_max, r.slip[i]);
+    m.wheel_rate_peak = std::max({m.wheel_rate_peak, std::fabs(r.wl[i]), std::fabs(r.wr[i])});
+    m.wheel_cmd_peak = std::max({m.wheel_cmd_peak, std::fabs(r.wl_cmd[i]), std::fabs(r.wr_cmd[i])});
+  }
+  m.residual.add(r.residual_m);
+  m.residual_max_m = std::max(m.residual_max_m, r.residual_m);
+}
+
+}  // namespace
+
+RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  WaypointTracker tracker(o.course, o.start, o.shape, o.params, o.tracker);
+  RunMetrics metrics;
+  std::optional<ModuleTelemetry> latest;
+  RunSummary s;
+  s.waypoint_count = tracker.waypoint_count();
+  size_t shown_index = static_cast<size_t>(-1);
+  double next_show = 0.0;
+  while (!tracker.done() && robot.now() < o.timeout) {
+    robot.wait_for(o.poll_period);
+    const double now = robot.now();
+    const std::optional<ModuleTelemetry> tel = robot.receive_telemetry();
+    if (tel) latest = tel;
+    if (const std::optional<PoseMeasurement> pose = robot.receive_pose()) {
+      robot.send_twist(tracker.on_pose(*pose, now, latest ? &*latest : nullptr));
+    }
+    if (tel) {
+      const LogRow row = make_row(now, truth, tracker, *tel);
+      if (!tracker.done()) accumulate(metrics, row);
+      if (o.log != nullptr) o.log->write(row);
+      ++s.ticks;
+    }
+    const bool changed = tracker.waypoint_index() != shown_index;
+    if (changed || (o.progress_tty && now >= next_show)) {
+      shown_index = tracker.waypoint_index();
+      next_show = now + 1.0;
+      if (!tracker.done()) show_progress(o, tracker, now, false);
+    }
+  }
+  robot.send_twist({0.0, 0.0, 0.0});
+  show_progress(o, tracker, robot.now(), true);
+  s.completed = tracker.done();
+  s.time = robot.now();
+  s.waypoints_reached = tracker.waypoint_index();
+  s.rms_x = metrics.err_x.rms();
+  s.rms_y = metrics.err_y.rms();
+  s.rms_track_x = metrics.track_x.rms();
+  s.rms_track_y = metrics.track_y.rms();
+  s.err_max = metrics.err_max;
+  s.slip_rms = metrics.slip.rms();
+  s.slip_max = metrics.slip_max;
+  s.wheel_rate_peak = metrics.wheel_rate_peak;
+  s.wheel_cmd_peak = metrics.wheel_cmd_peak;
+  s.residual_max_m = metrics.residual_max_m;
+  s.residual_rms_m = metrics.residual.rms();
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return s;
+}
+
+RunSummary run_simulation(const RunOptions& o, const SimConfig& sim) {
+  SimRobot robot(o.shape, o.params, sim, o.start);
+  return run_course(robot, &robot.plant(), o);
+}
+
+void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "shape %c: %s in %.2f s (%zu of %zu waypoints)\n"
+                "  RMS error vs reference segment: X %.4f m, Y %.4f m (max %.4f m)\n"
+                "  RMS error vs moving reference:  X %.4f m, Y %.4f m\n"
+                "  module slip speed: RMS %.4f m/s, max %.4f m/s\n"
+                "  peak wheel rate: %.2f rad/s actual, %.2f rad/s commanded\n"
+                "  commanded non-concurrency: RMS %.4f m, max %.4f m\n"
+                "  sim/wall ratio: %.1f\n",
+                htetro::shape_letter(shape), s.completed ? "completed" : "NOT completed (timeout)", s.time,
+                s.waypoints_reached, s.waypoint_count, s.rms_x, s.rms_y, s.err_max, s.rms_track_x,
+                s.rms_track_y, s.slip_rms, s.slip_max, s.wheel_rate_peak, s.wheel_cmd_peak, s.residual_rms_m,
+                s.residual_max_m, s.wall_seconds > 0 ? s.time / s.wall_seconds : 0.0);
+  out << b;
+}
+
+}  // namespace htetro::host
