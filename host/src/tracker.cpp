@@ -75,13 +75,11 @@ Reference WaypointTracker::reference(double now) const {
   return r;
 }
 
-Pose2 WaypointTracker::predict(const PoseMeasurement& m, double now) const {
-  Pose2 p = m.pose;
-  if (!config_.predict_latency) return p;
-  // Integrate the twists sent in [stamp, now] (each held until the next).
+Pose2 WaypointTracker::integrate_sent(Pose2 p, double from, double to) const {
+  // Integrate the twists sent in [from, to] (each held until the next).
   for (size_t k = 0; k < sent_.size(); ++k) {
-    const double t0 = std::max(m.stamp, sent_[k].first);
-    const double t1 = (k + 1 < sent_.size()) ? std::min(now, sent_[k + 1].first) : now;
+    const double t0 = std::max(from, sent_[k].first);
+    const double t1 = (k + 1 < sent_.size()) ? std::min(to, sent_[k + 1].first) : to;
     if (t1 <= t0) continue;
     const htetro::BodyTwist<double>& tw = sent_[k].second;
     const double dt = t1 - t0;
@@ -90,6 +88,18 @@ Pose2 WaypointTracker::predict(const PoseMeasurement& m, double now) const {
     p.y += (std::sin(mid) * tw.vx + std::cos(mid) * tw.vy) * dt;
     p.theta = sm::wrap_pi(p.theta + tw.omega * dt);
   }
+  return p;
+}
+
+Pose2 WaypointTracker::predict(const PoseMeasurement& m, double now) const {
+  const Pose2 measured = config_.predict_latency ? integrate_sent(m.pose, m.stamp, now) : m.pose;
+  if (estimate_time_ < 0.0 || config_.pose_filter_gain >= 1.0) return measured;
+  const Pose2 prior = integrate_sent(estimate_, estimate_time_, now);
+  const double g = config_.pose_filter_gain;
+  Pose2 p;
+  p.x = prior.x + g * (measured.x - prior.x);
+  p.y = prior.y + g * (measured.y - prior.y);
+  p.theta = sm::wrap_pi(prior.theta + g * sm::wrap_pi(measured.theta - prior.theta));
   return p;
 }
 
@@ -119,6 +129,7 @@ htetro::BodyTwist<double> WaypointTracker::creep_twist(double theta) const {
 htetro::BodyTwist<double> WaypointTracker::on_pose(const PoseMeasurement& pose, double now,
                                                    const ModuleTelemetry* telemetry) {
   estimate_ = predict(pose, now);
+  estimate_time_ = now;
   htetro::BodyTwist<double> out{0.0, 0.0, 0.0};
   if (phase_ == TrackerPhase::Align && aligned(telemetry, now)) {
     phase_ = TrackerPhase::Track;

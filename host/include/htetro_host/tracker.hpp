@@ -44,6 +44,9 @@ struct TrackerConfig {
   double align_speed = 0.003;        ///< module creep speed while aligning [m/s]
   double align_timeout = 3.0;        ///< give up aligning after [s]
   bool predict_latency = true;       ///< predict the pose over its latency
+  /// Pose filter: estimate = prediction + g (measurement - prediction), the
+  /// prediction from the last estimate and the twists sent since; 1 = raw poses.
+  double pose_filter_gain = 0.4;
 };
 
 enum class TrackerPhase : uint8_t { Align = 0, Track = 1, Settle = 2, Done = 3 };
@@ -85,6 +88,7 @@ class WaypointTracker {
   void start_segment(double now);
   bool aligned(const ModuleTelemetry* t, double now) const;
   Pose2 predict(const PoseMeasurement& m, double now) const;
+  Pose2 integrate_sent(Pose2 p, double from, double to) const;
   htetro::BodyTwist<double> creep_twist(double theta) const;
 
   Course course_;
@@ -99,6 +103,7 @@ class WaypointTracker {
   double turn_ = 0.0;         ///< heading change along the segment [rad]
   double phase_start_ = 0.0;  ///< time the current phase began [s]
   Pose2 estimate_;
+  double estimate_time_ = -1.0;  ///< time of estimate_ [s]; < 0 before the first pose
   htetro::IcrCommand<double> icr_{};
   std::deque<std::pair<double, htetro::BodyTwist<double>>> sent_;  ///< (time, twist) history
 };
