@@ -1,1 +1,52 @@
-# Firmware: placeholder until the firmware issue lands.
+# Arduino Mega 2560 firmware (issue 4), docs/firmware.md.
+#
+#  - htetro_fw_app: the application and drivers against the HAL interfaces
+#    (static library; native and AVR);
+#  - native only: htetro_fw_fakes, HAL fakes with test-side setters (tests,
+#    firmware-in-the-loop simulator), and the AVR sub-build (ExternalProject
+#    into ${CMAKE_BINARY_DIR}/firmware-avr) with a size-budget ctest;
+#  - AVR only (toolchain cmake/avr-toolchain.cmake): htetro-fw.elf/.hex,
+#    size print, budget check, `flash` target.
+
+set(HTETRO_FW_FLASH_BUDGET 65536 CACHE STRING "firmware flash budget [bytes]")
+set(HTETRO_FW_RAM_BUDGET 4096 CACHE STRING "firmware static RAM (data + bss) budget [bytes]")
+set(HTETRO_FW_ENCODER "AMT20X" CACHE STRING "steering encoder: AMT20X (default) or AS5048A")
+set_property(CACHE HTETRO_FW_ENCODER PROPERTY STRINGS AMT20X AS5048A)
+
+add_library(htetro_fw_app STATIC
+  hal/probe.cpp
+  drivers/crc16.cpp
+  drivers/roboclaw_packet.cpp
+  drivers/roboclaw_engine.cpp
+  drivers/amt20x.cpp
+  drivers/as5048a.cpp
+  drivers/calibration.cpp
+  drivers/debouncer.cpp
+  drivers/units.cpp
+  app/config.cpp
+  app/shape_lock.cpp
+  app/supervisor.cpp
+  app/motor_bus.cpp
+  app/firmware.cpp
+  app/commands.cpp
+  app/params.cpp
+)
+target_include_directories(htetro_fw_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(htetro_fw_app PUBLIC htetro_core)
+target_compile_options(htetro_fw_app PRIVATE ${HTETRO_WARNINGS})
+
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/avr_firmware.cmake)
+  return()
+endif()
+
+add_library(htetro_fw_fakes STATIC
+  fakes/fake_hal.cpp
+  fakes/fake_roboclaw.cpp
+  fakes/fake_encoders.cpp
+)
+target_include_directories(htetro_fw_fakes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(htetro_fw_fakes PUBLIC htetro_fw_app)
+target_compile_options(htetro_fw_fakes PRIVATE ${HTETRO_WARNINGS})
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/avr_subbuild.cmake)

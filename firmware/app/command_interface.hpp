@@ -1,0 +1,130 @@
+// The typed command interface of the firmware: what the host wire protocol
+// (issue "link", common/include/htetro/link/) calls once it has decoded a
+// frame. Implemented by Firmware (app/firmware.hpp); an abstract class so
+// the protocol can be tested against a mock.
+//
+// Motion commands (set_twist, set_icr, direct_drive, stop) feed the command
+// watchdog: without one for SafetyConfig::command_timeout_ms (250 ms) the
+// wheels ramp to zero and kFaultCommandTimeout latches. Telemetry and
+// parameter calls do not feed it.
+#pragma once
+
+#include <stdint.h>
+
+#include "drivers/calibration.hpp"
+#include "htetro/shape.hpp"
+#include "htetro/twist.hpp"
+
+namespace htetro {
+namespace fw {
+
+enum class CmdResult : uint8_t {
+  Ok = 0,
+  RefusedUnlocked = 1,     ///< closed-loop motion needs Locked(active shape)
+  RefusedFaulted = 2,      ///< a motion-blocking fault is latched
+  RefusedMoving = 3,       ///< parameters/shape/calibration change only at rest
+  InvalidArgument = 4,     ///< out of range, non-finite, unknown id
+  RefusedCalibration = 5,  ///< closed loop needs a valid calibration table
+  StorageError = 6,
+};
+
+enum class DriveMode : uint8_t { Idle = 0, ClosedLoop = 1, Direct = 2 };
+
+/// Parameter ids of get_param/set_param (values are floats; masks and
+/// integers are exact in float). Ranges in app/params.cpp.
+enum class ParamId : uint8_t {
+  // the core's RobotParams<float>
+  BlockSide = 0,
+  WheelRadius = 1,
+  WheelToCentre = 2,
+  WheelRateMax = 3,
+  SteerRateMax = 4,
+  SteerKp = 5,
+  SteerKi = 6,
+  SteerKd = 7,
+  SteerIntegralMax = 8,
+  ParallelTolerance = 9,
+  SpeedEpsilon = 10,
+  // motors
+  CountsPerMotorRev = 16,
+  GearRatio = 17,
+  InvertLeftMask = 18,
+  InvertRightMask = 19,
+  // safety
+  CommandTimeoutMs = 24,
+  WatchdogRamp = 25,
+  WheelAccelMax = 26,
+  LockTimeoutMs = 27,
+  DebounceMs = 28,
+  SerialTimeoutTenths = 29,
+  // lock table: +shape index (Shape enum order I, L, Z, O, T, S, J)
+  LockMagnets = 32,   // 32..38
+  LockSwitches = 40,  // 40..46
+};
+
+struct Telemetry {
+  uint32_t tick_count;
+  uint16_t overruns;       ///< missed ticks + ticks longer than the period
+  uint16_t tick_us_last;   ///< execution time of the last tick [us]
+  uint16_t tick_us_max;
+  uint16_t core_us_last;   ///< ModuleController::step() time [us]
+  uint16_t faults;         ///< FaultBit mask
+  uint8_t encoder_fault_modules;  ///< bit i: module i's encoder faulted
+  uint8_t bus_fault_modules;      ///< bit i: module i's RoboClaw faulted
+  DriveMode mode;
+  uint8_t lock_state;      ///< LockState
+  Shape lock_shape;
+  Shape active_shape;
+  uint8_t switches;        ///< debounced, bit k = switch k closed
+  uint8_t magnets;         ///< bit k = magnet k energised
+  float beta[4];           ///< calibrated steering angles [rad]
+  uint16_t beta_raw[4];    ///< raw encoder counts
+  float wheel_left[4];     ///< wheel rates sent [rad/s]
+  float wheel_right[4];
+  int32_t wheel_count_left[4];  ///< RoboClaw encoder counts (cmd 78)
+  int32_t wheel_count_right[4];
+  float residual_rad;      ///< core's non-concurrency of the commanded headings
+  float propulsion_scale;
+  uint16_t battery_dv[4];  ///< [0.1 V]
+  uint32_t driver_status[4];  ///< cmd 90 flags
+  uint16_t bus_retries;
+  uint16_t bus_failures;
+  uint16_t bus_late;       ///< ticks that began with requests still pending
+  uint16_t stack_unused;   ///< [bytes]
+};
+
+class CommandInterface {
+ public:
+  /// Closed-loop body twist in F_b (v_x, v_y [m/s], omega [rad/s]).
+  virtual CmdResult set_twist(const BodyTwist<float>& t) = 0;
+  /// Closed-loop command in ICR form (twist.hpp IcrForm), via to_twist().
+  virtual CmdResult set_icr(const IcrForm<float>& f) = 0;
+  /// Zero wheels this tick, leave closed-loop/direct mode. Always accepted.
+  virtual CmdResult stop() = 0;
+  /// Magnets off, lock Unlocked; stops closed-loop motion.
+  virtual CmdResult release_lock() = 0;
+  /// Starts confirming shape s: its switches must all close within
+  /// lock_timeout_ms, then its magnets are energised.
+  virtual CmdResult confirm_shape(Shape s) = 0;
+  /// The shape the controller uses; only at rest.
+  virtual CmdResult set_active_shape(Shape s) = 0;
+  /// Direct drive of one module's wheels [rad/s, positive forward]; allowed
+  /// while unlocked (transformations). Other modules keep their last values.
+  virtual CmdResult direct_drive(uint8_t module, float left, float right) = 0;
+  /// Clears all latched faults; conditions still present latch again.
+  virtual CmdResult clear_faults() = 0;
+  virtual void telemetry(Telemetry* out) const = 0;
+  virtual CmdResult get_param(ParamId id, float* value) const = 0;
+  virtual CmdResult set_param(ParamId id, float value) = 0;
+  virtual CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const = 0;
+  /// Replaces module's calibration in RAM (valid at once); only at rest.
+  virtual CmdResult set_calibration(uint8_t module, const ModuleCalibration& c) = 0;
+  /// Writes the calibration table to EEPROM (blocking, ~0.5 s); only at rest.
+  virtual CmdResult store_calibration() = 0;
+
+ protected:
+  ~CommandInterface() = default;
+};
+
+}  // namespace fw
+}  // namespace htetro

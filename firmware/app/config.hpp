@@ -1,0 +1,78 @@
+// Firmware configuration: motor drivers, bus layout, safety limits and the
+// per-shape lock table. Defaults are the project's assumptions
+// (docs/firmware.md); every field can be changed at run time through
+// CommandInterface::set_param. Compile-time defaults may be overridden with
+// -D (grbl-style #ifndef).
+#pragma once
+
+#include <stdint.h>
+
+#include "htetro/shape.hpp"
+
+#ifndef HTETRO_FW_CONTROL_HZ
+#define HTETRO_FW_CONTROL_HZ 50
+#endif
+#ifndef HTETRO_FW_BOOT_MAGNETS
+#define HTETRO_FW_BOOT_MAGNETS 0x00  // magnets energised at boot (bit k = magnet k)
+#endif
+
+namespace htetro {
+namespace fw {
+
+/// Hard caps the host cannot raise (set_param refuses larger values).
+constexpr float kHardWheelRateMax = 30.0f;  ///< [rad/s]
+constexpr float kHardSteerRateMax = 6.0f;   ///< [rad/s]
+
+struct MotorConfig {
+  float counts_per_motor_rev = 2048.0f;  ///< quadrature counts (x4) per motor revolution
+  float gear_ratio = 30.0f;              ///< motor revolutions per wheel revolution
+  /// Bit i set: module i's motor runs backwards for a positive (forward)
+  /// wheel rate. Default: right motors mirrored. Left wheel = RoboClaw M1,
+  /// right wheel = M2.
+  uint8_t invert_left_mask = 0x00;
+  uint8_t invert_right_mask = 0x0F;
+
+  float counts_per_wheel_rev() const { return counts_per_motor_rev * gear_ratio; }
+};
+
+struct BusConfig {
+  uint8_t line[4] = {0, 0, 1, 1};  ///< module i's line: 0 = Serial1, 1 = Serial2
+  uint8_t address[4] = {0x80, 0x81, 0x82, 0x83};
+  uint8_t serial_timeout_tenths = 3;  ///< RoboClaw cmd 14 failsafe [x 100 ms]
+  uint8_t status_bytes = 4;           ///< cmd 90 reply size: 2 (old firmware) or 4
+  uint8_t housekeeping_every = 10;    ///< ticks between status/battery reads
+};
+
+struct SafetyConfig {
+  uint16_t command_timeout_ms = 250;  ///< command watchdog
+  float watchdog_ramp = 30.0f;        ///< wheel deceleration after a command timeout [rad/s^2]
+  float wheel_accel_max = 150.0f;     ///< wheel-rate slew limit in normal operation [rad/s^2]
+  uint16_t lock_timeout_ms = 2000;    ///< confirm_shape: switches must close within this
+  uint8_t debounce_ms = 5;            ///< limit-switch debounce (1 kHz sampling)
+};
+
+/// Which magnets a shape energises and which switches must be closed.
+struct LockEntry {
+  uint8_t magnets;
+  uint8_t switches;
+};
+
+struct LockTable {
+  LockEntry shape[kShapeCount];
+};
+
+/// The project's assumed table (docs/firmware.md): magnets/switches
+/// 0,1 on block 1 (hinge 1 straight / folded), 2,3,4 on block 3 (hinge 2 at
+/// 0, 90, 180 deg), 5,6 on block 4 (hinge 3 straight / folded); switch k
+/// sits beside magnet k.
+LockTable default_lock_table();
+
+struct FirmwareConfig {
+  MotorConfig motor;
+  BusConfig bus;
+  SafetyConfig safety;
+  LockTable lock;
+};
+
+}  // namespace fw
+}  // namespace htetro

@@ -1,0 +1,122 @@
+// The firmware application: control loop, safety supervisor, shape lock and
+// the command interface, written against the HAL only (hal/hal.hpp), so the
+// same object runs on the ATmega2560 (avr/main.cpp) and natively (tests,
+// the firmware-in-the-loop simulator).
+//
+// Life cycle: construct with the board's Hal and steering encoder (all
+// static), call begin() once, then poll() in an endless loop.
+//
+// poll(): kicks the hardware watchdog, samples the limit switches at 1 kHz
+// (debounced), advances the RoboClaw engines, and runs one control tick when
+// the tick timer (50 Hz) says so. One tick:
+//   0. takes the outcomes of the previous tick's bus transactions (faults);
+//   1. reads the four steering encoders and applies the calibration;
+//   2. advances the shape lock, drives the magnets;
+//   3. checks the command watchdog;
+//   4. runs the core's ModuleController<float>::step() toward the latest
+//      twist (closed loop) or takes the direct-drive wheel rates;
+//   5. passes the wheel rates through the supervisor's limits (hard stop,
+//      watchdog ramp, rate and slew limits);
+//   6. queues cmd 37 (rad/s -> QPPS) and cmd 78 for every module, plus one
+//      housekeeping read (cmd 90 / 24) every few ticks.
+// GPIOR0 probe markers bracket the tick and the core call (hal/probe.hpp).
+#pragma once
+
+#include <stdint.h>
+
+#include "app/command_interface.hpp"
+#include "app/config.hpp"
+#include "app/faults.hpp"
+#include "app/motor_bus.hpp"
+#include "app/shape_lock.hpp"
+#include "app/supervisor.hpp"
+#include "drivers/abs_encoder.hpp"
+#include "drivers/calibration.hpp"
+#include "drivers/debouncer.hpp"
+#include "drivers/roboclaw_engine.hpp"
+#include "hal/hal.hpp"
+#include "htetro/module_controller.hpp"
+
+namespace htetro {
+namespace fw {
+
+class Firmware : public CommandInterface {
+ public:
+  Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder);
+
+  /// Boot: reset cause, calibration, magnets, RoboClaw failsafe and zero
+  /// speeds, hardware watchdog.
+  void begin();
+  /// One main-loop pass; never blocks.
+  void poll();
+
+  // --- CommandInterface (app/commands.cpp, app/params.cpp) ---
+  CmdResult set_twist(const BodyTwist<float>& t) override;
+  CmdResult set_icr(const IcrForm<float>& f) override;
+  CmdResult stop() override;
+  CmdResult release_lock() override;
+  CmdResult confirm_shape(Shape s) override;
+  CmdResult set_active_shape(Shape s) override;
+  CmdResult direct_drive(uint8_t module, float left, float right) override;
+  CmdResult clear_faults() override;
+  void telemetry(Telemetry* out) const override;
+  CmdResult get_param(ParamId id, float* value) const override;
+  CmdResult set_param(ParamId id, float value) override;
+  CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const override;
+  CmdResult set_calibration(uint8_t module, const ModuleCalibration& c) override;
+  CmdResult store_calibration() override;
+
+  const FirmwareConfig& config() const { return cfg_; }
+  uint16_t faults() const { return faults_; }
+  DriveMode mode() const { return mode_; }
+  const ShapeLock& lock() const { return lock_; }
+  const WheelSet& output() const { return output_; }
+
+ private:
+  void run_tick(uint8_t ticks);
+  void read_encoders();
+  void send_outputs();
+  void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
+  bool at_rest() const { return mode_ == DriveMode::Idle && all_zero(output_); }
+  void note_command();
+  void apply_bus_config();
+  CmdResult check_motion_allowed() const;
+
+  hal::Hal hal_;
+  AbsoluteEncoder& encoder_;
+  roboclaw::Engine line0_;
+  roboclaw::Engine line1_;
+  MotorBus bus_;
+  FirmwareConfig cfg_;
+  ModuleController<float> controller_;
+  CalibrationTable cal_;
+  bool cal_ok_ = false;
+  ShapeLock lock_;
+  Debouncer debouncer_;
+  Shape active_shape_ = Shape::O;
+
+  DriveMode mode_ = DriveMode::Idle;
+  BodyTwist<float> twist_ = {0.0f, 0.0f, 0.0f};
+  WheelSet direct_;
+  WheelSet output_;
+  bool stop_now_ = false;
+  uint32_t last_command_us_ = 0;
+  uint32_t last_sample_us_ = 0;
+  uint16_t faults_ = 0;
+  uint8_t encoder_fault_modules_ = 0;
+  uint8_t bus_fault_modules_ = 0;
+
+  float beta_[4] = {0, 0, 0, 0};
+  uint16_t beta_raw_[4] = {0, 0, 0, 0};
+  float residual_rad_ = 0.0f;
+  float propulsion_scale_ = 1.0f;
+  uint32_t tick_count_ = 0;
+  uint16_t overruns_ = 0;
+  uint16_t tick_us_last_ = 0;
+  uint16_t tick_us_max_ = 0;
+  uint16_t core_us_last_ = 0;
+  uint16_t bus_late_ = 0;
+};
+
+}  // namespace fw
+}  // namespace htetro

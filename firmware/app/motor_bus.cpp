@@ -1,0 +1,79 @@
+#include "app/motor_bus.hpp"
+
+namespace htetro {
+namespace fw {
+
+using roboclaw::Request;
+using roboclaw::TxStatus;
+
+bool MotorBus::submit(uint8_t module, const Request& r, Kind kind) {
+  const uint8_t line = cfg_.line[module] ? 1 : 0;
+  return lines_[line]->submit(r, this, static_cast<uint8_t>((kind << 2) | (module & 3)));
+}
+
+bool MotorBus::send_speeds(uint8_t module, int32_t m1, int32_t m2) {
+  return submit(module, roboclaw::drive_speeds(cfg_.address[module], m1, m2), kSpeeds);
+}
+bool MotorBus::send_serial_timeout(uint8_t module) {
+  return submit(module, roboclaw::set_serial_timeout(cfg_.address[module], cfg_.serial_timeout_tenths), kTimeout);
+}
+bool MotorBus::request_encoders(uint8_t module) {
+  return submit(module, roboclaw::read_encoders(cfg_.address[module]), kEncoders);
+}
+bool MotorBus::request_status(uint8_t module) {
+  return submit(module, roboclaw::read_status(cfg_.address[module], cfg_.status_bytes), kStatus);
+}
+bool MotorBus::request_battery(uint8_t module) {
+  return submit(module, roboclaw::read_battery(cfg_.address[module]), kBattery);
+}
+
+void MotorBus::poll() {
+  lines_[0]->poll();
+  lines_[1]->poll();
+}
+
+bool MotorBus::idle() const { return lines_[0]->idle() && lines_[1]->idle(); }
+
+uint8_t MotorBus::take_failed_modules() {
+  const uint8_t f = failed_;
+  failed_ = 0;
+  return f;
+}
+
+uint16_t MotorBus::retries() const { return static_cast<uint16_t>(lines_[0]->retries() + lines_[1]->retries()); }
+uint16_t MotorBus::failures() const { return static_cast<uint16_t>(lines_[0]->failures() + lines_[1]->failures()); }
+
+void MotorBus::on_reply(uint8_t tag, TxStatus st, const uint8_t* data, uint8_t n) {
+  const uint8_t module = tag & 3;
+  const uint8_t kind = static_cast<uint8_t>(tag >> 2);
+  const uint8_t bit = static_cast<uint8_t>(1u << module);
+  if (st != TxStatus::Ok) {
+    failed_ |= bit;
+    last_failure_[module] = st;
+    return;
+  }
+  switch (kind) {
+    case kEncoders:
+      if (n == 8) {
+        enc_[module][0] = roboclaw::be_s32(data);
+        enc_[module][1] = roboclaw::be_s32(data + 4);
+      }
+      break;
+    case kStatus:
+      status_[module] = n == 4 ? roboclaw::be_u32(data) : (n == 2 ? roboclaw::be_u16(data) : 0);
+      if (status_[module] != 0) {
+        driver_error_ |= bit;
+      } else {
+        driver_error_ &= static_cast<uint8_t>(~bit);
+      }
+      break;
+    case kBattery:
+      if (n == 2) battery_[module] = roboclaw::be_u16(data);
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace fw
+}  // namespace htetro

@@ -1,0 +1,65 @@
+// The four RoboClaw units over the transaction engines of the two lines.
+//
+// Module i is unit BusConfig::address[i] on line BusConfig::line[i]; left
+// wheel = M1, right wheel = M2. Requests are queued (never waited for);
+// outcomes arrive through on_reply() during poll() and are kept per module:
+// wheel-encoder counts (cmd 78), status flags (cmd 90), battery (cmd 24) and
+// a mask of modules whose transaction failed, which the firmware takes once
+// per tick and turns into a fault.
+#pragma once
+
+#include <stdint.h>
+
+#include "app/config.hpp"
+#include "drivers/roboclaw_engine.hpp"
+
+namespace htetro {
+namespace fw {
+
+class MotorBus : public roboclaw::ReplySink {
+ public:
+  MotorBus(roboclaw::Engine& line0, roboclaw::Engine& line1) : lines_{&line0, &line1} {}
+
+  void configure(const BusConfig& cfg) { cfg_ = cfg; }
+
+  // Each returns false when the line's queue is full (nothing queued).
+  bool send_speeds(uint8_t module, int32_t m1_qpps, int32_t m2_qpps);  ///< cmd 37
+  bool send_serial_timeout(uint8_t module);                            ///< cmd 14
+  bool request_encoders(uint8_t module);                               ///< cmd 78
+  bool request_status(uint8_t module);                                 ///< cmd 90
+  bool request_battery(uint8_t module);                                ///< cmd 24
+
+  void poll();
+  bool idle() const;
+
+  /// Modules with a failed transaction since the last call (bit i).
+  uint8_t take_failed_modules();
+  /// Modules whose last cmd 90 reply had any flag set (bit i).
+  uint8_t driver_error_modules() const { return driver_error_; }
+
+  int32_t encoder(uint8_t module, uint8_t motor) const { return enc_[module][motor]; }
+  uint32_t status(uint8_t module) const { return status_[module]; }
+  uint16_t battery_decivolts(uint8_t module) const { return battery_[module]; }
+  roboclaw::TxStatus last_failure(uint8_t module) const { return last_failure_[module]; }
+  uint16_t retries() const;
+  uint16_t failures() const;
+
+  void on_reply(uint8_t tag, roboclaw::TxStatus status, const uint8_t* data, uint8_t n) override;
+
+ private:
+  enum Kind : uint8_t { kSpeeds = 0, kTimeout = 1, kEncoders = 2, kStatus = 3, kBattery = 4 };
+  bool submit(uint8_t module, const roboclaw::Request& r, Kind kind);
+
+  roboclaw::Engine* lines_[2];
+  BusConfig cfg_;
+  int32_t enc_[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+  uint32_t status_[4] = {0, 0, 0, 0};
+  uint16_t battery_[4] = {0, 0, 0, 0};
+  roboclaw::TxStatus last_failure_[4] = {roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok,
+                                         roboclaw::TxStatus::Ok};
+  uint8_t failed_ = 0;
+  uint8_t driver_error_ = 0;
+};
+
+}  // namespace fw
+}  // namespace htetro

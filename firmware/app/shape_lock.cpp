@@ -1,0 +1,53 @@
+#include "app/shape_lock.hpp"
+
+namespace htetro {
+namespace fw {
+
+void ShapeLock::reset(uint8_t boot_magnets) {
+  state_ = LockState::Unlocked;
+  magnets_ = boot_magnets;
+}
+
+void ShapeLock::release() {
+  state_ = LockState::Unlocked;
+  magnets_ = 0;
+}
+
+void ShapeLock::confirm(Shape s, uint32_t now_us) {
+  state_ = LockState::Confirming;
+  shape_ = s;
+  magnets_ = 0;
+  since_us_ = now_us;
+}
+
+LockEvent ShapeLock::update(uint8_t switches_closed, uint32_t now_us, const LockTable& table, uint32_t timeout_us) {
+  const LockEntry& e = table.shape[static_cast<uint8_t>(shape_)];
+  const bool closed = (switches_closed & e.switches) == e.switches;
+  switch (state_) {
+    case LockState::Confirming:
+      if (closed) {
+        state_ = LockState::Locked;
+        magnets_ = e.magnets;
+        return LockEvent::Locked;
+      }
+      if (now_us - since_us_ > timeout_us) {
+        state_ = LockState::Unlocked;
+        magnets_ = 0;
+        return LockEvent::Timeout;
+      }
+      return LockEvent::None;
+    case LockState::Locked:
+      if (!closed) {
+        state_ = LockState::Lost;
+        return LockEvent::Lost;
+      }
+      return LockEvent::None;
+    case LockState::Unlocked:
+    case LockState::Lost:
+      return LockEvent::None;
+  }
+  return LockEvent::None;
+}
+
+}  // namespace fw
+}  // namespace htetro

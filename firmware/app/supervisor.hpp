@@ -1,0 +1,45 @@
+// Output limits of the safety supervisor: every wheel-rate set the firmware
+// sends passes through limit_outputs(), whatever produced it.
+//
+//  - hard stop: all zero at once;
+//  - ramp (command watchdog expired): each wheel moves toward zero by at
+//    most ramp [rad/s^2] * dt;
+//  - otherwise: each wheel moves toward its target by at most
+//    accel_max * dt, and is clamped to +-rate_max [rad/s].
+// limit_differential() is the steering-rate limit of direct drive: a
+// module turning on the spot at beta_dot = r_w (w_R - w_L) / (2 d) (E1), so
+// |w_R - w_L| is capped at 2 d steer_rate_max / r_w by shrinking the
+// difference about the mean.
+#pragma once
+
+#include <stdint.h>
+
+namespace htetro {
+namespace fw {
+
+struct WheelSet {
+  float left[4];
+  float right[4];
+};
+
+WheelSet zero_wheels();
+
+enum class OutputMode : uint8_t { Track = 0, Ramp = 1, HardStop = 2 };
+
+struct OutputLimits {
+  float rate_max;   ///< [rad/s]
+  float accel_max;  ///< [rad/s^2]
+  float ramp;       ///< [rad/s^2]
+};
+
+WheelSet limit_outputs(const WheelSet& previous, const WheelSet& target, OutputMode mode, const OutputLimits& lim,
+                       float dt);
+
+/// Caps |right - left| at max_difference [rad/s], keeping the mean.
+void limit_differential(float* left, float* right, float max_difference);
+
+/// True when every entry is zero.
+bool all_zero(const WheelSet& w);
+
+}  // namespace fw
+}  // namespace htetro

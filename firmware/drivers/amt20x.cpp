@@ -1,0 +1,46 @@
+#include "drivers/amt20x.hpp"
+
+namespace htetro {
+namespace fw {
+
+uint8_t Amt20x::xfer(uint8_t cs, uint8_t out) {
+  if (kToggleCsPerByte) spi_.begin(cs, hal::SpiMode::Mode0);
+  const uint8_t in = spi_.transfer(out);
+  if (kToggleCsPerByte) spi_.end(cs);
+  clock_.delay_us(kByteGapUs);
+  return in;
+}
+
+bool Amt20x::command_until(uint8_t cs, uint8_t cmd, uint8_t want) {
+  uint8_t r = xfer(cs, cmd);
+  for (uint8_t polls = 0; r != want; ++polls) {
+    if (polls >= kMaxPolls) return false;
+    r = xfer(cs, kNop);
+  }
+  return true;
+}
+
+EncoderStatus Amt20x::read(uint8_t module, uint16_t* counts) {
+  if (module >= 4) return EncoderStatus::BadModule;
+  if (!kToggleCsPerByte) spi_.begin(module, hal::SpiMode::Mode0);
+  EncoderStatus st = EncoderStatus::Timeout;
+  if (command_until(module, kRdPos, kRdPos)) {
+    const uint8_t msb = xfer(module, kNop);
+    const uint8_t lsb = xfer(module, kNop);
+    *counts = static_cast<uint16_t>(((msb & 0x0F) << 8) | lsb);
+    st = EncoderStatus::Ok;
+  }
+  if (!kToggleCsPerByte) spi_.end(module);
+  return st;
+}
+
+EncoderStatus Amt20x::set_zero(uint8_t module) {
+  if (module >= 4) return EncoderStatus::BadModule;
+  if (!kToggleCsPerByte) spi_.begin(module, hal::SpiMode::Mode0);
+  const bool ok = command_until(module, kSetZero, kZeroDone);
+  if (!kToggleCsPerByte) spi_.end(module);
+  return ok ? EncoderStatus::Ok : EncoderStatus::Timeout;
+}
+
+}  // namespace fw
+}  // namespace htetro

@@ -1,0 +1,56 @@
+// Steering-encoder calibration: per module an offset plus a nonlinearity
+// correction sampled at kCalPoints equally spaced raw angles over one turn
+// (linear interpolation, periodic), stored in EEPROM with a checksum.
+//
+//   beta = wrap_pi(raw - offset - correction(raw))          [rad]
+//
+// Values are int16 in units of 1e-4 rad (range +-3.2767 rad).
+// EEPROM image (little-endian, kImageSize bytes at kEepromAddress):
+//   u16 magic 0x4854 ('HT'), u8 version 1, u8 module count 4,
+//   4 x (s16 offset, 16 x s16 correction), u16 CRC-16/CCITT-FALSE over all
+//   preceding bytes. A bad magic, version or CRC is reported and the
+//   image is never used (the table stays identity and motion is refused).
+#pragma once
+
+#include <stdint.h>
+
+#include "hal/storage.hpp"
+
+namespace htetro {
+namespace fw {
+
+constexpr uint8_t kCalPoints = 16;
+constexpr float kCalUnitRad = 1e-4f;
+
+struct ModuleCalibration {
+  int16_t offset;                  ///< [1e-4 rad]
+  int16_t correction[kCalPoints];  ///< at raw = k * 2 pi / kCalPoints [1e-4 rad]
+};
+
+struct CalibrationTable {
+  ModuleCalibration module[4];
+};
+
+enum class CalStatus : uint8_t { Ok = 0, BadMagic = 1, BadVersion = 2, BadChecksum = 3, StorageError = 4 };
+
+constexpr uint16_t kCalMagic = 0x4854;
+constexpr uint8_t kCalVersion = 1;
+constexpr uint16_t kCalImageSize = 4 + 4 * 2 * (1 + kCalPoints) + 2;  // 142
+constexpr uint16_t kCalEepromAddress = 0x0010;
+
+/// The identity table (all zero).
+CalibrationTable identity_calibration();
+
+/// Serialises t into image[kCalImageSize] with magic, version and CRC.
+void encode_calibration(const CalibrationTable& t, uint8_t* image);
+/// Checks and parses image[kCalImageSize]; *t is written only on Ok.
+CalStatus decode_calibration(const uint8_t* image, CalibrationTable* t);
+
+CalStatus load_calibration(hal::Storage& s, CalibrationTable* t);
+CalStatus store_calibration(hal::Storage& s, const CalibrationTable& t);
+
+/// Calibrated steering angle in (-pi, pi] from the raw angle [rad].
+float apply_calibration(const ModuleCalibration& c, float raw_rad);
+
+}  // namespace fw
+}  // namespace htetro

@@ -1,0 +1,127 @@
+#include "drivers/roboclaw_engine.hpp"
+
+namespace htetro {
+namespace fw {
+namespace roboclaw {
+
+bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag) {
+  if (count_ >= kQueueDepth) return false;
+  Slot& s = queue_[(head_ + count_) % kQueueDepth];
+  s.req = req;
+  s.sink = sink;
+  s.tag = tag;
+  ++count_;
+  return true;
+}
+
+void Engine::begin_attempt() {
+  while (line_.read() >= 0) {
+  }  // drain stale bytes (the vendor library's old retry bug)
+  sent_ = 0;
+  rx_len_ = 0;
+  text_end_ = 0;
+  state_ = State::Sending;
+}
+
+void Engine::fail_attempt(TxStatus st) {
+  last_error_ = st;
+  if (try_ < cfg_.max_tries) {
+    ++try_;
+    ++retries_;
+    begin_attempt();
+  } else {
+    finish(st, 0);
+  }
+}
+
+void Engine::finish(TxStatus st, uint8_t data_len) {
+  const Slot done = queue_[head_];
+  head_ = static_cast<uint8_t>((head_ + 1) % kQueueDepth);
+  --count_;
+  state_ = State::Idle;
+  if (st != TxStatus::Ok) ++failures_;
+  if (done.sink) done.sink->on_reply(done.tag, st, rx_, st == TxStatus::Ok ? data_len : 0);
+}
+
+bool Engine::take_byte(uint8_t b) {
+  const Request& req = queue_[head_].req;
+  if (req.kind == ReplyKind::Ack) {
+    if (b == kAck) {
+      finish(TxStatus::Ok, 0);
+    } else {
+      fail_attempt(TxStatus::BadAck);
+    }
+    return true;
+  }
+  if (rx_len_ >= kMaxReply) {
+    fail_attempt(TxStatus::Overflow);
+    return true;
+  }
+  rx_[rx_len_++] = b;
+  uint8_t data_len = 0;
+  if (req.kind == ReplyKind::Fixed) {
+    if (rx_len_ < req.reply_len + 2) return false;
+    data_len = req.reply_len;
+  } else {
+    if (text_end_ == 0) {
+      if (b == 0 && rx_len_ >= 2 && rx_[rx_len_ - 2] == '\n') {
+        text_end_ = rx_len_;
+      } else if (rx_len_ >= kMaxReplyData) {
+        fail_attempt(TxStatus::Overflow);
+        return true;
+      }
+      return false;
+    }
+    if (rx_len_ < text_end_ + 2) return false;
+    data_len = text_end_;
+  }
+  if (reply_crc_ok(req, rx_, rx_len_)) {
+    finish(TxStatus::Ok, data_len);
+  } else {
+    fail_attempt(TxStatus::BadCrc);
+  }
+  return true;
+}
+
+void Engine::poll() {
+  // Bounded: each pass either makes progress or returns.
+  for (uint8_t guard = 0; guard < 2 * kQueueDepth + 2; ++guard) {
+    switch (state_) {
+      case State::Idle:
+        if (count_ == 0) return;
+        try_ = 1;
+        begin_attempt();
+        break;
+      case State::Sending: {
+        const Request& req = queue_[head_].req;
+        sent_ = static_cast<uint8_t>(sent_ + line_.write(req.bytes + sent_, static_cast<uint8_t>(req.length - sent_)));
+        if (sent_ < req.length) return;
+        state_ = State::Waiting;
+        wait_start_us_ = clock_.micros();
+        wait_us_ = cfg_.reply_timeout_us + static_cast<uint32_t>(req.length) * cfg_.byte_time_us;
+        break;
+      }
+      case State::Waiting: {
+        bool restarted = false;
+        while (line_.available() > 0) {
+          const int16_t c = line_.read();
+          if (c < 0) break;
+          if (take_byte(static_cast<uint8_t>(c))) {
+            restarted = true;
+            break;
+          }
+        }
+        if (restarted) break;
+        if (clock_.micros() - wait_start_us_ > wait_us_) {
+          fail_attempt(rx_len_ == 0 ? TxStatus::NoReply : TxStatus::ShortReply);
+          break;
+        }
+        return;
+      }
+    }
+  }
+}
+
+}  // namespace roboclaw
+}  // namespace fw
+}  // namespace htetro

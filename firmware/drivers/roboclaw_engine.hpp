@@ -1,0 +1,104 @@
+// Non-blocking RoboClaw transaction engine: one per serial line.
+//
+// Requests are queued (fixed depth, static storage) and run one at a time.
+// poll() never waits: it pushes request bytes into the UART's transmit ring
+// as space allows, collects reply bytes as they arrive, and checks them. A
+// reply is complete on a 0xFF ACK (writes), on reply_len data bytes plus CRC
+// (reads), or on text ending LF NUL plus CRC (cmd 21). Anything else is a
+// failed attempt: no byte before the timeout (NoReply), too few bytes
+// (ShortReply), a CRC mismatch (BadCrc), a non-ACK byte (BadAck) or an
+// overlong text (Overflow). A failed attempt is retried up to max_tries in
+// all; stale received bytes are drained before every attempt. The final
+// outcome goes to the request's ReplySink with the reply data (CRC removed).
+//
+// Timeout per attempt: reply_timeout_us (10 ms, the manual's advice) plus
+// the time to clock the request out (length x byte_time_us), counted from
+// the moment the last request byte entered the transmit ring.
+#pragma once
+
+#include <stdint.h>
+
+#include "drivers/roboclaw_packet.hpp"
+#include "hal/byte_stream.hpp"
+#include "hal/clock.hpp"
+
+namespace htetro {
+namespace fw {
+namespace roboclaw {
+
+enum class TxStatus : uint8_t { Ok = 0, NoReply = 1, ShortReply = 2, BadCrc = 3, BadAck = 4, Overflow = 5 };
+
+class ReplySink {
+ public:
+  /// Called from poll() once per request. data[0..n) is the reply data
+  /// without CRC (empty for writes and failures).
+  virtual void on_reply(uint8_t tag, TxStatus status, const uint8_t* data, uint8_t n) = 0;
+
+ protected:
+  ~ReplySink() = default;
+};
+
+struct EngineConfig {
+  uint32_t reply_timeout_us = 10000;
+  uint8_t max_tries = 3;
+  uint16_t byte_time_us = 87;  ///< 10 bits at 115200 baud
+};
+
+class Engine {
+ public:
+  static constexpr uint8_t kQueueDepth = 6;
+
+  Engine(hal::ByteStream& line, hal::Clock& clock) : line_(line), clock_(clock) {}
+
+  void configure(const EngineConfig& cfg) { cfg_ = cfg; }
+  const EngineConfig& config() const { return cfg_; }
+
+  /// Queues a request; false (and nothing queued) when the queue is full.
+  bool submit(const Request& req, ReplySink* sink, uint8_t tag);
+  /// Advances the engine; call as often as possible. Never blocks.
+  void poll();
+
+  /// Requests queued or in flight.
+  uint8_t pending() const { return count_; }
+  bool idle() const { return count_ == 0; }
+
+  uint16_t retries() const { return retries_; }
+  uint16_t failures() const { return failures_; }
+  TxStatus last_error() const { return last_error_; }
+
+ private:
+  enum class State : uint8_t { Idle, Sending, Waiting };
+  struct Slot {
+    Request req;
+    ReplySink* sink;
+    uint8_t tag;
+  };
+
+  void begin_attempt();
+  void fail_attempt(TxStatus st);
+  void finish(TxStatus st, uint8_t data_len);
+  /// Consumes one reply byte; true when the request finished or restarted.
+  bool take_byte(uint8_t b);
+
+  hal::ByteStream& line_;
+  hal::Clock& clock_;
+  EngineConfig cfg_;
+  Slot queue_[kQueueDepth];
+  uint8_t head_ = 0;
+  uint8_t count_ = 0;
+  State state_ = State::Idle;
+  uint8_t sent_ = 0;
+  uint8_t try_ = 0;
+  uint8_t rx_[kMaxReply];
+  uint8_t rx_len_ = 0;
+  uint8_t text_end_ = 0;
+  uint32_t wait_start_us_ = 0;
+  uint32_t wait_us_ = 0;
+  uint16_t retries_ = 0;
+  uint16_t failures_ = 0;
+  TxStatus last_error_ = TxStatus::Ok;
+};
+
+}  // namespace roboclaw
+}  // namespace fw
+}  // namespace htetro

@@ -1,0 +1,21 @@
+#include "drivers/units.hpp"
+
+#include "htetro/scalar_math.hpp"
+
+namespace htetro {
+namespace fw {
+
+int32_t rad_s_to_qpps(float omega_rad_s, float counts_per_wheel_rev) {
+  const float q = omega_rad_s * counts_per_wheel_rev / (2.0f * sm::pi<float>());
+  if (!(q == q)) return 0;  // NaN
+  if (q >= static_cast<float>(kQppsLimit)) return kQppsLimit;
+  if (q <= -static_cast<float>(kQppsLimit)) return -kQppsLimit;
+  return static_cast<int32_t>(q >= 0.0f ? q + 0.5f : q - 0.5f);
+}
+
+float qpps_to_rad_s(int32_t qpps, float counts_per_wheel_rev) {
+  return static_cast<float>(qpps) * (2.0f * sm::pi<float>()) / counts_per_wheel_rev;
+}
+
+}  // namespace fw
+}  // namespace htetro

@@ -1,0 +1,116 @@
+// Native HAL fakes with test-side setters (style.md: WPILib HALSIM-like):
+// tests and the firmware-in-the-loop simulator drive time, inputs and
+// faults through these without hooks in production code. Native only (they
+// use the C++ standard library).
+#pragma once
+
+#include <stdint.h>
+
+#include <deque>
+#include <vector>
+
+#include "hal/hal.hpp"
+
+namespace htetro {
+namespace fw {
+namespace fake {
+
+/// Clock whose time only moves when the test says so (delay_us moves it).
+class Clock : public hal::Clock {
+ public:
+  uint32_t micros() const override { return now_us; }
+  void delay_us(uint16_t us) override { now_us += us; }
+  void advance_us(uint32_t us) { now_us += us; }
+  uint32_t now_us = 0;
+};
+
+/// Tick source: the test adds due ticks.
+class Ticks : public hal::TickSource {
+ public:
+  uint8_t take_ticks() override {
+    const uint8_t n = pending;
+    pending = 0;
+    return n;
+  }
+  uint32_t period_us() const override { return period; }
+  uint8_t pending = 0;
+  uint32_t period = 20000;
+};
+
+/// A byte stream with an unbounded-ish transmit log and a receive queue.
+class ByteStream : public hal::ByteStream {
+ public:
+  uint8_t write(const uint8_t* data, uint8_t n) override;
+  uint8_t tx_free() const override { return tx_capacity; }
+  uint8_t available() const override { return static_cast<uint8_t>(rx.size() > 255 ? 255 : rx.size()); }
+  int16_t read() override;
+  /// Queues bytes the firmware will receive.
+  void push_rx(const std::vector<uint8_t>& bytes) { rx.insert(rx.end(), bytes.begin(), bytes.end()); }
+
+  std::vector<uint8_t> tx;  ///< everything written
+  std::deque<uint8_t> rx;
+  uint8_t tx_capacity = 64;  ///< write() accepts at most this many per call
+
+ protected:
+  /// Hook for subclasses (fake RoboClaw): called after each accepted byte.
+  virtual void on_tx_byte(uint8_t) {}
+};
+
+/// SPI bus: replies are scripted per chip select; every event is logged.
+class Spi : public hal::SpiBus {
+ public:
+  struct Event {
+    enum Kind : uint8_t { Begin, Transfer, End } kind;
+    uint8_t cs;
+    uint8_t out;  ///< Transfer: byte sent; Begin: SPI mode
+  };
+  void begin(uint8_t cs, hal::SpiMode mode) override;
+  uint8_t transfer(uint8_t out) override;
+  void end(uint8_t cs) override;
+
+  void script(uint8_t cs, const std::vector<uint8_t>& replies);
+  std::vector<uint8_t> sent(uint8_t cs) const;  ///< bytes clocked out on cs
+
+  std::vector<Event> log;
+  std::deque<uint8_t> replies[4];
+  uint8_t idle_reply = 0xFF;  ///< clocked in when a script runs dry
+  int8_t selected = -1;
+};
+
+class Magnets : public hal::MagnetBank {
+ public:
+  void set_mask(uint8_t m) override { mask = m; }
+  uint8_t mask = 0xFF;  ///< 0xFF until the firmware first sets it
+};
+
+class Switches : public hal::SwitchBank {
+ public:
+  uint8_t read_closed_mask() override { return closed; }
+  uint8_t closed = 0;
+};
+
+/// 4 KB EEPROM, erased (0xFF) at construction.
+class Storage : public hal::Storage {
+ public:
+  Storage();
+  bool read(uint16_t addr, uint8_t* dst, uint16_t n) override;
+  bool write(uint16_t addr, const uint8_t* src, uint16_t n) override;
+  uint8_t bytes[4096];
+  bool fail = false;
+};
+
+class System : public hal::System {
+ public:
+  void arm_watchdog() override { armed = true; }
+  void kick_watchdog() override { ++kicks; }
+  bool reset_by_watchdog() const override { return watchdog_reset; }
+  uint16_t stack_unused_bytes() const override { return stack_unused; }
+  bool armed = false;
+  uint32_t kicks = 0;
+  bool watchdog_reset = false;
+  uint16_t stack_unused = 0;
+};
+
+}  // namespace fake
+}  // namespace fw
+}  // namespace htetro
