@@ -1,0 +1,122 @@
+#include "htetro/link/telemetry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "htetro/link/send.hpp"
+#include "link_test_util.hpp"
+
+using link_test::Bytes;
+using link_test::payload_of;
+namespace hl = htetro::link;
+using hl::Error;
+
+namespace {
+hl::Telemetry sample() {
+  hl::Telemetry t{};
+  t.time_us = 0x01020304u;
+  const float steer[4] = {3.1416f, -3.1416f, 0.00005f, -1.2345f};
+  for (int i = 0; i < 4; ++i) t.steer[i] = steer[i];
+  for (int w = 0; w < 8; ++w) {
+    t.encoder[w] = (w % 2 ? -1 : 1) * (100000 * w + 17);
+    t.wheel_rate[w] = -15.0f + 4.2857f * static_cast<float>(w);
+  }
+  t.switches = 0xA5;
+  t.magnets = 0x0F;
+  t.faults = hl::fault::kWatchdog | hl::fault::kEstop;
+  t.mode = hl::RunMode::Twist;
+  t.shape = htetro::Shape::S;
+  t.flags = hl::flag::kHandshake | hl::flag::kLocked;
+  t.overruns = 1;
+  t.bad_frames = 2;
+  t.bad_crc = 3;
+  t.rejected = 4;
+  t.last_seq = 0xFFFE;
+  return t;
+}
+}  // namespace
+
+TEST(Telemetry, RoundTripsWithinHalfAnLsb) {
+  const hl::Telemetry in = sample();
+  const Bytes p = payload_of(in);
+  ASSERT_EQ(p.size(), hl::kTelemetrySize);
+  hl::Telemetry out{};
+  ASSERT_TRUE(hl::decode(p.data(), p.size(), &out).ok());
+  EXPECT_EQ(out.time_us, in.time_us);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.steer[i], in.steer[i], 0.5e-4 + 1e-7) << i;
+  for (int w = 0; w < 8; ++w) {
+    EXPECT_EQ(out.encoder[w], in.encoder[w]);
+    EXPECT_NEAR(out.wheel_rate[w], in.wheel_rate[w], 0.5e-3 + 1e-6) << w;
+  }
+  EXPECT_EQ(out.switches, 0xA5);
+  EXPECT_EQ(out.magnets, 0x0F);
+  EXPECT_EQ(out.faults, in.faults);
+  EXPECT_EQ(out.mode, hl::RunMode::Twist);
+  EXPECT_EQ(out.shape, htetro::Shape::S);
+  EXPECT_EQ(out.flags, in.flags);
+  EXPECT_EQ(out.overruns, 1);
+  EXPECT_EQ(out.bad_frames, 2);
+  EXPECT_EQ(out.bad_crc, 3);
+  EXPECT_EQ(out.rejected, 4);
+  EXPECT_EQ(out.last_seq, 0xFFFE);
+}
+
+TEST(Telemetry, FieldsSitAtTheirDocumentedOffsets) {
+  const Bytes p = payload_of(sample());
+  EXPECT_EQ(p[0], 0x85);
+  EXPECT_EQ((Bytes(p.begin() + 1, p.begin() + 5)), (Bytes{0x04, 0x03, 0x02, 0x01}));
+  EXPECT_EQ(p[5] | (p[6] << 8), 31416);  // steer[0] = 3.1416 rad in 1e-4 rad
+  EXPECT_EQ(p[13], 17);                  // encoder[0] = 17, little-endian
+  EXPECT_EQ(static_cast<int16_t>(p[45] | (p[46] << 8)), -15000);  // rate[0] = -15 rad/s in 1e-3
+  EXPECT_EQ(p[61], 0xA5);
+  EXPECT_EQ(p[62], 0x0F);
+  EXPECT_EQ(p[63] | (p[64] << 8), hl::fault::kWatchdog | hl::fault::kEstop);
+  EXPECT_EQ(p[65], static_cast<uint8_t>(hl::RunMode::Twist));
+  EXPECT_EQ(p[66], static_cast<uint8_t>(htetro::Shape::S));
+  EXPECT_EQ(p[76] | (p[77] << 8), 0xFFFE);
+}
+
+TEST(Telemetry, QuantiseSaturatesAndMapsNonFiniteToNotAvailable) {
+  EXPECT_EQ(hl::quantize(100.0f, hl::kSteerPerLsb), 32767);
+  EXPECT_EQ(hl::quantize(-100.0f, hl::kSteerPerLsb), -32767);
+  EXPECT_EQ(hl::quantize(std::numeric_limits<float>::quiet_NaN(), 1.0f), hl::kNotAvailable);
+  EXPECT_EQ(hl::quantize(std::numeric_limits<float>::infinity(), 1.0f), hl::kNotAvailable);
+  EXPECT_EQ(hl::quantize(-0.00015f, hl::kSteerPerLsb), -2);  // rounds half away from zero
+  EXPECT_TRUE(std::isnan(hl::dequantize(hl::kNotAvailable, hl::kSteerLsb)));
+  hl::Telemetry t = sample();
+  t.steer[2] = std::numeric_limits<float>::quiet_NaN();
+  const Bytes p = payload_of(t);
+  hl::Telemetry out{};
+  ASSERT_TRUE(hl::decode(p.data(), p.size(), &out).ok());
+  EXPECT_TRUE(std::isnan(out.steer[2]));
+}
+
+TEST(Telemetry, BadModeOrShapeIsBadEnum) {
+  Bytes p = payload_of(sample());
+  hl::Telemetry out{};
+  p[65] = hl::kRunModeCount;
+  auto r = hl::decode(p.data(), p.size(), &out);
+  EXPECT_EQ(r.error, Error::BadEnum);
+  EXPECT_EQ(r.detail, 65);
+  p = payload_of(sample());
+  p[66] = htetro::kShapeCount;
+  r = hl::decode(p.data(), p.size(), &out);
+  EXPECT_EQ(r.error, Error::BadEnum);
+  EXPECT_EQ(r.detail, 66);
+  p.pop_back();
+  EXPECT_EQ(hl::decode(p.data(), p.size(), &out).error, Error::BadLength);
+}
+
+// The link budget of docs/protocol.md: bytes on the wire per 50 Hz tick.
+TEST(Telemetry, WireBudgetPerTickAt50Hz) {
+  uint8_t wire[hl::kMaxWireFrame];
+  const size_t up = hl::encode_message_frame(sample(), wire, sizeof wire);
+  const size_t down = hl::encode_message_frame(hl::TwistCmd{1, 0.1f, 0.0f, 0.2f}, wire, sizeof wire);
+  EXPECT_EQ(up, 82u);    // firmware -> host: telemetry
+  EXPECT_EQ(down, 19u);  // host -> firmware: one twist command
+  const double bytes_per_s = 115200.0 / 10.0;  // 8N1: 10 bits a byte
+  EXPECT_NEAR(50.0 * static_cast<double>(up) / bytes_per_s, 0.356, 0.001);
+  EXPECT_NEAR(50.0 * static_cast<double>(down) / bytes_per_s, 0.0825, 0.001);
+}
