@@ -1,0 +1,38 @@
+# AVR build of the firmware (included from firmware/CMakeLists.txt under the
+# AVR toolchain): htetro-fw.elf, .hex, size print + budget check, `flash`.
+set(HTETRO_FW_PORT "/dev/ttyACM0" CACHE STRING "serial port of the Mega for `flash`")
+
+set(HTETRO_FW_AVR_OPTS -ffunction-sections -fdata-sections -mcall-prologues)
+target_compile_options(htetro_fw_app PRIVATE ${HTETRO_FW_AVR_OPTS})
+
+add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp)
+set_target_properties(htetro-fw PROPERTIES SUFFIX ".elf")
+target_compile_options(htetro-fw PRIVATE ${HTETRO_WARNINGS} ${HTETRO_FW_AVR_OPTS})
+target_link_libraries(htetro-fw PRIVATE htetro_fw_app m)
+target_link_options(htetro-fw PRIVATE -Wl,--gc-sections -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/htetro-fw.map)
+if(HTETRO_FW_ENCODER STREQUAL "AS5048A")
+  target_compile_definitions(htetro-fw PRIVATE HTETRO_FW_ENCODER_AS5048A)
+elseif(NOT HTETRO_FW_ENCODER STREQUAL "AMT20X")
+  message(FATAL_ERROR "HTETRO_FW_ENCODER must be AMT20X or AS5048A")
+endif()
+
+set(HTETRO_FW_HEX ${CMAKE_BINARY_DIR}/bin/htetro-fw.hex)
+add_custom_command(TARGET htetro-fw POST_BUILD
+  COMMAND ${HTETRO_AVR_OBJCOPY} -O ihex -R .eeprom $<TARGET_FILE:htetro-fw> ${HTETRO_FW_HEX}
+  COMMAND ${HTETRO_AVR_SIZE} $<TARGET_FILE:htetro-fw>
+  COMMAND ${CMAKE_COMMAND} -DSIZE=${HTETRO_AVR_SIZE} -DELF=$<TARGET_FILE:htetro-fw>
+          -DFLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET} -DRAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_size.cmake
+  BYPRODUCTS ${HTETRO_FW_HEX}
+  COMMENT "htetro-fw: hex, size and budgets")
+
+if(HTETRO_AVRDUDE)
+  add_custom_target(flash
+    COMMAND ${HTETRO_AVRDUDE} -patmega2560 -cwiring -P ${HTETRO_FW_PORT} -b115200 -D -Uflash:w:${HTETRO_FW_HEX}:i
+    DEPENDS htetro-fw
+    USES_TERMINAL
+    COMMENT "flashing ${HTETRO_FW_HEX} to ${HTETRO_FW_PORT}")
+else()
+  add_custom_target(flash COMMAND ${CMAKE_COMMAND} -E echo "avrdude not found: install it (tools/install-deps.sh)"
+                    COMMAND ${CMAKE_COMMAND} -E false)
+endif()

@@ -1,0 +1,73 @@
+// Register-level drivers of the Mega 2560 board behind the HAL: SPI,
+// clock (Timer3), control tick (Timer1), magnets and switches (GPIO),
+// EEPROM, watchdog and stack monitor. Own code rather than the Arduino core
+// (docs/firmware.md): a few hundred bytes, no hidden Timer0 ISR or
+// heap-backed String, every register visible for the simavr harness.
+#pragma once
+
+#include <stdint.h>
+
+#include "hal/hal.hpp"
+
+namespace htetro {
+namespace fw {
+namespace avr {
+
+class Spi : public hal::SpiBus {
+ public:
+  void init();  ///< master, 500 kHz, chip selects high
+  void begin(uint8_t cs, hal::SpiMode mode) override;
+  uint8_t transfer(uint8_t out) override;
+  void end(uint8_t cs) override;
+};
+
+/// Timer3 free-running at F_CPU/8 (2 MHz); overflow ISR extends it.
+class Clock : public hal::Clock {
+ public:
+  void init();
+  uint32_t micros() const override;
+  void delay_us(uint16_t us) override;
+};
+
+/// Timer1 in CTC mode at hz; the compare ISR counts due ticks.
+class TickTimer : public hal::TickSource {
+ public:
+  void init(uint16_t hz);
+  uint8_t take_ticks() override;
+  uint32_t period_us() const override { return period_us_; }
+
+ private:
+  uint32_t period_us_ = 20000;
+};
+
+class Magnets : public hal::MagnetBank {
+ public:
+  void init();
+  void set_mask(uint8_t mask) override;
+};
+
+class Switches : public hal::SwitchBank {
+ public:
+  void init();
+  uint8_t read_closed_mask() override;
+};
+
+/// The 4 KB EEPROM; write() rewrites changed bytes only and kicks the
+/// watchdog while waiting for each (3.4 ms a byte).
+class Eeprom : public hal::Storage {
+ public:
+  bool read(uint16_t addr, uint8_t* dst, uint16_t n) override;
+  bool write(uint16_t addr, const uint8_t* src, uint16_t n) override;
+};
+
+class System : public hal::System {
+ public:
+  void arm_watchdog() override;  ///< 120 ms (WDP = 0011, 128 k cycles of the 128 kHz oscillator)
+  void kick_watchdog() override;
+  bool reset_by_watchdog() const override;
+  uint16_t stack_unused_bytes() const override;
+};
+
+}  // namespace avr
+}  // namespace fw
+}  // namespace htetro

@@ -1,0 +1,69 @@
+// AVR entry point: statically allocated board drivers wired into the HAL,
+// the firmware application, and the main loop.
+#include <avr/interrupt.h>
+#include <avr/io.h>
+
+#include "app/firmware.hpp"
+#include "avr/avr_board.hpp"
+#include "avr/avr_uart.hpp"
+#include "avr/host_link.hpp"
+#include "avr/pin_map.hpp"
+#if defined(HTETRO_FW_ENCODER_AS5048A)
+#include "drivers/as5048a.hpp"
+#else
+#include "drivers/amt20x.hpp"
+#endif
+
+using namespace htetro::fw;
+
+namespace {
+
+avr::Uart serial0({&UCSR0A, &UCSR0B, &UCSR0C, &UBRR0L, &UBRR0H, &UDR0});  // host (USB)
+avr::Uart serial1({&UCSR1A, &UCSR1B, &UCSR1C, &UBRR1L, &UBRR1H, &UDR1});  // RoboClaw line 0
+avr::Uart serial2({&UCSR2A, &UCSR2B, &UCSR2C, &UBRR2L, &UBRR2H, &UDR2});  // RoboClaw line 1
+avr::Spi spi;
+avr::Clock clock;
+avr::TickTimer ticks;
+avr::Magnets magnets;
+avr::Switches switches;
+avr::Eeprom eeprom;
+avr::System sys;
+#if defined(HTETRO_FW_ENCODER_AS5048A)
+As5048a encoder(spi);
+#else
+Amt20x encoder(spi, clock);
+#endif
+
+const hal::Hal board = {{&serial1, &serial2}, &serial0, &spi, &magnets, &switches, &clock, &ticks, &eeprom, &sys};
+Firmware app(board, encoder);
+
+}  // namespace
+
+ISR(USART0_RX_vect) { serial0.on_rx_complete(); }
+ISR(USART0_UDRE_vect) { serial0.on_data_register_empty(); }
+ISR(USART1_RX_vect) { serial1.on_rx_complete(); }
+ISR(USART1_UDRE_vect) { serial1.on_data_register_empty(); }
+ISR(USART2_RX_vect) { serial2.on_rx_complete(); }
+ISR(USART2_UDRE_vect) { serial2.on_data_register_empty(); }
+
+extern "C" void __cxa_pure_virtual() {
+  for (;;) {
+  }  // the hardware watchdog resets the board
+}
+
+int main() {
+  magnets.init();
+  switches.init();
+  spi.init();
+  clock.init();
+  serial0.begin(HTETRO_FW_HOST_BAUD);
+  serial1.begin(HTETRO_FW_ROBOCLAW_BAUD);
+  serial2.begin(HTETRO_FW_ROBOCLAW_BAUD);
+  ticks.init(HTETRO_FW_CONTROL_HZ);
+  sei();
+  app.begin();
+  for (;;) {
+    app.poll();
+    host_link_poll(serial0, app);
+  }
+}
