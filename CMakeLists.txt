@@ -31,13 +31,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 option(HTETRO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HTETRO_BUILD_AVR "Cross-build the AVR firmware as a sub-build" ON)
 
+if(HTETRO_BUILD_TESTS)
+  # Before any add_subdirectory, so every part can register ctests.
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
 add_subdirectory(firmware)
 add_subdirectory(host)
 add_subdirectory(tools)
 
 if(HTETRO_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
   add_subdirectory(tests)
 endif()

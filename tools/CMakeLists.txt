@@ -6,7 +6,8 @@
 find_program(HTETRO_AVR_GXX avr-g++)
 if(HTETRO_AVR_GXX)
   file(GLOB HTETRO_CORE_HEADERS ${PROJECT_SOURCE_DIR}/common/include/htetro/*.hpp)
-  set(HTETRO_CORE_HEADERS_LIST "${HTETRO_CORE_HEADERS}")
+  # "|"-separated: a ";"-list would be split into separate arguments.
+  string(REPLACE ";" "|" HTETRO_CORE_HEADERS_LIST "${HTETRO_CORE_HEADERS}")
   add_test(NAME core_compiles_for_atmega2560
            COMMAND ${CMAKE_COMMAND}
                    -DAVR_GXX=${HTETRO_AVR_GXX}

@@ -1,7 +1,8 @@
 # Compiles each core header on its own, and all of them together with a
 # float instantiation of the module controller, for the ATmega2560.
-# Inputs: AVR_GXX, INCLUDE_DIR, HEADERS (;-list), WORK_DIR.
+# Inputs: AVR_GXX, INCLUDE_DIR, HEADERS ("|"- or ";"-separated), WORK_DIR.
 file(MAKE_DIRECTORY ${WORK_DIR})
+string(REPLACE "|" ";" HEADERS "${HEADERS}")
 set(FLAGS -std=c++14 -mmcu=atmega2560 -Os -Wall -Wextra -Werror -Wshadow -fno-exceptions -fno-rtti)
 set(all "")
 foreach(h ${HEADERS})

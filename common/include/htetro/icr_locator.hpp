@@ -80,8 +80,12 @@ IcrCommand<T> locate_icr_from_error(Vec2<T> error_body, T theta_e, T k_pos, T sp
   return locate_icr(v, theta_e, p);
 }
 
-/// Speeds of the paper's equivalent differential drive (eq. eqV) [m/s]:
-/// right = V - L theta_dot_d, left = V + L theta_dot_d.
+/// Speeds of the paper's equivalent differential drive (eq. eqV) [m/s], for
+/// the two extreme modules span = L(M, gamma) [m] apart. Erratum E12: eqV as
+/// printed (V -+ L theta_dot) puts the wheels L apart from the centre and
+/// slows the outer wheel; with wheels at +-L/2 and CCW positive,
+/// right = V + (L/2) theta_dot, left = V - (L/2) theta_dot, so that eq. (radius)
+/// R = (L/2)(v_r + v_l)/(v_r - v_l) = V / theta_dot holds.
 template <typename T>
 struct EquivalentWheels {
   T right;
@@ -90,7 +94,8 @@ struct EquivalentWheels {
 
 template <typename T>
 EquivalentWheels<T> equivalent_wheels(T speed, T span, T theta_dot_d) {
-  return {speed - span * theta_dot_d, speed + span * theta_dot_d};
+  const T half = span / static_cast<T>(2);
+  return {speed + half * theta_dot_d, speed - half * theta_dot_d};
 }
 
 }  // namespace htetro

@@ -29,6 +29,10 @@ struct RobotParams {
   T steer_ki = static_cast<T>(0.0);             ///< PID integral gain [1/s^2]
   T steer_kd = static_cast<T>(0.0);             ///< PID derivative gain [-]
   T steer_integral_max = static_cast<T>(0.5);   ///< anti-windup bound on the integral [rad s]
+  /// A transient ends when the reference module's remaining error would fall
+  /// below this: it (and with it every module) then steps onto its target, so
+  /// transients end in finite time. About 1.5 LSB of a 12-bit encoder [rad].
+  T steer_settle = static_cast<T>(0.0025);
   /// Headings whose spread (mod pi) is below this count as parallel: the
   /// paper's "parallel" case (section III-B-1). About 2 encoder LSBs of noise
   /// plus margin [rad].

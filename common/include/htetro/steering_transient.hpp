@@ -1,7 +1,7 @@
 // Steering transients (paper section III-B-1 and III-B-2; errata E6, E7).
 //
 // Each tick, from the measured steering angles beta_i and the targets
-// beta_i,d, the controller returns a steering rate per module:
+// beta_i,d, the controller returns a steering rate per module.
 //
 // Parallel case (III-B-1): the current and the desired wheel headings are
 // each parallel (spread below parallel_tolerance). One PID on the common
@@ -9,28 +9,31 @@
 // stay parallel. A proportional term on each module's own deviation from
 // gamma_e (zero when they agree) removes a residual spread.
 //
-// Concurrent case (III-B-2): the reference module m is the one with the
-// largest |beta_e|. A PID on its error gives its step Delta_m this tick
-// (rate-limited, never past its target). lambda follows from the tangent
-// addition formula (E7, corrected):
-//   lambda = tan(phi_ref + Delta_m) / tan(phi_ref)
-//          = (1 + tan Delta_m / tan phi_ref) / (1 - tan phi_ref tan Delta_m)
-// and every other module takes the angle with tan(phi_i') = lambda tan(phi_i)
-// (constraint (c2), relative to the current headings) or tan(phi_i') =
-// lambda tan(phi_i,d) (constraint (c3), relative to the desired headings,
-// with phi_ref = phi_m,d). The form whose reference angle is farther from
-// tan's degeneracies (0 and pi/2, measured by |sin 2 phi|) is used.
-// lambda is kept as the ratio N/D of sines and cosines, so no tan is taken
-// and no division by zero can occur.
+// Concurrent case (III-B-2), the lambda synchronisation. The reference module
+// m is the one with the largest |beta_e|; a PID on its error gives its step
+// Delta_m this tick (rate-limited, never past its target). Every module then
+// moves along one family of headings parameterised by w in [0, 1]:
+//     tan(phi_i') = (1 - w) tan(phi_i) + w tan(phi_i,d)          (*)
+// with w chosen so that the reference lands on phi_m + Delta_m:
+//     w = sin(Delta_m) cos(phi_m,d) / (cos(phi_m + Delta_m) sin(beta_m,e)).
+// (*) is the paper's lambda rule, generalised to both ends being concurrent:
+//   - desired headings parallel to the tan axis (tan phi_d = 0): (*) reads
+//     tan(phi_i') = lambda tan(phi_i) with lambda = 1 - w, which is (c2), and
+//     w then equals the tangent-addition lambda of eq. (lambda) written
+//     correctly (E7): lambda = (1 + tan D / tan p) / (1 - tan p tan D);
+//   - current headings parallel to the tan axis: tan(phi_i') = w tan(phi_i,d),
+//     which is (c3) with lambda = w.
+// Because w reaches 1 exactly when the reference arrives, every module
+// arrives on the same tick (constraint c1). Headings tan-affine in the module
+// position stay so under (*): with collinear modules (shape I, on the body x
+// axis) the normals stay exactly concurrent. For other shapes they do not
+// (E6); the controller measures the non-concurrency of what it commands.
 //
-// Same-tick arrival (c1): each non-reference module's lambda step is blended
-// toward its own remaining error by the reference's progress fraction
-// f = Delta_m / beta_m,e: Delta_i = (1 - f) Delta_i^lambda + f beta_i,e. When
-// the reference arrives (f = 1) every module arrives on the same tick.
-//
-// The lambda rule keeps the normals concurrent only in special geometry (E6):
-// the controller measures the non-concurrency of the headings it commands and
-// reports it.
+// tan is singular at 90 deg, so (*) is evaluated in homogeneous form (no tan
+// is taken) and only when no module's short arc from phi_i to phi_i,d crosses
+// the tan axis' normal. Otherwise the same rule runs in the cot frame (the
+// body frame turned by 90 deg), and if that is singular too, every module
+// moves the same fraction f = Delta_m / beta_m,e of its own error.
 #pragma once
 
 #include "htetro/concurrency.hpp"
@@ -43,20 +46,20 @@
 namespace htetro {
 
 enum class TransientMode : uint8_t {
-  Idle = 0,      ///< no module is moving: nothing to coordinate, rates are zero
-  Parallel = 1,  ///< section III-B-1
-  LambdaCurrent = 2,  ///< section III-B-2, constraint (c2)
-  LambdaDesired = 3,  ///< section III-B-2, constraint (c3)
+  Idle = 0,         ///< no module is moving: nothing to coordinate, rates are zero
+  Parallel = 1,     ///< section III-B-1
+  LambdaTan = 2,    ///< section III-B-2, rule (*) in the body frame
+  LambdaCot = 3,    ///< rule (*) in the body frame turned by 90 deg
+  Proportional = 4  ///< both frames singular: equal fractions of each error
 };
 
 template <typename T>
 struct TransientOutput {
-  T beta_dot[kModuleCount];  ///< commanded steering rates [rad/s]
-  T beta_error[kModuleCount];  ///< beta_d - beta, wrapped [rad]
+  T beta_dot[kModuleCount];    ///< commanded steering rates [rad/s]
+  T beta_error[kModuleCount];  ///< beta_d - beta, wrapped to (-pi, pi] [rad]
   TransientMode mode;
-  uint8_t reference;       ///< index of the reference module (lambda modes)
-  T lambda_num;            ///< lambda = lambda_num / lambda_den (lambda modes)
-  T lambda_den;
+  uint8_t reference;  ///< index of the reference module (lambda modes)
+  T progress;         ///< w of rule (*), or f in Proportional mode, in [0, 1]
   Concurrency<T> commanded;  ///< concurrency of the headings after this step
 };
 
@@ -70,31 +73,37 @@ class SteeringTransient {
   }
 
   /// One control tick. beta[i]: measured steering angles [rad]; target[i]
-  /// from module_targets(); dt [s] > 0.
+  /// from module_targets(); alpha from g; dt [s] > 0.
   TransientOutput<T> step(const ShapeGeometry<T>& g, const T beta[kModuleCount],
                           const ModuleTarget<T> target[kModuleCount], T dt, const RobotParams<T>& p) {
     const T zero = static_cast<T>(0);
+    const T one = static_cast<T>(1);
     TransientOutput<T> out;
     T phi[kModuleCount], phi_d[kModuleCount];
+    // Steering works on lines: a module reaches its target heading or the
+    // opposite one, whichever is nearer; the speed's sign follows through
+    // the projection in ModuleController. err[] is the error as a line.
+    T err[kModuleCount];
     bool use[kModuleCount];
     uint8_t moving = 0;
     uint8_t m = 0;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       out.beta_error[i] = sm::wrap_pi(target[i].beta_d - beta[i]);
+      err[i] = sm::wrap_half_pi(out.beta_error[i]);
       out.beta_dot[i] = zero;
       phi[i] = beta[i] + g.alpha[i];
       phi_d[i] = target[i].beta_d + g.alpha[i];
       use[i] = target[i].moving;
       if (use[i]) {
-        if (moving == 0 || sm::abs(out.beta_error[i]) > sm::abs(out.beta_error[m])) m = i;
+        if (moving == 0 || sm::abs(err[i]) > sm::abs(err[m])) m = i;
         ++moving;
       }
     }
     out.reference = m;
-    out.lambda_num = static_cast<T>(1);
-    out.lambda_den = static_cast<T>(1);
+    out.progress = zero;
     const PidGains<T> gains = {p.steer_kp, p.steer_ki, p.steer_kd, p.steer_integral_max};
     const T step_max = p.steer_rate_max * dt;
+    T delta[kModuleCount] = {zero, zero, zero, zero};
 
     if (moving == 0) {
       out.mode = TransientMode::Idle;
@@ -105,56 +114,61 @@ class SteeringTransient {
       if (last_mode_ != TransientMode::Parallel) pid_.reset();
       T gamma_e = zero;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
-        if (use[i]) gamma_e += out.beta_error[i] / static_cast<T>(moving);
+        if (use[i]) gamma_e += err[i] / static_cast<T>(moving);
       }
       const T common = limit_step(pid_.step(gamma_e, dt, gains) * dt, gamma_e, step_max);
+      out.progress = gamma_e == zero ? one : common / gamma_e;
+      T remaining = zero;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
         if (!use[i]) continue;
-        const T own = limit_step(p.steer_kp * (out.beta_error[i] - gamma_e) * dt,
-                                 out.beta_error[i] - gamma_e, step_max);
-        out.beta_dot[i] = sm::clamp(common + own, -step_max, step_max) / dt;
+        const T own_error = err[i] - gamma_e;
+        const T own = limit_step(p.steer_kp * own_error * dt, own_error, step_max);
+        delta[i] = sm::clamp(common + own, -step_max, step_max);
+        remaining = sm::max(remaining, sm::abs(err[i] - delta[i]));
+      }
+      // Settled: every module steps onto its target on this same tick.
+      if (remaining < p.steer_settle) {
+        for (uint8_t i = 0; i < kModuleCount; ++i) {
+          if (use[i] && sm::abs(err[i]) <= step_max) delta[i] = err[i];
+        }
       }
     } else {
       if (last_mode_ == TransientMode::Idle || last_mode_ == TransientMode::Parallel ||
           last_reference_ != m) {
         pid_.reset();
       }
-      const T em = out.beta_error[m];
-      const T dm = limit_step(pid_.step(em, dt, gains) * dt, em, step_max);
-      const T f = (em == zero) ? static_cast<T>(1) : dm / em;  // progress, in [0, 1]
-      const bool use_desired = sm::abs(sm::sin(static_cast<T>(2) * phi_d[m])) >=
-                               sm::abs(sm::sin(static_cast<T>(2) * phi[m]));
-      out.mode = use_desired ? TransientMode::LambdaDesired : TransientMode::LambdaCurrent;
-      const T ref = use_desired ? phi_d[m] : phi[m];
-      const T next = phi[m] + dm;
-      // lambda = tan(next) / tan(ref) = N / D.
-      const T num = sm::sin(next) * sm::cos(ref);
-      const T den = sm::cos(next) * sm::sin(ref);
-      out.lambda_num = num;
-      out.lambda_den = den;
-      const bool degenerate = sm::abs(num) + sm::abs(den) < static_cast<T>(1e-9);
-      for (uint8_t i = 0; i < kModuleCount; ++i) {
-        if (!use[i]) continue;
-        T di;
-        if (i == m) {
-          di = dm;
-        } else {
-          T d_lambda = dm;
-          if (!degenerate) {
-            const T base = use_desired ? phi_d[i] : phi[i];
-            const T psi = sm::atan2(num * sm::sin(base), den * sm::cos(base));
-            d_lambda = sm::wrap_half_pi(psi - phi[i]);
-          }
-          di = (static_cast<T>(1) - f) * d_lambda + f * out.beta_error[i];
+      const T em = err[m];
+      T dm = limit_step(pid_.step(em, dt, gains) * dt, em, step_max);
+      if (sm::abs(em - dm) < p.steer_settle && sm::abs(em) <= step_max) dm = em;
+      const T f = (em == zero) ? one : dm / em;
+      if (f >= one) {
+        // The reference arrives this tick, and with it every module (c1).
+        out.mode = TransientMode::LambdaTan;
+        out.progress = one;
+        for (uint8_t i = 0; i < kModuleCount; ++i) {
+          if (use[i]) delta[i] = sm::clamp(err[i], -step_max, step_max);
         }
-        out.beta_dot[i] = sm::clamp(di, -step_max, step_max) / dt;
+      } else if (lambda_steps(phi, phi_d, use, m, dm, zero, step_max, delta, &out.progress)) {
+        out.mode = TransientMode::LambdaTan;
+      } else if (lambda_steps(phi, phi_d, use, m, dm, sm::pi<T>() / static_cast<T>(2), step_max, delta,
+                              &out.progress)) {
+        out.mode = TransientMode::LambdaCot;
+      } else {
+        out.mode = TransientMode::Proportional;
+        out.progress = f;
+        for (uint8_t i = 0; i < kModuleCount; ++i) {
+          if (use[i]) delta[i] = sm::clamp(f * err[i], -step_max, step_max);
+        }
       }
     }
     last_mode_ = out.mode;
     last_reference_ = m;
 
     T phi_next[kModuleCount];
-    for (uint8_t i = 0; i < kModuleCount; ++i) phi_next[i] = phi[i] + out.beta_dot[i] * dt;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      out.beta_dot[i] = delta[i] / dt;
+      phi_next[i] = phi[i] + delta[i];
+    }
     out.commanded = normals_concurrency(g, phi_next, use);
     return out;
   }
@@ -181,13 +195,67 @@ class SteeringTransient {
  private:
   /// Clamps a proposed step to +-step_max and never past the remaining error.
   static T limit_step(T proposed, T remaining, T step_max) {
-    T s = sm::clamp(proposed, -step_max, step_max);
-    if (remaining >= static_cast<T>(0)) {
-      s = sm::clamp(s, static_cast<T>(0), remaining);
-    } else {
-      s = sm::clamp(s, remaining, static_cast<T>(0));
+    const T s = sm::clamp(proposed, -step_max, step_max);
+    return remaining >= static_cast<T>(0) ? sm::clamp(s, static_cast<T>(0), remaining)
+                                          : sm::clamp(s, remaining, static_cast<T>(0));
+  }
+
+  /// Rule (*) in the frame turned by `axis` [rad] from the body x axis.
+  /// Writes every used module's step into delta and w into *w_out; returns
+  /// false (writing nothing) when the frame is singular for this transient.
+  static bool lambda_steps(const T phi[kModuleCount], const T phi_d[kModuleCount],
+                           const bool use[kModuleCount], uint8_t m, T dm, T axis, T step_max,
+                           T delta[kModuleCount], T* w_out) {
+    const T half = sm::pi<T>() / static_cast<T>(2);
+    // cos of a heading within ~3 deg of the frame's singular direction.
+    const T near_singular = static_cast<T>(0.05);
+    T s[kModuleCount], c[kModuleCount], sd[kModuleCount], cd[kModuleCount];
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!use[i]) continue;
+      const T a = sm::wrap_half_pi(phi[i] - axis);
+      const T ad = sm::wrap_half_pi(phi_d[i] - axis);
+      // The short arc from a to ad crosses the singular direction +-pi/2.
+      if (sm::abs(a - ad) > half) return false;
+      s[i] = sm::sin(a);
+      c[i] = sm::cos(a);
+      sd[i] = sm::sin(ad);
+      cd[i] = sm::cos(ad);
+      if (c[i] < near_singular || cd[i] < near_singular) return false;
     }
-    return s;
+    const T am = sm::wrap_half_pi(phi[m] - axis);
+    const T amd = sm::wrap_half_pi(phi_d[m] - axis);
+    const T cos_next = sm::cos(am + dm);
+    const T sin_e = sm::sin(amd - am);  // the reference's error as a line, |.| <= pi/2
+    if (cos_next < near_singular || sm::abs(sin_e) < static_cast<T>(1e-6)) return false;
+    T w = sm::sin(dm) * cd[m] / (cos_next * sin_e);
+    if (!(w >= static_cast<T>(0))) w = static_cast<T>(0);
+    if (w > static_cast<T>(1)) w = static_cast<T>(1);
+    // A module whose error exceeds one step must not pass the rate limit:
+    // rule (*) is monotone in w, and the w that moves module i by exactly
+    // +-step_max has the same closed form as the reference's.
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!use[i] || i == m) continue;
+      const T a = sm::wrap_half_pi(phi[i] - axis);
+      const T e = sm::wrap_half_pi(phi_d[i] - axis) - a;
+      if (sm::abs(e) <= step_max) continue;
+      const T st = e > static_cast<T>(0) ? step_max : -step_max;
+      const T cn = sm::cos(a + st);
+      if (cn < near_singular) return false;
+      const T wi = sm::sin(st) * cd[i] / (cn * sm::sin(e));
+      if (wi >= static_cast<T>(0) && wi < w) w = wi;
+    }
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!use[i]) continue;
+      // tan(a') = (1 - w) s/c + w sd/cd, in homogeneous form (c, cd > 0).
+      const T num = (static_cast<T>(1) - w) * s[i] * cd[i] + w * sd[i] * c[i];
+      const T den = c[i] * cd[i];
+      delta[i] = sm::atan2(num, den) - sm::wrap_half_pi(phi[i] - axis);
+    }
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (use[i]) delta[i] = sm::clamp(delta[i], -step_max, step_max);
+    }
+    *w_out = w;
+    return true;
   }
 
   Pid<T> pid_;
