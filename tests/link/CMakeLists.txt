@@ -10,7 +10,10 @@ htetro_test(link_tests
 find_program(HTETRO_LINK_AVR_GXX avr-g++)
 file(GLOB HTETRO_LINK_HEADERS ${PROJECT_SOURCE_DIR}/common/include/htetro/link/*.hpp)
 if(HTETRO_LINK_AVR_GXX)
-  set(HTETRO_LINK_HEADERS_LIST "${HTETRO_LINK_HEADERS}")
+  # The script's link step also builds a main() that uses the core, so the
+  # core's umbrella header goes first; $<SEMICOLON> keeps the list one argument.
+  set(HTETRO_LINK_HEADERS_LIST ${PROJECT_SOURCE_DIR}/common/include/htetro/htetro.hpp ${HTETRO_LINK_HEADERS})
+  string(REPLACE ";" "$<SEMICOLON>" HTETRO_LINK_HEADERS_LIST "${HTETRO_LINK_HEADERS_LIST}")
   add_test(NAME link_compiles_for_atmega2560
            COMMAND ${CMAKE_COMMAND}
                    -DAVR_GXX=${HTETRO_LINK_AVR_GXX}

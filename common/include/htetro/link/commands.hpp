@@ -148,12 +148,10 @@ inline ParseResult decode(const uint8_t* p, size_t n, HelloCmd* out) {
 }
 
 namespace detail {
-/// Three bounded floats at offsets 3, 7, 11.
-inline bool three_floats(const uint8_t* p, const float bound[3], ParseResult* r, float v[3]) {
-  for (uint8_t i = 0; i < 3; ++i) {
-    if (!check_float(p, static_cast<uint8_t>(3 + 4 * i), bound[i], r, &v[i])) return false;
-  }
-  return true;
+/// Three bounded floats at offsets 3, 7, 11 (bounds as arguments, not a
+/// local array: on the AVR that array would be copied from SRAM).
+inline bool three_floats(const uint8_t* p, float b0, float b1, float b2, ParseResult* r, float v[3]) {
+  return check_float(p, 3, b0, r, &v[0]) && check_float(p, 7, b1, r, &v[1]) && check_float(p, 11, b2, r, &v[2]);
 }
 inline bool shape_byte(uint8_t b, ParseResult* r, Shape* s) {
   if (b >= kShapeCount) {
@@ -168,18 +166,16 @@ inline bool shape_byte(uint8_t b, ParseResult* r, Shape* s) {
 inline ParseResult decode(const uint8_t* p, size_t n, TwistCmd* out) {
   ParseResult r;
   if (!detail::check_header(p, n, MsgType::Twist, kTwistSize, &r)) return r;
-  const float bound[3] = {kMaxLinearSpeed, kMaxLinearSpeed, kMaxYawRate};
   float v[3];
-  if (!detail::three_floats(p, bound, &r, v)) return r;
+  if (!detail::three_floats(p, kMaxLinearSpeed, kMaxLinearSpeed, kMaxYawRate, &r, v)) return r;
   *out = TwistCmd{r.seq, v[0], v[1], v[2]};
   return r;
 }
 inline ParseResult decode(const uint8_t* p, size_t n, IcrTwistCmd* out) {
   ParseResult r;
   if (!detail::check_header(p, n, MsgType::IcrTwist, kIcrTwistSize, &r)) return r;
-  const float bound[3] = {kMaxGamma, kMaxLinearSpeed, kMaxYawRate};
   float v[3];
-  if (!detail::three_floats(p, bound, &r, v)) return r;
+  if (!detail::three_floats(p, kMaxGamma, kMaxLinearSpeed, kMaxYawRate, &r, v)) return r;
   *out = IcrTwistCmd{r.seq, v[0], v[1], v[2]};
   return r;
 }

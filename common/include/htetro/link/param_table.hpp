@@ -1,9 +1,10 @@
 // The parameter table of Get/SetParam: id, name, unit, range and default.
 //
 // Written as switch statements rather than an array so that, on the AVR, the
-// limits are immediates in flash and the name strings are only linked (into
-// SRAM) by a build that calls param_name()/param_unit() - the host does, the
-// firmware need not. Defaults equal RobotParams<float>{} (tests check this).
+// limits are immediates in flash (0 bytes of .data, checked by the ctest
+// link_avr_footprint) and the name strings are only linked (into SRAM) by a
+// build that calls param_name()/param_unit() - the host does, the firmware
+// need not. Defaults equal RobotParams<float>{} (tests check this).
 #pragma once
 
 #include <stdint.h>
@@ -41,24 +42,36 @@ struct ParamInfo {
   bool writable;   ///< false: SetParam answers ReadOnly
 };
 
+namespace detail {
+/// Field by field, so the constants are immediates: `*out = {...}` would make
+/// a constant object that avr-gcc places in .data (SRAM).
+inline bool fill(ParamInfo* out, float min, float max, float def, bool writable) {
+  out->min = min;
+  out->max = max;
+  out->def = def;
+  out->writable = writable;
+  return true;
+}
+}  // namespace detail
+
 /// Limits of parameter id; false for an unknown id.
 inline bool param_info(uint8_t id, ParamInfo* out) {
   switch (static_cast<ParamId>(id)) {
-    case ParamId::BlockSide: *out = {0.05f, 1.0f, 0.25f, false}; return true;
-    case ParamId::WheelRadius: *out = {0.005f, 0.2f, 0.035f, false}; return true;
-    case ParamId::WheelToCentre: *out = {0.0f, 0.5f, 0.08f, false}; return true;
-    case ParamId::WheelRateMax: *out = {0.5f, 30.0f, 15.0f, true}; return true;
-    case ParamId::SteerRateMax: *out = {0.1f, 10.0f, 3.0f, true}; return true;
-    case ParamId::RadiusMax: *out = {1.0f, 1000.0f, 250.0f, true}; return true;
-    case ParamId::KTheta: *out = {0.0f, 10.0f, 1.5f, true}; return true;
-    case ParamId::YawRateMax: *out = {0.05f, 5.0f, 1.0f, true}; return true;
-    case ParamId::SteerKp: *out = {0.0f, 50.0f, 6.0f, true}; return true;
-    case ParamId::SteerKi: *out = {0.0f, 50.0f, 0.0f, true}; return true;
-    case ParamId::SteerKd: *out = {0.0f, 5.0f, 0.0f, true}; return true;
-    case ParamId::SteerIntegralMax: *out = {0.0f, 5.0f, 0.5f, true}; return true;
-    case ParamId::ParallelTolerance: *out = {0.001f, 0.2f, 0.035f, true}; return true;
-    case ParamId::SpeedEpsilon: *out = {1e-6f, 0.01f, 1e-4f, true}; return true;
-    case ParamId::WatchdogTimeout: *out = {0.05f, 2.0f, 0.25f, true}; return true;
+    case ParamId::BlockSide: return detail::fill(out, 0.05f, 1.0f, 0.25f, false);
+    case ParamId::WheelRadius: return detail::fill(out, 0.005f, 0.2f, 0.035f, false);
+    case ParamId::WheelToCentre: return detail::fill(out, 0.0f, 0.5f, 0.08f, false);
+    case ParamId::WheelRateMax: return detail::fill(out, 0.5f, 30.0f, 15.0f, true);
+    case ParamId::SteerRateMax: return detail::fill(out, 0.1f, 10.0f, 3.0f, true);
+    case ParamId::RadiusMax: return detail::fill(out, 1.0f, 1000.0f, 250.0f, true);
+    case ParamId::KTheta: return detail::fill(out, 0.0f, 10.0f, 1.5f, true);
+    case ParamId::YawRateMax: return detail::fill(out, 0.05f, 5.0f, 1.0f, true);
+    case ParamId::SteerKp: return detail::fill(out, 0.0f, 50.0f, 6.0f, true);
+    case ParamId::SteerKi: return detail::fill(out, 0.0f, 50.0f, 0.0f, true);
+    case ParamId::SteerKd: return detail::fill(out, 0.0f, 5.0f, 0.0f, true);
+    case ParamId::SteerIntegralMax: return detail::fill(out, 0.0f, 5.0f, 0.5f, true);
+    case ParamId::ParallelTolerance: return detail::fill(out, 0.001f, 0.2f, 0.035f, true);
+    case ParamId::SpeedEpsilon: return detail::fill(out, 1e-6f, 0.01f, 1e-4f, true);
+    case ParamId::WatchdogTimeout: return detail::fill(out, 0.05f, 2.0f, 0.25f, true);
   }
   return false;
 }
