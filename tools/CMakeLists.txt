@@ -18,3 +18,14 @@ if(HTETRO_AVR_GXX)
 else()
   message(WARNING "avr-g++ not found: the core's AVR compile check is skipped (run tools/install-deps.sh)")
 endif()
+
+# htetro-demo: steering angles, radii and wheel rates of the seven shapes for
+# one ICR given on the command line.
+add_executable(htetro-demo demo/htetro_demo.cpp)
+target_link_libraries(htetro-demo PRIVATE htetro::core)
+target_compile_options(htetro-demo PRIVATE ${HTETRO_WARNINGS})
+add_test(NAME demo_rejects_bad_arguments COMMAND htetro-demo 1.0 abc)
+set_tests_properties(demo_rejects_bad_arguments PROPERTIES WILL_FAIL TRUE)
+add_test(NAME demo_prints_seven_shapes COMMAND htetro-demo 0.0 2.0 0.2)
+set_tests_properties(demo_prints_seven_shapes PROPERTIES
+  PASS_REGULAR_EXPRESSION "shape J.*\n.*\n  1 .*\n  2 .*\n  3 .*\n  4 ")
