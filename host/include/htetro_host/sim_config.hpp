@@ -31,7 +31,7 @@ struct PoseSensorConfig {
   double rate_hz = 10.0;         ///< LIDAR/SLAM pose rate [Hz] (layer 1 runs at this rate)
   double latency = 0.05;         ///< age of a pose when it arrives [s]
   double noise_xy_sigma = 0.01;  ///< position noise per axis [m]
-  double noise_theta_sigma = 0.0087266;  ///< heading noise [rad] (0.5 deg)
+  double noise_theta_sigma = 0.0104720;  ///< heading noise [rad] (0.6 deg)
 };
 
 struct SimConfig {
