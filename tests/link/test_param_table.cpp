@@ -54,6 +54,20 @@ TEST(ParamTable, DefaultsEqualRobotParams) {
   }
 }
 
+// Guards against a RobotParams field added without a parameter id: every
+// field of RobotParams must be reachable through exactly one id.
+TEST(ParamTable, EveryRobotParamsFieldHasAnId) {
+  htetro::RobotParams<float> p;
+  std::set<const float*> fields;
+  for (uint8_t id = 0; id < hl::kParamCount; ++id) {
+    const float* f = hl::robot_param_field(&p, id);
+    if (f != nullptr) {
+      EXPECT_TRUE(fields.insert(f).second) << "two ids for one field: " << int(id);
+    }
+  }
+  EXPECT_EQ(fields.size(), sizeof(p) / sizeof(float));
+}
+
 TEST(ParamTable, CheckOrderUnknownNonFiniteReadOnlyRange) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(hl::check_param_value(0, nan), Error::NotFinite);  // read-only, but NaN is reported first

@@ -32,8 +32,9 @@ enum class ParamId : uint8_t {
   ParallelTolerance = 12, ///< RobotParams::parallel_tolerance
   SpeedEpsilon = 13,      ///< RobotParams::speed_epsilon
   WatchdogTimeout = 14,   ///< firmware link watchdog (not in RobotParams)
+  SteerSettle = 15,       ///< RobotParams::steer_settle
 };
-constexpr uint8_t kParamCount = 15;
+constexpr uint8_t kParamCount = 16;
 
 struct ParamInfo {
   float min;       ///< smallest accepted value (inclusive)
@@ -72,6 +73,7 @@ inline bool param_info(uint8_t id, ParamInfo* out) {
     case ParamId::ParallelTolerance: return detail::fill(out, 0.001f, 0.2f, 0.035f, true);
     case ParamId::SpeedEpsilon: return detail::fill(out, 1e-6f, 0.01f, 1e-4f, true);
     case ParamId::WatchdogTimeout: return detail::fill(out, 0.05f, 2.0f, 0.25f, true);
+    case ParamId::SteerSettle: return detail::fill(out, 1e-4f, 0.1f, 0.0025f, true);
   }
   return false;
 }
@@ -94,6 +96,7 @@ inline const char* param_name(uint8_t id) {
     case ParamId::ParallelTolerance: return "parallel_tolerance";
     case ParamId::SpeedEpsilon: return "speed_epsilon";
     case ParamId::WatchdogTimeout: return "watchdog_timeout";
+    case ParamId::SteerSettle: return "steer_settle";
   }
   return nullptr;
 }
@@ -113,7 +116,8 @@ inline const char* param_unit(uint8_t id) {
     case ParamId::SteerKi: return "1/s^2";
     case ParamId::SteerKd: return "-";
     case ParamId::SteerIntegralMax: return "rad s";
-    case ParamId::ParallelTolerance: return "rad";
+    case ParamId::ParallelTolerance:
+    case ParamId::SteerSettle: return "rad";
     case ParamId::SpeedEpsilon: return "m/s";
     case ParamId::WatchdogTimeout: return "s";
   }
