@@ -4,6 +4,11 @@
 
 namespace htetro::host {
 
+// Every RobotParams field is copied by name below; a new field in the core
+// breaks this assertion, so the simulator cannot silently run a default.
+static_assert(sizeof(htetro::RobotParams<float>) == 15 * sizeof(float),
+              "RobotParams changed: update to_float()");
+
 htetro::RobotParams<float> to_float(const htetro::RobotParams<double>& p) {
   htetro::RobotParams<float> f;
   f.block_side = static_cast<float>(p.block_side);
@@ -18,6 +23,7 @@ htetro::RobotParams<float> to_float(const htetro::RobotParams<double>& p) {
   f.steer_ki = static_cast<float>(p.steer_ki);
   f.steer_kd = static_cast<float>(p.steer_kd);
   f.steer_integral_max = static_cast<float>(p.steer_integral_max);
+  f.steer_settle = static_cast<float>(p.steer_settle);
   f.parallel_tolerance = static_cast<float>(p.parallel_tolerance);
   f.speed_epsilon = static_cast<float>(p.speed_epsilon);
   return f;
