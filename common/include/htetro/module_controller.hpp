@@ -45,6 +45,8 @@ class ModuleController {
     transient_.reset();
   }
   void reset() { transient_.reset(); }
+  /// See SteeringTransient::set_measure_concurrency.
+  void set_measure_concurrency(bool on) { transient_.set_measure_concurrency(on); }
 
   const RobotParams<T>& params() const { return params_; }
   const ShapeGeometry<T>& geometry() const { return geometry_; }
@@ -60,7 +62,7 @@ class ModuleController {
     out.transient = transient_.step(geometry_, beta, out.target, dt, params_);
     T v[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      v[i] = out.target[i].speed * sm::cos(out.transient.beta_error[i]);
+      v[i] = out.target[i].speed * out.transient.alignment[i];
     }
     out.wheels = constrained_wheel_rates(v, out.transient.beta_dot, command.omega, params_);
     for (uint8_t i = 0; i < kModuleCount; ++i) out.speed[i] = v[i] * out.wheels.propulsion_scale;

@@ -26,6 +26,7 @@ template <typename T>
 struct ModuleTarget {
   T beta_d;     ///< desired steering angle, relative to the module's chassis, (-pi, pi] [rad]
   T speed;      ///< desired signed module speed along the wheel heading [m/s]
+  Vec2<T> dir;  ///< unit vector of the target heading phi_d = beta_d + alpha in F_b
   bool moving;  ///< false when |u_i| < speed_epsilon: no heading is defined, hold the angle
 };
 
@@ -41,15 +42,18 @@ ModuleTarget<T> module_target(const BodyTwist<T>& t, Vec2<T> axis, T alpha, T be
   if (!(speed >= speed_epsilon)) {
     m.beta_d = sm::wrap_pi(beta_now);
     m.speed = static_cast<T>(0);
+    m.dir = {static_cast<T>(1), static_cast<T>(0)};
     m.moving = false;
     return m;
   }
+  const T inv = static_cast<T>(1) / speed;
   const T beta_fwd = sm::wrap_pi(sm::atan2(u.y, u.x) - alpha);
   const T err = sm::wrap_pi(beta_fwd - beta_now);
   const T half = sm::pi<T>() / static_cast<T>(2);
   const bool reverse = sm::abs(err) > half + flip_hysteresis;
   m.beta_d = reverse ? sm::wrap_pi(beta_fwd + sm::pi<T>()) : beta_fwd;
   m.speed = reverse ? -speed : speed;
+  m.dir = reverse ? Vec2<T>{-u.x * inv, -u.y * inv} : Vec2<T>{u.x * inv, u.y * inv};
   m.moving = true;
   return m;
 }

@@ -57,15 +57,23 @@ template <typename T>
 struct TransientOutput {
   T beta_dot[kModuleCount];    ///< commanded steering rates [rad/s]
   T beta_error[kModuleCount];  ///< beta_d - beta, wrapped to (-pi, pi] [rad]
+  T alignment[kModuleCount];   ///< cos(beta_error): current heading . target heading [-]
   TransientMode mode;
   uint8_t reference;  ///< index of the reference module (lambda modes)
   T progress;         ///< w of rule (*), or f in Proportional mode, in [0, 1]
-  Concurrency<T> commanded;  ///< concurrency of the headings after this step
+  /// Concurrency of the headings after this step; lines == 0 when not
+  /// measured (see set_measure_concurrency).
+  Concurrency<T> commanded;
 };
 
 template <typename T>
 class SteeringTransient {
  public:
+  /// Whether step() measures the non-concurrency of what it commands (four
+  /// sincos and a 2x2 solve per tick). On by default; the firmware may turn
+  /// it off to save cycles and measure on demand.
+  void set_measure_concurrency(bool on) { measure_ = on; }
+
   void reset() {
     pid_.reset();
     last_mode_ = TransientMode::Idle;
@@ -101,6 +109,15 @@ class SteeringTransient {
     }
     out.reference = m;
     out.progress = zero;
+    // Unit vectors of the current headings; cos of each error from them.
+    Vec2<T> h[kModuleCount];
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      h[i] = {one, zero};
+      out.alignment[i] = one;
+      if (!use[i]) continue;
+      sm::sincos(phi[i], &h[i].y, &h[i].x);
+      out.alignment[i] = h[i].x * target[i].dir.x + h[i].y * target[i].dir.y;
+    }
     const PidGains<T> gains = {p.steer_kp, p.steer_ki, p.steer_kd, p.steer_integral_max};
     const T step_max = p.steer_rate_max * dt;
     T delta[kModuleCount] = {zero, zero, zero, zero};
@@ -148,10 +165,9 @@ class SteeringTransient {
         for (uint8_t i = 0; i < kModuleCount; ++i) {
           if (use[i]) delta[i] = sm::clamp(err[i], -step_max, step_max);
         }
-      } else if (lambda_steps(phi, phi_d, use, m, dm, zero, step_max, delta, &out.progress)) {
+      } else if (lambda_steps(h, target, err, use, m, dm, false, step_max, delta, &out.progress)) {
         out.mode = TransientMode::LambdaTan;
-      } else if (lambda_steps(phi, phi_d, use, m, dm, sm::pi<T>() / static_cast<T>(2), step_max, delta,
-                              &out.progress)) {
+      } else if (lambda_steps(h, target, err, use, m, dm, true, step_max, delta, &out.progress)) {
         out.mode = TransientMode::LambdaCot;
       } else {
         out.mode = TransientMode::Proportional;
@@ -165,11 +181,16 @@ class SteeringTransient {
     last_reference_ = m;
 
     T phi_next[kModuleCount];
+    const T inv_dt = one / dt;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out.beta_dot[i] = delta[i] / dt;
+      out.beta_dot[i] = delta[i] * inv_dt;
       phi_next[i] = phi[i] + delta[i];
     }
-    out.commanded = normals_concurrency(g, phi_next, use);
+    if (measure_) {
+      out.commanded = normals_concurrency(g, phi_next, use);
+    } else {
+      out.commanded = Concurrency<T>{{zero, zero}, zero, zero, false, 0};
+    }
     return out;
   }
 
@@ -200,65 +221,84 @@ class SteeringTransient {
                                           : sm::clamp(s, remaining, static_cast<T>(0));
   }
 
-  /// Rule (*) in the frame turned by `axis` [rad] from the body x axis.
-  /// Writes every used module's step into delta and w into *w_out; returns
-  /// false (writing nothing) when the frame is singular for this transient.
-  static bool lambda_steps(const T phi[kModuleCount], const T phi_d[kModuleCount],
-                           const bool use[kModuleCount], uint8_t m, T dm, T axis, T step_max,
-                           T delta[kModuleCount], T* w_out) {
-    const T half = sm::pi<T>() / static_cast<T>(2);
+  /// Rule (*) in the body frame (cot = false) or the frame turned by 90 deg
+  /// (cot = true). h[i]: current heading unit vectors; target[i].dir: target
+  /// heading unit vectors; err[i]: the line errors [rad]. Writes every used
+  /// module's step into delta and w into *w_out; returns false (writing
+  /// nothing) when the frame is singular for this transient.
+  static bool lambda_steps(const Vec2<T> h[kModuleCount], const ModuleTarget<T> target[kModuleCount],
+                           const T err[kModuleCount], const bool use[kModuleCount], uint8_t m, T dm, bool cot,
+                           T step_max, T delta[kModuleCount], T* w_out) {
+    const T zero = static_cast<T>(0);
+    const T one = static_cast<T>(1);
     // cos of a heading within ~3 deg of the frame's singular direction.
     const T near_singular = static_cast<T>(0.05);
+    // (s, c): sin and cos of the heading as a line in the frame, c >= 0.
     T s[kModuleCount], c[kModuleCount], sd[kModuleCount], cd[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       if (!use[i]) continue;
-      const T a = sm::wrap_half_pi(phi[i] - axis);
-      const T ad = sm::wrap_half_pi(phi_d[i] - axis);
-      // The short arc from a to ad crosses the singular direction +-pi/2.
-      if (sm::abs(a - ad) > half) return false;
-      s[i] = sm::sin(a);
-      c[i] = sm::cos(a);
-      sd[i] = sm::sin(ad);
-      cd[i] = sm::cos(ad);
+      in_frame(h[i], cot, &s[i], &c[i]);
+      in_frame(target[i].dir, cot, &sd[i], &cd[i]);
       if (c[i] < near_singular || cd[i] < near_singular) return false;
+      // The short arc between the two lines crosses the frame's +-90 deg.
+      if (c[i] * cd[i] + s[i] * sd[i] < zero) return false;
     }
-    const T am = sm::wrap_half_pi(phi[m] - axis);
-    const T amd = sm::wrap_half_pi(phi_d[m] - axis);
-    const T cos_next = sm::cos(am + dm);
-    const T sin_e = sm::sin(amd - am);  // the reference's error as a line, |.| <= pi/2
+    T sin_dm, cos_dm;
+    sm::sincos(dm, &sin_dm, &cos_dm);
+    const T cos_next = c[m] * cos_dm - s[m] * sin_dm;  // cos(a_m + dm)
+    const T sin_e = sd[m] * c[m] - cd[m] * s[m];       // sin(a_m,d - a_m)
     if (cos_next < near_singular || sm::abs(sin_e) < static_cast<T>(1e-6)) return false;
-    T w = sm::sin(dm) * cd[m] / (cos_next * sin_e);
-    if (!(w >= static_cast<T>(0))) w = static_cast<T>(0);
-    if (w > static_cast<T>(1)) w = static_cast<T>(1);
+    const T w_ref = sm::clamp(sin_dm * cd[m] / (cos_next * sin_e), zero, one);
+    T w = w_ref;
     // A module whose error exceeds one step must not pass the rate limit:
     // rule (*) is monotone in w, and the w that moves module i by exactly
     // +-step_max has the same closed form as the reference's.
+    T sin_st = zero, cos_st = one;
+    bool have_st = false;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (!use[i] || i == m) continue;
-      const T a = sm::wrap_half_pi(phi[i] - axis);
-      const T e = sm::wrap_half_pi(phi_d[i] - axis) - a;
-      if (sm::abs(e) <= step_max) continue;
-      const T st = e > static_cast<T>(0) ? step_max : -step_max;
-      const T cn = sm::cos(a + st);
+      if (!use[i] || i == m || sm::abs(err[i]) <= step_max) continue;
+      if (!have_st) {
+        sm::sincos(step_max, &sin_st, &cos_st);
+        have_st = true;
+      }
+      const T sst = err[i] > zero ? sin_st : -sin_st;
+      const T cn = c[i] * cos_st - s[i] * sst;  // cos(a_i + st)
       if (cn < near_singular) return false;
-      const T wi = sm::sin(st) * cd[i] / (cn * sm::sin(e));
-      if (wi >= static_cast<T>(0) && wi < w) w = wi;
+      const T wi = sst * cd[i] / (cn * (sd[i] * c[i] - cd[i] * s[i]));
+      if (wi >= zero && wi < w) w = wi;
     }
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       if (!use[i]) continue;
-      // tan(a') = (1 - w) s/c + w sd/cd, in homogeneous form (c, cd > 0).
-      const T num = (static_cast<T>(1) - w) * s[i] * cd[i] + w * sd[i] * c[i];
+      if (i == m && w == w_ref) {
+        delta[i] = dm;  // exactly the PID's step (rule (*) gives it up to rounding)
+        continue;
+      }
+      // tan(a') = (1 - w) s/c + w sd/cd: the new line is (den, num), c, cd > 0;
+      // the step is the angle from (c, s) to it.
+      const T num = (one - w) * s[i] * cd[i] + w * sd[i] * c[i];
       const T den = c[i] * cd[i];
-      delta[i] = sm::atan2(num, den) - sm::wrap_half_pi(phi[i] - axis);
-    }
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (use[i]) delta[i] = sm::clamp(delta[i], -step_max, step_max);
+      delta[i] = sm::clamp(sm::atan2(num * c[i] - den * s[i], den * c[i] + num * s[i]), -step_max, step_max);
     }
     *w_out = w;
     return true;
   }
 
+  /// A heading unit vector v as a line in the body frame (cot = false) or the
+  /// frame turned by +90 deg: (sin, cos) of its angle there, folded to cos >= 0.
+  static void in_frame(Vec2<T> v, bool cot, T* s, T* c) {
+    // Turning the frame by +90 deg maps angle a to a - 90 deg: (sin, cos) = (-x, y).
+    T ss = cot ? -v.x : v.y;
+    T cc = cot ? v.y : v.x;
+    if (cc < static_cast<T>(0)) {
+      ss = -ss;
+      cc = -cc;
+    }
+    *s = ss;
+    *c = cc;
+  }
+
   Pid<T> pid_;
+  bool measure_ = true;
   TransientMode last_mode_ = TransientMode::Idle;
   uint8_t last_reference_ = 0xFF;
 };

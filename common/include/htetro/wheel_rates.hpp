@@ -37,33 +37,44 @@ WheelRates<T> constrained_wheel_rates(const T v[kModuleCount], const T beta_dot[
   const T zero = static_cast<T>(0);
   const T one = static_cast<T>(1);
   const T w = p.wheel_rate_max;
-  const T k = p.wheel_to_centre / p.wheel_radius;
+  const T inv_rw = one / p.wheel_radius;
+  const T k = p.wheel_to_centre * inv_rw;
+  const T k_omega = k * omega;
   T prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
   T steer_peak = zero;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    prop_l[i] = v[i] / p.wheel_radius - k * omega;
-    prop_r[i] = v[i] / p.wheel_radius + k * omega;
+    const T vi = v[i] * inv_rw;
+    prop_l[i] = vi - k_omega;
+    prop_r[i] = vi + k_omega;
     steer[i] = k * beta_dot[i];  // right wheel +, left wheel -
     steer_peak = sm::max(steer_peak, sm::abs(steer[i]));
   }
   WheelRates<T> out;
   out.steering_saturated = steer_peak > w;
   const T steer_scale = out.steering_saturated ? w / steer_peak : one;
-  T s = one;
+  // s = min(1, min over wheels of (w - sign(P) S) / |P|), kept as a ratio
+  // num/den and compared by cross-multiplication: one division in all.
+  T num = one, den = one;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    const T st = steer[i] * steer_scale;
-    // Wheel = s P + S with S = -st (left) or +st (right); need |s P + S| <= w.
-    const T pl = prop_l[i];
-    const T pr = prop_r[i];
-    if (pl != zero) s = sm::min(s, (w - sm::sign_nonneg(pl) * -st) / sm::abs(pl));
-    if (pr != zero) s = sm::min(s, (w - sm::sign_nonneg(pr) * st) / sm::abs(pr));
+    steer[i] *= steer_scale;
+    const T pl = prop_l[i], pr = prop_r[i];
+    // Left wheel = s P - st, right wheel = s P + st.
+    const T nl = w + sm::sign_nonneg(pl) * steer[i], dl = sm::abs(pl);
+    const T nr = w - sm::sign_nonneg(pr) * steer[i], dr = sm::abs(pr);
+    if (dl > zero && nl * den < num * dl) {
+      num = nl;
+      den = dl;
+    }
+    if (dr > zero && nr * den < num * dr) {
+      num = nr;
+      den = dr;
+    }
   }
-  s = sm::clamp(s, zero, one);
+  const T s = sm::clamp(num / den, zero, one);
   out.propulsion_scale = s;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    const T st = steer[i] * steer_scale;
-    out.left[i] = sm::clamp(s * prop_l[i] - st, -w, w);
-    out.right[i] = sm::clamp(s * prop_r[i] + st, -w, w);
+    out.left[i] = sm::clamp(s * prop_l[i] - steer[i], -w, w);
+    out.right[i] = sm::clamp(s * prop_r[i] + steer[i], -w, w);
   }
   return out;
 }
