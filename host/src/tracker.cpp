@@ -105,7 +105,7 @@ Pose2 WaypointTracker::predict(const PoseMeasurement& m, double now) const {
 
 bool WaypointTracker::aligned(const ModuleTelemetry* t, double now) const {
   if (now - phase_start_ >= config_.align_timeout) return true;
-  if (t == nullptr) return false;
+  if (t == nullptr || t->stamp < phase_start_ + config_.align_settle_time) return false;
   for (size_t i = 0; i < 4; ++i) {
     if (std::fabs(sm::wrap_half_pi(t->beta_d[i] - t->beta[i])) > config_.align_tolerance) return false;
   }

@@ -5,3 +5,12 @@ foreach(t rng course plant sensors tracker cli)
 endforeach()
 htetro_test(test_host_course_runs SOURCES test_course_runs.cpp LIBS htetro::host)
 target_compile_features(test_host_course_runs PRIVATE cxx_std_17)
+
+# The CLI end to end: a PNG from `htetro sim --plot` (needs python3-matplotlib).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME host_sim_writes_plot
+           COMMAND sh -c "rm -f \"$1\" && \"$0\" sim --quiet --shape T --plot \"$1\" && test -s \"$1\""
+                   $<TARGET_FILE:htetro> ${CMAKE_CURRENT_BINARY_DIR}/sim_T.png)
+  add_test(NAME host_sim_bad_course_exits_2
+           COMMAND sh -c "\"$0\" sim --quiet --course /nonexistent.csv; test $? -eq 2" $<TARGET_FILE:htetro>)
+endif()

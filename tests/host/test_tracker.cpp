@@ -42,12 +42,15 @@ TEST(WaypointTracker, AdvancesOnlyWithinPositionAndHeadingTolerance) {
   c.waypoints = {{1.0, 0.0, 0.0}, {2.0, 0.0, 0.0}};
   TrackerConfig cfg;
   WaypointTracker tr(c, Pose2{}, htetro::Shape::O, htetro::RobotParams<double>{}, cfg);
-  ModuleTelemetry aligned;  // beta == beta_d: aligned at once
+  ModuleTelemetry aligned;  // beta == beta_d
   PoseMeasurement m;
   m.pose = {0, 0, 0};
   tr.on_pose(m, 0.1, &aligned);
+  EXPECT_EQ(tr.phase(), TrackerPhase::Align) << "telemetry older than the creep command";
+  aligned.stamp = 0.15;
+  tr.on_pose(m, 0.2, &aligned);
   EXPECT_EQ(tr.phase(), TrackerPhase::Track);
-  const double after = 0.2 + 10.0;  // profile over
+  const double after = 0.3 + 10.0;  // profile over
   m.stamp = after;
   m.pose = {1.0, 0.0, 0.1};  // position fine, heading 5.7 deg off
   for (int k = 0; k < 5; ++k) tr.on_pose(m, after, &aligned);
@@ -63,6 +66,7 @@ TEST(WaypointTracker, ReferenceFollowsTheStraightSegmentWithOrientation) {
   c.waypoints = {{1.0, 1.0, M_PI / 2}};
   WaypointTracker tr(c, Pose2{}, htetro::Shape::I, htetro::RobotParams<double>{}, TrackerConfig{});
   ModuleTelemetry aligned;
+  aligned.stamp = 1.0;
   PoseMeasurement m;
   tr.on_pose(m, 0.0, &aligned);
   for (double t = 0.0; t < 5.0; t += 0.1) {

@@ -43,6 +43,9 @@ struct TrackerConfig {
   double align_tolerance = 0.07;     ///< modules aligned: |beta_d - beta| below [rad] (4 deg)
   double align_speed = 0.003;        ///< module creep speed while aligning [m/s]
   double align_timeout = 3.0;        ///< give up aligning after [s]
+  /// Only telemetry stamped this long after Align began counts: older frames
+  /// still show the targets of the previous command [s].
+  double align_settle_time = 0.1;
   bool predict_latency = true;       ///< predict the pose over its latency
   /// Pose filter: estimate = prediction + g (measurement - prediction), the
   /// prediction from the last estimate and the twists sent since; 1 = raw poses.
