@@ -83,6 +83,7 @@ CmdResult Firmware::clear_faults() {
   faults_ = 0;
   encoder_fault_modules_ = 0;
   bus_fault_modules_ = 0;
+  bus_.reset_offline();
   if (!cal_ok_) latch(kFaultCalibration);
   note_command();
   return CmdResult::Ok;

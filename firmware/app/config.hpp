@@ -40,7 +40,7 @@ struct BusConfig {
   uint8_t address[4] = {0x80, 0x81, 0x82, 0x83};
   uint8_t serial_timeout_tenths = 3;  ///< RoboClaw cmd 14 failsafe [x 100 ms]
   uint8_t status_bytes = 4;           ///< cmd 90 reply size: 2 (old firmware) or 4
-  uint8_t housekeeping_every = 10;    ///< ticks between status/battery reads
+  uint8_t housekeeping_every = 2;     ///< ticks between status/battery reads (8 slots: each unit's status every 16 ticks)
 };
 
 struct SafetyConfig {

@@ -8,6 +8,7 @@ using roboclaw::TxStatus;
 
 bool MotorBus::submit(uint8_t module, const Request& r, Kind kind) {
   const uint8_t line = cfg_.line[module] ? 1 : 0;
+  if (offline_ & (1u << module)) return true;  // skipped until reset_offline()
   return lines_[line]->submit(r, this, static_cast<uint8_t>((kind << 2) | (module & 3)));
 }
 
@@ -49,7 +50,9 @@ void MotorBus::on_reply(uint8_t tag, TxStatus st, const uint8_t* data, uint8_t n
   const uint8_t bit = static_cast<uint8_t>(1u << module);
   if (st != TxStatus::Ok) {
     failed_ |= bit;
+    offline_ |= bit;
     last_failure_[module] = st;
+    lines_[cfg_.line[module] ? 1 : 0]->cancel_address(cfg_.address[module]);
     return;
   }
   switch (kind) {

@@ -34,6 +34,11 @@ class MotorBus : public roboclaw::ReplySink {
 
   /// Modules with a failed transaction since the last call (bit i).
   uint8_t take_failed_modules();
+  /// Modules taken off the bus after a failed transaction (bit i): their
+  /// requests are skipped so a dead unit does not starve its line-mates.
+  uint8_t offline_modules() const { return offline_; }
+  /// Puts every module back on the bus (clear_faults).
+  void reset_offline() { offline_ = 0; }
   /// Modules whose last cmd 90 reply had any flag set (bit i).
   uint8_t driver_error_modules() const { return driver_error_; }
 
@@ -58,6 +63,7 @@ class MotorBus : public roboclaw::ReplySink {
   roboclaw::TxStatus last_failure_[4] = {roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok,
                                          roboclaw::TxStatus::Ok};
   uint8_t failed_ = 0;
+  uint8_t offline_ = 0;
   uint8_t driver_error_ = 0;
 };
 

@@ -14,6 +14,23 @@ bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag) {
   return true;
 }
 
+uint8_t Engine::cancel_address(uint8_t address) {
+  const uint8_t first = (state_ == State::Idle) ? 0 : 1;  // keep the one in flight
+  uint8_t kept = first;
+  uint8_t dropped = 0;
+  for (uint8_t i = first; i < count_; ++i) {
+    const Slot s = queue_[(head_ + i) % kQueueDepth];
+    if (s.req.bytes[0] == address) {
+      ++dropped;
+    } else {
+      queue_[(head_ + kept) % kQueueDepth] = s;
+      ++kept;
+    }
+  }
+  count_ = kept;
+  return dropped;
+}
+
 void Engine::begin_attempt() {
   while (line_.read() >= 0) {
   }  // drain stale bytes (the vendor library's old retry bug)

@@ -55,6 +55,10 @@ class Engine {
 
   /// Queues a request; false (and nothing queued) when the queue is full.
   bool submit(const Request& req, ReplySink* sink, uint8_t tag);
+  /// Drops the queued (not in-flight) requests to address, without
+  /// notifying their sinks; returns how many. Keeps a dead unit from
+  /// starving the other units on its line.
+  uint8_t cancel_address(uint8_t address);
   /// Advances the engine; call as often as possible. Never blocks.
   void poll();
 

@@ -1,0 +1,197 @@
+// The typed command interface: lock, shapes, direct drive, closed loop
+// through the core, parameters, telemetry.
+#include "drivers/units.hpp"
+#include "firmware_fixture.hpp"
+
+using namespace fwtest;
+
+namespace {
+constexpr float kCpr = 2048.0f * 30.0f;
+}
+
+TEST_F(FirmwareTest, MotionRefusedWhileUnlocked) {
+  fw.begin();
+  tick();
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedUnlocked);
+  EXPECT_EQ(fw.set_icr({0.0f, 0.1f, 0.0f}), CmdResult::RefusedUnlocked);
+  tick();
+  EXPECT_TRUE(all_units_stopped());
+}
+
+TEST_F(FirmwareTest, LockedInAnotherShapeThanTheActiveOneIsRefused) {
+  fw.begin();
+  lock(Shape::I);
+  ASSERT_EQ(fw.set_active_shape(Shape::O), CmdResult::Ok);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedUnlocked);
+}
+
+TEST_F(FirmwareTest, ConfirmEnergisesTheShapesMagnetsOnceItsSwitchesClose) {
+  fw.begin();
+  const LockEntry e = fw.config().lock.shape[static_cast<uint8_t>(Shape::T)];
+  fw.confirm_shape(Shape::T);
+  tick();
+  EXPECT_EQ(fw.lock().state(), LockState::Confirming);
+  EXPECT_EQ(magnets.mask, 0);
+  switches.closed = e.switches;
+  tick();
+  EXPECT_EQ(fw.lock().state(), LockState::Locked);
+  EXPECT_EQ(magnets.mask, e.magnets);
+  fw.release_lock();
+  EXPECT_EQ(magnets.mask, 0);
+  EXPECT_EQ(fw.lock().state(), LockState::Unlocked);
+}
+
+TEST_F(FirmwareTest, ConfirmTimeoutIsReported) {
+  fw.begin();
+  fw.confirm_shape(Shape::L);
+  ticks_n(99);  // 1.98 s
+  EXPECT_EQ(fw.lock().state(), LockState::Confirming);
+  ticks_n(2);
+  EXPECT_EQ(fw.lock().state(), LockState::Unlocked);
+  EXPECT_TRUE(fw.faults() & kFaultLockTimeout);
+  EXPECT_EQ(magnets.mask, 0);
+}
+
+TEST_F(FirmwareTest, DirectDriveWhileUnlockedSendsQppsWithMirroredRightMotor) {
+  fw.begin();
+  ASSERT_EQ(fw.direct_drive(2, 1.0f, 1.0f), CmdResult::Ok);
+  tick();
+  EXPECT_EQ(unit(2).speed_m1, 9778);   // 1 rad/s * 61440 / 2 pi = 9778.49
+  EXPECT_EQ(unit(2).speed_m2, -9778);  // right motor mirrored
+  EXPECT_EQ(unit(0).speed_m1, 0);
+  EXPECT_EQ(fw.stop(), CmdResult::Ok);
+  tick();
+  EXPECT_TRUE(all_units_stopped());
+}
+
+TEST_F(FirmwareTest, DirectDriveIsRateAndSteeringLimited) {
+  fw.begin();
+  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.direct_drive(0, -100.0f, 100.0f), CmdResult::Ok);
+  tick();
+  // wheel limit 15 rad/s, then |R - L| <= 2 d beta_dot_max / r_w = 13.714 about the mean 0
+  const float half = 0.08f * 3.0f / 0.035f;
+  EXPECT_NEAR(fw.output().left[0], -half, 1e-4f);
+  EXPECT_NEAR(fw.output().right[0], half, 1e-4f);
+  EXPECT_EQ(fw.direct_drive(4, 0.0f, 0.0f), CmdResult::InvalidArgument);
+  EXPECT_EQ(fw.direct_drive(0, 0.0f / 0.0f, 0.0f), CmdResult::InvalidArgument);
+}
+
+TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
+  fw.begin();
+  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), CmdResult::Ok);
+  lock(Shape::S);
+  encoder.counts[0] = 100;
+  encoder.counts[1] = 4000;
+  encoder.counts[2] = 512;
+  encoder.counts[3] = 1024;
+  const BodyTwist<float> cmd = {0.15f, 0.05f, 0.2f};
+  ASSERT_EQ(fw.set_twist(cmd), CmdResult::Ok);
+  tick();
+  // The same computation with the core directly.
+  ModuleController<float> ref;
+  ref.set_shape(Shape::S);
+  float beta[4];
+  for (int i = 0; i < 4; ++i) beta[i] = sm::wrap_pi(encoder.counts[i] * 2.0f * sm::pi<float>() / 4096.0f);
+  const ModuleCommand<float> out = ref.step(cmd, beta, 0.02f);
+  bool any = false;
+  for (uint8_t m = 0; m < 4; ++m) {
+    EXPECT_EQ(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr)) << int(m);
+    EXPECT_EQ(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr)) << int(m);
+    any = any || unit(m).speed_m1 != 0;
+  }
+  EXPECT_TRUE(any);
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_EQ(t.mode, DriveMode::ClosedLoop);
+  EXPECT_NEAR(t.beta[2], beta[2], 1e-6f);
+  EXPECT_EQ(t.beta_raw[1], 4000);
+}
+
+TEST_F(FirmwareTest, IcrCommandIsTheTwistOfToTwist) {
+  fw.begin();
+  lock(Shape::I);
+  ASSERT_EQ(fw.set_icr({0.3f, 0.2f, 0.1f}), CmdResult::Ok);
+  tick();
+  EXPECT_EQ(fw.mode(), DriveMode::ClosedLoop);
+  EXPECT_FALSE(all_units_stopped());
+}
+
+TEST_F(FirmwareTest, ReleasingTheLockStopsClosedLoopMotion) {
+  start_moving();
+  fw.release_lock();
+  tick();
+  EXPECT_TRUE(all_units_stopped());
+  EXPECT_EQ(fw.mode(), DriveMode::Idle);
+}
+
+TEST_F(FirmwareTest, ParametersAreRangeCheckedAndOnlyChangedAtRest) {
+  fw.begin();
+  float v = 0;
+  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &v), CmdResult::Ok);
+  EXPECT_FLOAT_EQ(v, 15.0f);
+  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 100.0f), CmdResult::InvalidArgument);  // past the hard cap
+  EXPECT_EQ(fw.set_param(ParamId::SteerRateMax, -1.0f), CmdResult::InvalidArgument);
+  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 10.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &v), CmdResult::Ok);
+  EXPECT_FLOAT_EQ(v, 10.0f);
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(60), 1.0f), CmdResult::InvalidArgument);
+  const uint8_t z = static_cast<uint8_t>(ParamId::LockSwitches) + static_cast<uint8_t>(Shape::Z);
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(z), 0x7F), CmdResult::Ok);
+  EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::Z)].switches, 0x7F);
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(z), 200.0f), CmdResult::InvalidArgument);
+  EXPECT_EQ(fw.set_param(ParamId::SerialTimeoutTenths, 7.0f), CmdResult::Ok);
+  tick();
+  EXPECT_EQ(unit(3).serial_timeout, 7);
+  fw.direct_drive(0, 1.0f, 1.0f);
+  tick();
+  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 12.0f), CmdResult::RefusedMoving);
+}
+
+TEST_F(FirmwareTest, WheelRateLimitParameterIsEnforced) {
+  fw.begin();
+  ASSERT_EQ(fw.set_param(ParamId::WheelRateMax, 2.0f), CmdResult::Ok);
+  fw.direct_drive(1, 5.0f, 5.0f);
+  ticks_n(3);
+  EXPECT_FLOAT_EQ(fw.output().left[1], 2.0f);
+  EXPECT_EQ(unit(1).speed_m1, rad_s_to_qpps(2.0f, kCpr));
+}
+
+TEST_F(FirmwareTest, CalibrationCommandsStoreAValidTable) {
+  storage.bytes[kCalEepromAddress] = 0;  // corrupt
+  fw.begin();
+  ModuleCalibration c = identity_calibration().module[0];
+  c.offset = 5000;  // 0.5 rad
+  ASSERT_EQ(fw.set_calibration(1, c), CmdResult::Ok);
+  ASSERT_EQ(fw.store_calibration(), CmdResult::Ok);
+  CalibrationTable t;
+  ASSERT_EQ(load_calibration(storage, &t), CalStatus::Ok);
+  EXPECT_EQ(t.module[1].offset, 5000);
+  fw.clear_faults();
+  tick();
+  EXPECT_FALSE(fw.faults() & kFaultCalibration);
+  encoder.counts[1] = 1024;  // pi/2
+  tick();
+  Telemetry tel;
+  fw.telemetry(&tel);
+  EXPECT_NEAR(tel.beta[1], 1.5707963f - 0.5f, 1e-5f);
+}
+
+TEST_F(FirmwareTest, TelemetryReportsTimingAndBus) {
+  start_moving();
+  fw.set_twist({0.2f, 0.0f, 0.0f});
+  unit(2).enc_m1 = 1234;
+  unit(2).enc_m2 = -77;
+  unit(2).battery_dv = 118;
+  ticks_n(40);
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_GT(t.tick_count, 40u);
+  EXPECT_EQ(t.wheel_count_left[2], 1234);
+  EXPECT_EQ(t.wheel_count_right[2], -77);
+  EXPECT_EQ(t.battery_dv[2], 118);
+  EXPECT_EQ(t.lock_state, static_cast<uint8_t>(LockState::Locked));
+  EXPECT_EQ(t.active_shape, Shape::I);
+  EXPECT_EQ(t.overruns, 0);
+  EXPECT_EQ(t.bus_failures, 0);
+}

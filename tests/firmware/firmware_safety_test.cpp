@@ -1,0 +1,188 @@
+// Safety: boot state, watchdogs, and every fault path stops the motors and
+// reports.
+#include <vector>
+
+#include "firmware_fixture.hpp"
+#include "hal/probe.hpp"
+
+using namespace fwtest;
+
+TEST_F(FirmwareTest, BootSetsTheRoboClawFailsafeStopsMotorsAndArmsTheWatchdog) {
+  unit(0).speed_m1 = 555;
+  fw.begin();
+  tick();
+  for (uint8_t m = 0; m < 4; ++m) {
+    EXPECT_EQ(unit(m).serial_timeout, 3) << int(m);
+    EXPECT_GE(unit(m).drive_commands, 1u);
+  }
+  EXPECT_TRUE(all_units_stopped());
+  EXPECT_TRUE(sys.armed);
+  EXPECT_EQ(magnets.mask, 0);
+  EXPECT_EQ(fw.faults(), 0);
+}
+
+TEST_F(FirmwareTest, HardwareWatchdogIsKickedOncePerMainLoopPass) {
+  fw.begin();
+  const uint32_t before = sys.kicks;
+  tick();  // 21 passes
+  EXPECT_EQ(sys.kicks - before, 21u);
+}
+
+TEST_F(FirmwareTest, WatchdogResetIsReportedAndMotionRefusedUntilCleared) {
+  sys.watchdog_reset = true;
+  fw.begin();
+  lock(Shape::I);
+  EXPECT_TRUE(fw.faults() & kFaultWatchdogReset);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);
+  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::RefusedFaulted);
+  fw.clear_faults();
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::Ok);
+}
+
+TEST_F(FirmwareTest, CommandWatchdogRampsToZeroAndLatches) {
+  start_moving();
+  ticks_n(10);  // 200 ms without a command: still moving
+  EXPECT_FALSE(fw.faults() & kFaultCommandTimeout);
+  EXPECT_FALSE(all_units_stopped());
+  const float before = fw.output().left[0];
+  ticks_n(3);  // past 250 ms
+  ASSERT_TRUE(fw.faults() & kFaultCommandTimeout);
+  const float after = fw.output().left[0];
+  EXPECT_GT(after, 0.0f);  // a ramp, not a step
+  EXPECT_LT(after, before);
+  const float ramp_step = fw.config().safety.watchdog_ramp * 0.02f;
+  float prev = after;
+  for (int i = 0; i < 100 && fw.output().left[0] != 0.0f; ++i) {
+    tick();
+    EXPECT_GE(fw.output().left[0], prev - ramp_step - 1e-4f);
+    prev = fw.output().left[0];
+  }
+  EXPECT_TRUE(all_zero(fw.output()));
+  EXPECT_TRUE(all_units_stopped());
+  EXPECT_EQ(fw.mode(), DriveMode::Idle);
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);  // latched
+  fw.clear_faults();
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::Ok);
+}
+
+TEST_F(FirmwareTest, CommandsKeepTheWatchdogFed) {
+  start_moving();
+  for (int i = 0; i < 30; ++i) {
+    fw.set_twist({0.2f, 0.0f, 0.0f});
+    tick();
+  }
+  EXPECT_EQ(fw.faults(), 0);
+}
+
+TEST_F(FirmwareTest, MorphologyFaultStopsWithinOneTick) {
+  start_moving();
+  fw.set_twist({0.2f, 0.0f, 0.0f});
+  switches.closed = static_cast<uint8_t>(switches.closed & ~0x20);  // block 4's switch opens
+  tick();  // debounce (5 ms) + the tick
+  EXPECT_TRUE(fw.faults() & kFaultMorphology);
+  EXPECT_EQ(fw.lock().state(), LockState::Lost);
+  EXPECT_TRUE(all_zero(fw.output()));
+  EXPECT_TRUE(all_units_stopped());
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_TRUE(t.faults & kFaultMorphology);
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);
+}
+
+TEST_F(FirmwareTest, EncoderFaultStopsAndReportsTheModule) {
+  start_moving();
+  encoder.status[2] = EncoderStatus::Timeout;
+  fw.set_twist({0.2f, 0.0f, 0.0f});
+  tick();
+  EXPECT_TRUE(fw.faults() & kFaultEncoder);
+  EXPECT_TRUE(all_units_stopped());
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_EQ(t.encoder_fault_modules, 0x04);
+}
+
+TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
+  start_moving();
+  unit(1).failure = fake::RoboClawLine::Failure::Silent;
+  for (int i = 0; i < 4; ++i) {
+    fw.set_twist({0.2f, 0.0f, 0.0f});
+    tick();
+  }
+  EXPECT_TRUE(fw.faults() & kFaultMotorBus);
+  EXPECT_TRUE(all_zero(fw.output()));
+  for (uint8_t m : {0, 2, 3}) {
+    EXPECT_EQ(unit(m).speed_m1, 0) << int(m);
+    EXPECT_EQ(unit(m).speed_m2, 0) << int(m);
+  }
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_TRUE(t.bus_fault_modules & 0x02);
+  EXPECT_GE(t.bus_retries, 2);
+}
+
+TEST_F(FirmwareTest, BadCrcAndGarbageRepliesAreBusFaults) {
+  for (auto f : {fake::RoboClawLine::Failure::BadCrc, fake::RoboClawLine::Failure::Garbage,
+                 fake::RoboClawLine::Failure::Short}) {
+    start_moving();
+    unit(3).failure = f;
+    for (int i = 0; i < 4; ++i) {
+      fw.set_twist({0.2f, 0.0f, 0.0f});
+      tick();
+    }
+    EXPECT_TRUE(fw.faults() & kFaultMotorBus) << int(f);
+    EXPECT_TRUE(all_zero(fw.output()));
+    EXPECT_EQ(unit(0).speed_m1, 0);
+    unit(3).failure = fake::RoboClawLine::Failure::None;
+    ticks_n(3);
+    fw.clear_faults();
+  }
+}
+
+TEST_F(FirmwareTest, RoboClawErrorFlagsStop) {
+  start_moving();
+  unit(0).status = 0x0002;  // e.g. M2 over-current on this firmware
+  for (int i = 0; i < 12; ++i) {
+    fw.set_twist({0.2f, 0.0f, 0.0f});
+    tick();
+  }
+  EXPECT_TRUE(fw.faults() & kFaultMotorDriver);
+  EXPECT_TRUE(all_units_stopped());
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_EQ(t.driver_status[0], 2u);
+}
+
+TEST_F(FirmwareTest, CorruptCalibrationIsReportedAndClosedLoopRefused) {
+  storage.bytes[kCalEepromAddress + 30] ^= 0x01;
+  fw.begin();
+  lock(Shape::I);
+  EXPECT_TRUE(fw.faults() & kFaultCalibration);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedCalibration);
+  fw.clear_faults();
+  tick();
+  EXPECT_TRUE(fw.faults() & kFaultCalibration);  // still corrupt: latches again
+  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::Ok);  // direct drive needs no calibration
+}
+
+TEST_F(FirmwareTest, MissedTicksAndLongTicksCountAsOverruns) {
+  fw.begin();
+  tick();
+  ticks.pending = 3;
+  fw.poll();
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_EQ(t.overruns, 2);
+  EXPECT_EQ(t.tick_count, 2u);
+}
+
+TEST_F(FirmwareTest, ProbeMarkersBracketTheLoopAndTheCore) {
+  static std::vector<uint8_t> marks;
+  marks.clear();
+  g_probe_hook = [](uint8_t m) { marks.push_back(m); };
+  start_moving();
+  marks.clear();
+  fw.set_twist({0.2f, 0.0f, 0.0f});
+  tick();
+  g_probe_hook = nullptr;
+  EXPECT_EQ(marks, (std::vector<uint8_t>{kLoopBegin, kCoreBegin, kCoreEnd, kLoopEnd}));
+}

@@ -1,0 +1,224 @@
+// The non-blocking transaction engine against a scripted byte stream.
+#include "drivers/roboclaw_engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "drivers/crc16.hpp"
+#include "fakes/fake_hal.hpp"
+
+using namespace htetro::fw;
+using namespace htetro::fw::roboclaw;
+
+namespace {
+
+struct Outcome {
+  uint8_t tag;
+  TxStatus status;
+  std::vector<uint8_t> data;
+};
+
+class Recorder : public ReplySink {
+ public:
+  void on_reply(uint8_t tag, TxStatus st, const uint8_t* d, uint8_t n) override {
+    got.push_back({tag, st, std::vector<uint8_t>(d, d + n)});
+  }
+  std::vector<Outcome> got;
+};
+
+class EngineTest : public ::testing::Test {
+ protected:
+  EngineTest() : engine(line, clock) {}
+  /// Polls while advancing the clock 1 ms a step, up to ms.
+  void run_ms(uint32_t ms) {
+    for (uint32_t i = 0; i < ms; ++i) {
+      engine.poll();
+      clock.advance_us(1000);
+    }
+    engine.poll();
+  }
+  fake::ByteStream line;
+  fake::Clock clock;
+  Engine engine;
+  Recorder rec;
+  const std::vector<uint8_t> kCmd37 = {0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90};
+  const std::vector<uint8_t> kEncReply = {0x00, 0x01, 0x86, 0xA0, 0xFF, 0xFF, 0xFF, 0xFB, 0xDA, 0x15};
+};
+
+}  // namespace
+
+TEST_F(EngineTest, WriteIsSentByteExactAndAckCompletesIt) {
+  ASSERT_TRUE(engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 7));
+  engine.poll();
+  EXPECT_EQ(line.tx, kCmd37);
+  EXPECT_TRUE(rec.got.empty());  // non-blocking: no reply yet, poll returned
+  line.push_rx({0xFF});
+  engine.poll();
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].tag, 7);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+  EXPECT_TRUE(engine.idle());
+}
+
+TEST_F(EngineTest, ReadReplyDataIsDeliveredWithoutCrc) {
+  engine.submit(read_encoders(0x80), &rec, 1);
+  engine.poll();
+  EXPECT_EQ(line.tx, (std::vector<uint8_t>{0x80, 0x4E}));
+  line.push_rx(std::vector<uint8_t>(kEncReply.begin(), kEncReply.begin() + 5));
+  engine.poll();
+  EXPECT_TRUE(rec.got.empty());  // half a reply: still waiting
+  line.push_rx(std::vector<uint8_t>(kEncReply.begin() + 5, kEncReply.end()));
+  engine.poll();
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+  EXPECT_EQ(rec.got[0].data, std::vector<uint8_t>(kEncReply.begin(), kEncReply.begin() + 8));
+}
+
+TEST_F(EngineTest, NoReplyRetriesThreeTimesThenFails) {
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 2);
+  run_ms(9);
+  EXPECT_EQ(line.tx.size(), 12u);  // still within the first attempt's 10 ms + tx time
+  run_ms(60);
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::NoReply);
+  EXPECT_EQ(line.tx.size(), 36u);  // three attempts
+  EXPECT_EQ(engine.retries(), 2);
+  EXPECT_EQ(engine.failures(), 1);
+}
+
+TEST_F(EngineTest, BadCrcIsRetriedAndAGoodSecondReplySucceeds) {
+  engine.submit(read_encoders(0x80), &rec, 3);
+  engine.poll();
+  std::vector<uint8_t> bad = kEncReply;
+  bad.back() ^= 0xFF;
+  line.push_rx(bad);
+  engine.poll();  // bad CRC: drain, resend
+  EXPECT_TRUE(rec.got.empty());
+  EXPECT_EQ(line.tx, (std::vector<uint8_t>{0x80, 0x4E, 0x80, 0x4E}));
+  line.push_rx(kEncReply);
+  engine.poll();
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+  EXPECT_EQ(engine.retries(), 1);
+}
+
+TEST_F(EngineTest, PersistentBadCrcFails) {
+  engine.submit(read_encoders(0x80), &rec, 3);
+  std::vector<uint8_t> bad = kEncReply;
+  bad[0] ^= 0x10;
+  for (int i = 0; i < 3; ++i) {
+    engine.poll();
+    line.push_rx(bad);
+    engine.poll();
+  }
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::BadCrc);
+  EXPECT_TRUE(rec.got[0].data.empty());
+}
+
+TEST_F(EngineTest, ShortReplyTimesOutAsShort) {
+  engine.submit(read_encoders(0x80), &rec, 4);
+  engine.poll();
+  for (int i = 0; i < 3; ++i) {
+    line.push_rx({0x00, 0x01, 0x86});
+    run_ms(12);
+  }
+  run_ms(5);
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::ShortReply);
+}
+
+TEST_F(EngineTest, GarbageInsteadOfAckIsBadAck) {
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 5);
+  for (int i = 0; i < 3; ++i) {
+    engine.poll();
+    line.push_rx({0x3C});
+    engine.poll();
+  }
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::BadAck);
+}
+
+TEST_F(EngineTest, StaleBytesAreDrainedBeforeEachAttempt) {
+  line.push_rx({0x11, 0x22, 0x33});  // left over from an earlier exchange
+  engine.submit(read_encoders(0x80), &rec, 6);
+  engine.poll();
+  EXPECT_TRUE(line.rx.empty());
+  line.push_rx(kEncReply);
+  engine.poll();
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+}
+
+TEST_F(EngineTest, PartialTransmitContinuesAsRingSpaceFrees) {
+  line.tx_capacity = 5;
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 8);
+  engine.poll();
+  EXPECT_EQ(line.tx.size(), 5u);
+  engine.poll();
+  engine.poll();
+  EXPECT_EQ(line.tx, kCmd37);
+}
+
+TEST_F(EngineTest, QueuedRequestsRunInOrder) {
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 1);
+  engine.submit(read_encoders(0x80), &rec, 2);
+  engine.poll();
+  EXPECT_EQ(line.tx.size(), 12u);
+  line.push_rx({0xFF});
+  engine.poll();
+  EXPECT_EQ(line.tx.size(), 14u);
+  line.push_rx(kEncReply);
+  engine.poll();
+  ASSERT_EQ(rec.got.size(), 2u);
+  EXPECT_EQ(rec.got[0].tag, 1);
+  EXPECT_EQ(rec.got[1].tag, 2);
+}
+
+TEST_F(EngineTest, QueueFullIsRefused) {
+  for (uint8_t i = 0; i < Engine::kQueueDepth; ++i) EXPECT_TRUE(engine.submit(read_battery(0x80), &rec, i));
+  EXPECT_FALSE(engine.submit(read_battery(0x80), &rec, 99));
+}
+
+TEST_F(EngineTest, VersionTextEndsAtLfNul) {
+  engine.submit(read_version(0x80), &rec, 9);
+  engine.poll();
+  std::vector<uint8_t> text = {'v', '4', '.', '1', '\n', 0};
+  std::vector<uint8_t> with_crc = text;
+  // CRC over address, command, text.
+  std::vector<uint8_t> all = {0x80, 21};
+  all.insert(all.end(), text.begin(), text.end());
+  const uint16_t crc = crc16_xmodem(all.data(), static_cast<uint16_t>(all.size()));
+  with_crc.push_back(static_cast<uint8_t>(crc >> 8));
+  with_crc.push_back(static_cast<uint8_t>(crc));
+  line.push_rx(with_crc);
+  engine.poll();
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+  EXPECT_EQ(rec.got[0].data, text);
+}
+
+TEST_F(EngineTest, EndlessTextOverflows) {
+  engine.submit(read_version(0x80), &rec, 9);
+  for (int a = 0; a < 3; ++a) {
+    engine.poll();
+    line.push_rx(std::vector<uint8_t>(60, 'x'));
+    engine.poll();
+  }
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Overflow);
+}
+
+TEST_F(EngineTest, CancelAddressDropsQueuedRequestsButNotTheOneInFlight) {
+  engine.submit(read_encoders(0x81), &rec, 1);  // in flight after poll
+  engine.submit(read_encoders(0x81), &rec, 2);
+  engine.submit(read_encoders(0x80), &rec, 3);
+  engine.submit(read_battery(0x81), &rec, 4);
+  engine.poll();
+  EXPECT_EQ(engine.cancel_address(0x81), 2);
+  EXPECT_EQ(engine.pending(), 2);
+  run_ms(40);  // 0x81 never answers; then 0x80's request goes out
+  EXPECT_EQ(line.tx.back(), 0x4E);
+  EXPECT_EQ(line.tx[line.tx.size() - 2], 0x80);
+}

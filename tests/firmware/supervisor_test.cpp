@@ -1,0 +1,64 @@
+#include "app/supervisor.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace htetro::fw;
+
+namespace {
+const OutputLimits kLim = {15.0f, 100.0f, 30.0f};
+constexpr float kDt = 0.02f;
+constexpr float kTol = 1e-5f;
+
+WheelSet all(float v) {
+  WheelSet w;
+  for (int i = 0; i < 4; ++i) w.left[i] = w.right[i] = v;
+  return w;
+}
+}  // namespace
+
+TEST(Supervisor, TrackSlewsAtAccelMax) {
+  const WheelSet out = limit_outputs(all(0.0f), all(10.0f), OutputMode::Track, kLim, kDt);
+  EXPECT_NEAR(out.left[0], 2.0f, kTol);
+  EXPECT_NEAR(out.right[3], 2.0f, kTol);
+}
+
+TEST(Supervisor, TrackClampsToRateMax) {
+  WheelSet out = all(14.0f);
+  for (int i = 0; i < 10; ++i) out = limit_outputs(out, all(40.0f), OutputMode::Track, kLim, kDt);
+  EXPECT_NEAR(out.left[1], 15.0f, kTol);
+  out = limit_outputs(all(40.0f), all(40.0f), OutputMode::Track, kLim, kDt);  // even from outside
+  EXPECT_NEAR(out.right[2], 15.0f, kTol);
+}
+
+TEST(Supervisor, RampGoesToZeroAtTheRampRate) {
+  // Binary-exact numbers: 32 rad/s^2 x 1/64 s = 0.5 rad/s a tick.
+  const OutputLimits lim = {15.0f, 100.0f, 32.0f};
+  WheelSet out = all(2.5f);
+  out.left[0] = -2.5f;
+  int ticks = 0;
+  while (!all_zero(out) && ticks < 100) {
+    out = limit_outputs(out, all(10.0f), OutputMode::Ramp, lim, 1.0f / 64.0f);  // target ignored
+    ++ticks;
+    if (ticks == 1) {
+      EXPECT_EQ(out.right[0], 2.0f);
+      EXPECT_EQ(out.left[0], -2.0f);
+    }
+  }
+  EXPECT_EQ(ticks, 5);
+}
+
+TEST(Supervisor, HardStopIsImmediate) {
+  EXPECT_TRUE(all_zero(limit_outputs(all(12.0f), all(12.0f), OutputMode::HardStop, kLim, kDt)));
+}
+
+TEST(Supervisor, DifferentialLimitKeepsTheMean) {
+  float l = -5.0f, r = 7.0f;
+  limit_differential(&l, &r, 4.0f);
+  EXPECT_NEAR(l, -1.0f, kTol);
+  EXPECT_NEAR(r, 3.0f, kTol);
+  l = 1.0f;
+  r = 2.0f;
+  limit_differential(&l, &r, 4.0f);
+  EXPECT_NEAR(l, 1.0f, kTol);
+  EXPECT_NEAR(r, 2.0f, kTol);
+}
