@@ -17,8 +17,14 @@ void show_progress(const RunOptions& o, const WaypointTracker& tr, double t, boo
   if (o.progress == nullptr) return;
   char buf[128];
   const size_t k = std::min(tr.waypoint_index() + 1, tr.waypoint_count());
-  std::snprintf(buf, sizeof buf, "[%c] waypoint %zu of %zu  t = %6.1f s", htetro::shape_letter(o.shape), k,
-                tr.waypoint_count(), t);
+  if (final_line) {
+    std::snprintf(buf, sizeof buf, "[%c] %s: %zu of %zu waypoints reached, t = %6.1f s",
+                  htetro::shape_letter(o.shape), tr.done() ? "done" : "stopped", tr.waypoint_index(),
+                  tr.waypoint_count(), t);
+  } else {
+    std::snprintf(buf, sizeof buf, "[%c] waypoint %zu of %zu  t = %6.1f s", htetro::shape_letter(o.shape), k,
+                  tr.waypoint_count(), t);
+  }
   if (o.progress_tty) {
     *o.progress << '\r' << buf << (final_line ? "\n" : "") << std::flush;
   } else {

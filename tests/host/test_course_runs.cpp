@@ -2,11 +2,11 @@
 //
 // Bounds (RMS error against the reference segment, per axis):
 //  - disturbed: 0.015 m. The target is 0.03 m; the runs measure
-//    0.004-0.008 m (seed 1), so 0.015 m leaves room for other seeds while a
+//    0.004-0.0055 m (seed 1), so 0.015 m leaves room for other seeds while a
 //    regression of 2x (e.g. lost latency compensation, ~0.012 m) is close and
 //    a broken steering loop (>= 0.03 m) fails.
-//  - ideal: 0.005 m. With no noise or lag the error comes only from the
-//    steering transients at the segment starts (measured 0.0015-0.003 m).
+//  - ideal: 0.005 m. With no noise or lag the error comes from the tracker's
+//    own lag at the segment ends and starts (measured 0.0016-0.0017 m).
 // Completion within 60 s: the profile alone needs ~33 s (6.06 m at 0.2 m/s
 // plus ramps); alignment and settling add a few seconds.
 #include <gtest/gtest.h>
@@ -20,7 +20,11 @@ namespace {
 constexpr double kRmsBoundDisturbed = 0.015;  // [m]
 constexpr double kRmsBoundIdeal = 0.005;      // [m]
 constexpr double kTimeBound = 60.0;           // [s]
-constexpr double kSlipMaxBound = 0.1;         // [m/s], half the cruise speed
+// Max module slip speed: measured <= 0.003 m/s ideal (transients happen while
+// aligning, at creep speed) and <= 0.015 m/s disturbed (encoder error and
+// pose noise). Bounds: 0.01 and 0.04 m/s (20 % of the 0.2 m/s cruise speed).
+constexpr double kSlipMaxBoundIdeal = 0.01;      // [m/s]
+constexpr double kSlipMaxBoundDisturbed = 0.04;  // [m/s]
 }  // namespace
 
 class CourseRun : public ::testing::TestWithParam<std::tuple<Shape, bool>> {};
@@ -42,7 +46,7 @@ TEST_P(CourseRun, CompletesThePapersCourseWithinBounds) {
   EXPECT_LT(s.rms_x, bound);
   EXPECT_LT(s.rms_y, bound);
   EXPECT_GT(s.rms_x + s.rms_y, 0.0);  // the metric is computed at all
-  EXPECT_LT(s.slip_max, kSlipMaxBound);
+  EXPECT_LT(s.slip_max, ideal ? kSlipMaxBoundIdeal : kSlipMaxBoundDisturbed);
   EXPECT_LE(s.wheel_rate_peak, 15.0 + 1e-6);  // the controller's wheel_rate_max
   EXPECT_GT(s.ticks, 1000);
 }

@@ -37,7 +37,7 @@ struct TrackerConfig {
   double yaw_accel_max = 0.5;        ///< orientation profile acceleration [rad/s^2]
   double k_pos = 1.5;                ///< position feedback gain [1/s]
   double feedback_speed_max = 0.1;   ///< cap on the fed-back velocity [m/s]
-  double position_tolerance = 0.03;  ///< waypoint reached: |p - p_wp| below [m]
+  double position_tolerance = 0.015; ///< waypoint reached: |p - p_wp| below [m]
   double heading_tolerance = 0.035;  ///< and |theta - theta_wp| below [rad] (2 deg)
   double hold_radius = 0.01;         ///< in Settle, no translation fed back inside this [m]
   double align_tolerance = 0.07;     ///< modules aligned: |beta_d - beta| below [rad] (4 deg)
