@@ -4,37 +4,12 @@
 
 namespace htetro::host {
 
-// Every RobotParams field is copied by name below; a new field in the core
-// breaks this assertion, so the simulator cannot silently run a default.
-static_assert(sizeof(htetro::RobotParams<float>) == 15 * sizeof(float),
-              "RobotParams changed: update to_float()");
-
-htetro::RobotParams<float> to_float(const htetro::RobotParams<double>& p) {
-  htetro::RobotParams<float> f;
-  f.block_side = static_cast<float>(p.block_side);
-  f.wheel_radius = static_cast<float>(p.wheel_radius);
-  f.wheel_to_centre = static_cast<float>(p.wheel_to_centre);
-  f.wheel_rate_max = static_cast<float>(p.wheel_rate_max);
-  f.steer_rate_max = static_cast<float>(p.steer_rate_max);
-  f.radius_max = static_cast<float>(p.radius_max);
-  f.k_theta = static_cast<float>(p.k_theta);
-  f.yaw_rate_max = static_cast<float>(p.yaw_rate_max);
-  f.steer_kp = static_cast<float>(p.steer_kp);
-  f.steer_ki = static_cast<float>(p.steer_ki);
-  f.steer_kd = static_cast<float>(p.steer_kd);
-  f.steer_integral_max = static_cast<float>(p.steer_integral_max);
-  f.steer_settle = static_cast<float>(p.steer_settle);
-  f.parallel_tolerance = static_cast<float>(p.parallel_tolerance);
-  f.speed_epsilon = static_cast<float>(p.speed_epsilon);
-  return f;
-}
-
 SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& params, const SimConfig& config,
                    const Pose2& start)
     : config_(config), plant_(shape, params, config.motor), pose_sensor_(config.pose, config.seed) {
   plant_.reset(start, {0.0, 0.0, 0.0, 0.0});
   for (int i = 0; i < 4; ++i) encoders_.emplace_back(config.encoder, i, config.seed);
-  controller_.set_params(to_float(params));
+  controller_.set_params(htetro::params_cast<float>(params));
   controller_.set_shape(shape);
   firmware_period_steps_ = std::lround(1.0 / (config.firmware_rate_hz * config.physics_dt));
   if (firmware_period_steps_ < 1) firmware_period_steps_ = 1;

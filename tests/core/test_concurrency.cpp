@@ -70,3 +70,21 @@ TEST(Concurrency, ModulesAtRestDoNotCount) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Concurrency, NearlyParallelHeadingsWithinToleranceAreAtInfinity) {
+  // Shape I driving sideways: every normal lies on the body x axis; encoder
+  // noise makes them cross near the modules, where any residual is meaningless.
+  const auto g = htetro::shape_geometry<double>(htetro::Shape::I, 0.25);
+  const double phi[4] = {M_PI / 2 + 0.002, M_PI / 2 - 0.001, M_PI / 2 + 0.0015, M_PI / 2 - 0.002};
+  const bool all[4] = {true, true, true, true};
+  const auto strict = htetro::normals_concurrency(g, phi, all);
+  EXPECT_FALSE(strict.at_infinity);  // without a tolerance the noise defines a finite "ICR"
+  const auto tolerant = htetro::normals_concurrency(g, phi, all, 0.035);
+  EXPECT_TRUE(tolerant.at_infinity);
+  EXPECT_DOUBLE_EQ(tolerant.residual_m, 0.0);
+  EXPECT_NEAR(tolerant.residual_rad, 0.002, 0.0021);
+}
+
+}  // namespace

@@ -10,8 +10,13 @@
 //   residual_rad: the largest angle between a wheel heading and the heading
 //                 that q* asks of it, (-pi/2, pi/2] folded [rad]. It stays
 //                 meaningful when q* is far away.
-// Exactly parallel lines (rank-1 normal matrix) are concurrent at infinity:
-// both residuals are then measured against the mean heading, residual_m is 0.
+// Parallel lines are concurrent at infinity: when the headings' spread (mod
+// pi) is within `parallel_tolerance` [rad] (or the normal matrix is rank 1),
+// the result is at_infinity, residual_m is 0 and residual_rad is measured
+// against the dominant heading. Without that tolerance, nearly parallel or
+// coincident lines (encoder noise on straight driving; shape I driving
+// sideways, whose normals all lie on its own axis) would put q* anywhere
+// and report meaningless residuals.
 #pragma once
 
 #include "htetro/scalar_math.hpp"
@@ -28,12 +33,31 @@ struct Concurrency {
   uint8_t lines;     ///< number of lines used
 };
 
+/// Largest spread of the headings phi[i] [rad] taken as lines (modulo pi),
+/// over the used modules, measured from the first used one [rad].
+template <typename T>
+T heading_spread(const T phi[kModuleCount], const bool use[kModuleCount]) {
+  T lo = static_cast<T>(0), hi = static_cast<T>(0), base = static_cast<T>(0);
+  bool first = true;
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    if (!use[i]) continue;
+    if (first) {
+      base = phi[i];
+      first = false;
+    }
+    const T d = sm::wrap_half_pi(phi[i] - base);
+    lo = sm::min(lo, d);
+    hi = sm::max(hi, d);
+  }
+  return hi - lo;
+}
+
 /// Least-squares ICR of the wheel normals. phi[i]: wheel heading of module i
 /// in F_b [rad]; use[i]: whether module i counts (a module at rest does not
 /// constrain the ICR).
 template <typename T>
 Concurrency<T> normals_concurrency(const ShapeGeometry<T>& g, const T phi[kModuleCount],
-                                   const bool use[kModuleCount]) {
+                                   const bool use[kModuleCount], T parallel_tolerance = static_cast<T>(0)) {
   const T zero = static_cast<T>(0);
   T c[kModuleCount];
   T s[kModuleCount];
@@ -59,6 +83,9 @@ Concurrency<T> normals_concurrency(const ShapeGeometry<T>& g, const T phi[kModul
   const T trace = m00 + m11;
   // det / trace^2 ~ sin^2(heading spread)/n: 1e-12 ~ a spread of 1e-6 rad.
   r.at_infinity = r.lines < 2 || det <= static_cast<T>(1e-12) * trace * trace;
+  if (!r.at_infinity && parallel_tolerance > zero) {
+    r.at_infinity = heading_spread(phi, use) <= parallel_tolerance;
+  }
   if (r.at_infinity) {
     // The dominant heading is the eigenvector of M with the larger eigenvalue.
     const T mean = sm::atan2(static_cast<T>(2) * m01, m00 - m11) / static_cast<T>(2);

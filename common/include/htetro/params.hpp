@@ -42,4 +42,27 @@ struct RobotParams {
   T speed_epsilon = static_cast<T>(1e-4);
 };
 
+/// The same parameters in another scalar type (e.g. the host's double set
+/// for the firmware-side float controller). Every field is listed once, here.
+template <typename U, typename T>
+RobotParams<U> params_cast(const RobotParams<T>& p) {
+  RobotParams<U> q;
+  q.block_side = static_cast<U>(p.block_side);
+  q.wheel_radius = static_cast<U>(p.wheel_radius);
+  q.wheel_to_centre = static_cast<U>(p.wheel_to_centre);
+  q.wheel_rate_max = static_cast<U>(p.wheel_rate_max);
+  q.steer_rate_max = static_cast<U>(p.steer_rate_max);
+  q.radius_max = static_cast<U>(p.radius_max);
+  q.k_theta = static_cast<U>(p.k_theta);
+  q.yaw_rate_max = static_cast<U>(p.yaw_rate_max);
+  q.steer_kp = static_cast<U>(p.steer_kp);
+  q.steer_ki = static_cast<U>(p.steer_ki);
+  q.steer_kd = static_cast<U>(p.steer_kd);
+  q.steer_integral_max = static_cast<U>(p.steer_integral_max);
+  q.steer_settle = static_cast<U>(p.steer_settle);
+  q.parallel_tolerance = static_cast<U>(p.parallel_tolerance);
+  q.speed_epsilon = static_cast<U>(p.speed_epsilon);
+  return q;
+}
+
 }  // namespace htetro

@@ -125,8 +125,8 @@ class SteeringTransient {
     if (moving == 0) {
       out.mode = TransientMode::Idle;
       pid_.reset();
-    } else if (spread_mod_pi(phi, use) <= p.parallel_tolerance &&
-               spread_mod_pi(phi_d, use) <= p.parallel_tolerance) {
+    } else if (heading_spread(phi, use) <= p.parallel_tolerance &&
+               heading_spread(phi_d, use) <= p.parallel_tolerance) {
       out.mode = TransientMode::Parallel;
       if (last_mode_ != TransientMode::Parallel) pid_.reset();
       T gamma_e = zero;
@@ -187,30 +187,11 @@ class SteeringTransient {
       phi_next[i] = phi[i] + delta[i];
     }
     if (measure_) {
-      out.commanded = normals_concurrency(g, phi_next, use);
+      out.commanded = normals_concurrency(g, phi_next, use, p.parallel_tolerance);
     } else {
       out.commanded = Concurrency<T>{{zero, zero}, zero, zero, false, 0};
     }
     return out;
-  }
-
-  /// Largest spread of the headings phi[i] (modulo pi) over the used modules [rad].
-  static T spread_mod_pi(const T phi[kModuleCount], const bool use[kModuleCount]) {
-    T lo = static_cast<T>(0), hi = static_cast<T>(0);
-    bool first = true;
-    T base = static_cast<T>(0);
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (!use[i]) continue;
-      if (first) {
-        base = phi[i];
-        first = false;
-        continue;
-      }
-      const T d = sm::wrap_half_pi(phi[i] - base);
-      lo = sm::min(lo, d);
-      hi = sm::max(hi, d);
-    }
-    return hi - lo;
   }
 
  private:

@@ -14,9 +14,6 @@
 
 namespace htetro::host {
 
-/// RobotParams<double> -> RobotParams<float> (what the firmware holds).
-htetro::RobotParams<float> to_float(const htetro::RobotParams<double>& p);
-
 class SimRobot final : public RobotInterface {
  public:
   SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& params, const SimConfig& config,
