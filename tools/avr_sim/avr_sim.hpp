@@ -1,0 +1,169 @@
+// The real ATmega2560 firmware (.elf) under simavr, with byte- and pin-level
+// device models coupled to the host's plant (docs/avr_sim.md):
+//
+//   USART0   host link: bytes to/from a HostPort (pty or in-process pipe),
+//            fed at the UART's pace with XON/XOFF from simavr's 64-byte FIFO;
+//   USART1/2 RoboClaw lines, two units each (0x80, 0x81 / 0x82, 0x83):
+//            packet serial with CRCs and ACKs (firmware/fakes byte-level
+//            responder), speeds drive the plant's wheels, encoder counts
+//            integrate the plant's wheel rates; replies one byte time after
+//            the request's last byte left the wire;
+//   SPI      four AMT20x absolute encoders, selected by PL0..PL3 (IOPORT
+//            IRQs), rd_pos / busy / echo / MSB / LSB, reading the plant's
+//            steering angles through the host's SteeringEncoder model;
+//   PORTA    hinge magnets (outputs watched), PORTC limit switches (closed =
+//            low; the pins are driven by the harness);
+//   GPIOR0   probe markers (0x01/0x02 tick, 0x11/0x12 core) with cycle stamps;
+//   SRAM     the painted stack is scanned from the harness (stack high water).
+//
+// Single-threaded: the caller advances simulated time with run_for_us();
+// every device model runs from simavr callbacks and cycle timers.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "htetro/htetro.hpp"
+#include "htetro_host/plant.hpp"
+#include "htetro_host/sensors.hpp"
+#include "htetro_host/sim_config.hpp"
+
+struct avr_t;
+
+namespace htetro::avrsim {
+
+enum class RoboClawFailure : uint8_t { None, Silent, BadCrc };
+
+struct Options {
+  std::string elf;
+  htetro::Shape shape = htetro::Shape::O;
+  htetro::host::SimConfig sim = htetro::host::SimConfig::disturbed();
+  htetro::host::Pose2 start;
+  bool preload_calibration = true;  ///< write a valid identity calibration image to the EEPROM
+  bool close_shape_switches = true; ///< the switches of `shape` are closed (hinges in place)
+};
+
+/// Figures collected while the firmware runs.
+struct Stats {
+  std::vector<uint64_t> loop_cycles;   ///< 0x01 -> 0x02
+  std::vector<uint64_t> core_cycles;   ///< 0x11 -> 0x12
+  std::vector<uint64_t> tick_starts;   ///< cycle of each 0x01
+  /// RoboClaw bytes on the wire (both directions) per tick, per line
+  /// (between consecutive 0x01 markers).
+  std::array<std::vector<uint32_t>, 2> bus_bytes_per_tick;
+  std::vector<uint32_t> spi_bytes_per_tick;
+  uint64_t spi_bytes = 0;
+  uint64_t host_bytes_in = 0, host_bytes_out = 0;
+  uint64_t roboclaw_requests = 0;
+};
+
+class AvrSim {
+ public:
+  explicit AvrSim(Options options);
+  ~AvrSim();
+  AvrSim(const AvrSim&) = delete;
+  AvrSim& operator=(const AvrSim&) = delete;
+
+  /// Loads the ELF and boots the core; false with a message on failure.
+  bool load(std::string* error);
+
+  /// Runs the core for `us` microseconds of simulated time (at least one
+  /// instruction). False when the core stopped (crash or done).
+  bool run_for_us(uint64_t us);
+  uint64_t cycle() const;
+  double time_s() const;  ///< simulated time since boot [s]
+  uint32_t frequency() const { return 16000000u; }
+
+  // --- host link (USART0) ---
+  /// Bytes toward the firmware (queued, fed at the UART's pace).
+  void host_write(const uint8_t* data, size_t n);
+  /// Called with every byte the firmware transmits on USART0.
+  std::function<void(uint8_t)> on_host_byte;
+  size_t host_rx_queued() const { return host_in_.size(); }
+
+  // --- fault injection ---
+  /// Forces switch k open (true) or back to the model (false).
+  void force_switch_open(int k, bool open);
+  void set_roboclaw_failure(int module, RoboClawFailure f);
+
+  // --- observation ---
+  const htetro::host::Plant& plant() const { return plant_; }
+  /// Wheel commands the RoboClaws hold now [rad/s], module order, forward positive.
+  double wheel_command_left(int m) const { return cmd_left_[static_cast<size_t>(m)]; }
+  double wheel_command_right(int m) const { return cmd_right_[static_cast<size_t>(m)]; }
+  bool all_wheel_commands_zero() const;
+  uint8_t magnets() const { return magnets_; }
+  uint8_t switches_closed() const;
+  const Stats& stats() const { return stats_; }
+  /// Called after every 0x02 marker (end of a control tick).
+  std::function<void()> on_tick_end;
+  uint32_t watchdog_resets() const { return resets_; }
+
+  // --- memory figures ---
+  uint32_t static_ram_bytes() const { return data_size_ + bss_size_; }
+  uint32_t flash_bytes() const { return flash_size_; }
+  /// Painted bytes overwritten at the deepest stack use so far.
+  uint32_t stack_high_water_bytes() const;
+  /// Bytes between the end of .bss and the top of RAM (the painted area).
+  uint32_t stack_area_bytes() const;
+
+  // simavr callbacks (public for the C trampolines)
+  void on_gpior0(uint8_t v);
+  void on_uart_out(int n, uint8_t b);
+  void on_uart_xon(int n, bool on);
+  void on_spi_out(uint8_t b);
+  void on_cs_pin(int pin, bool high);
+  void on_magnet_pin(int pin, bool high);
+  void physics_step();
+  void feed_uart(int n);
+  void deliver_replies(int line);
+
+ private:
+  struct RoboClaws;
+  void drive_switch_pins();
+  void sync_wheels_from_roboclaws();
+  double byte_time_s(int uart) const;
+
+  Options opt_;
+  avr_t* avr_ = nullptr;
+  htetro::host::Plant plant_;
+  std::vector<htetro::host::SteeringEncoder> enc_models_;
+  std::unique_ptr<RoboClaws> rc_;
+  std::array<double, 4> cmd_left_{}, cmd_right_{};
+  std::array<double, 8> counts_{};  ///< wheel encoder counts (exact) per unit M1, M2
+
+  // UART input queues: 0 host, 1/2 RoboClaw lines.
+  std::deque<uint8_t> host_in_;
+  std::array<std::deque<uint8_t>, 3> uart_fifo_;  ///< bytes waiting to enter simavr's FIFO
+  std::array<bool, 3> xon_{{true, true, true}};
+  std::array<uint64_t, 2> line_tx_end_{};  ///< cycle when the line's last TX byte is off the wire
+  std::array<bool, 2> reply_pending_{};
+
+  // SPI / encoders
+  int cs_low_ = -1;
+  std::array<uint8_t, 4> enc_state_{};
+  std::array<uint16_t, 4> enc_latched_{};
+  uint8_t magnets_ = 0;
+  std::array<bool, 7> switch_forced_open_{};
+  uint8_t model_closed_ = 0;
+
+  // probes
+  uint64_t loop_begin_ = 0, core_begin_ = 0;
+  bool in_loop_ = false, in_core_ = false;
+  std::array<uint32_t, 2> bus_bytes_cur_{};
+  uint32_t spi_bytes_cur_ = 0;
+  bool first_tick_seen_ = false;
+  Stats stats_;
+
+  // ELF
+  uint32_t data_size_ = 0, bss_size_ = 0, flash_size_ = 0;
+  uint32_t end_addr_ = 0, stack_top_ = 0;
+  uint32_t resets_ = 0;
+};
+
+}  // namespace htetro::avrsim

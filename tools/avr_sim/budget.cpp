@@ -1,0 +1,97 @@
+#include "budget.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+namespace htetro::avrsim {
+
+namespace {
+
+template <typename T>
+std::string min_med_max(std::vector<T> v) {
+  std::ostringstream o;
+  if (v.empty()) {
+    o << "{\"min\": 0, \"median\": 0, \"max\": 0, \"count\": 0}";
+    return o.str();
+  }
+  std::sort(v.begin(), v.end());
+  o << "{\"min\": " << v.front() << ", \"median\": " << v[v.size() / 2] << ", \"max\": " << v.back()
+    << ", \"count\": " << v.size() << "}";
+  return o.str();
+}
+
+std::string num(double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.5f", x);
+  return b;
+}
+
+}  // namespace
+
+std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
+  const Stats& s = sim.stats();
+  const double f = sim.frequency();
+  // Tick period from the tick starts (Timer1), default 20 ms.
+  double period_cycles = 0.02 * f;
+  if (s.tick_starts.size() > 2) {
+    period_cycles = static_cast<double>(s.tick_starts.back() - s.tick_starts.front()) /
+                    static_cast<double>(s.tick_starts.size() - 1);
+  }
+  // CPU load: cycles inside the tick markers over all cycles since the first tick.
+  double busy = 0.0;
+  for (uint64_t c : s.loop_cycles) busy += static_cast<double>(c);
+  const double span = static_cast<double>(s.loop_cycles.size()) * period_cycles;
+  const double load = span > 0 ? busy / span : 0.0;
+  uint64_t loop_max = 0;
+  for (uint64_t c : s.loop_cycles) loop_max = std::max(loop_max, c);
+
+  // Bus: bytes x 10-bit byte time at the real baud (117,647) per tick.
+  const double byte_s = 10.0 / (f / (8.0 * 17.0));
+  const double tick_s = period_cycles / f;
+  std::ostringstream bus;
+  double worst = 0.0;
+  bus << "{";
+  for (size_t l = 0; l < 2; ++l) {
+    std::vector<double> occ;
+    for (uint32_t b : s.bus_bytes_per_tick[l]) occ.push_back(b * byte_s / tick_s);
+    std::sort(occ.begin(), occ.end());
+    const double med = occ.empty() ? 0.0 : occ[occ.size() / 2];
+    const double mx = occ.empty() ? 0.0 : occ.back();
+    worst = std::max(worst, mx);
+    bus << "\"serial" << (l + 1) << "\": {\"min\": " << num(occ.empty() ? 0.0 : occ.front())
+        << ", \"median\": " << num(med) << ", \"max\": " << num(mx) << "}, ";
+  }
+  bus << "\"worst\": " << num(worst) << "}";
+
+  // simavr completes every SPI byte after a fixed 100 us; on the board a byte
+  // at 500 kHz takes 16 us. The loop figure is also given without that excess.
+  std::vector<uint64_t> loop_hw;
+  const size_t n = std::min(s.loop_cycles.size(), s.spi_bytes_per_tick.size());
+  for (size_t i = 0; i < n; ++i) {
+    const uint64_t excess = static_cast<uint64_t>(s.spi_bytes_per_tick[i]) * (100 - 16) * 16;
+    loop_hw.push_back(s.loop_cycles[i] > excess ? s.loop_cycles[i] - excess : 0);
+  }
+  double busy_hw = 0.0;
+  for (uint64_t c : loop_hw) busy_hw += static_cast<double>(c);
+  const double load_hw = (loop_hw.empty() || period_cycles <= 0)
+                             ? 0.0
+                             : busy_hw / (static_cast<double>(loop_hw.size()) * period_cycles);
+
+  std::ostringstream o;
+  o << "{\"core_tick_cycles\": " << min_med_max(s.core_cycles) << ", \"loop_cycles\": " << min_med_max(s.loop_cycles)
+    << ", \"loop_cycles_spi_at_500khz\": " << min_med_max(loop_hw) << ", \"cpu_load_50hz\": " << num(load)
+    << ", \"cpu_load_50hz_worst_tick\": " << num(static_cast<double>(loop_max) / period_cycles)
+    << ", \"cpu_load_50hz_spi_at_500khz\": " << num(load_hw) << ", \"bus_occupancy\": " << bus.str()
+    << ", \"stack_high_water_bytes\": " << sim.stack_high_water_bytes()
+    << ", \"stack_area_bytes\": " << sim.stack_area_bytes() << ", \"static_ram_bytes\": " << sim.static_ram_bytes()
+    << ", \"flash_bytes\": " << sim.flash_bytes() << ", \"tick_period_cycles\": " << num(period_cycles)
+    << ", \"ticks\": " << s.loop_cycles.size() << ", \"sim_seconds\": " << num(sim.time_s())
+    << ", \"watchdog_resets\": " << sim.watchdog_resets() << ", \"course_completed\": "
+    << (extra.course_completed ? "true" : "false") << ", \"course_time_s\": " << num(extra.course_time_s)
+    << ", \"shape\": \"" << extra.shape << "\"}";
+  return o.str();
+}
+
+}  // namespace htetro::avrsim

@@ -1,0 +1,19 @@
+// Budget figures from an AvrSim run, as one JSON object (docs/avr_sim.md).
+#pragma once
+
+#include <string>
+
+#include "avr_sim.hpp"
+
+namespace htetro::avrsim {
+
+struct BenchExtra {
+  bool course_completed = false;
+  double course_time_s = 0.0;
+  std::string shape;
+};
+
+/// The JSON object of `htetro-avr-sim --bench` (keys documented in docs/avr_sim.md).
+std::string budget_json(const AvrSim& sim, const BenchExtra& extra);
+
+}  // namespace htetro::avrsim
