@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "drivers/calibration.hpp"
+#include "htetro/link/param_table.hpp"
 #include "htetro/shape.hpp"
 #include "htetro/twist.hpp"
 
@@ -30,40 +31,14 @@ enum class CmdResult : uint8_t {
 
 enum class DriveMode : uint8_t { Idle = 0, ClosedLoop = 1, Direct = 2 };
 
-/// Parameter ids of get_param/set_param (values are floats; masks and
-/// integers are exact in float). Ranges in app/params.cpp.
-enum class ParamId : uint8_t {
-  // the core's RobotParams<float>
-  BlockSide = 0,
-  WheelRadius = 1,
-  WheelToCentre = 2,
-  WheelRateMax = 3,
-  SteerRateMax = 4,
-  SteerKp = 5,
-  SteerKi = 6,
-  SteerKd = 7,
-  SteerIntegralMax = 8,
-  ParallelTolerance = 9,
-  SpeedEpsilon = 10,
-  // motors
-  CountsPerMotorRev = 16,
-  GearRatio = 17,
-  InvertLeftMask = 18,
-  InvertRightMask = 19,
-  // safety
-  CommandTimeoutMs = 24,
-  WatchdogRamp = 25,
-  WheelAccelMax = 26,
-  LockTimeoutMs = 27,
-  DebounceMs = 28,
-  SerialTimeoutTenths = 29,
-  // lock table: +shape index (Shape enum order I, L, Z, O, T, S, J)
-  LockMagnets = 32,   // 32..38
-  LockSwitches = 40,  // 40..46
-};
+/// Parameter ids of get_param/set_param: the link protocol's table
+/// (htetro/link/param_table.hpp) is the one list of ids and ranges; values
+/// are floats (masks and integers are exact in float).
+using ParamId = link::ParamId;
 
 struct Telemetry {
   uint32_t tick_count;
+  uint32_t tick_start_us;  ///< Clock::micros() at the start of the last tick
   uint16_t overruns;       ///< missed ticks + ticks longer than the period
   uint16_t tick_us_last;   ///< execution time of the last tick [us]
   uint16_t tick_us_max;
@@ -78,6 +53,8 @@ struct Telemetry {
   uint8_t switches;        ///< debounced, bit k = switch k closed
   uint8_t magnets;         ///< bit k = magnet k energised
   float beta[4];           ///< calibrated steering angles [rad]
+  float beta_d[4];         ///< the core's steering targets of the last closed-loop step [rad]
+  uint8_t transient_mode;  ///< htetro::TransientMode of the last closed-loop step
   uint16_t beta_raw[4];    ///< raw encoder counts
   float wheel_left[4];     ///< wheel rates sent [rad/s]
   float wheel_right[4];
@@ -114,7 +91,11 @@ class CommandInterface {
   /// Clears all latched faults; conditions still present latch again.
   virtual CmdResult clear_faults() = 0;
   virtual void telemetry(Telemetry* out) const = 0;
+  /// Control ticks run since boot (Telemetry::tick_count, without the copy).
+  virtual uint32_t tick_count() const = 0;
   virtual CmdResult get_param(ParamId id, float* value) const = 0;
+  /// Checks value with link::check_param_value (the one range check),
+  /// then applies it; only at rest.
   virtual CmdResult set_param(ParamId id, float value) = 0;
   virtual CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const = 0;
   /// Replaces module's calibration in RAM (valid at once); only at rest.

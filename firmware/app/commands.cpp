@@ -91,6 +91,8 @@ CmdResult Firmware::clear_faults() {
 
 void Firmware::telemetry(Telemetry* t) const {
   t->tick_count = tick_count_;
+  t->tick_start_us = tick_start_us_;
+  t->transient_mode = transient_mode_;
   t->overruns = overruns_;
   t->tick_us_last = tick_us_last_;
   t->tick_us_max = tick_us_max_;
@@ -106,6 +108,7 @@ void Firmware::telemetry(Telemetry* t) const {
   t->magnets = lock_.magnets();
   for (uint8_t i = 0; i < 4; ++i) {
     t->beta[i] = beta_[i];
+    t->beta_d[i] = beta_d_[i];
     t->beta_raw[i] = beta_raw_[i];
     t->wheel_left[i] = output_.left[i];
     t->wheel_right[i] = output_.right[i];

@@ -1,7 +1,8 @@
 // Firmware configuration: motor drivers, bus layout, safety limits and the
 // per-shape lock table. Defaults are the project's assumptions
 // (docs/firmware.md); every field can be changed at run time through
-// CommandInterface::set_param. Compile-time defaults may be overridden with
+// CommandInterface::set_param (ids and ranges: htetro/link/param_table.hpp,
+// whose defaults equal these; firmware test ParamsTest checks). Compile-time defaults may be overridden with
 // -D (grbl-style #ifndef).
 #pragma once
 
@@ -18,10 +19,6 @@
 
 namespace htetro {
 namespace fw {
-
-/// Hard caps the host cannot raise (set_param refuses larger values).
-constexpr float kHardWheelRateMax = 30.0f;  ///< [rad/s]
-constexpr float kHardSteerRateMax = 6.0f;   ///< [rad/s]
 
 struct MotorConfig {
   float counts_per_motor_rev = 2048.0f;  ///< quadrature counts (x4) per motor revolution

@@ -100,6 +100,7 @@ void Firmware::send_outputs() {
 void Firmware::run_tick(uint8_t ticks) {
   probe(kLoopBegin);
   const uint32_t t0 = hal_.clock->micros();
+  tick_start_us_ = t0;
   if (ticks > 1) overruns_ = static_cast<uint16_t>(overruns_ + ticks - 1);
   const uint32_t period_us = hal_.ticks->period_us();
   const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(ticks > 5 ? 5 : ticks);
@@ -153,6 +154,8 @@ void Firmware::run_tick(uint8_t ticks) {
       finite = finite && sm::is_finite(target.left[i]) && sm::is_finite(target.right[i]);
     }
     residual_rad_ = out.transient.commanded.residual_rad;
+    transient_mode_ = static_cast<uint8_t>(out.transient.mode);
+    for (uint8_t i = 0; i < 4; ++i) beta_d_[i] = out.target[i].beta_d;
     propulsion_scale_ = out.wheels.propulsion_scale;
     if (!finite) {
       latch(kFaultController);

@@ -60,6 +60,7 @@ class Firmware : public CommandInterface {
   CmdResult direct_drive(uint8_t module, float left, float right) override;
   CmdResult clear_faults() override;
   void telemetry(Telemetry* out) const override;
+  uint32_t tick_count() const override { return tick_count_; }
   CmdResult get_param(ParamId id, float* value) const override;
   CmdResult set_param(ParamId id, float value) override;
   CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const override;
@@ -107,6 +108,9 @@ class Firmware : public CommandInterface {
   uint8_t bus_fault_modules_ = 0;
 
   float beta_[4] = {0, 0, 0, 0};
+  float beta_d_[4] = {0, 0, 0, 0};
+  uint8_t transient_mode_ = 0;
+  uint32_t tick_start_us_ = 0;
   uint16_t beta_raw_[4] = {0, 0, 0, 0};
   float residual_rad_ = 0.0f;
   float propulsion_scale_ = 1.0f;

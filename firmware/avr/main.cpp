@@ -4,9 +4,9 @@
 #include <avr/io.h>
 
 #include "app/firmware.hpp"
+#include "app/link_server.hpp"
 #include "avr/avr_board.hpp"
 #include "avr/avr_uart.hpp"
-#include "avr/host_link.hpp"
 #include "avr/pin_map.hpp"
 #if defined(HTETRO_FW_ENCODER_AS5048A)
 #include "drivers/as5048a.hpp"
@@ -36,6 +36,7 @@ Amt20x encoder(spi, clock);
 
 const hal::Hal board = {{&serial1, &serial2}, &serial0, &spi, &magnets, &switches, &clock, &ticks, &eeprom, &sys};
 Firmware app(board, encoder);
+LinkServer host_link(app, serial0);
 
 }  // namespace
 
@@ -64,6 +65,6 @@ int main() {
   app.begin();
   for (;;) {
     app.poll();
-    host_link_poll(serial0, app);
+    host_link.poll();
   }
 }

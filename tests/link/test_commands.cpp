@@ -163,9 +163,9 @@ TEST(Commands, OutOfRangeEnumsAreBadEnum) {
 }
 
 TEST(Commands, ParameterChecksCarryTheParameterId) {
-  auto r = decode_bytes<hl::GetParamCmd>(payload_of(hl::GetParamCmd{1, hl::kParamCount}));
+  auto r = decode_bytes<hl::GetParamCmd>(payload_of(hl::GetParamCmd{1, hl::kParamIdLimit}));
   EXPECT_EQ(r.error, Error::UnknownParam);
-  EXPECT_EQ(r.detail, hl::kParamCount);
+  EXPECT_EQ(r.detail, hl::kParamIdLimit);
   r = decode_bytes<hl::SetParamCmd>(payload_of(hl::SetParamCmd{1, 200, 1.0f}));
   EXPECT_EQ(r.error, Error::UnknownParam);
   r = decode_bytes<hl::SetParamCmd>(payload_of(hl::SetParamCmd{1, 0, 0.25f}));  // block_side

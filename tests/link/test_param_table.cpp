@@ -13,9 +13,14 @@ using hl::Error;
 
 TEST(ParamTable, EveryIdHasNameUnitAndAConsistentRange) {
   std::set<std::string> names;
-  for (uint8_t id = 0; id < hl::kParamCount; ++id) {
+  size_t known = 0;
+  for (uint8_t id = 0; id < hl::kParamIdLimit; ++id) {
     hl::ParamInfo info{};
-    ASSERT_TRUE(hl::param_info(id, &info)) << int(id);
+    if (!hl::param_info(id, &info)) {
+      EXPECT_EQ(hl::param_name(id), nullptr) << int(id);
+      continue;
+    }
+    ++known;
     ASSERT_NE(hl::param_name(id), nullptr);
     ASSERT_NE(hl::param_unit(id), nullptr);
     names.insert(hl::param_name(id));
@@ -25,11 +30,12 @@ TEST(ParamTable, EveryIdHasNameUnitAndAConsistentRange) {
     ASSERT_TRUE(hl::param_from_name(hl::param_name(id), &back));
     EXPECT_EQ(back, id);
   }
-  EXPECT_EQ(names.size(), hl::kParamCount);
+  EXPECT_EQ(names.size(), known);
+  EXPECT_EQ(known, 16u + 4u + 5u + 2u * htetro::kShapeCount);
 }
 
 TEST(ParamTable, IdsPastTheTableAreUnknown) {
-  for (int id = hl::kParamCount; id < 256; ++id) {
+  for (int id = hl::kParamIdLimit; id < 256; ++id) {
     hl::ParamInfo info{};
     EXPECT_FALSE(hl::param_info(static_cast<uint8_t>(id), &info));
     EXPECT_EQ(hl::param_name(static_cast<uint8_t>(id)), nullptr);
@@ -41,7 +47,7 @@ TEST(ParamTable, IdsPastTheTableAreUnknown) {
 
 TEST(ParamTable, DefaultsEqualRobotParams) {
   const htetro::RobotParams<float> p;
-  for (uint8_t id = 0; id < hl::kParamCount; ++id) {
+  for (uint8_t id = 0; id < hl::kRobotParamIds; ++id) {
     float v = 0.0f;
     hl::ParamInfo info{};
     ASSERT_TRUE(hl::param_info(id, &info));
@@ -59,7 +65,7 @@ TEST(ParamTable, DefaultsEqualRobotParams) {
 TEST(ParamTable, EveryRobotParamsFieldHasAnId) {
   htetro::RobotParams<float> p;
   std::set<const float*> fields;
-  for (uint8_t id = 0; id < hl::kParamCount; ++id) {
+  for (uint8_t id = 0; id < hl::kParamIdLimit; ++id) {
     const float* f = hl::robot_param_field(&p, id);
     if (f != nullptr) {
       EXPECT_TRUE(fields.insert(f).second) << "two ids for one field: " << int(id);
@@ -88,4 +94,14 @@ TEST(ParamBinding, WriteChecksThenStores) {
   EXPECT_EQ(p.block_side, 0.25);
   EXPECT_EQ(hl::write_robot_param(&p, static_cast<uint8_t>(hl::ParamId::WatchdogTimeout), 0.5f),
             Error::UnknownParam);  // the firmware keeps the watchdog itself
+}
+
+TEST(ParamTable, IntegerParametersRejectFractions) {
+  const uint8_t mask = static_cast<uint8_t>(hl::ParamId::LockSwitches) + 2;
+  EXPECT_EQ(hl::check_param_value(mask, 0x7F), Error::Ok);
+  EXPECT_EQ(hl::check_param_value(mask, 1.5f), Error::OutOfRange);
+  EXPECT_EQ(hl::check_param_value(mask, 128.0f), Error::OutOfRange);
+  EXPECT_EQ(hl::check_param_value(static_cast<uint8_t>(hl::ParamId::DebounceMs), 5.0f), Error::Ok);
+  EXPECT_EQ(hl::check_param_value(static_cast<uint8_t>(hl::ParamId::DebounceMs), 5.5f), Error::OutOfRange);
+  EXPECT_STREQ(hl::param_name(mask), "lock_switches_Z");
 }

@@ -31,7 +31,7 @@ TEST(Replies, HelloReplyRoundTrips) {
   EXPECT_EQ(out.fw_patch, 3);
   EXPECT_EQ(out.build_id, 0xDEADBEEFu);
   EXPECT_EQ(out.status, Error::Ok);
-  EXPECT_EQ(p, (Bytes{0x81, 42, 0, 1, 0, 1, 2, 3, 0xEF, 0xBE, 0xAD, 0xDE, 0}));
+  EXPECT_EQ(p, (Bytes{0x81, 42, 0, static_cast<uint8_t>(hl::kProtocolVersion), 0, 1, 2, 3, 0xEF, 0xBE, 0xAD, 0xDE, 0}));
 }
 
 TEST(Replies, HelloReplyWithAnUnknownStatusIsBadEnum) {

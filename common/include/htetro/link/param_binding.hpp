@@ -30,7 +30,7 @@ T* robot_param_field(RobotParams<T>* p, uint8_t id) {
     case ParamId::ParallelTolerance: return &p->parallel_tolerance;
     case ParamId::SpeedEpsilon: return &p->speed_epsilon;
     case ParamId::SteerSettle: return &p->steer_settle;
-    case ParamId::WatchdogTimeout: return nullptr;
+    default: return nullptr;  // the watchdog and the firmware-only ids (>= kRobotParamIds)
   }
   return nullptr;
 }

@@ -11,7 +11,10 @@ namespace htetro {
 namespace link {
 
 /// Bumped on any change of a byte layout or of a rule in docs/protocol.md.
-constexpr uint16_t kProtocolVersion = 1;
+/// 2: telemetry grew beta_d, transient mode, residual and propulsion scale
+/// (91 bytes), wheel_rate is the commanded rate; fault bits 9..11; one
+/// parameter table with the firmware's ids.
+constexpr uint16_t kProtocolVersion = 2;
 
 /// First payload byte. Host -> firmware types are 0x01..0x7F, firmware ->
 /// host types 0x81..0xFF.
@@ -80,6 +83,9 @@ constexpr uint16_t kLock = 1u << 5;           ///< hinge magnet did not engage/r
 constexpr uint16_t kShapeMismatch = 1u << 6;  ///< switches disagree with the active shape
 constexpr uint16_t kOverrun = 1u << 7;        ///< control tick overran repeatedly
 constexpr uint16_t kEstop = 1u << 8;          ///< emergency stop input
+constexpr uint16_t kCalibration = 1u << 9;    ///< steering calibration missing or corrupt
+constexpr uint16_t kWatchdogReset = 1u << 10; ///< the last reset came from the hardware watchdog
+constexpr uint16_t kController = 1u << 11;    ///< the controller produced a non-finite output
 constexpr uint16_t kAll = 0xFFFFu;
 }  // namespace fault
 
@@ -111,7 +117,7 @@ constexpr size_t kHelloReplySize = 13;
 constexpr size_t kAckSize = 4;
 constexpr size_t kNackSize = 6;
 constexpr size_t kParamValueSize = 8;
-constexpr size_t kTelemetrySize = 78;
+constexpr size_t kTelemetrySize = 91;
 
 /// Sanity bounds the parser enforces on commands; the firmware clamps further
 /// to the robot's limits (RobotParams).

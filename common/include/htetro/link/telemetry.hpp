@@ -1,4 +1,4 @@
-// Telemetry, firmware -> host once per control tick (50 Hz). 78-byte payload;
+// Telemetry, firmware -> host once per control tick (50 Hz). 91-byte payload;
 // angles and rates are sent as scaled int16 to keep it compact (layout in
 // docs/protocol.md). The wire value -32768 means "not available" and decodes
 // to NaN; encoding a NaN or inf sends it.
@@ -19,13 +19,16 @@ constexpr float kSteerLsb = 1e-4f;       ///< steering angle resolution [rad] (r
 constexpr float kSteerPerLsb = 1e4f;     ///< 1 / kSteerLsb (a multiply is 3x cheaper than a divide on AVR)
 constexpr float kWheelRateLsb = 1e-3f;   ///< wheel rate resolution [rad/s] (range +-32.767)
 constexpr float kWheelRatePerLsb = 1e3f; ///< 1 / kWheelRateLsb
+constexpr float kScaleLsb = 1e-4f;       ///< residual_rad [rad] and propulsion_scale [-] resolution
+constexpr float kScalePerLsb = 1e4f;
 constexpr int16_t kNotAvailable = -32768;
 
 struct Telemetry {
   uint32_t time_us;            ///< firmware clock at the start of the tick [us], wraps
   float steer[kModules];       ///< steering angles beta_i [rad]
   int32_t encoder[kWheels];    ///< wheel encoder counts, wheel w = 2 module + side
-  float wheel_rate[kWheels];   ///< measured wheel rates [rad/s]
+  float wheel_rate[kWheels];   ///< wheel rates commanded to the motor drivers this tick [rad/s]
+                               ///< (measured rates: differences of encoder[] over time_us)
   uint8_t switches;            ///< switch inputs, bit i = input i
   uint8_t magnets;             ///< hinge magnets energised, bit i = magnet i
   uint16_t faults;             ///< latched faults, fault::k*
@@ -37,6 +40,10 @@ struct Telemetry {
   uint16_t bad_crc;            ///< frames with a CRC mismatch, wraps
   uint16_t rejected;           ///< commands NACKed, wraps
   uint16_t last_seq;           ///< seq of the last accepted command
+  float beta_d[kModules];      ///< layer-2 steering targets beta_i,d [rad] (the core's ModuleTarget)
+  uint8_t transient;           ///< htetro::TransientMode of the core's last step
+  float residual_rad;          ///< non-concurrency of the commanded headings [rad]
+  float propulsion_scale;      ///< common propulsion scale s of section III-C [-]
 };
 
 /// v * per_lsb rounded to nearest, saturated to +-32767; non-finite -> kNotAvailable.
@@ -69,6 +76,10 @@ inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
   put_u16(out + 72, m.bad_crc);
   put_u16(out + 74, m.rejected);
   put_u16(out + 76, m.last_seq);
+  for (uint8_t i = 0; i < kModules; ++i) put_i16(out + 78 + 2 * i, quantize(m.beta_d[i], kSteerPerLsb));
+  out[86] = m.transient;
+  put_i16(out + 87, quantize(m.residual_rad, kScalePerLsb));
+  put_i16(out + 89, quantize(m.propulsion_scale, kScalePerLsb));
   return kTelemetrySize;
 }
 
@@ -95,6 +106,10 @@ inline ParseResult decode(const uint8_t* p, size_t n, Telemetry* out) {
   m.bad_crc = get_u16(p + 72);
   m.rejected = get_u16(p + 74);
   m.last_seq = get_u16(p + 76);
+  for (uint8_t i = 0; i < kModules; ++i) m.beta_d[i] = dequantize(get_i16(p + 78 + 2 * i), kSteerLsb);
+  m.transient = p[86];
+  m.residual_rad = dequantize(get_i16(p + 87), kScaleLsb);
+  m.propulsion_scale = dequantize(get_i16(p + 89), kScaleLsb);
   *out = m;
   return parse_ok(t, 0);
 }

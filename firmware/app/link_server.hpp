@@ -1,0 +1,105 @@
+// The firmware end of the host link (docs/protocol.md): bytes from the host
+// ByteStream -> frame decoder -> parse_command -> sequence check -> the
+// CommandInterface; replies (HelloReply, Ack, Nack, ParamValue) and one
+// Telemetry frame per control tick go back through a transmit ring.
+//
+// Portable (HAL only, no heap, C++14): the same object runs on the AVR
+// (avr/main.cpp, statically allocated) and natively (tests, htetro-fw-sim).
+// RAM: the decoder's frame buffer (98 B) + the transmit ring (256 B) + a few
+// counters; no other buffers live between calls.
+//
+// Rules it enforces on top of the parser (docs/protocol.md, "Handshake" and
+// "Sequence numbers"):
+//  - nothing but Hello is executed before a Hello with the right protocol
+//    version (NACK NoHandshake); a Hello with another version is answered
+//    with HelloReply status VersionMismatch and leaves the link closed;
+//  - every well-formed command after the handshake must carry a new seq
+//    (NACK Duplicate / Stale otherwise, nothing executed);
+//  - a frame with a bad CRC, truncated or overlong is counted, never
+//    answered and never executed.
+// Transmit ring full: the frame is not queued and counted (tx_dropped).
+#pragma once
+
+#include <stdint.h>
+
+#include "app/command_interface.hpp"
+#include "hal/byte_stream.hpp"
+#include "htetro/link/frame_decoder.hpp"
+#include "htetro/link/parse.hpp"
+#include "htetro/link/sequence.hpp"
+
+#ifndef HTETRO_FW_VERSION_MAJOR
+#define HTETRO_FW_VERSION_MAJOR 0
+#endif
+#ifndef HTETRO_FW_VERSION_MINOR
+#define HTETRO_FW_VERSION_MINOR 1
+#endif
+#ifndef HTETRO_FW_VERSION_PATCH
+#define HTETRO_FW_VERSION_PATCH 0
+#endif
+#ifndef HTETRO_FW_BUILD_ID
+#define HTETRO_FW_BUILD_ID 0x00000000u  // e.g. -DHTETRO_FW_BUILD_ID=0x$(git rev-parse --short=8 HEAD)
+#endif
+#ifndef HTETRO_FW_LINK_PROTOCOL
+#define HTETRO_FW_LINK_PROTOCOL htetro::link::kProtocolVersion  // tests build a wrong one
+#endif
+
+namespace htetro {
+namespace fw {
+
+/// Firmware fault bits (app/faults.hpp) -> protocol fault bits (link::fault).
+uint16_t link_faults(uint16_t fw_faults);
+/// The protocol's run mode for a firmware state.
+link::RunMode link_mode(const Telemetry& t, bool handshake);
+/// Firmware telemetry -> protocol telemetry (counters are the caller's).
+void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out);
+
+class LinkServer {
+ public:
+  static constexpr uint16_t kTxRing = 256;  ///< transmit ring [bytes]; uint8_t indices wrap at it
+  /// Received bytes handled per poll() at most (the AVR's receive ring is 64).
+  static constexpr uint8_t kMaxRxPerPoll = 96;
+
+  LinkServer(CommandInterface& commands, hal::ByteStream& host);
+
+  /// Every main-loop pass: drain the transmit ring, feed received bytes to
+  /// the decoder and dispatch each good frame, and queue one Telemetry frame
+  /// whenever the firmware's tick count advanced. Never blocks.
+  void poll();
+
+  bool handshake() const { return handshake_; }
+  const link::FrameCounters& counters() const { return decoder_.counters(); }
+  uint16_t rejected() const { return rejected_; }      ///< commands NACKed (wraps)
+  uint16_t accepted() const { return accepted_; }      ///< commands ACKed / answered (wraps)
+  uint16_t tx_dropped() const { return tx_dropped_; }  ///< frames not queued: ring full (wraps)
+  uint16_t last_seq() const { return last_accepted_seq_; }
+
+ private:
+  void handle_frame(const uint8_t* p, size_t n);
+  link::ParseResult execute(const link::Command& c, link::ParseResult r);
+  link::ParseResult refuse(const link::ParseResult& r, CmdResult res) const;
+  void send_telemetry();
+  template <typename M>
+  bool queue(const M& m);
+  bool queue_bytes(const uint8_t* b, size_t n);
+  void drain();
+
+  CommandInterface& commands_;
+  hal::ByteStream& host_;
+  link::FrameDecoder decoder_;
+  link::SeqTracker seq_;
+  uint8_t tx_[kTxRing];
+  uint8_t tx_head_ = 0;  ///< next byte written
+  uint8_t tx_tail_ = 0;  ///< next byte sent
+  uint16_t tx_used_ = 0;
+  bool handshake_ = false;
+  bool sent_any_telemetry_ = false;
+  uint32_t last_tick_ = 0;
+  uint16_t rejected_ = 0;
+  uint16_t accepted_ = 0;
+  uint16_t tx_dropped_ = 0;
+  uint16_t last_accepted_seq_ = 0;
+};
+
+}  // namespace fw
+}  // namespace htetro
