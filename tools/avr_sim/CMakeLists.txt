@@ -17,6 +17,7 @@ add_library(htetro_avr_sim STATIC
   budget.cpp
   bench.cpp
   pty_link.cpp
+  link_robot.cpp
 )
 target_include_directories(htetro_avr_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # simavr's headers are not warning-clean: -isystem.
