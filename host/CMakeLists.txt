@@ -15,6 +15,10 @@ add_library(htetro_host
   src/plotting.cpp
   src/cli.cpp
   src/experiment.cpp
+  src/byte_transport.cpp
+  src/link_client.cpp
+  src/pose_input.cpp
+  src/serial_robot.cpp
 )
 add_library(htetro::host ALIAS htetro_host)
 target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -163,10 +163,10 @@ void LinkServer::handle_frame(const uint8_t* p, size_t n) {
   link::Command c;
   link::ParseResult r = link::parse_command(p, n, &c);
   if (r.ok() && c.type == link::MsgType::Hello) {
-    const bool match = c.hello.protocol_version == HTETRO_FW_LINK_PROTOCOL;
+    const bool match = c.hello.protocol_version == protocol_;
     link::HelloReply h;
     h.seq = r.seq;
-    h.protocol_version = HTETRO_FW_LINK_PROTOCOL;
+    h.protocol_version = protocol_;
     h.fw_major = HTETRO_FW_VERSION_MAJOR;
     h.fw_minor = HTETRO_FW_VERSION_MINOR;
     h.fw_patch = HTETRO_FW_VERSION_PATCH;

@@ -40,9 +40,6 @@
 #ifndef HTETRO_FW_BUILD_ID
 #define HTETRO_FW_BUILD_ID 0x00000000u  // e.g. -DHTETRO_FW_BUILD_ID=0x$(git rev-parse --short=8 HEAD)
 #endif
-#ifndef HTETRO_FW_LINK_PROTOCOL
-#define HTETRO_FW_LINK_PROTOCOL htetro::link::kProtocolVersion  // tests build a wrong one
-#endif
 
 namespace htetro {
 namespace fw {
@@ -66,6 +63,10 @@ class LinkServer {
   /// the decoder and dispatch each good frame, and queue one Telemetry frame
   /// whenever the firmware's tick count advanced. Never blocks.
   void poll();
+
+  /// Test hook: the protocol version this server speaks and advertises
+  /// (default link::kProtocolVersion), to play an older or newer firmware.
+  void set_protocol_version(uint16_t v) { protocol_ = v; }
 
   bool handshake() const { return handshake_; }
   const link::FrameCounters& counters() const { return decoder_.counters(); }
@@ -92,6 +93,7 @@ class LinkServer {
   uint8_t tx_head_ = 0;  ///< next byte written
   uint8_t tx_tail_ = 0;  ///< next byte sent
   uint16_t tx_used_ = 0;
+  uint16_t protocol_ = link::kProtocolVersion;
   bool handshake_ = false;
   bool sent_any_telemetry_ = false;
   uint32_t last_tick_ = 0;

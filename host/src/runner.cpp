@@ -110,7 +110,8 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   size_t shown_index = static_cast<size_t>(-1);
   double next_show = 0.0;
   while (!tracker.done() && robot.now() < o.timeout) {
-    robot.wait_for(o.poll_period);
+    s.link = robot.wait_for(o.poll_period);
+    if (s.link != LinkStatus::Ok) break;
     const double now = robot.now();
     const std::optional<ModuleTelemetry> tel = robot.receive_telemetry();
     if (tel) latest = tel;
@@ -130,7 +131,7 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
       if (!tracker.done()) show_progress(o, tracker, now, false);
     }
   }
-  robot.send_twist({0.0, 0.0, 0.0});
+  if (s.link == LinkStatus::Ok) robot.send_twist({0.0, 0.0, 0.0});
   show_progress(o, tracker, robot.now(), true);
   s.completed = tracker.done();
   s.time = robot.now();

@@ -31,6 +31,7 @@ struct RunSummary {
   double residual_max_m = 0.0, residual_rms_m = 0.0;  ///< commanded non-concurrency [m]
   double wall_seconds = 0.0;       ///< wall-clock time of the run [s]
   long ticks = 0;
+  LinkStatus link = LinkStatus::Ok;  ///< not Ok: the robot's link failed and the run stopped early
 };
 
 struct RunOptions {

@@ -1,0 +1,121 @@
+// The host end of the link protocol (docs/protocol.md) over any
+// ByteTransport: version handshake, commands with sequence numbers that wait
+// for their Ack/Nack (with a timeout and retries), fire-and-forget twists,
+// and the telemetry stream. Single-threaded: every call reads the transport.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "htetro/link/link.hpp"
+#include "htetro_host/byte_transport.hpp"
+
+namespace htetro::host {
+
+struct LinkClientConfig {
+  double reply_timeout = 0.25;      ///< wait for an Ack/Nack/reply [s]
+  int attempts = 3;                 ///< sends of a command before giving up (new seq each time)
+  double telemetry_timeout = 0.25;  ///< no telemetry for this long = link lost [s]
+};
+
+enum class LinkResult : uint8_t {
+  Ok = 0,
+  Timeout = 1,          ///< no reply within reply_timeout x attempts
+  Nacked = 2,           ///< the firmware refused (nack() says why)
+  Closed = 3,           ///< transport closed or failed
+  VersionMismatch = 4,  ///< the firmware speaks another protocol version
+};
+
+struct FirmwareInfo {
+  uint16_t protocol_version = 0;
+  uint8_t major = 0, minor = 0, patch = 0;
+  uint32_t build_id = 0;
+};
+
+/// Traffic counters, both directions, wire bytes (delimiters included).
+struct LinkStats {
+  uint64_t bytes_tx = 0, bytes_rx = 0;
+  uint64_t frames_tx = 0, frames_rx = 0;
+  uint64_t telemetry_frames = 0;
+  uint64_t telemetry_bytes = 0;  ///< wire bytes of telemetry frames
+  uint64_t twist_frames = 0, twist_bytes = 0;
+  uint64_t acks = 0, nacks = 0;
+  uint64_t bad_rx = 0;           ///< frames from the firmware that failed CRC/parse
+};
+
+class LinkClient {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit LinkClient(ByteTransport& transport, LinkClientConfig config = {});
+
+  /// Hello with kProtocolVersion; on VersionMismatch *error says both versions.
+  LinkResult handshake(std::string* error);
+  const FirmwareInfo& firmware() const { return info_; }
+
+  // Commands that wait for their Ack (or ParamValue). On Nacked, nack() is the reason.
+  LinkResult stop();
+  LinkResult release_lock();
+  LinkResult confirm_shape(htetro::Shape s);
+  LinkResult set_shape(htetro::Shape s);
+  LinkResult clear_faults(uint16_t mask = link::fault::kAll);
+  LinkResult drive_module(uint8_t module, float left, float right);
+  LinkResult get_param(uint8_t id, float* value);
+  LinkResult set_param(uint8_t id, float value, float* now_in_effect = nullptr);
+  /// Fire and forget (the Ack is counted when it arrives; a Nack is kept in nack()).
+  LinkResult send_twist(float vx, float vy, float omega);
+
+  /// Reads whatever arrived, waiting up to timeout_s for the first byte.
+  /// Returns Closed when the transport failed.
+  LinkResult poll(double timeout_s);
+  /// Telemetry frames received since the last call, oldest first.
+  std::vector<link::Telemetry> take_telemetry();
+  /// Seconds since the last telemetry frame (since construction if none).
+  double since_telemetry() const;
+  bool telemetry_lost() const { return since_telemetry() > config_.telemetry_timeout; }
+
+  const link::Nack& nack() const { return nack_; }
+  const LinkStats& stats() const { return stats_; }
+  ByteTransport& transport() { return transport_; }
+  /// One-line description of the last Nack ("Twist refused: WrongState (detail 4)").
+  std::string nack_text() const;
+
+ private:
+  template <typename M>
+  bool send(const M& m, uint64_t* bytes = nullptr);
+  template <typename M>
+  LinkResult command(M m, float* param_out = nullptr);
+  void handle(const link::Reply& r);
+  uint16_t next_seq() { return ++seq_; }
+
+  ByteTransport& transport_;
+  LinkClientConfig config_;
+  link::FrameDecoder decoder_;
+  uint64_t frame_bytes_ = 0;
+  uint16_t seq_ = 0;
+  FirmwareInfo info_;
+  link::Nack nack_{};
+  LinkStats stats_;
+  std::deque<link::Telemetry> telemetry_;
+  Clock::time_point last_telemetry_;
+  // Reply matching for the command in flight.
+  uint16_t waiting_seq_ = 0;
+  bool waiting_ = false;
+  bool got_reply_ = false;
+  bool got_nack_ = false;
+  float param_value_ = 0.0f;
+  link::HelloReply hello_{};
+  bool got_hello_ = false;
+};
+
+/// Name of an error code ("WrongState").
+const char* error_name(link::Error e);
+/// Name of a run mode ("Idle").
+const char* mode_name(link::RunMode m);
+/// Names of the fault bits set in mask, comma-separated ("watchdog,encoder"), "-" for none.
+std::string fault_names(uint16_t mask);
+
+}  // namespace htetro::host

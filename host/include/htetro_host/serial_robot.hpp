@@ -1,0 +1,97 @@
+// The real (or firmware-in-the-loop) hTetro behind RobotInterface, over a
+// LinkClient: odometry from telemetry through the core's forward
+// kinematics, or external poses over UDP (pose_input.hpp).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "htetro/htetro.hpp"
+#include "htetro_host/link_client.hpp"
+#include "htetro_host/plant.hpp"
+#include "htetro_host/pose_input.hpp"
+#include "htetro_host/robot_interface.hpp"
+
+namespace htetro::host {
+
+/// Dead reckoning from telemetry: per tick, wheel angle increments from the
+/// encoder counts (positive forward), module speeds v_i = r_w (dphi_L +
+/// dphi_R) / 2 / dt (core module_speed_from_wheels), headings alpha_i +
+/// beta_i, the body twist by the core's forward_kinematics, integrated with
+/// the midpoint rule on theta.
+class Odometry {
+ public:
+  Odometry(htetro::Shape shape, const htetro::RobotParams<double>& params, double counts_per_wheel_rev,
+           const Pose2& start);
+  /// Feeds one telemetry frame; true when the pose advanced (from the second frame on).
+  bool update(const link::Telemetry& t);
+  const Pose2& pose() const { return pose_; }
+  const htetro::BodyTwist<double>& twist() const { return twist_; }
+
+ private:
+  htetro::RobotParams<double> params_;
+  htetro::ShapeGeometry<double> geometry_;
+  double counts_per_rev_;
+  Pose2 pose_;
+  htetro::BodyTwist<double> twist_{0.0, 0.0, 0.0};
+  bool have_last_ = false;
+  uint32_t last_time_us_ = 0;
+  int32_t last_counts_[link::kWheels] = {};
+};
+
+struct SerialRobotConfig {
+  int udp_port = 0;              ///< 0: poses from odometry; else UDP on 127.0.0.1:port
+  double odom_pose_rate_hz = 10; ///< odometry poses handed to the tracker per second
+  double twist_resend = 0.1;     ///< the held twist is resent at least this often [s] (watchdog 0.25 s)
+};
+
+class SerialRobot final : public RobotInterface {
+ public:
+  SerialRobot(LinkClient& client, htetro::Shape shape, const htetro::RobotParams<double>& params,
+              const Pose2& start, const SerialRobotConfig& config);
+
+  /// Handshake (with retries), reads the motor parameters for odometry, sets
+  /// and locks the shape, clears faults. *error is one line on failure.
+  LinkStatus connect(std::string* error, double lock_timeout = 3.0);
+
+  LinkStatus set_shape(htetro::Shape shape) override;
+  LinkStatus send_twist(const htetro::BodyTwist<double>& twist) override;
+  std::optional<PoseMeasurement> receive_pose() override;
+  std::optional<ModuleTelemetry> receive_telemetry() override;
+  double now() const override;
+  /// Reads the link for `seconds`: Closed when the port failed, Timeout when
+  /// telemetry stopped (link lost), Rejected when the firmware faulted or
+  /// refused the twist. error() says which.
+  LinkStatus wait_for(double seconds) override;
+
+  const std::string& error() const { return error_; }
+  const Odometry& odometry() const { return *odometry_; }
+  std::optional<link::Telemetry> last_raw() const { return last_raw_; }
+
+ private:
+  void on_telemetry(const link::Telemetry& t);
+  LinkStatus fail(LinkStatus s, const std::string& e) {
+    error_ = e;
+    return s;
+  }
+
+  LinkClient& client_;
+  htetro::Shape shape_;
+  htetro::RobotParams<double> params_;
+  Pose2 start_;
+  SerialRobotConfig config_;
+  LinkClient::Clock::time_point t0_;
+  std::unique_ptr<Odometry> odometry_;
+  std::unique_ptr<UdpPoseInput> udp_;
+  htetro::BodyTwist<float> twist_{0.0f, 0.0f, 0.0f};
+  double last_twist_sent_ = -1e9;
+  double next_odom_pose_ = 0.0;
+  std::optional<PoseMeasurement> pose_;
+  std::optional<ModuleTelemetry> telemetry_;
+  std::optional<link::Telemetry> last_raw_;
+  uint16_t rejected_seen_ = 0;
+  std::string error_;
+};
+
+}  // namespace htetro::host

@@ -1,0 +1,181 @@
+#include "htetro_host/serial_robot.hpp"
+
+#include <cmath>
+#include <thread>
+
+namespace htetro::host {
+
+namespace hl = htetro::link;
+namespace sm = htetro::sm;
+
+Odometry::Odometry(htetro::Shape shape, const htetro::RobotParams<double>& params, double counts_per_wheel_rev,
+                   const Pose2& start)
+    : params_(params),
+      geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
+      counts_per_rev_(counts_per_wheel_rev),
+      pose_(start) {}
+
+bool Odometry::update(const hl::Telemetry& t) {
+  if (!have_last_) {
+    have_last_ = true;
+    last_time_us_ = t.time_us;
+    for (size_t w = 0; w < hl::kWheels; ++w) last_counts_[w] = t.encoder[w];
+    return false;
+  }
+  const double dt = static_cast<double>(static_cast<uint32_t>(t.time_us - last_time_us_)) * 1e-6;
+  last_time_us_ = t.time_us;
+  double dphi[hl::kWheels];
+  for (size_t w = 0; w < hl::kWheels; ++w) {
+    const int32_t d = static_cast<int32_t>(static_cast<uint32_t>(t.encoder[w]) - static_cast<uint32_t>(last_counts_[w]));
+    dphi[w] = 2.0 * M_PI * static_cast<double>(d) / counts_per_rev_;  // wheel angle increment [rad]
+    last_counts_[w] = t.encoder[w];
+  }
+  if (!(dt > 0.0) || dt > 1.0) return false;
+  double phi[4], v[4];
+  for (size_t i = 0; i < 4; ++i) {
+    const double beta = std::isfinite(t.steer[i]) ? t.steer[i] : 0.0;
+    phi[i] = geometry_.alpha[i] + beta;  // wheel heading in F_b
+    v[i] = htetro::module_speed_from_wheels(dphi[2 * i] / dt, dphi[2 * i + 1] / dt, params_.wheel_radius);
+  }
+  htetro::forward_kinematics(geometry_, phi, v, &twist_);
+  const double mid = pose_.theta + 0.5 * twist_.omega * dt;
+  pose_.x += (std::cos(mid) * twist_.vx - std::sin(mid) * twist_.vy) * dt;
+  pose_.y += (std::sin(mid) * twist_.vx + std::cos(mid) * twist_.vy) * dt;
+  pose_.theta = sm::wrap_pi(pose_.theta + twist_.omega * dt);
+  return true;
+}
+
+SerialRobot::SerialRobot(LinkClient& client, htetro::Shape shape, const htetro::RobotParams<double>& params,
+                         const Pose2& start, const SerialRobotConfig& config)
+    : client_(client), shape_(shape), params_(params), start_(start), config_(config), t0_(LinkClient::Clock::now()) {}
+
+double SerialRobot::now() const { return std::chrono::duration<double>(LinkClient::Clock::now() - t0_).count(); }
+
+LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
+  auto failed = [&](LinkStatus s, const std::string& e) {
+    error_ = e;
+    if (error) *error = e;
+    return s;
+  };
+  std::string e;
+  LinkResult r = LinkResult::Timeout;
+  for (int attempt = 0; attempt < 3 && r == LinkResult::Timeout; ++attempt) r = client_.handshake(&e);
+  if (r != LinkResult::Ok) return failed(r == LinkResult::VersionMismatch ? LinkStatus::Rejected : LinkStatus::Closed, e);
+  float cpr = 0.0f, gear = 0.0f;
+  if (client_.get_param(static_cast<uint8_t>(hl::ParamId::CountsPerMotorRev), &cpr) != LinkResult::Ok ||
+      client_.get_param(static_cast<uint8_t>(hl::ParamId::GearRatio), &gear) != LinkResult::Ok) {
+    return failed(LinkStatus::Timeout, "cannot read the motor parameters: " + client_.nack_text());
+  }
+  odometry_ = std::make_unique<Odometry>(shape_, params_, static_cast<double>(cpr) * gear, start_);
+  if (config_.udp_port > 0) {
+    udp_ = std::make_unique<UdpPoseInput>(config_.udp_port);
+    if (!udp_->ok()) return failed(LinkStatus::Rejected, udp_->error());
+  }
+  if (client_.stop() != LinkResult::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
+  if (client_.clear_faults() != LinkResult::Ok) {
+    return failed(LinkStatus::Timeout, "clear-faults refused: " + client_.nack_text());
+  }
+  const LinkStatus s = set_shape(shape_);
+  if (s != LinkStatus::Ok) return failed(s, error_);
+  // Wait for the lock (switches of the shape closed, magnets on).
+  const auto until = LinkClient::Clock::now() + std::chrono::duration<double>(lock_timeout);
+  while (LinkClient::Clock::now() < until) {
+    if (client_.poll(0.02) == LinkResult::Closed) return failed(LinkStatus::Closed, "the link closed");
+    for (const hl::Telemetry& t : client_.take_telemetry()) {
+      last_raw_ = t;
+      odometry_->update(t);
+      if ((t.flags & hl::flag::kLocked) && t.shape == shape_ && t.mode == hl::RunMode::Idle) {
+        rejected_seen_ = t.rejected;
+        t0_ = LinkClient::Clock::now();
+        return LinkStatus::Ok;
+      }
+    }
+  }
+  std::string why = "the robot did not lock in shape ";
+  why += htetro::shape_letter(shape_);
+  if (last_raw_) why += std::string(" (mode ") + mode_name(last_raw_->mode) + ", faults " + fault_names(last_raw_->faults) + ")";
+  return failed(LinkStatus::Timeout, why);
+}
+
+LinkStatus SerialRobot::set_shape(htetro::Shape shape) {
+  shape_ = shape;
+  if (client_.set_shape(shape) != LinkResult::Ok) return fail(LinkStatus::Rejected, "set-shape refused: " + client_.nack_text());
+  // Unlocked or locked in another shape: confirm (the firmware checks the switches).
+  if (!last_raw_ || !(last_raw_->flags & hl::flag::kLocked) || last_raw_->shape != shape) {
+    if (client_.confirm_shape(shape) != LinkResult::Ok) {
+      return fail(LinkStatus::Rejected, "confirm-shape refused: " + client_.nack_text());
+    }
+  }
+  return LinkStatus::Ok;
+}
+
+LinkStatus SerialRobot::send_twist(const htetro::BodyTwist<double>& t) {
+  twist_ = {static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)};
+  last_twist_sent_ = now();
+  if (client_.send_twist(twist_.vx, twist_.vy, twist_.omega) != LinkResult::Ok) {
+    return fail(LinkStatus::Closed, "the link closed");
+  }
+  return LinkStatus::Ok;
+}
+
+void SerialRobot::on_telemetry(const hl::Telemetry& t) {
+  last_raw_ = t;
+  const double stamp = now();
+  if (odometry_ && odometry_->update(t) && !udp_ && stamp >= next_odom_pose_) {
+    next_odom_pose_ = stamp + 1.0 / config_.odom_pose_rate_hz;
+    pose_ = PoseMeasurement{stamp, odometry_->pose()};
+  }
+  ModuleTelemetry m;
+  m.stamp = stamp;
+  for (size_t i = 0; i < 4; ++i) {
+    m.beta[i] = t.steer[i];
+    m.beta_d[i] = t.beta_d[i];
+    m.wheel_left[i] = t.wheel_rate[2 * i];
+    m.wheel_right[i] = t.wheel_rate[2 * i + 1];
+    m.speed[i] = htetro::module_speed_from_wheels(m.wheel_left[i], m.wheel_right[i], params_.wheel_radius);
+  }
+  m.mode = t.transient;
+  m.residual_rad = t.residual_rad;
+  m.propulsion_scale = t.propulsion_scale;
+  telemetry_ = m;
+}
+
+LinkStatus SerialRobot::wait_for(double seconds) {
+  const double until = now() + seconds;
+  for (;;) {
+    const double left = until - now();
+    if (client_.poll(left > 0.0 ? left : 0.0) == LinkResult::Closed) {
+      return fail(LinkStatus::Closed, "link lost: the serial device closed");
+    }
+    for (const hl::Telemetry& t : client_.take_telemetry()) on_telemetry(t);
+    if (udp_) {
+      if (std::optional<PoseMeasurement> p = udp_->take(now())) pose_ = p;
+    }
+    if (client_.telemetry_lost()) {
+      char b[120];
+      std::snprintf(b, sizeof b, "link lost: no telemetry for %.0f ms", client_.since_telemetry() * 1e3);
+      return fail(LinkStatus::Timeout, b);
+    }
+    if (last_raw_ && last_raw_->mode == hl::RunMode::Faulted) {
+      return fail(LinkStatus::Rejected, "the firmware faulted: " + fault_names(last_raw_->faults));
+    }
+    if (now() - last_twist_sent_ >= config_.twist_resend) {
+      if (send_twist({twist_.vx, twist_.vy, twist_.omega}) != LinkStatus::Ok) return LinkStatus::Closed;
+    }
+    if (now() >= until) return LinkStatus::Ok;
+  }
+}
+
+std::optional<PoseMeasurement> SerialRobot::receive_pose() {
+  std::optional<PoseMeasurement> p = pose_;
+  pose_.reset();
+  return p;
+}
+
+std::optional<ModuleTelemetry> SerialRobot::receive_telemetry() {
+  std::optional<ModuleTelemetry> t = telemetry_;
+  telemetry_.reset();
+  return t;
+}
+
+}  // namespace htetro::host
