@@ -370,8 +370,16 @@ void AvrSim::drive_switch_pins() {
   const uint8_t closed = switches_closed();
   for (int k = 0; k < 7; ++k) {
     const uint8_t level = (closed & (1u << k)) ? 0 : 1;  // closed pulls to ground, open: pull-up
-    if (((avr_->data[kPinC] >> k) & 1) != level) {
-      avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('C'), k), level);
+    // Drive on a change of the model, and again whenever the PINC byte
+    // differs (the firmware's pull-up writes to PORTC touch it).
+    if (pin_level_[static_cast<size_t>(k)] != level || ((avr_->data[kPinC] >> k) & 1) != level) {
+      pin_level_[static_cast<size_t>(k)] = level;
+      avr_irq_t* pin = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('C'), k);
+      // The IRQ filters repeats of its last value, which the pull-up write
+      // may have set: raise the other level first (a 0-cycle glitch the
+      // firmware never samples), then the wanted one.
+      avr_raise_irq(pin, level ^ 1);
+      avr_raise_irq(pin, level);
     }
   }
 }

@@ -151,6 +151,7 @@ class AvrSim {
   uint8_t magnets_ = 0;
   std::array<bool, 7> switch_forced_open_{};
   uint8_t model_closed_ = 0;
+  std::array<int, 7> pin_level_{{-1, -1, -1, -1, -1, -1, -1}};  ///< level driven on PC0..PC6
 
   // probes
   uint64_t loop_begin_ = 0, core_begin_ = 0;
