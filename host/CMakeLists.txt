@@ -19,6 +19,7 @@ add_library(htetro_host
   src/link_client.cpp
   src/pose_input.cpp
   src/serial_robot.cpp
+  src/link_cli.cpp
 )
 add_library(htetro::host ALIAS htetro_host)
 target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -34,3 +35,7 @@ add_executable(htetro app/main.cpp)
 target_link_libraries(htetro PRIVATE htetro_host)
 target_compile_features(htetro PRIVATE cxx_std_17)
 target_compile_options(htetro PRIVATE ${HTETRO_WARNINGS})
+
+# Software in the loop: plant-coupled devices and the firmware simulator.
+add_subdirectory(sim_devices)
+add_subdirectory(fw_sim)

@@ -16,7 +16,11 @@ namespace {
 const char* kUsage =
     "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]\n"
     "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
-    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]\n";
+    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]\n"
+    "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"
+    "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]\n"
+    "       htetro monitor --port DEV [--baud N]\n"
+    "       htetro shape --port DEV S | unlock --port DEV | clear-faults --port DEV\n";
 
 bool parse_u64(const std::string& s, uint64_t* out) {
   if (s.empty() || s[0] == '-') return false;
@@ -151,7 +155,17 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return kExitBadInput;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (args[0] == "sim") return run_sim_command(rest, out, err, err_is_tty);
+  if (args[0] == "sim") {
+    for (const std::string& a : rest) {
+      if (a == "--sil") return run_sil_command(rest, out, err, err_is_tty);
+    }
+    return run_sim_command(rest, out, err, err_is_tty);
+  }
+  if (args[0] == "track") return run_track_command(rest, out, err, err_is_tty);
+  if (args[0] == "monitor") return run_monitor_command(rest, out, err);
+  if (args[0] == "shape" || args[0] == "unlock" || args[0] == "clear-faults") {
+    return run_lock_command(args[0], rest, out, err);
+  }
   if (args[0] == "experiment") return run_experiment_command(rest, out, err);
   if (args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
     out << kUsage;

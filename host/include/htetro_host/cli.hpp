@@ -2,7 +2,12 @@
 //   htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]
 //              [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]
 //   htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]
-// Exit status: 0 completed, 1 not completed (timeout), 2 bad input.
+//   htetro sim --sil [sim and track options]   (spawns htetro-fw-sim, tracks through its pty)
+//   htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]
+//   htetro monitor --port DEV [--baud N] [--duration S]
+//   htetro shape --port DEV S | htetro unlock --port DEV | htetro clear-faults --port DEV
+// Exit status: 0 completed, 1 not completed (timeout), 2 bad input, 3 link
+// error (device missing/busy, handshake or version mismatch, link lost).
 #pragma once
 
 #include <ostream>
@@ -14,11 +19,18 @@ namespace htetro::host {
 constexpr int kExitOk = 0;
 constexpr int kExitTimeout = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitLinkError = 3;
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
 
 int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                     bool err_is_tty);
+int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
+int run_monitor_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// cmd: "shape", "unlock" or "clear-faults".
+int run_lock_command(const std::string& cmd, const std::vector<std::string>& args, std::ostream& out,
+                     std::ostream& err);
+int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
 int run_experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// "x,y;x,y;..." of the start and the waypoints, for the plot scripts.

@@ -1,0 +1,176 @@
+// htetro-fw-sim: the firmware application (fw::Firmware + fw::LinkServer)
+// compiled natively, its RoboClaw units, steering encoders, switches and
+// magnets simulated by the plant (htetro_sim/plant_devices.hpp), the host
+// link served on a pseudo-terminal whose path is the first line of stdout.
+// Runs in real time: 1 ms plant steps paced by the wall clock, a 50 Hz tick.
+//
+//   htetro-fw-sim [--shape S] [--ideal] [--seed N] [--start X,Y,THETA_DEG]
+//                 [--protocol N] [--cut-link-after SECONDS] [--duration SECONDS]
+// --cut-link-after: SECONDS after the first wheel motion the pty goes silent
+//   both ways (link loss); the simulator reports on stderr when the command
+//   watchdog tripped and when the wheels stood still, then keeps running.
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "app/firmware.hpp"
+#include "app/link_server.hpp"
+#include "drivers/amt20x.hpp"
+#include "fakes/fake_hal.hpp"
+#include "htetro_host/sim_config.hpp"
+#include "htetro_sim/plant_devices.hpp"
+#include "pty_stream.hpp"
+
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+/// Simulated time; delay_us (SPI byte gaps) does not move it.
+class SimClock final : public htetro::fw::hal::Clock {
+ public:
+  uint32_t micros() const override { return now_us; }
+  void delay_us(uint16_t) override {}
+  uint32_t now_us = 1000;
+};
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: htetro-fw-sim [--shape S] [--ideal] [--seed N] [--start X,Y,THETA_DEG] [--protocol N]\n"
+               "                     [--cut-link-after SECONDS] [--duration SECONDS]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace htetro;
+  Shape shape = Shape::O;
+  host::SimConfig sim = host::SimConfig::disturbed();
+  host::Pose2 start;
+  long protocol = -1;
+  double cut_after = -1.0, duration = -1.0;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    const char* v = k + 1 < argc ? argv[k + 1] : nullptr;
+    if (a == "--shape" && v && std::strlen(v) == 1 && shape_from_letter(v[0], &shape)) {
+      ++k;
+    } else if (a == "--ideal") {
+      const uint64_t seed = sim.seed;
+      sim = host::SimConfig::ideal();
+      sim.seed = seed;
+    } else if (a == "--seed" && v) {
+      sim.seed = std::strtoull(v, nullptr, 10);
+      ++k;
+    } else if (a == "--start" && v) {
+      double x, y, th;
+      if (std::sscanf(v, "%lf,%lf,%lf", &x, &y, &th) != 3) return usage();
+      start = {x, y, th * M_PI / 180.0};
+      ++k;
+    } else if (a == "--protocol" && v) {
+      protocol = std::strtol(v, nullptr, 10);
+      ++k;
+    } else if (a == "--cut-link-after" && v) {
+      cut_after = std::strtod(v, nullptr);
+      ++k;
+    } else if (a == "--duration" && v) {
+      duration = std::strtod(v, nullptr);
+      ++k;
+    } else {
+      return usage();
+    }
+  }
+
+  sim::PtyStream pty;
+  if (!pty.ok()) {
+    std::fprintf(stderr, "htetro-fw-sim: %s\n", pty.error().c_str());
+    return 1;
+  }
+  sim::PlantDevices devices(shape, RobotParams<double>(), sim, start);
+  SimClock clock;
+  fw::fake::Ticks ticks;
+  fw::fake::Storage storage;
+  fw::fake::System system;
+  fw::store_calibration(storage, fw::identity_calibration());
+  fw::Amt20x encoder(devices.spi_bus(), clock);
+  const fw::hal::Hal hal = {{&devices.roboclaw_stream(0), &devices.roboclaw_stream(1)},
+                            &pty,
+                            &devices.spi_bus(),
+                            &devices.magnet_bank(),
+                            &devices.switch_bank(),
+                            &clock,
+                            &ticks,
+                            &storage,
+                            &system};
+  fw::Firmware firmware(hal, encoder);
+  fw::LinkServer server(firmware, pty);
+  if (protocol >= 0) server.set_protocol_version(static_cast<uint16_t>(protocol));
+  firmware.begin();
+
+  std::printf("%s\n", pty.path().c_str());
+  std::fflush(stdout);
+  std::fprintf(stderr, "htetro-fw-sim: shape %c, serving the host link on %s\n", shape_letter(shape),
+               pty.path().c_str());
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  signal(SIGPIPE, SIG_IGN);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  long ms = 0;
+  uint64_t ticks_run = 0;
+  double first_motion = -1.0, cut_at = -1.0, last_rx = -1.0, tripped = -1.0, still = -1.0;
+  uint64_t rx_seen = 0;
+  while (!g_stop) {
+    ++ms;
+    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(ms));
+    clock.now_us += 1000;
+    devices.step(1e-3);
+    const double t = devices.time();
+    if (ms % 20 == 0) {
+      if (ticks.pending < 255) ++ticks.pending;
+      ++ticks_run;
+    }
+    pty.pump();
+    if (pty.bytes_in() != rx_seen) {
+      rx_seen = pty.bytes_in();
+      last_rx = t;
+    }
+    for (int k = 0; k < 2; ++k) {
+      firmware.poll();
+      server.poll();
+    }
+    if (first_motion < 0.0 && devices.max_wheel_command() > 0.0) first_motion = t;
+    if (cut_after >= 0.0 && first_motion >= 0.0 && cut_at < 0.0 && t >= first_motion + cut_after) {
+      cut_at = t;
+      pty.cut(true);
+      std::fprintf(stderr, "htetro-fw-sim: link cut at t = %.3f s (last byte from the host at %.3f s)\n", t, last_rx);
+    }
+    if (cut_at >= 0.0 && tripped < 0.0 && (firmware.faults() & fw::kFaultCommandTimeout)) {
+      tripped = t;
+      std::fprintf(stderr, "htetro-fw-sim: watchdog tripped %.0f ms after the last command byte\n",
+                   (tripped - last_rx) * 1e3);
+    }
+    if (tripped >= 0.0 && still < 0.0 && devices.max_wheel_command() == 0.0) {
+      still = t;
+      std::fprintf(stderr, "htetro-fw-sim: wheels commanded to zero %.0f ms after the last command byte\n",
+                   (still - last_rx) * 1e3);
+    }
+    if (duration > 0.0 && t >= duration) break;
+  }
+  const double n = ticks_run > 0 ? static_cast<double>(ticks_run) : 1.0;
+  std::fprintf(stderr,
+               "htetro-fw-sim: %llu ticks; host->fw %llu bytes (%.1f B/tick), fw->host %llu bytes (%.1f B/tick); "
+               "bad frames %u, bad CRC %u, rejected %u, tx dropped %u\n",
+               static_cast<unsigned long long>(ticks_run), static_cast<unsigned long long>(pty.bytes_in()),
+               static_cast<double>(pty.bytes_in()) / n, static_cast<unsigned long long>(pty.bytes_out()),
+               static_cast<double>(pty.bytes_out()) / n,
+               static_cast<unsigned>(server.counters().bad_frame + server.counters().overlong),
+               static_cast<unsigned>(server.counters().bad_crc), static_cast<unsigned>(server.rejected()),
+               static_cast<unsigned>(server.tx_dropped()));
+  return 0;
+}

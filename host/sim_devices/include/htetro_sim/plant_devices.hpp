@@ -1,0 +1,114 @@
+// The firmware's devices, coupled to the simulator's plant (host/plant.hpp):
+// two RoboClaw packet-serial lines whose speed commands drive the plant's
+// wheels and whose encoder counts come from the plant; four AMT20x steering
+// encoders on SPI reading the plant's module angles through the sim's
+// encoder model (sensors.hpp); limit switches closed for the locked shape;
+// the magnets as the firmware sets them.
+//
+// Byte-level API, for a native firmware (htetro-fw-sim, through the hal
+// adapters below) and for an instruction-set simulator (simavr) alike:
+//   - UART: roboclaw_rx(line, byte) = a byte the firmware sent on line 0/1;
+//     roboclaw_tx(line, &byte) = next byte the units answer (false: none);
+//   - SPI: spi_select(cs) / spi_deselect(), spi_exchange(mosi) -> miso;
+//   - GPIO: switches_closed() mask, set_magnets(mask);
+//   - time: step(dt) advances the plant [s]; the caller paces it.
+// Configuration (addresses, lines, counts per wheel revolution, motor
+// inversion, lock table) is the firmware's own defaults (fw::FirmwareConfig).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "app/config.hpp"
+#include "fakes/fake_roboclaw.hpp"
+#include "hal/digital_io.hpp"
+#include "hal/spi_bus.hpp"
+#include "htetro_host/plant.hpp"
+#include "htetro_host/sensors.hpp"
+#include "htetro_host/sim_config.hpp"
+
+namespace htetro::sim {
+
+class PlantDevices {
+ public:
+  PlantDevices(htetro::Shape shape, const htetro::RobotParams<double>& params, const host::SimConfig& config,
+               const host::Pose2& start);
+
+  // --- RoboClaw lines (0: Serial1, 1: Serial2) ---
+  void roboclaw_rx(int line, uint8_t byte);
+  bool roboclaw_tx(int line, uint8_t* byte);
+  /// The line as a firmware ByteStream (native builds).
+  fw::hal::ByteStream& roboclaw_stream(int line);
+
+  // --- SPI, AMT20x on chip selects 0..3 ---
+  void spi_select(uint8_t cs);
+  void spi_deselect();
+  uint8_t spi_exchange(uint8_t mosi);
+  /// The SPI bus as a firmware SpiBus (native builds).
+  fw::hal::SpiBus& spi_bus() { return spi_; }
+
+  // --- GPIO ---
+  uint8_t switches_closed() const;
+  void set_magnets(uint8_t mask) { magnets_ = mask; }
+  uint8_t magnets() const { return magnets_; }
+  fw::hal::SwitchBank& switch_bank() { return switches_; }
+  fw::hal::MagnetBank& magnet_bank() { return magnet_bank_; }
+
+  /// Advances the plant by dt [s]: wheel commands from the units' last
+  /// speeds (zero once a unit's serial timeout expired), encoder counts from
+  /// the wheel rates.
+  void step(double dt);
+  double time() const { return time_; }
+
+  const host::Plant& plant() const { return plant_; }
+  htetro::Shape shape() const { return shape_; }
+  /// Reshapes the robot (plant geometry, switches) at its current pose.
+  void reshape(htetro::Shape s);
+  /// Largest |commanded wheel rate| any unit holds now [rad/s].
+  double max_wheel_command() const;
+  uint32_t drive_commands() const;
+
+ private:
+  struct Spi final : fw::hal::SpiBus {
+    explicit Spi(PlantDevices& d) : dev(d) {}
+    void begin(uint8_t cs, fw::hal::SpiMode) override { dev.spi_select(cs); }
+    uint8_t transfer(uint8_t out) override { return dev.spi_exchange(out); }
+    void end(uint8_t) override { dev.spi_deselect(); }
+    PlantDevices& dev;
+  };
+  struct Switches final : fw::hal::SwitchBank {
+    explicit Switches(PlantDevices& d) : dev(d) {}
+    uint8_t read_closed_mask() override { return dev.switches_closed(); }
+    PlantDevices& dev;
+  };
+  struct Magnets final : fw::hal::MagnetBank {
+    explicit Magnets(PlantDevices& d) : dev(d) {}
+    void set_mask(uint8_t m) override { dev.set_magnets(m); }
+    PlantDevices& dev;
+  };
+  fw::fake::RoboClawLine::Unit& unit(int module);
+  double counts_per_wheel_rev() const { return fw_.motor.counts_per_wheel_rev(); }
+  uint16_t encoder_counts(int module);
+
+  htetro::Shape shape_;
+  host::SimConfig config_;
+  fw::FirmwareConfig fw_;
+  host::Plant plant_;
+  std::vector<host::SteeringEncoder> encoders_;
+  fw::fake::RoboClawLine lines_[2];
+  std::array<double, 8> wheel_angle_{};      ///< integrated wheel angle [rad], wheel 2i + side
+  std::array<uint32_t, 4> last_drive_count_{};
+  std::array<double, 4> last_drive_time_{};
+  Spi spi_{*this};
+  Switches switches_{*this};
+  Magnets magnet_bank_{*this};
+  int selected_ = -1;
+  std::deque<uint8_t> spi_reply_[4];
+  uint8_t magnets_ = 0;
+  double time_ = 0.0;
+};
+
+}  // namespace htetro::sim

@@ -1,0 +1,339 @@
+// `htetro track | monitor | shape | unlock | clear-faults` and `htetro sim --sil`:
+// the commands that talk to a firmware over a serial port (cli.hpp).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <sstream>
+
+#include "htetro_host/byte_transport.hpp"
+#include "htetro_host/cli.hpp"
+#include "htetro_host/course.hpp"
+#include "htetro_host/link_client.hpp"
+#include "htetro_host/log_writer.hpp"
+#include "htetro_host/runner.hpp"
+#include "htetro_host/serial_robot.hpp"
+
+namespace htetro::host {
+
+namespace {
+
+struct PortArgs {
+  std::string port;
+  unsigned baud = 115200;
+};
+
+/// Consumes --port/--baud; false with a message on a bad value.
+bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e) {
+  const std::string& a = args[*k];
+  *used = false;
+  if (a != "--port" && a != "--baud") return true;
+  *used = true;
+  if (*k + 1 >= args.size()) {
+    *e = a + " needs a value";
+    return false;
+  }
+  const std::string v = args[++*k];
+  if (a == "--port") {
+    p->port = v;
+    return true;
+  }
+  char* end = nullptr;
+  const unsigned long b = std::strtoul(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || b == 0 || b > 4000000) {
+    *e = "--baud needs a positive integer";
+    return false;
+  }
+  p->baud = static_cast<unsigned>(b);
+  return true;
+}
+
+std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err) {
+  if (p.port.empty()) {
+    err << "htetro " << cmd << ": --port DEV is required\n";
+    return nullptr;
+  }
+  std::string e;
+  std::unique_ptr<SerialPort> s = SerialPort::open(p.port, p.baud, &e);
+  if (!s) err << "htetro " << cmd << ": " << e << '\n';
+  return s;
+}
+
+/// Opens, handshakes; nullptr-equivalent via return code on failure.
+int connect_client(LinkClient& c, const char* cmd, std::ostream& err) {
+  std::string e;
+  LinkResult r = LinkResult::Timeout;
+  for (int i = 0; i < 3 && r == LinkResult::Timeout; ++i) r = c.handshake(&e);
+  if (r != LinkResult::Ok) {
+    err << "htetro " << cmd << ": " << e << '\n';
+    return kExitLinkError;
+  }
+  return kExitOk;
+}
+
+void print_telemetry(std::ostream& out, const link::Telemetry& t) {
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "t=%10.3f mode=%-11s shape=%c faults=%s beta=[%+.3f %+.3f %+.3f %+.3f] "
+                "wheels=[%+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f] sw=0x%02x mag=0x%02x "
+                "bad=%u crc=%u rej=%u seq=%u",
+                t.time_us * 1e-6, mode_name(t.mode), htetro::shape_letter(t.shape), fault_names(t.faults).c_str(),
+                t.steer[0], t.steer[1], t.steer[2], t.steer[3], t.wheel_rate[0], t.wheel_rate[1], t.wheel_rate[2],
+                t.wheel_rate[3], t.wheel_rate[4], t.wheel_rate[5], t.wheel_rate[6], t.wheel_rate[7], t.switches,
+                t.magnets, t.bad_frames, t.bad_crc, t.rejected, t.last_seq);
+  out << b << '\n' << std::flush;
+}
+
+}  // namespace
+
+int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
+  RunOptions o;
+  o.course = default_course();
+  PortArgs port;
+  std::string course_path, log_path, pose = "odom";
+  bool quiet = false;
+  for (size_t k = 0; k < args.size(); ++k) {
+    bool used = false;
+    std::string e;
+    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro track: " << e << '\n', kExitBadInput;
+    if (used) continue;
+    const std::string& a = args[k];
+    const bool has = k + 1 < args.size();
+    if (a == "--shape" && has && args[k + 1].size() == 1 && htetro::shape_from_letter(args[k + 1][0], &o.shape)) {
+      ++k;
+    } else if (a == "--shape") {
+      return err << "htetro track: --shape needs one of I L Z O T S J\n", kExitBadInput;
+    } else if (a == "--course" && has) {
+      course_path = args[++k];
+    } else if (a == "--log" && has) {
+      log_path = args[++k];
+    } else if (a == "--pose" && has) {
+      pose = args[++k];
+    } else if (a == "--timeout" && has) {
+      o.timeout = std::strtod(args[++k].c_str(), nullptr);
+      if (!(o.timeout > 0.0)) return err << "htetro track: --timeout needs a positive number\n", kExitBadInput;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a == "-h" || a == "--help") {
+      out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT]\n"
+             "                    [--log FILE] [--timeout S] [--quiet]\n";
+      return kExitOk;
+    } else {
+      return err << "htetro track: unknown option '" << a << "'\n", kExitBadInput;
+    }
+  }
+  SerialRobotConfig rc;
+  if (pose.rfind("udp:", 0) == 0) {
+    rc.udp_port = std::atoi(pose.c_str() + 4);
+    if (rc.udp_port <= 0 || rc.udp_port > 65535) {
+      return err << "htetro track: --pose udp:PORT needs a port 1..65535\n", kExitBadInput;
+    }
+  } else if (pose != "odom") {
+    return err << "htetro track: --pose needs odom or udp:PORT\n", kExitBadInput;
+  }
+  if (!course_path.empty()) {
+    const CourseResult c = load_course(course_path);
+    if (!c.ok) return err << "htetro track: " << c.error << '\n', kExitBadInput;
+    o.course = c.course;
+  }
+  LogWriter log;
+  if (!log_path.empty()) {
+    if (!log.open(log_path)) return err << "htetro track: " << log_path << ":0: cannot write the log\n", kExitBadInput;
+    o.log = &log;
+  }
+  std::unique_ptr<SerialPort> sp = open_port(port, "track", err);
+  if (!sp) return kExitLinkError;
+  LinkClient client(*sp);
+  SerialRobot robot(client, o.shape, o.params, o.start, rc);
+  std::string e;
+  if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro track: " << e << '\n', kExitLinkError;
+  const FirmwareInfo& fi = client.firmware();
+  if (!quiet) {
+    err << "connected to " << port.port << ": firmware " << int(fi.major) << '.' << int(fi.minor) << '.'
+        << int(fi.patch) << ", protocol " << fi.protocol_version << '\n';
+    o.progress = &err;
+    o.progress_tty = err_is_tty;
+  }
+  const RunSummary s = run_course(robot, nullptr, o);
+  client.stop();
+  log.close();
+  out << "serial run on " << port.port << " (" << (rc.udp_port ? pose : std::string("odometry")) << " poses)\n";
+  print_summary(out, s, o.shape);
+  const LinkStats& st = client.stats();
+  const double ticks = st.telemetry_frames ? static_cast<double>(st.telemetry_frames) : 1.0;
+  char b[200];
+  std::snprintf(b, sizeof b, "  link: host->fw %.1f B/tick, fw->host %.1f B/tick (%.1f telemetry), %llu NACKs\n",
+                static_cast<double>(st.bytes_tx) / ticks, static_cast<double>(st.bytes_rx) / ticks,
+                static_cast<double>(st.telemetry_bytes) / ticks, static_cast<unsigned long long>(st.nacks));
+  out << b;
+  if (s.link != LinkStatus::Ok) {
+    err << "htetro track: " << robot.error() << '\n';
+    return kExitLinkError;
+  }
+  return s.completed ? kExitOk : kExitTimeout;
+}
+
+int run_monitor_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  PortArgs port;
+  double duration = -1.0;
+  for (size_t k = 0; k < args.size(); ++k) {
+    bool used = false;
+    std::string e;
+    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro monitor: " << e << '\n', kExitBadInput;
+    if (used) continue;
+    if (args[k] == "--duration" && k + 1 < args.size()) {
+      duration = std::strtod(args[++k].c_str(), nullptr);
+    } else {
+      return err << "htetro monitor: unknown option '" << args[k] << "'\n", kExitBadInput;
+    }
+  }
+  std::unique_ptr<SerialPort> sp = open_port(port, "monitor", err);
+  if (!sp) return kExitLinkError;
+  LinkClient client(*sp);
+  const auto t0 = LinkClient::Clock::now();
+  bool lost_reported = false;
+  for (;;) {
+    if (duration > 0 && std::chrono::duration<double>(LinkClient::Clock::now() - t0).count() > duration) break;
+    if (client.poll(0.05) == LinkResult::Closed || client.telemetry_lost()) {
+      if (!lost_reported) err << "htetro monitor: no telemetry, reconnecting...\n";
+      lost_reported = true;
+      std::string e;
+      if (client.since_telemetry() > 1.0 && !sp->reopen(&e)) ::usleep(200000);
+    }
+    for (const link::Telemetry& t : client.take_telemetry()) {
+      lost_reported = false;
+      print_telemetry(out, t);
+    }
+  }
+  return kExitOk;
+}
+
+int run_lock_command(const std::string& cmd, const std::vector<std::string>& args, std::ostream& out,
+                     std::ostream& err) {
+  PortArgs port;
+  htetro::Shape shape = htetro::Shape::O;
+  bool have_shape = false;
+  for (size_t k = 0; k < args.size(); ++k) {
+    bool used = false;
+    std::string e;
+    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro " << cmd << ": " << e << '\n', kExitBadInput;
+    if (used) continue;
+    if (cmd == "shape" && args[k].size() == 1 && htetro::shape_from_letter(args[k][0], &shape)) {
+      have_shape = true;
+    } else {
+      return err << "htetro " << cmd << ": unknown argument '" << args[k] << "'\n", kExitBadInput;
+    }
+  }
+  if (cmd == "shape" && !have_shape) return err << "htetro shape: needs one of I L Z O T S J\n", kExitBadInput;
+  std::unique_ptr<SerialPort> sp = open_port(port, cmd.c_str(), err);
+  if (!sp) return kExitLinkError;
+  LinkClient client(*sp);
+  if (const int rc = connect_client(client, cmd.c_str(), err)) return rc;
+  LinkResult r = LinkResult::Ok;
+  if (cmd == "unlock") {
+    r = client.release_lock();
+  } else if (cmd == "clear-faults") {
+    r = client.clear_faults();
+  } else {
+    r = client.stop();
+    if (r == LinkResult::Ok) r = client.set_shape(shape);
+    if (r == LinkResult::Ok) r = client.confirm_shape(shape);
+  }
+  if (r != LinkResult::Ok) {
+    err << "htetro " << cmd << ": " << (r == LinkResult::Nacked ? client.nack_text() : "no answer") << '\n';
+    return kExitLinkError;
+  }
+  // Report the state a little later (the lock needs its switches and a tick).
+  const auto until = LinkClient::Clock::now() + std::chrono::milliseconds(cmd == "shape" ? 3000 : 200);
+  std::optional<link::Telemetry> last;
+  while (LinkClient::Clock::now() < until) {
+    client.poll(0.02);
+    for (const link::Telemetry& t : client.take_telemetry()) last = t;
+    if (cmd == "shape" && last && (last->flags & link::flag::kLocked) && last->shape == shape) break;
+  }
+  if (!last) return err << "htetro " << cmd << ": no telemetry\n", kExitLinkError;
+  out << "mode " << mode_name(last->mode) << ", shape " << htetro::shape_letter(last->shape) << ", "
+      << ((last->flags & link::flag::kLocked) ? "locked" : "unlocked") << ", faults " << fault_names(last->faults)
+      << '\n';
+  if (cmd == "shape" && !((last->flags & link::flag::kLocked) && last->shape == shape)) {
+    err << "htetro shape: the robot did not lock in shape " << htetro::shape_letter(shape) << '\n';
+    return kExitLinkError;
+  }
+  return kExitOk;
+}
+
+std::string fw_sim_path() {
+  if (const char* e = std::getenv("HTETRO_FW_SIM")) return e;
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n > 0) {
+    buf[n] = '\0';
+    std::string p(buf);
+    return p.substr(0, p.find_last_of('/') + 1) + "htetro-fw-sim";
+  }
+  return "htetro-fw-sim";
+}
+
+int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
+  // sim options the firmware simulator understands; the rest go to track.
+  std::vector<std::string> sim_args, track_args;
+  for (size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a == "--sil") continue;
+    if (a == "--ideal") {
+      sim_args.push_back(a);
+    } else if ((a == "--seed") && k + 1 < args.size()) {
+      sim_args.push_back(a);
+      sim_args.push_back(args[++k]);
+    } else if (a == "--shape" && k + 1 < args.size()) {
+      sim_args.push_back(a);
+      sim_args.push_back(args[k + 1]);
+      track_args.push_back(a);
+      track_args.push_back(args[++k]);
+    } else if (a == "--plot") {
+      return err << "htetro sim --sil: --plot is not supported (use --log and tools/plot_run.py)\n", kExitBadInput;
+    } else {
+      track_args.push_back(a);
+    }
+  }
+  int pipefd[2];
+  if (::pipe(pipefd) != 0) return err << "htetro sim --sil: pipe failed\n", kExitLinkError;
+  const std::string exe = fw_sim_path();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(pipefd[1], STDOUT_FILENO);
+    ::close(pipefd[0]);
+    ::close(pipefd[1]);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(exe.c_str()));
+    for (std::string& s : sim_args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    std::fprintf(stderr, "htetro sim --sil: cannot run %s: %s\n", exe.c_str(), std::strerror(errno));
+    ::_exit(127);
+  }
+  ::close(pipefd[1]);
+  std::string line;
+  char c;
+  while (::read(pipefd[0], &c, 1) == 1 && c != '\n') line += c;
+  int rc;
+  if (line.empty()) {
+    err << "htetro sim --sil: " << exe << " did not print its device path\n";
+    rc = kExitLinkError;
+  } else {
+    track_args.push_back("--port");
+    track_args.push_back(line);
+    rc = run_track_command(track_args, out, err, err_is_tty);
+  }
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(pipefd[0]);
+  return rc;
+}
+
+}  // namespace htetro::host
