@@ -1,0 +1,11 @@
+# Software in the loop through a pseudo-terminal: htetro-fw-sim against the
+# link client and `htetro track`. Each test starts its own fw-sim (openpty
+# gives each a unique device), so they run in parallel.
+htetro_test(test_sil_link SOURCES test_sil_link.cpp LIBS htetro::host)
+target_compile_features(test_sil_link PRIVATE cxx_std_17)
+target_compile_definitions(test_sil_link PRIVATE HTETRO_FW_SIM_EXE="$<TARGET_FILE:htetro-fw-sim>")
+add_dependencies(test_sil_link htetro-fw-sim)
+
+# The paper's course end to end through the pty, in real time (~40 s).
+add_test(NAME sil_course_through_pty COMMAND htetro sim --sil --quiet --timeout 120)
+set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "completed in")

@@ -1,0 +1,203 @@
+// htetro-fw-sim on a pty against the link client: bad input (garbage,
+// truncated frames, bit flips, replays, floods), link loss mid-course, and a
+// firmware speaking another protocol version.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "htetro/link/link.hpp"
+#include "htetro_host/byte_transport.hpp"
+#include "htetro_host/cli.hpp"
+#include "htetro_host/link_client.hpp"
+
+namespace {
+
+namespace hl = htetro::link;
+using namespace htetro::host;
+
+/// A running htetro-fw-sim: its pty path, its stderr in a temp file.
+class FwSim {
+ public:
+  explicit FwSim(std::vector<std::string> args) {
+    char tmpl[] = "/tmp/htetro_fwsim_XXXXXX";
+    const int fd = ::mkstemp(tmpl);
+    err_path_ = tmpl;
+    int p[2];
+    if (::pipe(p) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(p[1], STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      std::vector<char*> argv{const_cast<char*>(HTETRO_FW_SIM_EXE)};
+      for (std::string& s : args) argv.push_back(s.data());
+      argv.push_back(nullptr);
+      ::execv(HTETRO_FW_SIM_EXE, argv.data());
+      ::_exit(127);
+    }
+    ::close(fd);
+    ::close(p[1]);
+    char c;
+    while (::read(p[0], &c, 1) == 1 && c != '\n') path_ += c;
+    out_fd_ = p[0];
+  }
+  ~FwSim() {
+    stop();
+    std::remove(err_path_.c_str());
+  }
+  void stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      int st;
+      ::waitpid(pid_, &st, 0);
+      pid_ = -1;
+      ::close(out_fd_);
+    }
+  }
+  bool alive() const { return pid_ > 0 && ::kill(pid_, 0) == 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+  const std::string& path() const { return path_; }
+  std::string stderr_text() const {
+    std::ifstream f(err_path_);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  std::string path_, err_path_;
+};
+
+/// Newest telemetry after reading for `seconds`.
+std::optional<hl::Telemetry> settle(LinkClient& c, double seconds) {
+  std::optional<hl::Telemetry> last;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    c.poll(0.01);
+    for (const hl::Telemetry& t : c.take_telemetry()) last = t;
+  }
+  return last;
+}
+
+double max_wheel(const hl::Telemetry& t) {
+  double m = 0.0;
+  for (float w : t.wheel_rate) m = std::max(m, static_cast<double>(std::fabs(w)));
+  return m;
+}
+
+std::vector<uint8_t> frame_of(const hl::TwistCmd& m) {
+  uint8_t w[hl::kMaxWireFrame];
+  const size_t n = hl::encode_message_frame(m, w, sizeof w);
+  return std::vector<uint8_t>(w, w + n);
+}
+
+TEST(SilLink, BadInputIsRejectedAndNeverMovesTheRobot) {
+  FwSim sim({"--shape", "O", "--ideal"});
+  ASSERT_FALSE(sim.path().empty());
+  std::string e;
+  std::unique_ptr<SerialPort> port = SerialPort::open(sim.path(), 115200, &e);
+  ASSERT_TRUE(port) << e;
+  LinkClient c(*port);
+  ASSERT_EQ(c.handshake(&e), LinkResult::Ok) << e;
+  ASSERT_EQ(c.set_shape(htetro::Shape::O), LinkResult::Ok);
+  ASSERT_EQ(c.confirm_shape(htetro::Shape::O), LinkResult::Ok);
+  std::optional<hl::Telemetry> t0 = settle(c, 0.3);
+  ASSERT_TRUE(t0);
+  ASSERT_EQ(t0->mode, hl::RunMode::Idle);  // locked and ready: a good twist would move it
+
+  // A twist that would move, corrupted in every way the issue lists.
+  const std::vector<uint8_t> good = frame_of(hl::TwistCmd{5000, 0.3f, 0.0f, 0.2f});
+  std::vector<uint8_t> bytes;
+  for (int i = 0; i < 500; ++i) bytes.push_back(static_cast<uint8_t>((i * 7919) & 0xFF));  // garbage
+  bytes.push_back(0);
+  bytes.insert(bytes.end(), good.begin(), good.begin() + 6);  // truncated
+  bytes.push_back(0);
+  for (size_t bit = 0; bit < 8 * (good.size() - 1); bit += 5) {  // bit flips
+    std::vector<uint8_t> f = good;
+    f[bit / 8] = static_cast<uint8_t>(f[bit / 8] ^ (1u << (bit % 8)));
+    bytes.insert(bytes.end(), f.begin(), f.end());
+  }
+  ASSERT_TRUE(port->write(bytes.data(), bytes.size()));
+  std::optional<hl::Telemetry> t1 = settle(c, 0.5);
+  ASSERT_TRUE(t1);
+  EXPECT_EQ(t1->mode, hl::RunMode::Idle);
+  EXPECT_EQ(max_wheel(*t1), 0.0);
+  EXPECT_GT(static_cast<uint16_t>(t1->bad_crc + t1->bad_frames - t0->bad_crc - t0->bad_frames), 20);
+
+  // Replays of an old seq (stale) and a flood of them: NACKed, not executed.
+  const uint16_t rejected0 = t1->rejected;
+  const std::vector<uint8_t> stale = frame_of(hl::TwistCmd{1, 0.3f, 0.0f, 0.2f});
+  std::vector<uint8_t> flood;
+  for (int i = 0; i < 200; ++i) flood.insert(flood.end(), stale.begin(), stale.end());
+  ASSERT_TRUE(port->write(flood.data(), flood.size()));
+  std::optional<hl::Telemetry> t2 = settle(c, 1.0);
+  ASSERT_TRUE(t2);
+  EXPECT_EQ(max_wheel(*t2), 0.0);
+  EXPECT_EQ(t2->mode, hl::RunMode::Idle);
+  EXPECT_GE(static_cast<uint16_t>(t2->rejected - rejected0), 100);  // each counted (replies may be shed)
+  EXPECT_TRUE(sim.alive());
+
+  // Still serving: a fresh command is accepted, a replay of it is a Duplicate.
+  ASSERT_EQ(c.stop(), LinkResult::Ok);
+  ASSERT_EQ(c.send_twist(0.0f, 0.0f, 0.0f), LinkResult::Ok);
+  EXPECT_EQ(c.stop(), LinkResult::Ok);
+}
+
+TEST(SilLink, WrongProtocolVersionIsRefusedWithAClearMessage) {
+  FwSim sim({"--protocol", "1", "--ideal"});
+  ASSERT_FALSE(sim.path().empty());
+  std::ostringstream out, err;
+  const int rc = run_cli({"track", "--port", sim.path(), "--quiet"}, out, err, false);
+  EXPECT_EQ(rc, kExitLinkError);
+  EXPECT_NE(err.str().find("protocol version mismatch: the firmware speaks version 1"), std::string::npos) << err.str();
+}
+
+TEST(SilLink, MissingDeviceIsAOneLineError) {
+  std::ostringstream out, err;
+  EXPECT_EQ(run_cli({"track", "--port", "/dev/htetro-no-such-port", "--quiet"}, out, err, false), kExitLinkError);
+  EXPECT_EQ(err.str(), "htetro track: cannot open /dev/htetro-no-such-port: No such file or directory\n");
+}
+
+TEST(SilLink, BusyDeviceIsReported) {
+  FwSim sim({"--ideal"});
+  std::string e;
+  std::unique_ptr<SerialPort> first = SerialPort::open(sim.path(), 115200, &e);
+  ASSERT_TRUE(first) << e;
+  std::unique_ptr<SerialPort> second = SerialPort::open(sim.path(), 115200, &e);
+  EXPECT_FALSE(second);
+  EXPECT_NE(e.find("is busy"), std::string::npos) << e;
+}
+
+TEST(SilLink, LinkLossMidCourseStopsTheRobotAndTheHostExitsNonZero) {
+  FwSim sim({"--ideal", "--cut-link-after", "2"});
+  ASSERT_FALSE(sim.path().empty());
+  std::ostringstream out, err;
+  const int rc = run_cli({"track", "--port", sim.path(), "--quiet"}, out, err, false);
+  EXPECT_EQ(rc, kExitLinkError);
+  EXPECT_NE(err.str().find("link lost"), std::string::npos) << err.str();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const std::string s = sim.stderr_text();
+  int tripped = -1, still = -1;
+  const size_t a = s.find("watchdog tripped ");
+  ASSERT_NE(a, std::string::npos) << s;
+  std::sscanf(s.c_str() + a, "watchdog tripped %d ms", &tripped);
+  const size_t b = s.find("wheels commanded to zero ");
+  ASSERT_NE(b, std::string::npos) << s;
+  std::sscanf(s.c_str() + b, "wheels commanded to zero %d ms", &still);
+  // Watchdog 250 ms, checked once per 20 ms tick; then the 30 rad/s^2 ramp.
+  EXPECT_LE(tripped, 250 + 25);
+  EXPECT_GE(tripped, 230);
+  EXPECT_LE(still, 250 + 25 + 600);
+}
+
+}  // namespace
