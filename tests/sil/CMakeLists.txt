@@ -8,4 +8,5 @@ add_dependencies(test_sil_link htetro-fw-sim)
 
 # The paper's course end to end through the pty, in real time (~40 s).
 add_test(NAME sil_course_through_pty COMMAND htetro sim --sil --quiet --timeout 120)
-set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 PASS_REGULAR_EXPRESSION "completed in")
+# Real time: run alone so a loaded machine does not starve the 250 ms link timeouts.
+set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "completed in")
