@@ -8,11 +8,15 @@ using roboclaw::TxStatus;
 
 bool MotorBus::submit(uint8_t module, const Request& r, Kind kind) {
   const uint8_t line = cfg_.line[module] ? 1 : 0;
-  if (offline_ & (1u << module)) return true;  // skipped until reset_offline()
-  return lines_[line]->submit(r, this, static_cast<uint8_t>((kind << 2) | (module & 3)));
+  const bool offline = (offline_ & (1u << module)) != 0;
+  // An offline unit still gets its writes (zero speeds, failsafe), one try
+  // each; its reads are skipped until reset_offline().
+  if (offline && r.kind != roboclaw::ReplyKind::Ack) return true;
+  return lines_[line]->submit(r, this, static_cast<uint8_t>((kind << 2) | (module & 3)), offline ? 1 : 0);
 }
 
 bool MotorBus::send_speeds(uint8_t module, int32_t m1, int32_t m2) {
+  if (offline_ & (1u << module)) m1 = m2 = 0;  // an offline unit is only ever told to stop
   return submit(module, roboclaw::drive_speeds(cfg_.address[module], m1, m2), kSpeeds);
 }
 bool MotorBus::send_serial_timeout(uint8_t module) {

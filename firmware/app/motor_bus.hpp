@@ -35,7 +35,9 @@ class MotorBus : public roboclaw::ReplySink {
   /// Modules with a failed transaction since the last call (bit i).
   uint8_t take_failed_modules();
   /// Modules taken off the bus after a failed transaction (bit i): their
-  /// requests are skipped so a dead unit does not starve its line-mates.
+  /// reads are skipped and their writes (speeds forced to zero, cmd 14) get
+  /// a single try, so a dead unit costs one timeout (~11 ms) per tick and
+  /// does not starve its line-mates, yet is still told to stop.
   uint8_t offline_modules() const { return offline_; }
   /// Puts every module back on the bus (clear_faults).
   void reset_offline() { offline_ = 0; }

@@ -4,12 +4,13 @@ namespace htetro {
 namespace fw {
 namespace roboclaw {
 
-bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag) {
+bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t max_tries) {
   if (count_ >= kQueueDepth) return false;
   Slot& s = queue_[(head_ + count_) % kQueueDepth];
   s.req = req;
   s.sink = sink;
   s.tag = tag;
+  s.max_tries = max_tries;
   ++count_;
   return true;
 }
@@ -42,7 +43,8 @@ void Engine::begin_attempt() {
 
 void Engine::fail_attempt(TxStatus st) {
   last_error_ = st;
-  if (try_ < cfg_.max_tries) {
+  const uint8_t tries = queue_[head_].max_tries ? queue_[head_].max_tries : cfg_.max_tries;
+  if (try_ < tries) {
     ++try_;
     ++retries_;
     begin_attempt();

@@ -54,7 +54,8 @@ class Engine {
   const EngineConfig& config() const { return cfg_; }
 
   /// Queues a request; false (and nothing queued) when the queue is full.
-  bool submit(const Request& req, ReplySink* sink, uint8_t tag);
+  /// max_tries != 0 overrides EngineConfig::max_tries for this request.
+  bool submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t max_tries = 0);
   /// Drops the queued (not in-flight) requests to address, without
   /// notifying their sinks; returns how many. Keeps a dead unit from
   /// starving the other units on its line.
@@ -76,6 +77,7 @@ class Engine {
     Request req;
     ReplySink* sink;
     uint8_t tag;
+    uint8_t max_tries;  ///< 0: EngineConfig::max_tries
   };
 
   void begin_attempt();

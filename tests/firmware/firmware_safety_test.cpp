@@ -110,7 +110,9 @@ TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
   }
   EXPECT_TRUE(fw.faults() & kFaultMotorBus);
   EXPECT_TRUE(all_zero(fw.output()));
-  for (uint8_t m : {0, 2, 3}) {
+  // Every unit, the silent one included (it still receives, it only does
+  // not answer), has been told zero speeds.
+  for (uint8_t m = 0; m < 4; ++m) {
     EXPECT_EQ(unit(m).speed_m1, 0) << int(m);
     EXPECT_EQ(unit(m).speed_m2, 0) << int(m);
   }
@@ -118,6 +120,28 @@ TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
   fw.telemetry(&t);
   EXPECT_TRUE(t.bus_fault_modules & 0x02);
   EXPECT_GE(t.bus_retries, 2);
+}
+
+TEST_F(FirmwareTest, OfflineUnitGetsOneZeroSpeedPacketPerTickAndNoReads) {
+  start_moving();
+  unit(1).failure = fake::RoboClawLine::Failure::Silent;
+  ticks_n(4);
+  ASSERT_TRUE(fw.faults() & kFaultMotorBus);
+  const uint32_t drives = unit(1).drive_commands;
+  const size_t tx = line0.tx.size();
+  Telemetry t0;
+  fw.telemetry(&t0);
+  ticks_n(5);
+  EXPECT_EQ(unit(1).drive_commands - drives, 5u);  // one try a tick, not three
+  EXPECT_EQ(unit(1).speed_m1, 0);
+  EXPECT_EQ(unit(1).speed_m2, 0);
+  Telemetry t1;
+  fw.telemetry(&t1);
+  EXPECT_EQ(t1.bus_retries, t0.bus_retries);  // no retries to the offline unit
+  // Line 0 per tick: unit 0's cmd 37 (12 B) + cmd 78 (2 B), unit 1's cmd 37
+  // (12 B) only, plus at most one 2-byte housekeeping read.
+  EXPECT_LE(line0.tx.size() - tx, 5u * 26u + 5u * 2u);
+  EXPECT_GE(line0.tx.size() - tx, 5u * 26u);
 }
 
 TEST_F(FirmwareTest, BadCrcAndGarbageRepliesAreBusFaults) {
@@ -131,7 +155,10 @@ TEST_F(FirmwareTest, BadCrcAndGarbageRepliesAreBusFaults) {
     }
     EXPECT_TRUE(fw.faults() & kFaultMotorBus) << int(f);
     EXPECT_TRUE(all_zero(fw.output()));
-    EXPECT_EQ(unit(0).speed_m1, 0);
+    for (uint8_t m = 0; m < 4; ++m) {  // the failing unit 3 included
+      EXPECT_EQ(unit(m).speed_m1, 0) << int(f) << " unit " << int(m);
+      EXPECT_EQ(unit(m).speed_m2, 0) << int(f) << " unit " << int(m);
+    }
     unit(3).failure = fake::RoboClawLine::Failure::None;
     ticks_n(3);
     fw.clear_faults();
