@@ -80,12 +80,19 @@ CmdResult Firmware::direct_drive(uint8_t module, float left, float right) {
 }
 
 CmdResult Firmware::clear_faults() {
+  // Not a motion command: it does not feed the command watchdog, and it ends
+  // any motion in progress (e.g. the watchdog ramp) so the stale twist or
+  // direct-drive rates are never resumed; run_tick() keeps ramping down.
+  if (!at_rest()) {
+    mode_ = DriveMode::Idle;
+    twist_ = {0.0f, 0.0f, 0.0f};
+    direct_ = zero_wheels();
+  }
   faults_ = 0;
   encoder_fault_modules_ = 0;
   bus_fault_modules_ = 0;
   bus_.reset_offline();
   if (!cal_ok_) latch(kFaultCalibration);
-  note_command();
   return CmdResult::Ok;
 }
 

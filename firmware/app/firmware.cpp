@@ -139,7 +139,8 @@ void Firmware::run_tick(uint8_t ticks) {
   // 4. the core, or direct drive.
   WheelSet target = zero_wheels();
   const bool hard = (faults_ & kHardStopFaults) != 0;
-  const bool ramp = (faults_ & kFaultCommandTimeout) != 0;
+  // Idle with wheels still turning (clear_faults() mid-ramp): keep the ramp.
+  const bool ramp = (faults_ & kFaultCommandTimeout) != 0 || mode_ == DriveMode::Idle;
   if (mode_ == DriveMode::ClosedLoop && !hard) {
     const BodyTwist<float> cmd = ramp ? BodyTwist<float>{0.0f, 0.0f, 0.0f} : twist_;
     probe(kCoreBegin);

@@ -65,6 +65,43 @@ TEST_F(FirmwareTest, CommandWatchdogRampsToZeroAndLatches) {
   EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::Ok);
 }
 
+TEST_F(FirmwareTest, ClearFaultsDuringTheWatchdogRampDoesNotRestartTheStaleTwist) {
+  start_moving();
+  ticks_n(13);  // past 250 ms without a command: the ramp has begun
+  ASSERT_TRUE(fw.faults() & kFaultCommandTimeout);
+  float prev = fw.output().left[0];
+  ASSERT_GT(prev, 0.0f);
+  const float ramp_step = fw.config().safety.watchdog_ramp * 0.02f;
+  // A host that only ever clears faults must not keep the robot driving.
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_EQ(fw.clear_faults(), CmdResult::Ok);
+    EXPECT_EQ(fw.mode(), DriveMode::Idle);
+    tick();
+    const float now = fw.output().left[0];
+    EXPECT_LE(now, prev) << "tick " << i;                     // never back up
+    EXPECT_GE(now, prev - ramp_step - 1e-4f) << "tick " << i;  // still the gentle ramp
+    prev = now;
+  }
+  EXPECT_TRUE(all_zero(fw.output()));
+  EXPECT_TRUE(all_units_stopped());
+  EXPECT_EQ(fw.mode(), DriveMode::Idle);
+  // A real motion command still works afterwards.
+  fw.clear_faults();
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::Ok);
+}
+
+TEST_F(FirmwareTest, ClearFaultsDoesNotFeedTheCommandWatchdog) {
+  start_moving();
+  for (int i = 0; i < 13; ++i) {  // 260 ms of clear_faults only, no motion command
+    fw.clear_faults();
+    tick();
+  }
+  EXPECT_EQ(fw.mode(), DriveMode::Idle);  // the first clear already ended the motion
+  ticks_n(60);
+  EXPECT_TRUE(all_zero(fw.output()));
+  EXPECT_TRUE(all_units_stopped());
+}
+
 TEST_F(FirmwareTest, CommandsKeepTheWatchdogFed) {
   start_moving();
   for (int i = 0; i < 30; ++i) {
