@@ -92,6 +92,7 @@ CmdResult Firmware::clear_faults() {
   encoder_fault_modules_ = 0;
   bus_fault_modules_ = 0;
   bus_.reset_offline();
+  failsafe_pending_ = 0x0F;  // units powered or reset since boot: cmd 14 again, next tick
   if (!cal_ok_) latch(kFaultCalibration);
   return CmdResult::Ok;
 }

@@ -85,6 +85,13 @@ void Firmware::send_outputs() {
       latch(kFaultMotorBus);
     }
   }
+  if (tick_count_ % kFailsafeEveryTicks == 0) {
+    failsafe_pending_ |= static_cast<uint8_t>(1u << ((tick_count_ / kFailsafeEveryTicks) % 4));
+  }
+  for (uint8_t i = 0; i < 4; ++i) {
+    const uint8_t bit = static_cast<uint8_t>(1u << i);
+    if ((failsafe_pending_ & bit) && bus_.send_serial_timeout(i)) failsafe_pending_ &= static_cast<uint8_t>(~bit);
+  }
   for (uint8_t i = 0; i < 4; ++i) bus_.request_encoders(i);
   const uint8_t every = cfg_.bus.housekeeping_every ? cfg_.bus.housekeeping_every : 1;
   if (tick_count_ % every == 0) {

@@ -18,7 +18,10 @@
 //   5. passes the wheel rates through the supervisor's limits (hard stop,
 //      watchdog ramp, rate and slew limits);
 //   6. queues cmd 37 (rad/s -> QPPS) and cmd 78 for every module, plus one
-//      housekeeping read (cmd 90 / 24) every few ticks.
+//      housekeeping read (cmd 90 / 24) every few ticks, and the RoboClaw
+//      serial-timeout failsafe (cmd 14): to every unit after clear_faults(),
+//      and to one unit every kFailsafeEveryTicks in rotation, so a unit that
+//      browned out or was powered after boot gets it back.
 // GPIOR0 probe markers bracket the tick and the core call (hal/probe.hpp).
 #pragma once
 
@@ -42,6 +45,9 @@ namespace fw {
 
 class Firmware : public CommandInterface {
  public:
+  /// One unit's cmd 14 is resent every this many ticks (each unit every 4x).
+  static constexpr uint8_t kFailsafeEveryTicks = 10;
+
   Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder);
 
   /// Boot: reset cause, calibration, magnets, RoboClaw failsafe and zero
@@ -106,6 +112,7 @@ class Firmware : public CommandInterface {
   uint16_t faults_ = 0;
   uint8_t encoder_fault_modules_ = 0;
   uint8_t bus_fault_modules_ = 0;
+  uint8_t failsafe_pending_ = 0;  ///< modules due a cmd 14 (clear_faults, rotation)
 
   float beta_[4] = {0, 0, 0, 0};
   float beta_d_[4] = {0, 0, 0, 0};

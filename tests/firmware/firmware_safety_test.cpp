@@ -21,6 +21,34 @@ TEST_F(FirmwareTest, BootSetsTheRoboClawFailsafeStopsMotorsAndArmsTheWatchdog) {
   EXPECT_EQ(fw.faults(), 0);
 }
 
+TEST_F(FirmwareTest, ClearFaultsResendsTheRoboClawFailsafe) {
+  // Motors unpowered at boot: no unit answers, all go offline.
+  for (uint8_t m = 0; m < 4; ++m) unit(m).failure = fake::RoboClawLine::Failure::Silent;
+  fw.begin();
+  ticks_n(3);
+  ASSERT_TRUE(fw.faults() & kFaultMotorBus);
+  // The operator powers the motors: the units come up without the failsafe.
+  for (uint8_t m = 0; m < 4; ++m) {
+    unit(m).failure = fake::RoboClawLine::Failure::None;
+    unit(m).serial_timeout = -1;
+  }
+  tick();  // the requests in flight to the silent units finish (and fail)
+  for (uint8_t m = 0; m < 4; ++m) ASSERT_EQ(unit(m).serial_timeout, -1) << int(m);
+  fw.clear_faults();
+  ticks_n(2);  // queued by the next tick, on the wire right after it
+  for (uint8_t m = 0; m < 4; ++m) EXPECT_EQ(unit(m).serial_timeout, 3) << int(m);
+  EXPECT_EQ(fw.faults(), 0);
+}
+
+TEST_F(FirmwareTest, FailsafeIsResentInTheHousekeepingRotation) {
+  fw.begin();
+  tick();
+  for (uint8_t m = 0; m < 4; ++m) unit(m).serial_timeout = -1;  // e.g. a brown-out of the units
+  ticks_n(50);  // 1 s
+  for (uint8_t m = 0; m < 4; ++m) EXPECT_EQ(unit(m).serial_timeout, 3) << int(m);
+  EXPECT_EQ(fw.faults(), 0);
+}
+
 TEST_F(FirmwareTest, HardwareWatchdogIsKickedOncePerMainLoopPass) {
   fw.begin();
   const uint32_t before = sys.kicks;
@@ -176,8 +204,8 @@ TEST_F(FirmwareTest, OfflineUnitGetsOneZeroSpeedPacketPerTickAndNoReads) {
   fw.telemetry(&t1);
   EXPECT_EQ(t1.bus_retries, t0.bus_retries);  // no retries to the offline unit
   // Line 0 per tick: unit 0's cmd 37 (12 B) + cmd 78 (2 B), unit 1's cmd 37
-  // (12 B) only, plus at most one 2-byte housekeeping read.
-  EXPECT_LE(line0.tx.size() - tx, 5u * 26u + 5u * 2u);
+  // (12 B) only, plus 2-byte housekeeping reads and the failsafe rotation.
+  EXPECT_LE(line0.tx.size() - tx, 5u * 26u + 5u * 2u + 5u);  // + at most one cmd 14 (5 B)
   EXPECT_GE(line0.tx.size() - tx, 5u * 26u);
 }
 
