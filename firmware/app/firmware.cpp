@@ -128,7 +128,8 @@ void Firmware::run_tick(uint8_t ticks) {
 
   // 2. shape lock.
   const LockEvent ev = lock_.update(debouncer_.stable(), t0, cfg_.lock,
-                                    static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u);
+                                    static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u,
+                                    debouncer_.take_opened());
   if (ev == LockEvent::Lost) latch(kFaultMorphology);
   if (ev == LockEvent::Timeout) latch(kFaultLockTimeout);
   hal_.magnets->set_mask(lock_.magnets());

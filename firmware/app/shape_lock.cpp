@@ -20,7 +20,8 @@ void ShapeLock::confirm(Shape s, uint32_t now_us) {
   since_us_ = now_us;
 }
 
-LockEvent ShapeLock::update(uint8_t switches_closed, uint32_t now_us, const LockTable& table, uint32_t timeout_us) {
+LockEvent ShapeLock::update(uint8_t switches_closed, uint32_t now_us, const LockTable& table, uint32_t timeout_us,
+                            uint8_t opened_since) {
   const LockEntry& e = table.shape[static_cast<uint8_t>(shape_)];
   const bool closed = (switches_closed & e.switches) == e.switches;
   switch (state_) {
@@ -37,7 +38,7 @@ LockEvent ShapeLock::update(uint8_t switches_closed, uint32_t now_us, const Lock
       }
       return LockEvent::None;
     case LockState::Locked:
-      if (!closed) {
+      if (!closed || (opened_since & e.switches) != 0) {
         state_ = LockState::Lost;
         return LockEvent::Lost;
       }

@@ -2,7 +2,7 @@
 //
 //   Unlocked --confirm(s)--> Confirming(s) --all switches of s closed--> Locked(s)
 //   Confirming --timeout--> Unlocked (event Timeout, magnets off)
-//   Locked --a required switch opens--> Lost (event Lost; magnets stay on)
+//   Locked --a required switch opens (even briefly)--> Lost (event Lost; magnets stay on)
 //   any --release()--> Unlocked (magnets off)
 //   any --confirm(s')--> Confirming(s')
 // Magnets: off while Unlocked/Confirming (the hinge must be free to settle),
@@ -26,7 +26,11 @@ class ShapeLock {
   void release();
   void confirm(Shape s, uint32_t now_us);
   /// Advances with the debounced switch mask; call once per tick.
-  LockEvent update(uint8_t switches_closed, uint32_t now_us, const LockTable& table, uint32_t timeout_us);
+  /// opened_since: switches that opened (debounced) since the last call,
+  /// even if closed again (Debouncer::take_opened); while Locked, any
+  /// required one among them means Lost.
+  LockEvent update(uint8_t switches_closed, uint32_t now_us, const LockTable& table, uint32_t timeout_us,
+                   uint8_t opened_since = 0);
 
   LockState state() const { return state_; }
   Shape shape() const { return shape_; }

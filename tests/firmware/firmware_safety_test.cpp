@@ -154,6 +154,31 @@ TEST_F(FirmwareTest, MorphologyFaultStopsWithinOneTick) {
   EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);
 }
 
+TEST_F(FirmwareTest, SwitchOpeningShorterThanATickBetweenTicksIsAMorphologyFault) {
+  start_moving();
+  fw.set_twist({0.2f, 0.0f, 0.0f});
+  const uint8_t required = fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches;
+  const uint8_t sw = static_cast<uint8_t>(required & -required);
+  const uint8_t closed = switches.closed;
+  ASSERT_TRUE(closed & sw);
+  // One tick period: the switch opens 8 ms, entirely between two ticks.
+  for (int i = 0; i < 20; ++i) {
+    switches.closed = (i >= 4 && i < 12) ? static_cast<uint8_t>(closed & ~sw) : closed;
+    clock.advance_us(1000);
+    fw.poll();
+  }
+  ASSERT_EQ(switches.closed, closed);
+  ticks.pending = 1;
+  fw.poll();
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_EQ(t.switches & sw, sw);  // closed again at the tick
+  EXPECT_TRUE(fw.faults() & kFaultMorphology);
+  EXPECT_EQ(fw.lock().state(), LockState::Lost);
+  EXPECT_TRUE(all_zero(fw.output()));
+  EXPECT_TRUE(all_units_stopped());
+}
+
 TEST_F(FirmwareTest, EncoderFaultStopsAndReportsTheModule) {
   start_moving();
   encoder.status[2] = EncoderStatus::Timeout;

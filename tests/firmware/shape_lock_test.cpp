@@ -67,3 +67,20 @@ TEST(LockTable, DefaultTableUsesThreeLockPointsPerShapeOnePerHinge) {
   EXPECT_EQ(t.shape[static_cast<uint8_t>(Shape::I)].magnets, 0x01 | 0x04 | 0x20);
   EXPECT_EQ(t.shape[static_cast<uint8_t>(Shape::T)].magnets, 0x02 | 0x08 | 0x40);
 }
+
+TEST(ShapeLock, ARequiredSwitchThatOpenedSinceTheLastUpdateIsLostEvenIfClosedAgain) {
+  const LockTable table = default_lock_table();
+  const LockEntry e = table.shape[static_cast<uint8_t>(Shape::I)];
+  const uint8_t lowest = static_cast<uint8_t>(e.switches & -e.switches);
+  ShapeLock lock;
+  lock.reset(0);
+  lock.confirm(Shape::I, 0);
+  ASSERT_EQ(lock.update(e.switches, 1000, table, 2000000), LockEvent::Locked);
+  // A switch that is not required may flicker.
+  const uint8_t other = static_cast<uint8_t>(~e.switches & 0x7F);
+  EXPECT_EQ(lock.update(e.switches, 2000, table, 2000000, other), LockEvent::None);
+  EXPECT_TRUE(lock.locked_in(Shape::I));
+  EXPECT_EQ(lock.update(e.switches, 3000, table, 2000000, lowest), LockEvent::Lost);
+  EXPECT_EQ(lock.state(), LockState::Lost);
+  EXPECT_EQ(lock.magnets(), e.magnets);  // magnets stay on
+}
