@@ -206,7 +206,9 @@ void roboclaw_failure(RoboClawFailure f) {
   // The healthy units get zero speeds in the tick that latched the fault;
   // the failed unit no longer hears valid speeds and stops by its own
   // serial timeout (cmd 14, serial_timeout_tenths).
-  EXPECT_LE(t_healthy, t_fault + observed_tick(d.sim));
+  // (The unit sharing the failed unit's line may wait behind its retries:
+  // three tries of 10 ms + the request.)
+  EXPECT_LE(t_healthy, t_fault + observed_tick(d.sim) + 3 * (0.010 + 0.002));
   EXPECT_LE(t_all, t_fault + htetro::fw::BusConfig().serial_timeout_tenths * 0.1 + kTick);
 }
 
