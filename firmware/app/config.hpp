@@ -64,6 +64,13 @@ struct LockTable {
 /// sits beside magnet k.
 LockTable default_lock_table();
 
+/// True when the switch mask has at least one switch in every hinge's
+/// group of lock points: block 1 (0x03), block 3 (0x1C), block 4 (0x60).
+/// The only switch masks set_param accepts.
+inline bool switches_watch_every_hinge(uint8_t switches) {
+  return (switches & 0x03) != 0 && (switches & 0x1C) != 0 && (switches & 0x60) != 0;
+}
+
 struct FirmwareConfig {
   MotorConfig motor;
   BusConfig bus;

@@ -50,6 +50,9 @@ CmdResult Firmware::set_param(ParamId id, float v) {
   const uint8_t lm = static_cast<uint8_t>(ParamId::LockMagnets);
   const uint8_t ls = static_cast<uint8_t>(ParamId::LockSwitches);
   if (k >= lm) {
+    // A shape's switch mask must watch every hinge (one switch or more in
+    // each block's group), else the lock confirms and never reports Lost.
+    if (k >= ls && !switches_watch_every_hinge(static_cast<uint8_t>(v))) return CmdResult::InvalidArgument;
     LockEntry& e = cfg_.lock.shape[k >= ls ? k - ls : k - lm];
     (k >= ls ? e.switches : e.magnets) = static_cast<uint8_t>(v);
     return CmdResult::Ok;

@@ -148,6 +148,26 @@ TEST_F(FirmwareTest, ParametersAreRangeCheckedAndOnlyChangedAtRest) {
   EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 12.0f), CmdResult::RefusedMoving);
 }
 
+TEST_F(FirmwareTest, LockSwitchMaskMustMonitorEveryHinge) {
+  fw.begin();
+  const uint8_t i = static_cast<uint8_t>(ParamId::LockSwitches) + static_cast<uint8_t>(Shape::I);
+  const uint8_t before = fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches;
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0.0f), CmdResult::InvalidArgument);  // no monitoring
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x01), CmdResult::InvalidArgument);  // hinges 2, 3 unwatched
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x1D), CmdResult::InvalidArgument);  // hinge 3 unwatched
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x60), CmdResult::InvalidArgument);  // hinges 1, 2 unwatched
+  EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches, before);  // unchanged
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x25), CmdResult::Ok);  // one switch per hinge
+  EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches, 0x25);
+  // With the mask refused, the lock cannot confirm with no switch closed.
+  switches.closed = 0;
+  tick();
+  ASSERT_EQ(fw.set_param(static_cast<ParamId>(i), 0.0f), CmdResult::InvalidArgument);
+  ASSERT_EQ(fw.confirm_shape(Shape::I), CmdResult::Ok);
+  ticks_n(3);
+  EXPECT_FALSE(fw.lock().locked_in(Shape::I));
+}
+
 TEST_F(FirmwareTest, WheelRateLimitParameterIsEnforced) {
   fw.begin();
   ASSERT_EQ(fw.set_param(ParamId::WheelRateMax, 2.0f), CmdResult::Ok);
