@@ -13,11 +13,24 @@ volatile uint8_t g_ticks_due = 0;
 
 // The reset cause, saved before the C runtime starts (.init3), and the
 // stack paint (0xC5 from the end of .bss to RAMEND) for the high-water scan.
+//
+// The Mega's stk500v2 bootloader clears MCUSR before it jumps to the
+// application, so WDRF alone never shows a watchdog reset on a real board.
+// The watchdog therefore runs in interrupt + reset mode (WDIE | WDE): the
+// first time-out runs WDT_vect, which only stores kWdtMagic in a .noinit
+// word (SRAM survives the reset; .noinit lies past .bss, above the
+// bootloader's own small .data/.bss) and re-arms nothing, so the hardware
+// clears WDIE and the next time-out resets. Boot code tests and clears the
+// word; MCUSR's WDRF stays a second source (no bootloader, ISP flashing).
 uint8_t g_mcusr_at_boot __attribute__((section(".noinit")));
+volatile uint32_t g_wdt_magic __attribute__((section(".noinit")));
+constexpr uint32_t kWdtMagic = 0x57D7D06EUL;
 extern "C" void htetro_early_init() __attribute__((naked, used, section(".init3")));
 extern "C" void htetro_early_init() {
   g_mcusr_at_boot = MCUSR;
   MCUSR = 0;
+  if (g_wdt_magic == kWdtMagic) g_mcusr_at_boot |= static_cast<uint8_t>(1 << WDRF);
+  g_wdt_magic = 0;
   // After a watchdog reset the watchdog stays on at 15 ms: switch it off
   // until the firmware arms it.
   __asm__ __volatile__(
@@ -39,6 +52,7 @@ extern "C" void htetro_early_init() {
           : "r24", "r25", "r30", "r31", "memory");
 }
 
+ISR(WDT_vect) { g_wdt_magic = kWdtMagic; }  // then the next time-out resets
 ISR(TIMER3_OVF_vect) { g_clock_high_us += 32768u; }
 ISR(TIMER1_COMPA_vect) {
   if (g_ticks_due != 0xFF) ++g_ticks_due;
@@ -181,11 +195,24 @@ void System::arm_watchdog() {
       "out __SREG__, __tmp_reg__\n\t"
       :
       : [wdtcsr] "n"(_SFR_MEM_ADDR(WDTCSR)), [change] "r"(static_cast<uint8_t>((1 << WDCE) | (1 << WDE))),
-        [value] "r"(static_cast<uint8_t>((1 << WDE) | (1 << WDP1) | (1 << WDP0)))
+        [value] "r"(static_cast<uint8_t>((1 << WDIE) | (1 << WDE) | (1 << WDP1) | (1 << WDP0)))
       : "r0");
 }
 
-void System::kick_watchdog() { __asm__ __volatile__("wdr"); }
+void System::kick_watchdog() {
+  __asm__ __volatile__("wdr");
+  // WDIE cleared by hardware: WDT_vect ran, yet the loop is back in time and
+  // the board was not reset. Forget the magic (a later external or DTR
+  // reset must not read as a watchdog reset) and re-enable the interrupt
+  // stage, outside the ISR as the datasheet asks. WDIE needs no timed write.
+  if (!(WDTCSR & (1 << WDIE))) {
+    const uint8_t sreg = SREG;
+    cli();
+    g_wdt_magic = 0;
+    WDTCSR |= static_cast<uint8_t>(1 << WDIE);  // also clears WDIF (write one)
+    SREG = sreg;
+  }
+}
 
 bool System::reset_by_watchdog() const { return (g_mcusr_at_boot & (1 << WDRF)) != 0; }
 

@@ -62,7 +62,10 @@ class Eeprom : public hal::Storage {
 
 class System : public hal::System {
  public:
-  void arm_watchdog() override;  ///< 120 ms (WDP = 0011, 128 k cycles of the 128 kHz oscillator)
+  /// 120 ms (WDP = 0011, 16 k cycles of the 128 kHz oscillator), interrupt +
+  /// reset mode: WDT_vect marks a .noinit word at the first time-out, the
+  /// second resets (a hang resets after 120..240 ms); see avr_board.cpp.
+  void arm_watchdog() override;
   void kick_watchdog() override;
   bool reset_by_watchdog() const override;
   uint16_t stack_unused_bytes() const override;
