@@ -7,6 +7,13 @@ namespace htetro {
 namespace fw {
 namespace avr {
 
+namespace {
+// The indices are volatile, the ring buffers are not: without this the
+// compiler may move a buffer access past the index update that publishes
+// (or frees) the slot to the other side (main loop vs ISR).
+inline void barrier() { __asm__ __volatile__("" ::: "memory"); }
+}  // namespace
+
 void Uart::begin(uint32_t baud) {
   // U2X: UBRR = F_CPU / (8 baud) - 1, rounded as Arduino does
   // (115200 -> 16, 117,647 baud, +2.1 %).
@@ -24,6 +31,7 @@ uint8_t Uart::write(const uint8_t* data, uint8_t n) {
     const uint8_t next = static_cast<uint8_t>((tx_head_ + 1) & (kRing - 1));
     if (next == tx_tail_) break;  // full
     tx_[tx_head_] = data[k++];
+    barrier();
     tx_head_ = next;
   }
   if (k) *r_.ucsrb |= static_cast<uint8_t>(1 << UDRIE0);
@@ -39,6 +47,7 @@ uint8_t Uart::available() const { return static_cast<uint8_t>((rx_head_ - rx_tai
 int16_t Uart::read() {
   if (rx_head_ == rx_tail_) return -1;
   const uint8_t b = rx_[rx_tail_];
+  barrier();
   rx_tail_ = static_cast<uint8_t>((rx_tail_ + 1) & (kRing - 1));
   return b;
 }
@@ -51,6 +60,7 @@ void Uart::on_rx_complete() {
     return;
   }
   rx_[rx_head_] = b;
+  barrier();
   rx_head_ = next;
 }
 
@@ -60,6 +70,7 @@ void Uart::on_data_register_empty() {
     return;
   }
   *r_.udr = tx_[tx_tail_];
+  barrier();
   tx_tail_ = static_cast<uint8_t>((tx_tail_ + 1) & (kRing - 1));
 }
 
