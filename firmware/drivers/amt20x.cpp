@@ -12,12 +12,13 @@ uint8_t Amt20x::xfer(uint8_t cs, uint8_t out) {
 }
 
 bool Amt20x::command_until(uint8_t cs, uint8_t cmd, uint8_t want) {
-  uint8_t r = xfer(cs, cmd);
-  for (uint8_t polls = 0; r != want; ++polls) {
-    if (polls >= kMaxPolls) return false;
-    r = xfer(cs, kNop);
+  // The byte clocked in while cmd goes out was loaded before the encoder saw
+  // cmd: it can never be the reply (a stale 0x10 there is not an echo).
+  (void)xfer(cs, cmd);
+  for (uint8_t polls = 0; polls < kMaxPolls; ++polls) {
+    if (xfer(cs, kNop) == want) return true;
   }
-  return true;
+  return false;
 }
 
 EncoderStatus Amt20x::read(uint8_t module, uint16_t* counts) {

@@ -1,7 +1,8 @@
 // CUI AMT20x (AMT203) absolute encoder, 12 bit, SPI mode 0
 // (reference/encoders.md).
 //
-// read(): send rd_pos (0x10), then NOPs (0x00) while the reply is not the
+// read(): send rd_pos (0x10), ignore the byte clocked in with it (it
+// predates the command), then NOPs (0x00) while the reply is not the
 // echo 0x10 (0xA5 = busy), at most kMaxPolls NOPs, else Timeout; after the
 // echo, two NOPs return MSB and LSB: position = (MSB & 0x0F) << 8 | LSB.
 // set_zero(): send set_zero_point (0x70), NOPs until the reply is 0x80
@@ -37,7 +38,7 @@ class Amt20x : public AbsoluteEncoder {
 
  private:
   uint8_t xfer(uint8_t cs, uint8_t out);
-  /// Sends cmd then NOPs until the reply equals want (bounded).
+  /// Sends cmd (its reply ignored) then NOPs until the reply equals want (bounded).
   bool command_until(uint8_t cs, uint8_t cmd, uint8_t want);
 
   hal::SpiBus& spi_;

@@ -32,11 +32,28 @@ TEST_F(Amt20xTest, ReadWaitsForEchoThenReadsMsbLsb) {
   EXPECT_EQ(clock.now_us, 5u * Amt20x::kByteGapUs);  // 20 us after every byte
 }
 
-TEST_F(Amt20xTest, ImmediateEcho) {
-  spi.script(0, {0x10, 0x00, 0x07});
+TEST_F(Amt20xTest, StaleRdPosOnTheCommandByteIsNotTheEcho) {
+  // 0x10 clocked in while rd_pos goes out is left over, not the echo; the
+  // echo comes on the first NOP, then MSB, LSB.
+  spi.script(0, {0x10, 0x10, 0x01, 0x23});
   uint16_t c = 1;
   ASSERT_EQ(enc.read(0, &c), EncoderStatus::Ok);
-  EXPECT_EQ(c, 7);
+  EXPECT_EQ(c, 0x0123);
+  EXPECT_EQ(spi.sent(0), (std::vector<uint8_t>{0x10, 0x00, 0x00, 0x00}));
+}
+
+TEST_F(Amt20xTest, StaleRdPosThenBusyWaitsForTheRealEcho) {
+  spi.script(0, {0x10, 0xA5, 0x10, 0xFC, 0x34});
+  uint16_t c = 1;
+  ASSERT_EQ(enc.read(0, &c), EncoderStatus::Ok);
+  EXPECT_EQ(c, 0x0C34);
+  EXPECT_EQ(spi.sent(0).size(), 5u);
+}
+
+TEST_F(Amt20xTest, StaleZeroDoneOnTheSetZeroByteIsNotTheReply) {
+  spi.script(1, {0x80});
+  spi.idle_reply = 0xA5;  // then busy forever
+  EXPECT_EQ(enc.set_zero(1), EncoderStatus::Timeout);
 }
 
 TEST_F(Amt20xTest, EchoThatNeverComesTimesOutBounded) {
