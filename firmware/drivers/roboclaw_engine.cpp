@@ -4,6 +4,9 @@ namespace htetro {
 namespace fw {
 namespace roboclaw {
 
+constexpr uint8_t Engine::kQueueDepth;
+constexpr uint32_t Engine::kNoReplyGapUs;
+
 bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t max_tries) {
   if (count_ >= kQueueDepth) return false;
   Slot& s = queue_[(head_ + count_) % kQueueDepth];
@@ -16,7 +19,8 @@ bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t ma
 }
 
 uint8_t Engine::cancel_address(uint8_t address) {
-  const uint8_t first = (state_ == State::Idle) ? 0 : 1;  // keep the one in flight
+  // keep the one in flight (a retry being settled counts as in flight)
+  const uint8_t first = (state_ == State::Idle || (state_ == State::Settling && !settle_retry_)) ? 0 : 1;
   uint8_t kept = first;
   uint8_t dropped = 0;
   for (uint8_t i = first; i < count_; ++i) {
@@ -47,10 +51,16 @@ void Engine::fail_attempt(TxStatus st) {
   if (try_ < tries) {
     ++try_;
     ++retries_;
-    begin_attempt();
+    settle(st, true);
   } else {
     finish(st, 0);
   }
+}
+
+void Engine::settle(TxStatus st, bool retry) {
+  gap_us_ = st == TxStatus::NoReply ? kNoReplyGapUs : 2u * cfg_.byte_time_us;
+  settle_retry_ = retry;
+  state_ = State::Settling;
 }
 
 void Engine::finish(TxStatus st, uint8_t data_len) {
@@ -58,6 +68,7 @@ void Engine::finish(TxStatus st, uint8_t data_len) {
   head_ = static_cast<uint8_t>((head_ + 1) % kQueueDepth);
   --count_;
   state_ = State::Idle;
+  if (st != TxStatus::Ok) settle(st, false);  // before the next request too
   if (st != TxStatus::Ok) ++failures_;
   if (done.sink) done.sink->on_reply(done.tag, st, rx_, st == TxStatus::Ok ? data_len : 0);
 }
@@ -111,13 +122,24 @@ void Engine::poll() {
         try_ = 1;
         begin_attempt();
         break;
+      case State::Settling:
+        while (line_.read() >= 0) quiet_since_us_ = clock_.micros();  // not quiet yet
+        if (clock_.micros() - quiet_since_us_ < gap_us_) return;
+        if (settle_retry_) {
+          begin_attempt();
+        } else {
+          state_ = State::Idle;
+        }
+        break;
       case State::Sending: {
         const Request& req = queue_[head_].req;
         sent_ = static_cast<uint8_t>(sent_ + line_.write(req.bytes + sent_, static_cast<uint8_t>(req.length - sent_)));
         if (sent_ < req.length) return;
         state_ = State::Waiting;
         wait_start_us_ = clock_.micros();
-        wait_us_ = cfg_.reply_timeout_us + static_cast<uint32_t>(req.length) * cfg_.byte_time_us;
+        const uint32_t tx_us = static_cast<uint32_t>(req.length) * cfg_.byte_time_us;
+        quiet_since_us_ = wait_start_us_ + tx_us;  // the last byte leaves about then
+        wait_us_ = cfg_.reply_timeout_us + tx_us;
         break;
       }
       case State::Waiting: {
@@ -125,6 +147,7 @@ void Engine::poll() {
         while (line_.available() > 0) {
           const int16_t c = line_.read();
           if (c < 0) break;
+          quiet_since_us_ = clock_.micros();
           if (take_byte(static_cast<uint8_t>(c))) {
             restarted = true;
             break;

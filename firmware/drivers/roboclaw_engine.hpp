@@ -11,6 +11,13 @@
 // all; stale received bytes are drained before every attempt. The final
 // outcome goes to the request's ReplySink with the reply data (CRC removed).
 //
+// After a failed attempt (before the retry, or before the next request when
+// it was the last try) the engine settles: it drains the line until it has
+// been quiet for 2 byte times (a late reply or ACK of the failed attempt is
+// thrown away, never credited to the next write), or for kNoReplyGapUs
+// (12 ms) after the request's last byte when nothing came back, since a
+// RoboClaw only drops a partly received packet after a 10 ms inter-byte gap.
+//
 // Timeout per attempt: reply_timeout_us (10 ms, the manual's advice) plus
 // the time to clock the request out (length x byte_time_us), counted from
 // the moment the last request byte entered the transmit ring.
@@ -47,6 +54,8 @@ struct EngineConfig {
 class Engine {
  public:
   static constexpr uint8_t kQueueDepth = 6;
+  /// Line quiet time before the next attempt after a NoReply [us].
+  static constexpr uint32_t kNoReplyGapUs = 12000;
 
   Engine(hal::ByteStream& line, hal::Clock& clock) : line_(line), clock_(clock) {}
 
@@ -72,7 +81,7 @@ class Engine {
   TxStatus last_error() const { return last_error_; }
 
  private:
-  enum class State : uint8_t { Idle, Sending, Waiting };
+  enum class State : uint8_t { Idle, Settling, Sending, Waiting };
   struct Slot {
     Request req;
     ReplySink* sink;
@@ -82,6 +91,8 @@ class Engine {
 
   void begin_attempt();
   void fail_attempt(TxStatus st);
+  /// Enters Settling after a failed attempt; then retries or goes Idle.
+  void settle(TxStatus st, bool retry);
   void finish(TxStatus st, uint8_t data_len);
   /// Consumes one reply byte; true when the request finished or restarted.
   bool take_byte(uint8_t b);
@@ -100,6 +111,9 @@ class Engine {
   uint8_t text_end_ = 0;
   uint32_t wait_start_us_ = 0;
   uint32_t wait_us_ = 0;
+  uint32_t quiet_since_us_ = 0;  ///< last byte on the line (rx, or estimated tx end)
+  uint32_t gap_us_ = 0;          ///< Settling: quiet time required
+  bool settle_retry_ = false;    ///< Settling: resend the head afterwards (else Idle)
   uint16_t retries_ = 0;
   uint16_t failures_ = 0;
   TxStatus last_error_ = TxStatus::Ok;

@@ -25,7 +25,7 @@ TEST_F(FirmwareTest, ClearFaultsResendsTheRoboClawFailsafe) {
   // Motors unpowered at boot: no unit answers, all go offline.
   for (uint8_t m = 0; m < 4; ++m) unit(m).failure = fake::RoboClawLine::Failure::Silent;
   fw.begin();
-  ticks_n(3);
+  ticks_n(12);  // the boot requests (3 tries each) have all failed
   ASSERT_TRUE(fw.faults() & kFaultMotorBus);
   // The operator powers the motors: the units come up without the failsafe.
   for (uint8_t m = 0; m < 4; ++m) {

@@ -38,6 +38,11 @@ class EngineTest : public ::testing::Test {
     }
     engine.poll();
   }
+  /// Lets the line settle after a failed attempt (>= 2 byte times), then polls.
+  void poll_after_gap() {
+    clock.advance_us(200);
+    engine.poll();
+  }
   fake::ByteStream line;
   fake::Clock clock;
   Engine engine;
@@ -93,7 +98,9 @@ TEST_F(EngineTest, BadCrcIsRetriedAndAGoodSecondReplySucceeds) {
   std::vector<uint8_t> bad = kEncReply;
   bad.back() ^= 0xFF;
   line.push_rx(bad);
-  engine.poll();  // bad CRC: drain, resend
+  engine.poll();  // bad CRC: settle before the resend
+  EXPECT_EQ(line.tx, (std::vector<uint8_t>{0x80, 0x4E}));
+  poll_after_gap();  // quiet for 2 byte times: drain, resend
   EXPECT_TRUE(rec.got.empty());
   EXPECT_EQ(line.tx, (std::vector<uint8_t>{0x80, 0x4E, 0x80, 0x4E}));
   line.push_rx(kEncReply);
@@ -108,7 +115,7 @@ TEST_F(EngineTest, PersistentBadCrcFails) {
   std::vector<uint8_t> bad = kEncReply;
   bad[0] ^= 0x10;
   for (int i = 0; i < 3; ++i) {
-    engine.poll();
+    poll_after_gap();
     line.push_rx(bad);
     engine.poll();
   }
@@ -132,7 +139,7 @@ TEST_F(EngineTest, ShortReplyTimesOutAsShort) {
 TEST_F(EngineTest, GarbageInsteadOfAckIsBadAck) {
   engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 5);
   for (int i = 0; i < 3; ++i) {
-    engine.poll();
+    poll_after_gap();
     line.push_rx({0x3C});
     engine.poll();
   }
@@ -145,10 +152,57 @@ TEST_F(EngineTest, StaleBytesAreDrainedBeforeEachAttempt) {
   engine.submit(read_encoders(0x80), &rec, 6);
   engine.poll();
   EXPECT_TRUE(line.rx.empty());
+  // Between retries: a bad reply, then its tail arrives late; none of it
+  // may be taken as the retry's reply.
+  std::vector<uint8_t> bad = kEncReply;
+  bad.back() ^= 0xFF;
+  line.push_rx(bad);
+  engine.poll();                      // BadCrc: settling
+  line.push_rx({0x55, 0x66});         // late bytes of the failed attempt
+  clock.advance_us(100);
+  engine.poll();
+  EXPECT_TRUE(line.rx.empty());
+  EXPECT_EQ(line.tx.size(), 2u);      // not resent while bytes still come
+  poll_after_gap();
+  EXPECT_EQ(line.tx.size(), 4u);      // resent after the quiet gap
+  EXPECT_TRUE(rec.got.empty());
   line.push_rx(kEncReply);
   engine.poll();
   ASSERT_EQ(rec.got.size(), 1u);
   EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+}
+
+TEST_F(EngineTest, LateAckOfAFailedWriteIsNotCreditedToTheRetry) {
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 6);
+  engine.poll();
+  line.push_rx({0x3C});  // garbage instead of the ACK: BadAck
+  engine.poll();
+  line.push_rx({0xFF});  // ... and the late real ACK of that attempt, 0.1 ms later
+  clock.advance_us(100);
+  engine.poll();
+  EXPECT_EQ(line.tx.size(), 12u);  // no resend while the line is still talking
+  EXPECT_TRUE(line.rx.empty());    // the late byte was drained, not taken
+  EXPECT_TRUE(rec.got.empty());
+  poll_after_gap();                // quiet >= 2 byte times: resend
+  EXPECT_EQ(line.tx.size(), 24u);
+  EXPECT_TRUE(rec.got.empty());    // the retry has no ACK of its own yet
+  line.push_rx({0xFF});
+  engine.poll();
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+}
+
+TEST_F(EngineTest, NoReplyWaitsTwelveMillisecondsOfQuietBeforeTheRetry) {
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 6);
+  engine.poll();
+  const uint32_t tx_end = clock.now_us + 12u * engine.config().byte_time_us;
+  while (line.tx.size() == 12u && clock.now_us < 100000u) {
+    clock.advance_us(100);
+    engine.poll();
+  }
+  ASSERT_EQ(line.tx.size(), 24u);
+  EXPECT_GE(clock.now_us - tx_end, Engine::kNoReplyGapUs);  // the unit has dropped any partial packet
+  EXPECT_LE(clock.now_us - tx_end, Engine::kNoReplyGapUs + 200u);
 }
 
 TEST_F(EngineTest, PartialTransmitContinuesAsRingSpaceFrees) {
@@ -202,7 +256,7 @@ TEST_F(EngineTest, VersionTextEndsAtLfNul) {
 TEST_F(EngineTest, EndlessTextOverflows) {
   engine.submit(read_version(0x80), &rec, 9);
   for (int a = 0; a < 3; ++a) {
-    engine.poll();
+    poll_after_gap();
     line.push_rx(std::vector<uint8_t>(60, 'x'));
     engine.poll();
   }
