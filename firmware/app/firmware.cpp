@@ -151,6 +151,11 @@ void Firmware::run_tick(uint8_t ticks) {
   const bool ramp = (faults_ & kFaultCommandTimeout) != 0 || mode_ == DriveMode::Idle;
   if (mode_ == DriveMode::ClosedLoop && !hard) {
     const BodyTwist<float> cmd = ramp ? BodyTwist<float>{0.0f, 0.0f, 0.0f} : twist_;
+    // The non-concurrency figure costs about a third of the core's time on
+    // the ATmega2560 (simavr: ~42,000 of ~130,000 cycles): measure it on one
+    // tick in kResidualEveryTicks and keep the last value for telemetry.
+    const bool measure = tick_count_ % kResidualEveryTicks == 0;
+    controller_.set_measure_concurrency(measure);
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();
     const ModuleCommand<float> out = controller_.step(cmd, beta_, dt);
@@ -162,7 +167,7 @@ void Firmware::run_tick(uint8_t ticks) {
       target.right[i] = out.wheels.right[i];
       finite = finite && sm::is_finite(target.left[i]) && sm::is_finite(target.right[i]);
     }
-    residual_rad_ = out.transient.commanded.residual_rad;
+    if (measure) residual_rad_ = out.transient.commanded.residual_rad;
     transient_mode_ = static_cast<uint8_t>(out.transient.mode);
     for (uint8_t i = 0; i < 4; ++i) beta_d_[i] = out.target[i].beta_d;
     propulsion_scale_ = out.wheels.propulsion_scale;

@@ -47,6 +47,8 @@ class Firmware : public CommandInterface {
  public:
   /// One unit's cmd 14 is resent every this many ticks (each unit every 4x).
   static constexpr uint8_t kFailsafeEveryTicks = 10;
+  /// Ticks between two measurements of the commanded non-concurrency (telemetry).
+  static constexpr uint8_t kResidualEveryTicks = 10;
 
   Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder);
 
