@@ -77,9 +77,16 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   }
   const LinkStatus s = set_shape(shape_);
   if (s != LinkStatus::Ok) return failed(s, error_);
-  // Wait for the lock (switches of the shape closed, magnets on).
+  // Wait for the lock (switches of the shape closed, magnets on). Stop is a
+  // command: sent every 100 ms it keeps the firmware's 250 ms command
+  // watchdog fed while the host waits, however long the lock takes.
   const auto until = LinkClient::Clock::now() + std::chrono::duration<double>(lock_timeout);
+  auto keep_alive = LinkClient::Clock::now();
   while (LinkClient::Clock::now() < until) {
+    if (LinkClient::Clock::now() - keep_alive > std::chrono::milliseconds(100)) {
+      keep_alive = LinkClient::Clock::now();
+      if (client_.stop() != LinkResult::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
+    }
     if (client_.poll(0.02) == LinkResult::Closed) return failed(LinkStatus::Closed, "the link closed");
     for (const hl::Telemetry& t : client_.take_telemetry()) {
       last_raw_ = t;
