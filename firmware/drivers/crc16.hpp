@@ -1,4 +1,5 @@
-// CRC-16 with polynomial 0x1021, MSB first, no final XOR.
+// CRC-16 with polynomial 0x1021, MSB first, no final XOR (the bit loop is
+// htetro::link::crc16_update, shared with the host link).
 //   init 0x0000: CRC-16/XMODEM, the RoboClaw packet CRC ("123456789" -> 0x31C3);
 //   init 0xFFFF: CRC-16/CCITT-FALSE, the calibration image checksum
 //                ("123456789" -> 0x29B1; an erased EEPROM does not pass).
