@@ -134,6 +134,7 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   if (s.link == LinkStatus::Ok) robot.send_twist({0.0, 0.0, 0.0});
   show_progress(o, tracker, robot.now(), true);
   s.completed = tracker.done();
+  s.has_truth = truth != nullptr;
   s.time = robot.now();
   s.waypoints_reached = tracker.waypoint_index();
   s.rms_x = metrics.err_x.rms();
@@ -157,19 +158,30 @@ RunSummary run_simulation(const RunOptions& o, const SimConfig& sim) {
 }
 
 void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) {
-  char b[512];
-  std::snprintf(b, sizeof b,
-                "shape %c: %s in %.2f s (%zu of %zu waypoints)\n"
-                "  RMS error vs reference segment: X %.4f m, Y %.4f m (max %.4f m)\n"
-                "  RMS error vs moving reference:  X %.4f m, Y %.4f m\n"
-                "  module slip speed: RMS %.4f m/s, max %.4f m/s\n"
-                "  peak wheel rate: %.2f rad/s actual, %.2f rad/s commanded\n"
-                "  commanded non-concurrency: RMS %.4f m, max %.4f m\n"
-                "  sim/wall ratio: %.1f\n",
-                htetro::shape_letter(shape), s.completed ? "completed" : "NOT completed (timeout)", s.time,
-                s.waypoints_reached, s.waypoint_count, s.rms_x, s.rms_y, s.err_max, s.rms_track_x,
-                s.rms_track_y, s.slip_rms, s.slip_max, s.wheel_rate_peak, s.wheel_cmd_peak, s.residual_rms_m,
-                s.residual_max_m, s.wall_seconds > 0 ? s.time / s.wall_seconds : 0.0);
+  const char* outcome = s.completed ? "completed" : (s.link != LinkStatus::Ok ? "NOT completed (link failure)"
+                                                                              : "NOT completed (timeout)");
+  char b[768];
+  int n = std::snprintf(b, sizeof b,
+                        "shape %c: %s in %.2f s (%zu of %zu waypoints)\n"
+                        "  RMS error vs reference segment%s: X %.4f m, Y %.4f m (max %.4f m)\n"
+                        "  RMS error vs moving reference:  X %.4f m, Y %.4f m\n",
+                        htetro::shape_letter(shape), outcome, s.time, s.waypoints_reached, s.waypoint_count,
+                        s.has_truth ? "" : " (host's pose estimate)", s.rms_x, s.rms_y, s.err_max, s.rms_track_x,
+                        s.rms_track_y);
+  if (s.has_truth) {
+    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  module slip speed: RMS %.4f m/s, max %.4f m/s\n",
+                       s.slip_rms, s.slip_max);
+  } else {
+    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  module slip speed: not measured (no ground truth)\n");
+  }
+  n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  peak wheel rate: %.2f rad/s actual, %.2f rad/s commanded\n",
+                     s.wheel_rate_peak, s.wheel_cmd_peak);
+  if (s.has_truth) {
+    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  commanded non-concurrency: RMS %.4f m, max %.4f m\n",
+                       s.residual_rms_m, s.residual_max_m);
+  }
+  std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  sim/wall ratio: %.1f\n",
+                s.wall_seconds > 0 ? s.time / s.wall_seconds : 0.0);
   out << b;
 }
 

@@ -32,6 +32,9 @@ struct RunSummary {
   double wall_seconds = 0.0;       ///< wall-clock time of the run [s]
   long ticks = 0;
   LinkStatus link = LinkStatus::Ok;  ///< not Ok: the robot's link failed and the run stopped early
+  /// False on a real robot (no ground truth): errors are against the host's
+  /// own pose estimate; slip and the metre non-concurrency are not measured.
+  bool has_truth = true;
 };
 
 struct RunOptions {
