@@ -41,7 +41,11 @@ struct BusConfig {
 };
 
 struct SafetyConfig {
-  uint16_t command_timeout_ms = 250;  ///< command watchdog
+  uint16_t command_timeout_ms = 250;  ///< command watchdog: the wheels are at zero by then
+  /// The watchdog starts stopping the wheels this long before it expires, so
+  /// that they reach zero at command_timeout_ms (a command in between resumes
+  /// motion; only the expiry latches the fault) [ms].
+  uint16_t command_stop_window_ms = 100;
   float watchdog_ramp = 30.0f;        ///< wheel deceleration after a command timeout [rad/s^2]
   float wheel_accel_max = 150.0f;     ///< wheel-rate slew limit in normal operation [rad/s^2]
   uint16_t lock_timeout_ms = 2000;    ///< confirm_shape: switches must close within this

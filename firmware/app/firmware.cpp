@@ -134,11 +134,14 @@ void Firmware::run_tick(uint8_t ticks) {
   if (ev == LockEvent::Timeout) latch(kFaultLockTimeout);
   hal_.magnets->set_mask(lock_.magnets());
 
-  // 3. command watchdog.
-  if (mode_ != DriveMode::Idle &&
-      t0 - last_command_us_ > static_cast<uint32_t>(cfg_.safety.command_timeout_ms) * 1000u) {
-    latch(kFaultCommandTimeout);
-  }
+  // 3. command watchdog: stop-by in its last stop window (wheels at zero at
+  // the timeout), then the latched fault.
+  const uint32_t timeout_us = static_cast<uint32_t>(cfg_.safety.command_timeout_ms) * 1000u;
+  const uint32_t window_us = static_cast<uint32_t>(cfg_.safety.command_stop_window_ms) * 1000u;
+  const uint32_t silent_us = t0 - last_command_us_;
+  if (mode_ != DriveMode::Idle && silent_us > timeout_us) latch(kFaultCommandTimeout);
+  const bool stop_by = mode_ != DriveMode::Idle && (faults_ & kFaultCommandTimeout) == 0 &&
+                       silent_us + window_us >= timeout_us;
   if (mode_ == DriveMode::ClosedLoop && !lock_.locked_in(active_shape_)) {
     stop_now_ = true;  // lock released or lost under closed loop
     mode_ = DriveMode::Idle;
@@ -184,7 +187,14 @@ void Firmware::run_tick(uint8_t ticks) {
   const RobotParams<float>& p = controller_.params();
   const OutputLimits lim = {p.wheel_rate_max, cfg_.safety.wheel_accel_max, cfg_.safety.watchdog_ramp};
   const OutputMode om = hard_now ? OutputMode::HardStop : (ramp ? OutputMode::Ramp : OutputMode::Track);
-  output_ = limit_outputs(output_, target, om, lim, dt);
+  if (stop_by && !hard_now) {
+    const float remaining = silent_us >= timeout_us ? 0.0f : static_cast<float>(timeout_us - silent_us) * 1e-6f;
+    // The deadline is the first tick at or after the timeout: one tick of
+    // margin so the zero is sent on the tick before it.
+    output_ = stop_by_deadline(output_, remaining - dt, dt);
+  } else {
+    output_ = limit_outputs(output_, target, om, lim, dt);
+  }
   stop_now_ = false;
   if (hard_now || (ramp && all_zero(output_))) {
     mode_ = DriveMode::Idle;

@@ -31,6 +31,17 @@ WheelSet limit_outputs(const WheelSet& previous, const WheelSet& target, OutputM
   return out;
 }
 
+WheelSet stop_by_deadline(const WheelSet& previous, float remaining, float dt) {
+  if (remaining <= dt) return zero_wheels();
+  const float keep = 1.0f - dt / remaining;
+  WheelSet out;
+  for (uint8_t i = 0; i < 4; ++i) {
+    out.left[i] = previous.left[i] * keep;
+    out.right[i] = previous.right[i] * keep;
+  }
+  return out;
+}
+
 void limit_differential(float* left, float* right, float max_difference) {
   const float diff = *right - *left;
   if (sm::abs(diff) <= max_difference) return;

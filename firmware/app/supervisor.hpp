@@ -2,8 +2,11 @@
 // sends passes through limit_outputs(), whatever produced it.
 //
 //  - hard stop: all zero at once;
-//  - ramp (command watchdog expired): each wheel moves toward zero by at
-//    most ramp [rad/s^2] * dt;
+//  - stop-by (the command watchdog's last stop_window before it expires):
+//    every wheel decelerates linearly so that it reaches zero exactly when
+//    the remaining time runs out (stop_by_deadline());
+//  - ramp (after a watchdog fault was cleared mid-motion, or Idle with
+//    wheels turning): each wheel moves toward zero by at most ramp [rad/s^2] * dt;
 //  - otherwise: each wheel moves toward its target by at most
 //    accel_max * dt, and is clamped to +-rate_max [rad/s].
 // limit_differential() is the steering-rate limit of direct drive: a
@@ -34,6 +37,11 @@ struct OutputLimits {
 
 WheelSet limit_outputs(const WheelSet& previous, const WheelSet& target, OutputMode mode, const OutputLimits& lim,
                        float dt);
+
+/// The watchdog's stop-by stage: scales every wheel of `previous` by
+/// (1 - dt / remaining) [s], so that repeated every tick the wheels fall
+/// linearly to zero when `remaining` reaches 0. remaining <= dt gives zero.
+WheelSet stop_by_deadline(const WheelSet& previous, float remaining, float dt);
 
 /// Caps |right - left| at max_difference [rad/s], keeping the mean.
 void limit_differential(float* left, float* right, float max_difference);

@@ -155,7 +155,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "htetro-fw-sim: watchdog tripped %.0f ms after the last command byte\n",
                    (tripped - last_rx) * 1e3);
     }
-    if (tripped >= 0.0 && still < 0.0 && devices.max_wheel_command() == 0.0) {
+    // The first moment after the cut that every wheel is commanded to zero
+    // (the watchdog's stop window ends there, before the fault latches).
+    if (cut_at >= 0.0 && still < 0.0 && devices.max_wheel_command() == 0.0) {
       still = t;
       std::fprintf(stderr, "htetro-fw-sim: wheels commanded to zero %.0f ms after the last command byte\n",
                    (still - last_rx) * 1e3);

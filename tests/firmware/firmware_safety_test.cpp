@@ -67,47 +67,73 @@ TEST_F(FirmwareTest, WatchdogResetIsReportedAndMotionRefusedUntilCleared) {
   EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::Ok);
 }
 
-TEST_F(FirmwareTest, CommandWatchdogRampsToZeroAndLatches) {
+TEST_F(FirmwareTest, CommandWatchdogStopsTheWheelsByTheTimeoutAndLatches) {
   start_moving();
-  ticks_n(10);  // 200 ms without a command: still moving
-  EXPECT_FALSE(fw.faults() & kFaultCommandTimeout);
-  EXPECT_FALSE(all_units_stopped());
-  const float before = fw.output().left[0];
-  ticks_n(3);  // past 250 ms
-  ASSERT_TRUE(fw.faults() & kFaultCommandTimeout);
-  const float after = fw.output().left[0];
-  EXPECT_GT(after, 0.0f);  // a ramp, not a step
-  EXPECT_LT(after, before);
-  const float ramp_step = fw.config().safety.watchdog_ramp * 0.02f;
-  float prev = after;
-  for (int i = 0; i < 100 && fw.output().left[0] != 0.0f; ++i) {
+  fw.set_twist({0.2f, 0.0f, 0.0f});  // the last command
+  const uint32_t t_cmd = clock.now_us;
+  tick();
+  const float cruise = fw.output().left[0];
+  ASSERT_GT(cruise, 0.0f);
+  const uint32_t timeout_us = fw.config().safety.command_timeout_ms * 1000u;
+  const uint32_t window_start_us = timeout_us - fw.config().safety.command_stop_window_ms * 1000u;
+  float prev = cruise;
+  uint32_t first_slower_us = 0, first_zero_us = 0;
+  // Every tick up to the timeout (a tick fires at the end of tick()).
+  while (clock.now_us + 20000u - t_cmd <= timeout_us) {
     tick();
-    EXPECT_GE(fw.output().left[0], prev - ramp_step - 1e-4f);
-    prev = fw.output().left[0];
+    const uint32_t silent = clock.now_us - t_cmd;
+    const float now = fw.output().left[0];
+    EXPECT_LE(now, prev + 1e-6f) << "at " << silent << " us";  // never speeds up
+    if (first_slower_us == 0 && now < cruise - 1e-4f) first_slower_us = silent;
+    if (first_zero_us == 0 && all_zero(fw.output())) first_zero_us = silent;
+    prev = now;
+    EXPECT_FALSE(fw.faults() & kFaultCommandTimeout) << "at " << silent << " us";  // not before the timeout
   }
-  EXPECT_TRUE(all_zero(fw.output()));
+  // Full speed until the stop window opens, then a ramp (not a step) that
+  // ends at zero before the timeout: the wheels are stopped by 250 ms.
+  EXPECT_GE(first_slower_us, window_start_us);
+  ASSERT_GT(first_zero_us, first_slower_us + 20000u);  // at least two ticks of ramp
+  EXPECT_LE(first_zero_us, timeout_us);
   EXPECT_TRUE(all_units_stopped());
+  tick();  // past the timeout: latched, held at zero
+  EXPECT_TRUE(fw.faults() & kFaultCommandTimeout);
+  EXPECT_TRUE(all_zero(fw.output()));
   EXPECT_EQ(fw.mode(), DriveMode::Idle);
   EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);  // latched
   fw.clear_faults();
   EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::Ok);
 }
 
+TEST_F(FirmwareTest, ACommandInTheStopWindowResumesWithoutAFault) {
+  start_moving();
+  const float cruise = fw.output().left[0];
+  ticks_n(9);  // 180 ms of silence: inside the stop window, slowing down
+  ASSERT_LT(fw.output().left[0], cruise - 1e-4f);
+  ASSERT_GT(fw.output().left[0], 0.0f);
+  for (int i = 0; i < 40; ++i) {
+    fw.set_twist({0.2f, 0.0f, 0.0f});
+    tick();
+  }
+  EXPECT_EQ(fw.faults(), 0);
+  EXPECT_NEAR(fw.output().left[0], cruise, 1e-3f);
+}
+
 TEST_F(FirmwareTest, ClearFaultsDuringTheWatchdogRampDoesNotRestartTheStaleTwist) {
   start_moving();
-  ticks_n(13);  // past 250 ms without a command: the ramp has begun
-  ASSERT_TRUE(fw.faults() & kFaultCommandTimeout);
+  // Stop the wheels part of the way with the watchdog's stop window, then
+  // clear faults every tick (never a motion command): the clears must not
+  // restart the stale twist, and the wheels keep slowing to zero.
+  ticks_n(9);
   float prev = fw.output().left[0];
   ASSERT_GT(prev, 0.0f);
   const float ramp_step = fw.config().safety.watchdog_ramp * 0.02f;
-  // A host that only ever clears faults must not keep the robot driving.
   for (int i = 0; i < 100; ++i) {
     EXPECT_EQ(fw.clear_faults(), CmdResult::Ok);
     EXPECT_EQ(fw.mode(), DriveMode::Idle);
     tick();
     const float now = fw.output().left[0];
     EXPECT_LE(now, prev) << "tick " << i;                     // never back up
-    EXPECT_GE(now, prev - ramp_step - 1e-4f) << "tick " << i;  // still the gentle ramp
+    EXPECT_GE(now, prev - ramp_step - 1e-4f) << "tick " << i;  // the gentle ramp once Idle
     prev = now;
   }
   EXPECT_TRUE(all_zero(fw.output()));

@@ -62,3 +62,21 @@ TEST(Supervisor, DifferentialLimitKeepsTheMean) {
   EXPECT_NEAR(l, 1.0f, kTol);
   EXPECT_NEAR(r, 2.0f, kTol);
 }
+
+TEST(Supervisor, StopByDeadlineFallsLinearlyToZeroAtTheDeadline) {
+  WheelSet w = zero_wheels();
+  for (uint8_t i = 0; i < 4; ++i) {
+    w.left[i] = 8.0f;
+    w.right[i] = -4.0f;
+  }
+  // 100 ms to go at 20 ms ticks: 8 -> 6.4 -> 4.8 -> 3.2 -> 1.6 -> 0.
+  float remaining = 0.1f;
+  const float expect[5] = {6.4f, 4.8f, 3.2f, 1.6f, 0.0f};
+  for (int k = 0; k < 5; ++k) {
+    w = stop_by_deadline(w, remaining, 0.02f);
+    remaining -= 0.02f;
+    EXPECT_NEAR(w.left[0], expect[k], 1e-4f) << "tick " << k;
+    EXPECT_NEAR(w.right[3], -expect[k] / 2, 1e-4f) << "tick " << k;
+  }
+  EXPECT_TRUE(all_zero(w));
+}

@@ -194,10 +194,14 @@ TEST(SilLink, LinkLossMidCourseStopsTheRobotAndTheHostExitsNonZero) {
   const size_t b = s.find("wheels commanded to zero ");
   ASSERT_NE(b, std::string::npos) << s;
   std::sscanf(s.c_str() + b, "wheels commanded to zero %d ms", &still);
-  // Watchdog 250 ms, checked once per 20 ms tick; then the 30 rad/s^2 ramp.
+  // Watchdog 250 ms, checked once per 20 ms tick. Its stop window brings the
+  // wheels to zero before it expires: the robot stops within the watchdog time.
   EXPECT_LE(tripped, 250 + 25);
   EXPECT_GE(tripped, 230);
-  EXPECT_LE(still, 250 + 25 + 600);
+  std::printf("link cut: wheels commanded to zero %d ms, watchdog tripped %d ms after the last command byte\n", still,
+              tripped);
+  EXPECT_GE(still, 150);  // not a hard stop at the first silent tick: a ramp
+  EXPECT_LE(still, 250);
 }
 
 }  // namespace
