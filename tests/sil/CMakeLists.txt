@@ -10,3 +10,6 @@ add_dependencies(test_sil_link htetro-fw-sim)
 add_test(NAME sil_course_through_pty COMMAND htetro sim --sil --quiet --timeout 120)
 # Real time: run alone so a loaded machine does not starve the 250 ms link timeouts.
 set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "completed in")
+
+# The plant-coupled device layer (host/sim_devices): fault-injection hooks, encoder convention.
+htetro_test(test_plant_devices SOURCES test_plant_devices.cpp LIBS htetro_sim_devices)

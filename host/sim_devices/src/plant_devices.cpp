@@ -63,7 +63,16 @@ uint8_t PlantDevices::spi_exchange(uint8_t mosi) {
   return miso;
 }
 
-uint8_t PlantDevices::switches_closed() const { return fw_.lock.shape[static_cast<uint8_t>(shape_)].switches; }
+uint8_t PlantDevices::switches_closed() const {
+  return static_cast<uint8_t>(fw_.lock.shape[static_cast<uint8_t>(shape_)].switches & ~forced_open_);
+}
+
+void PlantDevices::set_roboclaw_failure(int module, fw::fake::RoboClawLine::Failure f) { unit(module).failure = f; }
+
+void PlantDevices::force_switch_open(int k, bool open) {
+  const uint8_t bit = static_cast<uint8_t>(1u << (k & 7));
+  forced_open_ = static_cast<uint8_t>(open ? (forced_open_ | bit) : (forced_open_ & ~bit));
+}
 
 void PlantDevices::reshape(htetro::Shape s) {
   const host::Pose2 p = plant_.pose();

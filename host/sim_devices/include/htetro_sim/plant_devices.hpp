@@ -71,6 +71,14 @@ class PlantDevices {
   double max_wheel_command() const;
   uint32_t drive_commands() const;
 
+  // --- fault injection (tests, the simavr harness) ---
+  /// The RoboClaw unit of `module` answers normally, stays silent, answers
+  /// with bad CRCs, ... (the byte-level fake's failure modes).
+  void set_roboclaw_failure(int module, fw::fake::RoboClawLine::Failure f);
+  /// Switch k (0..6) reads open whatever the shape (true), or follows the
+  /// shape again (false).
+  void force_switch_open(int k, bool open);
+
  private:
   struct Spi final : fw::hal::SpiBus {
     explicit Spi(PlantDevices& d) : dev(d) {}
@@ -108,6 +116,7 @@ class PlantDevices {
   int selected_ = -1;
   std::deque<uint8_t> spi_reply_[4];
   uint8_t magnets_ = 0;
+  uint8_t forced_open_ = 0;  ///< switches held open by force_switch_open()
   double time_ = 0.0;
 };
 
