@@ -18,9 +18,7 @@ extern "C" {
 #include <simavr/sim_irq.h>
 }
 
-#include "app/config.hpp"
 #include "drivers/calibration.hpp"
-#include "fakes/fake_roboclaw.hpp"
 
 namespace htetro::avrsim {
 
@@ -29,7 +27,7 @@ namespace {
 constexpr uint64_t kPhysicsCycles = 16000;  // 1 ms at 16 MHz
 constexpr uint16_t kGpior0 = 0x3E;
 constexpr uint16_t kPinC = 0x26;
-constexpr double kTwoPi = 6.283185307179586;
+constexpr uint16_t kPortA = 0x22;
 
 // Data-space addresses of UCSRnA and UBRRnL (UBRRnH = L + 1).
 constexpr uint16_t kUcsrA[3] = {0xC0, 0xC8, 0xD0};
@@ -74,10 +72,7 @@ void cs_pin_cb(avr_irq_t*, uint32_t value, void* param) {
   auto* c = static_cast<Ctx*>(param);
   c->sim->on_cs_pin(c->n, value != 0);
 }
-void magnet_pin_cb(avr_irq_t*, uint32_t value, void* param) {
-  auto* c = static_cast<Ctx*>(param);
-  c->sim->on_magnet_pin(c->n, value != 0);
-}
+void magnet_pin_cb(avr_irq_t*, uint32_t, void* param) { static_cast<AvrSim*>(param)->on_magnet_pin(); }
 avr_cycle_count_t physics_timer(avr_t*, avr_cycle_count_t when, void* param) {
   static_cast<AvrSim*>(param)->physics_step();
   return when + kPhysicsCycles;
@@ -97,26 +92,10 @@ void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
 
 }  // namespace
 
-// Two byte-level RoboClaw responders (firmware/fakes), one per line.
-struct AvrSim::RoboClaws {
-  fw::fake::RoboClawLine line[2];
-  fw::FirmwareConfig cfg;
-  std::array<uint32_t, 4> last_drive_count{};
-  std::array<uint64_t, 4> last_drive_cycle{};
-  Ctx* reply_ctx[2] = {nullptr, nullptr};
-  fw::fake::RoboClawLine::Unit& unit(int m) {
-    return line[cfg.bus.line[m]].unit(cfg.bus.address[m]);
-  }
-};
-
 AvrSim::AvrSim(Options options)
-    : opt_(std::move(options)),
-      plant_(opt_.shape, htetro::RobotParams<double>(), opt_.sim.motor),
-      rc_(std::make_unique<RoboClaws>()) {
-  plant_.reset(opt_.start, {0.0, 0.0, 0.0, 0.0});
-  for (int i = 0; i < 4; ++i) enc_models_.emplace_back(opt_.sim.encoder, i, opt_.sim.seed);
-  if (opt_.close_shape_switches) {
-    model_closed_ = fw::default_lock_table().shape[static_cast<int>(opt_.shape)].switches;
+    : opt_(std::move(options)), dev_(opt_.shape, htetro::RobotParams<double>(), opt_.sim, opt_.start) {
+  if (!opt_.close_shape_switches) {
+    for (int k = 0; k < 7; ++k) dev_.force_switch_open(k, true);
   }
 }
 
@@ -154,9 +133,7 @@ bool AvrSim::load(std::string* error) {
     if (std::strcmp(s->symbol, "_end") == 0) end_addr_ = s->addr & 0xFFFFu;  // where the stack paint starts
   }
 #endif
-
-  
-  // byte short of the section), flash = .text + .data.
+  // Static RAM = .data + .bss (+ .noinit), flash = .text + .data.
   // simavr's bsssize misses .noinit (the saved MCUSR); avr-size counts it in bss.
   if (end_addr_ > 0x200u + data_size_) bss_size_ = end_addr_ - 0x200u - data_size_;
 
@@ -172,15 +149,14 @@ bool AvrSim::load(std::string* error) {
     avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XON), uart_xon_cb, c);
     avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XOFF), uart_xoff_cb, c);
   }
-  rc_->reply_ctx[0] = make_ctx(this, 0);
-  rc_->reply_ctx[1] = make_ctx(this, 1);
+  reply_ctx_[0] = make_ctx(this, 0);
+  reply_ctx_[1] = make_ctx(this, 1);
   avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_SPI_GETIRQ(0), SPI_IRQ_OUTPUT), spi_out_cb, this);
   for (int pin = 0; pin < 4; ++pin) {
     avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('L'), pin), cs_pin_cb, make_ctx(this, pin));
   }
   // Magnets PA0..PA6: one notify per pin would need 7 contexts; PIN_ALL gives the port.
-  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_PIN_ALL), magnet_pin_cb,
-                          make_ctx(this, -1));
+  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_PIN_ALL), magnet_pin_cb, this);
 
   if (opt_.preload_calibration) {
     static uint8_t image[fw::kCalImageSize];
@@ -204,6 +180,7 @@ bool AvrSim::run_for_us(uint64_t us) {
     if (avr_->pc == 0) {
       ++resets_;  // watchdog (or other) reset: the core restarts at 0
       cs_low_ = -1;
+      dev_.spi_deselect();
       xon_ = {{true, true, true}};
     }
   } while (avr_->cycle < target);
@@ -249,75 +226,50 @@ void AvrSim::on_uart_out(int n, uint8_t b) {
     return;
   }
   const int line = n - 1;
-  ++bus_bytes_cur_[static_cast<size_t>(line)];
+  const size_t l = static_cast<size_t>(line);
+  ++bus_bytes_cur_[l];
   const uint64_t bt = static_cast<uint64_t>(byte_time_s(n) * frequency());
-  const uint64_t start = std::max<uint64_t>(avr_->cycle, line_tx_end_[static_cast<size_t>(line)]);
-  line_tx_end_[static_cast<size_t>(line)] = start + bt;
-  fw::fake::RoboClawLine& l = rc_->line[line];
-  const size_t before = l.rx.size();
-  l.write(&b, 1);
-  l.tx.clear();
-  if (l.rx.size() > before && !reply_pending_[static_cast<size_t>(line)]) {
+  const uint64_t start = std::max<uint64_t>(avr_->cycle, line_tx_end_[l]);
+  line_tx_end_[l] = start + bt;
+  dev_.roboclaw_rx(line, b);
+  const size_t before = reply_[l].size();
+  uint8_t r = 0;
+  while (dev_.roboclaw_tx(line, &r)) reply_[l].push_back(r);
+  if (reply_[l].size() > before && !reply_pending_[l]) {
     ++stats_.roboclaw_requests;
-    reply_pending_[static_cast<size_t>(line)] = true;
+    reply_pending_[l] = true;
     // The unit answers once the request's last byte is off the wire.
-    const uint64_t when = line_tx_end_[static_cast<size_t>(line)] - avr_->cycle;
-    avr_cycle_timer_register(avr_, when ? when : 1, reply_timer, rc_->reply_ctx[line]);
+    const uint64_t when = line_tx_end_[l] - avr_->cycle;
+    avr_cycle_timer_register(avr_, when ? when : 1, reply_timer, reply_ctx_[l]);
   }
 }
 
 void AvrSim::deliver_replies(int line) {
-  reply_pending_[static_cast<size_t>(line)] = false;
-  fw::fake::RoboClawLine& l = rc_->line[line];
-  std::deque<uint8_t>& q = uart_fifo_[static_cast<size_t>(line + 1)];
-  bus_bytes_cur_[static_cast<size_t>(line)] += static_cast<uint32_t>(l.rx.size());
-  q.insert(q.end(), l.rx.begin(), l.rx.end());
-  l.rx.clear();
+  const size_t l = static_cast<size_t>(line);
+  reply_pending_[l] = false;
+  std::deque<uint8_t>& q = uart_fifo_[l + 1];
+  bus_bytes_cur_[l] += static_cast<uint32_t>(reply_[l].size());
+  q.insert(q.end(), reply_[l].begin(), reply_[l].end());
+  reply_[l].clear();
   feed_uart(line + 1);
 }
 
 void AvrSim::on_cs_pin(int pin, bool high) {
   if (!high) {
     cs_low_ = pin;
-    enc_state_[static_cast<size_t>(pin)] = 0;
+    dev_.spi_select(static_cast<uint8_t>(pin));
   } else if (cs_low_ == pin) {
     cs_low_ = -1;
-    enc_state_[static_cast<size_t>(pin)] = 0;
+    dev_.spi_deselect();
   }
 }
 
-void AvrSim::on_magnet_pin(int, bool) { magnets_ = static_cast<uint8_t>(avr_->data[0x22] & 0x7F); }  // PORTA
+void AvrSim::on_magnet_pin() { dev_.set_magnets(static_cast<uint8_t>(avr_->data[kPortA] & 0x7F)); }
 
 void AvrSim::on_spi_out(uint8_t b) {
   ++stats_.spi_bytes;
   ++spi_bytes_cur_;
-  uint8_t reply = 0xFF;  // nobody selected: MISO pulled up
-  if (cs_low_ >= 0) {
-    const size_t m = static_cast<size_t>(cs_low_);
-    uint8_t& st = enc_state_[m];
-    reply = 0xA5;  // busy / idle
-    if (b == 0x10) {  // rd_pos: latch the position, echo on the next byte
-      const double beta = enc_models_[m].read(plant_.beta(static_cast<int>(m)));
-      double u = std::fmod(beta, kTwoPi);
-      if (u < 0) u += kTwoPi;
-      enc_latched_[m] = static_cast<uint16_t>(std::lround(u / kTwoPi * 4096.0) & 0x0FFF);
-      st = 1;
-    } else if (b == 0x70) {
-      st = 4;
-    } else if (st == 1) {
-      reply = 0x10;
-      st = 2;
-    } else if (st == 2) {
-      reply = static_cast<uint8_t>(enc_latched_[m] >> 8);
-      st = 3;
-    } else if (st == 3) {
-      reply = static_cast<uint8_t>(enc_latched_[m] & 0xFF);
-      st = 0;
-    } else if (st == 4) {
-      reply = 0x80;
-      st = 0;
-    }
-  }
+  const uint8_t reply = dev_.spi_exchange(b);  // 0xFF when nobody is selected (MISO pulled up)
   avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_SPI_GETIRQ(0), SPI_IRQ_INPUT), reply);
 }
 
@@ -349,25 +301,25 @@ void AvrSim::on_gpior0(uint8_t v) {
       if (in_core_) stats_.core_cycles.push_back(c - core_begin_);
       in_core_ = false;
       break;
+    case 0x21:
+      link_begin_ = c;
+      in_link_ = true;
+      break;
+    case 0x22:
+      if (in_link_) stats_.link_cycles.push_back(c - link_begin_);
+      in_link_ = false;
+      break;
     default: break;
   }
 }
 
 void AvrSim::force_switch_open(int k, bool open) {
-  switch_forced_open_[static_cast<size_t>(k)] = open;
+  dev_.force_switch_open(k, open);
   drive_switch_pins();
 }
 
-uint8_t AvrSim::switches_closed() const {
-  uint8_t m = 0;
-  for (int k = 0; k < 7; ++k) {
-    if ((model_closed_ & (1u << k)) && !switch_forced_open_[static_cast<size_t>(k)]) m |= static_cast<uint8_t>(1u << k);
-  }
-  return m;
-}
-
 void AvrSim::drive_switch_pins() {
-  const uint8_t closed = switches_closed();
+  const uint8_t closed = dev_.switches_closed();
   for (int k = 0; k < 7; ++k) {
     const uint8_t level = (closed & (1u << k)) ? 0 : 1;  // closed pulls to ground, open: pull-up
     // Drive on a change of the model, and again whenever the PINC byte
@@ -386,57 +338,11 @@ void AvrSim::drive_switch_pins() {
 
 void AvrSim::set_roboclaw_failure(int module, RoboClawFailure f) {
   using F = fw::fake::RoboClawLine::Failure;
-  rc_->unit(module).failure = (f == RoboClawFailure::Silent) ? F::Silent : (f == RoboClawFailure::BadCrc ? F::BadCrc : F::None);
-}
-
-bool AvrSim::all_wheel_commands_zero() const {
-  for (size_t i = 0; i < 4; ++i) {
-    if (cmd_left_[i] != 0.0 || cmd_right_[i] != 0.0) return false;
-  }
-  return true;
-}
-
-void AvrSim::sync_wheels_from_roboclaws() {
-  const float cpr = rc_->cfg.motor.counts_per_wheel_rev();
-  for (int m = 0; m < 4; ++m) {
-    auto& u = rc_->unit(m);
-    const size_t i = static_cast<size_t>(m);
-    if (u.drive_commands != rc_->last_drive_count[i]) {
-      rc_->last_drive_count[i] = u.drive_commands;
-      rc_->last_drive_cycle[i] = avr_->cycle;
-    }
-    double l = u.speed_m1 * kTwoPi / cpr;
-    double r = u.speed_m2 * kTwoPi / cpr;
-    if (rc_->cfg.motor.invert_left_mask & (1u << m)) l = -l;
-    if (rc_->cfg.motor.invert_right_mask & (1u << m)) r = -r;
-    // The unit's own serial timeout (cmd 14, tenths of a second) stops it.
-    if (u.serial_timeout > 0 &&
-        avr_->cycle - rc_->last_drive_cycle[i] > static_cast<uint64_t>(u.serial_timeout) * frequency() / 10u) {
-      l = r = 0.0;
-    }
-    cmd_left_[i] = l;
-    cmd_right_[i] = r;
-  }
+  dev_.set_roboclaw_failure(module, f == RoboClawFailure::Silent ? F::Silent : (f == RoboClawFailure::BadCrc ? F::BadCrc : F::None));
 }
 
 void AvrSim::physics_step() {
-  const double dt = static_cast<double>(kPhysicsCycles) / frequency();
-  sync_wheels_from_roboclaws();
-  plant_.set_wheel_commands(cmd_left_, cmd_right_);
-  plant_.step(dt);
-  const float cpr = rc_->cfg.motor.counts_per_wheel_rev();
-  for (int m = 0; m < 4; ++m) {
-    const size_t i = static_cast<size_t>(m);
-    double dl = plant_.left(m).rate() * dt * cpr / kTwoPi;
-    double dr = plant_.right(m).rate() * dt * cpr / kTwoPi;
-    if (rc_->cfg.motor.invert_left_mask & (1u << m)) dl = -dl;
-    if (rc_->cfg.motor.invert_right_mask & (1u << m)) dr = -dr;
-    counts_[2 * i] += dl;
-    counts_[2 * i + 1] += dr;
-    auto& u = rc_->unit(m);
-    u.enc_m1 = static_cast<int32_t>(std::llround(counts_[2 * i]));
-    u.enc_m2 = static_cast<int32_t>(std::llround(counts_[2 * i + 1]));
-  }
+  dev_.step(static_cast<double>(kPhysicsCycles) / frequency());
   drive_switch_pins();
   for (int n = 0; n < 3; ++n) feed_uart(n);
 }

@@ -1,19 +1,21 @@
-// The real ATmega2560 firmware (.elf) under simavr, with byte- and pin-level
-// device models coupled to the host's plant (docs/avr_sim.md):
+// The real ATmega2560 firmware (.elf) under simavr, its devices the shared
+// plant-coupled device layer (htetro_sim/plant_devices.hpp, issue 5) that
+// htetro-fw-sim uses too; this file only glues them to simavr's IRQs
+// (docs/avr_sim.md):
 //
-//   USART0   host link: bytes to/from a HostPort (pty or in-process pipe),
+//   USART0   host link: bytes to/from the caller (pty or in-process pipe),
 //            fed at the UART's pace with XON/XOFF from simavr's 64-byte FIFO;
-//   USART1/2 RoboClaw lines, two units each (0x80, 0x81 / 0x82, 0x83):
-//            packet serial with CRCs and ACKs (firmware/fakes byte-level
-//            responder), speeds drive the plant's wheels, encoder counts
-//            integrate the plant's wheel rates; replies one byte time after
-//            the request's last byte left the wire;
-//   SPI      four AMT20x absolute encoders, selected by PL0..PL3 (IOPORT
-//            IRQs), rd_pos / busy / echo / MSB / LSB, reading the plant's
-//            steering angles through the host's SteeringEncoder model;
-//   PORTA    hinge magnets (outputs watched), PORTC limit switches (closed =
-//            low; the pins are driven by the harness);
-//   GPIOR0   probe markers (0x01/0x02 tick, 0x11/0x12 core) with cycle stamps;
+//   USART1/2 RoboClaw lines 0/1 (PlantDevices::roboclaw_rx / roboclaw_tx);
+//            a reply enters the AVR's UART once the request's last byte is
+//            off the wire (10 bit times after the TX byte);
+//   SPI      PlantDevices' AMT20x: chip selects PL0..PL3 (IOPORT IRQs) ->
+//            spi_select / spi_deselect, each SPI_IRQ_OUTPUT byte ->
+//            spi_exchange -> SPI_IRQ_INPUT;
+//   PORTA    hinge magnets -> set_magnets; PORTC limit switches (closed =
+//            low) driven from switches_closed();
+//   plant    PlantDevices::step(1 ms) from a cycle timer;
+//   GPIOR0   probe markers (0x01/0x02 tick, 0x11/0x12 core, 0x21/0x22 link)
+//            with cycle stamps;
 //   SRAM     the painted stack is scanned from the harness (stack high water).
 //
 // Single-threaded: the caller advances simulated time with run_for_us();
@@ -24,14 +26,13 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "htetro/htetro.hpp"
 #include "htetro_host/plant.hpp"
-#include "htetro_host/sensors.hpp"
 #include "htetro_host/sim_config.hpp"
+#include "htetro_sim/plant_devices.hpp"
 
 struct avr_t;
 
@@ -52,6 +53,7 @@ struct Options {
 struct Stats {
   std::vector<uint64_t> loop_cycles;   ///< 0x01 -> 0x02
   std::vector<uint64_t> core_cycles;   ///< 0x11 -> 0x12
+  std::vector<uint64_t> link_cycles;   ///< 0x21 -> 0x22 (LinkServer::poll, every main-loop pass)
   std::vector<uint64_t> tick_starts;   ///< cycle of each 0x01
   /// RoboClaw bytes on the wire (both directions) per tick, per line
   /// (between consecutive 0x01 markers).
@@ -86,19 +88,21 @@ class AvrSim {
   std::function<void(uint8_t)> on_host_byte;
   size_t host_rx_queued() const { return host_in_.size(); }
 
-  // --- fault injection ---
+  // --- fault injection (PlantDevices' hooks) ---
   /// Forces switch k open (true) or back to the model (false).
   void force_switch_open(int k, bool open);
   void set_roboclaw_failure(int module, RoboClawFailure f);
 
   // --- observation ---
-  const htetro::host::Plant& plant() const { return plant_; }
-  /// Wheel commands the RoboClaws hold now [rad/s], module order, forward positive.
-  double wheel_command_left(int m) const { return cmd_left_[static_cast<size_t>(m)]; }
-  double wheel_command_right(int m) const { return cmd_right_[static_cast<size_t>(m)]; }
-  bool all_wheel_commands_zero() const;
-  uint8_t magnets() const { return magnets_; }
-  uint8_t switches_closed() const;
+  const htetro::host::Plant& plant() const { return dev_.plant(); }
+  const htetro::sim::PlantDevices& devices() const { return dev_; }
+  /// Wheel commands the RoboClaws hold now [rad/s], module order, forward
+  /// positive (as of the last 1 ms plant step).
+  double wheel_command_left(int m) const { return dev_.plant().left(m).command(); }
+  double wheel_command_right(int m) const { return dev_.plant().right(m).command(); }
+  bool all_wheel_commands_zero() const { return dev_.max_wheel_command() == 0.0; }
+  uint8_t magnets() const { return dev_.magnets(); }
+  uint8_t switches_closed() const { return dev_.switches_closed(); }
   const Stats& stats() const { return stats_; }
   /// Called after every 0x02 marker (end of a control tick).
   std::function<void()> on_tick_end;
@@ -118,24 +122,18 @@ class AvrSim {
   void on_uart_xon(int n, bool on);
   void on_spi_out(uint8_t b);
   void on_cs_pin(int pin, bool high);
-  void on_magnet_pin(int pin, bool high);
+  void on_magnet_pin();
   void physics_step();
   void feed_uart(int n);
   void deliver_replies(int line);
 
  private:
-  struct RoboClaws;
   void drive_switch_pins();
-  void sync_wheels_from_roboclaws();
   double byte_time_s(int uart) const;
 
   Options opt_;
   avr_t* avr_ = nullptr;
-  htetro::host::Plant plant_;
-  std::vector<htetro::host::SteeringEncoder> enc_models_;
-  std::unique_ptr<RoboClaws> rc_;
-  std::array<double, 4> cmd_left_{}, cmd_right_{};
-  std::array<double, 8> counts_{};  ///< wheel encoder counts (exact) per unit M1, M2
+  htetro::sim::PlantDevices dev_;
 
   // UART input queues: 0 host, 1/2 RoboClaw lines.
   std::deque<uint8_t> host_in_;
@@ -143,19 +141,15 @@ class AvrSim {
   std::array<bool, 3> xon_{{true, true, true}};
   std::array<uint64_t, 2> line_tx_end_{};  ///< cycle when the line's last TX byte is off the wire
   std::array<bool, 2> reply_pending_{};
+  std::array<std::vector<uint8_t>, 2> reply_{};  ///< the units' answer, waiting for the request to leave the wire
+  std::array<void*, 2> reply_ctx_{};
 
-  // SPI / encoders
-  int cs_low_ = -1;
-  std::array<uint8_t, 4> enc_state_{};
-  std::array<uint16_t, 4> enc_latched_{};
-  uint8_t magnets_ = 0;
-  std::array<bool, 7> switch_forced_open_{};
-  uint8_t model_closed_ = 0;
+  int cs_low_ = -1;  ///< PL pin held low (selected AMT20x), -1 none
   std::array<int, 7> pin_level_{{-1, -1, -1, -1, -1, -1, -1}};  ///< level driven on PC0..PC6
 
   // probes
-  uint64_t loop_begin_ = 0, core_begin_ = 0;
-  bool in_loop_ = false, in_core_ = false;
+  uint64_t loop_begin_ = 0, core_begin_ = 0, link_begin_ = 0;
+  bool in_loop_ = false, in_core_ = false, in_link_ = false;
   std::array<uint32_t, 2> bus_bytes_cur_{};
   uint32_t spi_bytes_cur_ = 0;
   bool first_tick_seen_ = false;
