@@ -16,8 +16,8 @@ add_library(htetro_avr_sim STATIC
   avr_sim.cpp
   budget.cpp
   bench.cpp
+  pacing.cpp
   pty_link.cpp
-  link_robot.cpp
 )
 target_include_directories(htetro_avr_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # simavr's headers are not warning-clean: -isystem.

@@ -1,20 +1,31 @@
 #include "bench.hpp"
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <thread>
 
 #include "budget.hpp"
+#include "htetro_host/byte_transport.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/link_client.hpp"
 #include "htetro_host/runner.hpp"
-#include "link_robot.hpp"
+#include "htetro_host/serial_robot.hpp"
+#include "pacing.hpp"
 
 namespace htetro::avrsim {
 
+namespace host = htetro::host;
+
+// The host end is the code `htetro track` runs (LinkClient + SerialRobot,
+// odometry poses, run_course without a truth plant), over an in-process
+// byte pipe instead of the pty; the simulation runs on its own thread,
+// paced to real time like `htetro-avr-sim` serving the pty.
 int run_bench(const Options& opt, std::ostream& out, std::ostream& err) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  htetro::host::RunOptions ro;
-  ro.course = htetro::host::default_course();
+  host::RunOptions ro;
+  ro.course = host::default_course();
   ro.shape = opt.shape;
-  ro.timeout = 300.0;
+  ro.timeout = 120.0;  // the course takes ~40 s
   Options o = opt;
   o.start = ro.start;
   AvrSim sim(o);
@@ -23,23 +34,51 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err) {
     err << "htetro-avr-sim: " << e << "\n";
     return 1;
   }
-  FirmwareLink link(sim);
+  auto pipe = host::make_byte_pipe();
+  host::BytePipeEnd& host_end = *pipe.first;
+  host::BytePipeEnd& fw_end = *pipe.second;
+  std::atomic<bool> stop{false};
+  PacingReport pacing;
+  bool core_ok = true;
+  HostIo io;
+  io.read = [&fw_end](std::vector<uint8_t>* in) {
+    uint8_t b = 0;
+    while (fw_end.pop(&b)) in->push_back(b);
+  };
+  io.write = [&fw_end](const std::vector<uint8_t>& bytes) { fw_end.write(bytes.data(), bytes.size()); };
+  std::thread runner([&] {
+    core_ok = run_real_time(sim, io, stop, 0.0, &pacing, &err);
+    fw_end.close();  // the host sees the link close if the core crashed
+  });
+
   BenchExtra x;
   x.shape = std::string(1, htetro::shape_letter(opt.shape));
-  if (!link.connect(opt.shape, &e)) {
-    err << "htetro-avr-sim --bench: " << e << "\n";
-    out << budget_json(sim, x) << std::endl;
-    return 1;
+  host::RunSummary s;
+  {
+    host::LinkClient client(host_end);
+    host::SerialRobot robot(client, ro.shape, ro.params, ro.start, host::SerialRobotConfig{});
+    if (robot.connect(&e) != host::LinkStatus::Ok) {
+      err << "htetro-avr-sim --bench: " << e << "\n";
+    } else {
+      s = host::run_course(robot, nullptr, ro);
+      client.stop();
+      if (s.link != host::LinkStatus::Ok) err << "htetro-avr-sim --bench: " << robot.error() << "\n";
+    }
   }
-  LinkRobot robot(link, o.sim.pose, o.sim.seed);
-  const htetro::host::RunSummary s = htetro::host::run_course(robot, &sim.plant(), ro);
-  x.course_completed = s.completed;
+  stop = true;
+  runner.join();
+  if (!core_ok) err << "htetro-avr-sim --bench: the core stopped (crash)\n";
+  x.course_completed = s.completed && core_ok;
   x.course_time_s = s.time;
-  htetro::host::print_summary(err, s, opt.shape);
-  err << "htetro-avr-sim --bench: " << sim.time_s() << " s simulated in "
-      << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() << " s\n";
+  // The true pose (the plant), not the host's odometry estimate.
+  const auto& last = ro.course.waypoints.back();
+  x.final_position_error_m = std::hypot(sim.plant().pose().x - last.x, sim.plant().pose().y - last.y);
+  x.pacing = pacing;
+  host::print_summary(err, s, opt.shape);
+  err << "htetro-avr-sim --bench: " << pacing.sim_s << " s simulated in " << pacing.wall_s
+      << " s (real time; largest lag " << pacing.max_lag_s << " s, " << pacing.resyncs << " dropped)\n";
   out << budget_json(sim, x) << std::endl;
-  return s.completed ? 0 : 1;
+  return x.course_completed ? 0 : 1;
 }
 
 }  // namespace htetro::avrsim

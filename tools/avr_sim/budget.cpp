@@ -1,6 +1,7 @@
 #include "budget.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <vector>
@@ -79,17 +80,47 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
                              ? 0.0
                              : busy_hw / (static_cast<double>(loop_hw.size()) * period_cycles);
 
+  // LinkServer::poll (0x21/0x22), run once per main-loop pass: the idle
+  // pass costs the minimum; the link's work is what passes cost above it.
+  uint64_t link_min = 0;
+  double link_busy = 0.0, link_total = 0.0;
+  if (!s.link_cycles.empty()) {
+    link_min = *std::min_element(s.link_cycles.begin(), s.link_cycles.end());
+    for (uint64_t c : s.link_cycles) {
+      link_busy += static_cast<double>(c - link_min);
+      link_total += static_cast<double>(c);
+    }
+  }
+  const double all_cycles = (s.tick_starts.empty() ? 0.0 : static_cast<double>(sim.cycle() - s.tick_starts.front()));
+  const double link_load = all_cycles > 0 ? link_busy / all_cycles : 0.0;
+  const double link_poll_share = all_cycles > 0 ? link_total / all_cycles : 0.0;
+  // Missed Timer1 ticks: intervals between tick starts longer than one
+  // nominal period are overruns (the firmware merges the pending ticks).
+  const double nominal = 0.02 * f;
+  uint64_t missed = 0;
+  for (size_t i = 1; i < s.tick_starts.size(); ++i) {
+    const double k = std::floor(static_cast<double>(s.tick_starts[i] - s.tick_starts[i - 1]) / nominal + 0.5);
+    if (k > 1) missed += static_cast<uint64_t>(k - 1);
+  }
+
   std::ostringstream o;
   o << "{\"core_tick_cycles\": " << min_med_max(s.core_cycles) << ", \"loop_cycles\": " << min_med_max(s.loop_cycles)
     << ", \"loop_cycles_spi_at_500khz\": " << min_med_max(loop_hw) << ", \"cpu_load_50hz\": " << num(load)
     << ", \"cpu_load_50hz_worst_tick\": " << num(static_cast<double>(loop_max) / period_cycles)
-    << ", \"cpu_load_50hz_spi_at_500khz\": " << num(load_hw) << ", \"bus_occupancy\": " << bus.str()
+    << ", \"cpu_load_50hz_spi_at_500khz\": " << num(load_hw) << ", \"link_poll_cycles\": " << min_med_max(s.link_cycles)
+    << ", \"link_load\": " << num(link_load) << ", \"link_poll_share\": " << num(link_poll_share)
+    << ", \"cpu_load_with_link\": " << num(load + link_load) << ", \"missed_ticks\": " << missed
+    << ", \"bus_occupancy\": " << bus.str()
     << ", \"stack_high_water_bytes\": " << sim.stack_high_water_bytes()
     << ", \"stack_area_bytes\": " << sim.stack_area_bytes() << ", \"static_ram_bytes\": " << sim.static_ram_bytes()
     << ", \"flash_bytes\": " << sim.flash_bytes() << ", \"tick_period_cycles\": " << num(period_cycles)
     << ", \"ticks\": " << s.loop_cycles.size() << ", \"sim_seconds\": " << num(sim.time_s())
     << ", \"watchdog_resets\": " << sim.watchdog_resets() << ", \"course_completed\": "
     << (extra.course_completed ? "true" : "false") << ", \"course_time_s\": " << num(extra.course_time_s)
+    << ", \"final_position_error_m\": " << num(extra.final_position_error_m)
+    << ", \"pacing\": {\"sim_s\": " << num(extra.pacing.sim_s) << ", \"wall_s\": " << num(extra.pacing.wall_s)
+    << ", \"max_lag_s\": " << num(extra.pacing.max_lag_s) << ", \"dropped_s\": " << num(extra.pacing.dropped_s)
+    << ", \"resyncs\": " << extra.pacing.resyncs << "}"
     << ", \"shape\": \"" << extra.shape << "\"}";
   return o.str();
 }

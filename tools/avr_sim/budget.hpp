@@ -4,6 +4,7 @@
 #include <string>
 
 #include "avr_sim.hpp"
+#include "pacing.hpp"
 
 namespace htetro::avrsim {
 
@@ -11,6 +12,8 @@ struct BenchExtra {
   bool course_completed = false;
   double course_time_s = 0.0;
   std::string shape;
+  double final_position_error_m = -1.0;  ///< true pose to the last waypoint [m] (-1: unknown)
+  PacingReport pacing;
 };
 
 /// The JSON object of `htetro-avr-sim --bench` (keys documented in docs/avr_sim.md).

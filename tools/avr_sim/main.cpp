@@ -4,28 +4,29 @@
 //       serves the host link on a pseudo-terminal (path = first stdout line),
 //       paced to real time; `htetro track --port <path>` drives it.
 //   htetro-avr-sim --bench [--shape S] FIRMWARE.elf
-//       drives the paper's course itself (tracker in-process over an
-//       in-process byte pipe) and prints one JSON object of budget figures.
+//       drives the paper's course itself with the host code `htetro track`
+//       runs (LinkClient + SerialRobot) over an in-process byte pipe, in real
+//       time, and prints one JSON object of budget figures.
 #include <signal.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "avr_sim.hpp"
 #include "bench.hpp"
 #include "budget.hpp"
+#include "pacing.hpp"
 #include "pty_link.hpp"
 
 namespace {
 
-volatile sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+std::atomic<bool> g_stop{false};  // lock-free: safe to set from a signal handler
+void on_signal(int) { g_stop = true; }
 
 int usage() {
   std::cerr << "usage: htetro-avr-sim [--bench] [--shape O|S|T|Z|I|L|J] [--ideal] [--seconds T] FIRMWARE.elf\n";
@@ -45,38 +46,22 @@ int serve(htetro::avrsim::Options opt, double seconds) {
     std::cerr << "htetro-avr-sim: " << err << "\n";
     return 1;
   }
-  std::vector<uint8_t> out, in;
-  sim.on_host_byte = [&out](uint8_t b) { out.push_back(b); };
   std::cout << pty.path() << std::endl;
   std::cerr << "htetro-avr-sim: " << opt.elf << " on simulated atmega2560 @16 MHz, host link " << pty.path()
             << ", shape " << htetro::shape_letter(opt.shape) << "\n";
-  const auto wall0 = std::chrono::steady_clock::now();
-  double behind_max = 0.0;
-  while (!g_stop) {
-    in.clear();
-    pty.read_available(&in);
-    if (!in.empty()) sim.host_write(in.data(), in.size());
-    if (!sim.run_for_us(1000)) {
-      std::cerr << "htetro-avr-sim: the core stopped (crash)\n";
-      return 1;
-    }
-    if (!out.empty()) {
-      pty.write(out);
-      out.clear();
-    }
-    // Pace to real time (simavr runs several times faster than the chip).
-    const double sim_t = sim.time_s();
-    const double wall_t = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    if (sim_t > wall_t) {
-      std::this_thread::sleep_for(std::chrono::duration<double>(sim_t - wall_t));
-    } else if (wall_t - sim_t > behind_max + 0.1) {
-      behind_max = wall_t - sim_t;
-      std::cerr << "htetro-avr-sim: " << behind_max << " s behind real time\n";
-    }
-    if (seconds > 0 && sim_t >= seconds) break;
+  HostIo io;
+  io.read = [&pty](std::vector<uint8_t>* in) { pty.read_available(in); };
+  io.write = [&pty](const std::vector<uint8_t>& out) { pty.write(out); };
+  // Real time (pacing.hpp): simavr runs a few times faster than the chip.
+  PacingReport rep;
+  const bool ok = run_real_time(sim, io, g_stop, seconds, &rep, &std::cerr);
+  std::cerr << "htetro-avr-sim: stopped at t = " << sim.time_s() << " s (" << rep.wall_s << " s wall, largest lag "
+            << rep.max_lag_s << " s, " << rep.dropped_s << " s dropped in " << rep.resyncs << " resyncs), "
+            << sim.stats().loop_cycles.size() << " ticks, " << sim.watchdog_resets() << " resets\n";
+  if (!ok) {
+    std::cerr << "htetro-avr-sim: the core stopped (crash)\n";
+    return 1;
   }
-  std::cerr << "htetro-avr-sim: stopped at t = " << sim.time_s() << " s, " << sim.stats().loop_cycles.size()
-            << " ticks, " << sim.watchdog_resets() << " resets\n";
   return 0;
 }
 
