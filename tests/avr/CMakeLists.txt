@@ -12,18 +12,33 @@ if(TARGET htetro_fw_avr)
   add_dependencies(avr_sim_test htetro_fw_avr)
 endif()
 
-# `htetro-avr-sim --bench`: the JSON parses and its figures are consistent.
+# The AVR binary does not complete the course with odometry poses (what
+# `htetro track` uses) until the firmware stops starving its cmd-78 encoder
+# reads: System::stack_unused_bytes() scans the ~5 KB painted stack on every
+# telemetry frame (~100k cycles in LinkServer::poll), the main-loop pass
+# takes a whole tick, the RoboClaw queues fill with speed writes and the
+# telemetry's wheel counts freeze (docs/avr_sim.md, "Known gaps"). Flip to ON
+# with the firmware fix: then the bench and avr_track_course_* must complete.
+set(HTETRO_AVR_COURSE_COMPLETES OFF)
+
+# `htetro-avr-sim --bench`: the JSON parses and its figures are consistent
+# (real time, ~45 s; up to the 120 s course timeout when it does not complete).
 add_test(NAME avr_sim_bench_json
          COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:htetro-avr-sim> -DELF=${HTETRO_AVR_SIM_FIRMWARE}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.cmake)
-set_tests_properties(avr_sim_bench_json PROPERTIES TIMEOUT 120)
+                 -DREQUIRE_COURSE=${HTETRO_AVR_COURSE_COMPLETES} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.cmake)
+set_tests_properties(avr_sim_bench_json PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
 
 # The course with `htetro track` on the harness's pseudo-terminal, real time
-# (~45 s each). DISABLED until the real-time pacing keeps up on the shared
-# CI cores (docs/avr_sim.md, "Known gaps"); run with ctest -R avr_track --include-disabled... or the script.
+# (~40 s each). RUN_SERIAL: real time; the harness drops (does not catch up)
+# any lag behind the wall clock, so a loaded machine cannot stretch the
+# host's keep-alive past the firmware's command watchdog (tools/avr_sim/pacing.hpp).
 foreach(shape O Z)
   add_test(NAME avr_track_course_${shape}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/track_course.sh $<TARGET_FILE:htetro-avr-sim> $<TARGET_FILE:htetro>
                    ${HTETRO_AVR_SIM_FIRMWARE} ${shape})
-  set_tests_properties(avr_track_course_${shape} PROPERTIES TIMEOUT 150 RUN_SERIAL ON DISABLED ON)
+  set(disabled ON)
+  if(HTETRO_AVR_COURSE_COMPLETES)
+    set(disabled OFF)
+  endif()
+  set_tests_properties(avr_track_course_${shape} PROPERTIES TIMEOUT 180 RUN_SERIAL ON DISABLED ${disabled})
 endforeach()

@@ -9,7 +9,7 @@ PID=$!
 for i in 1 2 3 4 5 6 7 8 9 10; do [ -s "$OUT" ] && break; sleep 0.2; done
 PTY=$(head -1 "$OUT")
 [ -n "$PTY" ] || { echo "no pty path from htetro-avr-sim"; cat "$ERR"; kill "$PID"; exit 1; }
-"$HTETRO" track --port "$PTY" --shape "$SHAPE"
+"$HTETRO" track --port "$PTY" --shape "$SHAPE" --timeout 120
 RC=$?
 kill "$PID" 2>/dev/null; wait "$PID" 2>/dev/null
 cat "$ERR"; rm -f "$OUT" "$ERR"
