@@ -65,6 +65,8 @@ int main() {
   app.begin();
   for (;;) {
     app.poll();
+    GPIOR0 = 0x21;  // probe: LinkServer::poll begins (simavr harness, docs/avr_sim.md)
     host_link.poll();
+    GPIOR0 = 0x22;  // probe: LinkServer::poll ends
   }
 }
