@@ -4,7 +4,9 @@
 execute_process(COMMAND ${SIM} --bench ${ELF} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 message(STATUS "${err}")
 message(STATUS "bench JSON: ${out}")
-if(NOT rc EQUAL 0)
+# Exit 1 = the course did not complete (the JSON is still printed); only
+# required with REQUIRE_COURSE.
+if(NOT rc EQUAL 0 AND (REQUIRE_COURSE OR NOT rc EQUAL 1))
   message(FATAL_ERROR "htetro-avr-sim --bench exited ${rc}")
 endif()
 string(STRIP "${out}" json)
