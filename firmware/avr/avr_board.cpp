@@ -220,13 +220,20 @@ extern "C" uint8_t _end;
 extern "C" uint8_t __stack;
 
 uint16_t System::stack_unused_bytes() const {
-  const uint8_t* p = &_end;
-  uint16_t n = 0;
-  while (p <= &__stack && *p == 0xC5) {
-    ++p;
-    ++n;
+  // Counts the painted (0xC5) bytes from the end of .bss upward; the count
+  // stops at the first byte the stack has touched, and that is the result.
+  if (scan_cursor_ == nullptr) scan_cursor_ = &_end;
+  for (uint8_t k = 0; k < kStackScanChunk; ++k) {
+    if (scan_cursor_ > &__stack || *scan_cursor_ != 0xC5) {
+      scan_result_ = scan_run_;
+      scan_cursor_ = &_end;
+      scan_run_ = 0;
+      break;
+    }
+    ++scan_cursor_;
+    ++scan_run_;
   }
-  return n;
+  return scan_result_;
 }
 
 }  // namespace avr

@@ -68,7 +68,17 @@ class System : public hal::System {
   void arm_watchdog() override;
   void kick_watchdog() override;
   bool reset_by_watchdog() const override;
+  /// Resumable scan of the painted stack, kStackScanChunk bytes a call
+  /// (~2,000 cycles): the result is refreshed every ~40 calls. A whole scan
+  /// per call (~5 KB, ~70,000 cycles) at the telemetry rate starved the
+  /// RoboClaw engines (simavr: encoder reads dropped, odometry froze).
   uint16_t stack_unused_bytes() const override;
+
+ private:
+  static constexpr uint8_t kStackScanChunk = 128;
+  mutable const uint8_t* scan_cursor_ = nullptr;
+  mutable uint16_t scan_run_ = 0;
+  mutable uint16_t scan_result_ = 0;
 };
 
 }  // namespace avr

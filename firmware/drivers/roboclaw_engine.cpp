@@ -8,6 +8,16 @@ constexpr uint8_t Engine::kQueueDepth;
 constexpr uint32_t Engine::kNoReplyGapUs;
 
 bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t max_tries) {
+  // The head is in flight unless the engine is Idle or settling before going Idle.
+  const uint8_t first = (state_ == State::Idle || (state_ == State::Settling && !settle_retry_)) ? 0 : 1;
+  for (uint8_t i = first; i < count_; ++i) {
+    Slot& q = queue_[(head_ + i) % kQueueDepth];
+    if (q.sink == sink && q.tag == tag) {
+      q.req = req;
+      q.max_tries = max_tries;
+      return true;
+    }
+  }
   if (count_ >= kQueueDepth) return false;
   Slot& s = queue_[(head_ + count_) % kQueueDepth];
   s.req = req;

@@ -64,6 +64,10 @@ class Engine {
 
   /// Queues a request; false (and nothing queued) when the queue is full.
   /// max_tries != 0 overrides EngineConfig::max_tries for this request.
+  /// A request whose (sink, tag) matches one still waiting in the queue (not
+  /// in flight) replaces it in place: the latest speed command or read of a
+  /// kind wins, so a line that falls behind (a long control tick on the AVR)
+  /// sends fresh values instead of filling up with stale ones.
   bool submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t max_tries = 0);
   /// Drops the queued (not in-flight) requests to address, without
   /// notifying their sinks; returns how many. Keeps a dead unit from

@@ -19,6 +19,8 @@ class System {
   /// True when the last reset was caused by the hardware watchdog.
   virtual bool reset_by_watchdog() const = 0;
   /// Stack bytes never touched since boot (painted-stack scan); 0 if unknown.
+  /// Bounded cost: it may advance a resumable scan by a small chunk and
+  /// return the last complete result (the telemetry calls it every tick).
   virtual uint16_t stack_unused_bytes() const = 0;
 
  protected:

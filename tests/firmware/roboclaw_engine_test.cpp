@@ -1,6 +1,8 @@
 // The non-blocking transaction engine against a scripted byte stream.
 #include "drivers/roboclaw_engine.hpp"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -275,4 +277,27 @@ TEST_F(EngineTest, CancelAddressDropsQueuedRequestsButNotTheOneInFlight) {
   run_ms(40);  // 0x81 never answers; then 0x80's request goes out
   EXPECT_EQ(line.tx.back(), 0x4E);
   EXPECT_EQ(line.tx[line.tx.size() - 2], 0x80);
+}
+
+TEST_F(EngineTest, AQueuedRequestWithTheSameTagIsReplacedByTheNewerOne) {
+  // In flight: tag 1. Queued: tag 2 (speeds 1000/-1000), then replaced by
+  // speeds 500/-500 with the same tag: one packet, the newer values.
+  ASSERT_TRUE(engine.submit(read_encoders(0x80), &rec, 1));
+  engine.poll();  // tag 1 is sent and waits for its reply
+  ASSERT_TRUE(engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 2));
+  ASSERT_TRUE(engine.submit(drive_speeds(0x80, 500, -500), &rec, 2));
+  EXPECT_EQ(engine.pending(), 2u);
+  // A tag that is in flight is not replaced: a new request with it queues.
+  ASSERT_TRUE(engine.submit(read_encoders(0x80), &rec, 1));
+  EXPECT_EQ(engine.pending(), 3u);
+  line.push_rx(kEncReply);
+  engine.poll();
+  const std::vector<uint8_t> sent(line.tx.begin() + 2, line.tx.end());
+  const Request newer = drive_speeds(0x80, 500, -500);
+  ASSERT_EQ(sent.size(), newer.length);
+  EXPECT_TRUE(std::equal(sent.begin(), sent.end(), newer.bytes));
+  // Stale commands cannot fill the queue: tag 2 (now in flight) once more
+  // queues behind tag 1, and every later one replaces that queued copy.
+  for (int i = 0; i < 20; ++i) EXPECT_TRUE(engine.submit(drive_speeds(0x80, i, -i), &rec, 2));
+  EXPECT_EQ(engine.pending(), 3u);
 }
