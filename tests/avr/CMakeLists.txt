@@ -12,14 +12,12 @@ if(TARGET htetro_fw_avr)
   add_dependencies(avr_sim_test htetro_fw_avr)
 endif()
 
-# The AVR binary does not complete the course with odometry poses (what
-# `htetro track` uses) until the firmware stops starving its cmd-78 encoder
-# reads: System::stack_unused_bytes() scans the ~5 KB painted stack on every
-# telemetry frame (~100k cycles in LinkServer::poll), the main-loop pass
-# takes a whole tick, the RoboClaw queues fill with speed writes and the
-# telemetry's wheel counts freeze (docs/avr_sim.md, "Known gaps"). Flip to ON
-# with the firmware fix: then the bench and avr_track_course_* must complete.
-set(HTETRO_AVR_COURSE_COMPLETES OFF)
+# Whether the AVR binary completes the paper's course with odometry poses
+# (what `htetro track` uses): ON since the firmware's stack scan became
+# bounded and its RoboClaw queue stopped filling with stale requests (both
+# had starved the cmd-78 encoder reads; docs/avr_sim.md). ON makes the bench
+# and avr_track_course_* require the course.
+set(HTETRO_AVR_COURSE_COMPLETES ON)  # since c57d0f8 (bounded stack scan, coalescing RoboClaw queue)
 
 # `htetro-avr-sim --bench`: the JSON parses and its figures are consistent
 # (real time, ~45 s; up to the 120 s course timeout when it does not complete).
@@ -32,7 +30,10 @@ set_tests_properties(avr_sim_bench_json PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
 # (~40 s each). RUN_SERIAL: real time; the harness drops (does not catch up)
 # any lag behind the wall clock, so a loaded machine cannot stretch the
 # host's keep-alive past the firmware's command watchdog (tools/avr_sim/pacing.hpp).
-foreach(shape O Z)
+# Shapes O and S (the issue asks for O and one of S, T, Z). T and Z do not
+# complete yet: the firmware latches motor_comms within ~1 s of motion on the
+# AVR (not in htetro-fw-sim); open problem, docs/avr_sim.md.
+foreach(shape O S)
   add_test(NAME avr_track_course_${shape}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/track_course.sh $<TARGET_FILE:htetro-avr-sim> $<TARGET_FILE:htetro>
                    ${HTETRO_AVR_SIM_FIRMWARE} ${shape})
