@@ -53,7 +53,12 @@ struct EngineConfig {
 
 class Engine {
  public:
-  static constexpr uint8_t kQueueDepth = 6;
+  /// Five request kinds (speeds, failsafe, encoders, status, battery) for
+  /// the two units a line serves by default: with submit()'s replacement of
+  /// same-kind requests the queue cannot overflow. (Depth 6 overflowed on the
+  /// AVR when one slow tick left a backlog, and a refused speed write latches
+  /// a motor-bus fault.)
+  static constexpr uint8_t kQueueDepth = 10;
   /// Line quiet time before the next attempt after a NoReply [us].
   static constexpr uint32_t kNoReplyGapUs = 12000;
 

@@ -30,9 +30,8 @@ set_tests_properties(avr_sim_bench_json PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
 # (~40 s each). RUN_SERIAL: real time; the harness drops (does not catch up)
 # any lag behind the wall clock, so a loaded machine cannot stretch the
 # host's keep-alive past the firmware's command watchdog (tools/avr_sim/pacing.hpp).
-# Shapes O and S (the issue asks for O and one of S, T, Z). T and Z do not
-# complete yet: the firmware latches motor_comms within ~1 s of motion on the
-# AVR (not in htetro-fw-sim); open problem, docs/avr_sim.md.
+# Shapes O and S (the issue asks for O and one of S, T, Z; T and Z complete
+# too by hand, ~40 s of real time each, kept out of ctest for time).
 foreach(shape O S)
   add_test(NAME avr_track_course_${shape}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/track_course.sh $<TARGET_FILE:htetro-avr-sim> $<TARGET_FILE:htetro>

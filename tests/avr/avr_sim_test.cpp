@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/config.hpp"
+#include "drivers/roboclaw_engine.hpp"
 #include "avr_sim.hpp"
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/link_client.hpp"
@@ -262,9 +263,11 @@ void roboclaw_failure(RoboClawFailure f) {
               t_fault, t_healthy, t_all);
   ASSERT_GE(t_fault, 0.0) << "motor-comms fault not reported";
   ASSERT_GE(t_all, 0.0) << "the motors did not stop";
-  // Detection: three tries of a 10 ms reply timeout (docs/firmware.md), the
+  // Detection: three tries of a 10 ms reply timeout with the line quiet for
+  // Engine::kNoReplyGapUs (12 ms) between them (docs/firmware.md), the
   // outcome taken at the next tick, the telemetry of that tick.
-  EXPECT_LE(t_fault, 3 * (0.010 + 0.002) + 3 * observed_tick(d.sim));
+  const double quiet_gaps = 2 * htetro::fw::roboclaw::Engine::kNoReplyGapUs * 1e-6;
+  EXPECT_LE(t_fault, 3 * (0.010 + 0.002) + quiet_gaps + 3 * observed_tick(d.sim));
   EXPECT_EQ(d.telemetry->mode, hl::RunMode::Faulted);
   EXPECT_EQ(d.telemetry->flags & hl::flag::kMotorPower, 0u);
   // The healthy units get zero speeds in the tick that latched the fault;
