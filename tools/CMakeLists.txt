@@ -4,20 +4,29 @@
 # compiled for the ATmega2560 with the flags of the issue. Registered as a
 # ctest so CI fails when the core stops compiling for AVR.
 find_program(HTETRO_AVR_GXX avr-g++)
-if(HTETRO_AVR_GXX)
-  file(GLOB HTETRO_CORE_HEADERS ${PROJECT_SOURCE_DIR}/common/include/htetro/*.hpp)
+
+# htetro_avr_header_check(<test name> <header>...): a ctest that compiles each
+# header alone and all of them together (with a float ModuleController main)
+# for the ATmega2560 through avr_core_check.cmake. Used for the core here and
+# for the link headers in tests/link.
+function(htetro_avr_header_check name)
+  if(NOT HTETRO_AVR_GXX)
+    message(WARNING "avr-g++ not found: ${name} is skipped (run tools/install-deps.sh)")
+    return()
+  endif()
   # "|"-separated: a ";"-list would be split into separate arguments.
-  string(REPLACE ";" "|" HTETRO_CORE_HEADERS_LIST "${HTETRO_CORE_HEADERS}")
-  add_test(NAME core_compiles_for_atmega2560
+  string(REPLACE ";" "|" headers "${ARGN}")
+  add_test(NAME ${name}
            COMMAND ${CMAKE_COMMAND}
                    -DAVR_GXX=${HTETRO_AVR_GXX}
                    -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/common/include
-                   -DHEADERS=${HTETRO_CORE_HEADERS_LIST}
-                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/avr_core_check
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/avr_core_check.cmake)
-else()
-  message(WARNING "avr-g++ not found: the core's AVR compile check is skipped (run tools/install-deps.sh)")
-endif()
+                   -DHEADERS=${headers}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}
+                   -P ${PROJECT_SOURCE_DIR}/tools/avr_core_check.cmake)
+endfunction()
+
+file(GLOB HTETRO_CORE_HEADERS ${PROJECT_SOURCE_DIR}/common/include/htetro/*.hpp)
+htetro_avr_header_check(core_compiles_for_atmega2560 ${HTETRO_CORE_HEADERS})
 
 # htetro-demo: steering angles, radii and wheel rates of the seven shapes for
 # one ICR given on the command line.

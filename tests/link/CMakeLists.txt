@@ -7,20 +7,13 @@ htetro_test(link_tests
   LIBS htetro::core)
 
 # --- AVR: every link header compiles for the ATmega2560 ---------------------
-find_program(HTETRO_LINK_AVR_GXX avr-g++)
+# The check's link step also builds a main() that uses the core, so the core's
+# umbrella header goes first (htetro_avr_header_check: tools/CMakeLists.txt).
 file(GLOB HTETRO_LINK_HEADERS ${PROJECT_SOURCE_DIR}/common/include/htetro/link/*.hpp)
+htetro_avr_header_check(link_compiles_for_atmega2560 ${PROJECT_SOURCE_DIR}/common/include/htetro/htetro.hpp
+                        ${HTETRO_LINK_HEADERS})
+find_program(HTETRO_LINK_AVR_GXX avr-g++)
 if(HTETRO_LINK_AVR_GXX)
-  # The script's link step also builds a main() that uses the core, so the
-  # core's umbrella header goes first; $<SEMICOLON> keeps the list one argument.
-  set(HTETRO_LINK_HEADERS_LIST ${PROJECT_SOURCE_DIR}/common/include/htetro/htetro.hpp ${HTETRO_LINK_HEADERS})
-  string(REPLACE ";" "$<SEMICOLON>" HTETRO_LINK_HEADERS_LIST "${HTETRO_LINK_HEADERS_LIST}")
-  add_test(NAME link_compiles_for_atmega2560
-           COMMAND ${CMAKE_COMMAND}
-                   -DAVR_GXX=${HTETRO_LINK_AVR_GXX}
-                   -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/common/include
-                   -DHEADERS=${HTETRO_LINK_HEADERS_LIST}
-                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/avr_link_check
-                   -P ${PROJECT_SOURCE_DIR}/tools/avr_core_check.cmake)
   # Size of a firmware-side use of the link (decode + parse + telemetry + NACK).
   add_test(NAME link_avr_footprint
            COMMAND ${CMAKE_COMMAND}
@@ -30,7 +23,7 @@ if(HTETRO_LINK_AVR_GXX)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/avr_link_footprint
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/avr_footprint.cmake)
 else()
-  message(WARNING "avr-g++ not found: the link's AVR compile check is skipped")
+  message(WARNING "avr-g++ not found: the link's AVR footprint check is skipped")
 endif()
 
 # --- fuzzing ----------------------------------------------------------------
