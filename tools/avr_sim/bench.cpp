@@ -55,7 +55,13 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err) {
   x.shape = std::string(1, htetro::shape_letter(opt.shape));
   host::RunSummary s;
   {
-    host::LinkClient client(host_end);
+    // The in-process pipe cannot lose frames: the only silence the host can
+    // see is simavr lagging behind the wall clock on a loaded machine (CI saw
+    // a 251 ms stall), and a crashed core closes the pipe, which the client
+    // reports at once. So the bench waits 2 s, not the serial default 0.25 s.
+    host::LinkClientConfig link_config;
+    link_config.telemetry_timeout = 2.0;
+    host::LinkClient client(host_end, link_config);
     host::SerialRobot robot(client, ro.shape, ro.params, ro.start, host::SerialRobotConfig{});
     if (robot.connect(&e) != host::LinkStatus::Ok) {
       err << "htetro-avr-sim --bench: " << e << "\n";
