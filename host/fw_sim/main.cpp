@@ -125,9 +125,21 @@ int main(int argc, char** argv) {
   uint64_t ticks_run = 0;
   double first_motion = -1.0, cut_at = -1.0, last_rx = -1.0, tripped = -1.0, still = -1.0;
   uint64_t rx_seen = 0;
+  // Real-time pacing that drops a lag instead of catching it up: after a
+  // stall of the machine the firmware must not see a burst of simulated time
+  // in which the host (stalled too) could not send its keep-alive.
+  auto base = t0;
+  long base_ms = 0;
   while (!g_stop) {
     ++ms;
-    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(ms));
+    const auto target = base + std::chrono::milliseconds(ms - base_ms);
+    const auto now = std::chrono::steady_clock::now();
+    if (now > target + std::chrono::milliseconds(10)) {
+      base = now;
+      base_ms = ms;
+    } else {
+      std::this_thread::sleep_until(target);
+    }
     clock.now_us += 1000;
     devices.step(1e-3);
     const double t = devices.time();

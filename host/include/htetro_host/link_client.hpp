@@ -18,7 +18,10 @@ namespace htetro::host {
 struct LinkClientConfig {
   double reply_timeout = 0.25;      ///< wait for an Ack/Nack/reply [s]
   int attempts = 3;                 ///< sends of a command before giving up (new seq each time)
-  double telemetry_timeout = 0.25;  ///< no telemetry for this long = link lost [s]
+  /// No telemetry for this long = link lost [s]. Twice the firmware's command
+  /// watchdog: the robot's safety is the firmware's (it stops by 250 ms); the
+  /// host only has to notice, and a 2-core host stalls for 300 ms at times.
+  double telemetry_timeout = 0.5;
 };
 
 enum class LinkResult : uint8_t {
