@@ -41,13 +41,4 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   return()
 endif()
 
-add_library(htetro_fw_fakes STATIC
-  fakes/fake_hal.cpp
-  fakes/fake_roboclaw.cpp
-  fakes/fake_encoders.cpp
-)
-target_include_directories(htetro_fw_fakes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(htetro_fw_fakes PUBLIC htetro_fw_app)
-target_compile_options(htetro_fw_fakes PRIVATE ${HTETRO_WARNINGS})
-
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/avr_subbuild.cmake)

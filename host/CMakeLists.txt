@@ -1,12 +1,9 @@
-# Host side: the simulated hTetro, the waypoint tracker and the `htetro` CLI.
+# Host side: the waypoint tracker, the serial link and the `htetro` CLI; the
+# simulation lives in sim/.
 # C++17 (host only; the core stays C++14). Eigen is used by the plant's
 # cross-check and the tests.
 add_library(htetro_host
-  src/rng.cpp
   src/course.cpp
-  src/plant.cpp
-  src/sensors.cpp
-  src/sim_robot.cpp
   src/trapezoid.cpp
   src/tracker.cpp
   src/metrics.cpp
@@ -23,7 +20,7 @@ add_library(htetro_host
 )
 add_library(htetro::host ALIAS htetro_host)
 target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(htetro_host PUBLIC htetro::core Eigen3::Eigen)
+target_link_libraries(htetro_host PUBLIC htetro::core htetro_sim Eigen3::Eigen)
 target_compile_features(htetro_host PUBLIC cxx_std_17)
 target_compile_options(htetro_host PRIVATE ${HTETRO_WARNINGS})
 # Where `htetro` looks for tools/plot_*.py (overridable with HTETRO_TOOLS_DIR).
@@ -36,6 +33,5 @@ target_link_libraries(htetro PRIVATE htetro_host)
 target_compile_features(htetro PRIVATE cxx_std_17)
 target_compile_options(htetro PRIVATE ${HTETRO_WARNINGS})
 
-# Software in the loop: plant-coupled devices and the firmware simulator.
-add_subdirectory(sim_devices)
-add_subdirectory(fw_sim)
+# Simulation: plant, device models, SITL board, htetro-fw-sim, htetro-avr-sim.
+add_subdirectory(sim)

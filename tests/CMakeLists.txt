@@ -9,6 +9,15 @@ function(htetro_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Scripted test doubles of the firmware's HAL (clock, ticks, byte streams,
+# SPI, switches, magnets, EEPROM, encoders): tests only. The device models a
+# product uses (the RoboClaw line, the plant-coupled devices) are the
+# simulator's (host/sim).
+add_library(htetro_test_doubles STATIC support/fake_hal.cpp support/fake_encoders.cpp)
+target_include_directories(htetro_test_doubles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(htetro_test_doubles PUBLIC htetro_fw_app)
+target_compile_options(htetro_test_doubles PRIVATE ${HTETRO_WARNINGS})
+
 foreach(part core firmware host link avr sil)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

@@ -38,4 +38,3 @@ set_tests_properties(demo_rejects_bad_arguments PROPERTIES WILL_FAIL TRUE)
 add_test(NAME demo_prints_seven_shapes COMMAND htetro-demo 0.0 2.0 0.2)
 set_tests_properties(demo_prints_seven_shapes PROPERTIES
   PASS_REGULAR_EXPRESSION "shape J.*\n.*\n  1 .*\n  2 .*\n  3 .*\n  4 ")
-add_subdirectory(avr_sim)  # htetro-avr-sim; skips itself when libsimavr is missing (tools/avr_sim/CMakeLists.txt)

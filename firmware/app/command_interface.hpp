@@ -54,6 +54,7 @@ struct Telemetry {
   uint8_t magnets;         ///< bit k = magnet k energised
   float beta[4];           ///< calibrated steering angles [rad]
   float beta_d[4];         ///< the core's steering targets of the last closed-loop step [rad]
+  float beta_dot[4];       ///< the core's commanded steering rates of that step [rad/s]
   uint8_t transient_mode;  ///< htetro::TransientMode of the last closed-loop step
   uint16_t beta_raw[4];    ///< raw encoder counts
   float wheel_left[4];     ///< wheel rates sent [rad/s]

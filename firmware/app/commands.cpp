@@ -117,6 +117,7 @@ void Firmware::telemetry(Telemetry* t) const {
   for (uint8_t i = 0; i < 4; ++i) {
     t->beta[i] = beta_[i];
     t->beta_d[i] = beta_d_[i];
+    t->beta_dot[i] = beta_dot_[i];
     t->beta_raw[i] = beta_raw_[i];
     t->wheel_left[i] = output_.left[i];
     t->wheel_right[i] = output_.right[i];

@@ -172,7 +172,10 @@ void Firmware::run_tick(uint8_t ticks) {
     }
     if (measure) residual_rad_ = out.transient.commanded.residual_rad;
     transient_mode_ = static_cast<uint8_t>(out.transient.mode);
-    for (uint8_t i = 0; i < 4; ++i) beta_d_[i] = out.target[i].beta_d;
+    for (uint8_t i = 0; i < 4; ++i) {
+      beta_d_[i] = out.target[i].beta_d;
+      beta_dot_[i] = out.transient.beta_dot[i];
+    }
     propulsion_scale_ = out.wheels.propulsion_scale;
     if (!finite) {
       latch(kFaultController);

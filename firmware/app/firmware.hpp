@@ -118,6 +118,7 @@ class Firmware : public CommandInterface {
 
   float beta_[4] = {0, 0, 0, 0};
   float beta_d_[4] = {0, 0, 0, 0};
+  float beta_dot_[4] = {0, 0, 0, 0};
   uint8_t transient_mode_ = 0;
   uint32_t tick_start_us_ = 0;
   uint16_t beta_raw_[4] = {0, 0, 0, 0};

@@ -11,22 +11,28 @@ WheelSet zero_wheels() {
   return w;
 }
 
-static float toward(float from, float to, float max_step) {
-  if (to > from + max_step) return from + max_step;
-  if (to < from - max_step) return from - max_step;
-  return to;
-}
-
 WheelSet limit_outputs(const WheelSet& previous, const WheelSet& target, OutputMode mode, const OutputLimits& lim,
                        float dt) {
   if (mode == OutputMode::HardStop) return zero_wheels();
-  WheelSet out;
   const float step = (mode == OutputMode::Ramp ? lim.ramp : lim.accel_max) * dt;
+  // Targets, clamped to the rate limit, and the largest change any wheel asks.
+  WheelSet goal;
+  float largest = 0.0f;
   for (uint8_t i = 0; i < 4; ++i) {
-    const float tl = mode == OutputMode::Ramp ? 0.0f : sm::clamp(target.left[i], -lim.rate_max, lim.rate_max);
-    const float tr = mode == OutputMode::Ramp ? 0.0f : sm::clamp(target.right[i], -lim.rate_max, lim.rate_max);
-    out.left[i] = sm::clamp(toward(previous.left[i], tl, step), -lim.rate_max, lim.rate_max);
-    out.right[i] = sm::clamp(toward(previous.right[i], tr, step), -lim.rate_max, lim.rate_max);
+    goal.left[i] = mode == OutputMode::Ramp ? 0.0f : sm::clamp(target.left[i], -lim.rate_max, lim.rate_max);
+    goal.right[i] = mode == OutputMode::Ramp ? 0.0f : sm::clamp(target.right[i], -lim.rate_max, lim.rate_max);
+    largest = sm::max(largest, sm::abs(goal.left[i] - previous.left[i]));
+    largest = sm::max(largest, sm::abs(goal.right[i] - previous.right[i]));
+  }
+  // One common fraction of the change for all eight wheels: clipping each
+  // wheel on its own would change the ratios between the wheels (the
+  // module speeds and steering rates the core computed together, section
+  // III-C) and make the modules scrub against each other.
+  const float k = largest > step ? step / largest : 1.0f;
+  WheelSet out;
+  for (uint8_t i = 0; i < 4; ++i) {
+    out.left[i] = sm::clamp(previous.left[i] + k * (goal.left[i] - previous.left[i]), -lim.rate_max, lim.rate_max);
+    out.right[i] = sm::clamp(previous.right[i] + k * (goal.right[i] - previous.right[i]), -lim.rate_max, lim.rate_max);
   }
   return out;
 }

@@ -6,9 +6,12 @@
 //    every wheel decelerates linearly so that it reaches zero exactly when
 //    the remaining time runs out (stop_by_deadline());
 //  - ramp (after a watchdog fault was cleared mid-motion, or Idle with
-//    wheels turning): each wheel moves toward zero by at most ramp [rad/s^2] * dt;
-//  - otherwise: each wheel moves toward its target by at most
-//    accel_max * dt, and is clamped to +-rate_max [rad/s].
+//    wheels turning): the wheels move toward zero, the fastest-changing by
+//    ramp [rad/s^2] * dt, the others by the same fraction;
+//  - otherwise: the wheels move toward their targets (clamped to
+//    +-rate_max [rad/s]) by one common fraction of their changes, chosen so
+//    that no wheel changes by more than accel_max * dt: the ratios between
+//    the wheels' changes stay as commanded.
 // limit_differential() is the steering-rate limit of direct drive: a
 // module turning on the spot at beta_dot = r_w (w_R - w_L) / (2 d) (E1), so
 // |w_R - w_L| is capped at 2 d steer_rate_max / r_w by shrinking the

@@ -1,5 +1,5 @@
 // The HAL in one object: pointers to the statically allocated drivers of one
-// board (AVR: avr/board.cpp; tests and the simulator: fakes/). Wired at
+// board (AVR: avr/avr_board.cpp; the simulator: host/sim SitlBoard; tests: tests/support). Wired at
 // start-up; the application reaches hardware only through these.
 #pragma once
 

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <optional>
 
-#include "htetro_host/plant.hpp"
-#include "htetro_host/sim_robot.hpp"
+#include "htetro_sim/plant.hpp"
+#include "htetro_sim/sim_robot.hpp"
 
 namespace htetro::host {
 

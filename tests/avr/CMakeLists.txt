@@ -1,4 +1,4 @@
-# The real AVR firmware under simavr (tools/avr_sim, docs/avr_sim.md). Needs
+# The real AVR firmware under simavr (host/sim/avr_sim, docs/avr_sim.md). Needs
 # libsimavr (htetro_avr_sim) and the AVR firmware ELF (the native build's
 # AVR sub-build, or -DHTETRO_AVR_SIM_FIRMWARE=...).
 if(NOT TARGET htetro_avr_sim)
@@ -29,7 +29,7 @@ set_tests_properties(avr_sim_bench_json PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
 # The course with `htetro track` on the harness's pseudo-terminal, real time
 # (~40 s each). RUN_SERIAL: real time; the harness drops (does not catch up)
 # any lag behind the wall clock, so a loaded machine cannot stretch the
-# host's keep-alive past the firmware's command watchdog (tools/avr_sim/pacing.hpp).
+# host's keep-alive past the firmware's command watchdog (host/sim/avr_sim/pacing.hpp).
 # Shapes O and S (the issue asks for O and one of S, T, Z; T and Z complete
 # too by hand, ~40 s of real time each, kept out of ctest for time).
 foreach(shape O S)

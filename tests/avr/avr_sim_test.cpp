@@ -1,4 +1,4 @@
-// The real AVR firmware under simavr (tools/avr_sim): // the fault scenarios, driven in-process over the simulated USART0 by the
+// The real AVR firmware under simavr (host/sim/avr_sim): // the fault scenarios, driven in-process over the simulated USART0 by the
 // host's LinkClient (docs/avr_sim.md). Times are simulated time.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,10 @@
-# Firmware unit tests (issue 4): drivers and application on the native HAL fakes.
-foreach(t crc16 roboclaw_packet roboclaw_engine amt20x as5048a calibration debouncer units shape_lock supervisor
-          firmware_safety firmware_commands link_server)
-  htetro_test(fw_${t}_test SOURCES ${t}_test.cpp LIBS htetro_fw_fakes)
+# Firmware unit tests: drivers and application against the scripted HAL test
+# doubles (tests/support). The application-level suites drive the firmware
+# against the simulator's RoboClaw line model (host/sim), the one model of a
+# RoboClaw unit in the project.
+foreach(t crc16 roboclaw_packet roboclaw_engine amt20x as5048a calibration debouncer units shape_lock supervisor)
+  htetro_test(fw_${t}_test SOURCES ${t}_test.cpp LIBS htetro_test_doubles)
+endforeach()
+foreach(t firmware_safety firmware_commands link_server)
+  htetro_test(fw_${t}_test SOURCES ${t}_test.cpp LIBS htetro_test_doubles htetro_sim)
 endforeach()

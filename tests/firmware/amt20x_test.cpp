@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fakes/fake_hal.hpp"
+#include "fake_hal.hpp"
 
 using namespace htetro::fw;
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fakes/fake_hal.hpp"
+#include "fake_hal.hpp"
 #include "htetro/scalar_math.hpp"
 
 using namespace htetro::fw;

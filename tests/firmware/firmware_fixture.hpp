@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "app/firmware.hpp"
-#include "fakes/fake_encoders.hpp"
-#include "fakes/fake_hal.hpp"
-#include "fakes/fake_roboclaw.hpp"
+#include "fake_encoders.hpp"
+#include "fake_hal.hpp"
+#include "htetro_sim/roboclaw_model.hpp"
 
 namespace fwtest {
 
@@ -23,7 +23,7 @@ class FirmwareTest : public ::testing::Test {
     clock.now_us = 1000000;
   }
 
-  fake::RoboClawLine::Unit& unit(uint8_t module) {
+  sim::RoboClawLine::Unit& unit(uint8_t module) {
     return (module < 2 ? line0 : line1).unit(static_cast<uint8_t>(0x80 + module));
   }
 
@@ -69,7 +69,7 @@ class FirmwareTest : public ::testing::Test {
     ASSERT_FALSE(all_units_stopped());
   }
 
-  fake::RoboClawLine line0, line1;
+  sim::RoboClawLine line0, line1;
   fake::ByteStream host;
   fake::Spi spi;
   fake::Magnets magnets;

@@ -23,13 +23,13 @@ TEST_F(FirmwareTest, BootSetsTheRoboClawFailsafeStopsMotorsAndArmsTheWatchdog) {
 
 TEST_F(FirmwareTest, ClearFaultsResendsTheRoboClawFailsafe) {
   // Motors unpowered at boot: no unit answers, all go offline.
-  for (uint8_t m = 0; m < 4; ++m) unit(m).failure = fake::RoboClawLine::Failure::Silent;
+  for (uint8_t m = 0; m < 4; ++m) unit(m).failure = sim::RoboClawLine::Failure::Silent;
   fw.begin();
   ticks_n(12);  // the boot requests (3 tries each) have all failed
   ASSERT_TRUE(fw.faults() & kFaultMotorBus);
   // The operator powers the motors: the units come up without the failsafe.
   for (uint8_t m = 0; m < 4; ++m) {
-    unit(m).failure = fake::RoboClawLine::Failure::None;
+    unit(m).failure = sim::RoboClawLine::Failure::None;
     unit(m).serial_timeout = -1;
   }
   tick();  // the requests in flight to the silent units finish (and fail)
@@ -219,7 +219,7 @@ TEST_F(FirmwareTest, EncoderFaultStopsAndReportsTheModule) {
 
 TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
   start_moving();
-  unit(1).failure = fake::RoboClawLine::Failure::Silent;
+  unit(1).failure = sim::RoboClawLine::Failure::Silent;
   for (int i = 0; i < 4; ++i) {
     fw.set_twist({0.2f, 0.0f, 0.0f});
     tick();
@@ -240,7 +240,7 @@ TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
 
 TEST_F(FirmwareTest, OfflineUnitGetsOneZeroSpeedPacketPerTickAndNoReads) {
   start_moving();
-  unit(1).failure = fake::RoboClawLine::Failure::Silent;
+  unit(1).failure = sim::RoboClawLine::Failure::Silent;
   ticks_n(4);
   ASSERT_TRUE(fw.faults() & kFaultMotorBus);
   const uint32_t drives = unit(1).drive_commands;
@@ -261,8 +261,8 @@ TEST_F(FirmwareTest, OfflineUnitGetsOneZeroSpeedPacketPerTickAndNoReads) {
 }
 
 TEST_F(FirmwareTest, BadCrcAndGarbageRepliesAreBusFaults) {
-  for (auto f : {fake::RoboClawLine::Failure::BadCrc, fake::RoboClawLine::Failure::Garbage,
-                 fake::RoboClawLine::Failure::Short}) {
+  for (auto f : {sim::RoboClawLine::Failure::BadCrc, sim::RoboClawLine::Failure::Garbage,
+                 sim::RoboClawLine::Failure::Short}) {
     start_moving();
     unit(3).failure = f;
     for (int i = 0; i < 4; ++i) {
@@ -275,7 +275,7 @@ TEST_F(FirmwareTest, BadCrcAndGarbageRepliesAreBusFaults) {
       EXPECT_EQ(unit(m).speed_m1, 0) << int(f) << " unit " << int(m);
       EXPECT_EQ(unit(m).speed_m2, 0) << int(f) << " unit " << int(m);
     }
-    unit(3).failure = fake::RoboClawLine::Failure::None;
+    unit(3).failure = sim::RoboClawLine::Failure::None;
     ticks_n(3);
     fw.clear_faults();
   }

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "drivers/crc16.hpp"
-#include "fakes/fake_hal.hpp"
+#include "fake_hal.hpp"
 
 using namespace htetro::fw;
 using namespace htetro::fw::roboclaw;

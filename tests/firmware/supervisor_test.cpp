@@ -22,6 +22,24 @@ TEST(Supervisor, TrackSlewsAtAccelMax) {
   EXPECT_NEAR(out.right[3], 2.0f, kTol);
 }
 
+// Regression: each wheel was slewed on its own, so a change the core
+// computed for all wheels together (one module steering on the spot while
+// the others speed up) reached the motors with other ratios between the
+// wheels, and the modules scrubbed (in-process firmware, ideal plant: module
+// slip up to 0.019 m/s on the paper's course, 0.002 m/s with one fraction).
+TEST(Supervisor, TrackSlewKeepsTheRatiosOfTheWheelChanges) {
+  WheelSet target = all(1.0f);
+  target.left[0] = -8.0f;  // module 0 steers on the spot: its wheels change by -9 and +7
+  target.right[0] = 8.0f;
+  const WheelSet out = limit_outputs(all(1.0f), target, OutputMode::Track, kLim, kDt);
+  const float k = 2.0f / 9.0f;  // the largest change (9 rad/s) takes the whole 2 rad/s step
+  EXPECT_NEAR(out.left[0], 1.0f - 9.0f * k, kTol);
+  EXPECT_NEAR(out.right[0], 1.0f + 7.0f * k, kTol);
+  EXPECT_NEAR(out.left[1], 1.0f, kTol);  // the wheels asked no change keep their rate
+  // The direction in wheel space is the commanded one: right/left change ratio -7/9.
+  EXPECT_NEAR((out.right[0] - 1.0f) / (out.left[0] - 1.0f), -7.0f / 9.0f, kTol);
+}
+
 TEST(Supervisor, TrackClampsToRateMax) {
   WheelSet out = all(14.0f);
   for (int i = 0; i < 10; ++i) out = limit_outputs(out, all(40.0f), OutputMode::Track, kLim, kDt);

@@ -1,10 +1,10 @@
-#include "htetro_host/plant.hpp"
+#include "htetro_sim/plant.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "htetro_host/rng.hpp"
+#include "htetro_sim/rng.hpp"
 
 using namespace htetro::host;
 using htetro::Shape;

@@ -1,4 +1,4 @@
-#include "htetro_host/sensors.hpp"
+#include "htetro_sim/sensors.hpp"
 
 #include <gtest/gtest.h>
 

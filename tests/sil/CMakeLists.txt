@@ -11,5 +11,5 @@ add_test(NAME sil_course_through_pty COMMAND htetro sim --sil --quiet --timeout 
 # Real time: run alone so a loaded machine does not starve the 250 ms link timeouts.
 set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "completed in")
 
-# The plant-coupled device layer (host/sim_devices): fault-injection hooks, encoder convention.
-htetro_test(test_plant_devices SOURCES test_plant_devices.cpp LIBS htetro_sim_devices)
+# The plant-coupled device layer (host/sim): fault-injection hooks, encoder convention.
+htetro_test(test_plant_devices SOURCES test_plant_devices.cpp LIBS htetro_sim)

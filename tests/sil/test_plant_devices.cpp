@@ -1,5 +1,5 @@
-// host/sim_devices: the plant-coupled device layer's fault-injection hooks
-// (used by the simavr harness, tools/avr_sim) and its encoder convention.
+// host/sim (plant_devices): the plant-coupled device layer's fault-injection hooks
+// (used by the simavr harness, host/sim/avr_sim) and its encoder convention.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -11,7 +11,7 @@
 namespace {
 
 using htetro::sim::PlantDevices;
-using Failure = htetro::fw::fake::RoboClawLine::Failure;
+using Failure = htetro::sim::RoboClawLine::Failure;
 
 PlantDevices make() {
   return PlantDevices(htetro::Shape::O, htetro::RobotParams<double>(), htetro::host::SimConfig::ideal(), {});

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "htetro_host/sensors.hpp"
+#include "htetro_host/pose.hpp"
 
 namespace htetro::host {
 

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "htetro/htetro.hpp"
-#include "htetro_host/sensors.hpp"
+#include "htetro_host/pose.hpp"
 
 namespace htetro::host {
 

@@ -10,7 +10,7 @@
 #include "htetro_host/log_writer.hpp"
 #include "htetro_host/metrics.hpp"
 #include "htetro_host/robot_interface.hpp"
-#include "htetro_host/sim_config.hpp"
+#include "htetro_sim/sim_config.hpp"
 #include "htetro_host/tracker.hpp"
 
 namespace htetro::host {

@@ -9,7 +9,7 @@
 
 #include "htetro/htetro.hpp"
 #include "htetro_host/link_client.hpp"
-#include "htetro_host/plant.hpp"
+#include "htetro_host/pose.hpp"
 #include "htetro_host/pose_input.hpp"
 #include "htetro_host/robot_interface.hpp"
 

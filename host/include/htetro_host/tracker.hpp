@@ -24,7 +24,7 @@
 
 #include "htetro/htetro.hpp"
 #include "htetro_host/course.hpp"
-#include "htetro_host/plant.hpp"
+#include "htetro_host/pose.hpp"
 #include "htetro_host/robot_interface.hpp"
 #include "htetro_host/trapezoid.hpp"
 

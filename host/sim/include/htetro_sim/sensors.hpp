@@ -6,9 +6,9 @@
 #include <deque>
 #include <optional>
 
-#include "htetro_host/plant.hpp"
-#include "htetro_host/rng.hpp"
-#include "htetro_host/sim_config.hpp"
+#include "htetro_sim/plant.hpp"
+#include "htetro_sim/rng.hpp"
+#include "htetro_sim/sim_config.hpp"
 
 namespace htetro::host {
 
@@ -23,12 +23,6 @@ class SteeringEncoder {
   EncoderConfig config_;
   double phase_;
   Rng rng_;
-};
-
-/// A pose as the tracker receives it.
-struct PoseMeasurement {
-  double stamp = 0.0;  ///< time the pose was taken [s] (arrives latency later)
-  Pose2 pose;
 };
 
 /// Samples the true pose at rate_hz, adds noise and delivers each sample

@@ -1,5 +1,5 @@
 # htetro-avr-sim: the real ATmega2560 firmware under simavr with byte/pin-level
-# device models (docs/avr_sim.md). Added from tools/CMakeLists.txt only when
+# device models (docs/avr_sim.md). Added from host/sim/CMakeLists.txt only when
 # libsimavr is found (Debian: simavr libsimavr-dev libelf-dev).
 find_path(HTETRO_SIMAVR_INCLUDE simavr/sim_avr.h)
 find_library(HTETRO_SIMAVR_LIB simavr)
@@ -22,7 +22,7 @@ add_library(htetro_avr_sim STATIC
 target_include_directories(htetro_avr_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # simavr's headers are not warning-clean: -isystem.
 target_include_directories(htetro_avr_sim SYSTEM PUBLIC ${HTETRO_SIMAVR_INCLUDE})
-target_link_libraries(htetro_avr_sim PUBLIC htetro_host htetro_sim_devices ${HTETRO_SIMAVR_LIB} ${HTETRO_ELF_LIB}
+target_link_libraries(htetro_avr_sim PUBLIC htetro_host htetro_sim ${HTETRO_SIMAVR_LIB} ${HTETRO_ELF_LIB}
                       Threads::Threads util)
 target_compile_features(htetro_avr_sim PUBLIC cxx_std_17)
 target_compile_options(htetro_avr_sim PRIVATE ${HTETRO_WARNINGS})

@@ -1,6 +1,5 @@
 // Native HAL fakes with test-side setters (style.md: WPILib HALSIM-like):
-// tests and the firmware-in-the-loop simulator drive time, inputs and
-// faults through these without hooks in production code. Native only (they
+// unit tests drive time, inputs and faults through these without hooks in production code. Native only (they
 // use the C++ standard library).
 #pragma once
 
@@ -50,10 +49,6 @@ class ByteStream : public hal::ByteStream {
   std::vector<uint8_t> tx;  ///< everything written
   std::deque<uint8_t> rx;
   uint8_t tx_capacity = 64;  ///< write() accepts at most this many per call
-
- protected:
-  /// Hook for subclasses (fake RoboClaw): called after each accepted byte.
-  virtual void on_tx_byte(uint8_t) {}
 };
 
 /// SPI bus: replies are scripted per chip select; every event is logged.

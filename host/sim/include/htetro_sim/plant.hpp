@@ -18,15 +18,10 @@
 #include <array>
 
 #include "htetro/htetro.hpp"
-#include "htetro_host/sim_config.hpp"
+#include "htetro_host/pose.hpp"
+#include "htetro_sim/sim_config.hpp"
 
 namespace htetro::host {
-
-struct Pose2 {
-  double x = 0.0;      ///< [m], world
-  double y = 0.0;      ///< [m], world
-  double theta = 0.0;  ///< yaw [rad], CCW
-};
 
 /// One wheel motor: first-order lag + rate and acceleration limits.
 class WheelMotor {

@@ -30,8 +30,8 @@
 #include <vector>
 
 #include "htetro/htetro.hpp"
-#include "htetro_host/plant.hpp"
-#include "htetro_host/sim_config.hpp"
+#include "htetro_sim/plant.hpp"
+#include "htetro_sim/sim_config.hpp"
 #include "htetro_sim/plant_devices.hpp"
 
 struct avr_t;

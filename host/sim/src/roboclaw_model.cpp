@@ -1,4 +1,4 @@
-#include "fakes/fake_roboclaw.hpp"
+#include "htetro_sim/roboclaw_model.hpp"
 
 #include <cstddef>
 
@@ -6,8 +6,12 @@
 #include "drivers/roboclaw_packet.hpp"
 
 namespace htetro {
-namespace fw {
-namespace fake {
+namespace sim {
+
+using fw::crc16_update;
+using fw::crc16_xmodem;
+using fw::kCrcXmodemInit;
+namespace roboclaw = fw::roboclaw;
 
 namespace {
 
@@ -61,7 +65,23 @@ void RoboClawLine::reply_data(const std::vector<uint8_t>& data, Unit& u) {
   rx.insert(rx.end(), r.begin(), r.end());
 }
 
-void RoboClawLine::on_tx_byte(uint8_t b) {
+uint8_t RoboClawLine::write(const uint8_t* data, uint8_t n) {
+  const uint8_t k = n < tx_capacity ? n : tx_capacity;
+  for (uint8_t i = 0; i < k; ++i) {
+    tx.push_back(data[i]);
+    on_byte(data[i]);
+  }
+  return k;
+}
+
+int16_t RoboClawLine::read() {
+  if (rx.empty()) return -1;
+  const uint8_t b = rx.front();
+  rx.pop_front();
+  return b;
+}
+
+void RoboClawLine::on_byte(uint8_t b) {
   packet_.push_back(b);
   if (packet_.size() < 2) return;
   const uint8_t addr = packet_[0];
@@ -117,6 +137,5 @@ void RoboClawLine::on_tx_byte(uint8_t b) {
   packet_.clear();
 }
 
-}  // namespace fake
-}  // namespace fw
+}  // namespace sim
 }  // namespace htetro

@@ -1,4 +1,4 @@
-#include "htetro_host/plant.hpp"
+#include "htetro_sim/plant.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -15,7 +15,7 @@ PlantDevices::PlantDevices(htetro::Shape shape, const htetro::RobotParams<double
   for (int i = 0; i < 4; ++i) encoders_.emplace_back(config.encoder, i, config.seed);
 }
 
-fw::fake::RoboClawLine::Unit& PlantDevices::unit(int module) {
+RoboClawLine::Unit& PlantDevices::unit(int module) {
   const size_t m = static_cast<size_t>(module);
   return lines_[fw_.bus.line[m]].unit(fw_.bus.address[m]);
 }
@@ -67,7 +67,7 @@ uint8_t PlantDevices::switches_closed() const {
   return static_cast<uint8_t>(fw_.lock.shape[static_cast<uint8_t>(shape_)].switches & ~forced_open_);
 }
 
-void PlantDevices::set_roboclaw_failure(int module, fw::fake::RoboClawLine::Failure f) { unit(module).failure = f; }
+void PlantDevices::set_roboclaw_failure(int module, RoboClawLine::Failure f) { unit(module).failure = f; }
 
 void PlantDevices::force_switch_open(int k, bool open) {
   const uint8_t bit = static_cast<uint8_t>(1u << (k & 7));
@@ -101,7 +101,7 @@ void PlantDevices::step(double dt) {
   std::array<double, 4> l{}, r{};
   for (int i = 0; i < 4; ++i) {
     const size_t k = static_cast<size_t>(i);
-    fw::fake::RoboClawLine::Unit& u = unit(i);
+    RoboClawLine::Unit& u = unit(i);
     if (u.drive_commands != last_drive_count_[k]) {
       last_drive_count_[k] = u.drive_commands;
       last_drive_time_[k] = time_;
@@ -117,7 +117,7 @@ void PlantDevices::step(double dt) {
   }
   plant_.set_wheel_commands(l, r);
   plant_.step(dt);
-  for (fw::fake::RoboClawLine& line : lines_) line.tx.clear();  // the fake logs every byte: keep memory flat
+  for (RoboClawLine& line : lines_) line.tx.clear();  // the fake logs every byte: keep memory flat
   time_ += dt;
   for (int i = 0; i < 4; ++i) {
     const size_t k = static_cast<size_t>(i);
@@ -126,7 +126,7 @@ void PlantDevices::step(double dt) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
     const double sl = (fw_.motor.invert_left_mask & bit) ? -1.0 : 1.0;
     const double sr = (fw_.motor.invert_right_mask & bit) ? -1.0 : 1.0;
-    fw::fake::RoboClawLine::Unit& u = unit(i);
+    RoboClawLine::Unit& u = unit(i);
     u.enc_m1 = static_cast<int32_t>(std::llround(sl * wheel_angle_[2 * k] / to_rad));
     u.enc_m2 = static_cast<int32_t>(std::llround(sr * wheel_angle_[2 * k + 1] / to_rad));
   }

@@ -1,4 +1,4 @@
-#include "fakes/fake_hal.hpp"
+#include "fake_hal.hpp"
 
 namespace htetro {
 namespace fw {
@@ -8,7 +8,6 @@ uint8_t ByteStream::write(const uint8_t* data, uint8_t n) {
   const uint8_t k = n < tx_capacity ? n : tx_capacity;
   for (uint8_t i = 0; i < k; ++i) {
     tx.push_back(data[i]);
-    on_tx_byte(data[i]);
   }
   return k;
 }

@@ -21,23 +21,14 @@
 #include "app/firmware.hpp"
 #include "app/link_server.hpp"
 #include "drivers/amt20x.hpp"
-#include "fakes/fake_hal.hpp"
-#include "htetro_host/sim_config.hpp"
-#include "htetro_sim/plant_devices.hpp"
+#include "htetro_sim/sim_config.hpp"
+#include "htetro_sim/sitl_board.hpp"
 #include "pty_stream.hpp"
 
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
-
-/// Simulated time; delay_us (SPI byte gaps) does not move it.
-class SimClock final : public htetro::fw::hal::Clock {
- public:
-  uint32_t micros() const override { return now_us; }
-  void delay_us(uint16_t) override {}
-  uint32_t now_us = 1000;
-};
 
 int usage() {
   std::fprintf(stderr,
@@ -91,23 +82,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "htetro-fw-sim: %s\n", pty.error().c_str());
     return 1;
   }
-  sim::PlantDevices devices(shape, RobotParams<double>(), sim, start);
-  SimClock clock;
-  fw::fake::Ticks ticks;
-  fw::fake::Storage storage;
-  fw::fake::System system;
-  fw::store_calibration(storage, fw::identity_calibration());
-  fw::Amt20x encoder(devices.spi_bus(), clock);
-  const fw::hal::Hal hal = {{&devices.roboclaw_stream(0), &devices.roboclaw_stream(1)},
-                            &pty,
-                            &devices.spi_bus(),
-                            &devices.magnet_bank(),
-                            &devices.switch_bank(),
-                            &clock,
-                            &ticks,
-                            &storage,
-                            &system};
-  fw::Firmware firmware(hal, encoder);
+  sim::SitlBoard board(shape, RobotParams<double>(), sim, start);
+  sim::PlantDevices& devices = board.devices();
+  fw::Firmware firmware(board.hal(&pty), board.encoder());
   fw::LinkServer server(firmware, pty);
   if (protocol >= 0) server.set_protocol_version(static_cast<uint16_t>(protocol));
   firmware.begin();
@@ -140,13 +117,9 @@ int main(int argc, char** argv) {
     } else {
       std::this_thread::sleep_until(target);
     }
-    clock.now_us += 1000;
-    devices.step(1e-3);
-    const double t = devices.time();
-    if (ms % 20 == 0) {
-      if (ticks.pending < 255) ++ticks.pending;
-      ++ticks_run;
-    }
+    board.advance(1e-3);
+    const double t = board.time();
+    if (ms % 20 == 0) ++ticks_run;
     pty.pump();
     if (pty.bytes_in() != rx_seen) {
       rx_seen = pty.bytes_in();

@@ -1,4 +1,4 @@
-#include "fakes/fake_encoders.hpp"
+#include "fake_encoders.hpp"
 
 namespace htetro {
 namespace fw {

@@ -23,12 +23,12 @@
 #include <vector>
 
 #include "app/config.hpp"
-#include "fakes/fake_roboclaw.hpp"
+#include "htetro_sim/roboclaw_model.hpp"
 #include "hal/digital_io.hpp"
 #include "hal/spi_bus.hpp"
-#include "htetro_host/plant.hpp"
-#include "htetro_host/sensors.hpp"
-#include "htetro_host/sim_config.hpp"
+#include "htetro_sim/plant.hpp"
+#include "htetro_sim/sensors.hpp"
+#include "htetro_sim/sim_config.hpp"
 
 namespace htetro::sim {
 
@@ -74,7 +74,7 @@ class PlantDevices {
   // --- fault injection (tests, the simavr harness) ---
   /// The RoboClaw unit of `module` answers normally, stays silent, answers
   /// with bad CRCs, ... (the byte-level fake's failure modes).
-  void set_roboclaw_failure(int module, fw::fake::RoboClawLine::Failure f);
+  void set_roboclaw_failure(int module, RoboClawLine::Failure f);
   /// Switch k (0..6) reads open whatever the shape (true), or follows the
   /// shape again (false).
   void force_switch_open(int k, bool open);
@@ -97,7 +97,7 @@ class PlantDevices {
     void set_mask(uint8_t m) override { dev.set_magnets(m); }
     PlantDevices& dev;
   };
-  fw::fake::RoboClawLine::Unit& unit(int module);
+  RoboClawLine::Unit& unit(int module);
   double counts_per_wheel_rev() const { return fw_.motor.counts_per_wheel_rev(); }
   uint16_t encoder_counts(int module);
 
@@ -106,7 +106,7 @@ class PlantDevices {
   fw::FirmwareConfig fw_;
   host::Plant plant_;
   std::vector<host::SteeringEncoder> encoders_;
-  fw::fake::RoboClawLine lines_[2];
+  RoboClawLine lines_[2];
   std::array<double, 8> wheel_angle_{};      ///< integrated wheel angle [rad], wheel 2i + side
   std::array<uint32_t, 4> last_drive_count_{};
   std::array<double, 4> last_drive_time_{};

@@ -337,7 +337,7 @@ void AvrSim::drive_switch_pins() {
 }
 
 void AvrSim::set_roboclaw_failure(int module, RoboClawFailure f) {
-  using F = fw::fake::RoboClawLine::Failure;
+  using F = sim::RoboClawLine::Failure;
   dev_.set_roboclaw_failure(module, f == RoboClawFailure::Silent ? F::Silent : (f == RoboClawFailure::BadCrc ? F::BadCrc : F::None));
 }
 

@@ -1,4 +1,4 @@
-#include "htetro_host/rng.hpp"
+#include "htetro_sim/rng.hpp"
 
 #include <cmath>
 

@@ -1,0 +1,152 @@
+#include "htetro_sim/sim_robot.hpp"
+
+#include <cmath>
+
+#include "htetro/link/param_binding.hpp"
+
+namespace htetro::host {
+
+namespace {
+
+constexpr double kTwistResend = 0.1;   ///< [s], as SerialRobot (watchdog 0.25 s)
+constexpr double kLockTimeout = 3.0;   ///< [s] of simulated time
+constexpr int kPollsPerStep = 2;       ///< main-loop passes per physics step (as htetro-fw-sim)
+
+const char* cmd_result_name(fw::CmdResult r) {
+  switch (r) {
+    case fw::CmdResult::Ok: return "ok";
+    case fw::CmdResult::RefusedUnlocked: return "refused: not locked";
+    case fw::CmdResult::RefusedFaulted: return "refused: fault latched";
+    case fw::CmdResult::RefusedMoving: return "refused: moving";
+    case fw::CmdResult::InvalidArgument: return "refused: invalid argument";
+    case fw::CmdResult::RefusedCalibration: return "refused: no calibration";
+    case fw::CmdResult::StorageError: return "storage error";
+  }
+  return "?";
+}
+
+}  // namespace
+
+SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& params, const SimConfig& config,
+                   const Pose2& start)
+    : config_(config),
+      params_(params),
+      board_(shape, params, config, start),
+      firmware_(board_.hal(), board_.encoder()),
+      pose_sensor_(config.pose, config.seed),
+      geometry_(htetro::shape_geometry<double>(shape, params.block_side)) {
+  firmware_.begin();
+  for (uint8_t id = 0; id < link::kRobotParamIds; ++id) {
+    float v = 0.0f;
+    if (!link::read_robot_param(params, id, &v)) continue;
+    float now_v = 0.0f;
+    if (firmware_.get_param(static_cast<link::ParamId>(id), &now_v) == fw::CmdResult::Ok && now_v == v) continue;
+    const fw::CmdResult r = firmware_.set_param(static_cast<link::ParamId>(id), v);
+    if (r != fw::CmdResult::Ok) error_ = std::string("parameter ") + link::param_name(id) + " " + cmd_result_name(r);
+  }
+  set_shape(shape);
+  // Wait for the lock, feeding the watchdog with Stop as `htetro track` does.
+  double keep_alive = 0.0;
+  while (board_.time() < kLockTimeout && !firmware_.lock().locked_in(shape)) {
+    if (board_.time() - keep_alive >= kTwistResend) {
+      keep_alive = board_.time();
+      firmware_.stop();
+    }
+    physics_step();
+  }
+  if (!firmware_.lock().locked_in(shape) && error_.empty()) {
+    error_ = std::string("the simulated robot did not lock in shape ") + htetro::shape_letter(shape);
+  }
+  t0_ = board_.time();
+  last_tick_ = firmware_.tick_count();
+  pose_sensor_.update(0.0, plant().pose());
+}
+
+LinkStatus SimRobot::set_shape(htetro::Shape shape) {
+  fw::CmdResult r = firmware_.set_active_shape(shape);
+  if (r == fw::CmdResult::Ok && !firmware_.lock().locked_in(shape)) r = firmware_.confirm_shape(shape);
+  if (r != fw::CmdResult::Ok) {
+    error_ = std::string("set-shape ") + cmd_result_name(r);
+    return LinkStatus::Rejected;
+  }
+  geometry_ = htetro::shape_geometry<double>(shape, params_.block_side);
+  return LinkStatus::Ok;
+}
+
+LinkStatus SimRobot::send_twist(const htetro::BodyTwist<double>& t) {
+  twist_ = {static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)};
+  return send_held_twist();
+}
+
+LinkStatus SimRobot::send_held_twist() {
+  last_twist_sent_ = now();
+  const fw::CmdResult r = firmware_.set_twist(twist_);
+  if (r != fw::CmdResult::Ok) {
+    error_ = std::string("twist ") + cmd_result_name(r);
+    return LinkStatus::Rejected;
+  }
+  return LinkStatus::Ok;
+}
+
+std::optional<PoseMeasurement> SimRobot::receive_pose() { return pose_sensor_.take(); }
+
+std::optional<ModuleTelemetry> SimRobot::receive_telemetry() {
+  std::optional<ModuleTelemetry> t = telemetry_;
+  telemetry_.reset();
+  return t;
+}
+
+void SimRobot::physics_step() {
+  board_.advance(config_.physics_dt);
+  for (int k = 0; k < kPollsPerStep; ++k) firmware_.poll();
+}
+
+void SimRobot::on_tick() {
+  fw::Telemetry f{};
+  firmware_.telemetry(&f);
+  ModuleTelemetry t;
+  t.stamp = now();
+  double phi[4];
+  bool use[4];
+  for (size_t i = 0; i < 4; ++i) {
+    t.beta[i] = f.beta[i];
+    t.beta_d[i] = f.beta_d[i];
+    t.wheel_left[i] = f.wheel_left[i];
+    t.wheel_right[i] = f.wheel_right[i];
+    t.speed[i] = params_.wheel_radius * 0.5 * (t.wheel_left[i] + t.wheel_right[i]);
+    // The heading the core commanded for the end of this tick (as the core's
+    // own residual measures it): measured angle plus one tick of steering rate.
+    phi[i] = geometry_.alpha[i] + t.beta[i] + static_cast<double>(f.beta_dot[i]) / config_.firmware_rate_hz;
+    use[i] = std::fabs(t.speed[i]) > 1e-6;
+  }
+  t.mode = f.transient_mode;
+  // The firmware measures the commanded non-concurrency one tick in ten and
+  // only as an angle; the host measures it in metres on every tick.
+  const htetro::Concurrency<double> c = htetro::normals_concurrency(geometry_, phi, use, params_.parallel_tolerance);
+  t.residual_m = c.residual_m;
+  t.residual_rad = c.residual_rad;
+  t.propulsion_scale = f.propulsion_scale;
+  telemetry_ = t;
+}
+
+LinkStatus SimRobot::wait_for(double seconds) {
+  const long steps = std::lround(seconds / config_.physics_dt);
+  for (long k = 0; k < steps; ++k) {
+    if (now() - last_twist_sent_ >= kTwistResend - 1e-9) {
+      if (send_held_twist() != LinkStatus::Ok) return LinkStatus::Rejected;
+    }
+    physics_step();
+    pose_sensor_.update(now(), plant().pose());
+    if (firmware_.tick_count() != last_tick_) {
+      last_tick_ = firmware_.tick_count();
+      on_tick();
+    }
+    if (firmware_.faults() != 0) {
+      error_ = "the firmware latched faults 0x" + std::to_string(firmware_.faults());
+      return LinkStatus::Rejected;
+    }
+  }
+  return LinkStatus::Ok;
+}
+
+}  // namespace htetro::host
