@@ -1,0 +1,90 @@
+// Hinge locks: which electromagnet / limit-switch (EM/LS) set holds which
+// hinge at which lattice angle (issue 9; docs/transformation.md, "Locks").
+//
+// The paper's robot carries seven EM/LS sets: two on block 1, three on block
+// 3, two on block 4, none on block 2 (the anchor). Set k is magnet k and the
+// limit switch k beside it (bit k of the firmware's magnet and switch masks,
+// firmware/app/config.hpp). A set on block b latches the hinge between b and
+// its neighbour towards block 2, at one lattice angle:
+//
+//   set | block | hinge | angle
+//   0   | 1     | 1     | 0
+//   1   | 1     | 1     | 180
+//   2   | 3     | 2     | 0
+//   3   | 3     | 2     | 90
+//   4   | 3     | 2     | 180
+//   5   | 4     | 3     | 0
+//   6   | 4     | 3     | 180
+//
+// This covers every hinge angle of the seven shapes except hinge 1 at 90 deg
+// (shape T): with two sets on block 1 the chain model has no latch for it.
+// lock_bit() returns 0 there; the planner reports such a hinge as unlocked
+// (TransformPlan::goal_unlocked). The firmware's default_lock_table() instead
+// reuses set 1 (the 180 deg set) for hinge 1 at 90 deg; see
+// docs/transformation.md for that disagreement.
+#pragma once
+
+#include <stdint.h>
+
+#include "htetro/hinge_chain.hpp"
+#include "htetro/shape.hpp"
+
+namespace htetro {
+
+constexpr uint8_t kLockPointCount = 7;
+
+struct LockPoint {
+  uint8_t block;      ///< block carrying the set, 1..4 (paper numbering)
+  uint8_t hinge;      ///< hinge index 0..2 (paper's hinge 1..3)
+  int16_t angle_deg;  ///< the hinge angle it latches [deg]
+};
+
+/// Lock point of set k (0..6); set k >= 7 gives {0, 0xFF, 0}.
+inline LockPoint lock_point(uint8_t k) {
+  switch (k) {
+    case 0: return {1, 0, 0};
+    case 1: return {1, 0, 180};
+    case 2: return {3, 1, 0};
+    case 3: return {3, 1, 90};
+    case 4: return {3, 1, 180};
+    case 5: return {4, 2, 0};
+    case 6: return {4, 2, 180};
+    default: return {0, 0xFF, 0};
+  }
+}
+
+/// Bit of the set that latches `hinge` (0..2) at angle_deg, or 0 when no set does.
+inline uint8_t lock_bit(uint8_t hinge, int16_t angle_deg) {
+  for (uint8_t k = 0; k < kLockPointCount; ++k) {
+    const LockPoint p = lock_point(k);
+    if (p.hinge == hinge && p.angle_deg == angle_deg) return static_cast<uint8_t>(1u << k);
+  }
+  return 0;
+}
+
+/// All sets of one hinge: 0x03, 0x1C, 0x60 (the firmware's watch groups).
+inline uint8_t hinge_lock_group(uint8_t hinge) {
+  uint8_t m = 0;
+  for (uint8_t k = 0; k < kLockPointCount; ++k) {
+    if (lock_point(k).hinge == hinge) m = static_cast<uint8_t>(m | (1u << k));
+  }
+  return m;
+}
+
+/// Sets that hold a chain at hinge angles h (one per hinge that has a latch).
+inline uint8_t lock_mask(const HingeAnglesDeg& h) {
+  uint8_t m = 0;
+  for (uint8_t k = 0; k < kHingeCount; ++k) m = static_cast<uint8_t>(m | lock_bit(k, h.h[k]));
+  return m;
+}
+
+/// Bit k set: hinge k has no latch at its angle in h.
+inline uint8_t unlocked_hinges(const HingeAnglesDeg& h) {
+  uint8_t m = 0;
+  for (uint8_t k = 0; k < kHingeCount; ++k) {
+    if (lock_bit(k, h.h[k]) == 0) m = static_cast<uint8_t>(m | (1u << k));
+  }
+  return m;
+}
+
+}  // namespace htetro
