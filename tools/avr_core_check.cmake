@@ -27,7 +27,16 @@ int main() {
   htetro::forward_kinematics(c.geometry(), phi, o.speed, &fk);
   htetro::RobotParams<float> p;
   htetro::IcrCommand<float> ic = htetro::locate_icr(htetro::Vec2<float>{0.1f, 0.2f}, 0.3f, p);
-  return static_cast<int>(o.wheels.left[0] + fk.vx + ic.radius_d);
+  // Transformation: plan on the constant graph, one hinge-move tick.
+  const htetro::TransformPlan plan = htetro::plan_on_graph(
+      htetro::default_transition_graph(), htetro::hinge_angles_deg(htetro::Shape::I),
+      htetro::hinge_angles_deg(htetro::Shape::T));
+  const float h[3] = {0.0f, 1.2f, 0.0f};
+  const float rate_max = htetro::hinge_rate_limit(h, 1, p, 0.6f);
+  const float w = htetro::hinge_rate_command(0.4f, 0.1f, 0.02f, rate_max, 0.5f);
+  htetro::HingeMoveCommand<float> hm = htetro::hinge_move_command(h, 1, w, beta, p);
+  const float w_est = htetro::estimate_hinge_rate(h, 1, beta, hm.left, hm.right, p);
+  return static_cast<int>(o.wheels.left[0] + fk.vx + ic.radius_d + hm.left[2] + w_est) + plan.step_count;
 }
 ")
 file(WRITE ${WORK_DIR}/all.cpp "${all}")

@@ -1,9 +1,13 @@
 // Umbrella header of the hTetro kinematics core.
 #pragma once
 
+#include "htetro/block_overlap.hpp"
 #include "htetro/concurrency.hpp"
 #include "htetro/forward_kinematics.hpp"
+#include "htetro/hinge_chain.hpp"
+#include "htetro/hinge_move.hpp"
 #include "htetro/icr_locator.hpp"
+#include "htetro/lock_points.hpp"
 #include "htetro/module_controller.hpp"
 #include "htetro/module_targets.hpp"
 #include "htetro/params.hpp"
@@ -11,5 +15,6 @@
 #include "htetro/scalar_math.hpp"
 #include "htetro/shape.hpp"
 #include "htetro/steering_transient.hpp"
+#include "htetro/transform_plan.hpp"
 #include "htetro/twist.hpp"
 #include "htetro/wheel_rates.hpp"
