@@ -336,8 +336,10 @@ inline TransformPlan plan_on_graph(const TransitionGraph& g, const HingeAnglesDe
     const uint8_t u = prev[d];
     const HingeAnglesDeg a = lattice_state_angles(u);
     const HingeAnglesDeg b = lattice_state_angles(d);
-    uint8_t k = 0;
-    while (k < kHingeCount && a.h[k] == b.h[k]) ++k;
+    uint8_t k = 0;  // the one hinge that differs between consecutive states
+    for (uint8_t q = 0; q < kHingeCount; ++q) {
+      if (a.h[q] != b.h[q]) k = q;
+    }
     PlanStep& s = p.step[j - 1];
     s.hinge = k;
     s.from_deg = a.h[k];
