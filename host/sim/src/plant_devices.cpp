@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "drivers/amt20x.hpp"
+#include "htetro/lock_points.hpp"
 
 namespace htetro::sim {
 
@@ -64,7 +65,27 @@ uint8_t PlantDevices::spi_exchange(uint8_t mosi) {
 }
 
 uint8_t PlantDevices::switches_closed() const {
-  return static_cast<uint8_t>(fw_.lock.shape[static_cast<uint8_t>(shape_)].switches & ~forced_open_);
+  uint8_t closed = 0;
+  for (uint8_t k = 0; k < htetro::kLockPointCount; ++k) {
+    const htetro::LockPoint p = htetro::lock_point(k);
+    const double off = htetro::sm::wrap_pi(plant_.hinge(p.hinge) - p.angle_deg * M_PI / 180.0);
+    if (std::fabs(off) <= kSwitchToleranceDeg * M_PI / 180.0) closed = static_cast<uint8_t>(closed | (1u << k));
+  }
+  return static_cast<uint8_t>(closed & ~forced_open_);
+}
+
+uint8_t PlantDevices::held_hinges() const {
+  const uint8_t holding = static_cast<uint8_t>(magnets_ & switches_closed());
+  uint8_t held = 0;
+  for (uint8_t k = 0; k < htetro::kHingeCount; ++k) {
+    if (holding & htetro::hinge_lock_group(k)) held = static_cast<uint8_t>(held | (1u << k));
+  }
+  return held;
+}
+
+void PlantDevices::jam_hinge(int k, bool jammed) {
+  jammed_ = static_cast<uint8_t>(jammed ? (jammed_ | (1u << k)) : (jammed_ & ~(1u << k)));
+  plant_.set_jammed_hinges(jammed_);
 }
 
 void PlantDevices::set_roboclaw_failure(int module, RoboClawLine::Failure f) { unit(module).failure = f; }
@@ -72,15 +93,6 @@ void PlantDevices::set_roboclaw_failure(int module, RoboClawLine::Failure f) { u
 void PlantDevices::force_switch_open(int k, bool open) {
   const uint8_t bit = static_cast<uint8_t>(1u << (k & 7));
   forced_open_ = static_cast<uint8_t>(open ? (forced_open_ | bit) : (forced_open_ & ~bit));
-}
-
-void PlantDevices::reshape(htetro::Shape s) {
-  const host::Pose2 p = plant_.pose();
-  std::array<double, 4> beta{};
-  for (int i = 0; i < 4; ++i) beta[static_cast<size_t>(i)] = plant_.beta(i);
-  shape_ = s;
-  plant_ = host::Plant(s, plant_.params(), config_.motor);
-  plant_.reset(p, beta);
 }
 
 double PlantDevices::max_wheel_command() const {
@@ -116,6 +128,7 @@ void PlantDevices::step(double dt) {
     r[k] = alive ? sr * u.speed_m2 * to_rad : 0.0;
   }
   plant_.set_wheel_commands(l, r);
+  plant_.set_locked_hinges(held_hinges());
   plant_.step(dt);
   for (RoboClawLine& line : lines_) line.tx.clear();  // the fake logs every byte: keep memory flat
   time_ += dt;

@@ -1,5 +1,17 @@
-// The simulated hTetro body: four differential-drive modules on one rigid
-// chassis (hinges locked in one shape).
+// The simulated hTetro body: four blocks joined by three hinges, each block
+// carrying a differential-drive module whose heading is free against it.
+//
+// Hinges (chain model of docs/kinematics.md: hinge k turns blocks k+1..4
+// about the upper corner of the edge blocks k and k+1 share) are state: a
+// locked hinge (set_locked_hinges(), from the magnets and switches) is
+// rigid, a released one free. With every hinge locked the body is one rigid
+// chassis (steps 3-4 below). With a hinge released, each block moves as the
+// rigid motion that best fits its own module's velocity, subject to the
+// joints: the blocks on both sides of a hinge share the hinge point's
+// velocity, and a locked (or jammed) hinge also makes them turn together —
+// an equality-constrained least-squares problem solved each step. The hinge
+// angles integrate the relative yaw rates; the body frame F_b follows block
+// 2's axes and the centroid of the four axes, as in the rigid case.
 //
 // Per physics step dt [s]:
 //   1. each wheel follows its commanded rate through a first-order lag with a
@@ -63,10 +75,30 @@ class Plant {
   /// Module i's steering-axis position in the world [m].
   htetro::Vec2<double> axis_world(int i) const;
   const htetro::ShapeGeometry<double>& geometry() const { return geometry_; }
+
+  // --- hinges (transformation) ---
+  /// Hinge angle h_{k+1}, k = 0..2 [rad].
+  double hinge(int k) const { return hinge_[static_cast<size_t>(k)]; }
+  /// Bit k: hinge k+1 is held rigid (its magnet holds). Default: all locked.
+  void set_locked_hinges(uint8_t mask) { locked_ = static_cast<uint8_t>(mask & 0x7); }
+  uint8_t locked_hinges() const { return locked_; }
+  /// Bit k: hinge k+1 cannot turn (blocked by an obstacle; tests), locked or not.
+  void set_jammed_hinges(uint8_t mask) { jammed_ = static_cast<uint8_t>(mask & 0x7); }
+  /// Block i's centre [m] and chassis heading [rad] in the world.
+  Pose2 block_pose(int i) const;
+  /// Hinge k+1's pivot in the world [m].
+  htetro::Vec2<double> hinge_point(int k) const;
+  /// Physics steps in which two blocks overlapped by more than
+  /// kOverlapTolerance (a collision), since reset.
+  uint32_t collision_steps() const { return collision_steps_; }
+  /// Penetration two blocks may show before it counts as a collision [m].
+  static constexpr double kOverlapTolerance = 0.002;
   const htetro::RobotParams<double>& params() const { return params_; }
 
  private:
   void update_module_kinematics();
+  void articulated_step(double dt);
+  void count_collisions();
 
   htetro::RobotParams<double> params_;
   MotorConfig motor_;
@@ -76,7 +108,12 @@ class Plant {
   std::array<ModuleState, 4> modules_{};
   std::array<WheelMotor, 4> left_{};
   std::array<WheelMotor, 4> right_{};
+  std::array<double, 3> hinge_{};
+  uint8_t locked_ = 0x7;
+  uint8_t jammed_ = 0;
+  uint32_t collision_steps_ = 0;
 };
+
 
 /// The same least-squares body twist by Eigen's QR on the 8x3 system, for
 /// cross-checking the core's closed form. phi in F_b [rad], v [m/s].

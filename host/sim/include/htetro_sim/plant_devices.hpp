@@ -2,8 +2,11 @@
 // two RoboClaw packet-serial lines whose speed commands drive the plant's
 // wheels and whose encoder counts come from the plant; four AMT20x steering
 // encoders on SPI reading the plant's module angles through the sim's
-// encoder model (sensors.hpp); limit switches closed for the locked shape;
-// the magnets as the firmware sets them.
+// encoder model (sensors.hpp); limit switches that close when their hinge is
+// within kSwitchToleranceDeg of the lattice angle they belong to
+// (lock_points.hpp); magnets as the firmware sets them, each holding its
+// hinge rigid only while energised with its switch closed (the plant's
+// hinges are free otherwise: plant.hpp).
 //
 // Byte-level API, for a native firmware (htetro-fw-sim, through the hal
 // adapters below) and for an instruction-set simulator (simavr) alike:
@@ -64,9 +67,13 @@ class PlantDevices {
   double time() const { return time_; }
 
   const host::Plant& plant() const { return plant_; }
+  /// The shape the simulated robot was built in.
   htetro::Shape shape() const { return shape_; }
-  /// Reshapes the robot (plant geometry, switches) at its current pose.
-  void reshape(htetro::Shape s);
+  /// A switch closes within this of its hinge's lattice angle [deg].
+  static constexpr double kSwitchToleranceDeg = 1.0;
+  /// Bit k: hinge k+1 is held (a magnet of its own energised, that magnet's
+  /// switch closed), as the plant was last told.
+  uint8_t held_hinges() const;
   /// Largest |commanded wheel rate| any unit holds now [rad/s].
   double max_wheel_command() const;
   uint32_t drive_commands() const;
@@ -78,6 +85,8 @@ class PlantDevices {
   /// Switch k (0..6) reads open whatever the shape (true), or follows the
   /// shape again (false).
   void force_switch_open(int k, bool open);
+  /// Hinge k+1 (k = 0..2) cannot turn (an obstacle blocks it), or turns again.
+  void jam_hinge(int k, bool jammed);
 
  private:
   struct Spi final : fw::hal::SpiBus {
@@ -117,6 +126,7 @@ class PlantDevices {
   std::deque<uint8_t> spi_reply_[4];
   uint8_t magnets_ = 0;
   uint8_t forced_open_ = 0;  ///< switches held open by force_switch_open()
+  uint8_t jammed_ = 0;       ///< hinges blocked by jam_hinge()
   double time_ = 0.0;
 };
 
