@@ -20,7 +20,8 @@ const char* kUsage =
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"
     "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]\n"
     "       htetro monitor --port DEV [--baud N]\n"
-    "       htetro shape --port DEV S | unlock --port DEV | clear-faults --port DEV\n";
+    "       htetro shape --port DEV S | unlock --port DEV | clear-faults --port DEV\n"
+    "       htetro plan FROM TO | plan --table [--clearance F] [--unlatched-rests]\n";
 
 bool parse_u64(const std::string& s, uint64_t* out) {
   if (s.empty() || s[0] == '-') return false;
@@ -167,6 +168,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return run_lock_command(args[0], rest, out, err);
   }
   if (args[0] == "experiment") return run_experiment_command(rest, out, err);
+  if (args[0] == "plan") return run_plan_command(rest, out, err);
   if (args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
     out << kUsage;
     return kExitOk;

@@ -6,6 +6,7 @@
 //   htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]
 //   htetro monitor --port DEV [--baud N] [--duration S]
 //   htetro shape --port DEV S | htetro unlock --port DEV | htetro clear-faults --port DEV
+//   htetro plan FROM TO | htetro plan --table   [--clearance F] [--unlatched-rests]
 // Exit status: 0 completed, 1 not completed (timeout), 2 bad input, 3 link
 // error (device missing/busy, handshake or version mismatch, link lost).
 #pragma once
@@ -31,6 +32,8 @@ int run_monitor_command(const std::vector<std::string>& args, std::ostream& out,
 int run_lock_command(const std::string& cmd, const std::vector<std::string>& args, std::ostream& out,
                      std::ostream& err);
 int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
+/// `htetro plan`: the transformation planner (htetro/transform_plan.hpp); 0 or 2.
+int run_plan_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// "x,y;x,y;..." of the start and the waypoints, for the plot scripts.

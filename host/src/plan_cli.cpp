@@ -1,0 +1,164 @@
+// `htetro plan FROM TO` and `htetro plan --table`: the core's transformation
+// planner (htetro/transform_plan.hpp) on the command line.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "htetro/transform_plan.hpp"
+#include "htetro_host/cli.hpp"
+
+namespace htetro::host {
+
+namespace {
+
+const char* kPlanUsage =
+    "usage: htetro plan FROM TO [--clearance F] [--unlatched-rests]\n"
+    "       htetro plan --table [--clearance F] [--unlatched-rests]\n"
+    "  FROM, TO: one of I L Z O T S J; F: footprint clearance as a fraction of the block side\n";
+
+// "3,4" for a mask of 1-based items (bit i = item i + first); "-" when empty.
+std::string list_bits(uint8_t mask, int first) {
+  std::string s;
+  for (int i = 0; i < 8; ++i) {
+    if (!((mask >> i) & 1)) continue;
+    if (!s.empty()) s += ',';
+    s += std::to_string(i + first);
+  }
+  return s.empty() ? "-" : s;
+}
+
+std::string angles(const HingeAnglesDeg& h) {
+  std::ostringstream s;
+  s << '(' << h.h[0] << ", " << h.h[1] << ", " << h.h[2] << ')';
+  return s.str();
+}
+
+bool parse_shape(const std::string& a, Shape* s) { return a.size() == 1 && shape_from_letter(a[0], s); }
+
+// Compact plan for the table cells: "h2 0→90, h1 0→180".
+std::string compact(const TransformPlan& p) {
+  std::string s;
+  for (int j = 0; j < p.step_count; ++j) {
+    if (j) s += ", ";
+    s += "h" + std::to_string(p.step[j].hinge + 1) + " " + std::to_string(p.step[j].from_deg) + "→" +
+         std::to_string(p.step[j].to_deg);
+  }
+  return s;
+}
+
+void print_table(const PlanOptions<double>& o, std::ostream& out) {
+  const TransitionGraph g = build_transition_graph(o.clearance);
+  const Shape order[kShapeCount] = {Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J};
+  out << "| from \\ to |";
+  for (Shape b : order) out << ' ' << shape_letter(b) << " |";
+  out << "\n|---|";
+  for (int i = 0; i < kShapeCount; ++i) out << "---|";
+  out << '\n';
+  int planned = 0, lo = 100000, hi = 0;
+  for (Shape a : order) {
+    out << "| **" << shape_letter(a) << "** |";
+    for (Shape b : order) {
+      if (a == b) {
+        out << " — |";
+        continue;
+      }
+      const TransformPlan p = plan_on_graph(g, hinge_angles_deg(a), hinge_angles_deg(b), o.rest_at_lock_points);
+      if (p.status != PlanStatus::Ok) {
+        out << " none: " << plan_status_name(p.status) << " |";
+        continue;
+      }
+      ++planned;
+      lo = std::min<int>(lo, p.swept_deg);
+      hi = std::max<int>(hi, p.swept_deg);
+      out << ' ' << compact(p) << " (" << p.swept_deg << "°, " << int(p.step_count) << ") |";
+    }
+    out << '\n';
+  }
+  out << "\n" << planned << " of 42 transitions planned";
+  if (planned > 0) out << ", swept " << lo << "° to " << hi << "°";
+  out << " (clearance " << o.clearance << " l, rests " << (o.rest_at_lock_points ? "latched" : "unrestricted")
+      << ").\n";
+}
+
+}  // namespace
+
+int run_plan_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  PlanOptions<double> o;
+  bool table = false;
+  std::vector<std::string> shapes;
+  for (size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a == "--table") {
+      table = true;
+    } else if (a == "--unlatched-rests") {
+      o.rest_at_lock_points = false;
+    } else if (a == "--clearance") {
+      char* end = nullptr;
+      const std::string v = k + 1 < args.size() ? args[++k] : "";
+      const double c = std::strtod(v.c_str(), &end);
+      if (v.empty() || end != v.c_str() + v.size() || !(c > 0.0) || !(c < 0.2)) {
+        err << "htetro plan: --clearance needs a fraction in (0, 0.2), got '" << v << "'\n";
+        return kExitBadInput;
+      }
+      o.clearance = c;
+    } else if (a == "-h" || a == "--help") {
+      out << kPlanUsage;
+      return kExitOk;
+    } else if (!a.empty() && a[0] == '-') {
+      err << "htetro plan: unknown option '" << a << "'\n";
+      return kExitBadInput;
+    } else {
+      shapes.push_back(a);
+    }
+  }
+  if (table) {
+    if (!shapes.empty()) {
+      err << "htetro plan: --table takes no shapes\n";
+      return kExitBadInput;
+    }
+    print_table(o, out);
+    return kExitOk;
+  }
+  if (shapes.size() != 2) {
+    err << "htetro plan: expected FROM and TO shapes (one of I L Z O T S J)\n";
+    return kExitBadInput;
+  }
+  Shape from, to;
+  for (int i = 0; i < 2; ++i) {
+    if (!parse_shape(shapes[i], i == 0 ? &from : &to)) {
+      err << "htetro plan: unknown shape '" << shapes[i] << "' (one of I L Z O T S J)\n";
+      return kExitBadInput;
+    }
+  }
+  const TransformPlan p = plan_transformation(from, to, o);
+  if (p.status != PlanStatus::Ok) {
+    err << "htetro plan: no plan from " << shape_letter(from) << " to " << shape_letter(to) << ": "
+        << plan_status_name(p.status) << '\n';
+    return kExitBadInput;
+  }
+  out << "plan " << shape_letter(from) << " -> " << shape_letter(to) << ": hinges " << angles(p.start) << " -> "
+      << angles(p.goal) << " deg, block 2 anchored\n";
+  out << "step  hinge  from -> to [deg]  blocks moving  magnets released  switches confirm  locks held\n";
+  for (int j = 0; j < p.step_count; ++j) {
+    const PlanStep& s = p.step[j];
+    std::ostringstream move;
+    move << s.from_deg << " -> " << s.to_deg;
+    char line[160];
+    std::snprintf(line, sizeof line, "%-4d  %-5d  %-16s  %-13s  %-16s  %-16s  %s\n", j + 1, s.hinge + 1,
+                  move.str().c_str(), list_bits(s.moving_blocks, 1).c_str(),
+                  list_bits(s.magnets_released, 0).c_str(),
+                  s.switches_confirm ? list_bits(s.switches_confirm, 0).c_str() : "none (no latch)",
+                  list_bits(s.locks_held, 0).c_str());
+    out << line;
+  }
+  out << "cost: " << p.swept_deg << " deg swept, " << int(p.step_count) << (p.step_count == 1 ? " move" : " moves")
+      << '\n';
+  if (p.goal_unlocked) {
+    out << "note: no EM/LS set latches hinge(s) " << list_bits(p.goal_unlocked, 1) << " at the goal angle\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace htetro::host
