@@ -1,8 +1,8 @@
 // The hinge chain seen from the anchor block (issue 9, shape transformation;
 // docs/transformation.md).
 //
-// Same corner-hinge model as shape.hpp (docs/kinematics.md, "Shapes from the
-// hinge chain"): hinge k (0-based k = 0, 1, 2 are the paper's hinges 1, 2, 3)
+// Same corner-hinge model as shape.hpp (the paper's hinge chain, section II-A,
+// Fig. 1c; docs/kinematics.md, "Shapes from the hinge chain"): hinge k (0-based k = 0, 1, 2 are the paper's hinges 1, 2, 3)
 // joins blocks k and k+1 at the upper corner of their shared edge. In block
 // k's chassis frame the hinge sits at its upper-right corner (l/2, l/2), in
 // block k+1's at its upper-left corner (-l/2, l/2), and

@@ -1,4 +1,6 @@
-// The shape-transformation planner (issue 9; docs/transformation.md).
+// The shape-transformation planner (issue 9; docs/transformation.md). The
+// paper shows the seven shapes and the hinge chain (section II-A, Fig. 1c) but
+// no planner: the model, clearance and cost below are the project's.
 //
 // Model (docs/kinematics.md, "Shapes from the hinge chain"; hinge_chain.hpp):
 // the corner-hinge chain with block 2 as the anchor. A hinge state is the
