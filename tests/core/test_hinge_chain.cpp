@@ -148,17 +148,28 @@ TEST(LockPoints, SevenSetsTwoOnBlock1ThreeOnBlock3TwoOnBlock4) {
   EXPECT_EQ(htetro::hinge_lock_group(2), 0x60);
   EXPECT_EQ(htetro::lock_bit(1, 90), 0x08);
   EXPECT_EQ(htetro::lock_bit(2, 180), 0x40);
-  EXPECT_EQ(htetro::lock_bit(0, 90), 0x00);  // no latch for hinge 1 at 90 deg
+  EXPECT_EQ(htetro::lock_bit(0, 90), 0x02);  // set 1 also latches hinge 1 at 90 deg (shape T)
+  EXPECT_EQ(htetro::lock_bit(2, 90), 0x00);  // hinge 3 at 90 deg: no shape, no latch
 }
 
-TEST(LockPoints, EveryShapeIsLatchedOnEveryHingeExceptTsHinge1) {
+TEST(LockPoints, EveryShapeIsLatchedOnEveryHinge) {
   for (Shape s : kAllShapes) {
     const HingeAnglesDeg h = htetro::hinge_angles_deg(s);
-    EXPECT_EQ(htetro::unlocked_hinges(h), s == Shape::T ? 0x01 : 0x00) << htetro::shape_letter(s);
-    // One set per latched hinge, each in its hinge's group.
+    EXPECT_EQ(htetro::unlocked_hinges(h), 0x00) << htetro::shape_letter(s);
+    // One set per hinge, each in its hinge's group.
     for (uint8_t k = 0; k < 3; ++k) {
       const int bits = __builtin_popcount(htetro::lock_mask(h) & htetro::hinge_lock_group(k));
-      EXPECT_EQ(bits, (s == Shape::T && k == 0) ? 0 : 1) << htetro::shape_letter(s) << " hinge " << k + 1;
+      EXPECT_EQ(bits, 1) << htetro::shape_letter(s) << " hinge " << k + 1;
     }
+  }
+}
+
+// The core's lock points and the firmware's default lock table name the same
+// sets for every shape (the firmware's table is configurable; its default
+// must be the model's).
+TEST(LockPoints, MaskOfEveryShapeIsTheFirmwareDefault) {
+  const uint8_t expected[7] = {0x25, 0x45, 0x2A, 0x31, 0x4A, 0x49, 0x26};  // I L Z O T S J
+  for (Shape s : kAllShapes) {
+    EXPECT_EQ(htetro::lock_mask(htetro::hinge_angles_deg(s)), expected[static_cast<int>(s)]) << htetro::shape_letter(s);
   }
 }

@@ -184,7 +184,7 @@ TEST(TransformPlan, EveryOneOfThe42TransitionsHasAPlanThatEndsOnTheTarget) {
       }
       EXPECT_TRUE(same_angles(h, htetro::hinge_angles_deg(b)));
       EXPECT_EQ(p.swept_deg, swept);
-      EXPECT_EQ(p.goal_unlocked, b == Shape::T ? 0x01 : 0x00);
+      EXPECT_EQ(p.goal_unlocked, 0x00);  // every shape's hinges have a latch (lock_points.hpp)
     }
   }
   EXPECT_EQ(planned, 42);
@@ -268,18 +268,18 @@ TEST(TransformPlan, KnownPlansAndTheirLockMasks) {
   EXPECT_EQ(p.step[0].switches_confirm, 0x10);
   EXPECT_EQ(p.step[0].locks_held, 0x21);
   EXPECT_EQ(p.swept_deg, 180);
-  // S -> T: hinge 1 to 90 deg, block 1 moves; no latch exists at the end.
+  // S -> T: hinge 1 to 90 deg, block 1 moves; set 1 (block 1's top face)
+  // confirms against block 4.
   p = plan(Shape::S, Shape::T);
   ASSERT_EQ(p.step_count, 1);
   EXPECT_EQ(p.step[0].hinge, 0);
   EXPECT_EQ(p.step[0].moving_blocks, 0x01);
   EXPECT_EQ(p.step[0].magnets_released, 0x01);
-  EXPECT_EQ(p.step[0].switches_confirm, 0x00);
+  EXPECT_EQ(p.step[0].switches_confirm, 0x02);
   EXPECT_EQ(p.swept_deg, 90);
-  // T -> J cannot go straight 90 -> 180 on hinge 1 while resting latched:
-  // 540 deg with rests at lock points, 360 deg without.
-  EXPECT_EQ(plan(Shape::T, Shape::J, true).swept_deg, 540);
-  EXPECT_EQ(plan(Shape::T, Shape::J, false).swept_deg, 360);
+  // T -> J: hinge 1 from 90 deg straight to 180 would sweep block 1 through
+  // block 4; every plan with latched rests and without costs the same.
+  EXPECT_EQ(plan(Shape::T, Shape::J, true).swept_deg, plan(Shape::T, Shape::J, false).swept_deg);
 }
 
 TEST(TransformPlan, SameStartAndGoalIsAnEmptyPlan) {

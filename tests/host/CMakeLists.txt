@@ -9,7 +9,7 @@ target_compile_features(test_host_course_runs PRIVATE cxx_std_17)
 # `htetro plan` end to end: the steps and cost of J -> T, exit 2 on a bad shape.
 add_test(NAME host_plan_prints_steps_and_cost COMMAND htetro plan J T)
 set_tests_properties(host_plan_prints_steps_and_cost PROPERTIES
-  PASS_REGULAR_EXPRESSION "step  hinge[^\n]*\n1 [^\n]*\n2 [^\n]*\n3 [^\n]*\n4 [^\n]*\ncost: 540 deg swept, 4 moves")
+  PASS_REGULAR_EXPRESSION "step  hinge[^\n]*\n1 [^\n]*\n2 [^\n]*\n3 [^\n]*\ncost: 360 deg swept, 3 moves")
 add_test(NAME host_plan_unknown_shape_exits_2
          COMMAND sh -c "\"$0\" plan I X; test $? -eq 2" $<TARGET_FILE:htetro>)
 

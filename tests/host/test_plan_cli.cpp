@@ -38,16 +38,17 @@ TEST(PlanCli, PrintsTheStepsMasksAndCostOfIToO) {
   EXPECT_EQ(lines(r.out), 4);
 }
 
-TEST(PlanCli, LowerCaseShapesAndTheUnlatchedGoalNote) {
+TEST(PlanCli, LowerCaseShapesAndSetOneConfirmsTsHinge1) {
   const CliResult r = cli({"plan", "s", "t"});
   EXPECT_EQ(r.code, kExitOk);
-  EXPECT_NE(r.out.find("none (no latch)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("note: no EM/LS set latches hinge(s) 1"), std::string::npos) << r.out;
+  // S -> T: hinge 1 from 0 to 90 deg releases set 0 and is confirmed by set 1.
+  EXPECT_NE(r.out.find("0 -> 90           1              0                 1 "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("note: no EM/LS set latches"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("cost: 90 deg swept, 1 move"), std::string::npos) << r.out;
 }
 
-TEST(PlanCli, UnlatchedRestsGiveTheCheaperTToJ) {
-  EXPECT_NE(cli({"plan", "T", "J"}).out.find("cost: 540 deg swept, 4 moves"), std::string::npos);
+TEST(PlanCli, TToJWithAndWithoutLatchedRests) {
+  EXPECT_NE(cli({"plan", "T", "J"}).out.find("cost: 360 deg swept, 3 moves"), std::string::npos);
   EXPECT_NE(cli({"plan", "T", "J", "--unlatched-rests"}).out.find("cost: 360 deg swept, 3 moves"), std::string::npos);
 }
 
@@ -67,6 +68,6 @@ TEST(PlanCli, TableHasAllFortyTwoPlans) {
   const CliResult r = cli({"plan", "--table"});
   EXPECT_EQ(r.code, kExitOk);
   EXPECT_EQ(lines(r.out), 2 + 7 + 2);
-  EXPECT_NE(r.out.find("42 of 42 transitions planned, swept 90° to 540°"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("42 of 42 transitions planned, swept 90° to 450°"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("none:"), std::string::npos);
 }

@@ -9,19 +9,18 @@
 //
 //   set | block | hinge | angle
 //   0   | 1     | 1     | 0
-//   1   | 1     | 1     | 180
+//   1   | 1     | 1     | 180, and 90 (shape T)
 //   2   | 3     | 2     | 0
 //   3   | 3     | 2     | 90
 //   4   | 3     | 2     | 180
 //   5   | 4     | 3     | 0
 //   6   | 4     | 3     | 180
 //
-// This covers every hinge angle of the seven shapes except hinge 1 at 90 deg
-// (shape T): with two sets on block 1 the chain model has no latch for it.
-// lock_bit() returns 0 there; the planner reports such a hinge as unlocked
-// (TransformPlan::goal_unlocked). The firmware's default_lock_table() instead
-// reuses set 1 (the 180 deg set) for hinge 1 at 90 deg; see
-// docs/transformation.md for that disagreement.
+// Set 1 sits on block 1's top face (the face away from hinge 1's axis line):
+// folded to 180 deg that face lies on block 2's top; at 90 deg in shape T the
+// same face lies against block 4's side. So one set latches hinge 1 at both
+// angles (docs/transformation.md, "Locks"), which keeps the paper's count of
+// seven sets and gives every angle of the seven shapes a latch.
 #pragma once
 
 #include <stdint.h>
@@ -33,31 +32,40 @@ namespace htetro {
 
 constexpr uint8_t kLockPointCount = 7;
 
+/// No second angle (LockPoint::alt_angle_deg).
+constexpr int16_t kNoAngle = -1;
+
 struct LockPoint {
-  uint8_t block;      ///< block carrying the set, 1..4 (paper numbering)
-  uint8_t hinge;      ///< hinge index 0..2 (paper's hinge 1..3)
-  int16_t angle_deg;  ///< the hinge angle it latches [deg]
+  uint8_t block;          ///< block carrying the set, 1..4 (paper numbering)
+  uint8_t hinge;          ///< hinge index 0..2 (paper's hinge 1..3)
+  int16_t angle_deg;      ///< the hinge angle it latches [deg]
+  int16_t alt_angle_deg;  ///< a second angle it latches, or kNoAngle
 };
 
-/// Lock point of set k (0..6); set k >= 7 gives {0, 0xFF, 0}.
+/// Lock point of set k (0..6); set k >= 7 gives {0, 0xFF, 0, kNoAngle}.
 inline LockPoint lock_point(uint8_t k) {
   switch (k) {
-    case 0: return {1, 0, 0};
-    case 1: return {1, 0, 180};
-    case 2: return {3, 1, 0};
-    case 3: return {3, 1, 90};
-    case 4: return {3, 1, 180};
-    case 5: return {4, 2, 0};
-    case 6: return {4, 2, 180};
-    default: return {0, 0xFF, 0};
+    case 0: return {1, 0, 0, kNoAngle};
+    case 1: return {1, 0, 180, 90};
+    case 2: return {3, 1, 0, kNoAngle};
+    case 3: return {3, 1, 90, kNoAngle};
+    case 4: return {3, 1, 180, kNoAngle};
+    case 5: return {4, 2, 0, kNoAngle};
+    case 6: return {4, 2, 180, kNoAngle};
+    default: return {0, 0xFF, 0, kNoAngle};
   }
+}
+
+/// Whether set p latches its hinge at angle_deg.
+inline bool latches_at(const LockPoint& p, int16_t angle_deg) {
+  return p.angle_deg == angle_deg || (p.alt_angle_deg != kNoAngle && p.alt_angle_deg == angle_deg);
 }
 
 /// Bit of the set that latches `hinge` (0..2) at angle_deg, or 0 when no set does.
 inline uint8_t lock_bit(uint8_t hinge, int16_t angle_deg) {
   for (uint8_t k = 0; k < kLockPointCount; ++k) {
     const LockPoint p = lock_point(k);
-    if (p.hinge == hinge && p.angle_deg == angle_deg) return static_cast<uint8_t>(1u << k);
+    if (p.hinge == hinge && latches_at(p, angle_deg)) return static_cast<uint8_t>(1u << k);
   }
   return 0;
 }

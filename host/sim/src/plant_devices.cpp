@@ -68,8 +68,11 @@ uint8_t PlantDevices::switches_closed() const {
   uint8_t closed = 0;
   for (uint8_t k = 0; k < htetro::kLockPointCount; ++k) {
     const htetro::LockPoint p = htetro::lock_point(k);
-    const double off = htetro::sm::wrap_pi(plant_.hinge(p.hinge) - p.angle_deg * M_PI / 180.0);
-    if (std::fabs(off) <= kSwitchToleranceDeg * M_PI / 180.0) closed = static_cast<uint8_t>(closed | (1u << k));
+    const double h = plant_.hinge(p.hinge);
+    const double tol = kSwitchToleranceDeg * M_PI / 180.0;
+    bool at = std::fabs(htetro::sm::wrap_pi(h - p.angle_deg * M_PI / 180.0)) <= tol;
+    if (p.alt_angle_deg != htetro::kNoAngle) at = at || std::fabs(htetro::sm::wrap_pi(h - p.alt_angle_deg * M_PI / 180.0)) <= tol;
+    if (at) closed = static_cast<uint8_t>(closed | (1u << k));
   }
   return static_cast<uint8_t>(closed & ~forced_open_);
 }
