@@ -17,6 +17,7 @@ add_library(htetro_host
   src/pose_input.cpp
   src/serial_robot.cpp
   src/link_cli.cpp
+  src/number_parse.cpp
 )
 add_library(htetro::host ALIAS htetro_host)
 target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

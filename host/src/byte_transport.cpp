@@ -91,14 +91,14 @@ int SerialPort::open_fd(const std::string& path, unsigned baud, std::string* err
     }
     return -1;
   }
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0 || ::ioctl(fd, TIOCEXCL) != 0) {
-    if (error) *error = path + " is busy (used by another program)";
+  termios t{};
+  if (!::isatty(fd) || ::tcgetattr(fd, &t) != 0) {
+    if (error) *error = path + " is not a serial port";
     ::close(fd);
     return -1;
   }
-  termios t{};
-  if (::tcgetattr(fd, &t) != 0) {
-    if (error) *error = path + " is not a serial device: " + std::strerror(errno);
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0 || ::ioctl(fd, TIOCEXCL) != 0) {
+    if (error) *error = path + " is busy (used by another program)";
     ::close(fd);
     return -1;
   }
@@ -124,8 +124,20 @@ std::unique_ptr<SerialPort> SerialPort::open(const std::string& path, unsigned b
   return std::unique_ptr<SerialPort>(new SerialPort(fd, path, baud));
 }
 
-bool SerialPort::reopen(std::string* error) {
+bool SerialPort::baud_supported(unsigned baud) {
+  speed_t s;
+  return baud_constant(baud, &s);
+}
+
+void SerialPort::release() {
+  if (fd_ >= 0) ::ioctl(fd_, TIOCNXCL);
   close_fd();
+}
+
+SerialPort::~SerialPort() { release(); }
+
+bool SerialPort::reopen(std::string* error) {
+  release();
   fd_ = open_fd(path_, baud_, error);
   return fd_ >= 0;
 }

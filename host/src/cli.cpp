@@ -6,6 +6,7 @@
 
 #include "htetro_host/course.hpp"
 #include "htetro_host/log_writer.hpp"
+#include "htetro_host/number_parse.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
 
@@ -22,23 +23,9 @@ const char* kUsage =
     "       htetro monitor --port DEV [--baud N]\n"
     "       htetro shape --port DEV S | unlock --port DEV | clear-faults --port DEV\n";
 
-bool parse_u64(const std::string& s, uint64_t* out) {
-  if (s.empty() || s[0] == '-') return false;
-  errno = 0;
-  char* end = nullptr;
-  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-  if (errno != 0 || end != s.c_str() + s.size()) return false;
-  *out = v;
-  return true;
-}
+bool parse_u64(const std::string& s, uint64_t* out) { return parse_unsigned(s, out); }
 
-bool parse_positive(const std::string& s, double* out) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !(v > 0.0) || !(v < 1e7)) return false;
-  *out = v;
-  return true;
-}
+bool parse_positive(const std::string& s, double* out) { return parse_decimal_in(s, 0.0, 1e7, out); }
 
 }  // namespace
 
@@ -128,9 +115,10 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     o.progress_tty = err_is_tty;
   }
   const RunSummary s = run_simulation(o, sim);
-  log.close();
+  const bool log_ok = log.close();
   out << (ideal ? "ideal" : "disturbed") << " simulation, seed " << seed << '\n';
   print_summary(out, s, o.shape);
+  if (!log_ok) return err << "htetro sim: " << log.error() << '\n', kExitBadInput;
   if (!plot_path.empty()) {
     std::vector<std::pair<double, double>> w;
     for (const Waypoint& p : o.course.waypoints) w.emplace_back(p.x, p.y);
@@ -140,10 +128,10 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     if (run_plot_script("plot_run.py", {log_path, plot_path, "--title", title, "--waypoints",
                                         waypoint_argument(o.start.x, o.start.y, w)},
                         &e) != 0) {
-      err << "htetro sim: plot failed: " << e << '\n';
-    } else {
-      out << "plot written to " << plot_path << '\n';
+      err << "htetro sim: plot failed: " << e << " (run data kept in " << log_path << ")\n";
+      return kExitToolFailed;
     }
+    out << "plot written to " << plot_path << '\n';
     if (!tmp_log.empty()) std::remove(tmp_log.c_str());
   }
   return s.completed ? kExitOk : kExitTimeout;

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "htetro_host/cli.hpp"
+#include "htetro_host/number_parse.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
@@ -67,15 +68,12 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
     if (a == "--out" && has) {
       dir = args[++k];
     } else if (a == "--seed" && has) {
-      const std::string& v = args[++k];
-      char* end = nullptr;
-      seed = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || v[0] == '-' || end != v.c_str() + v.size()) {
+      if (!parse_unsigned(args[++k], &seed)) {
         return err << "htetro experiment: --seed needs a non-negative integer\n", kExitBadInput;
       }
     } else if (a == "--jobs" && has) {
-      const int n = std::atoi(args[++k].c_str());
-      if (n < 1 || n > 64) return err << "htetro experiment: --jobs needs 1..64\n", kExitBadInput;
+      uint64_t n = 0;
+      if (!parse_unsigned_in(args[++k], 1, 64, &n)) return err << "htetro experiment: --jobs needs 1..64\n", kExitBadInput;
       jobs_n = static_cast<unsigned>(n);
     } else if (a == "--no-plots") {
       plots = false;

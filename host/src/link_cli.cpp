@@ -1,9 +1,11 @@
 // `htetro track | monitor | shape | unlock | clear-faults` and `htetro sim --sil`:
 // the commands that talk to a firmware over a serial port (cli.hpp).
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -15,6 +17,7 @@
 #include "htetro_host/course.hpp"
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/log_writer.hpp"
+#include "htetro_host/number_parse.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/serial_robot.hpp"
 
@@ -42,24 +45,78 @@ bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, b
     p->port = v;
     return true;
   }
-  char* end = nullptr;
-  const unsigned long b = std::strtoul(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || b == 0 || b > 4000000) {
-    *e = "--baud needs a positive integer";
+  uint64_t b = 0;
+  if (!parse_unsigned_in(v, 1, 4000000, &b) || !SerialPort::baud_supported(static_cast<unsigned>(b))) {
+    *e = "--baud '" + v + "' is not a supported rate (9600 19200 38400 57600 115200 230400 460800 500000 1000000)";
     return false;
   }
   p->baud = static_cast<unsigned>(b);
   return true;
 }
 
-std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err) {
+/// Exit status for a failed SerialPort::open: a path that is not a serial
+/// port is bad input; a missing or busy device is a link error.
+int open_failure_code(const std::string& error) {
+  return error.find("is not a serial port") != std::string::npos ? kExitBadInput : kExitLinkError;
+}
+
+/// SIGINT/SIGTERM while a command drives the robot: the handler only records
+/// the signal; the command stops the robot, finishes its log rows and its
+/// summary, then exits 128 + signal. Installed for the lifetime of the scope.
+volatile sig_atomic_t g_stop_signal = 0;
+
+extern "C" void record_stop_signal(int sig) { g_stop_signal = sig; }
+
+class StopSignalScope {
+ public:
+  StopSignalScope() {
+    g_stop_signal = 0;
+    struct sigaction a {};
+    a.sa_handler = record_stop_signal;
+    sigemptyset(&a.sa_mask);
+    a.sa_flags = 0;  // no SA_RESTART: a blocking poll returns at once
+    ::sigaction(SIGINT, &a, &old_int_);
+    ::sigaction(SIGTERM, &a, &old_term_);
+  }
+  ~StopSignalScope() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignalScope(const StopSignalScope&) = delete;
+  StopSignalScope& operator=(const StopSignalScope&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+/// After Stop: reads telemetry until every wheel rate reads zero or
+/// `seconds` pass; the time it took [s], or a negative value on timeout.
+double wait_for_zero_wheels(LinkClient& c, double seconds) {
+  const auto t0 = LinkClient::Clock::now();
+  const auto until = t0 + std::chrono::duration<double>(seconds);
+  while (LinkClient::Clock::now() < until) {
+    if (c.poll(0.02) == LinkResult::Closed) return -1.0;
+    for (const link::Telemetry& t : c.take_telemetry()) {
+      bool zero = true;
+      for (float w : t.wheel_rate) zero = zero && w == 0.0f;
+      if (zero) return std::chrono::duration<double>(LinkClient::Clock::now() - t0).count();
+    }
+  }
+  return -1.0;
+}
+
+/// Opens --port; on failure one line on err and *code (if given) the exit
+/// status: 2 for a missing --port or a non-tty path, 3 for a device error.
+std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err, int* code = nullptr) {
   if (p.port.empty()) {
     err << "htetro " << cmd << ": --port DEV is required\n";
+    if (code) *code = kExitBadInput;
     return nullptr;
   }
   std::string e;
   std::unique_ptr<SerialPort> s = SerialPort::open(p.port, p.baud, &e);
   if (!s) err << "htetro " << cmd << ": " << e << '\n';
+  if (!s && code) *code = open_failure_code(e);
   return s;
 }
 
@@ -96,6 +153,7 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   PortArgs port;
   std::string course_path, log_path, pose = "odom";
   bool quiet = false;
+  SerialRobotConfig rc;
   for (size_t k = 0; k < args.size(); ++k) {
     bool used = false;
     std::string e;
@@ -113,25 +171,42 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       log_path = args[++k];
     } else if (a == "--pose" && has) {
       pose = args[++k];
-    } else if (a == "--timeout" && has) {
-      o.timeout = std::strtod(args[++k].c_str(), nullptr);
-      if (!(o.timeout > 0.0)) return err << "htetro track: --timeout needs a positive number\n", kExitBadInput;
+    } else if (a == "--pose-bind" && has) {
+      rc.pose_bind = args[++k];
+    } else if (a == "--pose-sender" && has) {
+      rc.pose_sender = args[++k];
+    } else if (a == "--pose-timeout") {
+      if (!has || !parse_decimal_in(args[++k], 0.0, 60.0, &o.pose_timeout)) {
+        return err << "htetro track: --pose-timeout needs seconds, 0 < S < 60\n", kExitBadInput;
+      }
+    } else if (a == "--timeout") {
+      if (!has || !parse_decimal_in(args[++k], 0.0, 1e7, &o.timeout)) {
+        return err << "htetro track: --timeout needs a positive number of seconds\n", kExitBadInput;
+      }
+    } else if (a == "--clear-faults") {
+      rc.clear_faults = true;
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "-h" || a == "--help") {
       out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT]\n"
-             "                    [--log FILE] [--timeout S] [--quiet]\n";
+             "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S]\n"
+             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet]\n"
+             "  --pose-timeout S  stop the robot when the newest pose is older than S seconds (default 0.5);\n"
+             "                    give up (exit 3) after 5 s without a pose\n"
+             "  --pose-bind ADDR  address the UDP pose socket binds to (default 127.0.0.1)\n"
+             "  --pose-sender A:P accept UDP poses only from A:P (default: the first sender)\n"
+             "  --clear-faults    clear latched firmware faults (default: report them and refuse to move)\n";
       return kExitOk;
     } else {
       return err << "htetro track: unknown option '" << a << "'\n", kExitBadInput;
     }
   }
-  SerialRobotConfig rc;
   if (pose.rfind("udp:", 0) == 0) {
-    rc.udp_port = std::atoi(pose.c_str() + 4);
-    if (rc.udp_port <= 0 || rc.udp_port > 65535) {
+    uint64_t udp = 0;
+    if (!parse_unsigned_in(pose.substr(4), 1, 65535, &udp)) {
       return err << "htetro track: --pose udp:PORT needs a port 1..65535\n", kExitBadInput;
     }
+    rc.udp_port = static_cast<int>(udp);
   } else if (pose != "odom") {
     return err << "htetro track: --pose needs odom or udp:PORT\n", kExitBadInput;
   }
@@ -140,17 +215,25 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     if (!c.ok) return err << "htetro track: " << c.error << '\n', kExitBadInput;
     o.course = c.course;
   }
-  LogWriter log;
-  if (!log_path.empty()) {
-    if (!log.open(log_path)) return err << "htetro track: " << log_path << ":0: cannot write the log\n", kExitBadInput;
-    o.log = &log;
-  }
-  std::unique_ptr<SerialPort> sp = open_port(port, "track", err);
-  if (!sp) return kExitLinkError;
+  StopSignalScope signals;
+  int open_rc = kExitLinkError;
+  std::unique_ptr<SerialPort> sp = open_port(port, "track", err, &open_rc);
+  if (!sp) return open_rc;
   LinkClient client(*sp);
+  rc.notices = &err;
   SerialRobot robot(client, o.shape, o.params, o.start, rc);
   std::string e;
   if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro track: " << e << '\n', kExitLinkError;
+  // The log is created only now that the run starts: a failed connection
+  // leaves an existing log untouched.
+  LogWriter log;
+  if (!log_path.empty()) {
+    if (!log.open(log_path)) {
+      client.stop();
+      return err << "htetro track: " << log_path << ":0: cannot write the log\n", kExitBadInput;
+    }
+    o.log = &log;
+  }
   const FirmwareInfo& fi = client.firmware();
   if (!quiet) {
     err << "connected to " << port.port << ": firmware " << int(fi.major) << '.' << int(fi.minor) << '.'
@@ -158,9 +241,21 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     o.progress = &err;
     o.progress_tty = err_is_tty;
   }
+  o.notices = &err;
+  o.interrupt = &g_stop_signal;
   const RunSummary s = run_course(robot, nullptr, o);
   client.stop();
-  log.close();
+  if (s.interrupted_by != 0 || s.pose_lost) {
+    const double t = wait_for_zero_wheels(client, 1.0);
+    if (t >= 0.0) {
+      char b[100];
+      std::snprintf(b, sizeof b, "robot stopped: wheels reported at zero %.0f ms after Stop", t * 1e3);
+      err << b << '\n';
+    } else {
+      err << "htetro track: warning: the firmware did not report zero wheels within 1 s of Stop\n";
+    }
+  }
+  const bool log_ok = log.close();
   out << "serial run on " << port.port << " (" << (rc.udp_port ? pose : std::string("odometry")) << " poses)\n";
   print_summary(out, s, o.shape);
   const LinkStats& st = client.stats();
@@ -170,8 +265,24 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
                 static_cast<double>(st.bytes_tx) / ticks, static_cast<double>(st.bytes_rx) / ticks,
                 static_cast<double>(st.telemetry_bytes) / ticks, static_cast<unsigned long long>(st.nacks));
   out << b;
+  if (const UdpPoseInput* in = robot.pose_input()) {
+    out << "  poses: " << in->accepted() << " accepted, " << in->rejections().total()
+        << " rejected (" << rejection_text(in->rejections()) << ")\n";
+  }
+  if (s.pose_stale_stops > 0) out << "  stale-pose stops: " << s.pose_stale_stops << '\n';
+  if (s.interrupted_by != 0) {
+    err << "htetro track: stopped by signal " << s.interrupted_by << '\n';
+    return 128 + s.interrupted_by;
+  }
+  if (!log_ok) return err << "htetro track: " << log.error() << '\n', kExitBadInput;
   if (s.link != LinkStatus::Ok) {
     err << "htetro track: " << robot.error() << '\n';
+    return kExitLinkError;
+  }
+  if (s.pose_lost) {
+    char m[120];
+    std::snprintf(m, sizeof m, "htetro track: no pose for %.1f s: run abandoned, robot stopped\n", o.pose_give_up);
+    err << m;
     return kExitLinkError;
   }
   return s.completed ? kExitOk : kExitTimeout;
@@ -186,13 +297,16 @@ int run_monitor_command(const std::vector<std::string>& args, std::ostream& out,
     if (!port_option(args, &k, &port, &used, &e)) return err << "htetro monitor: " << e << '\n', kExitBadInput;
     if (used) continue;
     if (args[k] == "--duration" && k + 1 < args.size()) {
-      duration = std::strtod(args[++k].c_str(), nullptr);
+      if (!parse_decimal_in(args[++k], 0.0, 1e7, &duration)) {
+        return err << "htetro monitor: --duration needs a positive number of seconds\n", kExitBadInput;
+      }
     } else {
       return err << "htetro monitor: unknown option '" << args[k] << "'\n", kExitBadInput;
     }
   }
-  std::unique_ptr<SerialPort> sp = open_port(port, "monitor", err);
-  if (!sp) return kExitLinkError;
+  int open_rc = kExitLinkError;
+  std::unique_ptr<SerialPort> sp = open_port(port, "monitor", err, &open_rc);
+  if (!sp) return open_rc;
   LinkClient client(*sp);
   const auto t0 = LinkClient::Clock::now();
   bool lost_reported = false;
@@ -229,8 +343,9 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
     }
   }
   if (cmd == "shape" && !have_shape) return err << "htetro shape: needs one of I L Z O T S J\n", kExitBadInput;
-  std::unique_ptr<SerialPort> sp = open_port(port, cmd.c_str(), err);
-  if (!sp) return kExitLinkError;
+  int open_rc = kExitLinkError;
+  std::unique_ptr<SerialPort> sp = open_port(port, cmd.c_str(), err, &open_rc);
+  if (!sp) return open_rc;
   LinkClient client(*sp);
   if (const int rc = connect_client(client, cmd.c_str(), err)) return rc;
   LinkResult r = LinkResult::Ok;
@@ -264,6 +379,20 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
     return kExitLinkError;
   }
   return kExitOk;
+}
+
+/// SIGTERM, then SIGKILL after 1 s; reaps it either way.
+void stop_child(pid_t pid) {
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  for (int i = 0; i < 100; ++i) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid || (r < 0 && errno != EINTR)) return;
+    ::usleep(10000);
+  }
+  ::kill(pid, SIGKILL);
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
 }
 
 std::string fw_sim_path() {
@@ -305,6 +434,12 @@ int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std
   const std::string exe = fw_sim_path();
   const pid_t pid = ::fork();
   if (pid == 0) {
+    // Its own process group: a terminal's Ctrl-C reaches only htetro, which
+    // stops the robot through the link before it ends the simulator. And
+    // the simulator ends with htetro, however htetro ends.
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() == 1) ::_exit(127);
     ::dup2(pipefd[1], STDOUT_FILENO);
     ::close(pipefd[0]);
     ::close(pipefd[1]);
@@ -329,9 +464,7 @@ int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std
     track_args.push_back(line);
     rc = run_track_command(track_args, out, err, err_is_tty);
   }
-  ::kill(pid, SIGTERM);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  stop_child(pid);
   ::close(pipefd[0]);
   return rc;
 }

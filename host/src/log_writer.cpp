@@ -1,5 +1,8 @@
 #include "htetro_host/log_writer.hpp"
 
+#include <cerrno>
+#include <cstring>
+
 namespace htetro::host {
 
 std::vector<std::string> log_columns() {
@@ -31,16 +34,25 @@ LogWriter::~LogWriter() { close(); }
 
 bool LogWriter::open(const std::string& path) {
   close();
+  failed_ = false;
+  error_.clear();
+  path_ = path;
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) return false;
   const std::vector<std::string> c = log_columns();
-  for (size_t k = 0; k < c.size(); ++k) std::fprintf(file_, "%s%s", k ? "," : "", c[k].c_str());
-  std::fputc('\n', file_);
+  for (size_t k = 0; k < c.size(); ++k) check(std::fprintf(file_, "%s%s", k ? "," : "", c[k].c_str()));
+  check(std::fputc('\n', file_));
   return true;
 }
 
+void LogWriter::check(int written) {
+  if (written >= 0 || failed_) return;
+  failed_ = true;
+  error_ = path_ + ": write error: " + std::strerror(errno);
+}
+
 void LogWriter::write(const LogRow& r) {
-  if (file_ == nullptr) return;
+  if (file_ == nullptr || failed_) return;
   std::FILE* f = file_;
   std::fprintf(f, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d", r.t, r.x, r.y, r.theta, r.x_ref, r.y_ref,
                r.theta_ref, r.waypoint);
@@ -51,13 +63,18 @@ void LogWriter::write(const LogRow& r) {
   for (size_t i = 0; i < 4; ++i) {
     std::fprintf(f, ",%.6f,%.5f,%.5f,%.6f", r.beta_meas[i], r.wl_cmd[i], r.wr_cmd[i], r.slip[i]);
   }
-  std::fprintf(f, ",%.6f,%.6f,%d,%.6f,%.6f,%.5f,%d,%.6f,%.6f,%.6f\n", r.ex, r.ey, r.mode, r.residual_m,
-               r.residual_rad, r.scale, r.phase, r.pose_x, r.pose_y, r.pose_theta);
+  check(std::fprintf(f, ",%.6f,%.6f,%d,%.6f,%.6f,%.5f,%d,%.6f,%.6f,%.6f\n", r.ex, r.ey, r.mode, r.residual_m,
+                     r.residual_rad, r.scale, r.phase, r.pose_x, r.pose_y, r.pose_theta));
+  if (std::ferror(f) && !failed_) check(-1);
 }
 
-void LogWriter::close() {
-  if (file_ != nullptr) std::fclose(file_);
+bool LogWriter::close() {
+  if (file_ == nullptr) return !failed_;
+  errno = 0;
+  if (std::fflush(file_) != 0) check(-1);
+  if (std::fclose(file_) != 0) check(-1);
   file_ = nullptr;
+  return !failed_;
 }
 
 }  // namespace htetro::host

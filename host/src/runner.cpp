@@ -32,6 +32,16 @@ void show_progress(const RunOptions& o, const WaypointTracker& tr, double t, boo
   }
 }
 
+/// One line "[t = T s] text" on o.notices (printf format).
+void notice(const RunOptions& o, double t, const char* format, double a, double b = 0.0) {
+  if (o.notices == nullptr) return;
+  char text[160], line[200];
+  std::snprintf(text, sizeof text, format, a, b);
+  std::snprintf(line, sizeof line, "[t = %.2f s] %s", t, text);
+  if (o.progress_tty && o.notices == o.progress) *o.notices << '\n';
+  *o.notices << line << '\n' << std::flush;
+}
+
 LogRow make_row(double t, const Plant* truth, const WaypointTracker& tr, const ModuleTelemetry& tel) {
   LogRow r;
   r.t = t;
@@ -109,14 +119,50 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   s.waypoint_count = tracker.waypoint_count();
   size_t shown_index = static_cast<size_t>(-1);
   double next_show = 0.0;
+  const double start_time = robot.now();
+  double last_pose_arrival = start_time;  // robot time the newest pose arrived [s]
+  bool have_pose = false, stale = false, warned_no_pose = false;
+  double stale_since = 0.0;
   while (!tracker.done() && robot.now() < o.timeout) {
+    if (o.interrupt != nullptr && *o.interrupt != 0) {
+      s.interrupted_by = static_cast<int>(*o.interrupt);
+      break;
+    }
     s.link = robot.wait_for(o.poll_period);
     if (s.link != LinkStatus::Ok) break;
     const double now = robot.now();
     const std::optional<ModuleTelemetry> tel = robot.receive_telemetry();
     if (tel) latest = tel;
     if (const std::optional<PoseMeasurement> pose = robot.receive_pose()) {
+      if (stale) {
+        tracker.resume(stale_since, now);
+        notice(o, now, "fresh pose after %.2f s: resuming", now - last_pose_arrival);
+        stale = false;
+      }
+      have_pose = true;
+      last_pose_arrival = now;
       robot.send_twist(tracker.on_pose(*pose, now, latest ? &*latest : nullptr));
+    } else {
+      const double age = now - last_pose_arrival;
+      if (!have_pose && !warned_no_pose && age >= o.no_pose_warning) {
+        warned_no_pose = true;
+        notice(o, now, "no pose has arrived %.1f s after the start", age);
+      }
+      if (have_pose && !stale && age > o.pose_timeout) {
+        stale = true;
+        stale_since = now;
+        ++s.pose_stale_stops;
+        s.link = robot.send_twist({0.0, 0.0, 0.0});
+        tracker.hold(now);
+        notice(o, now, "no fresh pose for %.2f s (limit %.2f s): robot stopped, waiting for poses", age,
+               o.pose_timeout);
+        if (s.link != LinkStatus::Ok) break;
+      }
+      if (age >= o.pose_give_up) {
+        s.pose_lost = true;
+        notice(o, now, "no pose for %.1f s: giving up", age);
+        break;
+      }
     }
     if (tel) {
       const LogRow row = make_row(now, truth, tracker, *tel);
@@ -158,8 +204,11 @@ RunSummary run_simulation(const RunOptions& o, const SimConfig& sim) {
 }
 
 void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) {
-  const char* outcome = s.completed ? "completed" : (s.link != LinkStatus::Ok ? "NOT completed (link failure)"
-                                                                              : "NOT completed (timeout)");
+  const char* outcome = s.completed              ? "completed"
+                        : s.interrupted_by != 0  ? "NOT completed (interrupted)"
+                        : s.pose_lost            ? "NOT completed (poses lost)"
+                        : s.link != LinkStatus::Ok ? "NOT completed (link failure)"
+                                                 : "NOT completed (timeout)";
   char b[768];
   int n = std::snprintf(b, sizeof b,
                         "shape %c: %s in %.2f s (%zu of %zu waypoints)\n"

@@ -68,12 +68,28 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   }
   odometry_ = std::make_unique<Odometry>(shape_, params_, static_cast<double>(cpr) * gear, start_);
   if (config_.udp_port > 0) {
-    udp_ = std::make_unique<UdpPoseInput>(config_.udp_port);
+    UdpPoseConfig uc;
+    uc.port = config_.udp_port;
+    uc.bind_address = config_.pose_bind;
+    uc.sender = config_.pose_sender;
+    uc.warnings = config_.notices;
+    udp_ = std::make_unique<UdpPoseInput>(uc);
     if (!udp_->ok()) return failed(LinkStatus::Rejected, udp_->error());
   }
   if (client_.stop() != LinkResult::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
-  if (client_.clear_faults() != LinkResult::Ok) {
-    return failed(LinkStatus::Timeout, "clear-faults refused: " + client_.nack_text());
+  // Latched faults are history the operator must see (watchdog reset,
+  // morphology, encoder): never cleared silently.
+  if (!await_telemetry(1.0)) return failed(LinkStatus::Timeout, "no telemetry from the firmware");
+  const uint16_t latched = last_raw_->faults;
+  if (latched != 0 && !config_.clear_faults) {
+    return failed(LinkStatus::Rejected, "latched faults: " + fault_names(latched) +
+                                            "; refusing to move (inspect them, then pass --clear-faults)");
+  }
+  if (latched != 0) {
+    if (client_.clear_faults() != LinkResult::Ok) {
+      return failed(LinkStatus::Timeout, "clear-faults refused: " + client_.nack_text());
+    }
+    if (config_.notices) *config_.notices << "cleared latched faults: " << fault_names(latched) << '\n' << std::flush;
   }
   const LinkStatus s = set_shape(shape_);
   if (s != LinkStatus::Ok) return failed(s, error_);
@@ -156,7 +172,8 @@ LinkStatus SerialRobot::wait_for(double seconds) {
     }
     for (const hl::Telemetry& t : client_.take_telemetry()) on_telemetry(t);
     if (udp_) {
-      if (std::optional<PoseMeasurement> p = udp_->take(now())) pose_ = p;
+      std::optional<PoseMeasurement> p = udp_->take(now());
+      if (p && accept_udp_pose(*p)) pose_ = p;
     }
     if (client_.telemetry_lost()) {
       char b[120];
@@ -171,6 +188,42 @@ LinkStatus SerialRobot::wait_for(double seconds) {
     }
     if (now() >= until) return LinkStatus::Ok;
   }
+}
+
+bool SerialRobot::await_telemetry(double seconds) {
+  const auto until = LinkClient::Clock::now() + std::chrono::duration<double>(seconds);
+  while (LinkClient::Clock::now() < until) {
+    if (client_.poll(0.02) == LinkResult::Closed) return false;
+    for (const hl::Telemetry& t : client_.take_telemetry()) {
+      last_raw_ = t;
+      if (odometry_) odometry_->update(t);
+    }
+    if (last_raw_) return true;
+  }
+  return false;
+}
+
+bool SerialRobot::accept_udp_pose(const PoseMeasurement& p) {
+  const Pose2 odom = odometry_ ? odometry_->pose() : Pose2{};
+  if (have_fix_) {
+    // The motion odometry saw since the last fix, applied to that fix.
+    const double dx = odom.x - odom_at_fix_.x, dy = odom.y - odom_at_fix_.y;
+    const double c = std::cos(odom_at_fix_.theta), s = std::sin(odom_at_fix_.theta);
+    const double bx = c * dx + s * dy, by = -s * dx + c * dy;  // in the body frame at the fix
+    const double cf = std::cos(fix_.theta), sf = std::sin(fix_.theta);
+    Pose2 predicted;
+    predicted.x = fix_.x + cf * bx - sf * by;
+    predicted.y = fix_.y + sf * bx + cf * by;
+    predicted.theta = fix_.theta + (odom.theta - odom_at_fix_.theta);
+    if (!pose_jump_ok(predicted, p.pose, config_.pose_jump_m, config_.pose_jump_rad)) {
+      udp_->count_jump();
+      return false;
+    }
+  }
+  have_fix_ = true;
+  fix_ = p.pose;
+  odom_at_fix_ = odom;
+  return true;
 }
 
 std::optional<PoseMeasurement> SerialRobot::receive_pose() {

@@ -183,4 +183,10 @@ htetro::BodyTwist<double> WaypointTracker::on_pose(const PoseMeasurement& pose, 
   return out;
 }
 
+void WaypointTracker::hold(double now) { sent_.emplace_back(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0}); }
+
+void WaypointTracker::resume(double held_since, double now) {
+  if (now > held_since) phase_start_ += now - held_since;
+}
+
 }  // namespace htetro::host

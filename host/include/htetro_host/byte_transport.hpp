@@ -55,13 +55,20 @@ class SerialPort final : public FdTransport {
   /// Opens path at baud; nullptr and a one-line *error ("cannot open
   /// /dev/ttyACM0: No such file or directory", "... is busy (used by another
   /// program)", "unsupported baud rate 1234") on failure.
+  /// "... is not a serial port" for a path that is not a tty.
   static std::unique_ptr<SerialPort> open(const std::string& path, unsigned baud, std::string* error);
+  /// Releases the exclusive mode (TIOCNXCL) before closing, so the next
+  /// program (a non-root user's second `track`) can open the device.
+  ~SerialPort() override;
   bool reopen(std::string* error) override;
   const std::string& path() const { return path_; }
+  /// The baud rates open() accepts (9600 ... 1000000).
+  static bool baud_supported(unsigned baud);
 
  private:
   SerialPort(int fd, std::string path, unsigned baud) : FdTransport(fd, true), path_(std::move(path)), baud_(baud) {}
   static int open_fd(const std::string& path, unsigned baud, std::string* error);
+  void release();
   std::string path_;
   unsigned baud_;
 };

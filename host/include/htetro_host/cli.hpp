@@ -6,8 +6,11 @@
 //   htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]
 //   htetro monitor --port DEV [--baud N] [--duration S]
 //   htetro shape --port DEV S | htetro unlock --port DEV | htetro clear-faults --port DEV
-// Exit status: 0 completed, 1 not completed (timeout), 2 bad input, 3 link
-// error (device missing/busy, handshake or version mismatch, link lost).
+// Exit status: 0 completed, 1 not completed (timeout), 2 bad input (options,
+// files, a --port that is not a serial port, a log that cannot be written),
+// 3 link or robot error (device missing/busy, handshake or version mismatch,
+// link lost, latched faults, poses lost), 4 a helper tool failed (the plot
+// script), 128+N stopped by signal N (130 SIGINT, 143 SIGTERM).
 #pragma once
 
 #include <ostream>
@@ -20,6 +23,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitTimeout = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitLinkError = 3;
+constexpr int kExitToolFailed = 4;
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
 

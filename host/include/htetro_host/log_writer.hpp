@@ -38,12 +38,22 @@ class LogWriter {
   LogWriter& operator=(const LogWriter&) = delete;
   /// Opens (truncates) path and writes the header; false on failure.
   bool open(const std::string& path);
+  /// Writes one whole row (a row is never split by a signal: the handlers
+  /// only set a flag). A failed write is remembered (failed(), error()).
   void write(const LogRow& r);
   bool is_open() const { return file_ != nullptr; }
-  void close();
+  /// Flushes and closes; false when this or any earlier write failed.
+  bool close();
+  bool failed() const { return failed_; }
+  /// "PATH: write error: REASON" once failed(), else "".
+  const std::string& error() const { return error_; }
 
  private:
+  void check(int written);
   std::FILE* file_ = nullptr;
+  std::string path_;
+  bool failed_ = false;
+  std::string error_;
 };
 
 }  // namespace htetro::host

@@ -2,6 +2,8 @@
 // is reached or the timeout expires; logs and metrics per control tick.
 #pragma once
 
+#include <signal.h>
+
 #include <ostream>
 #include <string>
 
@@ -35,6 +37,13 @@ struct RunSummary {
   /// False on a real robot (no ground truth): errors are against the host's
   /// own pose estimate; slip and the metre non-concurrency are not measured.
   bool has_truth = true;
+  /// True when the run gave up because no fresh pose arrived for
+  /// RunOptions::pose_give_up seconds (the robot had been stopped).
+  bool pose_lost = false;
+  /// Times the robot was stopped because the newest pose was too old.
+  long pose_stale_stops = 0;
+  /// Non-zero: the run was stopped by this signal (SIGINT, SIGTERM).
+  int interrupted_by = 0;
 };
 
 struct RunOptions {
@@ -48,6 +57,17 @@ struct RunOptions {
   LogWriter* log = nullptr;     ///< optional
   std::ostream* progress = nullptr;  ///< optional progress display
   bool progress_tty = false;    ///< rewrite one line (\r) instead of printing lines
+  /// Stale-pose rule: when no pose has arrived for pose_timeout seconds the
+  /// robot is commanded to a zero twist and the tracker holds; the first
+  /// fresh pose resumes it. After pose_give_up seconds without a pose (also
+  /// before the first one) the run ends with RunSummary::pose_lost.
+  double pose_timeout = 0.5;    ///< [s]
+  double pose_give_up = 5.0;    ///< [s]
+  double no_pose_warning = 2.0; ///< warn once when no pose has arrived this long after the start [s]
+  std::ostream* notices = nullptr;  ///< optional: one line per stale stop / resume / warning
+  /// Optional: the loop ends as soon as *interrupt is non-zero (its value,
+  /// a signal number, goes into RunSummary::interrupted_by).
+  const volatile sig_atomic_t* interrupt = nullptr;
 };
 
 /// The generic loop. truth (may be nullptr on hardware) supplies the true

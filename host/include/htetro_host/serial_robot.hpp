@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include "htetro/htetro.hpp"
@@ -41,7 +42,13 @@ class Odometry {
 };
 
 struct SerialRobotConfig {
-  int udp_port = 0;              ///< 0: poses from odometry; else UDP on 127.0.0.1:port
+  int udp_port = 0;              ///< 0: poses from odometry; else UDP on pose_bind:port
+  std::string pose_bind = "127.0.0.1";  ///< address the UDP pose socket binds to
+  std::string pose_sender;       ///< accepted sender "ADDR:PORT"; empty: the first one
+  double pose_jump_m = 0.5;      ///< refuse a UDP pose this far from the dead-reckoned prediction [m]
+  double pose_jump_rad = 0.5235987755982988;  ///< ... or this far in heading [rad] (30 deg)
+  bool clear_faults = false;     ///< connect() clears latched faults; false: it refuses to run with any
+  std::ostream* notices = nullptr;  ///< optional: warnings (other pose senders, cleared faults)
   double odom_pose_rate_hz = 10; ///< odometry poses handed to the tracker per second
   double twist_resend = 0.1;     ///< the held twist is resent at least this often [s] (watchdog 0.25 s)
 };
@@ -51,8 +58,10 @@ class SerialRobot final : public RobotInterface {
   SerialRobot(LinkClient& client, htetro::Shape shape, const htetro::RobotParams<double>& params,
               const Pose2& start, const SerialRobotConfig& config);
 
-  /// Handshake (with retries), reads the motor parameters for odometry, sets
-  /// and locks the shape, clears faults. *error is one line on failure.
+  /// Handshake (with retries), reads the motor parameters for odometry,
+  /// checks the latched faults (with clear_faults: clears and reports them;
+  /// without: fails naming them, Rejected), sets and locks the shape.
+  /// *error is one line on failure.
   LinkStatus connect(std::string* error, double lock_timeout = 3.0);
 
   LinkStatus set_shape(htetro::Shape shape) override;
@@ -68,9 +77,15 @@ class SerialRobot final : public RobotInterface {
   const std::string& error() const { return error_; }
   const Odometry& odometry() const { return *odometry_; }
   std::optional<link::Telemetry> last_raw() const { return last_raw_; }
+  /// UDP pose input (nullptr in odometry mode).
+  const UdpPoseInput* pose_input() const { return udp_.get(); }
 
  private:
   void on_telemetry(const link::Telemetry& t);
+  /// Gates a UDP pose against the last accepted one moved by odometry since.
+  bool accept_udp_pose(const PoseMeasurement& p);
+  /// Reads telemetry for up to `seconds` until a frame arrives.
+  bool await_telemetry(double seconds);
   LinkStatus fail(LinkStatus s, const std::string& e) {
     error_ = e;
     return s;
@@ -91,6 +106,9 @@ class SerialRobot final : public RobotInterface {
   std::optional<ModuleTelemetry> telemetry_;
   std::optional<link::Telemetry> last_raw_;
   uint16_t rejected_seen_ = 0;
+  bool have_fix_ = false;
+  Pose2 fix_;          ///< last accepted UDP pose
+  Pose2 odom_at_fix_;  ///< odometry when it arrived
   std::string error_;
 };
 

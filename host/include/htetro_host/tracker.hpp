@@ -76,6 +76,12 @@ class WaypointTracker {
                                     const ModuleTelemetry* telemetry);
   /// The reference at time now [s].
   Reference reference(double now) const;
+  /// The robot was commanded to stop at `now` (no fresh poses): the pose
+  /// prediction integrates a zero twist from then on.
+  void hold(double now);
+  /// Poses are fresh again after a hold that began at `held_since`: the
+  /// reference pauses for the held time instead of running ahead.
+  void resume(double held_since, double now);
 
   TrackerPhase phase() const { return phase_; }
   bool done() const { return phase_ == TrackerPhase::Done; }
