@@ -13,3 +13,10 @@ set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 RUN_SERIAL TR
 
 # The plant-coupled device layer (host/sim): fault-injection hooks, encoder convention.
 htetro_test(test_plant_devices SOURCES test_plant_devices.cpp LIBS htetro_sim)
+
+# Signals, latched faults, UDP pose validation, pty exclusivity (real time, ~25 s).
+htetro_test(test_sil_safety SOURCES test_sil_safety.cpp LIBS htetro::host)
+target_compile_features(test_sil_safety PRIVATE cxx_std_17)
+target_compile_definitions(test_sil_safety PRIVATE HTETRO_FW_SIM_EXE="$<TARGET_FILE:htetro-fw-sim>"
+                                                   HTETRO_EXE="$<TARGET_FILE:htetro>")
+add_dependencies(test_sil_safety htetro-fw-sim htetro)

@@ -1,0 +1,70 @@
+// A running htetro-fw-sim for the SIL tests: its pty path, its stderr in a
+// temp file; stopped (SIGTERM, reaped) on destruction.
+#pragma once
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace htetro_test {
+
+/// A running htetro-fw-sim: its pty path, its stderr in a temp file.
+class FwSim {
+ public:
+  explicit FwSim(std::vector<std::string> args) {
+    char tmpl[] = "/tmp/htetro_fwsim_XXXXXX";
+    const int fd = ::mkstemp(tmpl);
+    err_path_ = tmpl;
+    int p[2];
+    if (::pipe(p) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(p[1], STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      std::vector<char*> argv{const_cast<char*>(HTETRO_FW_SIM_EXE)};
+      for (std::string& s : args) argv.push_back(s.data());
+      argv.push_back(nullptr);
+      ::execv(HTETRO_FW_SIM_EXE, argv.data());
+      ::_exit(127);
+    }
+    ::close(fd);
+    ::close(p[1]);
+    char c;
+    while (::read(p[0], &c, 1) == 1 && c != '\n') path_ += c;
+    out_fd_ = p[0];
+  }
+  ~FwSim() {
+    stop();
+    std::remove(err_path_.c_str());
+  }
+  void stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      int st;
+      ::waitpid(pid_, &st, 0);
+      pid_ = -1;
+      ::close(out_fd_);
+    }
+  }
+  bool alive() const { return pid_ > 0 && ::kill(pid_, 0) == 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+  const std::string& path() const { return path_; }
+  std::string stderr_text() const {
+    std::ifstream f(err_path_);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  std::string path_, err_path_;
+};
+
+}  // namespace htetro_test
