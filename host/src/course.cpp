@@ -2,11 +2,35 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+
 namespace htetro::host {
+
+std::string quote_text(const std::string& text, size_t max_chars) {
+  std::string out;
+  const size_t n = text.size() < max_chars ? text.size() : max_chars;
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c == '\\' || c == '\'') {
+      out.push_back('\\');
+      out.push_back(static_cast<char>(c));
+    } else if (c < 0x20 || c >= 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      out += b;
+    } else {
+      out.push_back(static_cast<char>(c));
+    }
+  }
+  if (n < text.size()) out += "...";
+  return out;
+}
+
 namespace {
 
 std::string trim(const std::string& s) {
@@ -38,8 +62,8 @@ std::string parse_number(const std::string& field, const char* what, double* out
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(field.c_str(), &end);
-  if (end != field.c_str() + field.size()) return std::string(what) + " '" + field + "' is not a number";
-  if (!std::isfinite(v) || errno == ERANGE) return std::string(what) + " '" + field + "' is not finite";
+  if (end != field.c_str() + field.size()) return std::string(what) + " '" + quote_text(field) + "' is not a number";
+  if (!std::isfinite(v) || errno == ERANGE) return std::string(what) + " '" + quote_text(field) + "' is not finite";
   *out = v;
   return "";
 }
@@ -53,9 +77,9 @@ std::string parse_triplet(const std::vector<std::string>& f, Waypoint* w) {
   if (e.empty()) e = parse_number(f[2], "theta", &t);
   if (!e.empty()) return e;
   if (std::fabs(x) > kCourseCoordinateMax || std::fabs(y) > kCourseCoordinateMax) {
-    return "position (" + f[0] + ", " + f[1] + ") m is absurd (limit +-1000 m)";
+    return "position (" + quote_text(f[0]) + ", " + quote_text(f[1]) + ") m is absurd (limit +-1000 m)";
   }
-  if (std::fabs(t) > kCourseThetaMaxDeg) return "theta " + f[2] + " deg is absurd (limit +-360 deg)";
+  if (std::fabs(t) > kCourseThetaMaxDeg) return "theta " + quote_text(f[2]) + " deg is absurd (limit +-360 deg)";
   w->x = x;
   w->y = y;
   w->theta = t * M_PI / 180.0;
@@ -76,6 +100,9 @@ CourseResult parse_course(std::istream& in, const std::string& name) {
   };
   while (std::getline(in, line)) {
     ++number;
+    if (line.size() > kCourseLineMax) {
+      return fail(number, "line longer than " + std::to_string(kCourseLineMax) + " characters ('" + quote_text(line) + "')");
+    }
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     if (!header) {
@@ -83,7 +110,7 @@ CourseResult parse_course(std::istream& in, const std::string& name) {
       for (char c : t) {
         if (c != ' ' && c != '\t') h.push_back(c);
       }
-      if (h != "x,y,theta") return fail(number, "expected the header 'x,y,theta', found '" + t + "'");
+      if (h != "x,y,theta") return fail(number, "expected the header 'x,y,theta', found '" + quote_text(t) + "'");
       header = true;
       continue;
     }
@@ -101,13 +128,27 @@ CourseResult parse_course(std::istream& in, const std::string& name) {
 }
 
 CourseResult load_course(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) {
-    CourseResult r;
-    r.error = path + ":0: cannot open file";
+  CourseResult r;
+  const std::string name = quote_text(path, 200);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    r.error = name + ":0: cannot open file";
     return r;
   }
-  return parse_course(f, path);
+  if (!S_ISREG(st.st_mode)) {
+    r.error = name + ":0: not a regular file";
+    return r;
+  }
+  if (static_cast<unsigned long long>(st.st_size) > kCourseFileBytesMax) {
+    r.error = name + ":0: larger than " + std::to_string(kCourseFileBytesMax) + " bytes";
+    return r;
+  }
+  std::ifstream f(path);
+  if (!f) {
+    r.error = name + ":0: cannot open file";
+    return r;
+  }
+  return parse_course(f, name);
 }
 
 Course default_course() {
@@ -119,7 +160,7 @@ Course default_course() {
 bool parse_pose_triplet(const std::string& text, Waypoint* out, std::string* error) {
   const std::string e = parse_triplet(split_commas(text), out);
   if (!e.empty()) {
-    *error = "start pose '" + text + "': " + e;
+    *error = "start pose '" + quote_text(text) + "': " + e;
     return false;
   }
   return true;

@@ -142,3 +142,94 @@ TEST(Cli, SameSeedSameRunOtherSeedOtherRun) {
   EXPECT_GT(a.second.size(), 1000u);
   EXPECT_NE(a.second, c.second);
 }
+
+// ---- input limits, log errors, strict numbers, port errors (issue 11) ----
+
+TEST(CliCourseLimits, NonRegularFilesAreRefusedWithoutReading) {
+  for (const char* dev : {"/dev/zero", "/dev/null", "/tmp"}) {
+    const CliResult r = cli({"sim", "--quiet", "--course", dev});
+    EXPECT_EQ(r.code, kExitBadInput) << dev;
+    EXPECT_EQ(r.err, std::string("htetro sim: ") + dev + ":0: not a regular file\n");
+  }
+}
+
+TEST(CliCourseLimits, OversizedFilesAndLongLinesAreRefused) {
+  const std::string big = temp_file("big.csv", "x,y,theta\n" + std::string(2u << 20, '#') + "\n");
+  CliResult r = cli({"sim", "--quiet", "--course", big});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find(":0: larger than 1048576 bytes"), std::string::npos) << r.err.substr(0, 200);
+  EXPECT_LT(r.err.size(), 400u);
+  const std::string long_line = temp_file("long.csv", "x,y,theta\n0,1," + std::string(1000, '7') + "\n");
+  r = cli({"sim", "--quiet", "--course", long_line});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find(":2: line longer than 256 characters"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 400u);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+TEST(CliCourseLimits, EscapeCodesInTheFileAreQuotedInTheMessage) {
+  const std::string path = temp_file("esc.csv", "x,y,theta\n0,1,\x1b[2J\x1b]0;pwned\x07\n");
+  const CliResult r = cli({"sim", "--quiet", "--course", path});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\x07'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("theta '\\x1b[2J\\x1b]0;pwned\\x07' is not a number"), std::string::npos) << r.err;
+}
+
+TEST(CliLog, WriteErrorsExitNonZeroWithOneLine) {
+  const std::string course = temp_file("full.csv", kShortCourse);
+  const CliResult r = cli({"sim", "--quiet", "--course", course, "--log", "/dev/full"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "htetro sim: /dev/full: write error: No space left on device\n");
+}
+
+TEST(CliLog, TrackLeavesAnExistingLogAloneWhenItCannotConnect) {
+  const std::string log = temp_file("keep.csv", "precious\n");
+  const CliResult r = cli({"track", "--port", "/dev/htetro-no-such-port", "--quiet", "--log", log});
+  EXPECT_EQ(r.code, kExitLinkError);
+  EXPECT_EQ(slurp(log), "precious\n");
+}
+
+TEST(CliPlot, AFailedPlotExitsNonZeroAndKeepsItsData) {
+  const std::string course = temp_file("plot.csv", kShortCourse);
+  const std::string png = ::testing::TempDir() + "htetro_cli_failed_plot.png";
+  std::remove((png + ".csv").c_str());
+  ::setenv("HTETRO_TOOLS_DIR", "/nonexistent-htetro-tools", 1);
+  const CliResult r = cli({"sim", "--quiet", "--course", course, "--plot", png});
+  ::unsetenv("HTETRO_TOOLS_DIR");
+  EXPECT_EQ(r.code, kExitToolFailed);
+  EXPECT_NE(r.err.find("plot failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("run data kept in " + png + ".csv"), std::string::npos) << r.err;
+  EXPECT_GT(slurp(png + ".csv").size(), 1000u);
+  std::remove((png + ".csv").c_str());
+}
+
+TEST(CliNumbers, LenientNumbersAreRefused) {
+  for (const char* t : {"5x", "0x10", "inf", "nan", " 5", "", "1e400"}) {
+    EXPECT_EQ(cli({"sim", "--quiet", "--timeout", t}).code, kExitBadInput) << t;
+    EXPECT_EQ(cli({"track", "--port", "/dev/null", "--timeout", t}).code, kExitBadInput) << t;
+  }
+  for (const char* s : {"0x10", "7x", "+3", " 1"}) EXPECT_EQ(cli({"sim", "--quiet", "--seed", s}).code, kExitBadInput) << s;
+  for (const char* p : {"udp:80abc", "udp:0x50", "udp:", "udp:70000"}) {
+    EXPECT_EQ(cli({"track", "--port", "/dev/null", "--pose", p}).code, kExitBadInput) << p;
+  }
+  EXPECT_EQ(cli({"track", "--port", "/dev/null", "--pose-timeout", "0.3s"}).code, kExitBadInput);
+  EXPECT_EQ(cli({"monitor", "--port", "/dev/null", "--duration", "1abc"}).code, kExitBadInput);
+  EXPECT_EQ(cli({"experiment", "--jobs", "2x"}).code, kExitBadInput);
+}
+
+TEST(CliPort, BadPortOptionsExitTwoWithTheRightWords) {
+  CliResult r = cli({"track", "--port", "/dev/null", "--baud", "7"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("--baud '7' is not a supported rate"), std::string::npos) << r.err;
+  r = cli({"track", "--quiet"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "htetro track: --port DEV is required\n");
+  r = cli({"track", "--port", "/dev/null", "--quiet"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "htetro track: /dev/null is not a serial port\n");
+  const std::string file = temp_file("notatty", "x");
+  r = cli({"monitor", "--port", file});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_EQ(r.err, "htetro monitor: " + file + " is not a serial port\n");
+}
