@@ -79,10 +79,27 @@ Concurrency<T> normals_concurrency(const ShapeGeometry<T>& g, const T phi[kModul
   r.residual_m = zero;
   r.residual_rad = zero;
   r.icr = {zero, zero};
-  const T det = m00 * m11 - m01 * m01;
+  // det(M) = m00 m11 - m01^2 by Lagrange's identity as the sum over pairs of
+  // the squared cross products (sin^2 of the angle between two normals):
+  // exactly zero for exactly parallel headings, where the difference form
+  // cancels to rounding noise in float and reports a made-up ICR.
+  T det = zero;
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    if (!use[i]) continue;
+    for (uint8_t j = static_cast<uint8_t>(i + 1); j < kModuleCount; ++j) {
+      if (!use[j]) continue;
+      const T cross = c[i] * s[j] - s[i] * c[j];
+      det += cross * cross;
+    }
+  }
   const T trace = m00 + m11;
+  const bool finite = sm::is_finite(det) && sm::is_finite(b0) && sm::is_finite(b1);
   // det / trace^2 ~ sin^2(heading spread)/n: 1e-12 ~ a spread of 1e-6 rad.
-  r.at_infinity = r.lines < 2 || det <= static_cast<T>(1e-12) * trace * trace;
+  r.at_infinity = r.lines < 2 || !finite || !(det > static_cast<T>(1e-12) * trace * trace);
+  if (!finite) {
+    r.residual_rad = sm::pi<T>() / static_cast<T>(2);  // non-finite headings: the worst line error
+    return r;
+  }
   if (!r.at_infinity && parallel_tolerance > zero) {
     r.at_infinity = heading_spread(phi, use) <= parallel_tolerance;
   }

@@ -46,6 +46,10 @@ bool forward_kinematics(const ShapeGeometry<T>& g, const T phi[kModuleCount], co
   }
   const T omega = (a2 + (sy * a0 - sx * a1) / n) / schur;
   *out = {(a0 + sy * omega) / n, (a1 - sx * omega) / n, omega};
+  if (!sm::is_finite(out->vx) || !sm::is_finite(out->vy) || !sm::is_finite(omega)) {
+    *out = {zero, zero, zero};  // non-finite or overflowing headings/speeds
+    return false;
+  }
   return true;
 }
 

@@ -64,6 +64,15 @@ IcrCommand<T> locate_icr(Vec2<T> velocity_d_body, T theta_e, const RobotParams<T
   c.radius_d = capped_radius(c.speed, c.theta_dot_d, p.radius_max);
   const T omega = (c.radius_d == static_cast<T>(0)) ? c.theta_dot_d : c.speed / c.radius_d;
   c.twist = to_twist(IcrForm<T>{c.gamma_d, c.speed, omega});
+  if (!sm::is_finite(c.twist.vx) || !sm::is_finite(c.twist.vy) || !sm::is_finite(c.twist.omega)) {
+    // Non-finite or overflowing request: the command is to stand still.
+    const T zero = static_cast<T>(0);
+    c.gamma_d = zero;
+    c.speed = zero;
+    c.theta_dot_d = zero;
+    c.radius_d = zero;
+    c.twist = {zero, zero, zero};
+  }
   return c;
 }
 
@@ -73,10 +82,10 @@ IcrCommand<T> locate_icr(Vec2<T> velocity_d_body, T theta_e, const RobotParams<T
 template <typename T>
 IcrCommand<T> locate_icr_from_error(Vec2<T> error_body, T theta_e, T k_pos, T speed_max,
                                     const RobotParams<T>& p) {
-  const T n = sm::sqrt(error_body.x * error_body.x + error_body.y * error_body.y);
+  const T n = sm::hypot(error_body.x, error_body.y);
   const T speed = sm::min(k_pos * n, speed_max);
   Vec2<T> v = {static_cast<T>(0), static_cast<T>(0)};
-  if (n > static_cast<T>(0)) v = {speed * error_body.x / n, speed * error_body.y / n};
+  if (n > static_cast<T>(0) && sm::is_finite(n)) v = {speed * (error_body.x / n), speed * (error_body.y / n)};
   return locate_icr(v, theta_e, p);
 }
 

@@ -37,10 +37,12 @@ template <typename T>
 ModuleTarget<T> module_target(const BodyTwist<T>& t, Vec2<T> axis, T alpha, T beta_now,
                               T speed_epsilon, T flip_hysteresis = static_cast<T>(0)) {
   const Vec2<T> u = point_velocity(t, axis);
-  const T speed = sm::sqrt(u.x * u.x + u.y * u.y);
+  const T speed = sm::hypot(u.x, u.y);
   ModuleTarget<T> m;
-  if (!(speed >= speed_epsilon)) {
-    m.beta_d = sm::wrap_pi(beta_now);
+  // Hold (no heading defined) below speed_epsilon, at exactly zero speed
+  // (speed_epsilon = 0 at the ICR), and for a non-finite request.
+  if (!(speed >= speed_epsilon && speed > static_cast<T>(0) && sm::is_finite(speed))) {
+    m.beta_d = sm::is_finite(beta_now) ? sm::wrap_pi(beta_now) : static_cast<T>(0);
     m.speed = static_cast<T>(0);
     m.dir = {static_cast<T>(1), static_cast<T>(0)};
     m.moving = false;

@@ -64,9 +64,13 @@ constexpr T max(T a, T b) {
   return a > b ? a : b;
 }
 
+/// x limited to [lo, hi]; always in range: NaN gives 0 when 0 is in
+/// [lo, hi] (a NaN request means "nothing"), else lo.
 template <typename T>
 constexpr T clamp(T x, T lo, T hi) {
-  return x < lo ? lo : (x > hi ? hi : x);
+  return x < lo ? lo
+                : (x > hi ? hi
+                          : (x == x ? x : (lo <= static_cast<T>(0) && static_cast<T>(0) <= hi ? static_cast<T>(0) : lo)));
 }
 
 /// sign with sign(0) = +1, as the paper's sign(Xdot_d) (eq. eqV).
@@ -99,6 +103,24 @@ T wrap_half_pi(T a) {
 template <typename T>
 bool is_finite(T x) {
   return x == x && x - x == static_cast<T>(0);
+}
+
+/// sqrt(x^2 + y^2) without overflow or underflow in the squares (scaled by
+/// the larger magnitude); +inf if either is infinite, NaN if either is NaN
+/// and neither infinite.
+template <typename T>
+T hypot(T x, T y) {
+  const T ax = abs(x), ay = abs(y);
+  const T m = ax > ay ? ax : ay;
+  const T n = ax > ay ? ay : ax;
+  if (!is_finite(ax) || !is_finite(ay)) {
+    if (ax == ax && !is_finite(ax)) return ax;  // +inf
+    if (ay == ay && !is_finite(ay)) return ay;
+    return ax + ay;  // NaN
+  }
+  if (m == static_cast<T>(0)) return static_cast<T>(0);
+  const T r = n / m;
+  return m * sqrt(static_cast<T>(1) + r * r);
 }
 
 }  // namespace sm

@@ -53,7 +53,7 @@ IcrForm<T> to_icr_form(const BodyTwist<T>& t) {
   }
   const T s = sm::sign_nonneg(t.vx);
   f.gamma = sm::atan2(s * t.vy, s * t.vx);  // in [-pi/2, pi/2]
-  f.speed = s * sm::sqrt(t.vx * t.vx + t.vy * t.vy);
+  f.speed = s * sm::hypot(t.vx, t.vy);
   return f;
 }
 

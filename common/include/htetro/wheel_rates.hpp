@@ -50,6 +50,17 @@ WheelRates<T> constrained_wheel_rates(const T v[kModuleCount], const T beta_dot[
     steer_peak = sm::max(steer_peak, sm::abs(steer[i]));
   }
   WheelRates<T> out;
+  bool finite = sm::is_finite(k_omega);
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    finite = finite && sm::is_finite(prop_l[i]) && sm::is_finite(prop_r[i]) && sm::is_finite(steer[i]);
+  }
+  if (!finite) {
+    // A non-finite (or overflowing) speed, steering rate or yaw rate: stop all wheels.
+    for (uint8_t i = 0; i < kModuleCount; ++i) out.left[i] = out.right[i] = zero;
+    out.propulsion_scale = zero;
+    out.steering_saturated = false;
+    return out;
+  }
   out.steering_saturated = steer_peak > w;
   const T steer_scale = out.steering_saturated ? w / steer_peak : one;
   // s = min(1, min over wheels of (w - sign(P) S) / |P|), kept as a ratio
