@@ -20,6 +20,7 @@ const char* kUsage =
     "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"
     "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]\n"
+    "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--clear-faults]\n"
     "       htetro monitor --port DEV [--baud N]\n"
     "       htetro shape --port DEV S | unlock --port DEV | clear-faults --port DEV\n";
 

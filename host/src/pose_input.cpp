@@ -125,6 +125,15 @@ int UdpPoseInput::bound_port() const {
   return ntohs(a.sin_port);
 }
 
+std::string UdpPoseInput::bound_address() const {
+  sockaddr_in a{};
+  socklen_t n = sizeof a;
+  if (fd_ < 0 || ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n) != 0) return "";
+  char ip[INET_ADDRSTRLEN] = "";
+  ::inet_ntop(AF_INET, &a.sin_addr, ip, sizeof ip);
+  return ip;
+}
+
 bool UdpPoseInput::sender_allowed(const sockaddr_in& from) {
   if (have_sender_ && same_endpoint(from, sender_)) return true;
   ++rejections_.other_sender;

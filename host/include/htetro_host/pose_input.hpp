@@ -65,6 +65,8 @@ class UdpPoseInput {
   std::optional<PoseMeasurement> take(double now);
   /// The bound port (useful with port 0 in tests).
   int bound_port() const;
+  /// The bound address, dotted quad ("" when not bound).
+  std::string bound_address() const;
   long accepted() const { return accepted_; }
   const PoseRejections& rejections() const { return rejections_; }
   /// For the caller's jump gate.
