@@ -152,7 +152,7 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
         stale = true;
         stale_since = now;
         ++s.pose_stale_stops;
-        s.link = robot.send_twist({0.0, 0.0, 0.0});
+        s.link = robot.stop();
         tracker.hold(now);
         notice(o, now, "no fresh pose for %.2f s (limit %.2f s): robot stopped, waiting for poses", age,
                o.pose_timeout);

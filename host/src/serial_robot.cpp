@@ -132,7 +132,17 @@ LinkStatus SerialRobot::set_shape(htetro::Shape shape) {
   return LinkStatus::Ok;
 }
 
+LinkStatus SerialRobot::stop() {
+  stopped_ = true;
+  twist_ = {0.0f, 0.0f, 0.0f};
+  const LinkResult r = client_.stop();
+  if (r == LinkResult::Ok) return LinkStatus::Ok;
+  if (r == LinkResult::Nacked) return fail(LinkStatus::Rejected, "stop refused: " + client_.nack_text());
+  return fail(LinkStatus::Timeout, "link lost: the firmware did not acknowledge Stop");
+}
+
 LinkStatus SerialRobot::send_twist(const htetro::BodyTwist<double>& t) {
+  stopped_ = false;
   twist_ = {static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)};
   last_twist_sent_ = now();
   if (client_.send_twist(twist_.vx, twist_.vy, twist_.omega) != LinkResult::Ok) {
@@ -183,7 +193,7 @@ LinkStatus SerialRobot::wait_for(double seconds) {
     if (last_raw_ && last_raw_->mode == hl::RunMode::Faulted) {
       return fail(LinkStatus::Rejected, "the firmware faulted: " + fault_names(last_raw_->faults));
     }
-    if (now() - last_twist_sent_ >= config_.twist_resend) {
+    if (!stopped_ && now() - last_twist_sent_ >= config_.twist_resend) {
       if (send_twist({twist_.vx, twist_.vy, twist_.omega}) != LinkStatus::Ok) return LinkStatus::Closed;
     }
     if (now() >= until) return LinkStatus::Ok;

@@ -37,6 +37,9 @@ class RobotInterface {
   /// The desired body twist (v_x, v_y [m/s] in F_b, omega [rad/s]); held
   /// until the next call.
   virtual LinkStatus send_twist(const htetro::BodyTwist<double>& twist) = 0;
+  /// Stops the robot and holds it stopped until the next send_twist (the
+  /// stale-pose rule). Default: a held zero twist.
+  virtual LinkStatus stop() { return send_twist({0.0, 0.0, 0.0}); }
   /// The newest pose that arrived since the last call, if any.
   virtual std::optional<PoseMeasurement> receive_pose() = 0;
   /// The newest telemetry frame that arrived since the last call, if any.

@@ -66,6 +66,9 @@ class SerialRobot final : public RobotInterface {
 
   LinkStatus set_shape(htetro::Shape shape) override;
   LinkStatus send_twist(const htetro::BodyTwist<double>& twist) override;
+  /// Sends Stop (the firmware goes Idle, where its command watchdog does not
+  /// apply) and resends nothing until the next send_twist.
+  LinkStatus stop() override;
   std::optional<PoseMeasurement> receive_pose() override;
   std::optional<ModuleTelemetry> receive_telemetry() override;
   double now() const override;
@@ -101,6 +104,7 @@ class SerialRobot final : public RobotInterface {
   std::unique_ptr<UdpPoseInput> udp_;
   htetro::BodyTwist<float> twist_{0.0f, 0.0f, 0.0f};
   double last_twist_sent_ = -1e9;
+  bool stopped_ = false;  ///< stop() sent; the held twist is not resent
   double next_odom_pose_ = 0.0;
   std::optional<PoseMeasurement> pose_;
   std::optional<ModuleTelemetry> telemetry_;
