@@ -18,6 +18,7 @@ add_library(htetro_host
   src/serial_robot.cpp
   src/link_cli.cpp
   src/plan_cli.cpp
+  src/number_parse.cpp
 )
 add_library(htetro::host ALIAS htetro_host)
 target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
