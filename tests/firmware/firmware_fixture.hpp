@@ -1,5 +1,6 @@
-// A complete firmware on the native fakes: two fake RoboClaw lines with
-// units 0x80..0x83, fake encoders, switches, magnets, EEPROM with a valid
+// A complete firmware on the native fakes: two RoboClaw line models with
+// units 0x80, 0x81 (line 0) and 0x82, 0x83 (line 1), the firmware's default
+// bus wiring (other addresses stay silent), fake encoders, switches, magnets, EEPROM with a valid
 // calibration, clock and tick source.
 #pragma once
 
@@ -19,6 +20,10 @@ class FirmwareTest : public ::testing::Test {
  protected:
   FirmwareTest()
       : hal_{{&line0, &line1}, &host, &spi, &magnets, &switches, &clock, &ticks, &storage, &sys}, fw(hal_, encoder) {
+    line0.add_unit(0x80);
+    line0.add_unit(0x81);
+    line1.add_unit(0x82);
+    line1.add_unit(0x83);
     store_calibration(storage, identity_calibration());
     clock.now_us = 1000000;
   }

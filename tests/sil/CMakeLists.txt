@@ -13,3 +13,8 @@ set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 RUN_SERIAL TR
 
 # The plant-coupled device layer (host/sim): fault-injection hooks, encoder convention.
 htetro_test(test_plant_devices SOURCES test_plant_devices.cpp LIBS htetro_sim)
+
+# The simulated RoboClaw units behave like real ones (host/sim/roboclaw_model, docs/hardware.md).
+htetro_test(test_roboclaw_model SOURCES test_roboclaw_model.cpp LIBS htetro_sim)
+# The firmware on the SITL board against a robot whose RoboClaw units are wired at other addresses.
+htetro_test(test_miswired_roboclaw SOURCES test_miswired_roboclaw.cpp LIBS htetro_sim)

@@ -11,13 +11,22 @@ PlantDevices::PlantDevices(htetro::Shape shape, const htetro::RobotParams<double
                            const host::SimConfig& config, const host::Pose2& start)
     : shape_(shape), config_(config), plant_(shape, params, config.motor) {
   fw_.lock = fw::default_lock_table();
+  wire_units(fw_.bus);
   plant_.reset(start, {0.0, 0.0, 0.0, 0.0});
   for (int i = 0; i < 4; ++i) encoders_.emplace_back(config.encoder, i, config.seed);
 }
 
 RoboClawLine::Unit& PlantDevices::unit(int module) {
   const size_t m = static_cast<size_t>(module);
-  return lines_[fw_.bus.line[m]].unit(fw_.bus.address[m]);
+  return lines_[wiring_.line[m] & 1].unit(wiring_.address[m]);
+}
+
+void PlantDevices::wire_units(const fw::BusConfig& wiring) {
+  wiring_ = wiring;
+  for (RoboClawLine& line : lines_) line.remove_units();
+  for (size_t m = 0; m < 4; ++m) lines_[wiring_.line[m] & 1].add_unit(wiring_.address[m]);
+  enc_position_.fill(0.0);
+  counted_.fill(0);
 }
 
 void PlantDevices::roboclaw_rx(int line, uint8_t byte) { lines_[line & 1].write(&byte, 1); }
@@ -91,44 +100,46 @@ double PlantDevices::max_wheel_command() const {
 
 uint32_t PlantDevices::drive_commands() const {
   uint32_t n = 0;
-  for (int i = 0; i < 4; ++i) n += last_drive_count_[static_cast<size_t>(i)];
+  for (int i = 0; i < 4; ++i) {
+    const size_t m = static_cast<size_t>(i);
+    n += lines_[wiring_.line[m] & 1].unit(wiring_.address[m]).drive_commands;
+  }
   return n;
 }
 
 void PlantDevices::step(double dt) {
-  const double cpr = counts_per_wheel_rev();
-  const double to_rad = 2.0 * M_PI / cpr;
+  const double to_rad = 2.0 * M_PI / counts_per_wheel_rev();  // wheel angle per encoder count [rad]
   std::array<double, 4> l{}, r{};
   for (int i = 0; i < 4; ++i) {
     const size_t k = static_cast<size_t>(i);
-    RoboClawLine::Unit& u = unit(i);
-    if (u.drive_commands != last_drive_count_[k]) {
-      last_drive_count_[k] = u.drive_commands;
-      last_drive_time_[k] = time_;
-    }
-    // RoboClaw serial timeout (cmd 14, x 100 ms): motors stop without commands.
-    const double timeout = u.serial_timeout > 0 ? 0.1 * u.serial_timeout : 1e9;
-    const bool alive = time_ - last_drive_time_[k] <= timeout;
+    const RoboClawLine::Unit& u = unit(i);
     const uint8_t bit = static_cast<uint8_t>(1u << i);
     const double sl = (fw_.motor.invert_left_mask & bit) ? -1.0 : 1.0;
     const double sr = (fw_.motor.invert_right_mask & bit) ? -1.0 : 1.0;
-    l[k] = alive ? sl * u.speed_m1 * to_rad : 0.0;
-    r[k] = alive ? sr * u.speed_m2 * to_rad : 0.0;
+    l[k] = sl * u.setpoint_m1 * to_rad;
+    r[k] = sr * u.setpoint_m2 * to_rad;
   }
   plant_.set_wheel_commands(l, r);
   plant_.step(dt);
   for (RoboClawLine& line : lines_) line.tx.clear();  // the fake logs every byte: keep memory flat
   time_ += dt;
+  for (RoboClawLine& line : lines_) line.set_time(time_);  // ramps, serial timeouts
   for (int i = 0; i < 4; ++i) {
     const size_t k = static_cast<size_t>(i);
-    wheel_angle_[2 * k] += plant_.left(i).rate() * dt;
-    wheel_angle_[2 * k + 1] += plant_.right(i).rate() * dt;
     const uint8_t bit = static_cast<uint8_t>(1u << i);
     const double sl = (fw_.motor.invert_left_mask & bit) ? -1.0 : 1.0;
     const double sr = (fw_.motor.invert_right_mask & bit) ? -1.0 : 1.0;
+    const double rate[2] = {sl * plant_.left(i).rate(), sr * plant_.right(i).rate()};  // unit's sense [rad/s]
     RoboClawLine::Unit& u = unit(i);
-    u.enc_m1 = static_cast<int32_t>(std::llround(sl * wheel_angle_[2 * k] / to_rad));
-    u.enc_m2 = static_cast<int32_t>(std::llround(sr * wheel_angle_[2 * k + 1] / to_rad));
+    for (size_t side = 0; side < 2; ++side) {
+      const size_t w = 2 * k + side;
+      enc_position_[w] += rate[side] * dt / to_rad;
+      const int64_t whole = std::llround(enc_position_[w]);
+      u.count(static_cast<uint8_t>(side + 1), whole - counted_[w]);
+      counted_[w] = whole;
+    }
+    u.measured_m1 = static_cast<int32_t>(std::lround(rate[0] / to_rad));
+    u.measured_m2 = static_cast<int32_t>(std::lround(rate[1] / to_rad));
   }
 }
 

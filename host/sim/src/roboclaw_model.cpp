@@ -1,6 +1,8 @@
 #include "htetro_sim/roboclaw_model.hpp"
 
+#include <cmath>
 #include <cstddef>
+#include <stdexcept>
 
 #include "drivers/crc16.hpp"
 #include "drivers/roboclaw_packet.hpp"
@@ -15,6 +17,7 @@ namespace roboclaw = fw::roboclaw;
 
 namespace {
 
+/// Data bytes of a write command (CRC excluded); -1: not a write this model knows.
 int write_data_len(uint8_t cmd) {
   switch (cmd) {
     case 14: return 1;
@@ -32,6 +35,8 @@ bool is_read(uint8_t cmd) {
          cmd == 90;
 }
 
+bool is_address(uint8_t b) { return b >= RoboClawLine::kFirstAddress && b <= RoboClawLine::kLastAddress; }
+
 void put32(std::vector<uint8_t>& v, uint32_t x) {
   v.push_back(static_cast<uint8_t>(x >> 24));
   v.push_back(static_cast<uint8_t>(x >> 16));
@@ -39,9 +44,53 @@ void put32(std::vector<uint8_t>& v, uint32_t x) {
   v.push_back(static_cast<uint8_t>(x));
 }
 
+/// Moves setpoint toward target by at most accel * dt (accel 0: at once).
+double ramp(double setpoint, int32_t target, uint32_t accel, double dt) {
+  if (accel == 0) return target;
+  const double step = static_cast<double>(accel) * dt;
+  const double err = target - setpoint;
+  if (std::fabs(err) <= step) return target;
+  return setpoint + (err > 0 ? step : -step);
+}
+
 }  // namespace
 
-void RoboClawLine::ack(Unit& u) {
+void RoboClawLine::Unit::count(uint8_t motor, int64_t delta) {
+  int32_t& enc = motor == 2 ? enc_m2 : enc_m1;
+  uint8_t& st = motor == 2 ? enc_status_m2 : enc_status_m1;
+  const int64_t raw = static_cast<int64_t>(static_cast<uint32_t>(enc)) + delta;  // the register as unsigned
+  if (raw < 0) st |= kEncUnderflow;
+  if (raw > static_cast<int64_t>(UINT32_MAX)) st |= kEncOverflow;
+  enc = static_cast<int32_t>(static_cast<uint32_t>(static_cast<uint64_t>(raw)));
+  if (delta > 0) st = static_cast<uint8_t>(st & ~kEncBackward);
+  if (delta < 0) st |= kEncBackward;
+}
+
+RoboClawLine::Unit& RoboClawLine::add_unit(uint8_t address) {
+  if (!is_address(address)) throw std::invalid_argument("RoboClaw address outside 0x80..0x87");
+  Unit& u = units_[address];
+  return u;
+}
+
+void RoboClawLine::set_time(double t) {
+  if (t <= now_) return;
+  const double dt = t - now_;
+  now_ = t;
+  for (auto& entry : units_) {
+    Unit& u = entry.second;
+    if (u.serial_timeout > 0 && now_ - u.last_packet_time > 0.1 * u.serial_timeout) {
+      if (u.speed_m1 != 0 || u.speed_m2 != 0 || u.setpoint_m1 != 0.0 || u.setpoint_m2 != 0.0) ++u.serial_timeouts;
+      u.speed_m1 = u.speed_m2 = 0;
+      u.accel_m1 = u.accel_m2 = 0;
+      u.setpoint_m1 = u.setpoint_m2 = 0.0;
+      continue;
+    }
+    u.setpoint_m1 = ramp(u.setpoint_m1, u.speed_m1, u.accel_m1, dt);
+    u.setpoint_m2 = ramp(u.setpoint_m2, u.speed_m2, u.accel_m2, dt);
+  }
+}
+
+void RoboClawLine::ack(const Unit& u) {
   switch (u.failure) {
     case Failure::None: rx.push_back(0xFF); break;
     case Failure::Garbage: rx.push_back(0x5A); break;
@@ -49,7 +98,7 @@ void RoboClawLine::ack(Unit& u) {
   }
 }
 
-void RoboClawLine::reply_data(const std::vector<uint8_t>& data, Unit& u) {
+void RoboClawLine::reply_data(const std::vector<uint8_t>& data, const Unit& u) {
   std::vector<uint8_t> r = data;
   uint16_t crc = crc16_update(kCrcXmodemInit, packet_.data(), 2);
   crc = crc16_update(crc, r.data(), static_cast<uint16_t>(r.size()));
@@ -81,35 +130,101 @@ int16_t RoboClawLine::read() {
   return b;
 }
 
-void RoboClawLine::on_byte(uint8_t b) {
-  packet_.push_back(b);
-  if (packet_.size() < 2) return;
-  const uint8_t addr = packet_[0];
-  const uint8_t cmd = packet_[1];
-  Unit& u = units_[addr];
-  if (is_read(cmd)) {
-    std::vector<uint8_t> d;
-    switch (cmd) {
-      case 16: put32(d, static_cast<uint32_t>(u.enc_m1)); d.push_back(0); break;
-      case 17: put32(d, static_cast<uint32_t>(u.enc_m2)); d.push_back(0); break;
-      case 18: put32(d, static_cast<uint32_t>(u.speed_m1)); d.push_back(0); break;
-      case 19: put32(d, static_cast<uint32_t>(u.speed_m2)); d.push_back(0); break;
-      case 21: for (const char* s = "USB Roboclaw 2x7a v4.1.34\n"; *s; ++s) d.push_back(static_cast<uint8_t>(*s));
-               d.push_back(0); break;
-      case 24: d.push_back(static_cast<uint8_t>(u.battery_dv >> 8)); d.push_back(static_cast<uint8_t>(u.battery_dv)); break;
-      case 78: put32(d, static_cast<uint32_t>(u.enc_m1)); put32(d, static_cast<uint32_t>(u.enc_m2)); break;
-      case 79: put32(d, static_cast<uint32_t>(u.speed_m1)); put32(d, static_cast<uint32_t>(u.speed_m2)); break;
-      case 90: put32(d, u.status); break;
-      default: break;
+void RoboClawLine::on_read(Unit& u, uint8_t cmd) {
+  std::vector<uint8_t> d;
+  switch (cmd) {
+    case 16:
+    case 17: {
+      uint8_t& st = cmd == 16 ? u.enc_status_m1 : u.enc_status_m2;
+      put32(d, static_cast<uint32_t>(cmd == 16 ? u.enc_m1 : u.enc_m2));
+      d.push_back(st);
+      st = static_cast<uint8_t>(st & kEncBackward);  // under/overflow clear after reading
+      break;
     }
-    reply_data(d, u);
+    case 18:
+    case 19: {
+      const int32_t s = cmd == 18 ? u.measured_m1 : u.measured_m2;
+      put32(d, static_cast<uint32_t>(s));
+      d.push_back(s < 0 ? 1 : 0);  // direction: 0 forward, 1 backward
+      break;
+    }
+    case 21: for (const char* s = "USB Roboclaw 2x7a v4.1.34\n"; *s; ++s) d.push_back(static_cast<uint8_t>(*s));
+             d.push_back(0); break;
+    case 24: d.push_back(static_cast<uint8_t>(u.battery_dv >> 8)); d.push_back(static_cast<uint8_t>(u.battery_dv)); break;
+    case 78: put32(d, static_cast<uint32_t>(u.enc_m1)); put32(d, static_cast<uint32_t>(u.enc_m2)); break;
+    case 79: put32(d, static_cast<uint32_t>(u.measured_m1)); put32(d, static_cast<uint32_t>(u.measured_m2)); break;
+    case 90: put32(d, u.status); break;
+    default: break;
+  }
+  reply_data(d, u);
+}
+
+void RoboClawLine::on_write(Unit& u, uint8_t cmd, const uint8_t* d) {
+  switch (cmd) {
+    case 14: u.serial_timeout = d[0]; break;
+    case 20:
+      u.enc_m1 = u.enc_m2 = 0;
+      u.enc_status_m1 = static_cast<uint8_t>(u.enc_status_m1 & kEncBackward);
+      u.enc_status_m2 = static_cast<uint8_t>(u.enc_status_m2 & kEncBackward);
+      break;
+    case 35: u.speed_m1 = roboclaw::be_s32(d); u.accel_m1 = 0; u.setpoint_m1 = u.speed_m1; break;
+    case 36: u.speed_m2 = roboclaw::be_s32(d); u.accel_m2 = 0; u.setpoint_m2 = u.speed_m2; break;
+    case 37:
+      u.speed_m1 = roboclaw::be_s32(d);
+      u.speed_m2 = roboclaw::be_s32(d + 4);
+      u.accel_m1 = u.accel_m2 = 0;
+      u.setpoint_m1 = u.speed_m1;
+      u.setpoint_m2 = u.speed_m2;
+      ++u.drive_commands;
+      break;
+    case 38: u.accel_m1 = roboclaw::be_u32(d); u.speed_m1 = roboclaw::be_s32(d + 4); break;
+    case 39: u.accel_m2 = roboclaw::be_u32(d); u.speed_m2 = roboclaw::be_s32(d + 4); break;
+    case 40:
+      u.accel_m1 = u.accel_m2 = roboclaw::be_u32(d);
+      u.speed_m1 = roboclaw::be_s32(d + 4);
+      u.speed_m2 = roboclaw::be_s32(d + 8);
+      break;
+    default: break;  // 28/29 (velocity PID): accepted, not modelled
+  }
+  ack(u);
+}
+
+void RoboClawLine::on_byte(uint8_t b) {
+  const bool gap = last_byte_time_ >= 0.0 && now_ - last_byte_time_ > kPacketTimeout + 1e-9;
+  last_byte_time_ = now_;
+  if (discarding_) {
+    if (!gap) return;  // still inside the unframeable packet's traffic
+    discarding_ = false;
+  }
+  if (gap && !packet_.empty()) {
+    ++dropped_partial;
+    packet_.clear();
+  }
+  packet_.push_back(b);
+  if (!is_address(packet_[0])) {  // cannot be the start of a packet
+    ++bad_packets;
+    packet_.clear();
+    discarding_ = true;
+    return;
+  }
+  if (packet_.size() < 2) return;
+  const uint8_t cmd = packet_[1];
+  auto it = units_.find(packet_[0]);
+  Unit* u = it == units_.end() ? nullptr : &it->second;
+  if (is_read(cmd)) {
+    if (u != nullptr) {
+      ++u->packets;
+      u->last_packet_time = now_;
+      on_read(*u, cmd);
+    }
     packet_.clear();
     return;
   }
   const int n = write_data_len(cmd);
-  if (n < 0) {  // unknown command: drop and resynchronise
+  if (n < 0) {  // unknown command: its length is unknown, so is the next packet's start
     ++bad_packets;
     packet_.clear();
+    discarding_ = true;
     return;
   }
   if (packet_.size() < static_cast<std::size_t>(n + 4)) return;
@@ -117,23 +232,11 @@ void RoboClawLine::on_byte(uint8_t b) {
   const bool ok = packet_[n + 2] == static_cast<uint8_t>(crc >> 8) && packet_[n + 3] == static_cast<uint8_t>(crc);
   if (!ok) {
     ++bad_packets;
-    packet_.clear();
-    return;
+  } else if (u != nullptr) {
+    ++u->packets;
+    u->last_packet_time = now_;
+    on_write(*u, cmd, packet_.data() + 2);
   }
-  const uint8_t* d = packet_.data() + 2;
-  switch (cmd) {
-    case 14: u.serial_timeout = d[0]; break;
-    case 35: u.speed_m1 = roboclaw::be_s32(d); break;
-    case 36: u.speed_m2 = roboclaw::be_s32(d); break;
-    case 37:
-      u.speed_m1 = roboclaw::be_s32(d);
-      u.speed_m2 = roboclaw::be_s32(d + 4);
-      ++u.drive_commands;
-      break;
-    case 20: u.enc_m1 = u.enc_m2 = 0; break;
-    default: break;
-  }
-  if (u.failure != Failure::Silent) ack(u);
   packet_.clear();
 }
 

@@ -11,9 +11,14 @@
 //     roboclaw_tx(line, &byte) = next byte the units answer (false: none);
 //   - SPI: spi_select(cs) / spi_deselect(), spi_exchange(mosi) -> miso;
 //   - GPIO: switches_closed() mask, set_magnets(mask);
-//   - time: step(dt) advances the plant [s]; the caller paces it.
-// Configuration (addresses, lines, counts per wheel revolution, motor
-// inversion, lock table) is the firmware's own defaults (fw::FirmwareConfig).
+//   - time: step(dt) advances the plant [s]; the caller paces it. The
+//     RoboClaw lines keep the devices' time: a byte carries the time of the
+//     last step (roboclaw_model.hpp: inter-byte packet timeout, serial
+//     timeout, acceleration ramps).
+// Configuration (counts per wheel revolution, motor inversion, lock table)
+// is the firmware's own defaults (fw::FirmwareConfig); so is the wiring of
+// the RoboClaw units (BusConfig line/address per module) unless
+// wire_units() changes it. Only the wired units answer on a line.
 #pragma once
 
 #include <array>
@@ -57,9 +62,10 @@ class PlantDevices {
   fw::hal::SwitchBank& switch_bank() { return switches_; }
   fw::hal::MagnetBank& magnet_bank() { return magnet_bank_; }
 
-  /// Advances the plant by dt [s]: wheel commands from the units' last
-  /// speeds (zero once a unit's serial timeout expired), encoder counts from
-  /// the wheel rates.
+  /// Advances the plant by dt [s]: wheel commands from the units' speed
+  /// setpoints (ramped, zero once a unit's serial timeout stopped it); then
+  /// the lines' time moves on, and each unit's encoder counters advance by
+  /// the wheels' turn and its measured speeds follow the wheel rates.
   void step(double dt);
   double time() const { return time_; }
 
@@ -70,6 +76,15 @@ class PlantDevices {
   /// Largest |commanded wheel rate| any unit holds now [rad/s].
   double max_wheel_command() const;
   uint32_t drive_commands() const;
+
+  /// The robot's wiring: module i's RoboClaw is unit wiring.address[i] on
+  /// line wiring.line[i] (other fields unused). Replaces every unit (fresh
+  /// state); no unit answers any other address. Default: the firmware's
+  /// default BusConfig. A wiring that differs from the firmware's bus
+  /// configuration is a miswired robot (tests).
+  void wire_units(const fw::BusConfig& wiring);
+  /// Module's RoboClaw unit as the line model holds it (tests, harnesses).
+  RoboClawLine::Unit& roboclaw_unit(int module) { return unit(module); }
 
   // --- fault injection (tests, the simavr harness) ---
   /// The RoboClaw unit of `module` answers normally, stays silent, answers
@@ -107,9 +122,12 @@ class PlantDevices {
   host::Plant plant_;
   std::vector<host::SteeringEncoder> encoders_;
   RoboClawLine lines_[2];
-  std::array<double, 8> wheel_angle_{};      ///< integrated wheel angle [rad], wheel 2i + side
-  std::array<uint32_t, 4> last_drive_count_{};
-  std::array<double, 4> last_drive_time_{};
+  fw::BusConfig wiring_;
+  /// Encoder position of each motor [counts, fractional], wheel 2i + side,
+  /// in the unit's sense (motor inversion applied); the units' counters
+  /// advance by its whole-count increments (counted_), so cmd 20 sticks.
+  std::array<double, 8> enc_position_{};
+  std::array<int64_t, 8> counted_{};
   Spi spi_{*this};
   Switches switches_{*this};
   Magnets magnet_bank_{*this};
