@@ -1,5 +1,5 @@
 // RoboClaw packet serial: building requests and checking replies
-// (reference/roboclaw.md). Pure functions, no I/O.
+// (docs/hardware.md, "RoboClaw packet serial"). Pure functions, no I/O.
 //
 // Write: [address, command, data..., crc_hi, crc_lo], answered by one 0xFF.
 // Read:  [address, command]; reply [data..., crc_hi, crc_lo], the CRC

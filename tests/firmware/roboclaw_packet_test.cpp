@@ -1,4 +1,4 @@
-// Byte-exact against the vectors of reference/roboclaw.md.
+// Byte-exact against independently computed vectors (protocol: docs/hardware.md).
 #include "drivers/roboclaw_packet.hpp"
 
 #include <gtest/gtest.h>
