@@ -9,6 +9,8 @@
 // firmware still addresses it at its default 0x82.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "app/faults.hpp"
 #include "app/firmware.hpp"
 #include "htetro_sim/sitl_board.hpp"
