@@ -20,3 +20,7 @@ target_compile_features(test_sil_safety PRIVATE cxx_std_17)
 target_compile_definitions(test_sil_safety PRIVATE HTETRO_FW_SIM_EXE="$<TARGET_FILE:htetro-fw-sim>"
                                                    HTETRO_EXE="$<TARGET_FILE:htetro>")
 add_dependencies(test_sil_safety htetro-fw-sim htetro)
+# The simulated RoboClaw units behave like real ones (host/sim/roboclaw_model, docs/hardware.md).
+htetro_test(test_roboclaw_model SOURCES test_roboclaw_model.cpp LIBS htetro_sim)
+# The firmware on the SITL board against a robot whose RoboClaw units are wired at other addresses.
+htetro_test(test_miswired_roboclaw SOURCES test_miswired_roboclaw.cpp LIBS htetro_sim)
