@@ -30,6 +30,7 @@ add_library(htetro_fw_app STATIC
   app/firmware.cpp
   app/commands.cpp
   app/params.cpp
+  app/param_store.cpp
   app/link_server.cpp
 )
 target_include_directories(htetro_fw_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

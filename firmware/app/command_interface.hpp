@@ -44,6 +44,7 @@ struct Telemetry {
   uint16_t tick_us_max;
   uint16_t core_us_last;   ///< ModuleController::step() time [us]
   uint16_t faults;         ///< FaultBit mask
+  bool params_defaulted;   ///< Firmware::params_defaulted(): the EEPROM parameter block was bad at boot
   uint8_t encoder_fault_modules;  ///< bit i: module i's encoder faulted
   uint8_t bus_fault_modules;      ///< bit i: module i's RoboClaw faulted
   DriveMode mode;
@@ -96,7 +97,9 @@ class CommandInterface {
   virtual uint32_t tick_count() const = 0;
   virtual CmdResult get_param(ParamId id, float* value) const = 0;
   /// Checks value with link::check_param_value (the one range check),
-  /// then applies it; only at rest.
+  /// then applies it and stores every parameter in EEPROM (blocking, ~20 ms
+  /// on the AVR per changed value); only at rest. StorageError: applied, but
+  /// not stored.
   virtual CmdResult set_param(ParamId id, float value) = 0;
   virtual CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const = 0;
   /// Replaces module's calibration in RAM (valid at once); only at rest.

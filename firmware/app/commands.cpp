@@ -106,6 +106,7 @@ void Firmware::telemetry(Telemetry* t) const {
   t->tick_us_max = tick_us_max_;
   t->core_us_last = core_us_last_;
   t->faults = faults_;
+  t->params_defaulted = params_defaulted_;
   t->encoder_fault_modules = encoder_fault_modules_;
   t->bus_fault_modules = bus_fault_modules_;
   t->mode = mode_;

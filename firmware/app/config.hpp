@@ -1,13 +1,14 @@
 // Firmware configuration: motor drivers, bus layout, safety limits and the
-// per-shape lock table. Defaults are the project's assumptions
-// (docs/firmware.md); every field can be changed at run time through
-// CommandInterface::set_param (ids and ranges: htetro/link/param_table.hpp,
-// whose defaults equal these; firmware test ParamsTest checks). Compile-time defaults may be overridden with
-// -D (grbl-style #ifndef).
+// per-shape lock table. The fields that are link parameters (the `firmware`
+// and `lock` rows of htetro/param_list.hpp: units, ranges, defaults) take
+// their defaults from that list through param_default_*() below; the others
+// are the project's assumptions (docs/firmware.md). Compile-time defaults
+// may be overridden with -D (grbl-style #ifndef).
 #pragma once
 
 #include <stdint.h>
 
+#include "htetro/link/param_table.hpp"
 #include "htetro/shape.hpp"
 
 #ifndef HTETRO_FW_CONTROL_HZ
@@ -20,14 +21,33 @@
 namespace htetro {
 namespace fw {
 
+/// SCALE of a `firmware` row: wire value = FirmwareConfig field * SCALE; 1 for other ids.
+constexpr float param_field_scale(link::ParamId id) {
+  switch (id) {
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) \
+  HTETRO_PARAM_IF_FIRMWARE_##KIND(case link::ParamId::E : return static_cast<float>(S);)
+    HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+    default: break;
+  }
+  return 1.0f;
+}
+/// Default of a `firmware` row in its FirmwareConfig field's unit: the
+/// table's default / SCALE (e.g. watchdog_timeout 0.25 s -> 250 ms).
+constexpr float param_default_field(link::ParamId id) { return link::param_default(id) / param_field_scale(id); }
+/// The same, rounded, for the integer fields (all their ranges are >= 0).
+constexpr uint32_t param_default_whole(link::ParamId id) {
+  return static_cast<uint32_t>(param_default_field(id) + 0.5f);
+}
+
 struct MotorConfig {
-  float counts_per_motor_rev = 2048.0f;  ///< quadrature counts (x4) per motor revolution
-  float gear_ratio = 30.0f;              ///< motor revolutions per wheel revolution
+  float counts_per_motor_rev = param_default_field(link::ParamId::CountsPerMotorRev);  ///< counts (x4) per motor rev
+  float gear_ratio = param_default_field(link::ParamId::GearRatio);  ///< motor revs per wheel rev
   /// Bit i set: module i's motor runs backwards for a positive (forward)
   /// wheel rate. Default: right motors mirrored. Left wheel = RoboClaw M1,
   /// right wheel = M2.
-  uint8_t invert_left_mask = 0x00;
-  uint8_t invert_right_mask = 0x0F;
+  uint8_t invert_left_mask = static_cast<uint8_t>(param_default_whole(link::ParamId::InvertLeftMask));
+  uint8_t invert_right_mask = static_cast<uint8_t>(param_default_whole(link::ParamId::InvertRightMask));
 
   float counts_per_wheel_rev() const { return counts_per_motor_rev * gear_ratio; }
 };
@@ -35,21 +55,24 @@ struct MotorConfig {
 struct BusConfig {
   uint8_t line[4] = {0, 0, 1, 1};  ///< module i's line: 0 = Serial1, 1 = Serial2
   uint8_t address[4] = {0x80, 0x81, 0x82, 0x83};
-  uint8_t serial_timeout_tenths = 3;  ///< RoboClaw cmd 14 failsafe [x 100 ms]
+  /// RoboClaw cmd 14 failsafe [x 100 ms]
+  uint8_t serial_timeout_tenths =
+      static_cast<uint8_t>(param_default_whole(link::ParamId::SerialTimeoutTenths));
   uint8_t status_bytes = 4;           ///< cmd 90 reply size: 2 (old firmware) or 4
   uint8_t housekeeping_every = 2;     ///< ticks between status/battery reads (8 slots: each unit's status every 16 ticks)
 };
 
 struct SafetyConfig {
-  uint16_t command_timeout_ms = 250;  ///< command watchdog: the wheels are at zero by then
+  /// Command watchdog: the wheels are at zero by then [ms] (link: watchdog_timeout [s]).
+  uint16_t command_timeout_ms = static_cast<uint16_t>(param_default_whole(link::ParamId::WatchdogTimeout));
   /// The watchdog starts stopping the wheels this long before it expires, so
   /// that they reach zero at command_timeout_ms (a command in between resumes
   /// motion; only the expiry latches the fault) [ms].
   uint16_t command_stop_window_ms = 100;
-  float watchdog_ramp = 30.0f;        ///< wheel deceleration after a command timeout [rad/s^2]
-  float wheel_accel_max = 150.0f;     ///< wheel-rate slew limit in normal operation [rad/s^2]
-  uint16_t lock_timeout_ms = 2000;    ///< confirm_shape: switches must close within this
-  uint8_t debounce_ms = 5;            ///< limit-switch debounce (1 kHz sampling)
+  float watchdog_ramp = param_default_field(link::ParamId::WatchdogRamp);  ///< after a command timeout [rad/s^2]
+  float wheel_accel_max = param_default_field(link::ParamId::WheelAccelMax);  ///< slew limit [rad/s^2]
+  uint16_t lock_timeout_ms = static_cast<uint16_t>(param_default_whole(link::ParamId::LockTimeoutMs));  ///< [ms]
+  uint8_t debounce_ms = static_cast<uint8_t>(param_default_whole(link::ParamId::DebounceMs));  ///< [ms]
 };
 
 /// Which magnets a shape energises and which switches must be closed.

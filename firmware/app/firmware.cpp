@@ -30,10 +30,11 @@ void Firmware::begin() {
     cal_ = identity_calibration();
     latch(kFaultCalibration);
   }
+  controller_.set_params(RobotParams<float>());
+  load_params();
   lock_.reset(HTETRO_FW_BOOT_MAGNETS & hal::kLockPointMask);
   hal_.magnets->set_mask(lock_.magnets());
   debouncer_.reset(cfg_.safety.debounce_ms, hal_.switches->read_closed_mask());
-  controller_.set_params(RobotParams<float>());
   controller_.set_shape(active_shape_);
   apply_bus_config();
   for (uint8_t i = 0; i < 4; ++i) bus_.send_speeds(i, 0, 0);

@@ -52,8 +52,8 @@ class Firmware : public CommandInterface {
 
   Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder);
 
-  /// Boot: reset cause, calibration, magnets, RoboClaw failsafe and zero
-  /// speeds, hardware watchdog.
+  /// Boot: reset cause, calibration, parameters (EEPROM), magnets, RoboClaw
+  /// failsafe and zero speeds, hardware watchdog.
   void begin();
   /// One main-loop pass; never blocks.
   void poll();
@@ -76,6 +76,10 @@ class Firmware : public CommandInterface {
   CmdResult store_calibration() override;
 
   const FirmwareConfig& config() const { return cfg_; }
+  /// True when the parameter block in EEPROM was corrupt, of another version
+  /// or held a refused value at boot, so the defaults are in use; cleared by
+  /// the next successful store (set_param). Telemetry flag kParamsDefaulted.
+  bool params_defaulted() const { return params_defaulted_; }
   uint16_t faults() const { return faults_; }
   DriveMode mode() const { return mode_; }
   const ShapeLock& lock() const { return lock_; }
@@ -90,6 +94,15 @@ class Firmware : public CommandInterface {
   void note_command();
   void apply_bus_config();
   CmdResult check_motion_allowed() const;
+  // --- parameters (app/params.cpp) ---
+  /// link::check_param_value plus the firmware's own rules (lock switch masks).
+  bool param_allowed(uint8_t id, float value) const;
+  /// Stores an allowed value: RobotParams rows into *p, the others into cfg_.
+  void apply_param(uint8_t id, float value, RobotParams<float>* p);
+  /// Writes every writable parameter to the EEPROM block (app/param_store.hpp).
+  CmdResult store_params();
+  /// Boot: the EEPROM block's values, or the defaults and params_defaulted_.
+  void load_params();
 
   hal::Hal hal_;
   AbsoluteEncoder& encoder_;
@@ -100,6 +113,7 @@ class Firmware : public CommandInterface {
   ModuleController<float> controller_;
   CalibrationTable cal_;
   bool cal_ok_ = false;
+  bool params_defaulted_ = false;
   ShapeLock lock_;
   Debouncer debouncer_;
   Shape active_shape_ = Shape::O;

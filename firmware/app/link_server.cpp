@@ -49,6 +49,7 @@ void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out
   if (handshake) flags |= link::flag::kHandshake;
   if (in.lock_state == static_cast<uint8_t>(LockState::Locked)) flags |= link::flag::kLocked;
   if (in.bus_fault_modules == 0) flags |= link::flag::kMotorPower;
+  if (in.params_defaulted) flags |= link::flag::kParamsDefaulted;
   out->flags = flags;
   out->overruns = in.overruns;
   out->transient = in.transient_mode;

@@ -1,82 +1,129 @@
-// Firmware: get_param / set_param. Ids and ranges come from the link's
-// parameter table (htetro/link/param_table.hpp), the project's only one:
-// set_param runs link::check_param_value, then stores. Changes only at rest.
+// Firmware: get_param / set_param and the parameter block in EEPROM. Ids,
+// ranges and bindings come from the one parameter list
+// (htetro/param_list.hpp): every switch below is generated from it.
+// set_param runs link::check_param_value, changes only at rest, and stores
+// the block (app/param_store.hpp) after every accepted value.
 #include "app/firmware.hpp"
+#include "app/param_store.hpp"
 #include "htetro/link/param_binding.hpp"
 
 namespace htetro {
 namespace fw {
 
+namespace {
+
+/// A FirmwareConfig field from a wire value / SCALE: float as is, integer
+/// fields rounded (their ranges are >= 0 and whole).
+inline void assign(float* f, float v) { *f = v; }
+inline void assign(uint8_t* f, float v) { *f = static_cast<uint8_t>(v + 0.5f); }
+inline void assign(uint16_t* f, float v) { *f = static_cast<uint16_t>(v + 0.5f); }
+
+/// The i-th writable id (table order), for the EEPROM block; false past the last.
+bool writable_id(uint8_t i, uint8_t* id) {
+  uint8_t n = 0;
+  for (uint8_t k = 0; k < link::kParamIdLimit; ++k) {
+    link::ParamInfo info;
+    if (!link::param_info(k, &info) || !info.writable) continue;
+    if (n++ == i) {
+      *id = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool block_entry(const void* context, uint8_t i, uint8_t* id, float* value) {
+  if (!writable_id(i, id)) return false;
+  return static_cast<const Firmware*>(context)->get_param(static_cast<ParamId>(*id), value) == CmdResult::Ok;
+}
+
+}  // namespace
+
 CmdResult Firmware::get_param(ParamId id, float* v) const {
   const uint8_t k = static_cast<uint8_t>(id);
-  link::ParamInfo info;
-  if (!link::param_info(k, &info)) return CmdResult::InvalidArgument;
-  if (link::read_robot_param(controller_.params(), k, v)) return CmdResult::Ok;
-  const uint8_t lm = static_cast<uint8_t>(ParamId::LockMagnets);
+  const RobotParams<float>& p = controller_.params();
+  (void)p;
+  switch (k) {
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                       \
+  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : *v = p.N; return CmdResult::Ok;)                             \
+  HTETRO_PARAM_IF_FIRMWARE_##KIND(case (ID) : *v = static_cast<float>(cfg_.F) * static_cast<float>(S); \
+                                  return CmdResult::Ok;)                                                \
+  HTETRO_PARAM_IF_LOCK_##KIND(HTETRO_PARAM_CASES_lock(ID) *v = cfg_.lock.shape[k - (ID)].F; return CmdResult::Ok;)
+    HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+    default: break;
+  }
+  return CmdResult::InvalidArgument;
+}
+
+bool Firmware::param_allowed(uint8_t k, float v) const {
+  if (link::check_param_value(k, v) != link::Error::Ok) return false;
+  // A shape's switch mask must watch every hinge (one switch or more in
+  // each block's group), else the lock confirms and never reports Lost.
   const uint8_t ls = static_cast<uint8_t>(ParamId::LockSwitches);
-  if (k >= ls) {
-    *v = cfg_.lock.shape[k - ls].switches;
-    return CmdResult::Ok;
+  if (k >= ls && k < ls + kShapeCount) {
+    return switches_watch_every_hinge(static_cast<uint8_t>(v));
   }
-  if (k >= lm) {
-    *v = cfg_.lock.shape[k - lm].magnets;
-    return CmdResult::Ok;
+  return true;
+}
+
+void Firmware::apply_param(uint8_t k, float v, RobotParams<float>* p) {
+  (void)p;
+  switch (k) {
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                        \
+  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : p->N = v; break;)                                             \
+  HTETRO_PARAM_IF_FIRMWARE_##KIND(case (ID) : assign(&cfg_.F, v * (1.0f / static_cast<float>(S))); break;) \
+  HTETRO_PARAM_IF_LOCK_##KIND(HTETRO_PARAM_CASES_lock(ID) cfg_.lock.shape[k - (ID)].F = static_cast<uint8_t>(v); break;)
+    HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+    default: break;
   }
-  switch (id) {
-    case ParamId::WatchdogTimeout: *v = static_cast<float>(cfg_.safety.command_timeout_ms) * 1e-3f; break;
-    case ParamId::CountsPerMotorRev: *v = cfg_.motor.counts_per_motor_rev; break;
-    case ParamId::GearRatio: *v = cfg_.motor.gear_ratio; break;
-    case ParamId::InvertLeftMask: *v = cfg_.motor.invert_left_mask; break;
-    case ParamId::InvertRightMask: *v = cfg_.motor.invert_right_mask; break;
-    case ParamId::WatchdogRamp: *v = cfg_.safety.watchdog_ramp; break;
-    case ParamId::WheelAccelMax: *v = cfg_.safety.wheel_accel_max; break;
-    case ParamId::LockTimeoutMs: *v = cfg_.safety.lock_timeout_ms; break;
-    case ParamId::DebounceMs: *v = cfg_.safety.debounce_ms; break;
-    case ParamId::SerialTimeoutTenths: *v = cfg_.bus.serial_timeout_tenths; break;
-    default: return CmdResult::InvalidArgument;
-  }
-  return CmdResult::Ok;
 }
 
 CmdResult Firmware::set_param(ParamId id, float v) {
   const uint8_t k = static_cast<uint8_t>(id);
-  if (link::check_param_value(k, v) != link::Error::Ok) return CmdResult::InvalidArgument;
+  if (!param_allowed(k, v)) return CmdResult::InvalidArgument;
   if (!at_rest()) return CmdResult::RefusedMoving;
   RobotParams<float> p = controller_.params();
-  if (link::write_robot_param(&p, k, v) == link::Error::Ok) {
-    controller_.set_params(p);
-    return CmdResult::Ok;
-  }
-  const uint8_t lm = static_cast<uint8_t>(ParamId::LockMagnets);
-  const uint8_t ls = static_cast<uint8_t>(ParamId::LockSwitches);
-  if (k >= lm) {
-    // A shape's switch mask must watch every hinge (one switch or more in
-    // each block's group), else the lock confirms and never reports Lost.
-    if (k >= ls && !switches_watch_every_hinge(static_cast<uint8_t>(v))) return CmdResult::InvalidArgument;
-    LockEntry& e = cfg_.lock.shape[k >= ls ? k - ls : k - lm];
-    (k >= ls ? e.switches : e.magnets) = static_cast<uint8_t>(v);
-    return CmdResult::Ok;
-  }
-  switch (id) {
-    case ParamId::WatchdogTimeout: cfg_.safety.command_timeout_ms = static_cast<uint16_t>(v * 1000.0f + 0.5f); break;
-    case ParamId::CountsPerMotorRev: cfg_.motor.counts_per_motor_rev = v; break;
-    case ParamId::GearRatio: cfg_.motor.gear_ratio = v; break;
-    case ParamId::InvertLeftMask: cfg_.motor.invert_left_mask = static_cast<uint8_t>(v); break;
-    case ParamId::InvertRightMask: cfg_.motor.invert_right_mask = static_cast<uint8_t>(v); break;
-    case ParamId::WatchdogRamp: cfg_.safety.watchdog_ramp = v; break;
-    case ParamId::WheelAccelMax: cfg_.safety.wheel_accel_max = v; break;
-    case ParamId::LockTimeoutMs: cfg_.safety.lock_timeout_ms = static_cast<uint16_t>(v); break;
-    case ParamId::DebounceMs:
-      cfg_.safety.debounce_ms = static_cast<uint8_t>(v);
-      debouncer_.reset(cfg_.safety.debounce_ms, debouncer_.stable());
-      break;
-    case ParamId::SerialTimeoutTenths:
-      cfg_.bus.serial_timeout_tenths = static_cast<uint8_t>(v);
-      apply_bus_config();
-      break;
-    default: return CmdResult::InvalidArgument;
-  }
+  apply_param(k, v, &p);
+  if (link::robot_param_field(&p, k) != nullptr) controller_.set_params(p);
+  if (id == ParamId::DebounceMs) debouncer_.reset(cfg_.safety.debounce_ms, debouncer_.stable());
+  if (id == ParamId::SerialTimeoutTenths) apply_bus_config();
+  return store_params();
+}
+
+CmdResult Firmware::store_params() {
+  if (store_param_block(*hal_.storage, block_entry, this) != ParamBlockStatus::Ok) return CmdResult::StorageError;
+  params_defaulted_ = false;  // the block now holds the values in use
   return CmdResult::Ok;
+}
+
+void Firmware::load_params() {
+  uint8_t n = 0;
+  const ParamBlockStatus st = check_param_block(*hal_.storage, &n);
+  if (st == ParamBlockStatus::Blank) return;  // never stored: the defaults, silently
+  bool ok = st == ParamBlockStatus::Ok;
+  RobotParams<float> p = controller_.params();  // the defaults (begin())
+  for (uint8_t i = 0; ok && i < n; ++i) {
+    uint8_t k = 0;
+    float v = 0.0f;
+    link::ParamInfo info;
+    ok = read_param_entry(*hal_.storage, i, &k, &v) && link::param_info(k, &info) && info.writable &&
+         param_allowed(k, v);
+    if (ok) apply_param(k, v, &p);
+  }
+  if (ok) {
+    controller_.set_params(p);
+    return;
+  }
+  // Corrupt, another version, or a value the table refuses: all defaults.
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) \
+  HTETRO_PARAM_IF_FIRMWARE_##KIND(assign(&cfg_.F, param_default_field(ParamId::E));)
+  HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+  cfg_.lock = default_lock_table();
+  controller_.set_params(RobotParams<float>());
+  params_defaulted_ = true;
 }
 
 }  // namespace fw

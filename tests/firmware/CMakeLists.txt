@@ -5,6 +5,6 @@
 foreach(t crc16 roboclaw_packet roboclaw_engine amt20x as5048a calibration debouncer units shape_lock supervisor)
   htetro_test(fw_${t}_test SOURCES ${t}_test.cpp LIBS htetro_test_doubles)
 endforeach()
-foreach(t firmware_safety firmware_commands link_server)
+foreach(t firmware_safety firmware_commands firmware_params link_server)
   htetro_test(fw_${t}_test SOURCES ${t}_test.cpp LIBS htetro_test_doubles htetro_sim)
 endforeach()

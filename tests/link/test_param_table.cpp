@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <limits>
 #include <set>
 #include <string>
@@ -11,27 +12,59 @@
 namespace hl = htetro::link;
 using hl::Error;
 
-TEST(ParamTable, EveryIdHasNameUnitAndAConsistentRange) {
+// The generated pieces of the one parameter list (htetro/param_list.hpp).
+
+TEST(ParamTable, EveryIdHasAUniqueNameAUnitADocAndADefaultInsideItsRange) {
   std::set<std::string> names;
   size_t known = 0;
   for (uint8_t id = 0; id < hl::kParamIdLimit; ++id) {
     hl::ParamInfo info{};
     if (!hl::param_info(id, &info)) {
       EXPECT_EQ(hl::param_name(id), nullptr) << int(id);
+      EXPECT_EQ(hl::param_unit(id), nullptr) << int(id);
       continue;
     }
     ++known;
     ASSERT_NE(hl::param_name(id), nullptr);
     ASSERT_NE(hl::param_unit(id), nullptr);
-    names.insert(hl::param_name(id));
+    ASSERT_NE(hl::param_doc(id), nullptr);
+    EXPECT_GT(std::strlen(hl::param_doc(id)), 5u) << hl::param_name(id);
+    EXPECT_TRUE(names.insert(hl::param_name(id)).second) << "duplicate name " << hl::param_name(id);
+    EXPECT_LT(info.min, info.max) << hl::param_name(id);
     EXPECT_LE(info.min, info.def) << hl::param_name(id);
     EXPECT_LE(info.def, info.max) << hl::param_name(id);
+    EXPECT_EQ(hl::param_default(static_cast<hl::ParamId>(id)), info.def) << hl::param_name(id);
+    if (info.writable) {
+      EXPECT_EQ(hl::check_param_value(id, info.def), Error::Ok) << hl::param_name(id);
+    }
     uint8_t back = 255;
     ASSERT_TRUE(hl::param_from_name(hl::param_name(id), &back));
     EXPECT_EQ(back, id);
   }
-  EXPECT_EQ(names.size(), known);
-  EXPECT_EQ(known, 16u + 4u + 5u + 2u * htetro::kShapeCount);
+  EXPECT_EQ(known, 16u + 1u + 4u + 5u + 2u * htetro::kShapeCount);
+}
+
+// Wire compatibility: the ids of protocol version 2 never change. A renumbered
+// or renamed row of param_list.hpp fails here.
+TEST(ParamTable, TheWireIdsOfProtocol2AreUnchanged) {
+  const std::pair<const char*, int> v2[] = {
+      {"block_side", 0},        {"wheel_radius", 1},       {"wheel_to_centre", 2},      {"wheel_rate_max", 3},
+      {"steer_rate_max", 4},    {"radius_max", 5},         {"k_theta", 6},              {"yaw_rate_max", 7},
+      {"steer_kp", 8},          {"steer_ki", 9},           {"steer_kd", 10},            {"steer_integral_max", 11},
+      {"parallel_tolerance", 12}, {"speed_epsilon", 13},   {"watchdog_timeout", 14},    {"steer_settle", 15},
+      {"counts_per_motor_rev", 16}, {"gear_ratio", 17},    {"invert_left_mask", 18},    {"invert_right_mask", 19},
+      {"watchdog_ramp", 25},    {"wheel_accel_max", 26},   {"lock_timeout_ms", 27},     {"debounce_ms", 28},
+      {"serial_timeout_tenths", 29}, {"lock_magnets_I", 32}, {"lock_magnets_J", 38},    {"lock_switches_I", 40},
+      {"lock_switches_J", 46}};
+  for (const auto& p : v2) {
+    uint8_t id = 255;
+    ASSERT_TRUE(hl::param_from_name(p.first, &id)) << p.first;
+    EXPECT_EQ(id, p.second) << p.first;
+  }
+  // New in this list: flip_hysteresis on a free id.
+  uint8_t id = 255;
+  ASSERT_TRUE(hl::param_from_name("flip_hysteresis", &id));
+  EXPECT_EQ(id, 20);
 }
 
 TEST(ParamTable, IdsPastTheTableAreUnknown) {
@@ -45,23 +78,24 @@ TEST(ParamTable, IdsPastTheTableAreUnknown) {
   EXPECT_FALSE(hl::param_from_name("no_such_param", &id));
 }
 
-TEST(ParamTable, DefaultsEqualRobotParams) {
+TEST(ParamTable, RobotParamsDefaultsEqualTheTableDefaults) {
   const htetro::RobotParams<float> p;
-  for (uint8_t id = 0; id < hl::kRobotParamIds; ++id) {
+  const htetro::RobotParams<double> pd;
+  size_t robot_rows = 0;
+  for (uint8_t id = 0; id < hl::kParamIdLimit; ++id) {
     float v = 0.0f;
     hl::ParamInfo info{};
-    ASSERT_TRUE(hl::param_info(id, &info));
-    if (id == static_cast<uint8_t>(hl::ParamId::WatchdogTimeout)) {
-      EXPECT_FALSE(hl::read_robot_param(p, id, &v));
-      continue;
-    }
-    ASSERT_TRUE(hl::read_robot_param(p, id, &v)) << hl::param_name(id);
+    if (!hl::param_info(id, &info) || !hl::read_robot_param(p, id, &v)) continue;
+    ++robot_rows;
+    EXPECT_EQ(v, info.def) << hl::param_name(id);
+    ASSERT_TRUE(hl::read_robot_param(pd, id, &v));
     EXPECT_EQ(v, info.def) << hl::param_name(id);
   }
+  EXPECT_EQ(robot_rows, 16u);
+  EXPECT_NEAR(p.flip_hysteresis, 10.0 * 3.14159265358979 / 180.0, 1e-7);  // the former hard-coded 10 deg
 }
 
-// Guards against a RobotParams field added without a parameter id: every
-// field of RobotParams must be reachable through exactly one id.
+// Every field of RobotParams is reachable through exactly one id.
 TEST(ParamTable, EveryRobotParamsFieldHasAnId) {
   htetro::RobotParams<float> p;
   std::set<const float*> fields;
@@ -72,6 +106,17 @@ TEST(ParamTable, EveryRobotParamsFieldHasAnId) {
     }
   }
   EXPECT_EQ(fields.size(), sizeof(p) / sizeof(float));
+}
+
+TEST(ParamTable, LockFamiliesSpanOneIdPerShape) {
+  for (uint8_t s = 0; s < htetro::kShapeCount; ++s) {
+    const char letter = htetro::shape_letter(static_cast<htetro::Shape>(s));
+    EXPECT_EQ(std::string(hl::param_name(static_cast<uint8_t>(32 + s))), std::string("lock_magnets_") + letter);
+    EXPECT_EQ(std::string(hl::param_name(static_cast<uint8_t>(40 + s))), std::string("lock_switches_") + letter);
+    EXPECT_STREQ(hl::param_unit(static_cast<uint8_t>(40 + s)), "mask");
+  }
+  hl::ParamInfo info{};
+  EXPECT_FALSE(hl::param_info(39, &info));
 }
 
 TEST(ParamTable, CheckOrderUnknownNonFiniteReadOnlyRange) {

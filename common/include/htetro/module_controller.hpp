@@ -55,10 +55,10 @@ class ModuleController {
   /// beta[i] [rad]; dt [s] > 0.
   ModuleCommand<T> step(const BodyTwist<T>& command, const T beta[kModuleCount], T dt) {
     ModuleCommand<T> out;
-    // Hysteresis of 10 deg on the forward/reverse choice keeps a module from
-    // flipping back and forth when its target sits near +-90 deg of it.
-    module_targets(command, geometry_, beta, params_.speed_epsilon, sm::deg(static_cast<T>(10)),
-                   out.target);
+    // Hysteresis on the forward/reverse choice (flip_hysteresis, 10 deg by
+    // default) keeps a module from flipping back and forth when its target
+    // sits near +-90 deg of it.
+    module_targets(command, geometry_, beta, params_.speed_epsilon, params_.flip_hysteresis, out.target);
     out.transient = transient_.step(geometry_, beta, out.target, dt, params_);
     T v[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {

@@ -36,7 +36,7 @@ SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& param
       pose_sensor_(config.pose, config.seed),
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)) {
   firmware_.begin();
-  for (uint8_t id = 0; id < link::kRobotParamIds; ++id) {
+  for (uint8_t id = 0; id < link::kParamIdLimit; ++id) {
     float v = 0.0f;
     if (!link::read_robot_param(params, id, &v)) continue;
     float now_v = 0.0f;

@@ -1,6 +1,7 @@
 // Binds the parameter table to htetro::RobotParams: read a parameter by id,
-// or write a checked value. The watchdog timeout is not in RobotParams; the
-// firmware keeps it itself (these functions return false for it).
+// or write a checked value. Only the `robot` rows of param_list.hpp live in
+// RobotParams; the firmware keeps the others itself (these functions return
+// false / UnknownParam for them).
 #pragma once
 
 #include <stdint.h>
@@ -11,26 +12,16 @@
 namespace htetro {
 namespace link {
 
-/// Pointer to the field of p that parameter id maps to, or nullptr.
+/// Pointer to the field of p that parameter id maps to (the `robot` rows of
+/// param_list.hpp), or nullptr.
 template <typename T>
 T* robot_param_field(RobotParams<T>* p, uint8_t id) {
-  switch (static_cast<ParamId>(id)) {
-    case ParamId::BlockSide: return &p->block_side;
-    case ParamId::WheelRadius: return &p->wheel_radius;
-    case ParamId::WheelToCentre: return &p->wheel_to_centre;
-    case ParamId::WheelRateMax: return &p->wheel_rate_max;
-    case ParamId::SteerRateMax: return &p->steer_rate_max;
-    case ParamId::RadiusMax: return &p->radius_max;
-    case ParamId::KTheta: return &p->k_theta;
-    case ParamId::YawRateMax: return &p->yaw_rate_max;
-    case ParamId::SteerKp: return &p->steer_kp;
-    case ParamId::SteerKi: return &p->steer_ki;
-    case ParamId::SteerKd: return &p->steer_kd;
-    case ParamId::SteerIntegralMax: return &p->steer_integral_max;
-    case ParamId::ParallelTolerance: return &p->parallel_tolerance;
-    case ParamId::SpeedEpsilon: return &p->speed_epsilon;
-    case ParamId::SteerSettle: return &p->steer_settle;
-    default: return nullptr;  // the watchdog and the firmware-only ids (>= kRobotParamIds)
+  switch (id) {
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) \
+  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : return &p->N;)
+    HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+    default: break;  // the firmware's rows
   }
   return nullptr;
 }

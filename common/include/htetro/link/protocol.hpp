@@ -94,6 +94,9 @@ namespace flag {
 constexpr uint8_t kHandshake = 1u << 0;  ///< a Hello with the right version was accepted
 constexpr uint8_t kLocked = 1u << 1;     ///< hinge magnets engaged
 constexpr uint8_t kMotorPower = 1u << 2; ///< motor drivers enabled
+/// The parameter block in EEPROM was corrupt or of another version at boot:
+/// the firmware runs on its default parameters (cleared by the next SetParam).
+constexpr uint8_t kParamsDefaulted = 1u << 3;
 }  // namespace flag
 
 /// Module index meaning "all modules" is not used: DriveAll carries all eight rates.
