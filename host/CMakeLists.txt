@@ -17,6 +17,8 @@ add_library(htetro_host
   src/pose_input.cpp
   src/serial_robot.cpp
   src/link_cli.cpp
+  src/config_file.cpp
+  src/param_cli.cpp
 )
 add_library(htetro::host ALIAS htetro_host)
 target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -25,6 +27,8 @@ target_compile_features(htetro_host PUBLIC cxx_std_17)
 target_compile_options(htetro_host PRIVATE ${HTETRO_WARNINGS})
 # Where `htetro` looks for tools/plot_*.py (overridable with HTETRO_TOOLS_DIR).
 target_compile_definitions(htetro_host PRIVATE HTETRO_TOOLS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools")
+find_package(tomlplusplus REQUIRED)  # Debian libtomlplusplus-dev (tools/install-deps.sh)
+target_link_libraries(htetro_host PRIVATE tomlplusplus::tomlplusplus)
 find_package(Threads REQUIRED)
 target_link_libraries(htetro_host PUBLIC Threads::Threads)
 

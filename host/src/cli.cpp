@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/log_writer.hpp"
 #include "htetro_host/plotting.hpp"
@@ -16,7 +17,10 @@ namespace {
 const char* kUsage =
     "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]\n"
     "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
-    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]\n"
+    "                  [--profile default|ideal] [--config FILE]\n"
+    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE]\n"
+    "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
+    "       htetro param --port DEV [NAME [VALUE]]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"
     "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]\n"
     "       htetro monitor --port DEV [--baud N]\n"
@@ -42,6 +46,18 @@ bool parse_positive(const std::string& s, double* out) {
 
 }  // namespace
 
+int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
+                       std::ostream& err) {
+  if (!config_for_profile(profile, out)) {
+    return err << cmd << ": --profile needs " << profile_names() << '\n', kExitBadInput;
+  }
+  std::string e;
+  if (!config_path.empty() && !load_config_file(config_path, profile, out, &e)) {
+    return err << cmd << ": " << e << '\n', kExitBadInput;
+  }
+  return kExitOk;
+}
+
 std::string waypoint_argument(double sx, double sy, const std::vector<std::pair<double, double>>& w) {
   std::ostringstream s;
   s.precision(6);
@@ -56,7 +72,8 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   o.course = default_course();
   std::string course_path, log_path, plot_path;
   uint64_t seed = 1;
-  bool ideal = false, quiet = false;
+  bool seed_given = false, quiet = false;
+  std::string profile = "default", config_path;
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     auto value = [&](std::string* v) {
@@ -66,7 +83,11 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     };
     std::string v;
     if (a == "--ideal") {
-      ideal = true;
+      profile = "ideal";
+    } else if (a == "--profile") {
+      if (!value(&profile)) return err << "htetro sim: --profile needs " << profile_names() << '\n', kExitBadInput;
+    } else if (a == "--config") {
+      if (!value(&config_path)) return err << "htetro sim: --config needs a FILE\n", kExitBadInput;
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "--shape") {
@@ -84,6 +105,7 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
       if (!value(&v) || !parse_u64(v, &seed)) {
         return err << "htetro sim: --seed needs a non-negative integer\n", kExitBadInput;
       }
+      seed_given = true;
     } else if (a == "--timeout") {
       if (!value(&v) || !parse_positive(v, &o.timeout)) {
         return err << "htetro sim: --timeout needs a positive number of seconds\n", kExitBadInput;
@@ -103,6 +125,13 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
       return kExitBadInput;
     }
   }
+  RunConfig cfg;
+  if (const int rc = resolve_run_config("htetro sim", profile, config_path, &cfg, err)) return rc;
+  if (seed_given) cfg.sim.seed = seed;
+  seed = cfg.sim.seed;
+  o.params = cfg.robot;
+  o.tracker = cfg.tracker;
+  const bool ideal = cfg.profile == "ideal";
   if (!course_path.empty()) {
     const CourseResult c = load_course(course_path);
     if (!c.ok) {
@@ -121,15 +150,15 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     }
     o.log = &log;
   }
-  SimConfig sim = ideal ? SimConfig::ideal() : SimConfig::disturbed();
-  sim.seed = seed;
+  const SimConfig& sim = cfg.sim;
   if (!quiet) {
     o.progress = &err;
     o.progress_tty = err_is_tty;
   }
   const RunSummary s = run_simulation(o, sim);
   log.close();
-  out << (ideal ? "ideal" : "disturbed") << " simulation, seed " << seed << '\n';
+  out << (ideal ? "ideal" : cfg.profile == "default" ? "disturbed" : cfg.profile.c_str()) << " simulation, seed "
+      << seed << (config_path.empty() ? "" : ", config " + config_path) << '\n';
   print_summary(out, s, o.shape);
   if (!plot_path.empty()) {
     std::vector<std::pair<double, double>> w;
@@ -167,6 +196,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return run_lock_command(args[0], rest, out, err);
   }
   if (args[0] == "experiment") return run_experiment_command(rest, out, err);
+  if (args[0] == "config") return run_config_command(rest, out, err);
+  if (args[0] == "param") return run_param_command(rest, out, err);
   if (args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
     out << kUsage;
     return kExitOk;

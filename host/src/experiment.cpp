@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "htetro_host/cli.hpp"
+#include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
@@ -22,14 +23,21 @@ struct Job {
   RunSummary summary;
 };
 
-void run_job(Job& j, uint64_t seed) {
+/// cfg: the first table's configuration (profile + config file); the
+/// second table (ideal) keeps its tracker and robot parameters.
+void run_job(Job& j, const RunConfig& cfg) {
   RunOptions o;
   o.course = default_course();
   o.shape = j.shape;
+  o.params = cfg.robot;
+  o.tracker = cfg.tracker;
   LogWriter log;
   if (!j.log_path.empty() && log.open(j.log_path)) o.log = &log;
-  SimConfig sim = j.ideal ? SimConfig::ideal() : SimConfig::disturbed();
-  sim.seed = seed;
+  SimConfig sim = cfg.sim;
+  if (j.ideal) {
+    sim = SimConfig::ideal();
+    sim.seed = cfg.sim.seed;
+  }
   j.summary = run_simulation(o, sim);
 }
 
@@ -60,7 +68,8 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   std::string dir = "experiment";
   uint64_t seed = 1;
   unsigned jobs_n = 2;
-  bool plots = true;
+  bool plots = true, seed_given = false;
+  std::string profile = "default", config_path;
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     const bool has = k + 1 < args.size();
@@ -73,6 +82,13 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
       if (v.empty() || v[0] == '-' || end != v.c_str() + v.size()) {
         return err << "htetro experiment: --seed needs a non-negative integer\n", kExitBadInput;
       }
+      seed_given = true;
+    } else if (a == "--profile" && has) {
+      profile = args[++k];
+    } else if (a == "--ideal") {
+      profile = "ideal";
+    } else if (a == "--config" && has) {
+      config_path = args[++k];
     } else if (a == "--jobs" && has) {
       const int n = std::atoi(args[++k].c_str());
       if (n < 1 || n > 64) return err << "htetro experiment: --jobs needs 1..64\n", kExitBadInput;
@@ -84,6 +100,11 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
       return kExitBadInput;
     }
   }
+  RunConfig cfg;
+  if (const int rc = resolve_run_config("htetro experiment", profile, config_path, &cfg, err)) return rc;
+  if (seed_given) cfg.sim.seed = seed;
+  seed = cfg.sim.seed;
+  const bool first_ideal = cfg.profile == "ideal";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
@@ -102,7 +123,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   std::vector<std::thread> pool;
   for (unsigned w = 0; w < jobs_n; ++w) {
     pool.emplace_back([&] {
-      for (size_t k = next++; k < jobs.size(); k = next++) run_job(jobs[k], seed);
+      for (size_t k = next++; k < jobs.size(); k = next++) run_job(jobs[k], cfg);
     });
   }
   for (std::thread& t : pool) t.join();
@@ -128,7 +149,10 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
     << ". RMS X / Y: error of the true centroid against the nearest point of the\n"
        "active reference segment, split into world X and Y (docs/simulation.md). Paper figures are the\n"
        "hardware results it quotes (only O and S are given).\n\n"
-       "## Default disturbed simulation\n\n";
+    << (first_ideal ? "## Ideal simulation (profile ideal"
+                    : cfg.profile == "default" ? "## Default disturbed simulation (profile default"
+                                               : "## Simulation (profile " + cfg.profile)
+    << (config_path.empty() ? std::string(")") : ", config " + config_path + ")") << "\n\n";
   write_table(f, jobs, false);
   f << "\n## Ideal simulation (`--ideal`: no noise, latency, encoder error or motor lag)\n\n";
   write_table(f, jobs, true);

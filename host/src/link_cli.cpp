@@ -13,6 +13,7 @@
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/cli.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/link_cli_util.hpp"
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/log_writer.hpp"
 #include "htetro_host/runner.hpp"
@@ -20,14 +21,6 @@
 
 namespace htetro::host {
 
-namespace {
-
-struct PortArgs {
-  std::string port;
-  unsigned baud = 115200;
-};
-
-/// Consumes --port/--baud; false with a message on a bad value.
 bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e) {
   const std::string& a = args[*k];
   *used = false;
@@ -63,7 +56,6 @@ std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::o
   return s;
 }
 
-/// Opens, handshakes; nullptr-equivalent via return code on failure.
 int connect_client(LinkClient& c, const char* cmd, std::ostream& err) {
   std::string e;
   LinkResult r = LinkResult::Timeout;
@@ -74,6 +66,8 @@ int connect_client(LinkClient& c, const char* cmd, std::ostream& err) {
   }
   return kExitOk;
 }
+
+namespace {
 
 void print_telemetry(std::ostream& out, const link::Telemetry& t) {
   char b[400];

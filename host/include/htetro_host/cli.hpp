@@ -1,7 +1,10 @@
 // The `htetro` command line, callable in-process (tests) and from main().
 //   htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]
 //              [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]
-//   htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots]
+//              [--profile default|ideal] [--config FILE]   (--ideal = --profile ideal)
+//   htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE]
+//   htetro config [--profile P] [--config FILE]   (config_file.hpp)
+//   htetro param --port DEV [--baud N] [NAME [VALUE]]   (param_cli.cpp)
 //   htetro sim --sil [sim and track options]   (spawns htetro-fw-sim, tracks through its pty)
 //   htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]
 //   htetro monitor --port DEV [--baud N] [--duration S]
@@ -32,6 +35,14 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
                      std::ostream& err);
 int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
 int run_experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// `htetro param --port DEV [NAME [VALUE]]`: lists, reads or sets firmware parameters.
+int run_param_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+struct RunConfig;
+/// The defaults of `profile` with the config file (if any) over them;
+/// kExitOk, or kExitBadInput after one line "cmd: what" on err.
+int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
+                       std::ostream& err);
 
 /// "x,y;x,y;..." of the start and the waypoints, for the plot scripts.
 std::string waypoint_argument(double start_x, double start_y, const std::vector<std::pair<double, double>>& w);

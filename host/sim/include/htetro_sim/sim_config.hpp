@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 namespace htetro::host {
 
@@ -58,5 +59,19 @@ struct SimConfig {
     return c;
   }
 };
+
+/// The named profiles of `--profile NAME` and a config file's `profile = `:
+/// "default" (SimConfig::disturbed()) and "ideal" (SimConfig::ideal()).
+/// A new profile is one more branch here (and a line in profile_names()).
+/// Unknown name: *ok = false and the default profile.
+inline SimConfig profile_by_name(const std::string& name, bool* ok) {
+  *ok = true;
+  if (name == "default") return SimConfig::disturbed();
+  if (name == "ideal") return SimConfig::ideal();
+  *ok = false;
+  return SimConfig::disturbed();
+}
+/// The names profile_by_name() knows, for messages ("default|ideal").
+inline const char* profile_names() { return "default|ideal"; }
 
 }  // namespace htetro::host

@@ -1,0 +1,27 @@
+// Shared pieces of the commands that talk to a firmware over a serial port
+// (link_cli.cpp, param_cli.cpp).
+#pragma once
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "htetro_host/byte_transport.hpp"
+#include "htetro_host/link_client.hpp"
+
+namespace htetro::host {
+
+struct PortArgs {
+  std::string port;
+  unsigned baud = 115200;
+};
+
+/// Consumes --port/--baud at args[*k] (*used = true); false with *e on a bad value.
+bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e);
+/// Opens the port; nullptr after one line "htetro cmd: what" on err.
+std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err);
+/// Handshakes (3 tries); kExitOk, or kExitLinkError after one line on err.
+int connect_client(LinkClient& c, const char* cmd, std::ostream& err);
+
+}  // namespace htetro::host
