@@ -84,6 +84,14 @@ std::string real_text(double v) {
   return s;
 }
 
+/// "[min, max]" of a row (integers as integers).
+std::string range_text(const ConfigKey& k, const char* sep) {
+  if (k.type == ConfigType::Integer) {
+    return std::to_string(static_cast<long long>(k.min)) + sep + std::to_string(static_cast<long long>(k.max));
+  }
+  return real_text(k.min) + sep + real_text(k.max);
+}
+
 std::string where(const std::string& name, const toml::source_region& r) {
   return name + ":" + std::to_string(r.begin.line) + ": ";
 }
@@ -109,7 +117,7 @@ struct Walker {
       if (!v.is_integer()) return fail(v.source(), full, "needs an integer");
       const int64_t i = v.as_integer()->get();
       if (static_cast<double>(i) < k.min || static_cast<double>(i) > k.max) {
-        return fail(v.source(), full, std::to_string(i) + " is outside [" + real_text(k.min) + ", " + real_text(k.max) + "]");
+        return fail(v.source(), full, std::to_string(i) + " is outside [" + range_text(k, ", ") + "]");
       }
       k.set(*out, static_cast<double>(i));
       if (k.key == "seed") out->sim.seed = static_cast<uint64_t>(i);  // exact past 2^53
@@ -227,7 +235,7 @@ void print_config(std::ostream& out, const RunConfig& c) {
     }
     out << "# " << k.doc;
     if (k.type != ConfigType::Bool) {
-      out << " [" << k.unit << "], " << real_text(k.min) << " .. " << real_text(k.max);
+      out << " [" << k.unit << "], " << range_text(k, " .. ");
     }
     out << '\n' << k.key << " = " << text << '\n';
   }

@@ -150,10 +150,10 @@ TEST(ConfigFile, TheCommandsTakeConfigAndProfile) {
   }
   std::ostringstream out, err;
   EXPECT_EQ(run_cli({"sim", "--quiet", "--config", path}, out, err, false), kExitBadInput);
-  EXPECT_EQ(err.str(), "htetro sim: " + path + ":2: sim.seed: -1 is outside [0.0, 9.2e+18]\n");
+  EXPECT_EQ(err.str(), "htetro sim: " + path + ":2: sim.seed: -1 is outside [0, 9200000000000000000]\n");
   err.str("");
   EXPECT_EQ(run_cli({"experiment", "--config", path}, out, err, false), kExitBadInput);
-  EXPECT_EQ(err.str(), "htetro experiment: " + path + ":2: sim.seed: -1 is outside [0.0, 9.2e+18]\n");
+  EXPECT_EQ(err.str(), "htetro experiment: " + path + ":2: sim.seed: -1 is outside [0, 9200000000000000000]\n");
   err.str("");
   EXPECT_EQ(run_cli({"sim", "--profile", "hardwired"}, out, err, false), kExitBadInput);
   EXPECT_EQ(err.str(), "htetro sim: --profile needs default|ideal\n");

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -202,6 +203,36 @@ TEST(SilLink, LinkLossMidCourseStopsTheRobotAndTheHostExitsNonZero) {
               tripped);
   EXPECT_GE(still, 150);  // not a hard stop at the first silent tick: a ramp
   EXPECT_LE(still, 250);
+}
+
+// `htetro param` against the real firmware on a pty: list, set (stored), get.
+TEST(SilLink, ParamCommandListsSetsAndReadsBack) {
+  FwSim sim({"--ideal"});
+  ASSERT_FALSE(sim.path().empty());
+  std::ostringstream out, err;
+  ASSERT_EQ(run_cli({"param", "--port", sim.path()}, out, err, false), kExitOk) << err.str();
+  const std::string list = out.str();
+  EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), 40) << list;  // every id of the parameter list
+  EXPECT_NE(list.find("steer_kp               = 6            1/s      [0 .. 50]\n"), std::string::npos) << list;
+  EXPECT_NE(list.find("block_side             = 0.25         m        [0.05 .. 1] read-only\n"), std::string::npos);
+  EXPECT_EQ(err.str(), "");  // blank EEPROM: no "defaulted" warning
+  out.str("");
+  ASSERT_EQ(run_cli({"param", "--port", sim.path(), "steer_kp", "7.5"}, out, err, false), kExitOk) << err.str();
+  EXPECT_EQ(out.str().rfind("steer_kp               = 7.5 ", 0), 0u) << out.str();
+  out.str("");
+  ASSERT_EQ(run_cli({"param", "--port", sim.path(), "steer_kp"}, out, err, false), kExitOk) << err.str();
+  EXPECT_EQ(out.str().rfind("steer_kp               = 7.5 ", 0), 0u) << out.str();
+  // Bad input: one line, exit 2 (checked before the link for range and name).
+  err.str("");
+  EXPECT_EQ(run_cli({"param", "--port", sim.path(), "steer_kp", "80"}, out, err, false), kExitBadInput);
+  EXPECT_EQ(err.str(), "htetro param: steer_kp: 80 is outside [0 .. 50] 1/s\n");
+  err.str("");
+  EXPECT_EQ(run_cli({"param", "--port", sim.path(), "no_such"}, out, err, false), kExitBadInput);
+  EXPECT_EQ(err.str(), "htetro param: unknown parameter 'no_such' (htetro param --port DEV lists them)\n");
+  err.str("");
+  // The firmware's own rule (a switch mask must watch every hinge) comes back as a NACK: exit 2.
+  EXPECT_EQ(run_cli({"param", "--port", sim.path(), "lock_switches_I", "1"}, out, err, false), kExitBadInput);
+  EXPECT_NE(err.str().find("lock_switches_I: command 0x0c refused: OutOfRange"), std::string::npos) << err.str();
 }
 
 }  // namespace
