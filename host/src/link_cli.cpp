@@ -15,6 +15,7 @@
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/cli.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/link_cli_util.hpp"
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/log_writer.hpp"
 #include "htetro_host/number_parse.hpp"
@@ -23,14 +24,6 @@
 
 namespace htetro::host {
 
-namespace {
-
-struct PortArgs {
-  std::string port;
-  unsigned baud = 115200;
-};
-
-/// Consumes --port/--baud; false with a message on a bad value.
 bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e) {
   const std::string& a = args[*k];
   *used = false;
@@ -107,7 +100,7 @@ double wait_for_zero_wheels(LinkClient& c, double seconds) {
 
 /// Opens --port; on failure one line on err and *code (if given) the exit
 /// status: 2 for a missing --port or a non-tty path, 3 for a device error.
-std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err, int* code = nullptr) {
+std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err, int* code) {
   if (p.port.empty()) {
     err << "htetro " << cmd << ": --port DEV is required\n";
     if (code) *code = kExitBadInput;
@@ -120,7 +113,6 @@ std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::o
   return s;
 }
 
-/// Opens, handshakes; nullptr-equivalent via return code on failure.
 int connect_client(LinkClient& c, const char* cmd, std::ostream& err) {
   std::string e;
   LinkResult r = LinkResult::Timeout;
@@ -131,6 +123,8 @@ int connect_client(LinkClient& c, const char* cmd, std::ostream& err) {
   }
   return kExitOk;
 }
+
+namespace {
 
 void print_telemetry(std::ostream& out, const link::Telemetry& t) {
   char b[400];
