@@ -25,6 +25,8 @@ add_library(htetro_fw_app STATIC
   drivers/units.cpp
   app/config.cpp
   app/shape_lock.cpp
+  app/hinge_mover.cpp
+  app/transform.cpp
   app/supervisor.cpp
   app/motor_bus.cpp
   app/firmware.cpp

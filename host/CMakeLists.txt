@@ -18,6 +18,7 @@ add_library(htetro_host
   src/serial_robot.cpp
   src/link_cli.cpp
   src/plan_cli.cpp
+  src/transformer.cpp
   src/number_parse.cpp
   src/config_file.cpp
   src/param_cli.cpp

@@ -27,9 +27,11 @@ enum class CmdResult : uint8_t {
   InvalidArgument = 4,     ///< out of range, non-finite, unknown id
   RefusedCalibration = 5,  ///< closed loop needs a valid calibration table
   StorageError = 6,
+  RefusedCollision = 7,    ///< move_hinge: blocks would collide on that sweep (no free lattice move)
 };
 
-enum class DriveMode : uint8_t { Idle = 0, ClosedLoop = 1, Direct = 2 };
+/// Transform: a hinge move of a shape transformation runs (move_hinge()).
+enum class DriveMode : uint8_t { Idle = 0, ClosedLoop = 1, Direct = 2, Transform = 3 };
 
 /// Parameter ids of get_param/set_param: the link protocol's table
 /// (htetro/link/param_table.hpp) is the one list of ids and ranges; values
@@ -70,6 +72,10 @@ struct Telemetry {
   uint16_t bus_failures;
   uint16_t bus_late;       ///< ticks that began with requests still pending
   uint16_t stack_unused;   ///< [bytes]
+  uint8_t move_phase;      ///< MovePhase of the last hinge move (app/hinge_mover.hpp)
+  uint8_t move_hinge;      ///< its hinge, 0..2
+  float hinge_estimate;    ///< its estimated hinge angle [rad]
+  uint8_t lattice;         ///< lattice state index of the lock (link::kNoLattice: not locked)
 };
 
 class CommandInterface {
@@ -90,6 +96,13 @@ class CommandInterface {
   /// Direct drive of one module's wheels [rad/s, positive forward]; allowed
   /// while unlocked (transformations). Other modules keep their last values.
   virtual CmdResult direct_drive(uint8_t module, float left, float right) = 0;
+  /// One hinge move of a shape transformation (docs/transformation.md):
+  /// hinge 0..2 to the lattice angle to_deg (0, 90, 180). Only at rest,
+  /// latched in a lattice state, with no fault, and for a collision-free
+  /// move; then the firmware steers, releases, turns and re-latches by
+  /// itself. The same call while that move runs is its keep-alive (motion
+  /// command: it feeds the watchdog); stop() aborts it.
+  virtual CmdResult move_hinge(uint8_t hinge, int16_t to_deg) = 0;
   /// Clears all latched faults; conditions still present latch again.
   virtual CmdResult clear_faults() = 0;
   virtual void telemetry(Telemetry* out) const = 0;

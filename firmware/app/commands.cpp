@@ -1,5 +1,7 @@
 // Firmware: the motion, lock, fault and telemetry commands.
 #include "app/firmware.hpp"
+#include "htetro/link/telemetry.hpp"
+#include "htetro/transform_plan.hpp"
 
 namespace htetro {
 namespace fw {
@@ -30,6 +32,7 @@ CmdResult Firmware::set_icr(const IcrForm<float>& f) {
 }
 
 CmdResult Firmware::stop() {
+  if (mode_ == DriveMode::Transform) abort_move();
   mode_ = DriveMode::Idle;
   twist_ = {0.0f, 0.0f, 0.0f};
   direct_ = zero_wheels();
@@ -39,7 +42,9 @@ CmdResult Firmware::stop() {
 }
 
 CmdResult Firmware::release_lock() {
-  if (mode_ == DriveMode::ClosedLoop) stop();
+  // Only at rest: releasing the magnets under turning wheels would let the
+  // body fold (docs/protocol.md, state table).
+  if (!at_rest()) return CmdResult::RefusedMoving;
   lock_.release();
   hal_.magnets->set_mask(lock_.magnets());
   return CmdResult::Ok;
@@ -47,7 +52,7 @@ CmdResult Firmware::release_lock() {
 
 CmdResult Firmware::confirm_shape(Shape s) {
   if (static_cast<uint8_t>(s) >= kShapeCount) return CmdResult::InvalidArgument;
-  if (mode_ == DriveMode::ClosedLoop) return CmdResult::RefusedMoving;
+  if (!at_rest()) return CmdResult::RefusedMoving;
   lock_.confirm(s, hal_.clock->micros());
   hal_.magnets->set_mask(lock_.magnets());
   return CmdResult::Ok;
@@ -55,7 +60,7 @@ CmdResult Firmware::confirm_shape(Shape s) {
 
 CmdResult Firmware::set_active_shape(Shape s) {
   if (static_cast<uint8_t>(s) >= kShapeCount) return CmdResult::InvalidArgument;
-  if (mode_ == DriveMode::ClosedLoop) return CmdResult::RefusedMoving;
+  if (!at_rest()) return CmdResult::RefusedMoving;
   active_shape_ = s;
   controller_.set_shape(s);
   return CmdResult::Ok;
@@ -65,8 +70,14 @@ CmdResult Firmware::direct_drive(uint8_t module, float left, float right) {
   if (module >= 4 || !sm::is_finite(left) || !sm::is_finite(right)) return CmdResult::InvalidArgument;
   const CmdResult ok = check_motion_allowed();
   if (ok != CmdResult::Ok) return ok;
+  if (mode_ == DriveMode::Transform || mode_ == DriveMode::ClosedLoop) return CmdResult::RefusedMoving;
   const RobotParams<float>& p = controller_.params();
-  const float w = p.wheel_rate_max;
+  // Unlocked (magnets off), the body could fold under the wheels: refused,
+  // unless manual mode was asked for (manual_wheel_rate > 0), which caps
+  // every wheel at that rate.
+  const bool locked = lock_.locked_in(active_shape_);
+  if (!locked && !(cfg_.safety.manual_wheel_rate > 0.0f)) return CmdResult::RefusedUnlocked;
+  const float w = locked ? p.wheel_rate_max : sm::min(p.wheel_rate_max, cfg_.safety.manual_wheel_rate);
   left = sm::clamp(left, -w, w);
   right = sm::clamp(right, -w, w);
   // Steering-rate limit: on the spot, beta_dot = r_w (w_R - w_L) / (2 d).
@@ -133,6 +144,10 @@ void Firmware::telemetry(Telemetry* t) const {
   t->bus_failures = bus_.failures();
   t->bus_late = bus_late_;
   t->stack_unused = hal_.system->stack_unused_bytes();
+  t->move_phase = static_cast<uint8_t>(mover_.phase());
+  t->move_hinge = mover_.hinge();
+  t->hinge_estimate = mover_.phase() == MovePhase::Idle ? link::float_from_bits(0x7FC00000u) : mover_.estimate_rad();
+  t->lattice = lock_.locked() ? lattice_state_index(lock_.lattice()) : link::kNoLattice;
 }
 
 CmdResult Firmware::get_calibration(uint8_t module, ModuleCalibration* out) const {

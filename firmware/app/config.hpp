@@ -73,6 +73,9 @@ struct SafetyConfig {
   float wheel_accel_max = param_default_field(link::ParamId::WheelAccelMax);  ///< slew limit [rad/s^2]
   uint16_t lock_timeout_ms = static_cast<uint16_t>(param_default_whole(link::ParamId::LockTimeoutMs));  ///< [ms]
   uint8_t debounce_ms = static_cast<uint8_t>(param_default_whole(link::ParamId::DebounceMs));  ///< [ms]
+  /// Manual mode: direct drive while the hinges are unlocked, each wheel at
+  /// most this [rad/s]; 0 (default) refuses direct drive while unlocked.
+  float manual_wheel_rate = param_default_field(link::ParamId::ManualWheelRate);
 };
 
 /// Which magnets a shape energises and which switches must be closed.

@@ -17,11 +17,12 @@ enum FaultBit : uint16_t {
   kFaultCalibration = 1u << 6,     ///< calibration table missing/corrupt (closed loop refused)
   kFaultWatchdogReset = 1u << 7,   ///< the last reset came from the hardware watchdog
   kFaultController = 1u << 8,      ///< the core returned a non-finite wheel rate
+  kFaultHingeStall = 1u << 9,      ///< a hinge move's target switch did not close in time (stalled/blocked)
 };
 
 /// Faults that stop the motors at once (no ramp).
 constexpr uint16_t kHardStopFaults = kFaultMorphology | kFaultEncoder | kFaultMotorBus | kFaultMotorDriver |
-                                     kFaultWatchdogReset | kFaultController;
+                                     kFaultWatchdogReset | kFaultController | kFaultHingeStall;
 /// Faults that refuse every motion command until cleared.
 constexpr uint16_t kMotionBlockingFaults = kHardStopFaults | kFaultCommandTimeout;
 

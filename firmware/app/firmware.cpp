@@ -127,10 +127,13 @@ void Firmware::run_tick(uint8_t ticks) {
   // 1. steering encoders.
   read_encoders();
 
-  // 2. shape lock.
-  const LockEvent ev = lock_.update(debouncer_.stable(), t0, cfg_.lock,
-                                    static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u,
-                                    debouncer_.take_opened());
+  // 2. shape lock (a hinge move owns the lock and the magnets while it runs).
+  const uint8_t opened = debouncer_.take_opened();
+  if (mode_ == DriveMode::Transform) measure_wheel_rates(dt);
+  const LockEvent ev = mode_ == DriveMode::Transform
+                           ? LockEvent::None
+                           : lock_.update(debouncer_.stable(), t0, cfg_.lock,
+                                          static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u, opened);
   if (ev == LockEvent::Lost) latch(kFaultMorphology);
   if (ev == LockEvent::Timeout) latch(kFaultLockTimeout);
   hal_.magnets->set_mask(lock_.magnets());
@@ -184,6 +187,12 @@ void Firmware::run_tick(uint8_t ticks) {
     }
   } else if (mode_ == DriveMode::Direct) {
     target = direct_;
+  } else if (mode_ == DriveMode::Transform) {
+    if (hard || ramp) {
+      abort_move();  // another fault (or the watchdog) ends the move; the wheels stop below
+    } else {
+      target = run_move(dt, opened);
+    }
   }
 
   // 5. supervisor.
@@ -201,6 +210,7 @@ void Firmware::run_tick(uint8_t ticks) {
   }
   stop_now_ = false;
   if (hard_now || (ramp && all_zero(output_))) {
+    if (mode_ == DriveMode::Transform) abort_move();
     mode_ = DriveMode::Idle;
     twist_ = {0.0f, 0.0f, 0.0f};
     direct_ = zero_wheels();

@@ -30,6 +30,7 @@
 #include "app/command_interface.hpp"
 #include "app/config.hpp"
 #include "app/faults.hpp"
+#include "app/hinge_mover.hpp"
 #include "app/motor_bus.hpp"
 #include "app/shape_lock.hpp"
 #include "app/supervisor.hpp"
@@ -67,6 +68,7 @@ class Firmware : public CommandInterface {
   CmdResult set_active_shape(Shape s) override;
   CmdResult direct_drive(uint8_t module, float left, float right) override;
   CmdResult clear_faults() override;
+  CmdResult move_hinge(uint8_t hinge, int16_t to_deg) override;
   void telemetry(Telemetry* out) const override;
   uint32_t tick_count() const override { return tick_count_; }
   CmdResult get_param(ParamId id, float* value) const override;
@@ -84,6 +86,7 @@ class Firmware : public CommandInterface {
   DriveMode mode() const { return mode_; }
   const ShapeLock& lock() const { return lock_; }
   const WheelSet& output() const { return output_; }
+  const HingeMover& mover() const { return mover_; }
 
  private:
   void run_tick(uint8_t ticks);
@@ -94,6 +97,14 @@ class Firmware : public CommandInterface {
   void note_command();
   void apply_bus_config();
   CmdResult check_motion_allowed() const;
+  // --- shape transformation (app/transform.cpp) ---
+  /// Wheel rates of the last tick from the RoboClaw encoder counts [rad/s].
+  void measure_wheel_rates(float dt);
+  /// One tick of the hinge move: its wheel rates; ends it (lock, faults).
+  WheelSet run_move(float dt, uint8_t opened);
+  /// Ends a running move without completing it: still steering, the lock
+  /// returns; turning, the lock is lost with the latched hinges' magnets on.
+  void abort_move();
   // --- parameters (app/params.cpp) ---
   /// link::check_param_value plus the firmware's own rules (lock switch masks).
   bool param_allowed(uint8_t id, float value) const;
@@ -117,6 +128,10 @@ class Firmware : public CommandInterface {
   ShapeLock lock_;
   Debouncer debouncer_;
   Shape active_shape_ = Shape::O;
+  HingeMover mover_;
+  int32_t last_counts_[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+  float wheel_rate_left_[4] = {0, 0, 0, 0};   ///< measured [rad/s]
+  float wheel_rate_right_[4] = {0, 0, 0, 0};
 
   DriveMode mode_ = DriveMode::Idle;
   BodyTwist<float> twist_ = {0.0f, 0.0f, 0.0f};

@@ -18,6 +18,7 @@ uint16_t link_faults(uint16_t f) {
   if (f & kFaultCalibration) out |= link::fault::kCalibration;
   if (f & kFaultWatchdogReset) out |= link::fault::kWatchdogReset;
   if (f & kFaultController) out |= link::fault::kController;
+  if (f & kFaultHingeStall) out |= link::fault::kHingeStall;
   return out;
 }
 
@@ -25,6 +26,7 @@ link::RunMode link_mode(const Telemetry& t, bool handshake) {
   if (!handshake) return link::RunMode::Inactive;
   if (t.faults & kMotionBlockingFaults) return link::RunMode::Faulted;
   if (t.mode == DriveMode::Direct) return link::RunMode::DirectDrive;
+  if (t.mode == DriveMode::Transform) return link::RunMode::Transform;
   const bool locked = t.lock_state == static_cast<uint8_t>(LockState::Locked) && t.lock_shape == t.active_shape;
   if (!locked) return link::RunMode::Unlocked;
   return t.mode == DriveMode::ClosedLoop ? link::RunMode::Twist : link::RunMode::Idle;
@@ -55,6 +57,9 @@ void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out
   out->transient = in.transient_mode;
   out->residual_rad = in.residual_rad;
   out->propulsion_scale = in.propulsion_scale;
+  out->move = static_cast<uint8_t>((in.move_hinge & 0x3u) | ((in.move_phase & 0x7u) << 2));
+  out->hinge_estimate = in.hinge_estimate;
+  out->lattice = in.lattice;
 }
 
 LinkServer::LinkServer(CommandInterface& commands, hal::ByteStream& host) : commands_(commands), host_(host) {}
@@ -107,6 +112,11 @@ link::ParseResult LinkServer::refuse(const link::ParseResult& r, CmdResult res) 
     }
     case CmdResult::InvalidArgument: return link::parse_error(link::Error::OutOfRange, r.type, r.seq, 3);
     case CmdResult::StorageError: return link::parse_error(link::Error::Internal, r.type, r.seq, 6);
+    case CmdResult::RefusedCollision: {
+      Telemetry t;
+      commands_.telemetry(&t);
+      return link::parse_error(link::Error::NoFreeMove, r.type, r.seq, t.lattice);
+    }
   }
   return link::parse_error(link::Error::Internal, r.type, r.seq, 0);
 }
@@ -143,6 +153,7 @@ link::ParseResult LinkServer::execute(const link::Command& c, link::ParseResult 
       }
       break;
     case link::MsgType::ClearFaults: res = commands_.clear_faults(); break;
+    case link::MsgType::MoveHinge: res = commands_.move_hinge(c.move_hinge.hinge, c.move_hinge.target_deg); break;
     case link::MsgType::GetParam:
     case link::MsgType::SetParam: {
       const uint8_t id = c.type == link::MsgType::GetParam ? c.get_param.id : c.set_param.id;

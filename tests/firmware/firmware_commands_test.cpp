@@ -52,8 +52,9 @@ TEST_F(FirmwareTest, ConfirmTimeoutIsReported) {
   EXPECT_EQ(magnets.mask, 0);
 }
 
-TEST_F(FirmwareTest, DirectDriveWhileUnlockedSendsQppsWithMirroredRightMotor) {
+TEST_F(FirmwareTest, DirectDriveSendsQppsWithMirroredRightMotor) {
   fw.begin();
+  lock(Shape::O);
   ASSERT_EQ(fw.direct_drive(2, 1.0f, 1.0f), CmdResult::Ok);
   tick();
   EXPECT_EQ(unit(2).speed_m1, 9778);   // 1 rad/s * 61440 / 2 pi = 9778.49
@@ -66,6 +67,7 @@ TEST_F(FirmwareTest, DirectDriveWhileUnlockedSendsQppsWithMirroredRightMotor) {
 
 TEST_F(FirmwareTest, DirectDriveIsRateAndSteeringLimited) {
   fw.begin();
+  lock(Shape::O);
   ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), CmdResult::Ok);
   ASSERT_EQ(fw.direct_drive(0, -100.0f, 100.0f), CmdResult::Ok);
   tick();
@@ -117,12 +119,45 @@ TEST_F(FirmwareTest, IcrCommandIsTheTwistOfToTwist) {
   EXPECT_FALSE(all_units_stopped());
 }
 
-TEST_F(FirmwareTest, ReleasingTheLockStopsClosedLoopMotion) {
+// State rule (docs/protocol.md): the magnets are released only at rest; a
+// release under turning wheels would let the body fold.
+TEST_F(FirmwareTest, ReleasingTheLockWhileMovingIsRefused) {
   start_moving();
-  fw.release_lock();
+  EXPECT_EQ(fw.release_lock(), CmdResult::RefusedMoving);
+  EXPECT_EQ(fw.confirm_shape(Shape::O), CmdResult::RefusedMoving);
+  EXPECT_EQ(fw.set_active_shape(Shape::O), CmdResult::RefusedMoving);
+  tick();
+  EXPECT_EQ(fw.mode(), DriveMode::ClosedLoop);
+  EXPECT_TRUE(fw.lock().locked_in(Shape::I));
+  fw.stop();
+  ticks_n(20);
+  EXPECT_TRUE(all_units_stopped());
+  EXPECT_EQ(fw.release_lock(), CmdResult::Ok);
+  EXPECT_EQ(fw.lock().state(), LockState::Unlocked);
+}
+
+// Regression (issue 9 / 11): direct drive was accepted while unlocked, with
+// the magnets off. Now refused unless manual mode (manual_wheel_rate > 0)
+// is asked for, which caps every wheel at that rate.
+TEST_F(FirmwareTest, DirectDriveWhileUnlockedNeedsManualModeAndIsCapped) {
+  fw.begin();
+  ASSERT_FALSE(fw.lock().locked_in(Shape::O));
+  EXPECT_EQ(fw.direct_drive(0, 5.0f, 5.0f), CmdResult::RefusedUnlocked);
   tick();
   EXPECT_TRUE(all_units_stopped());
-  EXPECT_EQ(fw.mode(), DriveMode::Idle);
+  ASSERT_EQ(fw.set_param(ParamId::ManualWheelRate, 1.5f), CmdResult::Ok);
+  EXPECT_EQ(fw.direct_drive(0, 5.0f, 5.0f), CmdResult::Ok);
+  ticks_n(5);
+  EXPECT_FLOAT_EQ(fw.output().left[0], 1.5f);
+  EXPECT_FLOAT_EQ(fw.output().right[0], 1.5f);
+  // Direct drive during closed-loop motion is refused too (Stop first).
+  ASSERT_EQ(fw.stop(), CmdResult::Ok);
+  ticks_n(20);
+  lock(Shape::I);
+  ASSERT_EQ(fw.stop(), CmdResult::Ok);
+  ticks_n(20);
+  ASSERT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::Ok);
+  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::RefusedMoving);
 }
 
 TEST_F(FirmwareTest, ParametersAreRangeCheckedAndOnlyChangedAtRest) {
@@ -143,7 +178,8 @@ TEST_F(FirmwareTest, ParametersAreRangeCheckedAndOnlyChangedAtRest) {
   EXPECT_EQ(fw.set_param(ParamId::SerialTimeoutTenths, 7.0f), CmdResult::Ok);
   tick();
   EXPECT_EQ(unit(3).serial_timeout, 7);
-  fw.direct_drive(0, 1.0f, 1.0f);
+  lock(Shape::O);
+  ASSERT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::Ok);
   tick();
   EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 12.0f), CmdResult::RefusedMoving);
 }
@@ -171,7 +207,8 @@ TEST_F(FirmwareTest, LockSwitchMaskMustMonitorEveryHinge) {
 TEST_F(FirmwareTest, WheelRateLimitParameterIsEnforced) {
   fw.begin();
   ASSERT_EQ(fw.set_param(ParamId::WheelRateMax, 2.0f), CmdResult::Ok);
-  fw.direct_drive(1, 5.0f, 5.0f);
+  lock(Shape::O);
+  ASSERT_EQ(fw.direct_drive(1, 5.0f, 5.0f), CmdResult::Ok);
   ticks_n(3);
   EXPECT_FLOAT_EQ(fw.output().left[1], 2.0f);
   EXPECT_EQ(unit(1).speed_m1, rad_s_to_qpps(2.0f, kCpr));

@@ -123,9 +123,9 @@ TEST(Telemetry, WireBudgetPerTickAt50Hz) {
   uint8_t wire[hl::kMaxWireFrame];
   const size_t up = hl::encode_message_frame(sample(), wire, sizeof wire);
   const size_t down = hl::encode_message_frame(hl::TwistCmd{1, 0.1f, 0.0f, 0.2f}, wire, sizeof wire);
-  EXPECT_EQ(up, 95u);    // firmware -> host: telemetry (91-byte payload, protocol 2)
+  EXPECT_EQ(up, 99u);    // firmware -> host: telemetry (95-byte payload, protocol 3)
   EXPECT_EQ(down, 19u);  // host -> firmware: one twist command
   const double bytes_per_s = 115200.0 / 10.0;  // 8N1: 10 bits a byte
-  EXPECT_NEAR(50.0 * static_cast<double>(up) / bytes_per_s, 0.412, 0.001);
+  EXPECT_NEAR(50.0 * static_cast<double>(up) / bytes_per_s, 0.430, 0.001);
   EXPECT_NEAR(50.0 * static_cast<double>(down) / bytes_per_s, 0.0825, 0.001);
 }

@@ -69,6 +69,7 @@
   X(firmware, LockTimeoutMs,  27, lock_timeout_ms,   "ms",      20.0,  60000.0,2000.0, true,  true,  safety.lock_timeout_ms,  1, "confirm_shape: the switches must close within this") \
   X(firmware, DebounceMs,     28, debounce_ms,       "ms",      1.0,   100.0,  5.0,    true,  true,  safety.debounce_ms,      1, "limit-switch debounce (1 kHz sampling)") \
   X(firmware, SerialTimeoutTenths, 29, serial_timeout_tenths, "100 ms", 1.0, 50.0, 3.0, true, true, bus.serial_timeout_tenths, 1, "RoboClaw cmd 14 serial-timeout failsafe") \
+  X(firmware, ManualWheelRate, 30, manual_wheel_rate, "rad/s",   0.0,   3.0,    0.0,    true,  false, safety.manual_wheel_rate, 1, "manual mode: direct drive while unlocked, wheels limited to this; 0 refuses it") \
   /* --- firmware: the lock table, + shape index --- */ \
   X(lock, LockMagnets,        32, lock_magnets,      "mask",    0.0,   127.0,  0.0,    true,  true,  magnets,  1, "magnets the shape energises") \
   X(lock, LockSwitches,       40, lock_switches,     "mask",    0.0,   127.0,  0.0,    true,  true,  switches, 1, "switches that must be closed (one or more per hinge)")

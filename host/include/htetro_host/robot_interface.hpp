@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "htetro/htetro.hpp"
 #include "htetro_host/pose.hpp"
@@ -27,6 +28,16 @@ struct ModuleTelemetry {
   double residual_m = 0.0;            ///< non-concurrency of the commanded headings [m]
   double residual_rad = 0.0;          ///< same, as a heading error [rad]
   double propulsion_scale = 1.0;      ///< common propulsion scale s (section III-C)
+  // --- shape and transformation state ---
+  htetro::Shape shape = htetro::Shape::O;  ///< the controller's active shape
+  uint16_t faults = 0;                ///< latched faults (link::fault bits)
+  uint8_t switches = 0;               ///< limit switches closed, bit k = set k
+  uint8_t magnets = 0;                ///< magnets energised, bit k = set k
+  uint8_t move_phase = 0;             ///< fw::MovePhase of the last hinge move (0 none, 4 done, 5 failed)
+  uint8_t move_hinge = 0;             ///< its hinge, 0..2
+  double hinge_estimate = 0.0;        ///< its estimated angle [rad]
+  uint8_t lattice = 0xFF;             ///< lattice state index of the lock, 0xFF when not latched
+  bool transforming = false;          ///< a hinge move runs (firmware mode Transform)
 };
 
 class RobotInterface {
@@ -49,6 +60,12 @@ class RobotInterface {
   /// Lets `seconds` of robot time pass (simulation: integrates; hardware:
   /// blocks while reading the link).
   virtual LinkStatus wait_for(double seconds) = 0;
+  /// Asks the firmware for one hinge move (hinge 0..2 to to_deg); the same
+  /// call while it runs is its keep-alive. Rejected with error text when
+  /// refused; robots that cannot transform refuse every move.
+  virtual LinkStatus move_hinge(uint8_t /*hinge*/, int16_t /*to_deg*/) { return LinkStatus::Rejected; }
+  /// One line on the last refusal or failure ("" when none).
+  virtual std::string last_error() const { return ""; }
 };
 
 }  // namespace htetro::host

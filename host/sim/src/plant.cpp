@@ -21,7 +21,7 @@ void WheelMotor::step(double dt, const MotorConfig& c) {
 Plant::Plant(htetro::Shape shape, const htetro::RobotParams<double>& params, const MotorConfig& motor)
     : params_(params), motor_(motor), geometry_(htetro::shape_geometry<double>(shape, params.block_side)) {
   const htetro::HingeAnglesDeg h = htetro::hinge_angles_deg(shape);
-  for (size_t k = 0; k < 3; ++k) hinge_[k] = h.h[k] * M_PI / 180.0;
+  for (size_t k = 0; k < 3; ++k) hinge_[k] = latch_[k] = h.h[k] * M_PI / 180.0;
   reset(Pose2{}, {0.0, 0.0, 0.0, 0.0});
 }
 
@@ -69,7 +69,9 @@ void Plant::step(double dt) {
     left_[i].step(dt, motor_);
     right_[i].step(dt, motor_);
   }
-  if ((locked_ | jammed_) != 0x7) {
+  bool pulling = false;  // a held hinge short of its latch angle
+  for (size_t k = 0; k < 3; ++k) pulling = pulling || ((locked_ >> k) & 1u && std::fabs(latch_[k] - hinge_[k]) > 1e-9);
+  if ((locked_ | jammed_) != 0x7 || pulling) {
     articulated_step(dt);
     return;
   }
@@ -129,6 +131,7 @@ void Plant::articulated_step(double dt) {
   }
   int rows = 0;
   double a[9][12] = {};
+  double b_rows[9] = {};
   for (int k = 0; k < 3; ++k) {
     const htetro::Vec2<double> p = hinge_point(k);
     const size_t i = static_cast<size_t>(k), j = static_cast<size_t>(k + 1);
@@ -146,8 +149,16 @@ void Plant::articulated_step(double dt) {
     a[rows][3 * j + 2] = -rjx;
     ++rows;
     if ((locked_ | jammed_) & (1u << k)) {
-      a[rows][3 * i + 2] = 1.0;
-      a[rows][3 * j + 2] = -1.0;
+      // Rigid: omega_{k+1} - omega_k = pull, the held hinge's rate toward its
+      // latch angle (0 once there, or jammed).
+      double pull = 0.0;
+      if (((locked_ >> k) & 1u) && !((jammed_ >> k) & 1u)) {
+        pull = std::clamp((latch_[i] - hinge_[i]) / kLatchPullTime, -kLatchPullRate, kLatchPullRate);
+        if (std::fabs(latch_[i] - hinge_[i]) <= kLatchPullRate * dt) pull = (latch_[i] - hinge_[i]) / dt;
+      }
+      a[rows][3 * i + 2] = -1.0;
+      a[rows][3 * j + 2] = 1.0;
+      b_rows[rows] = pull;
       ++rows;
     }
   }
@@ -166,6 +177,7 @@ void Plant::articulated_step(double dt) {
       kkt(12 + r, c) = a[r][c];
       kkt(c, 12 + r) = a[r][c];
     }
+    rhs(12 + r) = b_rows[r];
   }
   const Eigen::VectorXd x = kkt.partialPivLu().solve(rhs);
 

@@ -95,6 +95,22 @@ uint8_t PlantDevices::held_hinges() const {
   return held;
 }
 
+void PlantDevices::update_latches() {
+  const uint8_t holding = static_cast<uint8_t>(magnets_ & switches_closed());
+  for (uint8_t s = 0; s < htetro::kLockPointCount; ++s) {
+    if (!(holding & (1u << s))) continue;
+    // The holding set pulls its hinge onto the nearer of its latch angles.
+    const htetro::LockPoint p = htetro::lock_point(s);
+    const double h = plant_.hinge(p.hinge);
+    double a = p.angle_deg * M_PI / 180.0;
+    if (p.alt_angle_deg != htetro::kNoAngle && std::fabs(h - p.alt_angle_deg * M_PI / 180.0) < std::fabs(h - a)) {
+      a = p.alt_angle_deg * M_PI / 180.0;
+    }
+    plant_.set_latch_angle(p.hinge, a);
+  }
+  plant_.set_locked_hinges(held_hinges());
+}
+
 void PlantDevices::jam_hinge(int k, bool jammed) {
   jammed_ = static_cast<uint8_t>(jammed ? (jammed_ | (1u << k)) : (jammed_ & ~(1u << k)));
   plant_.set_jammed_hinges(jammed_);
@@ -135,7 +151,7 @@ void PlantDevices::step(double dt) {
     r[k] = sr * u.setpoint_m2 * to_rad;
   }
   plant_.set_wheel_commands(l, r);
-  plant_.set_locked_hinges(held_hinges());
+  update_latches();
   plant_.step(dt);
   for (RoboClawLine& line : lines_) line.tx.clear();  // the fake logs every byte: keep memory flat
   time_ += dt;

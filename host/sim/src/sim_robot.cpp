@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "app/link_server.hpp"
 #include "htetro/link/param_binding.hpp"
 
 namespace htetro::host {
@@ -21,6 +22,7 @@ const char* cmd_result_name(fw::CmdResult r) {
     case fw::CmdResult::InvalidArgument: return "refused: invalid argument";
     case fw::CmdResult::RefusedCalibration: return "refused: no calibration";
     case fw::CmdResult::StorageError: return "storage error";
+    case fw::CmdResult::RefusedCollision: return "refused: the blocks would collide";
   }
   return "?";
 }
@@ -34,7 +36,8 @@ SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& param
       board_(shape, params, config, start),
       firmware_(board_.hal(), board_.encoder()),
       pose_sensor_(config.pose, config.seed),
-      geometry_(htetro::shape_geometry<double>(shape, params.block_side)) {
+      geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
+      geometry_shape_(shape) {
   firmware_.begin();
   for (uint8_t id = 0; id < link::kParamIdLimit; ++id) {
     float v = 0.0f;
@@ -70,6 +73,17 @@ LinkStatus SimRobot::set_shape(htetro::Shape shape) {
     return LinkStatus::Rejected;
   }
   geometry_ = htetro::shape_geometry<double>(shape, params_.block_side);
+  geometry_shape_ = shape;
+  return LinkStatus::Ok;
+}
+
+LinkStatus SimRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
+  const fw::CmdResult r = firmware_.move_hinge(hinge, to_deg);
+  if (r != fw::CmdResult::Ok) {
+    error_ = std::string("move hinge ") + std::to_string(hinge + 1) + " to " + std::to_string(to_deg) + " deg " +
+             cmd_result_name(r);
+    return LinkStatus::Rejected;
+  }
   return LinkStatus::Ok;
 }
 
@@ -126,13 +140,26 @@ void SimRobot::on_tick() {
   t.residual_m = c.residual_m;
   t.residual_rad = c.residual_rad;
   t.propulsion_scale = f.propulsion_scale;
+  t.shape = f.active_shape;
+  t.faults = fw::link_faults(f.faults);
+  t.switches = f.switches;
+  t.magnets = f.magnets;
+  t.move_phase = f.move_phase;
+  t.move_hinge = f.move_hinge;
+  t.hinge_estimate = f.hinge_estimate;
+  t.lattice = f.lattice;
+  t.transforming = f.mode == fw::DriveMode::Transform;
+  if (f.active_shape != geometry_shape_) {  // a transformation ended in another shape
+    geometry_shape_ = f.active_shape;
+    geometry_ = htetro::shape_geometry<double>(f.active_shape, params_.block_side);
+  }
   telemetry_ = t;
 }
 
 LinkStatus SimRobot::wait_for(double seconds) {
   const long steps = std::lround(seconds / config_.physics_dt);
   for (long k = 0; k < steps; ++k) {
-    if (now() - last_twist_sent_ >= kTwistResend - 1e-9) {
+    if (firmware_.mode() == fw::DriveMode::ClosedLoop && now() - last_twist_sent_ >= kTwistResend - 1e-9) {
       if (send_held_twist() != LinkStatus::Ok) return LinkStatus::Rejected;
     }
     physics_step();

@@ -47,6 +47,15 @@ struct SetShapeCmd {
   uint16_t seq;
   Shape shape;
 };
+/// One hinge move of a transformation (docs/transformation.md): hinge 0..2
+/// (the paper's 1..3) to a lattice angle 0, 90 or 180 [deg]. Resent with the
+/// same hinge and target while the move runs, it is the keep-alive that
+/// feeds the command watchdog.
+struct MoveHingeCmd {
+  uint16_t seq;
+  uint8_t hinge;
+  int16_t target_deg;
+};
 struct DriveModuleCmd {
   uint16_t seq;
   uint8_t module;  ///< 0..3
@@ -102,6 +111,12 @@ inline size_t encode(const ConfirmShapeCmd& m, uint8_t* out, size_t cap) {
   if (!detail::begin(out, cap, MsgType::ConfirmShape, m.seq, kConfirmShapeSize)) return 0;
   out[3] = static_cast<uint8_t>(m.shape);
   return kConfirmShapeSize;
+}
+inline size_t encode(const MoveHingeCmd& m, uint8_t* out, size_t cap) {
+  if (!detail::begin(out, cap, MsgType::MoveHinge, m.seq, kMoveHingeSize)) return 0;
+  out[3] = m.hinge;
+  put_i16(out + 4, m.target_deg);
+  return kMoveHingeSize;
 }
 inline size_t encode(const SetShapeCmd& m, uint8_t* out, size_t cap) {
   if (!detail::begin(out, cap, MsgType::SetShape, m.seq, kSetShapeSize)) return 0;
@@ -195,6 +210,15 @@ inline ParseResult decode(const uint8_t* p, size_t n, ConfirmShapeCmd* out) {
   if (!detail::check_header(p, n, MsgType::ConfirmShape, kConfirmShapeSize, &r)) return r;
   if (!detail::shape_byte(p[3], &r, &s)) return r;
   *out = ConfirmShapeCmd{r.seq, s};
+  return r;
+}
+inline ParseResult decode(const uint8_t* p, size_t n, MoveHingeCmd* out) {
+  ParseResult r;
+  if (!detail::check_header(p, n, MsgType::MoveHinge, kMoveHingeSize, &r)) return r;
+  if (p[3] > 2) return parse_error(Error::BadEnum, r.type, r.seq, 3);
+  const int16_t deg = get_i16(p + 4);
+  if (deg != 0 && deg != 90 && deg != 180) return parse_error(Error::OutOfRange, r.type, r.seq, 4);
+  *out = MoveHingeCmd{r.seq, p[3], deg};
   return r;
 }
 inline ParseResult decode(const uint8_t* p, size_t n, SetShapeCmd* out) {

@@ -31,6 +31,7 @@ struct Command {
     ClearFaultsCmd clear_faults;
     GetParamCmd get_param;
     SetParamCmd set_param;
+    MoveHingeCmd move_hinge;
   };
 };
 
@@ -66,6 +67,7 @@ inline ParseResult parse_command(const uint8_t* p, size_t n, Command* out) {
     case MsgType::ClearFaults: r = decode(p, n, &out->clear_faults); break;
     case MsgType::GetParam: r = decode(p, n, &out->get_param); break;
     case MsgType::SetParam: r = decode(p, n, &out->set_param); break;
+    case MsgType::MoveHinge: r = decode(p, n, &out->move_hinge); break;
     default: r = parse_error(Error::UnknownType, p[0], detail::seq_of(p, n), 0); break;
   }
   return r;

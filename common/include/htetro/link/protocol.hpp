@@ -14,7 +14,10 @@ namespace link {
 /// 2: telemetry grew beta_d, transient mode, residual and propulsion scale
 /// (91 bytes), wheel_rate is the commanded rate; fault bits 9..11; one
 /// parameter table with the firmware's ids.
-constexpr uint16_t kProtocolVersion = 2;
+/// 3: MoveHinge (0x0D); RunMode Transform; error NoFreeMove; fault bit 12
+/// (hinge stalled); telemetry grew the move state, the hinge estimate and
+/// the lattice state (95 bytes).
+constexpr uint16_t kProtocolVersion = 3;
 
 /// First payload byte. Host -> firmware types are 0x01..0x7F, firmware ->
 /// host types 0x81..0xFF.
@@ -32,6 +35,7 @@ enum class MsgType : uint8_t {
   ClearFaults = 0x0A,
   GetParam = 0x0B,
   SetParam = 0x0C,
+  MoveHinge = 0x0D,
   // firmware -> host
   HelloReply = 0x81,
   Ack = 0x82,
@@ -58,8 +62,9 @@ enum class Error : uint8_t {
   VersionMismatch = 13, ///< Hello with another protocol version; detail = firmware's version low byte
   Busy = 14,            ///< a shape change or lock is in progress; detail = 0
   Internal = 15,        ///< firmware could not carry the command out; detail = firmware-defined
+  NoFreeMove = 16,      ///< MoveHinge: that hinge move would make blocks collide; detail = lattice state index
 };
-constexpr uint8_t kErrorCount = 16;
+constexpr uint8_t kErrorCount = 17;
 
 /// The firmware's run mode, as reported in telemetry.
 enum class RunMode : uint8_t {
@@ -69,8 +74,9 @@ enum class RunMode : uint8_t {
   DirectDrive = 3,  ///< following per-module wheel-rate commands
   Unlocked = 4,     ///< hinge lock released for reconfiguration; no motion
   Faulted = 5,      ///< a fault is latched; wheels stopped until ClearFaults
+  Transform = 6,    ///< a hinge move (MoveHinge) is in progress
 };
-constexpr uint8_t kRunModeCount = 6;
+constexpr uint8_t kRunModeCount = 7;
 
 /// Fault bitmask bits (telemetry faults, ClearFaults mask).
 namespace fault {
@@ -86,6 +92,7 @@ constexpr uint16_t kEstop = 1u << 8;          ///< emergency stop input
 constexpr uint16_t kCalibration = 1u << 9;    ///< steering calibration missing or corrupt
 constexpr uint16_t kWatchdogReset = 1u << 10; ///< the last reset came from the hardware watchdog
 constexpr uint16_t kController = 1u << 11;    ///< the controller produced a non-finite output
+constexpr uint16_t kHingeStall = 1u << 12;    ///< a hinge move's target switch did not close in time (stalled or blocked hinge)
 constexpr uint16_t kAll = 0xFFFFu;
 }  // namespace fault
 
@@ -116,11 +123,12 @@ constexpr size_t kDriveAllSize = 35;
 constexpr size_t kClearFaultsSize = 5;
 constexpr size_t kGetParamSize = 4;
 constexpr size_t kSetParamSize = 8;
+constexpr size_t kMoveHingeSize = 6;
 constexpr size_t kHelloReplySize = 13;
 constexpr size_t kAckSize = 4;
 constexpr size_t kNackSize = 6;
 constexpr size_t kParamValueSize = 8;
-constexpr size_t kTelemetrySize = 91;
+constexpr size_t kTelemetrySize = 95;
 
 /// Sanity bounds the parser enforces on commands; the firmware clamps further
 /// to the robot's limits (RobotParams).

@@ -15,7 +15,7 @@ namespace htetro {
 namespace link {
 
 /// True for the host -> firmware types of MsgType.
-inline bool is_command_type(uint8_t t) { return t >= 0x01 && t <= 0x0C; }
+inline bool is_command_type(uint8_t t) { return t >= 0x01 && t <= 0x0D; }
 
 struct HelloReply {
   uint16_t seq;               ///< seq of the Hello answered

@@ -1,4 +1,4 @@
-// Telemetry, firmware -> host once per control tick (50 Hz). 91-byte payload;
+// Telemetry, firmware -> host once per control tick (50 Hz). 95-byte payload;
 // angles and rates are sent as scaled int16 to keep it compact (layout in
 // docs/protocol.md). The wire value -32768 means "not available" and decodes
 // to NaN; encoding a NaN or inf sends it.
@@ -44,7 +44,14 @@ struct Telemetry {
   uint8_t transient;           ///< htetro::TransientMode of the core's last step
   float residual_rad;          ///< non-concurrency of the commanded headings [rad]
   float propulsion_scale;      ///< common propulsion scale s of section III-C [-]
+  uint8_t move;                ///< hinge move: bits 0-1 hinge (0..2), bits 2-4 fw MovePhase (0 idle)
+  float hinge_estimate;        ///< the moving hinge's estimated angle [rad] (NaN when no move ran)
+  uint8_t lattice;             ///< lattice state index h1/90 + 3 h2/90 + 9 h3/90 of the lock, kNoLattice when unknown
 };
+constexpr uint8_t kNoLattice = 0xFF;
+/// Phase of a hinge move in Telemetry::move (bits 2-4), as the firmware's MovePhase.
+inline uint8_t move_phase(uint8_t move) { return static_cast<uint8_t>((move >> 2) & 0x7u); }
+inline uint8_t move_hinge(uint8_t move) { return static_cast<uint8_t>(move & 0x3u); }
 
 /// v * per_lsb rounded to nearest, saturated to +-32767; non-finite -> kNotAvailable.
 inline int16_t quantize(float v, float per_lsb) {
@@ -80,6 +87,9 @@ inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
   out[86] = m.transient;
   put_i16(out + 87, quantize(m.residual_rad, kScalePerLsb));
   put_i16(out + 89, quantize(m.propulsion_scale, kScalePerLsb));
+  out[91] = m.move;
+  put_i16(out + 92, quantize(m.hinge_estimate, kSteerPerLsb));
+  out[94] = m.lattice;
   return kTelemetrySize;
 }
 
@@ -110,6 +120,9 @@ inline ParseResult decode(const uint8_t* p, size_t n, Telemetry* out) {
   m.transient = p[86];
   m.residual_rad = dequantize(get_i16(p + 87), kScaleLsb);
   m.propulsion_scale = dequantize(get_i16(p + 89), kScaleLsb);
+  m.move = p[91];
+  m.hinge_estimate = dequantize(get_i16(p + 92), kSteerLsb);
+  m.lattice = p[94];
   *out = m;
   return parse_ok(t, 0);
 }

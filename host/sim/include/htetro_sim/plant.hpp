@@ -79,8 +79,15 @@ class Plant {
   // --- hinges (transformation) ---
   /// Hinge angle h_{k+1}, k = 0..2 [rad].
   double hinge(int k) const { return hinge_[static_cast<size_t>(k)]; }
-  /// Bit k: hinge k+1 is held rigid (its magnet holds). Default: all locked.
+  /// Bit k: hinge k+1 is held (its magnet holds). Default: all locked. A
+  /// held hinge is rigid except that the magnet pulls it onto its latch
+  /// angle (set_latch_angle; the switch closes up to a degree short of it)
+  /// at up to kLatchPullRate, as a real latch closes its last gap.
   void set_locked_hinges(uint8_t mask) { locked_ = static_cast<uint8_t>(mask & 0x7); }
+  /// The lattice angle the magnet of hinge k+1 pulls it to while held [rad].
+  void set_latch_angle(int k, double rad) { latch_[static_cast<size_t>(k)] = rad; }
+  static constexpr double kLatchPullRate = 0.2;  ///< [rad/s]
+  static constexpr double kLatchPullTime = 0.05; ///< time constant of the pull [s]
   uint8_t locked_hinges() const { return locked_; }
   /// Bit k: hinge k+1 cannot turn (blocked by an obstacle; tests), locked or not.
   void set_jammed_hinges(uint8_t mask) { jammed_ = static_cast<uint8_t>(mask & 0x7); }
@@ -109,6 +116,7 @@ class Plant {
   std::array<WheelMotor, 4> left_{};
   std::array<WheelMotor, 4> right_{};
   std::array<double, 3> hinge_{};
+  std::array<double, 3> latch_{};
   uint8_t locked_ = 0x7;
   uint8_t jammed_ = 0;
   uint32_t collision_steps_ = 0;

@@ -80,6 +80,9 @@ class PlantDevices {
   /// Bit k: hinge k+1 is held (a magnet of its own energised, that magnet's
   /// switch closed), as the plant was last told.
   uint8_t held_hinges() const;
+  /// Tells the plant which hinges are held and the latch angle each holding
+  /// set pulls its hinge to.
+  void update_latches();
   /// Largest |commanded wheel rate| any unit holds now [rad/s].
   double max_wheel_command() const;
   uint32_t drive_commands() const;

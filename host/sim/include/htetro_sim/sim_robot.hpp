@@ -36,10 +36,13 @@ class SimRobot final : public RobotInterface {
   /// Rejected when the firmware latched a fault or refused the twist
   /// (error() says which).
   LinkStatus wait_for(double seconds) override;
+  LinkStatus move_hinge(uint8_t hinge, int16_t to_deg) override;
+  std::string last_error() const override { return error_; }
 
   /// Ground truth, for logs and tests only (no tracker code reads it).
   const Plant& plant() const { return board_.devices().plant(); }
   const fw::Firmware& firmware() const { return firmware_; }
+  fw::Firmware& firmware() { return firmware_; }
   sim::SitlBoard& board() { return board_; }
   const std::string& error() const { return error_; }
 
@@ -54,6 +57,7 @@ class SimRobot final : public RobotInterface {
   fw::Firmware firmware_;
   PoseSensor pose_sensor_;
   htetro::ShapeGeometry<double> geometry_;
+  htetro::Shape geometry_shape_;
   htetro::BodyTwist<float> twist_{0.0f, 0.0f, 0.0f};
   double last_twist_sent_ = -1e9;
   double t0_ = 0.0;

@@ -1,0 +1,72 @@
+// Shape transformations end to end in the in-process simulator: the real
+// firmware on the SITL board executes each hinge move of the core's plan
+// (steer, release, turn, confirm by the limit switch, re-latch), the
+// articulated plant turns the hinge. Every one of the 42 transitions, ideal
+// and default disturbed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "htetro/htetro.hpp"
+#include "htetro_host/transformer.hpp"
+#include "htetro_sim/sim_robot.hpp"
+
+using namespace htetro::host;
+using htetro::Shape;
+
+namespace {
+
+constexpr Shape kShapes[] = {Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J};
+constexpr double kAnchorDriftMax = 0.01;               // [m] (issue 9: block 2 moves <= 1 cm)
+constexpr double kAnchorTurnMax = M_PI / 180.0;        // [rad] (<= 1 deg)
+
+struct Outcome {
+  TransformResult result;
+  double drift = 0.0, turn = 0.0;
+  uint32_t collisions = 0;
+  uint8_t switches = 0, magnets = 0;
+  Shape shape = Shape::O;
+};
+
+Outcome run(Shape from, Shape to, const SimConfig& sim) {
+  SimRobot robot(from, htetro::RobotParams<double>(), sim, Pose2{1.0, 2.0, 0.3});
+  const Pose2 b2 = robot.plant().block_pose(1);
+  Outcome o;
+  o.result = transform_robot(robot, from, to, nullptr);
+  const Pose2 b2_after = robot.plant().block_pose(1);
+  o.drift = std::hypot(b2_after.x - b2.x, b2_after.y - b2.y);
+  o.turn = std::fabs(htetro::sm::wrap_pi(b2_after.theta - b2.theta));
+  o.collisions = robot.plant().collision_steps();
+  o.switches = robot.board().devices().switches_closed();
+  o.magnets = robot.board().devices().magnets();
+  o.shape = robot.firmware().lock().shape();
+  return o;
+}
+
+}  // namespace
+
+class Transformations : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Transformations, AllFortyTwoCompleteLatchedWithTheAnchorStill) {
+  SimConfig sim = GetParam() ? SimConfig::ideal() : SimConfig::disturbed();
+  for (Shape a : kShapes) {
+    for (Shape b : kShapes) {
+      if (a == b) continue;
+      const std::string name = std::string(1, htetro::shape_letter(a)) + " -> " + htetro::shape_letter(b);
+      const Outcome o = run(a, b, sim);
+      ASSERT_TRUE(o.result.ok) << name << ": " << o.result.error;
+      EXPECT_EQ(o.result.steps_done, o.result.plan.step_count) << name;
+      const uint8_t target = htetro::lock_mask(htetro::hinge_angles_deg(b));
+      EXPECT_EQ(o.switches & target, target) << name << ": every switch of the target confirms";
+      EXPECT_EQ(o.magnets & target, target) << name << ": and its magnets hold";
+      EXPECT_EQ(o.shape, b) << name;
+      EXPECT_EQ(o.collisions, 0u) << name;
+      EXPECT_LE(o.drift, kAnchorDriftMax) << name;
+      EXPECT_LE(o.turn, kAnchorTurnMax) << name;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(IdealAndDisturbed, Transformations, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "ideal" : "disturbed"; });
