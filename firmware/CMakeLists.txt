@@ -15,7 +15,6 @@ set_property(CACHE HTETRO_FW_ENCODER PROPERTY STRINGS AMT20X AS5048A)
 
 add_library(htetro_fw_app STATIC
   hal/probe.cpp
-  drivers/crc16.cpp
   drivers/roboclaw_packet.cpp
   drivers/roboclaw_engine.cpp
   drivers/amt20x.cpp

@@ -69,6 +69,8 @@ struct Telemetry {
   uint16_t bus_failures;
   uint16_t bus_late;       ///< ticks that began with requests still pending
   uint16_t stack_unused;   ///< [bytes]
+  uint8_t invert_left_mask;   ///< MotorConfig's: bit i, module i's left motor runs backwards
+  uint8_t invert_right_mask;
 };
 
 class CommandInterface {
@@ -94,6 +96,8 @@ class CommandInterface {
   virtual void telemetry(Telemetry* out) const = 0;
   /// Control ticks run since boot (Telemetry::tick_count, without the copy).
   virtual uint32_t tick_count() const = 0;
+  /// Control ticks between two telemetry frames (1 = every tick).
+  virtual uint8_t telemetry_every_ticks() const { return 1; }
   virtual CmdResult get_param(ParamId id, float* value) const = 0;
   /// Checks value with link::check_param_value (the one range check),
   /// then applies it; only at rest.

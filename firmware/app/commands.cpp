@@ -132,6 +132,14 @@ void Firmware::telemetry(Telemetry* t) const {
   t->bus_failures = bus_.failures();
   t->bus_late = bus_late_;
   t->stack_unused = hal_.system->stack_unused_bytes();
+  t->invert_left_mask = cfg_.motor.invert_left_mask;
+  t->invert_right_mask = cfg_.motor.invert_right_mask;
+}
+
+bool Firmware::set_telemetry_hz(uint8_t hz) {
+  if (hz != 50 && hz != 25 && hz != 10) return false;
+  cfg_.link.telemetry_hz = hz;
+  return true;
 }
 
 CmdResult Firmware::get_calibration(uint8_t module, ModuleCalibration* out) const {

@@ -13,6 +13,14 @@
 #ifndef HTETRO_FW_CONTROL_HZ
 #define HTETRO_FW_CONTROL_HZ 50
 #endif
+#ifndef HTETRO_FW_TELEMETRY_HZ
+// Telemetry frames per second: 50, 25 or 10 (one frame every 1, 2 or 5
+// control ticks). Default 50: a frame is 95 bytes on the wire, 41 % of the
+// 115200-baud line at 50 Hz (docs/protocol.md, "Link budget"), so every tick
+// fits with 59 % to spare, and the host's odometry integrates the encoder
+// counts of every tick.
+#define HTETRO_FW_TELEMETRY_HZ 50
+#endif
 #ifndef HTETRO_FW_BOOT_MAGNETS
 #define HTETRO_FW_BOOT_MAGNETS 0x00  // magnets energised at boot (bit k = magnet k)
 #endif
@@ -75,8 +83,27 @@ inline bool switches_watch_every_hinge(uint8_t switches) {
   return (switches & 0x03) != 0 && (switches & 0x1C) != 0 && (switches & 0x60) != 0;
 }
 
+struct LinkConfig {
+  /// Telemetry rate [Hz]: 50, 25 or 10 (anything else is taken as 50).
+  /// Not yet a link parameter (ParamId): the parameter table is being
+  /// rewritten; it becomes one then.
+  uint8_t telemetry_hz = HTETRO_FW_TELEMETRY_HZ;
+};
+
+/// Control ticks between two telemetry frames at the 50 Hz control rate:
+/// 1, 2 or 5 (no division).
+inline uint8_t telemetry_every_ticks(uint8_t telemetry_hz) {
+  static_assert(HTETRO_FW_CONTROL_HZ == 50, "telemetry_every_ticks assumes the 50 Hz control rate");
+  switch (telemetry_hz) {
+    case 25: return 2;
+    case 10: return 5;
+    default: return 1;
+  }
+}
+
 struct FirmwareConfig {
   MotorConfig motor;
+  LinkConfig link;
   BusConfig bus;
   SafetyConfig safety;
   LockTable lock;

@@ -61,12 +61,21 @@ void Firmware::poll() {
 void Firmware::note_command() { last_command_us_ = hal_.clock->micros(); }
 
 void Firmware::read_encoders() {
-  const float to_rad = 2.0f * sm::pi<float>() / static_cast<float>(encoder_.counts_per_turn());
+  // Integer calibration (no float, no division) when the encoder's counts
+  // per turn is a power of two (every supported encoder); the float path
+  // otherwise.
+  const uint16_t cpt = encoder_.counts_per_turn();
+  const uint8_t bits = calibration_counts_bits(cpt);
   for (uint8_t i = 0; i < 4; ++i) {
     uint16_t c = 0;
     if (encoder_.read(i, &c) == EncoderStatus::Ok) {
       beta_raw_[i] = c;
-      beta_[i] = apply_calibration(cal_.module[i], static_cast<float>(c) * to_rad);
+      if (bits) {
+        beta_[i] = static_cast<float>(apply_calibration_counts(cal_.module[i], c, bits)) * 1e-4f;
+      } else {
+        beta_[i] = apply_calibration(cal_.module[i], static_cast<float>(c) * (2.0f * sm::pi<float>()) /
+                                                         static_cast<float>(cpt));
+      }
     } else {
       encoder_fault_modules_ |= static_cast<uint8_t>(1u << i);
       latch(kFaultEncoder);
@@ -75,32 +84,47 @@ void Firmware::read_encoders() {
 }
 
 void Firmware::send_outputs() {
-  const float cpr = cfg_.motor.counts_per_wheel_rev();
+  const float qpps_per_rad = qpps_per_rad_s(cfg_.motor.counts_per_wheel_rev());
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
     const float l = (cfg_.motor.invert_left_mask & bit) ? -output_.left[i] : output_.left[i];
     const float r = (cfg_.motor.invert_right_mask & bit) ? -output_.right[i] : output_.right[i];
-    if (!bus_.send_speeds(i, rad_s_to_qpps(l, cpr), rad_s_to_qpps(r, cpr))) {
+    if (!bus_.send_speeds(i, rad_s_to_qpps_scaled(l, qpps_per_rad), rad_s_to_qpps_scaled(r, qpps_per_rad))) {
       bus_fault_modules_ |= bit;
       latch(kFaultMotorBus);
     }
   }
-  if (tick_count_ % kFailsafeEveryTicks == 0) {
-    failsafe_pending_ |= static_cast<uint8_t>(1u << ((tick_count_ / kFailsafeEveryTicks) % 4));
-  }
+  if (failsafe_phase_ == 0) failsafe_pending_ |= static_cast<uint8_t>(1u << failsafe_slot_);
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
     if ((failsafe_pending_ & bit) && bus_.send_serial_timeout(i)) failsafe_pending_ &= static_cast<uint8_t>(~bit);
   }
   for (uint8_t i = 0; i < 4; ++i) bus_.request_encoders(i);
-  const uint8_t every = cfg_.bus.housekeeping_every ? cfg_.bus.housekeeping_every : 1;
-  if (tick_count_ % every == 0) {
-    const uint8_t k = static_cast<uint8_t>((tick_count_ / every) % 8);
+  if (housekeeping_phase_ == 0) {
+    const uint8_t k = housekeeping_slot_;
     if (k & 1) {
       bus_.request_battery(static_cast<uint8_t>(k >> 1));
     } else {
       bus_.request_status(static_cast<uint8_t>(k >> 1));
     }
+  }
+}
+
+// Counters instead of tick_count_ % n and / n (a 32-bit division is ~600
+// cycles on the AVR): after tick t, failsafe_phase_ = t % 10, failsafe_slot_
+// = (t / 10) % 4, residual_phase_ = t % 10, housekeeping_phase_ = t % every,
+// housekeeping_slot_ = (t / every) % 8 (every = cfg_.bus.housekeeping_every,
+// 0 taken as 1; a change of it restarts the phase).
+void Firmware::advance_phases() {
+  if (++failsafe_phase_ >= kFailsafeEveryTicks) {
+    failsafe_phase_ = 0;
+    failsafe_slot_ = static_cast<uint8_t>((failsafe_slot_ + 1) & 3);
+  }
+  if (++residual_phase_ >= kResidualEveryTicks) residual_phase_ = 0;
+  const uint8_t every = cfg_.bus.housekeeping_every ? cfg_.bus.housekeeping_every : 1;
+  if (++housekeeping_phase_ >= every) {
+    housekeeping_phase_ = 0;
+    housekeeping_slot_ = static_cast<uint8_t>((housekeeping_slot_ + 1) & 7);
   }
 }
 
@@ -112,6 +136,7 @@ void Firmware::run_tick(uint8_t ticks) {
   const uint32_t period_us = hal_.ticks->period_us();
   const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(ticks > 5 ? 5 : ticks);
   ++tick_count_;
+  advance_phases();
 
   // 0. outcomes of the previous tick's transactions.
   if (!bus_.idle()) ++bus_late_;
@@ -157,7 +182,7 @@ void Firmware::run_tick(uint8_t ticks) {
     // The non-concurrency figure costs about a third of the core's time on
     // the ATmega2560 (simavr: ~42,000 of ~130,000 cycles): measure it on one
     // tick in kResidualEveryTicks and keep the last value for telemetry.
-    const bool measure = tick_count_ % kResidualEveryTicks == 0;
+    const bool measure = residual_phase_ == 0;
     controller_.set_measure_concurrency(measure);
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();

@@ -69,6 +69,9 @@ class Firmware : public CommandInterface {
   CmdResult clear_faults() override;
   void telemetry(Telemetry* out) const override;
   uint32_t tick_count() const override { return tick_count_; }
+  uint8_t telemetry_every_ticks() const override { return fw::telemetry_every_ticks(cfg_.link.telemetry_hz); }
+  /// Sets the telemetry rate [Hz]: 50, 25 or 10; false (unchanged) otherwise.
+  bool set_telemetry_hz(uint8_t hz);
   CmdResult get_param(ParamId id, float* value) const override;
   CmdResult set_param(ParamId id, float value) override;
   CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const override;
@@ -83,6 +86,7 @@ class Firmware : public CommandInterface {
 
  private:
   void run_tick(uint8_t ticks);
+  void advance_phases();
   void read_encoders();
   void send_outputs();
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
@@ -125,6 +129,11 @@ class Firmware : public CommandInterface {
   float residual_rad_ = 0.0f;
   float propulsion_scale_ = 1.0f;
   uint32_t tick_count_ = 0;
+  uint8_t failsafe_phase_ = 0;      ///< tick_count_ % kFailsafeEveryTicks
+  uint8_t failsafe_slot_ = 0;       ///< (tick_count_ / kFailsafeEveryTicks) % 4
+  uint8_t residual_phase_ = 0;      ///< tick_count_ % kResidualEveryTicks
+  uint8_t housekeeping_phase_ = 0;  ///< tick_count_ % housekeeping_every
+  uint8_t housekeeping_slot_ = 0;   ///< (tick_count_ / housekeeping_every) % 8
   uint16_t overruns_ = 0;
   uint16_t tick_us_last_ = 0;
   uint16_t tick_us_max_ = 0;

@@ -205,16 +205,14 @@ void LinkServer::handle_frame(const uint8_t* p, size_t n) {
 void LinkServer::send_telemetry() {
   Telemetry t;
   commands_.telemetry(&t);
-  if (sent_any_telemetry_ && t.tick_count == last_tick_) return;
+  if (sent_any_telemetry_ && t.tick_count - last_tick_ < commands_.telemetry_every_ticks()) return;
   sent_any_telemetry_ = true;
   last_tick_ = t.tick_count;
   link::Telemetry m;
   to_link_telemetry(t, handshake_, &m);
-  // Encoder counts positive forward: undo the motor inversion of MotorConfig.
-  float inv_left = 0.0f, inv_right = 0.0f;
-  commands_.get_param(ParamId::InvertLeftMask, &inv_left);
-  commands_.get_param(ParamId::InvertRightMask, &inv_right);
-  const uint8_t il = static_cast<uint8_t>(inv_left), ir = static_cast<uint8_t>(inv_right);
+  // Encoder counts positive forward: undo the motor inversion of MotorConfig
+  // (the masks come with the telemetry: no float parameter reads per frame).
+  const uint8_t il = t.invert_left_mask, ir = t.invert_right_mask;
   for (uint8_t i = 0; i < 4; ++i) {
     if (il & (1u << i)) m.encoder[2 * i] = -m.encoder[2 * i];
     if (ir & (1u << i)) m.encoder[2 * i + 1] = -m.encoder[2 * i + 1];
@@ -236,7 +234,9 @@ void LinkServer::poll() {
       handle_frame(decoder_.payload(), decoder_.payload_size());
     }
   }
-  if (commands_.tick_count() != last_tick_ || !sent_any_telemetry_) send_telemetry();
+  if (commands_.tick_count() - last_tick_ >= commands_.telemetry_every_ticks() || !sent_any_telemetry_) {
+    send_telemetry();
+  }
   drain();
 }
 

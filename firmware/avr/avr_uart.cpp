@@ -7,12 +7,6 @@ namespace htetro {
 namespace fw {
 namespace avr {
 
-namespace {
-// The indices are volatile, the ring buffers are not: without this the
-// compiler may move a buffer access past the index update that publishes
-// (or frees) the slot to the other side (main loop vs ISR).
-inline void barrier() { __asm__ __volatile__("" ::: "memory"); }
-}  // namespace
 
 void Uart::begin(uint32_t baud) {
   // U2X: UBRR = F_CPU / (8 baud) - 1, rounded as Arduino does
@@ -26,16 +20,20 @@ void Uart::begin(uint32_t baud) {
 }
 
 uint8_t Uart::write(const uint8_t* data, uint8_t n) {
-  uint8_t k = 0;
-  while (k < n) {
-    const uint8_t next = static_cast<uint8_t>((tx_head_ + 1) & (kRing - 1));
-    if (next == tx_tail_) break;  // full
-    tx_[tx_head_] = data[k++];
-    barrier();
-    tx_head_ = next;
+  // One read of the ISR's index, one publication of the new head.
+  uint8_t head = tx_head_;
+  const uint8_t space = static_cast<uint8_t>((kRing - 1) - ((head - tx_tail_) & (kRing - 1)));
+  if (n > space) n = space;
+  for (uint8_t k = 0; k < n; ++k) {
+    tx_[head] = data[k];
+    head = static_cast<uint8_t>((head + 1) & (kRing - 1));
   }
-  if (k) *r_.ucsrb |= static_cast<uint8_t>(1 << UDRIE0);
-  return k;
+  if (n) {
+    barrier();
+    tx_head_ = head;
+    *r_.ucsrb |= static_cast<uint8_t>(1 << UDRIE0);
+  }
+  return n;
 }
 
 uint8_t Uart::tx_free() const {
@@ -50,28 +48,6 @@ int16_t Uart::read() {
   barrier();
   rx_tail_ = static_cast<uint8_t>((rx_tail_ + 1) & (kRing - 1));
   return b;
-}
-
-void Uart::on_rx_complete() {
-  const uint8_t b = *r_.udr;
-  const uint8_t next = static_cast<uint8_t>((rx_head_ + 1) & (kRing - 1));
-  if (next == rx_tail_) {
-    ++rx_overflows_;
-    return;
-  }
-  rx_[rx_head_] = b;
-  barrier();
-  rx_head_ = next;
-}
-
-void Uart::on_data_register_empty() {
-  if (tx_head_ == tx_tail_) {
-    *r_.ucsrb &= static_cast<uint8_t>(~(1 << UDRIE0));
-    return;
-  }
-  *r_.udr = tx_[tx_tail_];
-  barrier();
-  tx_tail_ = static_cast<uint8_t>((tx_tail_ + 1) & (kRing - 1));
 }
 
 }  // namespace avr

@@ -85,5 +85,44 @@ float apply_calibration(const ModuleCalibration& c, float raw_rad) {
   return sm::wrap_pi(r - (static_cast<float>(c.offset) + corr) * kCalUnitRad);
 }
 
+uint8_t calibration_counts_bits(uint32_t counts_per_turn) {
+  for (uint8_t b = 8; b <= 16; ++b) {
+    if (counts_per_turn == (1UL << b)) return b;
+  }
+  return 0;
+}
+
+namespace {
+// Internal unit: 1e-4 rad / 16 (6.25e-6 rad), in int32.
+constexpr int32_t kFine = 16;
+constexpr int32_t kTwoPiFine = 1005310;  // 2 pi [fine units], rounded
+constexpr int32_t kPiFine = 502655;      // pi [fine units], rounded
+}  // namespace
+
+int16_t apply_calibration_counts(const ModuleCalibration& c, uint16_t counts, uint8_t counts_bits) {
+  // Raw angle: counts scaled to 16 bits (c16 < 2^16) x 2 pi / 2^16 in fine
+  // units, i.e. c16 x 15.3398079, as c16 x 15 + c16 x 22270 / 2^16 (error
+  // < 0.9 fine unit; a single per-count factor rounded to an integer would
+  // be off by up to 2.4e-6 relative, 2.5 units over a turn).
+  const uint8_t idx_shift = static_cast<uint8_t>(counts_bits - 4);  // kCalPoints = 16 = 2^4
+  const uint32_t c16 = static_cast<uint32_t>(counts) << (16 - counts_bits);
+  const int32_t raw = static_cast<int32_t>(c16 * 15u + ((c16 * 22270u + 32768u) >> 16));
+  // Correction: linear between the two neighbouring points (periodic).
+  const uint8_t i = static_cast<uint8_t>(counts >> idx_shift);
+  const uint8_t j = static_cast<uint8_t>((i + 1) & (kCalPoints - 1));
+  const int32_t frac = static_cast<int32_t>(counts & ((1u << idx_shift) - 1u));  // of 2^idx_shift
+  const int32_t d = static_cast<int32_t>(c.correction[j]) - c.correction[i];
+  // d * frac / 2^idx_shift in fine units = d * frac / 2^(idx_shift - 4), rounded; idx_shift >= 4.
+  const uint8_t s = static_cast<uint8_t>(idx_shift - 4);
+  const int32_t half = s ? (1L << (s - 1)) : 0;
+  const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d * frac + half) >> s);
+  int32_t b = raw - static_cast<int32_t>(c.offset) * kFine - corr;
+  // raw in [0, 2 pi), offset and correction within +-3.28 rad: at most two turns.
+  while (b > kPiFine) b -= kTwoPiFine;
+  while (b <= -kPiFine) b += kTwoPiFine;
+  // To 1e-4 rad, rounded (half up: the shift floors).
+  return static_cast<int16_t>((b + kFine / 2) >> 4);
+}
+
 }  // namespace fw
 }  // namespace htetro

@@ -50,7 +50,20 @@ CalStatus load_calibration(hal::Storage& s, CalibrationTable* t);
 CalStatus store_calibration(hal::Storage& s, const CalibrationTable& t);
 
 /// Calibrated steering angle in (-pi, pi] from the raw angle [rad].
+/// The float reference of apply_calibration_counts.
 float apply_calibration(const ModuleCalibration& c, float raw_rad);
+
+/// log2 of an encoder's counts per turn when it is a power of two from 2^8
+/// to 2^16 (the integer path's domain), else 0.
+uint8_t calibration_counts_bits(uint32_t counts_per_turn);
+
+/// The same calibration in integers (no float, no division; the firmware's
+/// per-tick path): raw counts 0 .. 2^counts_bits - 1 of one turn ->
+/// calibrated angle in (-pi, pi] [1e-4 rad], rounded to nearest, i.e.
+/// within 0.5e-4 rad (+ under 1e-5 rad of fixed-point arithmetic) of apply_calibration's
+/// result for the same raw angle. counts_bits from calibration_counts_bits
+/// (8 .. 16).
+int16_t apply_calibration_counts(const ModuleCalibration& c, uint16_t counts, uint8_t counts_bits);
 
 }  // namespace fw
 }  // namespace htetro

@@ -6,7 +6,11 @@ namespace htetro {
 namespace fw {
 
 int32_t rad_s_to_qpps(float omega_rad_s, float counts_per_wheel_rev) {
-  const float q = omega_rad_s * counts_per_wheel_rev / (2.0f * sm::pi<float>());
+  return rad_s_to_qpps_scaled(omega_rad_s, qpps_per_rad_s(counts_per_wheel_rev));
+}
+
+int32_t rad_s_to_qpps_scaled(float omega_rad_s, float qpps_per_rad) {
+  const float q = omega_rad_s * qpps_per_rad;
   if (!(q == q)) return 0;  // NaN
   if (q >= static_cast<float>(kQppsLimit)) return kQppsLimit;
   if (q <= -static_cast<float>(kQppsLimit)) return -kQppsLimit;

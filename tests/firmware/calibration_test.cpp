@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fake_hal.hpp"
 #include "htetro/scalar_math.hpp"
 
@@ -90,4 +92,62 @@ TEST(Calibration, OffsetAndInterpolatedCorrection) {
   // periodic: just below 2 pi interpolates between point 15 (0) and point 0.
   c.correction[15] = 0;
   EXPECT_NEAR(apply_calibration(c, 2.0f * htetro::sm::pi<float>() - 0.5f * step), -0.5f * step - 0.005f, kTol);
+}
+
+// The calibration formula in double: the reference for both paths.
+double calibrated_exact(const ModuleCalibration& c, double raw) {
+  const double pos = raw * kCalPoints / (2.0 * M_PI);
+  const int i = static_cast<int>(pos);
+  const double frac = pos - i;
+  const int j = (i + 1) % kCalPoints;
+  const double corr = c.correction[i] + (c.correction[j] - c.correction[i]) * frac;
+  double b = raw - (c.offset + corr) * 1e-4;
+  while (b > M_PI) b -= 2.0 * M_PI;
+  while (b <= -M_PI) b += 2.0 * M_PI;
+  return b;
+}
+
+// The integer path the firmware runs every tick agrees with the exact
+// formula to its rounding (0.5e-4 rad) plus under 1e-5 rad (two roundings to
+// its 6.25e-6 rad internal unit) for every count of a 12-bit and a 14-bit
+// encoder, with offsets and
+// corrections across their range; the float reference agrees with it too.
+TEST(Calibration, IntegerPathMatchesTheExactFormulaForEveryCount) {
+  uint32_t x = 99u;
+  for (uint8_t bits : {uint8_t{12}, uint8_t{14}}) {
+    ASSERT_EQ(calibration_counts_bits(1UL << bits), bits);
+    for (int table = 0; table < 6; ++table) {
+      ModuleCalibration c;
+      x = x * 1664525u + 1013904223u;
+      c.offset = static_cast<int16_t>(static_cast<int32_t>(x >> 16) % 32000);
+      for (uint8_t k = 0; k < kCalPoints; ++k) {
+        x = x * 1664525u + 1013904223u;
+        c.correction[k] = static_cast<int16_t>(static_cast<int32_t>(x >> 16) % (table < 3 ? 500 : 30000));
+      }
+      const uint32_t n = 1UL << bits;
+      for (uint32_t counts = 0; counts < n; ++counts) {
+        const double raw = static_cast<double>(counts) * 2.0 * M_PI / n;
+        const double exact = calibrated_exact(c, raw);
+        const int16_t q = apply_calibration_counts(c, static_cast<uint16_t>(counts), bits);
+        ASSERT_LE(q, 31416);
+        ASSERT_GE(q, -31416);
+        double diff = q * 1e-4 - exact;
+        if (diff > 3.0) diff -= 2.0 * M_PI;  // the two sides of the +-pi seam
+        if (diff < -3.0) diff += 2.0 * M_PI;
+        ASSERT_LE(std::fabs(diff), 0.5e-4 + 1e-5) << "bits " << int(bits) << " counts " << counts << " table " << table;
+        double fdiff = apply_calibration(c, static_cast<float>(raw)) - exact;
+        if (fdiff > 3.0) fdiff -= 2.0 * M_PI;
+        if (fdiff < -3.0) fdiff += 2.0 * M_PI;
+        ASSERT_LE(std::fabs(fdiff), 1e-5) << "float reference, counts " << counts;
+      }
+    }
+  }
+}
+
+TEST(Calibration, CountsBitsRejectsWhatTheIntegerPathCannotTake) {
+  EXPECT_EQ(calibration_counts_bits(4096), 12);
+  EXPECT_EQ(calibration_counts_bits(16384), 14);
+  EXPECT_EQ(calibration_counts_bits(4000), 0);
+  EXPECT_EQ(calibration_counts_bits(128), 0);
+  EXPECT_EQ(calibration_counts_bits(1UL << 17), 0);
 }

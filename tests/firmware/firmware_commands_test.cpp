@@ -91,8 +91,10 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   // The same computation with the core directly.
   ModuleController<float> ref;
   ref.set_shape(Shape::S);
+  // The firmware's angles: the integer calibration (identity here), 1e-4 rad steps.
   float beta[4];
-  for (int i = 0; i < 4; ++i) beta[i] = sm::wrap_pi(encoder.counts[i] * 2.0f * sm::pi<float>() / 4096.0f);
+  const ModuleCalibration identity = identity_calibration().module[0];
+  for (int i = 0; i < 4; ++i) beta[i] = apply_calibration_counts(identity, encoder.counts[i], 12) * 1e-4f;
   const ModuleCommand<float> out = ref.step(cmd, beta, 0.02f);
   bool any = false;
   for (uint8_t m = 0; m < 4; ++m) {
@@ -104,7 +106,8 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   Telemetry t;
   fw.telemetry(&t);
   EXPECT_EQ(t.mode, DriveMode::ClosedLoop);
-  EXPECT_NEAR(t.beta[2], beta[2], 1e-6f);
+  EXPECT_EQ(t.beta[2], beta[2]);
+  EXPECT_NEAR(t.beta[2], sm::wrap_pi(encoder.counts[2] * 2.0f * sm::pi<float>() / 4096.0f), 0.5e-4f);
   EXPECT_EQ(t.beta_raw[1], 4000);
 }
 

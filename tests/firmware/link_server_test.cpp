@@ -248,5 +248,19 @@ TEST_F(LinkServerTest, FirmwareDefaultsEqualTheParameterTable) {
   }
 }
 
+TEST_F(LinkServerTest, TelemetryRateIsOneFrameEveryOneTwoOrFiveTicks) {
+  fw.begin();
+  EXPECT_EQ(fw.config().link.telemetry_hz, 50);  // default (docs/protocol.md link budget)
+  EXPECT_FALSE(fw.set_telemetry_hz(33));
+  EXPECT_EQ(fw.config().link.telemetry_hz, 50);
+  for (uint8_t hz : {uint8_t{50}, uint8_t{25}, uint8_t{10}}) {
+    ASSERT_TRUE(fw.set_telemetry_hz(hz));
+    link_tick();
+    replies();  // the phase of the previous rate
+    for (int i = 0; i < 20; ++i) link_tick();
+    EXPECT_EQ(of_type(hl::MsgType::Telemetry).size(), 20u * hz / 50u) << int(hz) << " Hz";
+  }
+}
+
 }  // namespace
 }  // namespace fwtest

@@ -37,3 +37,22 @@ TEST(Crc16, DetectsEverySingleBitFlip) {
     data[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
   }
 }
+
+// The table is the bit loop precomputed: every (crc, byte) pair folds alike.
+TEST(Crc16, TableEqualsTheBitLoopForEveryByteAndManyStates) {
+  uint32_t x = 12345u;
+  for (int k = 0; k < 4096; ++k) {
+    x = x * 1664525u + 1013904223u;
+    const uint16_t crc = static_cast<uint16_t>(x >> 8);
+    for (int b = 0; b < 256; ++b) {
+      ASSERT_EQ(crc16_update(crc, static_cast<uint8_t>(b)),
+                htetro::link::crc16_update_bitwise(crc, static_cast<uint8_t>(b)))
+          << "crc " << crc << " byte " << b;
+    }
+  }
+}
+
+TEST(Crc16, XmodemCheckValueFromInitZero) {
+  const char* s = "123456789";
+  EXPECT_EQ(crc16_update(0x0000, reinterpret_cast<const uint8_t*>(s), std::strlen(s)), 0x31C3);
+}
