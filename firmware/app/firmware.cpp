@@ -149,7 +149,9 @@ void Firmware::run_tick(uint8_t ticks) {
   if (!cal_ok_) latch(kFaultCalibration);
 
   // 1. steering encoders.
+  probe(kEncodersBegin);
   read_encoders();
+  probe(kEncodersEnd);
 
   // 2. shape lock.
   const LockEvent ev = lock_.update(debouncer_.stable(), t0, cfg_.lock,
@@ -189,6 +191,7 @@ void Firmware::run_tick(uint8_t ticks) {
     const ModuleCommand<float> out = controller_.step(cmd, beta_, dt);
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
+    probe(static_cast<uint8_t>(kCoreMode + static_cast<uint8_t>(out.transient.mode)));
     bool finite = true;
     for (uint8_t i = 0; i < 4; ++i) {
       target.left[i] = out.wheels.left[i];
@@ -211,6 +214,7 @@ void Firmware::run_tick(uint8_t ticks) {
   }
 
   // 5. supervisor.
+  probe(kOutputsBegin);
   const bool hard_now = (faults_ & kHardStopFaults) != 0 || stop_now_;
   const RobotParams<float>& p = controller_.params();
   const OutputLimits lim = {p.wheel_rate_max, cfg_.safety.wheel_accel_max, cfg_.safety.watchdog_ramp};
@@ -233,6 +237,7 @@ void Firmware::run_tick(uint8_t ticks) {
   // 6. bus requests for this tick.
   send_outputs();
   bus_.poll();
+  probe(kOutputsEnd);
 
   const uint32_t elapsed = hal_.clock->micros() - t0;
   tick_us_last_ = static_cast<uint16_t>(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);

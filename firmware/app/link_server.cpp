@@ -2,6 +2,7 @@
 
 #include "app/faults.hpp"
 #include "app/shape_lock.hpp"
+#include "hal/probe.hpp"
 #include "htetro/link/send.hpp"
 
 namespace htetro {
@@ -206,6 +207,7 @@ void LinkServer::send_telemetry() {
   Telemetry t;
   commands_.telemetry(&t);
   if (sent_any_telemetry_ && t.tick_count - last_tick_ < commands_.telemetry_every_ticks()) return;
+  probe(kTelemetryBegin);
   sent_any_telemetry_ = true;
   last_tick_ = t.tick_count;
   link::Telemetry m;
@@ -223,6 +225,7 @@ void LinkServer::send_telemetry() {
   m.rejected = rejected_;
   m.last_seq = last_accepted_seq_;
   queue(m);
+  probe(kTelemetryEnd);
 }
 
 void LinkServer::poll() {

@@ -5,6 +5,7 @@
 #include <util/delay_basic.h>
 
 #include "avr/pin_map.hpp"
+#include "hal/probe.hpp"
 
 namespace {
 volatile uint32_t g_clock_high_us = 0;  // Timer3 overflows x 32768 us
@@ -53,9 +54,15 @@ extern "C" void htetro_early_init() {
 }
 
 ISR(WDT_vect) { g_wdt_magic = kWdtMagic; }  // then the next time-out resets
-ISR(TIMER3_OVF_vect) { g_clock_high_us += 32768u; }
+ISR(TIMER3_OVF_vect) {
+  GPIOR0 = htetro::fw::kIsrBegin;
+  g_clock_high_us += 32768u;
+  GPIOR0 = htetro::fw::kIsrEnd;
+}
 ISR(TIMER1_COMPA_vect) {
+  GPIOR0 = htetro::fw::kIsrBegin;
   if (g_ticks_due != 0xFF) ++g_ticks_due;
+  GPIOR0 = htetro::fw::kIsrEnd;
 }
 
 namespace htetro {

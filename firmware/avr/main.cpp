@@ -8,6 +8,7 @@
 #include "avr/avr_board.hpp"
 #include "avr/avr_uart.hpp"
 #include "avr/pin_map.hpp"
+#include "hal/probe.hpp"
 #if defined(HTETRO_FW_ENCODER_AS5048A)
 #include "drivers/as5048a.hpp"
 #else
@@ -40,12 +41,21 @@ LinkServer host_link(app, serial0);
 
 }  // namespace
 
-ISR(USART0_RX_vect) { serial0.on_rx_complete(); }
-ISR(USART0_UDRE_vect) { serial0.on_data_register_empty(); }
-ISR(USART1_RX_vect) { serial1.on_rx_complete(); }
-ISR(USART1_UDRE_vect) { serial1.on_data_register_empty(); }
-ISR(USART2_RX_vect) { serial2.on_rx_complete(); }
-ISR(USART2_UDRE_vect) { serial2.on_data_register_empty(); }
+// GPIOR0 kIsrBegin/kIsrEnd (one `out` each) let the simavr bench count the
+// cycles of the handlers' bodies per tick.
+#define HTETRO_UART_ISR(vect, call) \
+  ISR(vect) {                       \
+    GPIOR0 = kIsrBegin;             \
+    call;                           \
+    GPIOR0 = kIsrEnd;               \
+  }
+HTETRO_UART_ISR(USART0_RX_vect, serial0.on_rx_complete())
+HTETRO_UART_ISR(USART0_UDRE_vect, serial0.on_data_register_empty())
+HTETRO_UART_ISR(USART1_RX_vect, serial1.on_rx_complete())
+HTETRO_UART_ISR(USART1_UDRE_vect, serial1.on_data_register_empty())
+HTETRO_UART_ISR(USART2_RX_vect, serial2.on_rx_complete())
+HTETRO_UART_ISR(USART2_UDRE_vect, serial2.on_data_register_empty())
+#undef HTETRO_UART_ISR
 
 extern "C" void __cxa_pure_virtual() {
   for (;;) {

@@ -3,8 +3,13 @@
 // on the AVR a marker is one `out` instruction; natively it calls an
 // optional hook that tests (and the firmware-in-the-loop simulator) set.
 //
-// Markers (docs/firmware.md): kLoopBegin/kLoopEnd bracket one control-loop
-// iteration, kCoreBegin/kCoreEnd the core's ModuleController::step().
+// Markers (docs/firmware.md, docs/avr_sim.md): kLoopBegin/kLoopEnd bracket
+// one control-loop iteration, kCoreBegin/kCoreEnd the core's
+// ModuleController::step(), followed by kCoreMode + the TransientMode it
+// ran; kEncodersBegin/End the steering-encoder reads and calibration;
+// kOutputsBegin/End the supervisor limits and the RoboClaw requests;
+// kTelemetryBegin/End one telemetry frame (LinkServer); kIsrBegin/End the
+// body of every interrupt handler (avr/main.cpp, avr/avr_board.cpp).
 #pragma once
 
 #include <stdint.h>
@@ -16,7 +21,21 @@
 namespace htetro {
 namespace fw {
 
-enum ProbeMarker : uint8_t { kLoopBegin = 0x01, kLoopEnd = 0x02, kCoreBegin = 0x11, kCoreEnd = 0x12 };
+enum ProbeMarker : uint8_t {
+  kLoopBegin = 0x01,
+  kLoopEnd = 0x02,
+  kCoreBegin = 0x11,
+  kCoreEnd = 0x12,
+  kEncodersBegin = 0x31,
+  kEncodersEnd = 0x32,
+  kOutputsBegin = 0x41,
+  kOutputsEnd = 0x42,
+  kTelemetryBegin = 0x51,
+  kTelemetryEnd = 0x52,
+  kIsrBegin = 0x61,
+  kIsrEnd = 0x62,
+  kCoreMode = 0x70,  ///< 0x70 + TransientMode (0..4), right after kCoreEnd
+};
 
 #if defined(__AVR__)
 inline void probe(uint8_t marker) { GPIOR0 = marker; }

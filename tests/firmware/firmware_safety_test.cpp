@@ -327,5 +327,11 @@ TEST_F(FirmwareTest, ProbeMarkersBracketTheLoopAndTheCore) {
   fw.set_twist({0.2f, 0.0f, 0.0f});
   tick();
   g_probe_hook = nullptr;
-  EXPECT_EQ(marks, (std::vector<uint8_t>{kLoopBegin, kCoreBegin, kCoreEnd, kLoopEnd}));
+  EXPECT_EQ(marks.size(), 9u);
+  ASSERT_GE(marks.size(), 6u);
+  const uint8_t mode_mark = marks[5];
+  EXPECT_GE(mode_mark, kCoreMode);
+  EXPECT_LE(mode_mark, kCoreMode + 4);
+  EXPECT_EQ(marks, (std::vector<uint8_t>{kLoopBegin, kEncodersBegin, kEncodersEnd, kCoreBegin, kCoreEnd, mode_mark,
+                                         kOutputsBegin, kOutputsEnd, kLoopEnd}));
 }

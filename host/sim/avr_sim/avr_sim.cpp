@@ -280,7 +280,11 @@ void AvrSim::on_gpior0(uint8_t v) {
       if (first_tick_seen_) {
         for (size_t l = 0; l < 2; ++l) stats_.bus_bytes_per_tick[l].push_back(bus_bytes_cur_[l]);
         stats_.spi_bytes_per_tick.push_back(spi_bytes_cur_);
+        stats_.isr_cycles_per_tick.push_back(isr_cycles_cur_);
+        stats_.isr_count_per_tick.push_back(isr_count_cur_);
       }
+      isr_cycles_cur_ = 0;
+      isr_count_cur_ = 0;
       first_tick_seen_ = true;
       bus_bytes_cur_ = {};
       spi_bytes_cur_ = 0;
@@ -308,6 +312,42 @@ void AvrSim::on_gpior0(uint8_t v) {
     case 0x22:
       if (in_link_) stats_.link_cycles.push_back(c - link_begin_);
       in_link_ = false;
+      break;
+    case 0x31:
+    case 0x41:
+    case 0x51: {
+      const int r = (v >> 4) - 3;
+      region_begin_[r] = c;
+      in_region_[r] = true;
+      break;
+    }
+    case 0x32:
+    case 0x42:
+    case 0x52: {
+      const int r = (v >> 4) - 3;
+      std::vector<uint64_t>* out[3] = {&stats_.encoder_cycles, &stats_.output_cycles, &stats_.telemetry_cycles};
+      if (in_region_[r]) out[r]->push_back(c - region_begin_[r]);
+      in_region_[r] = false;
+      break;
+    }
+    case 0x61:
+      isr_begin_ = c;
+      in_isr_ = true;
+      break;
+    case 0x62:
+      if (in_isr_) {
+        isr_cycles_cur_ += c - isr_begin_;
+        ++isr_count_cur_;
+      }
+      in_isr_ = false;
+      break;
+    case 0x70:
+    case 0x71:
+    case 0x72:
+    case 0x73:
+    case 0x74:
+      // The mode of the step that just ended (its cycles are the last entry).
+      if (!stats_.core_cycles.empty()) stats_.core_cycles_by_mode[v - 0x70].push_back(stats_.core_cycles.back());
       break;
     default: break;
   }

@@ -54,6 +54,14 @@ struct Stats {
   std::vector<uint64_t> loop_cycles;   ///< 0x01 -> 0x02
   std::vector<uint64_t> core_cycles;   ///< 0x11 -> 0x12
   std::vector<uint64_t> link_cycles;   ///< 0x21 -> 0x22 (LinkServer::poll, every main-loop pass)
+  /// Core cycles by the TransientMode the step ran (0x70 + mode after 0x12):
+  /// Idle, Parallel, LambdaTan, LambdaCot, Proportional.
+  std::array<std::vector<uint64_t>, 5> core_cycles_by_mode;
+  std::vector<uint64_t> encoder_cycles;    ///< 0x31 -> 0x32 (reads + calibration)
+  std::vector<uint64_t> output_cycles;     ///< 0x41 -> 0x42 (supervisor + RoboClaw requests)
+  std::vector<uint64_t> telemetry_cycles;  ///< 0x51 -> 0x52 (one telemetry frame)
+  std::vector<uint64_t> isr_cycles_per_tick;  ///< sum of 0x61 -> 0x62 bodies between two 0x01
+  std::vector<uint32_t> isr_count_per_tick;
   std::vector<uint64_t> tick_starts;   ///< cycle of each 0x01
   /// RoboClaw bytes on the wire (both directions) per tick, per line
   /// (between consecutive 0x01 markers).
@@ -150,6 +158,12 @@ class AvrSim {
   // probes
   uint64_t loop_begin_ = 0, core_begin_ = 0, link_begin_ = 0;
   bool in_loop_ = false, in_core_ = false, in_link_ = false;
+  uint64_t region_begin_[3] = {0, 0, 0};  ///< encoders, outputs, telemetry
+  bool in_region_[3] = {false, false, false};
+  uint64_t isr_begin_ = 0;
+  bool in_isr_ = false;
+  uint64_t isr_cycles_cur_ = 0;
+  uint32_t isr_count_cur_ = 0;
   std::array<uint32_t, 2> bus_bytes_cur_{};
   uint32_t spi_bytes_cur_ = 0;
   bool first_tick_seen_ = false;

@@ -67,6 +67,7 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err) {
       err << "htetro-avr-sim --bench: " << e << "\n";
     } else {
       s = host::run_course(robot, nullptr, ro);
+      if (robot.last_raw()) x.firmware_overruns = robot.last_raw()->overruns;
       client.stop();
       if (s.link != host::LinkStatus::Ok) err << "htetro-avr-sim --bench: " << robot.error() << "\n";
     }

@@ -103,6 +103,14 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
     if (k > 1) missed += static_cast<uint64_t>(k - 1);
   }
 
+  // Per-mode core cycles and the tick's other regions (probe markers, hal/probe.hpp).
+  const char* mode_names[5] = {"idle", "parallel", "lambda_tan", "lambda_cot", "proportional"};
+  std::ostringstream by_mode;
+  by_mode << "{";
+  for (size_t m = 0; m < 5; ++m) {
+    by_mode << (m ? ", " : "") << "\"" << mode_names[m] << "\": " << min_med_max(s.core_cycles_by_mode[m]);
+  }
+  by_mode << "}";
   std::ostringstream o;
   o << "{\"core_tick_cycles\": " << min_med_max(s.core_cycles) << ", \"loop_cycles\": " << min_med_max(s.loop_cycles)
     << ", \"loop_cycles_spi_at_500khz\": " << min_med_max(loop_hw) << ", \"cpu_load_50hz\": " << num(load)
@@ -121,6 +129,13 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
     << ", \"pacing\": {\"sim_s\": " << num(extra.pacing.sim_s) << ", \"wall_s\": " << num(extra.pacing.wall_s)
     << ", \"max_lag_s\": " << num(extra.pacing.max_lag_s) << ", \"dropped_s\": " << num(extra.pacing.dropped_s)
     << ", \"resyncs\": " << extra.pacing.resyncs << "}"
+    << ", \"core_tick_cycles_by_mode\": " << by_mode.str()
+    << ", \"encoder_cycles\": " << min_med_max(s.encoder_cycles)
+    << ", \"output_cycles\": " << min_med_max(s.output_cycles)
+    << ", \"telemetry_cycles\": " << min_med_max(s.telemetry_cycles)
+    << ", \"isr_cycles_per_tick\": " << min_med_max(s.isr_cycles_per_tick)
+    << ", \"isr_count_per_tick\": " << min_med_max(s.isr_count_per_tick)
+    << ", \"firmware_overruns\": " << extra.firmware_overruns
     << ", \"shape\": \"" << extra.shape << "\"}";
   return o.str();
 }

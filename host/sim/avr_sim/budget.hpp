@@ -14,6 +14,7 @@ struct BenchExtra {
   std::string shape;
   double final_position_error_m = -1.0;  ///< true pose to the last waypoint [m] (-1: unknown)
   PacingReport pacing;
+  long firmware_overruns = -1;  ///< Telemetry::overruns of the last frame the host saw (-1: none)
 };
 
 /// The JSON object of `htetro-avr-sim --bench` (keys documented in docs/avr_sim.md).
