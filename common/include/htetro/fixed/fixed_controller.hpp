@@ -1,0 +1,478 @@
+// The core's layer-2 tick in fixed point, for the ATmega2560: the same
+// algorithm as ModuleController<T>::step (module_controller.hpp,
+// module_targets.hpp, steering_transient.hpp, wheel_rates.hpp), step for
+// step, in the integer formats of fixed_math.hpp. The double reference stays
+// the definition; tests/core/test_fixed_controller.cpp checks this tick
+// against it on random cases over every shape and transient mode, and
+// tests/avr checks that the AVR build computes the same bits as the host.
+//
+// Differences from the reference, by design:
+//   - angles are binary (2^32 = 2 pi): wrap_pi is free, its range is
+//     [-pi, pi) instead of (-pi, pi];
+//   - the target heading's unit vector comes from the table sincos of its
+//     angle, the target speed from the projection of u on it (no sqrt,
+//     no division per module);
+//   - gamma_e's mean uses a reciprocal table instead of err / moving;
+//   - the progress ratio w / f is not reported (nothing reads it);
+//   - the non-concurrency measurement is not part of this tick.
+// Units: see FixedTwist, FixedParams, FixedCommand.
+#pragma once
+
+#include <stdint.h>
+
+#include "htetro/fixed/fixed_math.hpp"
+#include "htetro/params.hpp"
+#include "htetro/shape.hpp"
+#include "htetro/steering_transient.hpp"  // TransientMode (the same enum)
+
+namespace htetro {
+namespace fixed {
+
+/// Body twist: vx, vy [m/s], omega [rad/s], all Q16.
+struct FixedTwist {
+  int32_t vx;
+  int32_t vy;
+  int32_t omega;
+};
+
+/// RobotParams in fixed point (fixed_params()).
+struct FixedParams {
+  int32_t inv_wheel_radius;  ///< 1 / r_w [1/m], Q16
+  int32_t k_steer;           ///< d / r_w [-], Q16
+  int32_t wheel_rate_max;    ///< [rad/s], Q16
+  int32_t steer_rate_max;    ///< [rad/s], Q16
+  int32_t kp, ki, kd;        ///< PID gains, Q16 ([1/s], [1/s^2], [-])
+  int32_t integral_max;      ///< [Angle s], Angle x Q16 s >> 16
+  Angle steer_settle;
+  Angle parallel_tolerance;
+  Angle flip_hysteresis;     ///< 10 deg, the reference's fixed choice
+  int64_t speed_epsilon_sq;  ///< speed_epsilon^2, Q48 [m^2/s^2]
+};
+
+/// Shape geometry: steering-axis positions [m, Q16] and chassis offsets.
+struct FixedGeometry {
+  int32_t x[kModuleCount];
+  int32_t y[kModuleCount];
+  Angle alpha[kModuleCount];
+};
+
+struct FixedCommand {
+  int32_t left[kModuleCount];   ///< wheel rates [rad/s], Q16
+  int32_t right[kModuleCount];
+  int32_t propulsion_scale;     ///< Q30, (0, 1]
+  bool steering_saturated;
+  Angle beta_d[kModuleCount];   ///< steering targets
+  int32_t speed_d[kModuleCount];  ///< signed target speeds v_i,d [m/s], Q16
+  bool moving[kModuleCount];
+  Angle beta_error[kModuleCount];  ///< beta_d - beta
+  int32_t alignment[kModuleCount];  ///< cos(beta_error), Q30
+  Angle delta[kModuleCount];        ///< steering step this tick
+  int32_t beta_dot[kModuleCount];   ///< steering rates [rad/s], Q16
+  int32_t speed[kModuleCount];      ///< commanded module speeds after projection and scale [m/s], Q16
+  TransientMode mode;
+  uint8_t reference;
+};
+
+// --- conversions (set-up time and the firmware's boundary; float) ----------
+
+/// x * 2^16 rounded to nearest (exact scaling, one rounding).
+inline int32_t to_q16(float x) {
+  const float s = x * 65536.0f;
+  return static_cast<int32_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
+}
+inline float from_q16(int32_t q) { return static_cast<float>(q) * (1.0f / 65536.0f); }
+/// rad in Q16 -> Angle: q16 * 2^32 / (2 pi 2^16) = q16 * 10430.378..., in integers.
+inline Angle angle_from_rad_q16(int32_t q16) {
+  return static_cast<Angle>((static_cast<int64_t>(q16) * 683565276LL) >> 16);
+}
+inline Angle angle_from_rad(float rad) { return angle_from_rad_q16(to_q16(rad)); }
+inline float angle_to_rad(Angle a) { return static_cast<float>(a) * 1.4629180792671596e-9f; }
+/// Steering angle in 1e-4 rad (the integer calibration's unit) -> Angle.
+inline Angle angle_from_e4(int32_t e4) {
+  // 2^32 / (2 pi 1e4) = 68356.5276..., as x 279,988,337 >> 12.
+  return static_cast<Angle>((static_cast<int64_t>(e4) * 279988337LL) >> 12);
+}
+
+template <typename T>
+FixedParams fixed_params(const RobotParams<T>& p) {
+  FixedParams f;
+  const float rw = static_cast<float>(p.wheel_radius);
+  f.inv_wheel_radius = to_q16(1.0f / rw);
+  f.k_steer = to_q16(static_cast<float>(p.wheel_to_centre) / rw);
+  f.wheel_rate_max = to_q16(static_cast<float>(p.wheel_rate_max));
+  f.steer_rate_max = to_q16(static_cast<float>(p.steer_rate_max));
+  f.kp = to_q16(static_cast<float>(p.steer_kp));
+  f.ki = to_q16(static_cast<float>(p.steer_ki));
+  f.kd = to_q16(static_cast<float>(p.steer_kd));
+  f.integral_max = angle_from_rad(static_cast<float>(p.steer_integral_max));
+  f.steer_settle = angle_from_rad(static_cast<float>(p.steer_settle));
+  f.parallel_tolerance = angle_from_rad(static_cast<float>(p.parallel_tolerance));
+  f.flip_hysteresis = angle_from_rad(10.0f * 3.14159265358979f / 180.0f);
+  const int64_t eps = to_q16(static_cast<float>(p.speed_epsilon) * 256.0f);  // Q24
+  f.speed_epsilon_sq = eps * eps;
+  return f;
+}
+
+/// Positions rounded to Q16, chassis offsets snapped to multiples of 90 deg
+/// (they are, by construction of the shapes).
+template <typename T>
+FixedGeometry fixed_geometry(const ShapeGeometry<T>& g) {
+  FixedGeometry f;
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    f.x[i] = to_q16(static_cast<float>(g.axis[i].x));
+    f.y[i] = to_q16(static_cast<float>(g.axis[i].y));
+    const float quarters = static_cast<float>(g.alpha[i]) * (2.0f / 3.14159265358979f);
+    const int8_t q = static_cast<int8_t>(quarters >= 0.0f ? quarters + 0.5f : quarters - 0.5f);
+    f.alpha[i] = static_cast<Angle>(static_cast<uint32_t>(static_cast<int32_t>(q)) << 30);
+  }
+  return f;
+}
+
+// --- the tick -----------------------------------------------------------------
+
+class FixedController {
+ public:
+  FixedController() { reset(); }
+
+  void set_params(const FixedParams& p) {
+    p_ = p;
+    reset();
+  }
+  void set_geometry(const FixedGeometry& g) {
+    g_ = g;
+    reset();
+  }
+  void reset() {
+    integral_ = 0;
+    previous_ = 0;
+    has_previous_ = false;
+    last_mode_ = TransientMode::Idle;
+    last_reference_ = 0xFF;
+  }
+  const FixedParams& params() const { return p_; }
+  const FixedGeometry& geometry() const { return g_; }
+
+  /// One tick toward the twist from the measured steering angles; dt [s] in
+  /// Q16, > 0 (the firmware's period x ticks).
+  void step(const FixedTwist& cmd, const Angle beta[kModuleCount], int32_t dt_q16, FixedCommand* out) {
+    int32_t dir_x[kModuleCount], dir_y[kModuleCount];
+    targets(cmd, beta, out, dir_x, dir_y);
+    transient(beta, dir_x, dir_y, dt_q16, out);
+    wheel_rates(cmd.omega, out);
+  }
+
+ private:
+  // Layer 2: beta_i,d, v_i,d and the target heading's unit vector.
+  void targets(const FixedTwist& t, const Angle beta[kModuleCount], FixedCommand* out, int32_t dir_x[kModuleCount],
+               int32_t dir_y[kModuleCount]) const {
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      // u = (vx - omega y, vy + omega x) [m/s], exact in Q32, kept in Q24
+      // (slow modules keep their heading's precision: at 1e-4 m/s a Q16
+      // u would have 6 significant bits).
+      const int64_t ux32 = static_cast<int64_t>(t.vx) * 65536 - static_cast<int64_t>(t.omega) * g_.y[i];
+      const int64_t uy32 = static_cast<int64_t>(t.vy) * 65536 + static_cast<int64_t>(t.omega) * g_.x[i];
+      const int64_t ux = ux32 >> 8, uy = uy32 >> 8;  // Q24, |u| < 2^7 m/s
+      if (ux * ux + uy * uy < p_.speed_epsilon_sq) {
+        out->beta_d[i] = beta[i];
+        out->speed_d[i] = 0;
+        dir_x[i] = kQ30One;
+        dir_y[i] = 0;
+        out->moving[i] = false;
+        continue;
+      }
+      int64_t ax = ux, ay = uy;
+      while (ax >= (1LL << 30) || ax <= -(1LL << 30) || ay >= (1LL << 30) || ay <= -(1LL << 30)) {
+        ax >>= 1;
+        ay >>= 1;
+      }
+      const Angle heading = atan2(static_cast<int32_t>(ay), static_cast<int32_t>(ax));
+      const Angle beta_fwd = angle_sub(heading, g_.alpha[i]);
+      const Angle err = angle_sub(beta_fwd, beta[i]);
+      const bool reverse = angle_abs(err) > angle_add(kAngleQuarter, p_.flip_hysteresis);
+      int32_t c, s;
+      sincos(heading, &s, &c);
+      // |u| as the projection of u on its own heading: Q24 x Q30 >> 38 = Q16.
+      const int32_t speed = static_cast<int32_t>((ux * c + uy * s) >> 38);
+      out->beta_d[i] = reverse ? angle_add(beta_fwd, kInt32Min) : beta_fwd;
+      out->speed_d[i] = reverse ? -speed : speed;
+      dir_x[i] = reverse ? -c : c;
+      dir_y[i] = reverse ? -s : s;
+      out->moving[i] = true;
+    }
+  }
+
+  static Angle clamp_angle(Angle x, Angle lo, Angle hi) { return x < lo ? lo : (x > hi ? hi : x); }
+  /// Clamps a step to +-step_max and never past the remaining error.
+  static Angle limit_step(int64_t proposed, Angle remaining, Angle step_max) {
+    const Angle s = static_cast<Angle>(proposed < -step_max ? -step_max : (proposed > step_max ? step_max : proposed));
+    return remaining >= 0 ? clamp_angle(s, 0, remaining) : clamp_angle(s, remaining, 0);
+  }
+
+  /// The PID's step for this tick, pid(e) * dt [Angle], unclamped.
+  int64_t pid_step(Angle e, int32_t dt_q16) {
+    // integral += e dt, clamped [Angle s]
+    const int64_t integ = static_cast<int64_t>(integral_) + ((static_cast<int64_t>(e) * dt_q16) >> 16);
+    integral_ = static_cast<int32_t>(integ > p_.integral_max ? p_.integral_max
+                                                            : (integ < -p_.integral_max ? -p_.integral_max : integ));
+    // (kp e + ki integral + kd (e - prev) / dt) dt = kp dt e + ki dt integral + kd (e - prev)
+    int64_t step = (((static_cast<int64_t>(e) * p_.kp) >> 16) * dt_q16) >> 16;
+    if (p_.ki != 0) step += (((static_cast<int64_t>(integral_) * p_.ki) >> 16) * dt_q16) >> 16;
+    if (p_.kd != 0 && has_previous_) step += (static_cast<int64_t>(angle_sub(e, previous_)) * p_.kd) >> 16;
+    previous_ = e;
+    has_previous_ = true;
+    return step;
+  }
+
+  /// Spread of headings as lines over the used modules (heading_spread).
+  static Angle spread(const Angle phi[kModuleCount], const bool use[kModuleCount]) {
+    Angle lo = 0, hi = 0, base = 0;
+    bool first = true;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!use[i]) continue;
+      if (first) {
+        base = phi[i];
+        first = false;
+      }
+      const Angle d = angle_half_wrap(angle_sub(phi[i], base));
+      lo = d < lo ? d : lo;
+      hi = d > hi ? d : hi;
+    }
+    return static_cast<Angle>(static_cast<uint32_t>(hi) - static_cast<uint32_t>(lo));
+  }
+
+  void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount], const int32_t dir_y[kModuleCount],
+                 int32_t dt_q16, FixedCommand* out) {
+    Angle phi[kModuleCount], phi_d[kModuleCount], err[kModuleCount];
+    bool use[kModuleCount];
+    uint8_t moving = 0, m = 0;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      out->beta_error[i] = angle_sub(out->beta_d[i], beta[i]);
+      err[i] = angle_half_wrap(out->beta_error[i]);
+      phi[i] = angle_add(beta[i], g_.alpha[i]);
+      phi_d[i] = angle_add(out->beta_d[i], g_.alpha[i]);
+      use[i] = out->moving[i];
+      if (use[i]) {
+        if (moving == 0 || angle_abs(err[i]) > angle_abs(err[m])) m = i;
+        ++moving;
+      }
+      out->delta[i] = 0;
+    }
+    out->reference = m;
+    int32_t hx[kModuleCount], hy[kModuleCount];
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      hx[i] = kQ30One;
+      hy[i] = 0;
+      out->alignment[i] = kQ30One;
+      if (!use[i]) continue;
+      sincos(phi[i], &hy[i], &hx[i]);
+      out->alignment[i] = mul_q30(hx[i], dir_x[i]) + mul_q30(hy[i], dir_y[i]);
+    }
+    // step_max = steer_rate_max dt [rad, Q16] -> Angle
+    const Angle step_max = angle_from_rad_q16(mul_q16(p_.steer_rate_max, dt_q16));
+    Angle* delta = out->delta;
+
+    if (moving == 0) {
+      out->mode = TransientMode::Idle;
+      integral_ = 0;
+      has_previous_ = false;
+    } else if (spread(phi, use) <= p_.parallel_tolerance && spread(phi_d, use) <= p_.parallel_tolerance) {
+      out->mode = TransientMode::Parallel;
+      if (last_mode_ != TransientMode::Parallel) reset_pid();
+      // gamma_e = mean of the used errors (reciprocal of 1..4 in Q30).
+      static const int32_t kRecip[5] = {0, kQ30One, kQ30One / 2, 357913941L, kQ30One / 4};
+      int64_t sum = 0;
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        if (use[i]) sum += err[i];
+      }
+      const Angle gamma_e = static_cast<Angle>((sum * kRecip[moving]) >> 30);
+      const Angle common = limit_step(pid_step(gamma_e, dt_q16), gamma_e, step_max);
+      Angle remaining = 0;
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        if (!use[i]) continue;
+        const Angle own_error = err[i] - gamma_e;  // both within +-pi/2: no overflow
+        const int64_t own_proposed = (((static_cast<int64_t>(own_error) * p_.kp) >> 16) * dt_q16) >> 16;
+        const Angle own = limit_step(own_proposed, own_error, step_max);
+        const int64_t sum_step = static_cast<int64_t>(common) + own;
+        delta[i] = static_cast<Angle>(sum_step < -step_max ? -step_max : (sum_step > step_max ? step_max : sum_step));
+        const Angle rem = angle_abs(err[i] - delta[i]);
+        remaining = rem > remaining ? rem : remaining;
+      }
+      if (remaining < p_.steer_settle) {
+        for (uint8_t i = 0; i < kModuleCount; ++i) {
+          if (use[i] && angle_abs(err[i]) <= step_max) delta[i] = err[i];
+        }
+      }
+    } else {
+      if (last_mode_ == TransientMode::Idle || last_mode_ == TransientMode::Parallel || last_reference_ != m) {
+        reset_pid();
+      }
+      const Angle em = err[m];
+      Angle dm = limit_step(pid_step(em, dt_q16), em, step_max);
+      if (angle_abs(em - dm) < p_.steer_settle && angle_abs(em) <= step_max) dm = em;
+      if (em == 0 || dm == em) {
+        // f >= 1: the reference arrives this tick, and with it every module (c1).
+        out->mode = TransientMode::LambdaTan;
+        for (uint8_t i = 0; i < kModuleCount; ++i) {
+          if (use[i]) delta[i] = clamp_angle(err[i], -step_max, step_max);
+        }
+      } else if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, false, step_max, delta)) {
+        out->mode = TransientMode::LambdaTan;
+      } else if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, true, step_max, delta)) {
+        out->mode = TransientMode::LambdaCot;
+      } else {
+        out->mode = TransientMode::Proportional;
+        // f err_i = dm err_i / em; |f| < 1.
+        for (uint8_t i = 0; i < kModuleCount; ++i) {
+          if (!use[i]) continue;
+          const int64_t d = (static_cast<int64_t>(dm) * err[i]) / em;
+          delta[i] = static_cast<Angle>(d < -step_max ? -step_max : (d > step_max ? step_max : d));
+        }
+      }
+    }
+    last_mode_ = out->mode;
+    last_reference_ = m;
+    // beta_dot = delta / dt: Angle -> rad Q24 (x 2 pi 2^24 / 2^32), then x 1/dt.
+    const int64_t inv_dt_q16 = (static_cast<int64_t>(1) << 32) / dt_q16;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const int64_t rad_q24 = (static_cast<int64_t>(delta[i]) * 411775LL) >> 24;  // x 2 pi 2^16 (411,775) / 2^24
+      out->beta_dot[i] = static_cast<int32_t>((rad_q24 * inv_dt_q16) >> 24);
+    }
+  }
+
+  void reset_pid() {
+    integral_ = 0;
+    has_previous_ = false;
+  }
+
+  /// A unit vector as a line in the body frame (cot = false) or the frame
+  /// turned by +90 deg: (sin, cos) there, folded to cos >= 0. Q30.
+  static void in_frame(int32_t x, int32_t y, bool cot, int32_t* s, int32_t* c) {
+    int32_t ss = cot ? -x : y;
+    int32_t cc = cot ? y : x;
+    if (cc < 0) {
+      ss = -ss;
+      cc = -cc;
+    }
+    *s = ss;
+    *c = cc;
+  }
+
+  /// Rule (*) of steering_transient.hpp in the body or the cot frame.
+  static bool lambda_steps(const int32_t hx[kModuleCount], const int32_t hy[kModuleCount],
+                           const int32_t dir_x[kModuleCount], const int32_t dir_y[kModuleCount],
+                           const Angle err[kModuleCount], const bool use[kModuleCount], uint8_t m, Angle dm, bool cot,
+                           Angle step_max, Angle delta[kModuleCount]) {
+    const int32_t near_singular = 53687091L;  // 0.05 in Q30
+    int32_t s[kModuleCount], c[kModuleCount], sd[kModuleCount], cd[kModuleCount];
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!use[i]) continue;
+      in_frame(hx[i], hy[i], cot, &s[i], &c[i]);
+      in_frame(dir_x[i], dir_y[i], cot, &sd[i], &cd[i]);
+      if (c[i] < near_singular || cd[i] < near_singular) return false;
+      if (static_cast<int64_t>(c[i]) * cd[i] + static_cast<int64_t>(s[i]) * sd[i] < 0) return false;
+    }
+    int32_t sin_dm, cos_dm;
+    sincos(dm, &sin_dm, &cos_dm);
+    const int32_t cos_next = mul_q30(c[m], cos_dm) - mul_q30(s[m], sin_dm);
+    const int32_t sin_e = mul_q30(sd[m], c[m]) - mul_q30(cd[m], s[m]);
+    if (cos_next < near_singular || abs32(sin_e) < 1074) return false;  // 1e-6 in Q30
+    // w_ref = clamp(sin_dm cd_m / (cos_next sin_e), 0, 1), Q30.
+    const int64_t n_ref = static_cast<int64_t>(sin_dm) * cd[m];     // Q60
+    const int64_t d_ref = static_cast<int64_t>(cos_next) * sin_e;   // Q60
+    int32_t w_ref = 0;
+    if ((n_ref >= 0) == (d_ref > 0) && n_ref != 0) {
+      w_ref = ratio_q30(n_ref < 0 ? -n_ref : n_ref, d_ref < 0 ? -d_ref : d_ref);
+    }
+    int32_t w = w_ref;
+    int32_t sin_st = 0, cos_st = kQ30One;
+    bool have_st = false;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!use[i] || i == m || angle_abs(err[i]) <= step_max) continue;
+      if (!have_st) {
+        sincos(step_max, &sin_st, &cos_st);
+        have_st = true;
+      }
+      const int32_t sst = err[i] > 0 ? sin_st : -sin_st;
+      const int32_t cn = mul_q30(c[i], cos_st) - mul_q30(s[i], sst);
+      if (cn < near_singular) return false;
+      const int64_t n = static_cast<int64_t>(sst) * cd[i];  // Q60
+      const int32_t se = mul_q30(sd[i], c[i]) - mul_q30(cd[i], s[i]);
+      const int64_t d = static_cast<int64_t>(cn) * se;      // Q60
+      if (d == 0) continue;                                   // +-inf or NaN in the reference: never taken
+      if (n != 0 && ((n > 0) != (d > 0))) continue;           // wi < 0
+      const int64_t an = n < 0 ? -n : n, ad = d < 0 ? -d : d;
+      // wi < w  <=>  an < w ad (w in Q30)
+      if (an >= ((ad >> 30) * w + (((ad & (kQ30One - 1)) * w) >> 30))) continue;
+      w = ratio_q30(an, ad);
+    }
+    const int32_t one_minus_w = kQ30One - w;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!use[i]) continue;
+      if (i == m && w == w_ref) {
+        delta[i] = dm;
+        continue;
+      }
+      const int32_t num = mul_q30(mul_q30(one_minus_w, s[i]), cd[i]) + mul_q30(mul_q30(w, sd[i]), c[i]);
+      const int32_t den = mul_q30(c[i], cd[i]);
+      const int32_t y = mul_q30(num, c[i]) - mul_q30(den, s[i]);
+      const int32_t x = mul_q30(den, c[i]) + mul_q30(num, s[i]);
+      delta[i] = clamp_angle(atan2(y, x), -step_max, step_max);
+    }
+    return true;
+  }
+
+  // Section III-C: wheel rates with one common propulsion scale.
+  void wheel_rates(int32_t omega, FixedCommand* out) const {
+    const int32_t w = p_.wheel_rate_max;
+    const int32_t k_omega = mul_q16(p_.k_steer, omega);
+    int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
+    int32_t steer_peak = 0;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const int32_t v = mul_q30(out->speed_d[i], out->alignment[i]);  // m/s Q16
+      out->speed[i] = v;
+      const int32_t vi = mul_q16(v, p_.inv_wheel_radius);              // rad/s Q16
+      prop_l[i] = vi - k_omega;
+      prop_r[i] = vi + k_omega;
+      steer[i] = mul_q16(p_.k_steer, out->beta_dot[i]);
+      steer_peak = max32(steer_peak, abs32(steer[i]));
+    }
+    out->steering_saturated = steer_peak > w;
+    if (out->steering_saturated) {
+      const int32_t scale = ratio_q30(w, steer_peak);
+      for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_q30(steer[i], scale);
+    }
+    // s = min(1, min over wheels of (w -+ sign(P) S) / |P|), as num/den.
+    int32_t num = 1, den = 1;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const int32_t pl = prop_l[i], pr = prop_r[i];
+      const int32_t nl = pl < 0 ? w - steer[i] : w + steer[i], dl = abs32(pl);
+      const int32_t nr = pr < 0 ? w + steer[i] : w - steer[i], dr = abs32(pr);
+      if (dl > 0 && static_cast<int64_t>(nl) * den < static_cast<int64_t>(num) * dl) {
+        num = nl;
+        den = dl;
+      }
+      if (dr > 0 && static_cast<int64_t>(nr) * den < static_cast<int64_t>(num) * dr) {
+        num = nr;
+        den = dr;
+      }
+    }
+    const int32_t s = ratio_q30(num, den);  // clamp(num / den, 0, 1)
+    out->propulsion_scale = s;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      out->left[i] = clamp32(mul_q30(prop_l[i], s) - steer[i], -w, w);
+      out->right[i] = clamp32(mul_q30(prop_r[i], s) + steer[i], -w, w);
+      out->speed[i] = mul_q30(out->speed[i], s);
+    }
+  }
+
+  FixedParams p_ = FixedParams();
+  FixedGeometry g_ = FixedGeometry();
+  int32_t integral_ = 0;  ///< [Angle s]
+  Angle previous_ = 0;
+  bool has_previous_ = false;
+  TransientMode last_mode_ = TransientMode::Idle;
+  uint8_t last_reference_ = 0xFF;
+};
+
+}  // namespace fixed
+}  // namespace htetro

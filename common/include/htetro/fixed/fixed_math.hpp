@@ -1,0 +1,267 @@
+// Fixed-point scalar helpers for the core's AVR tick (fixed_controller.hpp):
+// binary angles, Q-format multiplies, table sin/cos and atan2.
+//
+// Formats (all int32 unless said):
+//   Angle  binary angle, 2^32 = 2 pi (one LSB = 1.46e-9 rad); the int32
+//          range is [-pi, pi), so wrapping is the integer's own overflow
+//          (done in uint32: signed overflow is undefined in C++).
+//   Q30    unit quantities (sin, cos, unit-vector components, ratios in [0, 1]).
+//   Q16    SI quantities: m, m/s, rad/s, s, gains [1/s].
+//
+// Every function is plain integer C++14 (no float, no std headers), so the
+// AVR build computes bit-identical results to the host build provided no
+// expression depends on the width of int (16 bits on the AVR): every
+// product and shift here is done on an explicitly 32- or 64-bit type.
+// Right shifts of negative values are arithmetic (GCC's documented
+// implementation-defined behaviour, on both targets); there are no left
+// shifts of negative values.
+//
+// Tables (flash on the AVR): sin over a quarter turn and atan over [0, 1],
+// 257 entries each, interpolated linearly with a 16-bit fraction: sin/cos
+// within 5e-6, atan2 within 2e-6 rad plus the 2^-20 quantisation of its
+// ratio (a 20-step restoring division): < 3e-6 rad.
+#pragma once
+
+#include <stdint.h>
+
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define HTETRO_FIXED_FLASH PROGMEM
+#else
+#define HTETRO_FIXED_FLASH
+#endif
+
+namespace htetro {
+namespace fixed {
+
+typedef int32_t Angle;
+
+constexpr int32_t kQ30One = 1L << 30;
+constexpr int32_t kQ16One = 1L << 16;
+constexpr Angle kAngleQuarter = 1L << 30;    ///< pi / 2
+constexpr int32_t kInt32Max = 0x7FFFFFFFL;
+constexpr int32_t kInt32Min = -kInt32Max - 1;  // avr-libc needs __STDC_LIMIT_MACROS for kInt32Min
+
+/// a + b and a - b with binary-angle wrap-around.
+inline Angle angle_add(Angle a, Angle b) {
+  return static_cast<Angle>(static_cast<uint32_t>(a) + static_cast<uint32_t>(b));
+}
+inline Angle angle_sub(Angle a, Angle b) {
+  return static_cast<Angle>(static_cast<uint32_t>(a) - static_cast<uint32_t>(b));
+}
+/// An angle folded to a line direction, [-pi/2, pi/2).
+inline Angle angle_half_wrap(Angle a) {
+  return static_cast<Angle>(static_cast<uint32_t>(a) << 1) >> 1;
+}
+/// |a| for an angle, saturating -pi to the largest positive angle.
+inline Angle angle_abs(Angle a) { return a < 0 ? (a == kInt32Min ? kInt32Max : -a) : a; }
+
+/// (a * b) >> shift, the product in 64 bits, arithmetic shift (floor).
+inline int32_t mul_shift(int32_t a, int32_t b, uint8_t shift) {
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> shift);
+}
+inline int32_t mul_q30(int32_t a, int32_t b) { return mul_shift(a, b, 30); }
+inline int32_t mul_q16(int32_t a, int32_t b) { return mul_shift(a, b, 16); }
+
+inline int32_t clamp32(int32_t x, int32_t lo, int32_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
+inline int32_t abs32(int32_t x) { return x < 0 ? -x : x; }
+inline int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
+inline int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
+/// Saturates a 64-bit value to int32.
+inline int32_t sat32(int64_t x) {
+  return x > kInt32Max ? kInt32Max : (x < kInt32Min ? kInt32Min : static_cast<int32_t>(x));
+}
+
+/// floor(num 2^bits / den) for 0 <= num < den < 2^31 by restoring division
+/// (bits steps of shift-compare-subtract: the same bits on every target, no
+/// library division).
+inline uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
+  uint32_t r = 0;
+  for (uint8_t k = 0; k < bits; ++k) {
+    num <<= 1;
+    r <<= 1;
+    if (num >= den) {
+      num -= den;
+      r |= 1u;
+    }
+  }
+  return r;
+}
+
+/// clamp(num / den, 0, 1) in Q30 for den > 0. Both are scaled down together
+/// until den < 2^31 (the ratio keeps 30 bits while den keeps >= 31).
+inline int32_t ratio_q30(int64_t num, int64_t den) {
+  if (num >= den) return kQ30One;
+  if (num <= 0) return 0;
+  uint64_t n = static_cast<uint64_t>(num), d = static_cast<uint64_t>(den);
+  while (d >= (1ULL << 31)) {
+    d >>= 1;
+    n >>= 1;
+  }
+  return static_cast<int32_t>(fraction_bits(static_cast<uint32_t>(n), static_cast<uint32_t>(d), 30));
+}
+
+template <typename Tag = void>
+struct Tables {
+  static const int32_t sin_quarter[257];  ///< sin(i pi/512), Q30
+  static const int32_t atan_unit[257];    ///< atan(i / 256), Angle
+};
+
+template <typename Tag>
+const int32_t Tables<Tag>::sin_quarter[257] HTETRO_FIXED_FLASH = {
+    0L, 6588356L, 13176464L, 19764076L, 26350943L, 32936819L,
+    39521455L, 46104602L, 52686014L, 59265442L, 65842639L, 72417357L,
+    78989349L, 85558366L, 92124163L, 98686491L, 105245103L, 111799753L,
+    118350194L, 124896179L, 131437462L, 137973796L, 144504935L, 151030634L,
+    157550647L, 164064728L, 170572633L, 177074115L, 183568930L, 190056834L,
+    196537583L, 203010932L, 209476638L, 215934457L, 222384147L, 228825464L,
+    235258165L, 241682010L, 248096755L, 254502159L, 260897982L, 267283981L,
+    273659918L, 280025552L, 286380643L, 292724951L, 299058239L, 305380268L,
+    311690799L, 317989595L, 324276419L, 330551034L, 336813204L, 343062693L,
+    349299266L, 355522689L, 361732726L, 367929144L, 374111709L, 380280190L,
+    386434353L, 392573967L, 398698801L, 404808624L, 410903207L, 416982319L,
+    423045732L, 429093217L, 435124548L, 441139496L, 447137835L, 453119340L,
+    459083786L, 465030947L, 470960600L, 476872522L, 482766489L, 488642281L,
+    494499676L, 500338453L, 506158392L, 511959275L, 517740883L, 523502998L,
+    529245404L, 534967884L, 540670223L, 546352205L, 552013618L, 557654248L,
+    563273883L, 568872310L, 574449320L, 580004702L, 585538248L, 591049748L,
+    596538995L, 602005783L, 607449906L, 612871159L, 618269338L, 623644239L,
+    628995660L, 634323400L, 639627258L, 644907034L, 650162530L, 655393548L,
+    660599890L, 665781362L, 670937767L, 676068911L, 681174602L, 686254647L,
+    691308855L, 696337036L, 701339000L, 706314559L, 711263525L, 716185713L,
+    721080937L, 725949013L, 730789757L, 735602987L, 740388522L, 745146182L,
+    749875788L, 754577161L, 759250125L, 763894504L, 768510122L, 773096806L,
+    777654384L, 782182683L, 786681534L, 791150767L, 795590213L, 799999706L,
+    804379079L, 808728167L, 813046808L, 817334838L, 821592095L, 825818421L,
+    830013654L, 834177638L, 838310216L, 842411232L, 846480531L, 850517961L,
+    854523370L, 858496606L, 862437520L, 866345964L, 870221790L, 874064853L,
+    877875009L, 881652112L, 885396022L, 889106597L, 892783698L, 896427186L,
+    900036924L, 903612776L, 907154608L, 910662286L, 914135678L, 917574653L,
+    920979082L, 924348837L, 927683790L, 930983817L, 934248793L, 937478595L,
+    940673101L, 943832191L, 946955747L, 950043650L, 953095785L, 956112036L,
+    959092290L, 962036435L, 964944360L, 967815955L, 970651112L, 973449725L,
+    976211688L, 978936898L, 981625251L, 984276646L, 986890984L, 989468165L,
+    992008094L, 994510675L, 996975812L, 999403415L, 1001793390L, 1004145648L,
+    1006460100L, 1008736660L, 1010975242L, 1013175761L, 1015338134L, 1017462281L,
+    1019548121L, 1021595575L, 1023604567L, 1025575020L, 1027506862L, 1029400018L,
+    1031254418L, 1033069992L, 1034846671L, 1036584389L, 1038283080L, 1039942680L,
+    1041563127L, 1043144360L, 1044686319L, 1046188946L, 1047652185L, 1049075980L,
+    1050460278L, 1051805027L, 1053110176L, 1054375676L, 1055601479L, 1056787540L,
+    1057933813L, 1059040255L, 1060106826L, 1061133483L, 1062120190L, 1063066909L,
+    1063973603L, 1064840240L, 1065666786L, 1066453210L, 1067199483L, 1067905576L,
+    1068571464L, 1069197120L, 1069782521L, 1070327646L, 1070832474L, 1071296985L,
+    1071721163L, 1072104991L, 1072448455L, 1072751542L, 1073014240L, 1073236540L,
+    1073418433L, 1073559913L, 1073660973L, 1073721611L, 1073741824L,
+};
+
+template <typename Tag>
+const int32_t Tables<Tag>::atan_unit[257] HTETRO_FIXED_FLASH = {
+    0L, 2670163L, 5340245L, 8010164L, 10679838L, 13349187L,
+    16018129L, 18686582L, 21354465L, 24021698L, 26688200L, 29353889L,
+    32018685L, 34682507L, 37345276L, 40006910L, 42667331L, 45326458L,
+    47984212L, 50640513L, 53295284L, 55948444L, 58599915L, 61249621L,
+    63897482L, 66543421L, 69187361L, 71829226L, 74468939L, 77106424L,
+    79741605L, 82374407L, 85004756L, 87632577L, 90257796L, 92880340L,
+    95500135L, 98117110L, 100731191L, 103342309L, 105950391L, 108555367L,
+    111157167L, 113755721L, 116350962L, 118942819L, 121531227L, 124116117L,
+    126697423L, 129275078L, 131849018L, 134419178L, 136985493L, 139547900L,
+    142106335L, 144660738L, 147211045L, 149757197L, 152299132L, 154836791L,
+    157370116L, 159899047L, 162423527L, 164943499L, 167458907L, 169969696L,
+    172475810L, 174977196L, 177473799L, 179965568L, 182452450L, 184934394L,
+    187411349L, 189883266L, 192350096L, 194811789L, 197268300L, 199719579L,
+    202165583L, 204606264L, 207041579L, 209471483L, 211895933L, 214314887L,
+    216728303L, 219136141L, 221538359L, 223934919L, 226325781L, 228710908L,
+    231090262L, 233463808L, 235831508L, 238193329L, 240549235L, 242899194L,
+    245243172L, 247581137L, 249913059L, 252238905L, 254558647L, 256872255L,
+    259179700L, 261480955L, 263775993L, 266064788L, 268347313L, 270623543L,
+    272893455L, 275157025L, 277414230L, 279665048L, 281909457L, 284147437L,
+    286378966L, 288604026L, 290822599L, 293034664L, 295240206L, 297439207L,
+    299631651L, 301817523L, 303996806L, 306169488L, 308335554L, 310494991L,
+    312647786L, 314793928L, 316933406L, 319066208L, 321192324L, 323311746L,
+    325424463L, 327530468L, 329629752L, 331722309L, 333808132L, 335887214L,
+    337959550L, 340025134L, 342083962L, 344136031L, 346181336L, 348219874L,
+    350251643L, 352276640L, 354294865L, 356306316L, 358310992L, 360308894L,
+    362300021L, 364284375L, 366261957L, 368232767L, 370196809L, 372154086L,
+    374104599L, 376048352L, 377985350L, 379915596L, 381839095L, 383755852L,
+    385665872L, 387569162L, 389465727L, 391355574L, 393238710L, 395115141L,
+    396984877L, 398847924L, 400704291L, 402553986L, 404397019L, 406233399L,
+    408063135L, 409886237L, 411702716L, 413512582L, 415315845L, 417112518L,
+    418902610L, 420686135L, 422463104L, 424233528L, 425997422L, 427754796L,
+    429505665L, 431250041L, 432987938L, 434719370L, 436444350L, 438162893L,
+    439875013L, 441580724L, 443280042L, 444972981L, 446659557L, 448339785L,
+    450013680L, 451681259L, 453342536L, 454997530L, 456646255L, 458288728L,
+    459924966L, 461554985L, 463178803L, 464796437L, 466407904L, 468013221L,
+    469612406L, 471205476L, 472792449L, 474373344L, 475948178L, 477516969L,
+    479079736L, 480636498L, 482187271L, 483732076L, 485270931L, 486803855L,
+    488330866L, 489851983L, 491367227L, 492876615L, 494380167L, 495877903L,
+    497369841L, 498856002L, 500336404L, 501811068L, 503280012L, 504743258L,
+    506200824L, 507652730L, 509098996L, 510539643L, 511974689L, 513404156L,
+    514828063L, 516246430L, 517659277L, 519066625L, 520468494L, 521864904L,
+    523255875L, 524641427L, 526021581L, 527396357L, 528765775L, 530129856L,
+    531488619L, 532842087L, 534190278L, 535533213L, 536870912L,
+};
+
+inline int32_t table_read(const int32_t* t, uint16_t i) {
+#if defined(__AVR__)
+  return static_cast<int32_t>(pgm_read_dword(t + i));
+#else
+  return t[i];
+#endif
+}
+
+/// t[i] + (t[i+1] - t[i]) * frac / 2^16, frac in [0, 2^16).
+inline int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
+  const int32_t a = table_read(t, i);
+  const int32_t b = table_read(t, static_cast<uint16_t>(i + 1));
+  return a + static_cast<int32_t>((static_cast<int64_t>(b - a) * frac) >> 16);
+}
+
+/// sin of the first quarter: x in [0, 2^30] (0 .. pi/2), Q30.
+inline int32_t sin_first_quarter(uint32_t x) {
+  if (x >= (1UL << 30)) return kQ30One;
+  return table_lerp(Tables<>::sin_quarter, static_cast<uint16_t>(x >> 22), static_cast<uint16_t>(x >> 6));
+}
+
+/// sin and cos of an angle, Q30.
+inline void sincos(Angle a, int32_t* s, int32_t* c) {
+  const uint32_t u = static_cast<uint32_t>(a);
+  const uint8_t quadrant = static_cast<uint8_t>(u >> 30);
+  const uint32_t x = u & ((1UL << 30) - 1u);
+  const int32_t sx = sin_first_quarter(x);
+  const int32_t cx = sin_first_quarter((1UL << 30) - x);
+  switch (quadrant) {
+    case 0: *s = sx; *c = cx; break;
+    case 1: *s = cx; *c = -sx; break;
+    case 2: *s = -sx; *c = -cx; break;
+    default: *s = -cx; *c = sx; break;
+  }
+}
+
+/// atan2(y, x) as an angle, for any common scale of y and x; atan2(0, 0) = 0.
+inline Angle atan2(int32_t y, int32_t x) {
+  if (x == 0 && y == 0) return 0;
+  // Magnitudes in uint32 (|kInt32Min| fits), then the octant.
+  uint32_t ax = x < 0 ? 0u - static_cast<uint32_t>(x) : static_cast<uint32_t>(x);
+  uint32_t ay = y < 0 ? 0u - static_cast<uint32_t>(y) : static_cast<uint32_t>(y);
+  const bool swap = ay > ax;
+  uint32_t num = swap ? ax : ay;
+  uint32_t den = swap ? ay : ax;
+  // The ratio num/den in [0, 1] with 20 fraction bits (den < 2^31 first):
+  // table index r >> 12 (0..256), fraction (r & 0xFFF) << 4.
+  if (den >= (1UL << 31)) {
+    den >>= 1;
+    num >>= 1;
+  }
+  const uint32_t r = num >= den ? (1UL << 20) : fraction_bits(num, den, 20);
+  uint32_t t = static_cast<uint32_t>(r >= (1UL << 20) ? table_read(Tables<>::atan_unit, 256)
+                                                      : table_lerp(Tables<>::atan_unit, static_cast<uint16_t>(r >> 12),
+                                                                   static_cast<uint16_t>((r & 0xFFFu) << 4)));
+  if (swap) t = (1UL << 30) - t;  // atan(1/q) = pi/2 - atan(q)
+  uint32_t a = t;
+  if (x < 0) a = (1UL << 31) - a;  // pi - angle
+  if (y < 0) a = 0u - a;
+  return static_cast<Angle>(a);
+}
+
+}  // namespace fixed
+}  // namespace htetro

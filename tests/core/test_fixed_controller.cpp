@@ -1,0 +1,240 @@
+// The fixed-point tick (htetro/fixed/fixed_controller.hpp) against the
+// double reference ModuleController<double> on random cases: every shape,
+// every transient mode, short sequences so the PID, mode and reference
+// memory are exercised. The reference is fed exactly the values the fixed
+// tick sees (angles, twist, dt and parameters as their integers decode).
+//
+// Bars (issue 12): steering (targets and this tick's steps) within 0.05 deg,
+// wheel rates within 0.1 % of full scale (wheel_rate_max). A case where the
+// two take different branches (mode, reference module, forward/reverse,
+// settle) only counts as a boundary case if the reference itself, with its
+// inputs moved by at most 2e-5 (rad or m/s), agrees with the fixed result;
+// boundary cases must stay below 0.1 % of the ticks and every other tick
+// must meet the bars.
+#include "htetro/fixed/fixed_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "test_support.hpp"
+
+namespace {
+
+using namespace htetro;
+using htetro::fixed::Angle;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kSteerTol = 0.05 * kPi / 180.0;  // [rad]
+
+double angle_rad(Angle a) { return static_cast<double>(a) * (2.0 * kPi / 4294967296.0); }
+double q16(int32_t q) { return static_cast<double>(q) / 65536.0; }
+double wrap(double a) {
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a <= -kPi) a += 2.0 * kPi;
+  return a;
+}
+
+/// The parameters as the fixed tick decodes them, in double.
+RobotParams<double> decoded_params(const RobotParams<double>& p, const fixed::FixedParams& f) {
+  RobotParams<double> d = p;
+  d.wheel_radius = 1.0 / q16(f.inv_wheel_radius);
+  d.wheel_to_centre = q16(f.k_steer) * d.wheel_radius;
+  d.wheel_rate_max = q16(f.wheel_rate_max);
+  d.steer_rate_max = q16(f.steer_rate_max);
+  d.steer_kp = q16(f.kp);
+  d.steer_ki = q16(f.ki);
+  d.steer_kd = q16(f.kd);
+  d.steer_integral_max = angle_rad(f.integral_max);
+  d.steer_settle = angle_rad(f.steer_settle);
+  d.parallel_tolerance = angle_rad(f.parallel_tolerance);
+  d.speed_epsilon = std::sqrt(static_cast<double>(f.speed_epsilon_sq)) / 16777216.0;
+  return d;
+}
+
+struct Diff {
+  double steer = 0.0;  ///< worst steering difference [rad]
+  double wheel = 0.0;  ///< worst wheel-rate difference [rad/s]
+  bool same_branch = true;
+};
+
+Diff compare(const ModuleCommand<double>& r, const fixed::FixedCommand& f, double dt) {
+  Diff d;
+  d.same_branch = r.transient.mode == f.mode;
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    d.same_branch = d.same_branch && r.target[i].moving == f.moving[i];
+    if (r.target[i].moving) {
+      d.steer = std::max(d.steer, std::fabs(wrap(r.target[i].beta_d - angle_rad(f.beta_d[i]))));
+    }
+    d.steer = std::max(d.steer, std::fabs(r.transient.beta_dot[i] * dt - angle_rad(f.delta[i])));
+    d.wheel = std::max(d.wheel, std::fabs(r.wheels.left[i] - q16(f.left[i])));
+    d.wheel = std::max(d.wheel, std::fabs(r.wheels.right[i] - q16(f.right[i])));
+  }
+  return d;
+}
+
+bool within(const Diff& d, double wheel_tol) { return d.steer <= kSteerTol && d.wheel <= wheel_tol; }
+
+struct Case {
+  Shape shape;
+  fixed::FixedTwist twist;
+  Angle beta[kModuleCount];
+};
+
+class Generator {
+ public:
+  explicit Generator(uint64_t seed) : rng_(seed) {}
+  double u(double lo, double hi) { return rng_.uniform(lo, hi); }
+  Angle angle(double rad) { return fixed::angle_from_rad_q16(static_cast<int32_t>(std::lround(rad * 65536.0))); }
+  int32_t q(double x) { return static_cast<int32_t>(std::lround(x * 65536.0)); }
+
+  Case next() {
+    Case c;
+    c.shape = static_cast<Shape>(static_cast<int>(u(0, 7)) % 7);
+    const int kind = static_cast<int>(u(0, 10));
+    double vx = u(-0.6, 0.6), vy = u(-0.6, 0.6), w = u(-1.5, 1.5);
+    if (kind == 0) w = 0.0;                       // translation: parallel targets
+    if (kind == 1) vx = vy = 0.0;                 // rotation in place
+    if (kind == 2) vx = vy = w = 0.0;             // idle
+    if (kind == 3) { vx *= 1e-3; vy *= 1e-3; w *= 1e-3; }  // around speed_epsilon
+    c.twist = {q(vx), q(vy), q(w)};
+    const int beta_kind = static_cast<int>(u(0, 4));
+    const double common = u(-kPi, kPi);
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      double b = u(-kPi, kPi);
+      if (beta_kind == 0) b = common + u(-0.01, 0.01);  // parallel now
+      if (beta_kind == 1) b = common + u(-0.3, 0.3);
+      c.beta[i] = angle(b);
+    }
+    return c;
+  }
+
+ private:
+  htetro_test::Rng rng_;
+};
+
+TEST(FixedController, MatchesTheDoubleReferenceOnRandomCasesInEveryMode) {
+  Generator gen(20261215);
+  const RobotParams<double> base;
+  constexpr int kCases = 40000;
+  constexpr int kTicksPerCase = 4;  // 160,000 ticks
+  long ticks = 0, boundary = 0;
+  long per_mode[5] = {0, 0, 0, 0, 0};
+  double worst_steer = 0.0, worst_wheel = 0.0;
+  for (int n = 0; n < kCases; ++n) {
+    Case c = gen.next();
+    RobotParams<double> p = base;
+    if (n % 5 == 4) {  // the integral and derivative terms too
+      p.steer_ki = gen.u(0.0, 3.0);
+      p.steer_kd = gen.u(0.0, 0.05);
+    }
+    const fixed::FixedParams fp = fixed::fixed_params(p);
+    const RobotParams<double> rp = decoded_params(p, fp);
+    ModuleController<double> ref;
+    ref.set_params(rp);
+    ref.set_shape(c.shape);
+    ref.set_measure_concurrency(false);
+    fixed::FixedController fx;
+    fx.set_params(fp);
+    fx.set_geometry(fixed::fixed_geometry(ref.geometry()));
+    ASSERT_EQ(fx.geometry().alpha[1], 0);
+    const int32_t dt_q16 = (n % 7 == 6) ? 2621 : 1311;  // 0.04 s (two ticks) or 0.02 s
+    const double dt = q16(dt_q16);
+    const double wheel_tol = 1e-3 * rp.wheel_rate_max;
+    const BodyTwist<double> twist = {q16(c.twist.vx), q16(c.twist.vy), q16(c.twist.omega)};
+    for (int k = 0; k < kTicksPerCase; ++k) {
+      double beta[kModuleCount];
+      for (uint8_t i = 0; i < kModuleCount; ++i) beta[i] = angle_rad(c.beta[i]);
+      const ModuleController<double> ref_before = ref;
+      const fixed::FixedController fx_before = fx;
+      const ModuleCommand<double> r = ref.step(twist, beta, dt);
+      fixed::FixedCommand f;
+      fx.step(c.twist, c.beta, dt_q16, &f);
+      ++ticks;
+      ++per_mode[static_cast<int>(r.transient.mode)];
+      const Diff d = compare(r, f, dt);
+      if (!d.same_branch || !within(d, wheel_tol)) {
+        // A boundary case? The reference with its inputs nudged.
+        bool explained = false;
+        for (int trial = 0; trial < 64 && !explained; ++trial) {
+          ModuleController<double> again = ref_before;
+          double b2[kModuleCount];
+          for (uint8_t i = 0; i < kModuleCount; ++i) b2[i] = beta[i] + gen.u(-2e-5, 2e-5);
+          const BodyTwist<double> t2 = {twist.vx + gen.u(-2e-5, 2e-5), twist.vy + gen.u(-2e-5, 2e-5),
+                                        twist.omega + gen.u(-2e-5, 2e-5)};
+          const Diff d2 = compare(again.step(t2, b2, dt), f, dt);
+          explained = d2.same_branch && within(d2, wheel_tol);
+        }
+        if (!explained && std::getenv("FIXED_DEBUG")) {
+          for (uint8_t i = 0; i < kModuleCount; ++i) {
+            std::printf("m%d use %d/%d beta %.5f betad %.5f/%.5f err %.5f/%.5f step %.5f/%.5f L %.4f/%.4f R %.4f/%.4f\n", i,
+                        r.target[i].moving, f.moving[i], beta[i], r.target[i].beta_d, angle_rad(f.beta_d[i]),
+                        r.transient.beta_error[i], angle_rad(f.beta_error[i]), r.transient.beta_dot[i] * dt,
+                        angle_rad(f.delta[i]), r.wheels.left[i], q16(f.left[i]), r.wheels.right[i], q16(f.right[i]));
+          }
+          std::printf("ref %d/%d progress %.5f\n", r.transient.reference, f.reference, r.transient.progress);
+        }
+        ASSERT_TRUE(explained) << "case " << n << " tick " << k << " shape " << shape_letter(c.shape) << " mode ref "
+                               << int(r.transient.mode) << " fixed " << int(f.mode) << ": steering diff "
+                               << d.steer * 180.0 / kPi << " deg, wheel diff " << d.wheel << " rad/s";
+        ++boundary;
+        // Both continue from the reference's state and the same angles.
+        fx = fx_before;
+        fx.reset();
+        ref = ref_before;
+        ref.reset();
+        break;
+      }
+      worst_steer = std::max(worst_steer, d.steer);
+      worst_wheel = std::max(worst_wheel, d.wheel);
+      // Next tick from the reference's commanded steering (both see the same angles).
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        c.beta[i] = fixed::angle_add(c.beta[i], gen.angle(r.transient.beta_dot[i] * dt));
+      }
+    }
+  }
+  std::printf("fixed vs double: %ld ticks (idle %ld, parallel %ld, lambda_tan %ld, lambda_cot %ld, proportional %ld); "
+              "worst steering %.6f deg, worst wheel %.6f rad/s (%.4f %% of full scale); boundary cases %ld\n",
+              ticks, per_mode[0], per_mode[1], per_mode[2], per_mode[3], per_mode[4], worst_steer * 180.0 / kPi,
+              worst_wheel, 100.0 * worst_wheel / base.wheel_rate_max, boundary);
+  EXPECT_GE(ticks, 100000);
+  for (int m = 0; m < 5; ++m) EXPECT_GE(per_mode[m], 200) << "mode " << m << " barely exercised";
+  EXPECT_LE(boundary * 1000, ticks) << "more than 0.1 % boundary cases";
+}
+
+TEST(FixedMath, SinCosAndAtan2AgreeWithLibm) {
+  htetro_test::Rng rng(7);
+  double worst_sc = 0.0, worst_at = 0.0;
+  for (int n = 0; n < 200000; ++n) {
+    const Angle a = static_cast<Angle>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0)));
+    int32_t s, c;
+    fixed::sincos(a, &s, &c);
+    worst_sc = std::max(worst_sc, std::fabs(s / 1073741824.0 - std::sin(angle_rad(a))));
+    worst_sc = std::max(worst_sc, std::fabs(c / 1073741824.0 - std::cos(angle_rad(a))));
+    const double mag = std::pow(10.0, rng.uniform(-3.0, 9.0));
+    const double y = rng.uniform(-1.0, 1.0) * mag, x = rng.uniform(-1.0, 1.0) * mag;
+    const int32_t yi = static_cast<int32_t>(std::max(-2.1e9, std::min(2.1e9, y)));
+    const int32_t xi = static_cast<int32_t>(std::max(-2.1e9, std::min(2.1e9, x)));
+    if (xi == 0 && yi == 0) continue;
+    worst_at = std::max(worst_at, std::fabs(wrap(angle_rad(fixed::atan2(yi, xi)) - std::atan2(yi, xi))));
+  }
+  std::printf("sincos worst %.3g, atan2 worst %.3g rad\n", worst_sc, worst_at);
+  EXPECT_LT(worst_sc, 5e-6);
+  EXPECT_LT(worst_at, 3e-6);
+  EXPECT_EQ(fixed::atan2(0, 0), 0);
+  EXPECT_EQ(fixed::atan2(0, 5), 0);
+  EXPECT_EQ(fixed::atan2(5, 0), fixed::kAngleQuarter);
+  EXPECT_EQ(fixed::atan2(0, -5), fixed::kInt32Min);  // pi == -pi
+}
+
+TEST(FixedMath, AnglesWrapAndFoldToLines) {
+  EXPECT_EQ(fixed::angle_add(fixed::kInt32Max, 1), fixed::kInt32Min);
+  EXPECT_EQ(fixed::angle_half_wrap(fixed::kAngleQuarter + 5), -fixed::kAngleQuarter + 5);
+  EXPECT_EQ(fixed::angle_half_wrap(-fixed::kAngleQuarter - 5), fixed::kAngleQuarter - 5);
+  EXPECT_NEAR(angle_rad(fixed::angle_from_e4(10000)), 1.0, 1e-8);
+  EXPECT_NEAR(angle_rad(fixed::angle_from_rad(-0.5f)), -0.5, 2e-5);
+}
+
+}  // namespace
