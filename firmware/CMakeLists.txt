@@ -26,6 +26,7 @@ add_library(htetro_fw_app STATIC
   app/shape_lock.cpp
   app/supervisor.cpp
   app/motor_bus.cpp
+  app/core_controller.cpp
   app/firmware.cpp
   app/commands.cpp
   app/params.cpp

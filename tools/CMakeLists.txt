@@ -27,6 +27,10 @@ endfunction()
 
 file(GLOB HTETRO_CORE_HEADERS ${PROJECT_SOURCE_DIR}/common/include/htetro/*.hpp)
 htetro_avr_header_check(core_compiles_for_atmega2560 ${HTETRO_CORE_HEADERS})
+file(GLOB HTETRO_FIXED_HEADERS ${PROJECT_SOURCE_DIR}/common/include/htetro/fixed/*.hpp)
+# The umbrella first: the check's link test instantiates the float controller too.
+htetro_avr_header_check(fixed_core_compiles_for_atmega2560 ${PROJECT_SOURCE_DIR}/common/include/htetro/htetro.hpp
+                        ${HTETRO_FIXED_HEADERS})
 
 # htetro-demo: steering angles, radii and wheel rates of the seven shapes for
 # one ICR given on the command line.

@@ -71,10 +71,13 @@ void Firmware::read_encoders() {
     if (encoder_.read(i, &c) == EncoderStatus::Ok) {
       beta_raw_[i] = c;
       if (bits) {
-        beta_[i] = static_cast<float>(apply_calibration_counts(cal_.module[i], c, bits)) * 1e-4f;
+        const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
+        beta_[i] = static_cast<float>(e4) * 1e-4f;
+        beta_angle_[i] = fixed::angle_from_e4(e4);
       } else {
         beta_[i] = apply_calibration(cal_.module[i], static_cast<float>(c) * (2.0f * sm::pi<float>()) /
                                                          static_cast<float>(cpt));
+        beta_angle_[i] = fixed::angle_from_rad(beta_[i]);
       }
     } else {
       encoder_fault_modules_ |= static_cast<uint8_t>(1u << i);
@@ -181,30 +184,33 @@ void Firmware::run_tick(uint8_t ticks) {
   const bool ramp = (faults_ & kFaultCommandTimeout) != 0 || mode_ == DriveMode::Idle;
   if (mode_ == DriveMode::ClosedLoop && !hard) {
     const BodyTwist<float> cmd = ramp ? BodyTwist<float>{0.0f, 0.0f, 0.0f} : twist_;
-    // The non-concurrency figure costs about a third of the core's time on
-    // the ATmega2560 (simavr: ~42,000 of ~130,000 cycles): measure it on one
-    // tick in kResidualEveryTicks and keep the last value for telemetry.
-    const bool measure = residual_phase_ == 0;
-    controller_.set_measure_concurrency(measure);
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();
-    const ModuleCommand<float> out = controller_.step(cmd, beta_, dt);
+    CoreOutput out;
+    controller_.step(cmd, beta_angle_, period_us * (ticks > 5 ? 5u : ticks), &out);
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
-    probe(static_cast<uint8_t>(kCoreMode + static_cast<uint8_t>(out.transient.mode)));
+    probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
+    // The non-concurrency figure (telemetry only) is the float reference's
+    // normals_concurrency, ~35-49k cycles on the ATmega2560: measured on one
+    // tick in kResidualEveryTicks, outside the core's markers, under its own.
+    if (residual_phase_ == 0) {
+      probe(kResidualBegin);
+      residual_rad_ = controller_.measure_residual();
+      probe(kResidualEnd);
+    }
     bool finite = true;
     for (uint8_t i = 0; i < 4; ++i) {
-      target.left[i] = out.wheels.left[i];
-      target.right[i] = out.wheels.right[i];
+      target.left[i] = out.left[i];
+      target.right[i] = out.right[i];
       finite = finite && sm::is_finite(target.left[i]) && sm::is_finite(target.right[i]);
     }
-    if (measure) residual_rad_ = out.transient.commanded.residual_rad;
-    transient_mode_ = static_cast<uint8_t>(out.transient.mode);
+    transient_mode_ = out.transient_mode;
     for (uint8_t i = 0; i < 4; ++i) {
-      beta_d_[i] = out.target[i].beta_d;
-      beta_dot_[i] = out.transient.beta_dot[i];
+      beta_d_[i] = out.beta_d[i];
+      beta_dot_[i] = out.beta_dot[i];
     }
-    propulsion_scale_ = out.wheels.propulsion_scale;
+    propulsion_scale_ = out.propulsion_scale;
     if (!finite) {
       latch(kFaultController);
       target = zero_wheels();

@@ -13,7 +13,7 @@
 //   1. reads the four steering encoders and applies the calibration;
 //   2. advances the shape lock, drives the magnets;
 //   3. checks the command watchdog;
-//   4. runs the core's ModuleController<float>::step() toward the latest
+//   4. runs the core's fixed-point tick (CoreController) toward the latest
 //      twist (closed loop) or takes the direct-drive wheel rates;
 //   5. passes the wheel rates through the supervisor's limits (hard stop,
 //      watchdog ramp, rate and slew limits);
@@ -29,6 +29,7 @@
 
 #include "app/command_interface.hpp"
 #include "app/config.hpp"
+#include "app/core_controller.hpp"
 #include "app/faults.hpp"
 #include "app/motor_bus.hpp"
 #include "app/shape_lock.hpp"
@@ -101,7 +102,7 @@ class Firmware : public CommandInterface {
   roboclaw::Engine line1_;
   MotorBus bus_;
   FirmwareConfig cfg_;
-  ModuleController<float> controller_;
+  CoreController controller_;
   CalibrationTable cal_;
   bool cal_ok_ = false;
   ShapeLock lock_;
@@ -121,6 +122,7 @@ class Firmware : public CommandInterface {
   uint8_t failsafe_pending_ = 0;  ///< modules due a cmd 14 (clear_faults, rotation)
 
   float beta_[4] = {0, 0, 0, 0};
+  fixed::Angle beta_angle_[4] = {0, 0, 0, 0};  ///< the same angles for the core
   float beta_d_[4] = {0, 0, 0, 0};
   float beta_dot_[4] = {0, 0, 0, 0};
   uint8_t transient_mode_ = 0;

@@ -36,3 +36,11 @@ else()
   add_custom_target(flash COMMAND ${CMAKE_COMMAND} -E echo "avrdude not found: install it (tools/install-deps.sh)"
                     COMMAND ${CMAKE_COMMAND} -E false)
 endif()
+
+# The fixed-point tick's test vectors for simavr (tests/avr/fixed_core_avr_test):
+# the same core flags as the firmware.
+add_executable(fixed-core-vectors ${PROJECT_SOURCE_DIR}/tests/avr/fixed_vectors_avr.cpp)
+set_target_properties(fixed-core-vectors PROPERTIES SUFFIX ".elf")
+target_compile_options(fixed-core-vectors PRIVATE ${HTETRO_WARNINGS} ${HTETRO_FW_AVR_OPTS})
+target_compile_definitions(fixed-core-vectors PRIVATE HTETRO_FIXED_VECTOR_CASES=500)
+target_link_libraries(fixed-core-vectors PRIVATE htetro_core m)

@@ -22,7 +22,7 @@ ExternalProject_Add(htetro_fw_avr
              -DHTETRO_FW_ENCODER=${HTETRO_FW_ENCODER}
              -DHTETRO_FW_FLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET}
              -DHTETRO_FW_RAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
-  BUILD_COMMAND ${CMAKE_COMMAND} --build ${HTETRO_FW_AVR_DIR} --target htetro-fw
+  BUILD_COMMAND ${CMAKE_COMMAND} --build ${HTETRO_FW_AVR_DIR} --target htetro-fw fixed-core-vectors
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON)
 

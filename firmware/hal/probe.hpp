@@ -9,7 +9,8 @@
 // ran; kEncodersBegin/End the steering-encoder reads and calibration;
 // kOutputsBegin/End the supervisor limits and the RoboClaw requests;
 // kTelemetryBegin/End one telemetry frame (LinkServer); kIsrBegin/End the
-// body of every interrupt handler (avr/main.cpp, avr/avr_board.cpp).
+// body of every interrupt handler (avr/main.cpp, avr/avr_board.cpp);
+// kResidualBegin/End the non-concurrency measurement.
 #pragma once
 
 #include <stdint.h>
@@ -34,6 +35,8 @@ enum ProbeMarker : uint8_t {
   kTelemetryEnd = 0x52,
   kIsrBegin = 0x61,
   kIsrEnd = 0x62,
+  kResidualBegin = 0x81,  ///< the non-concurrency measurement (one tick in ten)
+  kResidualEnd = 0x82,
   kCoreMode = 0x70,  ///< 0x70 + TransientMode (0..4), right after kCoreEnd
 };
 

@@ -88,18 +88,32 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   const BodyTwist<float> cmd = {0.15f, 0.05f, 0.2f};
   ASSERT_EQ(fw.set_twist(cmd), CmdResult::Ok);
   tick();
-  // The same computation with the core directly.
+  // The same computation with the core directly: the firmware runs the
+  // fixed-point tick on the angles of its integer calibration (identity here).
+  const ModuleCalibration identity = identity_calibration().module[0];
+  float beta[4];
+  htetro::fixed::Angle angle[4];
+  for (int i = 0; i < 4; ++i) {
+    const int16_t e4 = apply_calibration_counts(identity, encoder.counts[i], 12);
+    beta[i] = e4 * 1e-4f;
+    angle[i] = htetro::fixed::angle_from_e4(e4);
+  }
+  htetro::fixed::FixedController fx;
+  fx.set_params(htetro::fixed::fixed_params(RobotParams<float>()));
+  fx.set_geometry(htetro::fixed::fixed_geometry(shape_geometry<float>(Shape::S, 0.25f)));
+  htetro::fixed::FixedCommand f;
+  fx.step({htetro::fixed::to_q16(cmd.vx), htetro::fixed::to_q16(cmd.vy), htetro::fixed::to_q16(cmd.omega)}, angle,
+          dt_q16_from_us(20000), &f);
+  // ... and within 0.1 % of full scale of the float reference.
   ModuleController<float> ref;
   ref.set_shape(Shape::S);
-  // The firmware's angles: the integer calibration (identity here), 1e-4 rad steps.
-  float beta[4];
-  const ModuleCalibration identity = identity_calibration().module[0];
-  for (int i = 0; i < 4; ++i) beta[i] = apply_calibration_counts(identity, encoder.counts[i], 12) * 1e-4f;
   const ModuleCommand<float> out = ref.step(cmd, beta, 0.02f);
   bool any = false;
   for (uint8_t m = 0; m < 4; ++m) {
-    EXPECT_EQ(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr)) << int(m);
-    EXPECT_EQ(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr)) << int(m);
+    EXPECT_EQ(unit(m).speed_m1, rad_s_to_qpps(htetro::fixed::from_q16(f.left[m]), kCpr)) << int(m);
+    EXPECT_EQ(unit(m).speed_m2, rad_s_to_qpps(-htetro::fixed::from_q16(f.right[m]), kCpr)) << int(m);
+    EXPECT_NEAR(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr), 0.015 * kCpr / (2 * M_PI)) << int(m);
+    EXPECT_NEAR(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr), 0.015 * kCpr / (2 * M_PI)) << int(m);
     any = any || unit(m).speed_m1 != 0;
   }
   EXPECT_TRUE(any);

@@ -315,17 +315,20 @@ void AvrSim::on_gpior0(uint8_t v) {
       break;
     case 0x31:
     case 0x41:
-    case 0x51: {
-      const int r = (v >> 4) - 3;
+    case 0x51:
+    case 0x81: {
+      const int r = v == 0x81 ? 3 : (v >> 4) - 3;
       region_begin_[r] = c;
       in_region_[r] = true;
       break;
     }
     case 0x32:
     case 0x42:
-    case 0x52: {
-      const int r = (v >> 4) - 3;
-      std::vector<uint64_t>* out[3] = {&stats_.encoder_cycles, &stats_.output_cycles, &stats_.telemetry_cycles};
+    case 0x52:
+    case 0x82: {
+      const int r = v == 0x82 ? 3 : (v >> 4) - 3;
+      std::vector<uint64_t>* out[4] = {&stats_.encoder_cycles, &stats_.output_cycles, &stats_.telemetry_cycles,
+                                       &stats_.residual_cycles};
       if (in_region_[r]) out[r]->push_back(c - region_begin_[r]);
       in_region_[r] = false;
       break;

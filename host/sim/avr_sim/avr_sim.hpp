@@ -60,6 +60,7 @@ struct Stats {
   std::vector<uint64_t> encoder_cycles;    ///< 0x31 -> 0x32 (reads + calibration)
   std::vector<uint64_t> output_cycles;     ///< 0x41 -> 0x42 (supervisor + RoboClaw requests)
   std::vector<uint64_t> telemetry_cycles;  ///< 0x51 -> 0x52 (one telemetry frame)
+  std::vector<uint64_t> residual_cycles;   ///< 0x81 -> 0x82 (non-concurrency measurement)
   std::vector<uint64_t> isr_cycles_per_tick;  ///< sum of 0x61 -> 0x62 bodies between two 0x01
   std::vector<uint32_t> isr_count_per_tick;
   std::vector<uint64_t> tick_starts;   ///< cycle of each 0x01
@@ -158,8 +159,8 @@ class AvrSim {
   // probes
   uint64_t loop_begin_ = 0, core_begin_ = 0, link_begin_ = 0;
   bool in_loop_ = false, in_core_ = false, in_link_ = false;
-  uint64_t region_begin_[3] = {0, 0, 0};  ///< encoders, outputs, telemetry
-  bool in_region_[3] = {false, false, false};
+  uint64_t region_begin_[4] = {0, 0, 0, 0};  ///< encoders, outputs, telemetry, residual
+  bool in_region_[4] = {false, false, false, false};
   uint64_t isr_begin_ = 0;
   bool in_isr_ = false;
   uint64_t isr_cycles_cur_ = 0;

@@ -133,6 +133,7 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
     << ", \"encoder_cycles\": " << min_med_max(s.encoder_cycles)
     << ", \"output_cycles\": " << min_med_max(s.output_cycles)
     << ", \"telemetry_cycles\": " << min_med_max(s.telemetry_cycles)
+    << ", \"residual_cycles\": " << min_med_max(s.residual_cycles)
     << ", \"isr_cycles_per_tick\": " << min_med_max(s.isr_cycles_per_tick)
     << ", \"isr_count_per_tick\": " << min_med_max(s.isr_count_per_tick)
     << ", \"firmware_overruns\": " << extra.firmware_overruns

@@ -1,0 +1,51 @@
+#include "app/core_controller.hpp"
+
+namespace htetro {
+namespace fw {
+
+CoreController::CoreController() : geometry_(shape_geometry<float>(Shape::O, params_.block_side)) {
+  fixed_.set_params(fixed::fixed_params(params_));
+  fixed_.set_geometry(fixed::fixed_geometry(geometry_));
+  last_ = fixed::FixedCommand();
+}
+
+void CoreController::set_params(const RobotParams<float>& p) {
+  params_ = p;
+  geometry_ = shape_geometry<float>(geometry_.shape, params_.block_side);
+  fixed_.set_params(fixed::fixed_params(params_));
+  fixed_.set_geometry(fixed::fixed_geometry(geometry_));
+}
+
+void CoreController::set_shape(Shape s) {
+  geometry_ = shape_geometry<float>(s, params_.block_side);
+  fixed_.set_geometry(fixed::fixed_geometry(geometry_));
+}
+
+void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
+                          CoreOutput* out) {
+  const fixed::FixedTwist t = {fixed::to_q16(cmd.vx), fixed::to_q16(cmd.vy), fixed::to_q16(cmd.omega)};
+  fixed_.step(t, beta, dt_q16_from_us(dt_us), &last_);
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    last_beta_[i] = beta[i];
+    out->left[i] = fixed::from_q16(last_.left[i]);
+    out->right[i] = fixed::from_q16(last_.right[i]);
+    out->beta_d[i] = fixed::angle_to_rad(last_.beta_d[i]);
+    out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
+  }
+  out->propulsion_scale = static_cast<float>(last_.propulsion_scale) * (1.0f / 1073741824.0f);
+  out->transient_mode = static_cast<uint8_t>(last_.mode);
+}
+
+float CoreController::measure_residual() const {
+  float phi_next[kModuleCount];
+  bool use[kModuleCount];
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    phi_next[i] = fixed::angle_to_rad(fixed::angle_add(fixed::angle_add(last_beta_[i], fixed_.geometry().alpha[i]),
+                                                       last_.delta[i]));
+    use[i] = last_.moving[i];
+  }
+  return normals_concurrency(geometry_, phi_next, use, params_.parallel_tolerance).residual_rad;
+}
+
+}  // namespace fw
+}  // namespace htetro

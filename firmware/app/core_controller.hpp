@@ -1,0 +1,70 @@
+// The firmware's door to the core: the fixed-point layer-2 tick
+// (htetro/fixed/fixed_controller.hpp) behind the interface the firmware and
+// its parameter code use (params(), set_params(), set_shape(), reset()).
+// The same code runs on the AVR and natively (SITL, tests), so the
+// simulated firmware computes what the board computes.
+//
+// Conversions at the boundary: the twist [m/s, rad/s] and dt in, wheel
+// rates, targets and steering rates out, as floats for the supervisor and
+// telemetry. The steering angles come in as binary angles (the integer
+// calibration's 1e-4 rad steps converted without float).
+//
+// The non-concurrency of the commanded headings (telemetry's residual_rad)
+// is not part of the fixed tick: measure_residual() computes it with the
+// float reference (normals_concurrency) from the last step, on the ticks the
+// firmware chooses (one in ten; ~35-49k cycles on the ATmega2560).
+#pragma once
+
+#include <stdint.h>
+
+#include "htetro/concurrency.hpp"
+#include "htetro/fixed/fixed_controller.hpp"
+#include "htetro/params.hpp"
+#include "htetro/shape.hpp"
+#include "htetro/twist.hpp"
+
+namespace htetro {
+namespace fw {
+
+struct CoreOutput {
+  float left[kModuleCount];   ///< wheel rates [rad/s]
+  float right[kModuleCount];
+  float beta_d[kModuleCount];    ///< steering targets [rad]
+  float beta_dot[kModuleCount];  ///< steering rates [rad/s]
+  float propulsion_scale;
+  uint8_t transient_mode;  ///< htetro::TransientMode
+};
+
+class CoreController {
+ public:
+  CoreController();
+
+  const RobotParams<float>& params() const { return params_; }
+  /// Replaces the parameters (geometry recomputed for the block side); resets.
+  void set_params(const RobotParams<float>& p);
+  /// Sets the active shape; resets the transient state.
+  void set_shape(Shape s);
+  void reset() { fixed_.reset(); }
+  const ShapeGeometry<float>& geometry() const { return geometry_; }
+
+  /// One tick: twist [m/s, rad/s], measured angles, dt = period_us x ticks [us].
+  void step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us, CoreOutput* out);
+  /// Non-concurrency [rad] of the headings the last step commands (float).
+  float measure_residual() const;
+
+ private:
+  RobotParams<float> params_;
+  ShapeGeometry<float> geometry_;
+  fixed::FixedController fixed_;
+  fixed::FixedCommand last_;
+  fixed::Angle last_beta_[kModuleCount] = {0, 0, 0, 0};
+};
+
+/// dt [us] -> Q16 s, rounded (no division).
+inline int32_t dt_q16_from_us(uint32_t dt_us) {
+  // 2^16 / 1e6 = 0.065536 = 4295 / 65536 (+0.0001 %); dt_us <= 10^6.
+  return static_cast<int32_t>((dt_us * 4295u + 32768u) >> 16);
+}
+
+}  // namespace fw
+}  // namespace htetro
