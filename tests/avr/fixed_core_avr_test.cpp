@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -61,7 +62,23 @@ TEST(FixedCoreOnAvr, BitIdenticalToTheHostBuildAndPerModeCycles) {
   avr_register_io_write(avr, 0x3E, gpior0, &run);  // GPIOR0
   avr_register_io_write(avr, 0x4A, gpior1, &run);  // GPIOR1
   int state = cpu_Running;
-  while (!run.done && state != cpu_Done && state != cpu_Crashed && avr->cycle < 4000000000ULL) state = avr_run(avr);
+  // HTETRO_FIXED_PROFILE=file: cycles per program address (word address,
+  // cycles) for a profile against avr-nm; otherwise the plain run.
+  const char* profile = std::getenv("HTETRO_FIXED_PROFILE");
+  std::vector<uint64_t> by_pc(profile ? 0x20000 : 0, 0);
+  while (!run.done && state != cpu_Done && state != cpu_Crashed && avr->cycle < 4000000000ULL) {
+    const uint32_t pc = avr->pc;
+    const uint64_t c0 = avr->cycle;
+    state = avr_run(avr);
+    if (profile && pc / 2 < by_pc.size()) by_pc[pc / 2] += avr->cycle - c0;
+  }
+  if (profile) {
+    FILE* f = std::fopen(profile, "w");
+    for (size_t a = 0; f && a < by_pc.size(); ++a) {
+      if (by_pc[a]) std::fprintf(f, "%zx %llu\n", a * 2, static_cast<unsigned long long>(by_pc[a]));
+    }
+    if (f) std::fclose(f);
+  }
   ASSERT_TRUE(run.done) << "the AVR program did not finish (state " << state << ", cycle " << avr->cycle << ")";
   for (int k = 0; k < 100 && run.hash_bytes < 4; ++k) avr_run(avr);
   ASSERT_EQ(run.hash_bytes, 4);

@@ -50,7 +50,7 @@ RobotParams<double> decoded_params(const RobotParams<double>& p, const fixed::Fi
   d.steer_integral_max = angle_rad(f.integral_max);
   d.steer_settle = angle_rad(f.steer_settle);
   d.parallel_tolerance = angle_rad(f.parallel_tolerance);
-  d.speed_epsilon = std::sqrt(static_cast<double>(f.speed_epsilon_sq)) / 16777216.0;
+  d.speed_epsilon = static_cast<double>(f.speed_epsilon_q24) / 16777216.0;
   return d;
 }
 
@@ -130,6 +130,7 @@ TEST(FixedController, MatchesTheDoubleReferenceOnRandomCasesInEveryMode) {
       p.steer_ki = gen.u(0.0, 3.0);
       p.steer_kd = gen.u(0.0, 0.05);
     }
+    if (n % 11 == 10) p.steer_kp = gen.u(0.0, 50.0);  // the parameter's whole range
     const fixed::FixedParams fp = fixed::fixed_params(p);
     const RobotParams<double> rp = decoded_params(p, fp);
     ModuleController<double> ref;
@@ -140,7 +141,8 @@ TEST(FixedController, MatchesTheDoubleReferenceOnRandomCasesInEveryMode) {
     fx.set_params(fp);
     fx.set_geometry(fixed::fixed_geometry(ref.geometry()));
     ASSERT_EQ(fx.geometry().alpha[1], 0);
-    const int32_t dt_q16 = (n % 7 == 6) ? 2621 : 1311;  // 0.04 s (two ticks) or 0.02 s
+    // 0.02 s, 0.04 s (two ticks) or 0.1 s (the firmware's five-tick cap)
+    const int32_t dt_q16 = (n % 13 == 12) ? 6554 : ((n % 7 == 6) ? 2621 : 1311);
     const double dt = q16(dt_q16);
     const double wheel_tol = 1e-3 * rp.wheel_rate_max;
     const BodyTwist<double> twist = {q16(c.twist.vx), q16(c.twist.vy), q16(c.twist.omega)};
@@ -227,6 +229,32 @@ TEST(FixedMath, SinCosAndAtan2AgreeWithLibm) {
   EXPECT_EQ(fixed::atan2(0, 5), 0);
   EXPECT_EQ(fixed::atan2(5, 0), fixed::kAngleQuarter);
   EXPECT_EQ(fixed::atan2(0, -5), fixed::kInt32Min);  // pi == -pi
+}
+
+// The 16 x 16 partial-product multiply against 64-bit arithmetic.
+TEST(FixedMath, MultipliesEqualSixtyFourBitArithmetic) {
+  htetro_test::Rng rng(11);
+  for (int n = 0; n < 500000; ++n) {
+    const int32_t a = static_cast<int32_t>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0)));
+    const int32_t b = static_cast<int32_t>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0))) >> (n % 16);
+    const int64_t p = static_cast<int64_t>(a) * b;
+    const uint64_t up = static_cast<uint64_t>(p < 0 ? -p : p);
+    uint32_t hi, lo;
+    fixed::umul32(fixed::magnitude(a), fixed::magnitude(b), &hi, &lo);
+    ASSERT_EQ((static_cast<uint64_t>(hi) << 32) | lo, up) << a << " * " << b;
+    const int64_t q32 = p / 4294967296LL;  // toward zero
+    ASSERT_EQ(fixed::mul_shift<32>(a, b), q32);
+    const int64_t q30 = p / 1073741824LL;
+    if (q30 >= -2147483647LL && q30 <= 2147483647LL) {
+      ASSERT_EQ(fixed::mul_shift<30>(a, b), q30) << a << " * " << b;
+      ASSERT_EQ(fixed::mul_shift_sat<30>(a, b), q30);
+    } else {
+      ASSERT_EQ(fixed::mul_shift_sat<30>(a, b), q30 > 0 ? 2147483647 : -2147483647);
+    }
+    const uint32_t c = static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0)), d = static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0));
+    ASSERT_EQ(fixed::product_less(fixed::magnitude(a), fixed::magnitude(b), c, d),
+              static_cast<unsigned __int128>(fixed::magnitude(a)) * fixed::magnitude(b) < static_cast<unsigned __int128>(c) * d);
+  }
 }
 
 TEST(FixedMath, AnglesWrapAndFoldToLines) {

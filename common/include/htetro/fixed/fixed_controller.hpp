@@ -46,7 +46,7 @@ struct FixedParams {
   Angle steer_settle;
   Angle parallel_tolerance;
   Angle flip_hysteresis;     ///< 10 deg, the reference's fixed choice
-  int64_t speed_epsilon_sq;  ///< speed_epsilon^2, Q48 [m^2/s^2]
+  uint32_t speed_epsilon_q24;  ///< [m/s], Q24
 };
 
 /// Shape geometry: steering-axis positions [m, Q16] and chassis offsets.
@@ -83,14 +83,14 @@ inline int32_t to_q16(float x) {
 inline float from_q16(int32_t q) { return static_cast<float>(q) * (1.0f / 65536.0f); }
 /// rad in Q16 -> Angle: q16 * 2^32 / (2 pi 2^16) = q16 * 10430.378..., in integers.
 inline Angle angle_from_rad_q16(int32_t q16) {
-  return static_cast<Angle>((static_cast<int64_t>(q16) * 683565276LL) >> 16);
+  return mul_shift<16>(q16, 683565276L);
 }
 inline Angle angle_from_rad(float rad) { return angle_from_rad_q16(to_q16(rad)); }
 inline float angle_to_rad(Angle a) { return static_cast<float>(a) * 1.4629180792671596e-9f; }
 /// Steering angle in 1e-4 rad (the integer calibration's unit) -> Angle.
 inline Angle angle_from_e4(int32_t e4) {
   // 2^32 / (2 pi 1e4) = 68356.5276..., as x 279,988,337 >> 12.
-  return static_cast<Angle>((static_cast<int64_t>(e4) * 279988337LL) >> 12);
+  return mul_shift<12>(e4, 279988337L);
 }
 
 template <typename T>
@@ -108,8 +108,7 @@ FixedParams fixed_params(const RobotParams<T>& p) {
   f.steer_settle = angle_from_rad(static_cast<float>(p.steer_settle));
   f.parallel_tolerance = angle_from_rad(static_cast<float>(p.parallel_tolerance));
   f.flip_hysteresis = angle_from_rad(10.0f * 3.14159265358979f / 180.0f);
-  const int64_t eps = to_q16(static_cast<float>(p.speed_epsilon) * 256.0f);  // Q24
-  f.speed_epsilon_sq = eps * eps;
+  f.speed_epsilon_q24 = static_cast<uint32_t>(to_q16(static_cast<float>(p.speed_epsilon) * 256.0f));
   return f;
 }
 
@@ -136,6 +135,7 @@ class FixedController {
 
   void set_params(const FixedParams& p) {
     p_ = p;
+    dt_q16_ = 0;  // the per-dt constants follow the gains
     reset();
   }
   void set_geometry(const FixedGeometry& g) {
@@ -157,7 +157,8 @@ class FixedController {
   void step(const FixedTwist& cmd, const Angle beta[kModuleCount], int32_t dt_q16, FixedCommand* out) {
     int32_t dir_x[kModuleCount], dir_y[kModuleCount];
     targets(cmd, beta, out, dir_x, dir_y);
-    transient(beta, dir_x, dir_y, dt_q16, out);
+    set_dt(dt_q16);
+    transient(beta, dir_x, dir_y, out);
     wheel_rates(cmd.omega, out);
   }
 
@@ -166,13 +167,12 @@ class FixedController {
   void targets(const FixedTwist& t, const Angle beta[kModuleCount], FixedCommand* out, int32_t dir_x[kModuleCount],
                int32_t dir_y[kModuleCount]) const {
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      // u = (vx - omega y, vy + omega x) [m/s], exact in Q32, kept in Q24
-      // (slow modules keep their heading's precision: at 1e-4 m/s a Q16
-      // u would have 6 significant bits).
-      const int64_t ux32 = static_cast<int64_t>(t.vx) * 65536 - static_cast<int64_t>(t.omega) * g_.y[i];
-      const int64_t uy32 = static_cast<int64_t>(t.vy) * 65536 + static_cast<int64_t>(t.omega) * g_.x[i];
-      const int64_t ux = ux32 >> 8, uy = uy32 >> 8;  // Q24, |u| < 2^7 m/s
-      if (ux * ux + uy * uy < p_.speed_epsilon_sq) {
+      // u = (vx - omega y, vy + omega x) [m/s] in Q24 (slow modules keep
+      // their heading's precision: at 1e-4 m/s a Q16 u would have 6
+      // significant bits); |u| < 2^7 m/s.
+      const int32_t ux = t.vx * 256 - mul_q16_to_q24(t.omega, g_.y[i]);
+      const int32_t uy = t.vy * 256 + mul_q16_to_q24(t.omega, g_.x[i]);
+      if (!at_least(ux, uy, p_.speed_epsilon_q24)) {
         out->beta_d[i] = beta[i];
         out->speed_d[i] = 0;
         dir_x[i] = kQ30One;
@@ -180,19 +180,14 @@ class FixedController {
         out->moving[i] = false;
         continue;
       }
-      int64_t ax = ux, ay = uy;
-      while (ax >= (1LL << 30) || ax <= -(1LL << 30) || ay >= (1LL << 30) || ay <= -(1LL << 30)) {
-        ax >>= 1;
-        ay >>= 1;
-      }
-      const Angle heading = atan2(static_cast<int32_t>(ay), static_cast<int32_t>(ax));
+      const Angle heading = atan2(uy, ux);
       const Angle beta_fwd = angle_sub(heading, g_.alpha[i]);
       const Angle err = angle_sub(beta_fwd, beta[i]);
       const bool reverse = angle_abs(err) > angle_add(kAngleQuarter, p_.flip_hysteresis);
       int32_t c, s;
       sincos(heading, &s, &c);
-      // |u| as the projection of u on its own heading: Q24 x Q30 >> 38 = Q16.
-      const int32_t speed = static_cast<int32_t>((ux * c + uy * s) >> 38);
+      // |u| as the projection of u on its own heading: Q24 x Q30 >> 30 = Q24, then Q16.
+      const int32_t speed = (mul_q30(ux, c) + mul_q30(uy, s)) / 256;
       out->beta_d[i] = reverse ? angle_add(beta_fwd, kInt32Min) : beta_fwd;
       out->speed_d[i] = reverse ? -speed : speed;
       dir_x[i] = reverse ? -c : c;
@@ -208,19 +203,33 @@ class FixedController {
     return remaining >= 0 ? clamp_angle(s, 0, remaining) : clamp_angle(s, remaining, 0);
   }
 
-  /// The PID's step for this tick, pid(e) * dt [Angle], unclamped.
-  int64_t pid_step(Angle e, int32_t dt_q16) {
-    // integral += e dt, clamped [Angle s]
-    const int64_t integ = static_cast<int64_t>(integral_) + ((static_cast<int64_t>(e) * dt_q16) >> 16);
+  /// The PID's step for this tick, pid(e) * dt [Angle], unclamped:
+  /// (kp e + ki integral + kd (e - prev) / dt) dt = kp dt e + ki dt integral + kd (e - prev).
+  int64_t pid_step(Angle e) {
+    // integral += e dt, clamped [Angle s]; |e dt| << 2^31.
+    const int64_t integ = static_cast<int64_t>(integral_) + mul_q16(e, dt_q16_);
     integral_ = static_cast<int32_t>(integ > p_.integral_max ? p_.integral_max
                                                             : (integ < -p_.integral_max ? -p_.integral_max : integ));
-    // (kp e + ki integral + kd (e - prev) / dt) dt = kp dt e + ki dt integral + kd (e - prev)
-    int64_t step = (((static_cast<int64_t>(e) * p_.kp) >> 16) * dt_q16) >> 16;
-    if (p_.ki != 0) step += (((static_cast<int64_t>(integral_) * p_.ki) >> 16) * dt_q16) >> 16;
+    // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s); limit_step clamps anyway.
+    int64_t step = mul_shift_sat<16>(e, kp_dt_);
+    if (p_.ki != 0) step += mul_shift_sat<16>(integral_, ki_dt_);
     if (p_.kd != 0 && has_previous_) step += (static_cast<int64_t>(angle_sub(e, previous_)) * p_.kd) >> 16;
     previous_ = e;
     has_previous_ = true;
     return step;
+  }
+
+  /// The per-dt constants, recomputed only when dt changes (the firmware's dt
+  /// is the period times 1..5 ticks): gains x dt, step_max and 2 pi / dt.
+  void set_dt(int32_t dt_q16) {
+    if (dt_q16 == dt_q16_) return;
+    dt_q16_ = dt_q16;
+    kp_dt_ = mul_q16(p_.kp, dt_q16);
+    ki_dt_ = mul_q16(p_.ki, dt_q16);
+    step_max_ = angle_from_rad_q16(mul_q16(p_.steer_rate_max, dt_q16));
+    // beta_dot [rad/s, Q16] = delta [Angle] x (2 pi / 2^32) / dt x 2^16 = delta x k / 2^32,
+    // k = 2 pi 2^32 / dt_q16 (one 64-bit division per dt change).
+    rate_per_angle_ = static_cast<int32_t>(26986075409LL / dt_q16);
   }
 
   /// Spread of headings as lines over the used modules (heading_spread).
@@ -241,7 +250,7 @@ class FixedController {
   }
 
   void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount], const int32_t dir_y[kModuleCount],
-                 int32_t dt_q16, FixedCommand* out) {
+                 FixedCommand* out) {
     Angle phi[kModuleCount], phi_d[kModuleCount], err[kModuleCount];
     bool use[kModuleCount];
     uint8_t moving = 0, m = 0;
@@ -267,8 +276,7 @@ class FixedController {
       sincos(phi[i], &hy[i], &hx[i]);
       out->alignment[i] = mul_q30(hx[i], dir_x[i]) + mul_q30(hy[i], dir_y[i]);
     }
-    // step_max = steer_rate_max dt [rad, Q16] -> Angle
-    const Angle step_max = angle_from_rad_q16(mul_q16(p_.steer_rate_max, dt_q16));
+    const Angle step_max = step_max_;
     Angle* delta = out->delta;
 
     if (moving == 0) {
@@ -280,18 +288,16 @@ class FixedController {
       if (last_mode_ != TransientMode::Parallel) reset_pid();
       // gamma_e = mean of the used errors (reciprocal of 1..4 in Q30).
       static const int32_t kRecip[5] = {0, kQ30One, kQ30One / 2, 357913941L, kQ30One / 4};
-      int64_t sum = 0;
+      Angle gamma_e = 0;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
-        if (use[i]) sum += err[i];
+        if (use[i]) gamma_e += mul_q30(err[i], kRecip[moving]);
       }
-      const Angle gamma_e = static_cast<Angle>((sum * kRecip[moving]) >> 30);
-      const Angle common = limit_step(pid_step(gamma_e, dt_q16), gamma_e, step_max);
+      const Angle common = limit_step(pid_step(gamma_e), gamma_e, step_max);
       Angle remaining = 0;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
         if (!use[i]) continue;
         const Angle own_error = err[i] - gamma_e;  // both within +-pi/2: no overflow
-        const int64_t own_proposed = (((static_cast<int64_t>(own_error) * p_.kp) >> 16) * dt_q16) >> 16;
-        const Angle own = limit_step(own_proposed, own_error, step_max);
+        const Angle own = limit_step(mul_shift_sat<16>(own_error, kp_dt_), own_error, step_max);
         const int64_t sum_step = static_cast<int64_t>(common) + own;
         delta[i] = static_cast<Angle>(sum_step < -step_max ? -step_max : (sum_step > step_max ? step_max : sum_step));
         const Angle rem = angle_abs(err[i] - delta[i]);
@@ -307,7 +313,7 @@ class FixedController {
         reset_pid();
       }
       const Angle em = err[m];
-      Angle dm = limit_step(pid_step(em, dt_q16), em, step_max);
+      Angle dm = limit_step(pid_step(em), em, step_max);
       if (angle_abs(em - dm) < p_.steer_settle && angle_abs(em) <= step_max) dm = em;
       if (em == 0 || dm == em) {
         // f >= 1: the reference arrives this tick, and with it every module (c1).
@@ -321,22 +327,17 @@ class FixedController {
         out->mode = TransientMode::LambdaCot;
       } else {
         out->mode = TransientMode::Proportional;
-        // f err_i = dm err_i / em; |f| < 1.
+        // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
+        const int32_t f = ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
         for (uint8_t i = 0; i < kModuleCount; ++i) {
-          if (!use[i]) continue;
-          const int64_t d = (static_cast<int64_t>(dm) * err[i]) / em;
-          delta[i] = static_cast<Angle>(d < -step_max ? -step_max : (d > step_max ? step_max : d));
+          if (use[i]) delta[i] = clamp_angle(mul_q30(err[i], f), -step_max, step_max);
         }
       }
     }
     last_mode_ = out->mode;
     last_reference_ = m;
-    // beta_dot = delta / dt: Angle -> rad Q24 (x 2 pi 2^24 / 2^32), then x 1/dt.
-    const int64_t inv_dt_q16 = (static_cast<int64_t>(1) << 32) / dt_q16;
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      const int64_t rad_q24 = (static_cast<int64_t>(delta[i]) * 411775LL) >> 24;  // x 2 pi 2^16 (411,775) / 2^24
-      out->beta_dot[i] = static_cast<int32_t>((rad_q24 * inv_dt_q16) >> 24);
-    }
+    // beta_dot = delta / dt [rad/s, Q16] (set_dt).
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = mul_shift<32>(delta[i], rate_per_angle_);
   }
 
   void reset_pid() {
@@ -363,25 +364,27 @@ class FixedController {
                            const Angle err[kModuleCount], const bool use[kModuleCount], uint8_t m, Angle dm, bool cot,
                            Angle step_max, Angle delta[kModuleCount]) {
     const int32_t near_singular = 53687091L;  // 0.05 in Q30
-    int32_t s[kModuleCount], c[kModuleCount], sd[kModuleCount], cd[kModuleCount];
+    // e[i] = sin(a_i,d - a_i) = sd c - cd s, shared by the rate limits and the steps.
+    int32_t s[kModuleCount], c[kModuleCount], sd[kModuleCount], cd[kModuleCount], e[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       if (!use[i]) continue;
       in_frame(hx[i], hy[i], cot, &s[i], &c[i]);
       in_frame(dir_x[i], dir_y[i], cot, &sd[i], &cd[i]);
       if (c[i] < near_singular || cd[i] < near_singular) return false;
-      if (static_cast<int64_t>(c[i]) * cd[i] + static_cast<int64_t>(s[i]) * sd[i] < 0) return false;
+      if (mul_q30(c[i], cd[i]) + mul_q30(s[i], sd[i]) < 0) return false;
+      e[i] = mul_q30(sd[i], c[i]) - mul_q30(cd[i], s[i]);
     }
     int32_t sin_dm, cos_dm;
     sincos(dm, &sin_dm, &cos_dm);
     const int32_t cos_next = mul_q30(c[m], cos_dm) - mul_q30(s[m], sin_dm);
-    const int32_t sin_e = mul_q30(sd[m], c[m]) - mul_q30(cd[m], s[m]);
+    const int32_t sin_e = e[m];
     if (cos_next < near_singular || abs32(sin_e) < 1074) return false;  // 1e-6 in Q30
     // w_ref = clamp(sin_dm cd_m / (cos_next sin_e), 0, 1), Q30.
-    const int64_t n_ref = static_cast<int64_t>(sin_dm) * cd[m];     // Q60
-    const int64_t d_ref = static_cast<int64_t>(cos_next) * sin_e;   // Q60
+    const int32_t n_ref = mul_q30(sin_dm, cd[m]);
+    const int32_t d_ref = mul_q30(cos_next, sin_e);  // != 0: cos_next >= 0.05, |sin_e| >= 1e-6
     int32_t w_ref = 0;
-    if ((n_ref >= 0) == (d_ref > 0) && n_ref != 0) {
-      w_ref = ratio_q30(n_ref < 0 ? -n_ref : n_ref, d_ref < 0 ? -d_ref : d_ref);
+    if (n_ref != 0 && d_ref != 0 && (n_ref > 0) == (d_ref > 0)) {
+      w_ref = ratio_q30(static_cast<int32_t>(magnitude(n_ref)), static_cast<int32_t>(magnitude(d_ref)));
     }
     int32_t w = w_ref;
     int32_t sin_st = 0, cos_st = kQ30One;
@@ -395,28 +398,25 @@ class FixedController {
       const int32_t sst = err[i] > 0 ? sin_st : -sin_st;
       const int32_t cn = mul_q30(c[i], cos_st) - mul_q30(s[i], sst);
       if (cn < near_singular) return false;
-      const int64_t n = static_cast<int64_t>(sst) * cd[i];  // Q60
-      const int32_t se = mul_q30(sd[i], c[i]) - mul_q30(cd[i], s[i]);
-      const int64_t d = static_cast<int64_t>(cn) * se;      // Q60
-      if (d == 0) continue;                                   // +-inf or NaN in the reference: never taken
-      if (n != 0 && ((n > 0) != (d > 0))) continue;           // wi < 0
-      const int64_t an = n < 0 ? -n : n, ad = d < 0 ? -d : d;
-      // wi < w  <=>  an < w ad (w in Q30)
-      if (an >= ((ad >> 30) * w + (((ad & (kQ30One - 1)) * w) >> 30))) continue;
+      const int32_t n = mul_q30(sst, cd[i]);
+      const int32_t d = mul_q30(cn, e[i]);
+      if (d == 0) continue;                          // +-inf or NaN in the reference: never taken
+      if (n != 0 && ((n > 0) != (d > 0))) continue;  // wi < 0
+      const int32_t an = static_cast<int32_t>(magnitude(n)), ad = static_cast<int32_t>(magnitude(d));
+      if (an >= mul_q30(ad, w)) continue;            // wi >= w
       w = ratio_q30(an, ad);
     }
-    const int32_t one_minus_w = kQ30One - w;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       if (!use[i]) continue;
       if (i == m && w == w_ref) {
         delta[i] = dm;
         continue;
       }
-      const int32_t num = mul_q30(mul_q30(one_minus_w, s[i]), cd[i]) + mul_q30(mul_q30(w, sd[i]), c[i]);
-      const int32_t den = mul_q30(c[i], cd[i]);
-      const int32_t y = mul_q30(num, c[i]) - mul_q30(den, s[i]);
-      const int32_t x = mul_q30(den, c[i]) + mul_q30(num, s[i]);
-      delta[i] = clamp_angle(atan2(y, x), -step_max, step_max);
+      // The reference's step atan2(num c - den s, den c + num s) with
+      // num = (1 - w) s cd + w sd c, den = c cd reduces (c^2 + s^2 = 1) to
+      // atan2(c w e, cd + s w e), e = sd c - cd s: 4 multiplies instead of 9.
+      const int32_t we = mul_q30(w, e[i]);
+      delta[i] = clamp_angle(atan2(mul_q30(c[i], we), cd[i] + mul_q30(s[i], we)), -step_max, step_max);
     }
     return true;
   }
@@ -447,11 +447,14 @@ class FixedController {
       const int32_t pl = prop_l[i], pr = prop_r[i];
       const int32_t nl = pl < 0 ? w - steer[i] : w + steer[i], dl = abs32(pl);
       const int32_t nr = pr < 0 ? w + steer[i] : w - steer[i], dr = abs32(pr);
-      if (dl > 0 && static_cast<int64_t>(nl) * den < static_cast<int64_t>(num) * dl) {
+      // nl, nr >= 0: |steer| <= w after the steering scale.
+      if (dl > 0 && product_less(static_cast<uint32_t>(nl), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
+                                 static_cast<uint32_t>(dl))) {
         num = nl;
         den = dl;
       }
-      if (dr > 0 && static_cast<int64_t>(nr) * den < static_cast<int64_t>(num) * dr) {
+      if (dr > 0 && product_less(static_cast<uint32_t>(nr), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
+                                 static_cast<uint32_t>(dr))) {
         num = nr;
         den = dr;
       }
@@ -470,6 +473,10 @@ class FixedController {
   int32_t integral_ = 0;  ///< [Angle s]
   Angle previous_ = 0;
   bool has_previous_ = false;
+  int32_t dt_q16_ = 0;          ///< dt of the cached constants (0: none)
+  int32_t kp_dt_ = 0, ki_dt_ = 0;  ///< gains x dt, Q16
+  Angle step_max_ = 0;          ///< steer_rate_max dt
+  int32_t rate_per_angle_ = 0;  ///< 2 pi 2^32 / dt_q16 (set_dt)
   TransientMode last_mode_ = TransientMode::Idle;
   uint8_t last_reference_ = 0xFF;
 };

@@ -56,12 +56,251 @@ inline Angle angle_half_wrap(Angle a) {
 /// |a| for an angle, saturating -pi to the largest positive angle.
 inline Angle angle_abs(Angle a) { return a < 0 ? (a == kInt32Min ? kInt32Max : -a) : a; }
 
-/// (a * b) >> shift, the product in 64 bits, arithmetic shift (floor).
-inline int32_t mul_shift(int32_t a, int32_t b, uint8_t shift) {
-  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> shift);
+/// a * b for 16-bit operands, the full 32-bit product. On the AVR four MUL
+/// instructions (~14 cycles): avr-gcc 5.4 at -Os calls the 32 x 32
+/// __mulsi3 for this expression instead.
+#if defined(__GNUC__)
+#define HTETRO_FIXED_INLINE inline __attribute__((always_inline))
+#else
+#define HTETRO_FIXED_INLINE inline
+#endif
+
+HTETRO_FIXED_INLINE uint32_t mul16(uint16_t a, uint16_t b) {
+#if defined(__AVR__)
+  uint32_t r;
+  __asm__(
+      "mul %A1, %A2\n\t"
+      "movw %A0, r0\n\t"
+      "mul %B1, %B2\n\t"
+      "movw %C0, r0\n\t"
+      "mul %A1, %B2\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "clr r1\n\t"
+      "adc %D0, r1\n\t"
+      "mul %B1, %A2\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "clr r1\n\t"
+      "adc %D0, r1\n\t"
+      : "=&r"(r)
+      : "r"(a), "r"(b)
+      : "r0");
+  return r;
+#else
+  return static_cast<uint32_t>(a) * b;
+#endif
 }
-inline int32_t mul_q30(int32_t a, int32_t b) { return mul_shift(a, b, 30); }
-inline int32_t mul_q16(int32_t a, int32_t b) { return mul_shift(a, b, 16); }
+
+/// a * b for unsigned 32-bit operands as a 64-bit (hi, lo) pair, from four
+/// 16 x 16 -> 32 products (avr-gcc's 64-bit multiply and shifts are library
+/// loops ~10x slower).
+HTETRO_FIXED_INLINE void umul32(uint32_t a, uint32_t b, uint32_t* hi, uint32_t* lo) {
+#if defined(__AVR__)
+  // Schoolbook 4 x 4 bytes with MUL, the carry rippled through a cleared
+  // register: ~130 cycles, no stack spills (the C version with 16-bit
+  // partial products spilled ~60 bytes a call under avr-gcc 5.4).
+  uint32_t l, h;
+  uint8_t zero;
+  __asm__(
+      "clr %A0\n\t"
+      "clr %B0\n\t"
+      "clr %C0\n\t"
+      "clr %D0\n\t"
+      "clr %A1\n\t"
+      "clr %B1\n\t"
+      "clr %C1\n\t"
+      "clr %D1\n\t"
+      "clr %2\n\t"
+      "mul %A3, %A4\n\t"
+      "add %A0, r0\n\t"
+      "adc %B0, r1\n\t"
+      "adc %C0, %2\n\t"
+      "adc %D0, %2\n\t"
+      "adc %A1, %2\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %A3, %B4\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "adc %D0, %2\n\t"
+      "adc %A1, %2\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %A3, %C4\n\t"
+      "add %C0, r0\n\t"
+      "adc %D0, r1\n\t"
+      "adc %A1, %2\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %A3, %D4\n\t"
+      "add %D0, r0\n\t"
+      "adc %A1, r1\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %B3, %A4\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "adc %D0, %2\n\t"
+      "adc %A1, %2\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %B3, %B4\n\t"
+      "add %C0, r0\n\t"
+      "adc %D0, r1\n\t"
+      "adc %A1, %2\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %B3, %C4\n\t"
+      "add %D0, r0\n\t"
+      "adc %A1, r1\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %B3, %D4\n\t"
+      "add %A1, r0\n\t"
+      "adc %B1, r1\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %C3, %A4\n\t"
+      "add %C0, r0\n\t"
+      "adc %D0, r1\n\t"
+      "adc %A1, %2\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %C3, %B4\n\t"
+      "add %D0, r0\n\t"
+      "adc %A1, r1\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %C3, %C4\n\t"
+      "add %A1, r0\n\t"
+      "adc %B1, r1\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %C3, %D4\n\t"
+      "add %B1, r0\n\t"
+      "adc %C1, r1\n\t"
+      "adc %D1, %2\n\t"
+      "mul %D3, %A4\n\t"
+      "add %D0, r0\n\t"
+      "adc %A1, r1\n\t"
+      "adc %B1, %2\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %D3, %B4\n\t"
+      "add %A1, r0\n\t"
+      "adc %B1, r1\n\t"
+      "adc %C1, %2\n\t"
+      "adc %D1, %2\n\t"
+      "mul %D3, %C4\n\t"
+      "add %B1, r0\n\t"
+      "adc %C1, r1\n\t"
+      "adc %D1, %2\n\t"
+      "mul %D3, %D4\n\t"
+      "add %C1, r0\n\t"
+      "adc %D1, r1\n\t"
+      "clr r1\n\t"
+      : "=&r"(l), "=&r"(h), "=&r"(zero)
+      : "r"(a), "r"(b)
+      : "r0");
+  *hi = h;
+  *lo = l;
+#else
+  const uint16_t a0 = static_cast<uint16_t>(a), a1 = static_cast<uint16_t>(a >> 16);
+  const uint16_t b0 = static_cast<uint16_t>(b), b1 = static_cast<uint16_t>(b >> 16);
+  const uint32_t p00 = mul16(a0, b0);
+  const uint32_t p01 = mul16(a0, b1);
+  const uint32_t p10 = mul16(a1, b0);
+  const uint32_t p11 = mul16(a1, b1);
+  const uint32_t mid = p01 + p10;
+  const uint32_t mid_carry = mid < p01 ? 0x10000UL : 0u;  // carry out of the middle sum: bit 48
+  const uint32_t l = p00 + (mid << 16);
+  *hi = p11 + (mid >> 16) + mid_carry + (l < p00 ? 1u : 0u);
+  *lo = l;
+#endif
+}
+
+inline uint32_t magnitude(int32_t a) { return a < 0 ? 0u - static_cast<uint32_t>(a) : static_cast<uint32_t>(a); }
+
+/// Hides a value from the optimiser (no code): keeps avr-gcc from fusing a
+/// byte extraction and a small shift back into one 32-bit shift.
+template <typename T>
+inline T opaque(T x) {
+#if defined(__AVR__)
+  __asm__("" : "+r"(x));
+#endif
+  return x;
+}
+
+/// (hi:lo) >> S, low 32 bits, 1 <= S <= 32. The low word's shift starts from
+/// its top byte or half: avr-gcc 5.4 compiles a 32-bit shift by a constant
+/// as a loop of single-bit shifts (lo >> 30 alone ~150 cycles).
+template <uint8_t S>
+inline uint32_t shift_pair(uint32_t hi, uint32_t lo) {
+  if (S == 32) return hi;
+  const uint32_t top = hi << ((32 - S) & 31);
+  if (S >= 24) return top | static_cast<uint32_t>(static_cast<uint8_t>(opaque(static_cast<uint8_t>(lo >> 24)) >> ((S - 24) & 7)));
+  if (S >= 16) return top | static_cast<uint32_t>(static_cast<uint16_t>(opaque(static_cast<uint16_t>(lo >> 16)) >> ((S - 16) & 15)));
+  return top | (lo >> (S & 31));
+}
+
+/// (a * b) / 2^S rounded toward zero, 1 <= S <= 32; the result must fit
+/// int32. The shifts are compile-time (byte moves on the AVR for S = 8, 16,
+/// 24, 32).
+template <uint8_t S>
+inline int32_t mul_shift(int32_t a, int32_t b) {
+  static_assert(S >= 1 && S <= 32, "mul_shift: 1 <= S <= 32");
+  uint32_t hi, lo;
+  umul32(magnitude(a), magnitude(b), &hi, &lo);
+  const uint32_t r = shift_pair<S>(hi, lo);
+  return ((a < 0) != (b < 0)) ? static_cast<int32_t>(0u - r) : static_cast<int32_t>(r);
+}
+/// mul_shift<S>, saturated to +-(2^31 - 1) when the result does not fit.
+template <uint8_t S>
+inline int32_t mul_shift_sat(int32_t a, int32_t b) {
+  static_assert(S >= 1 && S < 32, "mul_shift_sat: 1 <= S < 32");
+  uint32_t hi, lo;
+  umul32(magnitude(a), magnitude(b), &hi, &lo);
+  const uint32_t shifted = shift_pair<S>(hi, lo);
+  const bool fits = (hi >> (S & 31)) == 0 && (shifted & 0x80000000UL) == 0;
+  const uint32_t r = fits ? shifted : 0x7FFFFFFFUL;
+  return ((a < 0) != (b < 0)) ? static_cast<int32_t>(0u - r) : static_cast<int32_t>(r);
+}
+inline int32_t mul_q30(int32_t a, int32_t b) { return mul_shift<30>(a, b); }
+inline int32_t mul_q16(int32_t a, int32_t b) { return mul_shift<16>(a, b); }
+
+/// (a * b) >> 8: Q16 x Q16 -> Q24.
+inline int32_t mul_q16_to_q24(int32_t a, int32_t b) { return mul_shift<8>(a, b); }
+
+/// a^2 + b^2 >= r^2, exactly (r >= 0).
+inline bool at_least(int32_t a, int32_t b, uint32_t r) {
+  const uint32_t ax = magnitude(a), ay = magnitude(b);
+  if (ax >= r || ay >= r) return true;
+  uint32_t h1, l1, h2, l2, hr, lr;
+  umul32(ax, ax, &h1, &l1);
+  umul32(ay, ay, &h2, &l2);
+  umul32(r, r, &hr, &lr);
+  const uint32_t l = l1 + l2;
+  const uint32_t h = h1 + h2 + (l < l1 ? 1u : 0u);
+  return h > hr || (h == hr && l >= lr);
+}
+
+/// a * b < c * d for non-negative operands (exact, 64-bit products).
+inline bool product_less(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+  uint32_t h1, l1, h2, l2;
+  umul32(a, b, &h1, &l1);
+  umul32(c, d, &h2, &l2);
+  return h1 < h2 || (h1 == h2 && l1 < l2);
+}
 
 inline int32_t clamp32(int32_t x, int32_t lo, int32_t hi) { return x < lo ? lo : (x > hi ? hi : x); }
 inline int32_t abs32(int32_t x) { return x < 0 ? -x : x; }
@@ -88,17 +327,11 @@ inline uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
   return r;
 }
 
-/// clamp(num / den, 0, 1) in Q30 for den > 0. Both are scaled down together
-/// until den < 2^31 (the ratio keeps 30 bits while den keeps >= 31).
-inline int32_t ratio_q30(int64_t num, int64_t den) {
+/// clamp(num / den, 0, 1) in Q30 for den > 0 (30-step restoring division).
+inline int32_t ratio_q30(int32_t num, int32_t den) {
   if (num >= den) return kQ30One;
   if (num <= 0) return 0;
-  uint64_t n = static_cast<uint64_t>(num), d = static_cast<uint64_t>(den);
-  while (d >= (1ULL << 31)) {
-    d >>= 1;
-    n >>= 1;
-  }
-  return static_cast<int32_t>(fraction_bits(static_cast<uint32_t>(n), static_cast<uint32_t>(d), 30));
+  return static_cast<int32_t>(fraction_bits(static_cast<uint32_t>(num), static_cast<uint32_t>(den), 30));
 }
 
 template <typename Tag = void>
@@ -213,7 +446,7 @@ inline int32_t table_read(const int32_t* t, uint16_t i) {
 inline int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
   const int32_t a = table_read(t, i);
   const int32_t b = table_read(t, static_cast<uint16_t>(i + 1));
-  return a + static_cast<int32_t>((static_cast<int64_t>(b - a) * frac) >> 16);
+  return a + mul_shift<16>(b - a, static_cast<int32_t>(frac));
 }
 
 /// sin of the first quarter: x in [0, 2^30] (0 .. pi/2), Q30.
