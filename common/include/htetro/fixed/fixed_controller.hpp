@@ -267,15 +267,9 @@ class FixedController {
       out->delta[i] = 0;
     }
     out->reference = m;
-    int32_t hx[kModuleCount], hy[kModuleCount];
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      hx[i] = kQ30One;
-      hy[i] = 0;
-      out->alignment[i] = kQ30One;
-      if (!use[i]) continue;
-      sincos(phi[i], &hy[i], &hx[i]);
-      out->alignment[i] = mul_q30(hx[i], dir_x[i]) + mul_q30(hy[i], dir_y[i]);
-    }
+    // alignment = current heading . target heading = cos(beta_error): one
+    // table read; the heading vectors themselves only for the lambda rule.
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->alignment[i] = use[i] ? cos_q30(out->beta_error[i]) : kQ30One;
     const Angle step_max = step_max_;
     Angle* delta = out->delta;
 
@@ -321,16 +315,20 @@ class FixedController {
         for (uint8_t i = 0; i < kModuleCount; ++i) {
           if (use[i]) delta[i] = clamp_angle(err[i], -step_max, step_max);
         }
-      } else if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, false, step_max, delta)) {
-        out->mode = TransientMode::LambdaTan;
-      } else if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, true, step_max, delta)) {
-        out->mode = TransientMode::LambdaCot;
       } else {
-        out->mode = TransientMode::Proportional;
-        // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
-        const int32_t f = ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
-        for (uint8_t i = 0; i < kModuleCount; ++i) {
-          if (use[i]) delta[i] = clamp_angle(mul_q30(err[i], f), -step_max, step_max);
+        int32_t hx[kModuleCount], hy[kModuleCount];
+        heading_vectors(phi, use, hx, hy);
+        if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, false, step_max, delta)) {
+          out->mode = TransientMode::LambdaTan;
+        } else if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, true, step_max, delta)) {
+          out->mode = TransientMode::LambdaCot;
+        } else {
+          out->mode = TransientMode::Proportional;
+          // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
+          const int32_t f = ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
+          for (uint8_t i = 0; i < kModuleCount; ++i) {
+            if (use[i]) delta[i] = clamp_angle(mul_q30(err[i], f), -step_max, step_max);
+          }
         }
       }
     }
@@ -338,6 +336,16 @@ class FixedController {
     last_reference_ = m;
     // beta_dot = delta / dt [rad/s, Q16] (set_dt).
     for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = mul_shift<32>(delta[i], rate_per_angle_);
+  }
+
+  /// Unit vectors of the current headings (Q30).
+  static void heading_vectors(const Angle phi[kModuleCount], const bool use[kModuleCount], int32_t hx[kModuleCount],
+                              int32_t hy[kModuleCount]) {
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      hx[i] = kQ30One;
+      hy[i] = 0;
+      if (use[i]) sincos(phi[i], &hy[i], &hx[i]);
+    }
   }
 
   void reset_pid() {

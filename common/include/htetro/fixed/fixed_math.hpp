@@ -442,11 +442,19 @@ inline int32_t table_read(const int32_t* t, uint16_t i) {
 #endif
 }
 
+/// (a * f) / 2^16 rounded toward zero for a 16-bit f: two 16 x 16 products
+/// (equal to mul_shift<16>(a, f)).
+inline int32_t mul_u16_shift16(int32_t a, uint16_t f) {
+  const uint32_t m = magnitude(a);
+  const uint32_t r = mul16(static_cast<uint16_t>(m >> 16), f) + (mul16(static_cast<uint16_t>(m), f) >> 16);
+  return a < 0 ? static_cast<int32_t>(0u - r) : static_cast<int32_t>(r);
+}
+
 /// t[i] + (t[i+1] - t[i]) * frac / 2^16, frac in [0, 2^16).
 inline int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
   const int32_t a = table_read(t, i);
   const int32_t b = table_read(t, static_cast<uint16_t>(i + 1));
-  return a + mul_shift<16>(b - a, static_cast<int32_t>(frac));
+  return a + mul_u16_shift16(b - a, frac);
 }
 
 /// sin of the first quarter: x in [0, 2^30] (0 .. pi/2), Q30.
@@ -468,6 +476,15 @@ inline void sincos(Angle a, int32_t* s, int32_t* c) {
     case 2: *s = -sx; *c = -cx; break;
     default: *s = -cx; *c = sx; break;
   }
+}
+
+/// cos of an angle, Q30, from one table interpolation (sincos needs two).
+inline int32_t cos_q30(Angle a) {
+  const uint32_t u = static_cast<uint32_t>(a) + (1UL << 30);  // cos a = sin(a + pi/2)
+  const uint8_t quadrant = static_cast<uint8_t>(u >> 30);
+  const uint32_t x = u & ((1UL << 30) - 1u);
+  const int32_t v = sin_first_quarter((quadrant & 1) ? (1UL << 30) - x : x);
+  return quadrant >= 2 ? -v : v;
 }
 
 /// atan2(y, x) as an angle, for any common scale of y and x; atan2(0, 0) = 0.
