@@ -76,6 +76,8 @@ struct Telemetry {
   uint8_t move_hinge;      ///< its hinge, 0..2
   float hinge_estimate;    ///< its estimated hinge angle [rad]
   uint8_t lattice;         ///< lattice state index of the lock (link::kNoLattice: not locked)
+  uint8_t invert_left_mask;   ///< MotorConfig's: bit i, module i's left motor runs backwards
+  uint8_t invert_right_mask;
 };
 
 class CommandInterface {
@@ -108,6 +110,8 @@ class CommandInterface {
   virtual void telemetry(Telemetry* out) const = 0;
   /// Control ticks run since boot (Telemetry::tick_count, without the copy).
   virtual uint32_t tick_count() const = 0;
+  /// Control ticks between two telemetry frames (1 = every tick).
+  virtual uint8_t telemetry_every_ticks() const { return 1; }
   virtual CmdResult get_param(ParamId id, float* value) const = 0;
   /// Checks value with link::check_param_value (the one range check),
   /// then applies it and stores every parameter in EEPROM (blocking, ~20 ms

@@ -148,6 +148,14 @@ void Firmware::telemetry(Telemetry* t) const {
   t->move_hinge = mover_.hinge();
   t->hinge_estimate = mover_.phase() == MovePhase::Idle ? link::float_from_bits(0x7FC00000u) : mover_.estimate_rad();
   t->lattice = lock_.locked() ? lattice_state_index(lock_.lattice()) : link::kNoLattice;
+  t->invert_left_mask = cfg_.motor.invert_left_mask;
+  t->invert_right_mask = cfg_.motor.invert_right_mask;
+}
+
+bool Firmware::set_telemetry_hz(uint8_t hz) {
+  if (hz != 50 && hz != 25 && hz != 10) return false;
+  cfg_.link.telemetry_hz = hz;
+  return true;
 }
 
 CmdResult Firmware::get_calibration(uint8_t module, ModuleCalibration* out) const {

@@ -62,12 +62,24 @@ void Firmware::poll() {
 void Firmware::note_command() { last_command_us_ = hal_.clock->micros(); }
 
 void Firmware::read_encoders() {
-  const float to_rad = 2.0f * sm::pi<float>() / static_cast<float>(encoder_.counts_per_turn());
+  // Integer calibration (no float, no division) when the encoder's counts
+  // per turn is a power of two (every supported encoder); the float path
+  // otherwise.
+  const uint16_t cpt = encoder_.counts_per_turn();
+  const uint8_t bits = calibration_counts_bits(cpt);
   for (uint8_t i = 0; i < 4; ++i) {
     uint16_t c = 0;
     if (encoder_.read(i, &c) == EncoderStatus::Ok) {
       beta_raw_[i] = c;
-      beta_[i] = apply_calibration(cal_.module[i], static_cast<float>(c) * to_rad);
+      if (bits) {
+        const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
+        beta_[i] = static_cast<float>(e4) * 1e-4f;
+        beta_angle_[i] = fixed::angle_from_e4(e4);
+      } else {
+        beta_[i] = apply_calibration(cal_.module[i], static_cast<float>(c) * (2.0f * sm::pi<float>()) /
+                                                         static_cast<float>(cpt));
+        beta_angle_[i] = fixed::angle_from_rad(beta_[i]);
+      }
     } else {
       encoder_fault_modules_ |= static_cast<uint8_t>(1u << i);
       latch(kFaultEncoder);
@@ -76,32 +88,47 @@ void Firmware::read_encoders() {
 }
 
 void Firmware::send_outputs() {
-  const float cpr = cfg_.motor.counts_per_wheel_rev();
+  const float qpps_per_rad = qpps_per_rad_s(cfg_.motor.counts_per_wheel_rev());
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
     const float l = (cfg_.motor.invert_left_mask & bit) ? -output_.left[i] : output_.left[i];
     const float r = (cfg_.motor.invert_right_mask & bit) ? -output_.right[i] : output_.right[i];
-    if (!bus_.send_speeds(i, rad_s_to_qpps(l, cpr), rad_s_to_qpps(r, cpr))) {
+    if (!bus_.send_speeds(i, rad_s_to_qpps_scaled(l, qpps_per_rad), rad_s_to_qpps_scaled(r, qpps_per_rad))) {
       bus_fault_modules_ |= bit;
       latch(kFaultMotorBus);
     }
   }
-  if (tick_count_ % kFailsafeEveryTicks == 0) {
-    failsafe_pending_ |= static_cast<uint8_t>(1u << ((tick_count_ / kFailsafeEveryTicks) % 4));
-  }
+  if (failsafe_phase_ == 0) failsafe_pending_ |= static_cast<uint8_t>(1u << failsafe_slot_);
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
     if ((failsafe_pending_ & bit) && bus_.send_serial_timeout(i)) failsafe_pending_ &= static_cast<uint8_t>(~bit);
   }
   for (uint8_t i = 0; i < 4; ++i) bus_.request_encoders(i);
-  const uint8_t every = cfg_.bus.housekeeping_every ? cfg_.bus.housekeeping_every : 1;
-  if (tick_count_ % every == 0) {
-    const uint8_t k = static_cast<uint8_t>((tick_count_ / every) % 8);
+  if (housekeeping_phase_ == 0) {
+    const uint8_t k = housekeeping_slot_;
     if (k & 1) {
       bus_.request_battery(static_cast<uint8_t>(k >> 1));
     } else {
       bus_.request_status(static_cast<uint8_t>(k >> 1));
     }
+  }
+}
+
+// Counters instead of tick_count_ % n and / n (a 32-bit division is ~600
+// cycles on the AVR): after tick t, failsafe_phase_ = t % 10, failsafe_slot_
+// = (t / 10) % 4, residual_phase_ = t % 10, housekeeping_phase_ = t % every,
+// housekeeping_slot_ = (t / every) % 8 (every = cfg_.bus.housekeeping_every,
+// 0 taken as 1; a change of it restarts the phase).
+void Firmware::advance_phases() {
+  if (++failsafe_phase_ >= kFailsafeEveryTicks) {
+    failsafe_phase_ = 0;
+    failsafe_slot_ = static_cast<uint8_t>((failsafe_slot_ + 1) & 3);
+  }
+  if (++residual_phase_ >= kResidualEveryTicks) residual_phase_ = 0;
+  const uint8_t every = cfg_.bus.housekeeping_every ? cfg_.bus.housekeeping_every : 1;
+  if (++housekeeping_phase_ >= every) {
+    housekeeping_phase_ = 0;
+    housekeeping_slot_ = static_cast<uint8_t>((housekeeping_slot_ + 1) & 7);
   }
 }
 
@@ -113,6 +140,7 @@ void Firmware::run_tick(uint8_t ticks) {
   const uint32_t period_us = hal_.ticks->period_us();
   const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(ticks > 5 ? 5 : ticks);
   ++tick_count_;
+  advance_phases();
 
   // 0. outcomes of the previous tick's transactions.
   if (!bus_.idle()) ++bus_late_;
@@ -125,7 +153,9 @@ void Firmware::run_tick(uint8_t ticks) {
   if (!cal_ok_) latch(kFaultCalibration);
 
   // 1. steering encoders.
+  probe(kEncodersBegin);
   read_encoders();
+  probe(kEncodersEnd);
 
   // 2. shape lock (a hinge move owns the lock and the magnets while it runs).
   const uint8_t opened = debouncer_.take_opened();
@@ -158,29 +188,33 @@ void Firmware::run_tick(uint8_t ticks) {
   const bool ramp = (faults_ & kFaultCommandTimeout) != 0 || mode_ == DriveMode::Idle;
   if (mode_ == DriveMode::ClosedLoop && !hard) {
     const BodyTwist<float> cmd = ramp ? BodyTwist<float>{0.0f, 0.0f, 0.0f} : twist_;
-    // The non-concurrency figure costs about a third of the core's time on
-    // the ATmega2560 (simavr: ~42,000 of ~130,000 cycles): measure it on one
-    // tick in kResidualEveryTicks and keep the last value for telemetry.
-    const bool measure = tick_count_ % kResidualEveryTicks == 0;
-    controller_.set_measure_concurrency(measure);
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();
-    const ModuleCommand<float> out = controller_.step(cmd, beta_, dt);
+    CoreOutput out;
+    controller_.step(cmd, beta_angle_, period_us * (ticks > 5 ? 5u : ticks), &out);
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
+    probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
+    // The non-concurrency figure (telemetry only) is the float reference's
+    // normals_concurrency, ~35-49k cycles on the ATmega2560: measured on one
+    // tick in kResidualEveryTicks, outside the core's markers, under its own.
+    if (residual_phase_ == 0) {
+      probe(kResidualBegin);
+      residual_rad_ = controller_.measure_residual();
+      probe(kResidualEnd);
+    }
     bool finite = true;
     for (uint8_t i = 0; i < 4; ++i) {
-      target.left[i] = out.wheels.left[i];
-      target.right[i] = out.wheels.right[i];
+      target.left[i] = out.left[i];
+      target.right[i] = out.right[i];
       finite = finite && sm::is_finite(target.left[i]) && sm::is_finite(target.right[i]);
     }
-    if (measure) residual_rad_ = out.transient.commanded.residual_rad;
-    transient_mode_ = static_cast<uint8_t>(out.transient.mode);
+    transient_mode_ = out.transient_mode;
     for (uint8_t i = 0; i < 4; ++i) {
-      beta_d_[i] = out.target[i].beta_d;
-      beta_dot_[i] = out.transient.beta_dot[i];
+      beta_d_[i] = out.beta_d[i];
+      beta_dot_[i] = out.beta_dot[i];
     }
-    propulsion_scale_ = out.wheels.propulsion_scale;
+    propulsion_scale_ = out.propulsion_scale;
     if (!finite) {
       latch(kFaultController);
       target = zero_wheels();
@@ -196,6 +230,7 @@ void Firmware::run_tick(uint8_t ticks) {
   }
 
   // 5. supervisor.
+  probe(kOutputsBegin);
   const bool hard_now = (faults_ & kHardStopFaults) != 0 || stop_now_;
   const RobotParams<float>& p = controller_.params();
   const OutputLimits lim = {p.wheel_rate_max, cfg_.safety.wheel_accel_max, cfg_.safety.watchdog_ramp};
@@ -219,6 +254,7 @@ void Firmware::run_tick(uint8_t ticks) {
   // 6. bus requests for this tick.
   send_outputs();
   bus_.poll();
+  probe(kOutputsEnd);
 
   const uint32_t elapsed = hal_.clock->micros() - t0;
   tick_us_last_ = static_cast<uint16_t>(elapsed > 0xFFFFu ? 0xFFFFu : elapsed);

@@ -13,7 +13,7 @@
 //   1. reads the four steering encoders and applies the calibration;
 //   2. advances the shape lock, drives the magnets;
 //   3. checks the command watchdog;
-//   4. runs the core's ModuleController<float>::step() toward the latest
+//   4. runs the core's fixed-point tick (CoreController) toward the latest
 //      twist (closed loop) or takes the direct-drive wheel rates;
 //   5. passes the wheel rates through the supervisor's limits (hard stop,
 //      watchdog ramp, rate and slew limits);
@@ -29,6 +29,7 @@
 
 #include "app/command_interface.hpp"
 #include "app/config.hpp"
+#include "app/core_controller.hpp"
 #include "app/faults.hpp"
 #include "app/hinge_mover.hpp"
 #include "app/motor_bus.hpp"
@@ -71,6 +72,9 @@ class Firmware : public CommandInterface {
   CmdResult move_hinge(uint8_t hinge, int16_t to_deg) override;
   void telemetry(Telemetry* out) const override;
   uint32_t tick_count() const override { return tick_count_; }
+  uint8_t telemetry_every_ticks() const override { return fw::telemetry_every_ticks(cfg_.link.telemetry_hz); }
+  /// Sets the telemetry rate [Hz]: 50, 25 or 10; false (unchanged) otherwise.
+  bool set_telemetry_hz(uint8_t hz);
   CmdResult get_param(ParamId id, float* value) const override;
   CmdResult set_param(ParamId id, float value) override;
   CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const override;
@@ -90,6 +94,7 @@ class Firmware : public CommandInterface {
 
  private:
   void run_tick(uint8_t ticks);
+  void advance_phases();
   void read_encoders();
   void send_outputs();
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
@@ -121,7 +126,7 @@ class Firmware : public CommandInterface {
   roboclaw::Engine line1_;
   MotorBus bus_;
   FirmwareConfig cfg_;
-  ModuleController<float> controller_;
+  CoreController controller_;
   CalibrationTable cal_;
   bool cal_ok_ = false;
   bool params_defaulted_ = false;
@@ -146,6 +151,7 @@ class Firmware : public CommandInterface {
   uint8_t failsafe_pending_ = 0;  ///< modules due a cmd 14 (clear_faults, rotation)
 
   float beta_[4] = {0, 0, 0, 0};
+  fixed::Angle beta_angle_[4] = {0, 0, 0, 0};  ///< the same angles for the core
   float beta_d_[4] = {0, 0, 0, 0};
   float beta_dot_[4] = {0, 0, 0, 0};
   uint8_t transient_mode_ = 0;
@@ -154,6 +160,11 @@ class Firmware : public CommandInterface {
   float residual_rad_ = 0.0f;
   float propulsion_scale_ = 1.0f;
   uint32_t tick_count_ = 0;
+  uint8_t failsafe_phase_ = 0;      ///< tick_count_ % kFailsafeEveryTicks
+  uint8_t failsafe_slot_ = 0;       ///< (tick_count_ / kFailsafeEveryTicks) % 4
+  uint8_t residual_phase_ = 0;      ///< tick_count_ % kResidualEveryTicks
+  uint8_t housekeeping_phase_ = 0;  ///< tick_count_ % housekeeping_every
+  uint8_t housekeeping_slot_ = 0;   ///< (tick_count_ / housekeeping_every) % 8
   uint16_t overruns_ = 0;
   uint16_t tick_us_last_ = 0;
   uint16_t tick_us_max_ = 0;

@@ -2,6 +2,7 @@
 
 #include "app/faults.hpp"
 #include "app/shape_lock.hpp"
+#include "hal/probe.hpp"
 #include "htetro/link/send.hpp"
 
 namespace htetro {
@@ -217,16 +218,15 @@ void LinkServer::handle_frame(const uint8_t* p, size_t n) {
 void LinkServer::send_telemetry() {
   Telemetry t;
   commands_.telemetry(&t);
-  if (sent_any_telemetry_ && t.tick_count == last_tick_) return;
+  if (sent_any_telemetry_ && t.tick_count - last_tick_ < commands_.telemetry_every_ticks()) return;
+  probe(kTelemetryBegin);
   sent_any_telemetry_ = true;
   last_tick_ = t.tick_count;
   link::Telemetry m;
   to_link_telemetry(t, handshake_, &m);
-  // Encoder counts positive forward: undo the motor inversion of MotorConfig.
-  float inv_left = 0.0f, inv_right = 0.0f;
-  commands_.get_param(ParamId::InvertLeftMask, &inv_left);
-  commands_.get_param(ParamId::InvertRightMask, &inv_right);
-  const uint8_t il = static_cast<uint8_t>(inv_left), ir = static_cast<uint8_t>(inv_right);
+  // Encoder counts positive forward: undo the motor inversion of MotorConfig
+  // (the masks come with the telemetry: no float parameter reads per frame).
+  const uint8_t il = t.invert_left_mask, ir = t.invert_right_mask;
   for (uint8_t i = 0; i < 4; ++i) {
     if (il & (1u << i)) m.encoder[2 * i] = -m.encoder[2 * i];
     if (ir & (1u << i)) m.encoder[2 * i + 1] = -m.encoder[2 * i + 1];
@@ -237,6 +237,7 @@ void LinkServer::send_telemetry() {
   m.rejected = rejected_;
   m.last_seq = last_accepted_seq_;
   queue(m);
+  probe(kTelemetryEnd);
 }
 
 void LinkServer::poll() {
@@ -248,7 +249,9 @@ void LinkServer::poll() {
       handle_frame(decoder_.payload(), decoder_.payload_size());
     }
   }
-  if (commands_.tick_count() != last_tick_ || !sent_any_telemetry_) send_telemetry();
+  if (commands_.tick_count() - last_tick_ >= commands_.telemetry_every_ticks() || !sent_any_telemetry_) {
+    send_telemetry();
+  }
   drain();
 }
 

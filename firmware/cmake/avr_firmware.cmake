@@ -21,7 +21,8 @@ add_custom_command(TARGET htetro-fw POST_BUILD
   COMMAND ${HTETRO_AVR_OBJCOPY} -O ihex -R .eeprom $<TARGET_FILE:htetro-fw> ${HTETRO_FW_HEX}
   COMMAND ${HTETRO_AVR_SIZE} $<TARGET_FILE:htetro-fw>
   COMMAND ${CMAKE_COMMAND} -DSIZE=${HTETRO_AVR_SIZE} -DELF=$<TARGET_FILE:htetro-fw>
-          -DFLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET} -DRAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
+          -DFLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET} -DFLASH_TARGET=${HTETRO_FW_FLASH_TARGET}
+          -DRAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_size.cmake
   BYPRODUCTS ${HTETRO_FW_HEX}
   COMMENT "htetro-fw: hex, size and budgets")
@@ -36,3 +37,11 @@ else()
   add_custom_target(flash COMMAND ${CMAKE_COMMAND} -E echo "avrdude not found: install it (tools/install-deps.sh)"
                     COMMAND ${CMAKE_COMMAND} -E false)
 endif()
+
+# The fixed-point tick's test vectors for simavr (tests/avr/fixed_core_avr_test):
+# the same core flags as the firmware.
+add_executable(fixed-core-vectors ${PROJECT_SOURCE_DIR}/tests/avr/fixed_vectors_avr.cpp)
+set_target_properties(fixed-core-vectors PROPERTIES SUFFIX ".elf")
+target_compile_options(fixed-core-vectors PRIVATE ${HTETRO_WARNINGS} ${HTETRO_FW_AVR_OPTS})
+target_compile_definitions(fixed-core-vectors PRIVATE HTETRO_FIXED_VECTOR_CASES=500)
+target_link_libraries(fixed-core-vectors PRIVATE htetro_core m)

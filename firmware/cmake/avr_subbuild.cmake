@@ -21,14 +21,16 @@ ExternalProject_Add(htetro_fw_avr
              -DCMAKE_BUILD_TYPE=MinSizeRel
              -DHTETRO_FW_ENCODER=${HTETRO_FW_ENCODER}
              -DHTETRO_FW_FLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET}
+             -DHTETRO_FW_FLASH_TARGET=${HTETRO_FW_FLASH_TARGET}
              -DHTETRO_FW_RAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
-  BUILD_COMMAND ${CMAKE_COMMAND} --build ${HTETRO_FW_AVR_DIR} --target htetro-fw
+  BUILD_COMMAND ${CMAKE_COMMAND} --build ${HTETRO_FW_AVR_DIR} --target htetro-fw fixed-core-vectors
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON)
 
 if(HTETRO_BUILD_TESTS)
   add_test(NAME firmware_avr_size_budget
            COMMAND ${CMAKE_COMMAND} -DSIZE=${HTETRO_FW_AVR_SIZE} -DELF=${HTETRO_FW_AVR_DIR}/bin/htetro-fw.elf
-                   -DFLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET} -DRAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
+                   -DFLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET} -DFLASH_TARGET=${HTETRO_FW_FLASH_TARGET}
+                   -DRAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_size.cmake)
 endif()

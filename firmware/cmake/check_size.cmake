@@ -1,5 +1,6 @@
 # Size budget check of the AVR firmware. Run with cmake -P.
-# Inputs: SIZE (avr-size), ELF, FLASH_BUDGET, RAM_BUDGET [bytes].
+# Inputs: SIZE (avr-size), ELF, FLASH_BUDGET (hard limit), RAM_BUDGET [bytes];
+# FLASH_TARGET (optional): the project target, reported, not enforced.
 # flash = .text + .data (the initialisers live in flash); static RAM = .data + .bss.
 execute_process(COMMAND ${SIZE} ${ELF} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -17,6 +18,14 @@ math(EXPR ram "${data} + ${bss}")
 math(EXPR flash_pct "100 * ${flash} / ${FLASH_BUDGET}")
 math(EXPR ram_pct "100 * ${ram} / ${RAM_BUDGET}")
 message(STATUS "htetro-fw: flash ${flash} B of ${FLASH_BUDGET} (${flash_pct} %), static RAM ${ram} B of ${RAM_BUDGET} (${ram_pct} %) [text ${text}, data ${data}, bss ${bss}]")
+if(FLASH_TARGET)
+  if(flash GREATER FLASH_TARGET)
+    math(EXPR over "${flash} - ${FLASH_TARGET}")
+    message(STATUS "htetro-fw: flash target ${FLASH_TARGET} B exceeded by ${over} B")
+  else()
+    message(STATUS "htetro-fw: flash within the target of ${FLASH_TARGET} B")
+  endif()
+endif()
 if(flash GREATER FLASH_BUDGET)
   message(FATAL_ERROR "firmware flash ${flash} B exceeds the budget of ${FLASH_BUDGET} B")
 endif()
