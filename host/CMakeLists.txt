@@ -14,6 +14,7 @@ add_library(htetro_host
   src/experiment.cpp
   src/byte_transport.cpp
   src/link_client.cpp
+  src/pose_estimator.cpp
   src/pose_input.cpp
   src/serial_robot.cpp
   src/link_cli.cpp

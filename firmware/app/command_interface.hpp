@@ -69,6 +69,7 @@ struct Telemetry {
   uint16_t bus_retries;
   uint16_t bus_failures;
   uint16_t bus_late;       ///< ticks that began with requests still pending
+  uint16_t bus_refused;    ///< RoboClaw requests refused by a full queue, wraps
   uint16_t stack_unused;   ///< [bytes]
 };
 

@@ -132,6 +132,7 @@ void Firmware::telemetry(Telemetry* t) const {
   t->bus_retries = bus_.retries();
   t->bus_failures = bus_.failures();
   t->bus_late = bus_late_;
+  t->bus_refused = bus_.refused();
   t->stack_unused = hal_.system->stack_unused_bytes();
 }
 

@@ -38,25 +38,23 @@ void Firmware::begin() {
   controller_.set_shape(active_shape_);
   apply_bus_config();
   for (uint8_t i = 0; i < 4; ++i) bus_.send_speeds(i, 0, 0);
-  const uint32_t now = hal_.clock->micros();
-  last_sample_us_ = now;
-  last_command_us_ = now;
+  last_command_us_ = hal_.clock->micros();
   hal_.system->arm_watchdog();
 }
 
 void Firmware::poll() {
   hal_.system->kick_watchdog();
-  const uint32_t now = hal_.clock->micros();
-  if (now - last_sample_us_ >= 1000u) {
-    last_sample_us_ = (now - last_sample_us_ > 10000u) ? now : last_sample_us_ + 1000u;
-    debouncer_.update(static_cast<uint8_t>(hal_.switches->read_closed_mask() & hal::kLockPointMask));
-  }
+  sample_switches(hal_.clock->micros());
   bus_.poll();
   const uint8_t n = hal_.ticks->take_ticks();
   if (n > 0) {
     run_tick(n);
     bus_.poll();
   }
+}
+
+void Firmware::sample_switches(uint32_t now_us) {
+  debouncer_.update(static_cast<uint8_t>(hal_.switches->read_closed_mask() & hal::kLockPointMask), now_us);
 }
 
 void Firmware::note_command() { last_command_us_ = hal_.clock->micros(); }
@@ -127,7 +125,8 @@ void Firmware::run_tick(uint8_t ticks) {
   // 1. steering encoders.
   read_encoders();
 
-  // 2. shape lock.
+  // 2. shape lock, on a fresh switch sample (the encoder reads took time).
+  sample_switches(hal_.clock->micros());
   const LockEvent ev = lock_.update(debouncer_.stable(), t0, cfg_.lock,
                                     static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u,
                                     debouncer_.take_opened());

@@ -6,12 +6,13 @@
 // Life cycle: construct with the board's Hal and steering encoder (all
 // static), call begin() once, then poll() in an endless loop.
 //
-// poll(): kicks the hardware watchdog, samples the limit switches at 1 kHz
-// (debounced), advances the RoboClaw engines, and runs one control tick when
+// poll(): kicks the hardware watchdog, samples the limit switches (debounced
+// over debounce_ms of time, by the samples' timestamps: a pass on the AVR can
+// last most of a tick), advances the RoboClaw engines, and runs one control tick when
 // the tick timer (50 Hz) says so. One tick:
 //   0. takes the outcomes of the previous tick's bus transactions (faults);
 //   1. reads the four steering encoders and applies the calibration;
-//   2. advances the shape lock, drives the magnets;
+//   2. samples the switches again, advances the shape lock, drives the magnets;
 //   3. checks the command watchdog;
 //   4. runs the core's ModuleController<float>::step() toward the latest
 //      twist (closed loop) or takes the direct-drive wheel rates;
@@ -88,6 +89,8 @@ class Firmware : public CommandInterface {
  private:
   void run_tick(uint8_t ticks);
   void read_encoders();
+  /// Feeds the debouncer one raw switch sample taken at now_us.
+  void sample_switches(uint32_t now_us);
   void send_outputs();
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
   bool at_rest() const { return mode_ == DriveMode::Idle && all_zero(output_); }
@@ -124,7 +127,6 @@ class Firmware : public CommandInterface {
   WheelSet output_;
   bool stop_now_ = false;
   uint32_t last_command_us_ = 0;
-  uint32_t last_sample_us_ = 0;
   uint16_t faults_ = 0;
   uint8_t encoder_fault_modules_ = 0;
   uint8_t bus_fault_modules_ = 0;

@@ -55,6 +55,7 @@ void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out
   out->transient = in.transient_mode;
   out->residual_rad = in.residual_rad;
   out->propulsion_scale = in.propulsion_scale;
+  out->bus_refused = in.bus_refused;
 }
 
 LinkServer::LinkServer(CommandInterface& commands, hal::ByteStream& host) : commands_(commands), host_(host) {}

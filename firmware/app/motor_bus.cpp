@@ -46,6 +46,7 @@ uint8_t MotorBus::take_failed_modules() {
 }
 
 uint16_t MotorBus::retries() const { return static_cast<uint16_t>(lines_[0]->retries() + lines_[1]->retries()); }
+uint16_t MotorBus::refused() const { return static_cast<uint16_t>(lines_[0]->refused() + lines_[1]->refused()); }
 uint16_t MotorBus::failures() const { return static_cast<uint16_t>(lines_[0]->failures() + lines_[1]->failures()); }
 
 void MotorBus::on_reply(uint8_t tag, TxStatus st, const uint8_t* data, uint8_t n) {

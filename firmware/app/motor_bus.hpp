@@ -50,6 +50,8 @@ class MotorBus : public roboclaw::ReplySink {
   roboclaw::TxStatus last_failure(uint8_t module) const { return last_failure_[module]; }
   uint16_t retries() const;
   uint16_t failures() const;
+  /// Requests refused by a full line queue, both lines, wraps.
+  uint16_t refused() const;
 
   void on_reply(uint8_t tag, roboclaw::TxStatus status, const uint8_t* data, uint8_t n) override;
 

@@ -18,7 +18,10 @@ bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t ma
       return true;
     }
   }
-  if (count_ >= kQueueDepth) return false;
+  if (count_ >= kQueueDepth) {
+    ++refused_;
+    return false;
+  }
   Slot& s = queue_[(head_ + count_) % kQueueDepth];
   s.req = req;
   s.sink = sink;

@@ -87,6 +87,8 @@ class Engine {
 
   uint16_t retries() const { return retries_; }
   uint16_t failures() const { return failures_; }
+  /// Requests refused by submit() because the queue was full, wraps.
+  uint16_t refused() const { return refused_; }
   TxStatus last_error() const { return last_error_; }
 
  private:
@@ -125,6 +127,7 @@ class Engine {
   bool settle_retry_ = false;    ///< Settling: resend the head afterwards (else Idle)
   uint16_t retries_ = 0;
   uint16_t failures_ = 0;
+  uint16_t refused_ = 0;
   TxStatus last_error_ = TxStatus::Ok;
 };
 

@@ -205,6 +205,28 @@ TEST_F(FirmwareTest, SwitchOpeningShorterThanATickBetweenTicksIsAMorphologyFault
   EXPECT_TRUE(all_units_stopped());
 }
 
+// On the AVR a main-loop pass lasts most of a tick (~20 ms): one switch
+// sample per pass. The debounce is a window of time, so the opening is
+// accepted at the second pass that sees it, not after debounce_ms passes
+// (issue 11 item 11: ~100 ms with the pass-counting debouncer).
+TEST_F(FirmwareTest, MorphologyStopWhenEveryPassLastsATick) {
+  start_moving();
+  const uint8_t required = fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches;
+  const uint8_t sw = static_cast<uint8_t>(required & -required);
+  switches.closed = static_cast<uint8_t>(switches.closed & ~sw);
+  int passes = 0;
+  while (!(fw.faults() & kFaultMorphology) && passes < 10) {
+    fw.set_twist({0.2f, 0.0f, 0.0f});
+    clock.advance_us(20000);
+    ticks.pending = 1;
+    fw.poll();  // one sample, one tick
+    ++passes;
+  }
+  EXPECT_LE(passes, 2) << "morphology fault only after " << passes << " passes of 20 ms";
+  EXPECT_TRUE(all_zero(fw.output()));
+  EXPECT_TRUE(all_units_stopped());
+}
+
 TEST_F(FirmwareTest, EncoderFaultStopsAndReportsTheModule) {
   start_moving();
   encoder.status[2] = EncoderStatus::Timeout;

@@ -237,6 +237,17 @@ TEST_F(EngineTest, QueueFullIsRefused) {
   EXPECT_FALSE(engine.submit(read_battery(0x80), &rec, 99));
 }
 
+TEST_F(EngineTest, RefusedRequestsAreCounted) {
+  EXPECT_EQ(engine.refused(), 0u);
+  for (uint8_t i = 0; i < Engine::kQueueDepth; ++i) engine.submit(read_battery(0x80), &rec, i);
+  EXPECT_EQ(engine.refused(), 0u);
+  EXPECT_FALSE(engine.submit(read_battery(0x80), &rec, 99));
+  EXPECT_FALSE(engine.submit(read_battery(0x80), &rec, 98));
+  EXPECT_EQ(engine.refused(), 2u);
+  EXPECT_TRUE(engine.submit(read_battery(0x80), &rec, 3));  // replaces a queued one: not refused
+  EXPECT_EQ(engine.refused(), 2u);
+}
+
 TEST_F(EngineTest, VersionTextEndsAtLfNul) {
   engine.submit(read_version(0x80), &rec, 9);
   engine.poll();

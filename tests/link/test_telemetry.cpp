@@ -39,6 +39,7 @@ hl::Telemetry sample() {
   t.transient = 2;
   t.residual_rad = 0.0123f;
   t.propulsion_scale = 0.75f;
+  t.bus_refused = 0xBEEF;
   return t;
 }
 }  // namespace
@@ -59,6 +60,7 @@ TEST(Telemetry, RoundTripsWithinHalfAnLsb) {
   EXPECT_EQ(out.transient, 2);
   EXPECT_NEAR(out.residual_rad, 0.0123f, 0.5e-4 + 1e-7);
   EXPECT_NEAR(out.propulsion_scale, 0.75f, 0.5e-4 + 1e-7);
+  EXPECT_EQ(out.bus_refused, 0xBEEF);
   EXPECT_EQ(out.switches, 0xA5);
   EXPECT_EQ(out.magnets, 0x0F);
   EXPECT_EQ(out.faults, in.faults);
@@ -123,9 +125,9 @@ TEST(Telemetry, WireBudgetPerTickAt50Hz) {
   uint8_t wire[hl::kMaxWireFrame];
   const size_t up = hl::encode_message_frame(sample(), wire, sizeof wire);
   const size_t down = hl::encode_message_frame(hl::TwistCmd{1, 0.1f, 0.0f, 0.2f}, wire, sizeof wire);
-  EXPECT_EQ(up, 95u);    // firmware -> host: telemetry (91-byte payload, protocol 2)
+  EXPECT_EQ(up, 97u);    // firmware -> host: telemetry (93-byte payload, protocol 3)
   EXPECT_EQ(down, 19u);  // host -> firmware: one twist command
   const double bytes_per_s = 115200.0 / 10.0;  // 8N1: 10 bits a byte
-  EXPECT_NEAR(50.0 * static_cast<double>(up) / bytes_per_s, 0.412, 0.001);
+  EXPECT_NEAR(50.0 * static_cast<double>(up) / bytes_per_s, 0.421, 0.001);
   EXPECT_NEAR(50.0 * static_cast<double>(down) / bytes_per_s, 0.0825, 0.001);
 }

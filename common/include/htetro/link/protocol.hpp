@@ -13,8 +13,9 @@ namespace link {
 /// Bumped on any change of a byte layout or of a rule in docs/protocol.md.
 /// 2: telemetry grew beta_d, transient mode, residual and propulsion scale
 /// (91 bytes), wheel_rate is the commanded rate; fault bits 9..11; one
-/// parameter table with the firmware's ids.
-constexpr uint16_t kProtocolVersion = 2;
+/// parameter table with the firmware's ids. 3: telemetry grew bus_refused
+/// (93 bytes).
+constexpr uint16_t kProtocolVersion = 3;
 
 /// First payload byte. Host -> firmware types are 0x01..0x7F, firmware ->
 /// host types 0x81..0xFF.
@@ -120,7 +121,7 @@ constexpr size_t kHelloReplySize = 13;
 constexpr size_t kAckSize = 4;
 constexpr size_t kNackSize = 6;
 constexpr size_t kParamValueSize = 8;
-constexpr size_t kTelemetrySize = 91;
+constexpr size_t kTelemetrySize = 93;
 
 /// Sanity bounds the parser enforces on commands; the firmware clamps further
 /// to the robot's limits (RobotParams).

@@ -1,4 +1,4 @@
-// Telemetry, firmware -> host once per control tick (50 Hz). 91-byte payload;
+// Telemetry, firmware -> host once per control tick (50 Hz). 93-byte payload;
 // angles and rates are sent as scaled int16 to keep it compact (layout in
 // docs/protocol.md). The wire value -32768 means "not available" and decodes
 // to NaN; encoding a NaN or inf sends it.
@@ -44,6 +44,7 @@ struct Telemetry {
   uint8_t transient;           ///< htetro::TransientMode of the core's last step
   float residual_rad;          ///< non-concurrency of the commanded headings [rad]
   float propulsion_scale;      ///< common propulsion scale s of section III-C [-]
+  uint16_t bus_refused;        ///< RoboClaw requests refused by a full engine queue, wraps
 };
 
 /// v * per_lsb rounded to nearest, saturated to +-32767; non-finite -> kNotAvailable.
@@ -80,6 +81,7 @@ inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
   out[86] = m.transient;
   put_i16(out + 87, quantize(m.residual_rad, kScalePerLsb));
   put_i16(out + 89, quantize(m.propulsion_scale, kScalePerLsb));
+  put_u16(out + 91, m.bus_refused);
   return kTelemetrySize;
 }
 
@@ -110,6 +112,7 @@ inline ParseResult decode(const uint8_t* p, size_t n, Telemetry* out) {
   m.transient = p[86];
   m.residual_rad = dequantize(get_i16(p + 87), kScaleLsb);
   m.propulsion_scale = dequantize(get_i16(p + 89), kScaleLsb);
+  m.bus_refused = get_u16(p + 91);
   *out = m;
   return parse_ok(t, 0);
 }
