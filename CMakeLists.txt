@@ -30,6 +30,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 option(HTETRO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HTETRO_BUILD_AVR "Cross-build the AVR firmware as a sub-build" ON)
+option(HTETRO_SANITIZER_TESTS "ctest 'sanitizers': builds and runs the unit suites under ASan+UBSan (preset asan)" ON)
 
 if(HTETRO_BUILD_TESTS)
   # Before any add_subdirectory, so every part can register ctests.
@@ -44,4 +45,12 @@ add_subdirectory(tools)
 
 if(HTETRO_BUILD_TESTS)
   add_subdirectory(tests)
+  if(HTETRO_SANITIZER_TESTS)
+    # The README's test command runs the unit suites a second time under
+    # AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json
+    # "asan": build-asan/, real-time suites excluded). Labelled fuzz too, so
+    # the quick suite (ctest -LE fuzz) leaves it out.
+    add_test(NAME sanitizers COMMAND ${CMAKE_COMMAND} --workflow --preset asan WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(sanitizers PROPERTIES LABELS "fuzz;sanitize" TIMEOUT 1500 RUN_SERIAL ON)
+  endif()
 endif()

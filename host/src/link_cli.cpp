@@ -19,6 +19,7 @@
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/log_writer.hpp"
 #include "htetro_host/number_parse.hpp"
+#include "htetro_host/pose_input.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/serial_robot.hpp"
 
@@ -139,13 +140,32 @@ void print_telemetry(std::ostream& out, const link::Telemetry& t) {
   out << b << '\n' << std::flush;
 }
 
+/// "M,DEG" -> metres and radians, both > 0 and finite (--odom-std, --pose-std).
+bool parse_std_pair(const std::string& text, double* m, double* rad) {
+  const size_t comma = text.find(',');
+  if (comma == std::string::npos) return false;
+  double deg = 0.0;
+  if (!parse_decimal_in(text.substr(0, comma), 0.0, 10.0, m) || !parse_decimal_in(text.substr(comma + 1), 0.0, 180.0, &deg)) {
+    return false;
+  }
+  *rad = deg * M_PI / 180.0;
+  return true;
+}
+
+/// "udp:PORT" -> port; 0 when malformed.
+int udp_port_of(const std::string& text) {
+  uint64_t p = 0;
+  if (text.rfind("udp:", 0) != 0 || !parse_unsigned_in(text.substr(4), 1, 65535, &p)) return 0;
+  return static_cast<int>(p);
+}
+
 }  // namespace
 
 int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
   RunOptions o;
   o.course = default_course();
   PortArgs port;
-  std::string course_path, log_path, pose = "odom";
+  std::string course_path, log_path, pose = "odom", truth;
   bool quiet = false;
   SerialRobotConfig rc;
   for (size_t k = 0; k < args.size(); ++k) {
@@ -165,6 +185,23 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       log_path = args[++k];
     } else if (a == "--pose" && has) {
       pose = args[++k];
+    } else if (a == "--truth" && has) {
+      truth = args[++k];
+    } else if (a == "--start") {
+      Waypoint w;
+      std::string pe;
+      if (!has || !parse_pose_triplet(args[++k], &w, &pe)) {
+        return err << "htetro track: " << (pe.empty() ? "--start needs X,Y,THETA_DEG" : pe) << '\n', kExitBadInput;
+      }
+      o.start = {w.x, w.y, w.theta};
+    } else if (a == "--odom-std") {
+      if (!has || !parse_std_pair(args[++k], &rc.fusion.odom_xy_std, &rc.fusion.odom_theta_std)) {
+        return err << "htetro track: --odom-std needs M,DEG (0 < M < 10, 0 < DEG < 180)\n", kExitBadInput;
+      }
+    } else if (a == "--pose-std") {
+      if (!has || !parse_std_pair(args[++k], &rc.fusion.pose_xy_std, &rc.fusion.pose_theta_std)) {
+        return err << "htetro track: --pose-std needs M,DEG (0 < M < 10, 0 < DEG < 180)\n", kExitBadInput;
+      }
     } else if (a == "--pose-bind" && has) {
       rc.pose_bind = args[++k];
     } else if (a == "--pose-sender" && has) {
@@ -182,9 +219,16 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "-h" || a == "--help") {
-      out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT]\n"
-             "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S]\n"
+      out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--start X,Y,DEG]\n"
+             "                    [--pose odom|udp:PORT|fused:udp:PORT|raw:udp:PORT] [--odom-std M,DEG] [--pose-std M,DEG]\n"
+             "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--truth udp:PORT]\n"
              "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet]\n"
+             "  --pose udp:PORT   localiser poses over UDP fused with odometry (= fused:udp:PORT, latency-\n"
+             "                    compensated); raw:udp:PORT hands the tracker the UDP poses themselves\n"
+             "  --odom-std M,DEG  odometry error growth per sqrt(metre) travelled (default 0.02,1.15)\n"
+             "  --pose-std M,DEG  localiser noise per pose (default 0.03,1.15)\n"
+             "  --truth udp:PORT  ground truth 't x y theta' over UDP (htetro-fw-sim/-avr-sim --truth-port):\n"
+             "                    the summary gives the true error beside the estimated one\n"
              "  --pose-timeout S  stop the robot when the newest pose is older than S seconds (default 0.5);\n"
              "                    give up (exit 3) after 5 s without a pose\n"
              "  --pose-bind ADDR  address the UDP pose socket binds to (default 127.0.0.1)\n"
@@ -195,14 +239,29 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       return err << "htetro track: unknown option '" << a << "'\n", kExitBadInput;
     }
   }
-  if (pose.rfind("udp:", 0) == 0) {
-    uint64_t udp = 0;
-    if (!parse_unsigned_in(pose.substr(4), 1, 65535, &udp)) {
-      return err << "htetro track: --pose udp:PORT needs a port 1..65535\n", kExitBadInput;
+  if (pose != "odom") {
+    std::string udp = pose;
+    rc.fuse = true;  // the default with a UDP port
+    if (pose.rfind("fused:", 0) == 0) {
+      udp = pose.substr(6);
+    } else if (pose.rfind("raw:", 0) == 0) {
+      udp = pose.substr(4);
+      rc.fuse = false;
     }
-    rc.udp_port = static_cast<int>(udp);
-  } else if (pose != "odom") {
-    return err << "htetro track: --pose needs odom or udp:PORT\n", kExitBadInput;
+    rc.udp_port = udp_port_of(udp);
+    if (rc.udp_port == 0) {
+      return err << "htetro track: --pose needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port 1..65535)\n",
+             kExitBadInput;
+    }
+  }
+  std::unique_ptr<UdpPoseInput> truth_in;
+  if (!truth.empty()) {
+    UdpPoseConfig tc;
+    tc.port = udp_port_of(truth);
+    if (tc.port == 0) return err << "htetro track: --truth needs udp:PORT (port 1..65535)\n", kExitBadInput;
+    if (tc.port == rc.udp_port) return err << "htetro track: --truth and --pose use the same port\n", kExitBadInput;
+    truth_in = std::make_unique<UdpPoseInput>(tc);
+    if (!truth_in->ok()) return err << "htetro track: --truth: " << truth_in->error() << '\n', kExitBadInput;
   }
   if (!course_path.empty()) {
     const CourseResult c = load_course(course_path);
@@ -237,6 +296,13 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   }
   o.notices = &err;
   o.interrupt = &g_stop_signal;
+  if (truth_in) {
+    o.true_pose = [&truth_in, &robot]() -> std::optional<Pose2> {
+      std::optional<PoseMeasurement> p = truth_in->take(robot.now());
+      if (!p) return std::nullopt;
+      return p->pose;
+    };
+  }
   const RunSummary s = run_course(robot, nullptr, o);
   client.stop();
   if (s.interrupted_by != 0 || s.pose_lost) {
@@ -250,7 +316,9 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     }
   }
   const bool log_ok = log.close();
-  out << "serial run on " << port.port << " (" << (rc.udp_port ? pose : std::string("odometry")) << " poses)\n";
+  const std::string source = rc.udp_port == 0 ? "odometry" : (rc.fuse ? "odometry fused with udp:" : "raw udp:") +
+                                                                   std::to_string(rc.udp_port);
+  out << "serial run on " << port.port << " (" << source << " poses)\n";
   print_summary(out, s, o.shape);
   const LinkStats& st = client.stats();
   const double ticks = st.telemetry_frames ? static_cast<double>(st.telemetry_frames) : 1.0;
@@ -262,6 +330,10 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   if (const UdpPoseInput* in = robot.pose_input()) {
     out << "  poses: " << in->accepted() << " accepted, " << in->rejections().total()
         << " rejected (" << rejection_text(in->rejections()) << ")\n";
+  }
+  if (const PoseEstimator* f = robot.estimator()) {
+    out << "  fusion: " << f->counts().accepted << " fixes fused, " << f->counts().gated << " gated, "
+        << f->counts().too_old << " too old; estimate std " << f->xy_std() << " m\n";
   }
   if (s.pose_stale_stops > 0) out << "  stale-pose stops: " << s.pose_stale_stops << '\n';
   if (s.interrupted_by != 0) {

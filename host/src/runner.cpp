@@ -42,7 +42,8 @@ void notice(const RunOptions& o, double t, const char* format, double a, double 
   *o.notices << line << '\n' << std::flush;
 }
 
-LogRow make_row(double t, const Plant* truth, const WaypointTracker& tr, const ModuleTelemetry& tel) {
+LogRow make_row(double t, const Plant* truth, const std::optional<Pose2>& true_pose, const WaypointTracker& tr,
+                const ModuleTelemetry& tel) {
   LogRow r;
   r.t = t;
   const Reference ref = tr.reference(t);
@@ -54,7 +55,7 @@ LogRow make_row(double t, const Plant* truth, const WaypointTracker& tr, const M
   r.pose_x = est.x;
   r.pose_y = est.y;
   r.pose_theta = est.theta;
-  const Pose2 p = truth ? truth->pose() : est;
+  const Pose2 p = truth ? truth->pose() : true_pose ? *true_pose : est;
   r.x = p.x;
   r.y = p.y;
   r.theta = p.theta;
@@ -114,6 +115,8 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   const auto wall0 = std::chrono::steady_clock::now();
   WaypointTracker tracker(o.course, o.start, o.shape, o.params, o.tracker);
   RunMetrics metrics;
+  RmsAccumulator est_x, est_y, pose_error;  // the estimate's cross-track error; |estimate - truth|
+  std::optional<Pose2> true_now;
   std::optional<ModuleTelemetry> latest;
   RunSummary s;
   s.waypoint_count = tracker.waypoint_count();
@@ -164,9 +167,18 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
         break;
       }
     }
+    if (o.true_pose) {
+      if (std::optional<Pose2> p = o.true_pose()) true_now = p;
+    }
     if (tel) {
-      const LogRow row = make_row(now, truth, tracker, *tel);
-      if (!tracker.done()) accumulate(metrics, row);
+      const LogRow row = make_row(now, truth, true_now, tracker, *tel);
+      if (!tracker.done()) {
+        accumulate(metrics, row);
+        const htetro::Vec2<double> ee = cross_track_error(tracker.segment(), row.pose_x, row.pose_y);
+        est_x.add(ee.x);
+        est_y.add(ee.y);
+        pose_error.add(std::hypot(row.pose_x - row.x, row.pose_y - row.y));
+      }
       if (o.log != nullptr) o.log->write(row);
       ++s.ticks;
     }
@@ -180,7 +192,16 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   if (s.link == LinkStatus::Ok) robot.send_twist({0.0, 0.0, 0.0});
   show_progress(o, tracker, robot.now(), true);
   s.completed = tracker.done();
-  s.has_truth = truth != nullptr;
+  s.has_truth = truth != nullptr || true_now.has_value();
+  s.slip_measured = truth != nullptr;
+  s.est_rms_x = est_x.rms();
+  s.est_rms_y = est_y.rms();
+  s.pose_error_rms = pose_error.rms();
+  if (truth != nullptr) true_now = truth->pose();
+  if (true_now && !o.course.waypoints.empty()) {
+    const Waypoint& last = o.course.waypoints.back();
+    s.final_true_error = std::hypot(true_now->x - last.x, true_now->y - last.y);
+  }
   s.time = robot.now();
   s.waypoints_reached = tracker.waypoint_index();
   s.rms_x = metrics.err_x.rms();
@@ -218,6 +239,15 @@ void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) 
                         s.has_truth ? "" : " (host's pose estimate)", s.rms_x, s.rms_y, s.err_max, s.rms_track_x,
                         s.rms_track_y);
   if (s.has_truth) {
+    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n),
+                       "  RMS error of the host's estimate vs segment: X %.4f m, Y %.4f m; estimate vs truth: RMS %.4f m\n",
+                       s.est_rms_x, s.est_rms_y, s.pose_error_rms);
+    if (s.final_true_error >= 0.0) {
+      n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  true distance to the last waypoint: %.4f m\n",
+                         s.final_true_error);
+    }
+  }
+  if (s.slip_measured) {
     n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  module slip speed: RMS %.4f m/s, max %.4f m/s\n",
                        s.slip_rms, s.slip_max);
   } else {
@@ -225,7 +255,7 @@ void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) 
   }
   n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  peak wheel rate: %.2f rad/s actual, %.2f rad/s commanded\n",
                      s.wheel_rate_peak, s.wheel_cmd_peak);
-  if (s.has_truth) {
+  if (s.slip_measured) {
     n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  commanded non-concurrency: RMS %.4f m, max %.4f m\n",
                        s.residual_rms_m, s.residual_max_m);
   }

@@ -110,6 +110,7 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
       if ((t.flags & hl::flag::kLocked) && t.shape == shape_ && t.mode == hl::RunMode::Idle) {
         rejected_seen_ = t.rejected;
         t0_ = LinkClient::Clock::now();
+        if (udp_ && config_.fuse) estimator_ = std::make_unique<PoseEstimator>(config_.fusion, start_, 0.0);
         return LinkStatus::Ok;
       }
     }
@@ -154,9 +155,20 @@ LinkStatus SerialRobot::send_twist(const htetro::BodyTwist<double>& t) {
 void SerialRobot::on_telemetry(const hl::Telemetry& t) {
   last_raw_ = t;
   const double stamp = now();
-  if (odometry_ && odometry_->update(t) && !udp_ && stamp >= next_odom_pose_) {
+  const bool moved = odometry_ && odometry_->update(t);
+  if (moved && !udp_ && stamp >= next_odom_pose_) {
     next_odom_pose_ = stamp + 1.0 / config_.odom_pose_rate_hz;
     pose_ = PoseMeasurement{stamp, odometry_->pose()};
+  }
+  if (odometry_ && estimator_) {
+    estimator_->add_odometry(stamp, odometry_->pose());
+    // No unbounded dead reckoning: fused poses only while the localiser is
+    // alive; then the runner's stale-pose rule stops the robot.
+    const std::optional<double> fix = estimator_->last_fix_time();
+    if (fix && stamp - *fix <= config_.fusion.dead_reckoning_max && stamp >= next_odom_pose_) {
+      next_odom_pose_ = stamp + 1.0 / config_.odom_pose_rate_hz;
+      pose_ = PoseMeasurement{stamp, estimator_->estimate()};
+    }
   }
   ModuleTelemetry m;
   m.stamp = stamp;
@@ -183,7 +195,13 @@ LinkStatus SerialRobot::wait_for(double seconds) {
     for (const hl::Telemetry& t : client_.take_telemetry()) on_telemetry(t);
     if (udp_) {
       std::optional<PoseMeasurement> p = udp_->take(now());
-      if (p && accept_udp_pose(*p)) pose_ = p;
+      if (p && estimator_) {
+        const long gated = estimator_->counts().gated;
+        estimator_->add_fix(p->stamp, p->pose);
+        if (estimator_->counts().gated != gated) udp_->count_jump();
+      } else if (p && accept_udp_pose(*p)) {
+        pose_ = p;
+      }
     }
     if (client_.telemetry_lost()) {
       char b[120];

@@ -4,6 +4,8 @@
 
 #include <signal.h>
 
+#include <functional>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -44,6 +46,13 @@ struct RunSummary {
   long pose_stale_stops = 0;
   /// Non-zero: the run was stopped by this signal (SIGINT, SIGTERM).
   int interrupted_by = 0;
+  /// With ground truth (a plant, or RunOptions::true_pose): the same
+  /// cross-track error computed from the host's pose estimate instead of the
+  /// true pose, the estimate's own error, and where the robot truly ended.
+  double est_rms_x = 0.0, est_rms_y = 0.0;  ///< estimate vs the segment [m]
+  double pose_error_rms = 0.0;             ///< |estimate - truth| per tick [m]
+  bool slip_measured = false;              ///< a plant was there (slip, metre non-concurrency)
+  double final_true_error = -1.0;          ///< true distance to the last waypoint at the end [m]; < 0: unknown
 };
 
 struct RunOptions {
@@ -68,6 +77,9 @@ struct RunOptions {
   /// Optional: the loop ends as soon as *interrupt is non-zero (its value,
   /// a signal number, goes into RunSummary::interrupted_by).
   const volatile sig_atomic_t* interrupt = nullptr;
+  /// Optional ground truth without a plant (SIL: the simulator publishes its
+  /// plant's pose, `track --truth udp:PORT`): the newest true pose, if any.
+  std::function<std::optional<Pose2>()> true_pose;
 };
 
 /// The generic loop. truth (may be nullptr on hardware) supplies the true

@@ -11,6 +11,7 @@
 #include "htetro/htetro.hpp"
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/pose.hpp"
+#include "htetro_host/pose_estimator.hpp"
 #include "htetro_host/pose_input.hpp"
 #include "htetro_host/robot_interface.hpp"
 
@@ -43,6 +44,12 @@ class Odometry {
 
 struct SerialRobotConfig {
   int udp_port = 0;              ///< 0: poses from odometry; else UDP on pose_bind:port
+  /// With a UDP port: fuse the UDP poses with odometry (PoseEstimator) and
+  /// hand the tracker the fused pose at odom_pose_rate_hz, while the last
+  /// accepted fix is at most fusion.dead_reckoning_max old; false: the UDP
+  /// poses themselves (pose-only).
+  bool fuse = true;
+  FusionConfig fusion;
   std::string pose_bind = "127.0.0.1";  ///< address the UDP pose socket binds to
   std::string pose_sender;       ///< accepted sender "ADDR:PORT"; empty: the first one
   double pose_jump_m = 0.5;      ///< refuse a UDP pose this far from the dead-reckoned prediction [m]
@@ -82,6 +89,8 @@ class SerialRobot final : public RobotInterface {
   std::optional<link::Telemetry> last_raw() const { return last_raw_; }
   /// UDP pose input (nullptr in odometry mode).
   const UdpPoseInput* pose_input() const { return udp_.get(); }
+  /// The fusion (nullptr unless fusing UDP poses with odometry).
+  const PoseEstimator* estimator() const { return estimator_.get(); }
 
  private:
   void on_telemetry(const link::Telemetry& t);
@@ -102,6 +111,7 @@ class SerialRobot final : public RobotInterface {
   LinkClient::Clock::time_point t0_;
   std::unique_ptr<Odometry> odometry_;
   std::unique_ptr<UdpPoseInput> udp_;
+  std::unique_ptr<PoseEstimator> estimator_;
   htetro::BodyTwist<float> twist_{0.0f, 0.0f, 0.0f};
   double last_twist_sent_ = -1e9;
   bool stopped_ = false;  ///< stop() sent; the held twist is not resent

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 extern "C" {
@@ -84,6 +85,28 @@ avr_cycle_count_t reply_timer(avr_t*, avr_cycle_count_t, void* param) {
 }
 void no_sleep(avr_t*, avr_cycle_count_t) {}
 
+/// Frees what elf_read_firmware allocated (flash, EEPROM, fuse and lock
+/// images, symbols). avr_load_firmware copies the images into the core; it
+/// keeps the symbols only for its trace table (libsimavr built with
+/// CONFIG_SIMAVR_TRACE: avr->trace_data set), and then they stay.
+void free_firmware(elf_firmware_t* fw, const avr_t* avr) {
+  std::free(fw->flash);
+  std::free(fw->eeprom);
+  std::free(fw->fuse);
+  std::free(fw->lockbits);
+  fw->flash = fw->eeprom = fw->fuse = fw->lockbits = nullptr;
+#if ELF_SYMBOLS
+  if (avr == nullptr || avr->trace_data == nullptr) {
+    for (uint32_t i = 0; i < fw->symbolcount; ++i) std::free(fw->symbol[i]);
+    std::free(fw->symbol);
+    fw->symbol = nullptr;
+    fw->symbolcount = 0;
+  }
+#else
+  (void)avr;
+#endif
+}
+
 // simavr logs to stdout; keep stdout for the pty path / JSON: errors go to
 // stderr, the rest ("Loaded ... .text") is dropped.
 void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
@@ -113,6 +136,7 @@ bool AvrSim::load(std::string* error) {
   }
   avr_ = avr_make_mcu_by_name("atmega2560");
   if (!avr_) {
+    free_firmware(&fw, nullptr);
     *error = "simavr has no atmega2560";
     return false;
   }
@@ -136,6 +160,7 @@ bool AvrSim::load(std::string* error) {
   // Static RAM = .data + .bss (+ .noinit), flash = .text + .data.
   // simavr's bsssize misses .noinit (the saved MCUSR); avr-size counts it in bss.
   if (end_addr_ > 0x200u + data_size_) bss_size_ = end_addr_ - 0x200u - data_size_;
+  free_firmware(&fw, avr_);
 
   avr_register_io_write(avr_, kGpior0, gpior0_write, this);
   for (int n = 0; n < 3; ++n) {
