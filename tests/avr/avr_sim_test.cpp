@@ -229,9 +229,10 @@ TEST(AvrSimFaults, RequiredSwitchOpeningStopsTheMotorsWithinOneTick) {
               "(tick %.4f s)\n", k, t_seen, t_zero, tick);
   // ... queues zero speeds: every unit holds zero within one tick of it.
   EXPECT_LE(t_zero, t_seen + tick);
-  // End to end: the debouncer takes debounce_ms samples, one per main-loop
-  // pass, and a pass lasts up to one tick; then one tick to act on it.
-  EXPECT_LE(t_zero, (htetro::fw::SafetyConfig().debounce_ms + 1) * tick + kTick);
+  // End to end: the debounce is debounce_ms of time (by the samples'
+  // timestamps, also when a main-loop pass lasts most of a tick), then the
+  // next tick acts on it. (The pass-counting debouncer took ~5 passes: 75-96 ms.)
+  EXPECT_LE(t_zero, kDebounce + tick + kTick);
   ASSERT_TRUE(d.wait_telemetry(0.1));
   EXPECT_NE(d.telemetry->faults & hl::fault::kShapeMismatch, 0u) << "morphology fault in telemetry";
   EXPECT_EQ(d.telemetry->mode, hl::RunMode::Faulted);

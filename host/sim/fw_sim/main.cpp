@@ -5,15 +5,23 @@
 // Runs in real time: 1 ms plant steps paced by the wall clock, a 50 Hz tick.
 //
 //   htetro-fw-sim [--shape S] [--ideal] [--seed N] [--start X,Y,THETA_DEG]
-//                 [--protocol N] [--cut-link-after SECONDS] [--duration SECONDS]
+//                 [--protocol N] [--cut-link-after SECONDS] [--duration SECONDS] [--truth-port PORT]
+// --truth-port: every tick (20 ms) the plant's true pose goes to UDP
+// 127.0.0.1:PORT as one line "t x y theta" (simulated time [s], [m], [m],
+// [rad]; the localiser format), for `htetro track --truth udp:PORT`.
 // --cut-link-after: SECONDS after the first wheel motion the pty goes silent
 //   both ways (link loss); the simulator reports on stderr when the command
 //   watchdog tripped and when the wheels stood still, then keeps running.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -33,7 +41,7 @@ void on_signal(int) { g_stop = 1; }
 int usage() {
   std::fprintf(stderr,
                "usage: htetro-fw-sim [--shape S] [--ideal] [--seed N] [--start X,Y,THETA_DEG] [--protocol N]\n"
-               "                     [--cut-link-after SECONDS] [--duration SECONDS]\n");
+               "                     [--cut-link-after SECONDS] [--duration SECONDS] [--truth-port PORT]\n");
   return 2;
 }
 
@@ -46,6 +54,7 @@ int main(int argc, char** argv) {
   host::Pose2 start;
   long protocol = -1;
   double cut_after = -1.0, duration = -1.0;
+  long truth_port = 0;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     const char* v = k + 1 < argc ? argv[k + 1] : nullptr;
@@ -69,6 +78,11 @@ int main(int argc, char** argv) {
     } else if (a == "--cut-link-after" && v) {
       cut_after = std::strtod(v, nullptr);
       ++k;
+    } else if (a == "--truth-port" && v) {
+      char* end = nullptr;
+      truth_port = std::strtol(v, &end, 10);
+      if (*end != '\0' || truth_port < 1 || truth_port > 65535) return usage();
+      ++k;
     } else if (a == "--duration" && v) {
       duration = std::strtod(v, nullptr);
       ++k;
@@ -77,6 +91,14 @@ int main(int argc, char** argv) {
     }
   }
 
+  int truth_fd = -1;
+  sockaddr_in truth_to{};
+  if (truth_port > 0) {
+    truth_fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    truth_to.sin_family = AF_INET;
+    truth_to.sin_port = htons(static_cast<uint16_t>(truth_port));
+    truth_to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  }
   sim::PtyStream pty;
   if (!pty.ok()) {
     std::fprintf(stderr, "htetro-fw-sim: %s\n", pty.error().c_str());
@@ -120,6 +142,12 @@ int main(int argc, char** argv) {
     board.advance(1e-3);
     const double t = board.time();
     if (ms % 20 == 0) ++ticks_run;
+    if (truth_fd >= 0 && ms % 20 == 0) {
+      const host::Pose2 p = devices.plant().pose();
+      char line[96];
+      const int n = std::snprintf(line, sizeof line, "%.4f %.6f %.6f %.6f\n", t, p.x, p.y, p.theta);
+      ::sendto(truth_fd, line, static_cast<size_t>(n), 0, reinterpret_cast<const sockaddr*>(&truth_to), sizeof truth_to);
+    }
     pty.pump();
     if (pty.bytes_in() != rx_seen) {
       rx_seen = pty.bytes_in();
