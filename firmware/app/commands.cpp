@@ -143,6 +143,7 @@ void Firmware::telemetry(Telemetry* t) const {
   t->bus_retries = bus_.retries();
   t->bus_failures = bus_.failures();
   t->bus_late = bus_late_;
+  t->bus_refused = bus_.refused();
   t->stack_unused = hal_.system->stack_unused_bytes();
   t->move_phase = static_cast<uint8_t>(mover_.phase());
   t->move_hinge = mover_.hinge();

@@ -58,6 +58,7 @@ void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out
   out->transient = in.transient_mode;
   out->residual_rad = in.residual_rad;
   out->propulsion_scale = in.propulsion_scale;
+  out->bus_refused = in.bus_refused;
   out->move = static_cast<uint8_t>((in.move_hinge & 0x3u) | ((in.move_phase & 0x7u) << 2));
   out->hinge_estimate = in.hinge_estimate;
   out->lattice = in.lattice;

@@ -14,9 +14,9 @@ namespace link {
 /// 2: telemetry grew beta_d, transient mode, residual and propulsion scale
 /// (91 bytes), wheel_rate is the commanded rate; fault bits 9..11; one
 /// parameter table with the firmware's ids.
-/// 3: MoveHinge (0x0D); RunMode Transform; error NoFreeMove; fault bit 12
-/// (hinge stalled); telemetry grew the move state, the hinge estimate and
-/// the lattice state (95 bytes).
+/// 3: telemetry grew bus_refused, the hinge-move state, the hinge estimate
+/// and the lattice state (96 bytes); MoveHinge (0x0D); RunMode Transform;
+/// error NoFreeMove; fault bit 12 (hinge stalled).
 constexpr uint16_t kProtocolVersion = 3;
 
 /// First payload byte. Host -> firmware types are 0x01..0x7F, firmware ->
@@ -128,7 +128,7 @@ constexpr size_t kHelloReplySize = 13;
 constexpr size_t kAckSize = 4;
 constexpr size_t kNackSize = 6;
 constexpr size_t kParamValueSize = 8;
-constexpr size_t kTelemetrySize = 95;
+constexpr size_t kTelemetrySize = 96;
 
 /// Sanity bounds the parser enforces on commands; the firmware clamps further
 /// to the robot's limits (RobotParams).

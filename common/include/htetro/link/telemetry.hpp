@@ -1,4 +1,4 @@
-// Telemetry, firmware -> host once per control tick (50 Hz). 95-byte payload;
+// Telemetry, firmware -> host once per control tick (50 Hz). 96-byte payload;
 // angles and rates are sent as scaled int16 to keep it compact (layout in
 // docs/protocol.md). The wire value -32768 means "not available" and decodes
 // to NaN; encoding a NaN or inf sends it.
@@ -44,8 +44,9 @@ struct Telemetry {
   uint8_t transient;           ///< htetro::TransientMode of the core's last step
   float residual_rad;          ///< non-concurrency of the commanded headings [rad]
   float propulsion_scale;      ///< common propulsion scale s of section III-C [-]
+  uint16_t bus_refused;        ///< RoboClaw requests refused by a full engine queue, wraps
   uint8_t move;                ///< hinge move: bits 0-1 hinge (0..2), bits 2-4 fw MovePhase (0 idle)
-  float hinge_estimate;        ///< the moving hinge's estimated angle [rad] (NaN when no move ran)
+  float hinge_estimate;        ///< the moving hinge's estimated angle [rad], 1 deg resolution (NaN when no move ran)
   uint8_t lattice;             ///< lattice state index h1/90 + 3 h2/90 + 9 h3/90 of the lock, kNoLattice when unknown
 };
 constexpr uint8_t kNoLattice = 0xFF;
@@ -60,6 +61,20 @@ inline int16_t quantize(float v, float per_lsb) {
   if (s >= 32767.0f) return 32767;
   if (s <= -32767.0f) return -32767;
   return static_cast<int16_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
+}
+/// Hinge angle in one byte: whole degrees offset by kHingeByteOffsetDeg
+/// (-32 .. 222 deg), 0xFF = not available.
+constexpr int16_t kHingeByteOffsetDeg = 32;
+inline uint8_t quantize_hinge(float rad) {
+  if (!is_finite(rad)) return 0xFF;
+  const float d = rad * 57.29577951308232f + static_cast<float>(kHingeByteOffsetDeg);
+  if (d <= 0.0f) return 0;
+  if (d >= 254.0f) return 254;
+  return static_cast<uint8_t>(d + 0.5f);
+}
+inline float dequantize_hinge(uint8_t b) {
+  if (b == 0xFF) return float_from_bits(0x7FC00000u);
+  return static_cast<float>(static_cast<int16_t>(b) - kHingeByteOffsetDeg) * 0.017453292519943295f;
 }
 inline float dequantize(int16_t q, float lsb) {
   return q == kNotAvailable ? float_from_bits(0x7FC00000u) : static_cast<float>(q) * lsb;
@@ -87,9 +102,10 @@ inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
   out[86] = m.transient;
   put_i16(out + 87, quantize(m.residual_rad, kScalePerLsb));
   put_i16(out + 89, quantize(m.propulsion_scale, kScalePerLsb));
-  out[91] = m.move;
-  put_i16(out + 92, quantize(m.hinge_estimate, kSteerPerLsb));
-  out[94] = m.lattice;
+  put_u16(out + 91, m.bus_refused);
+  out[93] = m.move;
+  out[94] = quantize_hinge(m.hinge_estimate);
+  out[95] = m.lattice;
   return kTelemetrySize;
 }
 
@@ -120,9 +136,10 @@ inline ParseResult decode(const uint8_t* p, size_t n, Telemetry* out) {
   m.transient = p[86];
   m.residual_rad = dequantize(get_i16(p + 87), kScaleLsb);
   m.propulsion_scale = dequantize(get_i16(p + 89), kScaleLsb);
-  m.move = p[91];
-  m.hinge_estimate = dequantize(get_i16(p + 92), kSteerLsb);
-  m.lattice = p[94];
+  m.bus_refused = get_u16(p + 91);
+  m.move = p[93];
+  m.hinge_estimate = dequantize_hinge(p[94]);
+  m.lattice = p[95];
   *out = m;
   return parse_ok(t, 0);
 }
