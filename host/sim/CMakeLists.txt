@@ -11,6 +11,7 @@ add_library(htetro_sim STATIC
   src/plant_devices.cpp
   src/sitl_board.cpp
   src/sim_robot.cpp
+  src/steering_calibration.cpp
 )
 target_include_directories(htetro_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            # header-only host interfaces the robot implements (robot_interface.hpp, pose.hpp)

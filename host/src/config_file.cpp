@@ -39,6 +39,7 @@ std::vector<ConfigKey> make_keys() {
       HTETRO_CONFIG_KEY("sim.motor", "time_constant", 0.0, 1.0, "s", "first-order lag of the velocity loop; 0 = instant", sim.motor.time_constant),
       HTETRO_CONFIG_KEY("sim.motor", "rate_max", 0.1, 100.0, "rad/s", "|wheel rate| the motor can reach", sim.motor.rate_max),
       HTETRO_CONFIG_KEY("sim.motor", "accel_max", 0.0, 1e4, "rad/s^2", "|wheel acceleration| limit; 0 = unlimited", sim.motor.accel_max),
+      HTETRO_CONFIG_KEY("sim.motor", "battery_sag", 0.0, 1.0, "1/min", "battery sag: rate_max falls by this fraction per minute", sim.motor.battery_sag),
       // --- [sim.encoder]: the absolute steering encoders ---
       HTETRO_CONFIG_KEY("sim.encoder", "bits", 0.0, 16.0, "bits", "resolution; 0 = no quantisation", sim.encoder.bits),
       HTETRO_CONFIG_KEY("sim.encoder", "noise_sigma", 0.0, 0.5, "rad", "white noise per reading", sim.encoder.noise_sigma),
@@ -47,11 +48,44 @@ std::vector<ConfigKey> make_keys() {
       HTETRO_CONFIG_KEY("sim.encoder", "nonlinearity_phase_1", -kTwoPi, kTwoPi, "rad", "module 1's phase", sim.encoder.nonlinearity_phase[1]),
       HTETRO_CONFIG_KEY("sim.encoder", "nonlinearity_phase_2", -kTwoPi, kTwoPi, "rad", "module 2's phase", sim.encoder.nonlinearity_phase[2]),
       HTETRO_CONFIG_KEY("sim.encoder", "nonlinearity_phase_3", -kTwoPi, kTwoPi, "rad", "module 3's phase", sim.encoder.nonlinearity_phase[3]),
+      HTETRO_CONFIG_KEY("sim.encoder", "mount_offset_0", -M_PI, M_PI, "rad", "module 0: encoder zero against the module's true zero", sim.encoder.mount_offset[0]),
+      HTETRO_CONFIG_KEY("sim.encoder", "mount_offset_1", -M_PI, M_PI, "rad", "module 1's mounting offset", sim.encoder.mount_offset[1]),
+      HTETRO_CONFIG_KEY("sim.encoder", "mount_offset_2", -M_PI, M_PI, "rad", "module 2's mounting offset", sim.encoder.mount_offset[2]),
+      HTETRO_CONFIG_KEY("sim.encoder", "mount_offset_3", -M_PI, M_PI, "rad", "module 3's mounting offset", sim.encoder.mount_offset[3]),
+      HTETRO_CONFIG_KEY("sim.encoder", "calibrate", 0.0, 1.0, "bool", "run the steering calibration at boot (modules at beta = 0)", sim.encoder.calibrate),
       // --- [sim.pose]: the LIDAR/SLAM pose sensor ---
       HTETRO_CONFIG_KEY("sim.pose", "rate_hz", 0.1, 1000.0, "Hz", "pose rate (layer 1 runs at it)", sim.pose.rate_hz),
       HTETRO_CONFIG_KEY("sim.pose", "latency", 0.0, 1.0, "s", "age of a pose when it arrives", sim.pose.latency),
       HTETRO_CONFIG_KEY("sim.pose", "noise_xy_sigma", 0.0, 1.0, "m", "position noise per axis", sim.pose.noise_xy_sigma),
       HTETRO_CONFIG_KEY("sim.pose", "noise_theta_sigma", 0.0, 1.0, "rad", "heading noise", sim.pose.noise_theta_sigma),
+      HTETRO_CONFIG_KEY("sim.pose", "jump_rate", 0.0, 100.0, "1/s", "localiser jumps per second (Poisson); 0 = none", sim.pose.jump_rate),
+      HTETRO_CONFIG_KEY("sim.pose", "jump_xy_sigma", 0.0, 10.0, "m", "jump size per axis", sim.pose.jump_xy_sigma),
+      HTETRO_CONFIG_KEY("sim.pose", "jump_theta_sigma", 0.0, 3.2, "rad", "jump size in heading", sim.pose.jump_theta_sigma),
+      HTETRO_CONFIG_KEY("sim.pose", "jump_decay", 0.0, 100.0, "s", "time constant of a jump's exponential decay; 0 = one sample", sim.pose.jump_decay),
+      HTETRO_CONFIG_KEY("sim.pose", "dropout_rate", 0.0, 100.0, "1/s", "dropouts per second (Poisson); 0 = none", sim.pose.dropout_rate),
+      HTETRO_CONFIG_KEY("sim.pose", "dropout_duration", 0.0, 100.0, "s", "no pose sampled within this of a dropout's start arrives", sim.pose.dropout_duration),
+      // --- [sim.traction]: wheel-floor contact ---
+      HTETRO_CONFIG_KEY("sim.traction", "factor_0", 0.0, 1.5, "-", "module 0: ground speed / wheel rim speed", sim.traction.factor[0]),
+      HTETRO_CONFIG_KEY("sim.traction", "factor_1", 0.0, 1.5, "-", "module 1's traction factor", sim.traction.factor[1]),
+      HTETRO_CONFIG_KEY("sim.traction", "factor_2", 0.0, 1.5, "-", "module 2's traction factor", sim.traction.factor[2]),
+      HTETRO_CONFIG_KEY("sim.traction", "factor_3", 0.0, 1.5, "-", "module 3's traction factor", sim.traction.factor[3]),
+      HTETRO_CONFIG_KEY("sim.traction", "slip_noise", 0.0, 1.0, "-", "relative sigma of the time-correlated traction noise", sim.traction.slip_noise),
+      HTETRO_CONFIG_KEY("sim.traction", "slip_noise_time", 0.001, 100.0, "s", "correlation time of the traction noise", sim.traction.slip_noise_time),
+      HTETRO_CONFIG_KEY("sim.traction", "mu", 0.0, 5.0, "-", "friction coefficient: a module slides past mu * normal_force; 0 = no limit", sim.traction.mu),
+      HTETRO_CONFIG_KEY("sim.traction", "normal_force", 0.0, 1e4, "N", "load on one module", sim.traction.normal_force),
+      HTETRO_CONFIG_KEY("sim.traction", "contact_damping", 1e-3, 1e6, "N s/m", "contact force per m/s of slip below the limit", sim.traction.contact_damping),
+      // --- [sim.geometry]: the true robot against the controller's parameters ---
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_scale_0", 0.5, 1.5, "-", "module 0: true wheel radius / nominal", sim.geometry.wheel_radius_scale[0]),
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_scale_1", 0.5, 1.5, "-", "module 1's wheel radius scale", sim.geometry.wheel_radius_scale[1]),
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_scale_2", 0.5, 1.5, "-", "module 2's wheel radius scale", sim.geometry.wheel_radius_scale[2]),
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_scale_3", 0.5, 1.5, "-", "module 3's wheel radius scale", sim.geometry.wheel_radius_scale[3]),
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_lr_0", -0.5, 0.5, "-", "module 0: (r_right - r_left) / r", sim.geometry.wheel_radius_lr[0]),
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_lr_1", -0.5, 0.5, "-", "module 1's right-left radius difference", sim.geometry.wheel_radius_lr[1]),
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_lr_2", -0.5, 0.5, "-", "module 2's right-left radius difference", sim.geometry.wheel_radius_lr[2]),
+      HTETRO_CONFIG_KEY("sim.geometry", "wheel_radius_lr_3", -0.5, 0.5, "-", "module 3's right-left radius difference", sim.geometry.wheel_radius_lr[3]),
+      HTETRO_CONFIG_KEY("sim.geometry", "block_side_scale", 0.5, 1.5, "-", "true block side / nominal", sim.geometry.block_side_scale),
+      // --- [sim.hinge] ---
+      HTETRO_CONFIG_KEY("sim.hinge", "play", 0.0, 0.1, "rad", "free angle of a locked hinge either side of its lock angle", sim.hinge.play),
       // --- [tracker]: TrackerConfig ---
       HTETRO_CONFIG_KEY("tracker", "speed_max", 0.001, 2.0, "m/s", "cruise speed along a segment", tracker.speed_max),
       HTETRO_CONFIG_KEY("tracker", "accel_max", 0.001, 10.0, "m/s^2", "along-segment acceleration", tracker.accel_max),
@@ -215,7 +249,7 @@ bool load_config_file(const std::string& path, const std::string& base_profile, 
 
 void print_config(std::ostream& out, const RunConfig& c) {
   out << "# hTetro run configuration (htetro config). SI units, radians; every key is optional.\n"
-         "# A file starts from its profile (default|ideal) and overrides the keys it lists.\n"
+         "# A file starts from its profile (default|ideal|hardware) and overrides the keys it lists.\n"
          "profile = \"" << c.profile << "\"\n";
   std::string section;
   for (const ConfigKey& k : config_keys()) {
@@ -251,7 +285,7 @@ int run_config_command(const std::vector<std::string>& args, std::ostream& out, 
     } else if (args[k] == "--config" && k + 1 < args.size()) {
       file = args[++k];
     } else if (args[k] == "-h" || args[k] == "--help") {
-      out << "usage: htetro config [--profile default|ideal] [--config FILE]\n"
+      out << "usage: htetro config [--profile default|ideal|hardware] [--config FILE]\n"
              "  prints the configuration (the profile's defaults, or FILE over them) as a commented TOML file\n";
       return kExitOk;
     } else {

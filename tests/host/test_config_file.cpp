@@ -136,7 +136,7 @@ TEST(ConfigFile, BadFilesAreOneLineErrorsNamingFileLineAndKey) {
   EXPECT_EQ(load_error("[sim.motor]\nrate_max = nan\n"), "run.toml:2: sim.motor.rate_max: nan is outside [0.1, 100.0] rad/s");
   EXPECT_EQ(load_error("[robot]\nblock_side = 0.3\n"), "run.toml:2: robot.block_side: unknown key (htetro config lists them)");
   EXPECT_EQ(load_error("[sim.battery]\nsag = 1\n"), "run.toml:1: sim.battery: unknown section [sim.battery]");
-  EXPECT_EQ(load_error("profile = \"hardwired\"\n"), "run.toml:1: profile: unknown profile 'hardwired' (default|ideal)");
+  EXPECT_EQ(load_error("profile = \"hardwired\"\n"), "run.toml:1: profile: unknown profile 'hardwired' (default|ideal|hardware)");
   EXPECT_EQ(load_error("profile = 3\n"), "run.toml:1: profile: needs a string");
   const std::string e = load_error("[sim\nseed = 1\n");
   EXPECT_EQ(e.rfind("run.toml:1: not TOML: ", 0), 0u) << e;
@@ -156,7 +156,7 @@ TEST(ConfigFile, TheCommandsTakeConfigAndProfile) {
   EXPECT_EQ(err.str(), "htetro experiment: " + path + ":2: sim.seed: -1 is outside [0, 9200000000000000000]\n");
   err.str("");
   EXPECT_EQ(run_cli({"sim", "--profile", "hardwired"}, out, err, false), kExitBadInput);
-  EXPECT_EQ(err.str(), "htetro sim: --profile needs default|ideal\n");
+  EXPECT_EQ(err.str(), "htetro sim: --profile needs default|ideal|hardware\n");
   err.str("");
   EXPECT_EQ(run_cli({"sim", "--config", "/nonexistent/x.toml"}, out, err, false), kExitBadInput);
   EXPECT_EQ(err.str(), "htetro sim: /nonexistent/x.toml:0: cannot read the config file\n");

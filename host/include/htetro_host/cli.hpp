@@ -1,7 +1,7 @@
 // The `htetro` command line, callable in-process (tests) and from main().
 //   htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]
 //              [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]
-//              [--profile default|ideal] [--config FILE]   (--ideal = --profile ideal)
+//              [--profile default|ideal|hardware] [--config FILE]   (--ideal = --profile ideal)
 //   htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE]
 //   htetro config [--profile P] [--config FILE]   (config_file.hpp)
 //   htetro param --port DEV [--baud N] [NAME [VALUE]]   (param_cli.cpp)

@@ -5,13 +5,18 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace htetro::host {
 
 namespace sm = htetro::sm;
 
-void WheelMotor::step(double dt, const MotorConfig& c) {
-  const double target = std::clamp(command_, -c.rate_max, c.rate_max);
+namespace {
+constexpr uint64_t kSlipNoiseStream = 300;  ///< Rng stream of the traction noise
+}  // namespace
+
+void WheelMotor::step(double dt, const MotorConfig& c, double rate_limit) {
+  const double target = std::clamp(command_, -rate_limit, rate_limit);
   double delta = target - rate_;
   if (c.time_constant > 0.0) delta *= 1.0 - std::exp(-dt / c.time_constant);  // exact lag step
   if (c.accel_max > 0.0) delta = std::clamp(delta, -c.accel_max * dt, c.accel_max * dt);
@@ -19,9 +24,34 @@ void WheelMotor::step(double dt, const MotorConfig& c) {
 }
 
 Plant::Plant(htetro::Shape shape, const htetro::RobotParams<double>& params, const MotorConfig& motor)
-    : params_(params), motor_(motor), geometry_(htetro::shape_geometry<double>(shape, params.block_side)) {
+    : params_(params), motor_(motor), rng_(1, kSlipNoiseStream) {
+  init(shape);
+}
+
+Plant::Plant(htetro::Shape shape, const htetro::RobotParams<double>& params, const SimConfig& config)
+    : params_(params),
+      motor_(config.motor),
+      traction_(config.traction),
+      true_geometry_(config.geometry),
+      play_(config.hinge.play),
+      rng_(config.seed, kSlipNoiseStream) {
+  init(shape);
+}
+
+void Plant::init(htetro::Shape shape) {
+  block_side_ = params_.block_side * true_geometry_.block_side_scale;
+  geometry_ = htetro::shape_geometry<double>(shape, block_side_);
+  for (size_t i = 0; i < 4; ++i) {
+    const double r = params_.wheel_radius * true_geometry_.wheel_radius_scale[i];
+    radius_left_[i] = r * (1.0 - 0.5 * true_geometry_.wheel_radius_lr[i]);
+    radius_right_[i] = r * (1.0 + 0.5 * true_geometry_.wheel_radius_lr[i]);
+  }
+  skid_threshold_ = traction_.mu > 0.0 && traction_.contact_damping > 0.0
+                        ? traction_.mu * traction_.normal_force / traction_.contact_damping
+                        : std::numeric_limits<double>::infinity();
   const htetro::HingeAnglesDeg h = htetro::hinge_angles_deg(shape);
   for (size_t k = 0; k < 3; ++k) hinge_[k] = h.h[k] * M_PI / 180.0;
+  lock_angle_ = hinge_;
   reset(Pose2{}, {0.0, 0.0, 0.0, 0.0});
 }
 
@@ -29,12 +59,29 @@ void Plant::reset(const Pose2& pose, const std::array<double, 4>& beta) {
   pose_ = pose;
   twist_ = {0.0, 0.0, 0.0};
   collision_steps_ = 0;
+  time_ = 0.0;
+  slip_noise_.fill(0.0);
+  traction_now_ = traction_.factor;
   for (size_t i = 0; i < 4; ++i) {
     modules_[i] = ModuleState{};
     modules_[i].heading = sm::wrap_pi(pose.theta + geometry_.alpha[i] + beta[i]);
     left_[i] = WheelMotor{};
     right_[i] = WheelMotor{};
   }
+}
+
+void Plant::set_locked_hinges(uint8_t mask) {
+  mask = static_cast<uint8_t>(mask & 0x7);
+  const uint8_t rising = static_cast<uint8_t>(mask & ~locked_);
+  for (size_t k = 0; k < 3; ++k) {
+    if (rising & (1u << k)) lock_angle_[k] = hinge_[k];
+  }
+  locked_ = mask;
+}
+
+double Plant::rate_limit() const {
+  if (motor_.battery_sag <= 0.0) return motor_.rate_max;
+  return motor_.rate_max * std::max(0.0, 1.0 - motor_.battery_sag * time_ / 60.0);
 }
 
 void Plant::set_wheel_commands(const std::array<double, 4>& l, const std::array<double, 4>& r) {
@@ -44,32 +91,82 @@ void Plant::set_wheel_commands(const std::array<double, 4>& l, const std::array<
   }
 }
 
+void Plant::module_motion(size_t i, double* speed, double* yaw_rate) const {
+  const double f = traction_now_[i];
+  const double vl = radius_left_[i] * left_[i].rate(), vr = radius_right_[i] * right_[i].rate();  // rim speeds
+  *speed = f * 0.5 * (vl + vr);
+  *yaw_rate = f * (vr - vl) / (2.0 * params_.wheel_to_centre);
+}
+
+void Plant::update_traction(double dt) {
+  if (traction_.slip_noise <= 0.0) return;
+  // Ornstein-Uhlenbeck, exact step: stationary sigma slip_noise, correlation time tau.
+  const double tau = std::max(traction_.slip_noise_time, dt);
+  const double a = std::exp(-dt / tau);
+  const double b = traction_.slip_noise * std::sqrt(1.0 - a * a);
+  for (size_t i = 0; i < 4; ++i) {
+    slip_noise_[i] = a * slip_noise_[i] + b * rng_.normal();
+    traction_now_[i] = std::max(0.0, traction_.factor[i] * (1.0 + slip_noise_[i]));
+  }
+}
+
 void Plant::update_module_kinematics() {
   double phi[4], v[4];
   for (size_t i = 0; i < 4; ++i) {
     ModuleState& m = modules_[i];
-    m.speed = htetro::module_speed_from_wheels(left_[i].rate(), right_[i].rate(), params_.wheel_radius);
-    m.yaw_rate = htetro::module_yaw_rate_from_wheels(left_[i].rate(), right_[i].rate(),
-                                                     params_.wheel_radius, params_.wheel_to_centre);
+    module_motion(i, &m.speed, &m.yaw_rate);
     phi[i] = m.heading - pose_.theta;  // heading in F_b
     v[i] = m.speed;
   }
   htetro::forward_kinematics(geometry_, phi, v, &twist_);
+  // Slip in F_b of each module against the fitted body.
+  const bool limited = std::isfinite(skid_threshold_);
+  const auto body_slips = [&](std::array<htetro::Vec2<double>, 4>* s) {
+    bool any_beyond = false;
+    for (size_t i = 0; i < 4; ++i) {
+      const htetro::Vec2<double> vb = htetro::point_velocity(twist_, geometry_.axis[i]);
+      (*s)[i] = {v[i] * std::cos(phi[i]) - vb.x, v[i] * std::sin(phi[i]) - vb.y};
+      any_beyond = any_beyond || (limited && std::hypot((*s)[i].x, (*s)[i].y) > skid_threshold_);
+    }
+    return any_beyond;
+  };
+  std::array<htetro::Vec2<double>, 4> slip;
+  bool beyond = body_slips(&slip);
+  // Friction limit: iteratively reweighted least squares (Huber), weights
+  // from the previous fit's slips; a handful of passes converge to 1e-9 m/s.
+  for (int pass = 0; beyond && pass < 8; ++pass) {
+    Eigen::Matrix3d n = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < 4; ++i) {
+      const double w = skid_weight(std::hypot(slip[i].x, slip[i].y));
+      const double ax = geometry_.axis[i].x, ay = geometry_.axis[i].y;
+      const double ux = v[i] * std::cos(phi[i]), uy = v[i] * std::sin(phi[i]);
+      // rows (1, 0, -ay) and (0, 1, ax)
+      const Eigen::Vector3d r1(1.0, 0.0, -ay), r2(0.0, 1.0, ax);
+      n += w * (r1 * r1.transpose() + r2 * r2.transpose());
+      rhs += w * (r1 * ux + r2 * uy);
+    }
+    const Eigen::Vector3d x = n.ldlt().solve(rhs);
+    const double change = std::fabs(x(0) - twist_.vx) + std::fabs(x(1) - twist_.vy) + std::fabs(x(2) - twist_.omega);
+    twist_ = {x(0), x(1), x(2)};
+    beyond = body_slips(&slip);
+    if (change < 1e-12) break;
+  }
   const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
   for (size_t i = 0; i < 4; ++i) {
-    const htetro::Vec2<double> vb = htetro::point_velocity(twist_, geometry_.axis[i]);
-    const double bx = c * vb.x - s * vb.y, by = s * vb.x + c * vb.y;  // world
-    ModuleState& m = modules_[i];
-    m.slip = {m.speed * std::cos(m.heading) - bx, m.speed * std::sin(m.heading) - by};
+    modules_[i].slip = {c * slip[i].x - s * slip[i].y, s * slip[i].x + c * slip[i].y};  // world
   }
 }
 
 void Plant::step(double dt) {
+  const double limit = rate_limit();
   for (size_t i = 0; i < 4; ++i) {
-    left_[i].step(dt, motor_);
-    right_[i].step(dt, motor_);
+    left_[i].step(dt, motor_, limit);
+    right_[i].step(dt, motor_, limit);
   }
-  if ((locked_ | jammed_) != 0x7) {
+  update_traction(dt);
+  time_ += dt;
+  if ((locked_ | jammed_) != 0x7 || play_ > 0.0) {
     articulated_step(dt);
     return;
   }
@@ -102,95 +199,124 @@ htetro::Vec2<double> Plant::hinge_point(int k) const {
   // Hinge k+1 is the upper corner of block k+1's edge towards block k+2:
   // (+l/2, +l/2) in block k+1's own axes (0-based block k).
   const Pose2 b = block_pose(k);
-  const double h = 0.5 * params_.block_side;
+  const double h = 0.5 * block_side_;
   const double c = std::cos(b.theta), s = std::sin(b.theta);
   return {b.x + c * h - s * h, b.y + s * h + c * h};
 }
 
 void Plant::articulated_step(double dt) {
-  // Unknowns x = (v_x, v_y, omega) of each block's centre, world frame.
-  // Minimise sum_i |v_i - u_i|^2 + eps sum_i omega_i^2 (u_i: module i's own
-  // velocity; the module sits on its block's centre), subject to, for each
-  // hinge k between blocks k and k+1 with pivot p_k:
-  //   v_k + omega_k x (p_k - c_k) = v_{k+1} + omega_{k+1} x (p_k - c_{k+1})
-  // and, when the hinge is locked or jammed, omega_k = omega_{k+1}.
-  // eps keeps the KKT system regular when a block's yaw is set only by its
-  // joints (it does not bias a determined solution measurably: 1e-9).
+  // Generalised velocities q = (V_x, V_y, Omega) of block 2 (index 1, the
+  // anchor of F_b's axes) in the world, then the rates hdot_k of hinges
+  // 1..3. Each block's centre velocity v_b and yaw rate omega_b are linear in
+  // q (rows of J), built outward from block 2 through the joints: across
+  // hinge k between blocks i and j (pivot p_k), omega_j = omega_i +- hdot_k
+  // and the pivot's velocity is shared,
+  //   v_j = v_i + omega_i x (p_k - c_i) - omega_j x (p_k - c_j).
+  // A hinge held this step (locked without play, jammed, or at a stop of its
+  // play and pushed outward) has hdot = 0. The step minimises
+  //   sum_b w_b |v_b - u_b|^2 + eps sum_b omega_b^2
+  // (u_b: module b's own velocity, the module sits on its block's centre;
+  // w_b its Huber weight, 1 below the friction limit): the joints'
+  // equality-constrained least squares, solved in their null space as a
+  // 6-unknown normal system. eps keeps it regular when a block's yaw is set
+  // only by its joints (1e-9: no measurable bias on a determined solution).
   constexpr double kEps = 1e-9;
+  using Row = Eigen::Matrix<double, 1, 6>;
   std::array<Pose2, 4> block;
   std::array<htetro::Vec2<double>, 4> u;
   for (size_t i = 0; i < 4; ++i) {
     ModuleState& m = modules_[i];
-    m.speed = htetro::module_speed_from_wheels(left_[i].rate(), right_[i].rate(), params_.wheel_radius);
-    m.yaw_rate = htetro::module_yaw_rate_from_wheels(left_[i].rate(), right_[i].rate(), params_.wheel_radius,
-                                                     params_.wheel_to_centre);
+    module_motion(i, &m.speed, &m.yaw_rate);
     block[i] = block_pose(static_cast<int>(i));
     u[i] = {m.speed * std::cos(m.heading), m.speed * std::sin(m.heading)};
   }
-  int rows = 0;
-  double a[9][12] = {};
-  for (int k = 0; k < 3; ++k) {
+  std::array<Row, 4> jx, jy, jw;
+  jx[1] = Row::Unit(0);
+  jy[1] = Row::Unit(1);
+  jw[1] = Row::Unit(2);
+  // omega x r = (-omega r_y, omega r_x)
+  const auto across = [&](size_t i, size_t j, int k, double sign) {
     const htetro::Vec2<double> p = hinge_point(k);
-    const size_t i = static_cast<size_t>(k), j = static_cast<size_t>(k + 1);
     const double rix = p.x - block[i].x, riy = p.y - block[i].y;
     const double rjx = p.x - block[j].x, rjy = p.y - block[j].y;
-    // omega x r = (-omega r_y, omega r_x)
-    a[rows][3 * i] = 1.0;
-    a[rows][3 * i + 2] = -riy;
-    a[rows][3 * j] = -1.0;
-    a[rows][3 * j + 2] = rjy;
-    ++rows;
-    a[rows][3 * i + 1] = 1.0;
-    a[rows][3 * i + 2] = rix;
-    a[rows][3 * j + 1] = -1.0;
-    a[rows][3 * j + 2] = -rjx;
-    ++rows;
-    if ((locked_ | jammed_) & (1u << k)) {
-      a[rows][3 * i + 2] = 1.0;
-      a[rows][3 * j + 2] = -1.0;
-      ++rows;
+    jw[j] = jw[i] + sign * Row::Unit(3 + k);
+    jx[j] = jx[i] - riy * jw[i] + rjy * jw[j];
+    jy[j] = jy[i] + rix * jw[i] - rjx * jw[j];
+  };
+  across(1, 2, 1, 1.0);
+  across(2, 3, 2, 1.0);
+  across(1, 0, 0, -1.0);
+
+  const uint8_t play_hinges = play_ > 0.0 ? static_cast<uint8_t>(locked_ & ~jammed_) : 0;
+  uint8_t held = static_cast<uint8_t>((locked_ | jammed_) & ~play_hinges);
+  std::array<double, 4> w = {1.0, 1.0, 1.0, 1.0};
+  const bool limited = std::isfinite(skid_threshold_);
+  Eigen::Matrix<double, 6, 1> q;
+  for (int pass = 0; pass < 10; ++pass) {
+    Eigen::Matrix<double, 6, 6> n = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+    for (size_t b = 0; b < 4; ++b) {
+      n += w[b] * (jx[b].transpose() * jx[b] + jy[b].transpose() * jy[b]) + kEps * jw[b].transpose() * jw[b];
+      rhs += w[b] * (jx[b].transpose() * u[b].x + jy[b].transpose() * u[b].y);
     }
-  }
-  const int n = 12 + rows;
-  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n, n);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
-  for (int b = 0; b < 4; ++b) {
-    kkt(3 * b, 3 * b) = 1.0;
-    kkt(3 * b + 1, 3 * b + 1) = 1.0;
-    kkt(3 * b + 2, 3 * b + 2) = kEps;
-    rhs(3 * b) = u[static_cast<size_t>(b)].x;
-    rhs(3 * b + 1) = u[static_cast<size_t>(b)].y;
-  }
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < 12; ++c) {
-      kkt(12 + r, c) = a[r][c];
-      kkt(c, 12 + r) = a[r][c];
+    for (int k = 0; k < 3; ++k) {
+      if (!(held & (1u << k))) continue;
+      n.row(3 + k).setZero();
+      n.col(3 + k).setZero();
+      n(3 + k, 3 + k) = 1.0;
+      rhs(3 + k) = 0.0;
     }
+    q = n.ldlt().solve(rhs);
+    bool again = false;
+    for (size_t k = 0; k < 3; ++k) {  // a play hinge at a stop, pushed outward, holds
+      const uint8_t bit = static_cast<uint8_t>(1u << k);
+      if (!(play_hinges & bit) || (held & bit)) continue;
+      const double dev = hinge_[k] - lock_angle_[k];
+      const double rate = q(3 + static_cast<int>(k));
+      if ((dev >= play_ && rate > 0.0) || (dev <= -play_ && rate < 0.0)) {
+        held = static_cast<uint8_t>(held | bit);
+        again = true;
+      }
+    }
+    if (limited) {  // friction limit: reweight from this solution's slips
+      for (size_t b = 0; b < 4; ++b) {
+        const double sx = u[b].x - jx[b] * q, sy = u[b].y - jy[b] * q;
+        const double wb = skid_weight(std::hypot(sx, sy));
+        again = again || std::fabs(wb - w[b]) > 1e-9;
+        w[b] = wb;
+      }
+    }
+    if (!again) break;
   }
-  const Eigen::VectorXd x = kkt.partialPivLu().solve(rhs);
 
   // Slip: each module's velocity against its own block's.
-  for (size_t i = 0; i < 4; ++i) {
-    modules_[i].slip = {u[i].x - x(3 * static_cast<int>(i)), u[i].y - x(3 * static_cast<int>(i) + 1)};
-  }
+  for (size_t i = 0; i < 4; ++i) modules_[i].slip = {u[i].x - jx[i] * q, u[i].y - jy[i] * q};
   // Integrate block 2 (the anchor of F_b's axes) and the hinge angles, then
   // rebuild every block from them, so the joints hold exactly.
-  const double w2 = x(5);
+  const double w2 = q(2);
   const Pose2 b2 = block[1];
-  const Pose2 b2_new = {b2.x + x(3) * dt, b2.y + x(4) * dt, sm::wrap_pi(b2.theta + w2 * dt)};
+  const Pose2 b2_new = {b2.x + q(0) * dt, b2.y + q(1) * dt, sm::wrap_pi(b2.theta + w2 * dt)};
   for (size_t k = 0; k < 3; ++k) {
-    hinge_[k] += (x(3 * static_cast<int>(k) + 5) - x(3 * static_cast<int>(k) + 2)) * dt;
+    hinge_[k] += q(3 + static_cast<int>(k)) * dt;
+    if (play_hinges & (1u << k)) {
+      hinge_[k] = lock_angle_[k] + std::clamp(hinge_[k] - lock_angle_[k], -play_, play_);
+    }
   }
-  geometry_ = htetro::chain_geometry<double>(hinge_.data(), params_.block_side);
-  geometry_.shape = htetro::Shape::I;  // not a named shape while it moves
+  const htetro::Shape named = geometry_.shape;
+  geometry_ = htetro::chain_geometry<double>(hinge_.data(), block_side_);
+  const bool released = (locked_ | jammed_) != 0x7;
+  geometry_.shape = released ? htetro::Shape::I : named;  // not a named shape while it moves
   const double c = std::cos(b2_new.theta), s = std::sin(b2_new.theta);
   const htetro::Vec2<double> a2 = geometry_.axis[1];
   pose_ = {b2_new.x - (c * a2.x - s * a2.y), b2_new.y - (s * a2.x + c * a2.y), b2_new.theta};
   // Block 2's twist in F_b, for the reporting twist().
   const double ct = std::cos(pose_.theta), st = std::sin(pose_.theta);
-  twist_ = {ct * x(3) + st * x(4), -st * x(3) + ct * x(4), w2};
+  const double v2x = jx[1] * q, v2y = jy[1] * q;
+  twist_ = {ct * v2x + st * v2y, -st * v2x + ct * v2y, w2};
   for (auto& m : modules_) m.heading = sm::wrap_pi(m.heading + m.yaw_rate * dt);
-  count_collisions();
+  // Play is taken up inside the joint (the model has no contact between
+  // blocks); overlap is checked only while a hinge is released.
+  if (released) count_collisions();
 }
 
 void Plant::count_collisions() {

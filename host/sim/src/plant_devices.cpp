@@ -10,7 +10,7 @@ namespace htetro::sim {
 
 PlantDevices::PlantDevices(htetro::Shape shape, const htetro::RobotParams<double>& params,
                            const host::SimConfig& config, const host::Pose2& start)
-    : shape_(shape), config_(config), plant_(shape, params, config.motor) {
+    : shape_(shape), config_(config), plant_(shape, params, config) {
   fw_.lock = fw::default_lock_table();
   wire_units(fw_.bus);
   plant_.reset(start, {0.0, 0.0, 0.0, 0.0});

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "htetro/link/param_binding.hpp"
+#include "htetro_sim/steering_calibration.hpp"
 
 namespace htetro::host {
 
@@ -11,6 +12,7 @@ namespace {
 constexpr double kTwistResend = 0.1;   ///< [s], as SerialRobot (watchdog 0.25 s)
 constexpr double kLockTimeout = 3.0;   ///< [s] of simulated time
 constexpr int kPollsPerStep = 2;       ///< main-loop passes per physics step (as htetro-fw-sim)
+constexpr int kCalibrationTicks = 50;  ///< ticks averaged by the boot calibration (1 s)
 
 const char* cmd_result_name(fw::CmdResult r) {
   switch (r) {
@@ -43,6 +45,13 @@ SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& param
     if (firmware_.get_param(static_cast<link::ParamId>(id), &now_v) == fw::CmdResult::Ok && now_v == v) continue;
     const fw::CmdResult r = firmware_.set_param(static_cast<link::ParamId>(id), v);
     if (r != fw::CmdResult::Ok) error_ = std::string("parameter ") + link::param_name(id) + " " + cmd_result_name(r);
+  }
+  if (config.encoder.calibrate) {  // the modules stand at beta = 0 (PlantDevices' start)
+    const sim::SteeringCalibration cal = sim::calibrate_steering_offsets(
+        firmware_, [this] { physics_step(); }, {0.0, 0.0, 0.0, 0.0}, kCalibrationTicks);
+    if (cal.result != fw::CmdResult::Ok && error_.empty()) {
+      error_ = std::string("steering calibration ") + cmd_result_name(cal.result);
+    }
   }
   set_shape(shape);
   // Wait for the lock, feeding the watchdog with Stop as `htetro track` does.

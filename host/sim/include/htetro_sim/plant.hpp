@@ -15,22 +15,37 @@
 //
 // Per physics step dt [s]:
 //   1. each wheel follows its commanded rate through a first-order lag with a
-//      rate limit and an acceleration limit (the RoboClaw velocity loop);
+//      rate limit (falling with battery sag) and an acceleration limit (the
+//      RoboClaw velocity loop);
 //   2. module i moves along its wheel heading psi_i (world) at
-//      v_i = r_w (w_L + w_R)/2 and turns in the world at
-//      r_w (w_R - w_L)/(2 d)  (conventions.md E1, E2), i.e. psi_i integrates
-//      from the wheel difference;
+//      v_i = f_i (r_L w_L + r_R w_R)/2 and turns in the world at
+//      f_i (r_R w_R - r_L w_L)/(2 d)  (conventions.md E1, E2), i.e. psi_i
+//      integrates from the wheel difference; r_L, r_R are the true wheel
+//      radii (GeometryConfig), f_i the traction factor with its slip noise
+//      (TractionConfig);
 //   3. the body twist is the least-squares fit of the four module velocity
 //      vectors (core forward_kinematics); each module's slip velocity is its
-//      own velocity minus the fitted body's velocity at its axis;
+//      own velocity minus the fitted body's velocity at its axis. With a
+//      friction limit (TractionConfig::mu > 0) a module's contact force
+//      c |slip| is capped at mu N: the fit is the Huber M-estimate (iteratively
+//      reweighted, weight mu N / (c |slip|) for a sliding module), so a module
+//      beyond the limit slides and the body follows the others;
 //   4. the pose integrates the fitted twist (midpoint rule on theta).
-// beta_i = psi_i - theta - alpha_i, wrapped to (-pi, pi].
+// beta_i = psi_i - theta - alpha_i, wrapped to (-pi, pi]. The geometry is
+// the true one (block side times GeometryConfig::block_side_scale); params()
+// stays the nominal one the controller believes.
+//
+// Hinge play (HingeConfig::play > 0): a locked hinge is free within +-play
+// of the angle it locked at and rigid at the stops, so the articulated
+// solver runs every step (the all-locked fast path is taken only with no
+// play).
 #pragma once
 
 #include <array>
 
 #include "htetro/htetro.hpp"
 #include "htetro_host/pose.hpp"
+#include "htetro_sim/rng.hpp"
 #include "htetro_sim/sim_config.hpp"
 
 namespace htetro::host {
@@ -39,7 +54,9 @@ namespace htetro::host {
 class WheelMotor {
  public:
   void set_command(double rate) { command_ = rate; }  ///< [rad/s]
-  void step(double dt, const MotorConfig& c);
+  void step(double dt, const MotorConfig& c) { step(dt, c, c.rate_max); }
+  /// The same with the reachable rate `rate_limit` [rad/s] in place of c.rate_max.
+  void step(double dt, const MotorConfig& c, double rate_limit);
   double rate() const { return rate_; }  ///< actual wheel rate [rad/s]
   double command() const { return command_; }
 
@@ -57,13 +74,26 @@ struct ModuleState {
 
 class Plant {
  public:
+  /// A plant with the given motors and no other disturbance.
   Plant(htetro::Shape shape, const htetro::RobotParams<double>& params, const MotorConfig& motor);
+  /// A plant with every plant-side effect of `config` (motor, traction,
+  /// geometry, hinge play; slip noise seeded by config.seed).
+  Plant(htetro::Shape shape, const htetro::RobotParams<double>& params, const SimConfig& config);
 
   /// Places the body at pose with steering angles beta[i] [rad]; wheels at rest.
   void reset(const Pose2& pose, const std::array<double, 4>& beta);
   /// Wheel commands [rad/s], positive drives forward.
   void set_wheel_commands(const std::array<double, 4>& left, const std::array<double, 4>& right);
   void step(double dt);
+  /// Time since reset [s] (the battery discharges over it).
+  double time() const { return time_; }
+  /// |wheel rate| the motors can reach now [rad/s] (battery sag applied).
+  double rate_limit() const;
+  /// Module i's traction factor now (TractionConfig, slip noise included).
+  double traction(int i) const { return traction_now_[static_cast<size_t>(i)]; }
+  /// Slip speed at which a module's contact force reaches mu N [m/s];
+  /// infinite without a friction limit.
+  double skid_threshold() const { return skid_threshold_; }
 
   const Pose2& pose() const { return pose_; }
   const htetro::BodyTwist<double>& twist() const { return twist_; }  ///< fitted twist, F_b
@@ -80,8 +110,11 @@ class Plant {
   /// Hinge angle h_{k+1}, k = 0..2 [rad].
   double hinge(int k) const { return hinge_[static_cast<size_t>(k)]; }
   /// Bit k: hinge k+1 is held rigid (its magnet holds). Default: all locked.
-  void set_locked_hinges(uint8_t mask) { locked_ = static_cast<uint8_t>(mask & 0x7); }
+  /// A hinge that becomes locked remembers its angle: with play it stays within +-play of it.
+  void set_locked_hinges(uint8_t mask);
   uint8_t locked_hinges() const { return locked_; }
+  /// The angle hinge k+1 locked at [rad] (its shape's angle at construction).
+  double hinge_lock_angle(int k) const { return lock_angle_[static_cast<size_t>(k)]; }
   /// Bit k: hinge k+1 cannot turn (blocked by an obstacle; tests), locked or not.
   void set_jammed_hinges(uint8_t mask) { jammed_ = static_cast<uint8_t>(mask & 0x7); }
   /// Block i's centre [m] and chassis heading [rad] in the world.
@@ -96,12 +129,29 @@ class Plant {
   const htetro::RobotParams<double>& params() const { return params_; }
 
  private:
+  void init(htetro::Shape shape);
   void update_module_kinematics();
+  /// Module i's ground speed along its heading [m/s] and yaw rate [rad/s].
+  void module_motion(size_t i, double* speed, double* yaw_rate) const;
+  void update_traction(double dt);
+  /// Huber weight of a module with slip speed s (1 below the friction limit).
+  double skid_weight(double s) const { return s > skid_threshold_ ? skid_threshold_ / s : 1.0; }
   void articulated_step(double dt);
   void count_collisions();
 
-  htetro::RobotParams<double> params_;
+  htetro::RobotParams<double> params_;  ///< nominal (the controller's)
   MotorConfig motor_;
+  TractionConfig traction_;
+  GeometryConfig true_geometry_;
+  double play_ = 0.0;
+  double block_side_ = 0.25;  ///< true block side [m]
+  std::array<double, 4> radius_left_{}, radius_right_{};  ///< true wheel radii [m]
+  std::array<double, 4> traction_now_{1.0, 1.0, 1.0, 1.0};
+  std::array<double, 4> slip_noise_{};  ///< OU state per module (relative)
+  double skid_threshold_ = 0.0;
+  Rng rng_;
+  double time_ = 0.0;
+  std::array<double, 3> lock_angle_{};
   htetro::ShapeGeometry<double> geometry_;
   Pose2 pose_;
   htetro::BodyTwist<double> twist_{0.0, 0.0, 0.0};

@@ -23,7 +23,8 @@ namespace htetro::host {
 class SimRobot final : public RobotInterface {
  public:
   /// Boots the firmware, applies `params` through its parameter table,
-  /// selects and locks `shape` (the switches of the shape are closed in the
+  /// runs the steering calibration when config.encoder.calibrate is set
+  /// (steering_calibration.hpp; modules at beta = 0), selects and locks `shape` (the switches of the shape are closed in the
   /// simulated body). Robot time 0 is the moment the lock is confirmed.
   SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& params, const SimConfig& config,
            const Pose2& start);
@@ -40,6 +41,8 @@ class SimRobot final : public RobotInterface {
   /// Ground truth, for logs and tests only (no tracker code reads it).
   const Plant& plant() const { return board_.devices().plant(); }
   const fw::Firmware& firmware() const { return firmware_; }
+  /// The firmware's command interface (calibration, parameters; tests).
+  fw::Firmware& firmware() { return firmware_; }
   sim::SitlBoard& board() { return board_; }
   const std::string& error() const { return error_; }
 
