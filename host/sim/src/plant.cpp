@@ -13,6 +13,32 @@ namespace sm = htetro::sm;
 
 namespace {
 constexpr uint64_t kSlipNoiseStream = 300;  ///< Rng stream of the traction noise
+
+/// Solves n x = b for a symmetric positive-definite 6x6 n by Cholesky
+/// (n is overwritten). A hand loop: Eigen's pivoting LDLT costs several
+/// times more at this size, and this runs every articulated step.
+Eigen::Matrix<double, 6, 1> solve_spd6(Eigen::Matrix<double, 6, 6>& n, Eigen::Matrix<double, 6, 1> b) {
+  for (int j = 0; j < 6; ++j) {
+    double d = n(j, j);
+    for (int k = 0; k < j; ++k) d -= n(j, k) * n(j, k);
+    d = std::sqrt(d);
+    n(j, j) = d;
+    for (int i = j + 1; i < 6; ++i) {
+      double v = n(i, j);
+      for (int k = 0; k < j; ++k) v -= n(i, k) * n(j, k);
+      n(i, j) = v / d;
+    }
+  }
+  for (int i = 0; i < 6; ++i) {  // L y = b
+    for (int k = 0; k < i; ++k) b(i) -= n(i, k) * b(k);
+    b(i) /= n(i, i);
+  }
+  for (int i = 5; i >= 0; --i) {  // L^T x = y
+    for (int k = i + 1; k < 6; ++k) b(i) -= n(k, i) * b(k);
+    b(i) /= n(i, i);
+  }
+  return b;
+}
 }  // namespace
 
 void WheelMotor::step(double dt, const MotorConfig& c, double rate_limit) {
@@ -59,6 +85,7 @@ void Plant::reset(const Pose2& pose, const std::array<double, 4>& beta) {
   pose_ = pose;
   twist_ = {0.0, 0.0, 0.0};
   collision_steps_ = 0;
+  articulated_steps_ = 0;
   time_ = 0.0;
   slip_noise_.fill(0.0);
   traction_now_ = traction_.factor;
@@ -121,12 +148,13 @@ void Plant::update_module_kinematics() {
   htetro::forward_kinematics(geometry_, phi, v, &twist_);
   // Slip in F_b of each module against the fitted body.
   const bool limited = std::isfinite(skid_threshold_);
+  const double threshold2 = limited ? skid_threshold_ * skid_threshold_ : 0.0;
   const auto body_slips = [&](std::array<htetro::Vec2<double>, 4>* s) {
     bool any_beyond = false;
     for (size_t i = 0; i < 4; ++i) {
       const htetro::Vec2<double> vb = htetro::point_velocity(twist_, geometry_.axis[i]);
       (*s)[i] = {v[i] * std::cos(phi[i]) - vb.x, v[i] * std::sin(phi[i]) - vb.y};
-      any_beyond = any_beyond || (limited && std::hypot((*s)[i].x, (*s)[i].y) > skid_threshold_);
+      any_beyond = any_beyond || (limited && (*s)[i].x * (*s)[i].x + (*s)[i].y * (*s)[i].y > threshold2);
     }
     return any_beyond;
   };
@@ -138,7 +166,7 @@ void Plant::update_module_kinematics() {
     Eigen::Matrix3d n = Eigen::Matrix3d::Zero();
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
     for (size_t i = 0; i < 4; ++i) {
-      const double w = skid_weight(std::hypot(slip[i].x, slip[i].y));
+      const double w = skid_weight(std::sqrt(slip[i].x * slip[i].x + slip[i].y * slip[i].y));
       const double ax = geometry_.axis[i].x, ay = geometry_.axis[i].y;
       const double ux = v[i] * std::cos(phi[i]), uy = v[i] * std::sin(phi[i]);
       // rows (1, 0, -ay) and (0, 1, ax)
@@ -155,7 +183,38 @@ void Plant::update_module_kinematics() {
   const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
   for (size_t i = 0; i < 4; ++i) {
     modules_[i].slip = {c * slip[i].x - s * slip[i].y, s * slip[i].x + c * slip[i].y};  // world
+    slip_body_[i] = slip[i];
+    weight_[i] = limited ? skid_weight(std::sqrt(slip[i].x * slip[i].x + slip[i].y * slip[i].y)) : 1.0;
   }
+}
+
+bool Plant::play_hinges_held() const {
+  // With every hinge locked or jammed, the rigid fit is the articulated
+  // solution exactly when each hinge with play sits at a stop and is pushed
+  // into it: the KKT condition of the bound-constrained least squares. The
+  // push on hinge k is g_k = sum_b w_b J_bk . s_b (J_bk: block b's velocity
+  // per unit hinge rate, the blocks beyond hinge k from block 2 turning about
+  // its pivot; s_b: slip against the rigid fit); g_k > 0 wants the hinge
+  // angle to grow.
+  const double h = 0.5 * block_side_;
+  for (size_t k = 0; k < 3; ++k) {
+    const uint8_t bit = static_cast<uint8_t>(1u << k);
+    if (jammed_ & bit) continue;
+    const double dev = hinge_[k] - lock_angle_[k];
+    const bool at_upper = dev >= play_ - 1e-12, at_lower = dev <= -play_ + 1e-12;
+    if (!at_upper && !at_lower) return false;
+    const double ca = std::cos(geometry_.alpha[k]), sa = std::sin(geometry_.alpha[k]);
+    const double px = geometry_.axis[k].x + ca * h - sa * h, py = geometry_.axis[k].y + sa * h + ca * h;  // F_b
+    double g = 0.0;
+    for (size_t b = 0; b < 4; ++b) {
+      const double sign = k == 0 ? (b == 0 ? -1.0 : 0.0) : (b > k ? 1.0 : 0.0);
+      if (sign == 0.0) continue;
+      const double rx = geometry_.axis[b].x - px, ry = geometry_.axis[b].y - py;
+      g += sign * weight_[b] * (-ry * slip_body_[b].x + rx * slip_body_[b].y);
+    }
+    if (!((at_upper && g > 0.0) || (at_lower && g < 0.0))) return false;
+  }
+  return true;
 }
 
 void Plant::step(double dt) {
@@ -166,11 +225,15 @@ void Plant::step(double dt) {
   }
   update_traction(dt);
   time_ += dt;
-  if ((locked_ | jammed_) != 0x7 || play_ > 0.0) {
+  if ((locked_ | jammed_) != 0x7) {
     articulated_step(dt);
     return;
   }
   update_module_kinematics();
+  if (play_ > 0.0 && !play_hinges_held()) {  // a hinge turns within its play
+    articulated_step(dt);
+    return;
+  }
   const double mid = pose_.theta + 0.5 * twist_.omega * dt;
   const double c = std::cos(mid), s = std::sin(mid);
   pose_.x += (c * twist_.vx - s * twist_.vy) * dt;
@@ -221,14 +284,19 @@ void Plant::articulated_step(double dt) {
   // 6-unknown normal system. eps keeps it regular when a block's yaw is set
   // only by its joints (1e-9: no measurable bias on a determined solution).
   constexpr double kEps = 1e-9;
+  ++articulated_steps_;
   using Row = Eigen::Matrix<double, 1, 6>;
-  std::array<Pose2, 4> block;
-  std::array<htetro::Vec2<double>, 4> u;
+  // Everything in F_b as it is at the start of the step: block b's centre is
+  // its module's axis, its pivot towards block k+1 the corner (+l/2, +l/2)
+  // of block k in block k's own axes (alpha_k).
+  const double ct = std::cos(pose_.theta), st = std::sin(pose_.theta);
+  const double h = 0.5 * block_side_;
+  std::array<htetro::Vec2<double>, 4> u;  // module velocities, F_b
   for (size_t i = 0; i < 4; ++i) {
     ModuleState& m = modules_[i];
     module_motion(i, &m.speed, &m.yaw_rate);
-    block[i] = block_pose(static_cast<int>(i));
-    u[i] = {m.speed * std::cos(m.heading), m.speed * std::sin(m.heading)};
+    const double phi = m.heading - pose_.theta;
+    u[i] = {m.speed * std::cos(phi), m.speed * std::sin(phi)};
   }
   std::array<Row, 4> jx, jy, jw;
   jx[1] = Row::Unit(0);
@@ -236,9 +304,11 @@ void Plant::articulated_step(double dt) {
   jw[1] = Row::Unit(2);
   // omega x r = (-omega r_y, omega r_x)
   const auto across = [&](size_t i, size_t j, int k, double sign) {
-    const htetro::Vec2<double> p = hinge_point(k);
-    const double rix = p.x - block[i].x, riy = p.y - block[i].y;
-    const double rjx = p.x - block[j].x, rjy = p.y - block[j].y;
+    const htetro::Vec2<double>& ck = geometry_.axis[static_cast<size_t>(k)];
+    const double ca = std::cos(geometry_.alpha[static_cast<size_t>(k)]), sa = std::sin(geometry_.alpha[static_cast<size_t>(k)]);
+    const double px = ck.x + ca * h - sa * h, py = ck.y + sa * h + ca * h;
+    const double rix = px - geometry_.axis[i].x, riy = py - geometry_.axis[i].y;
+    const double rjx = px - geometry_.axis[j].x, rjy = py - geometry_.axis[j].y;
     jw[j] = jw[i] + sign * Row::Unit(3 + k);
     jx[j] = jx[i] - riy * jw[i] + rjy * jw[j];
     jy[j] = jy[i] + rix * jw[i] - rjx * jw[j];
@@ -266,7 +336,7 @@ void Plant::articulated_step(double dt) {
       n(3 + k, 3 + k) = 1.0;
       rhs(3 + k) = 0.0;
     }
-    q = n.ldlt().solve(rhs);
+    q = solve_spd6(n, rhs);
     bool again = false;
     for (size_t k = 0; k < 3; ++k) {  // a play hinge at a stop, pushed outward, holds
       const uint8_t bit = static_cast<uint8_t>(1u << k);
@@ -281,7 +351,7 @@ void Plant::articulated_step(double dt) {
     if (limited) {  // friction limit: reweight from this solution's slips
       for (size_t b = 0; b < 4; ++b) {
         const double sx = u[b].x - jx[b] * q, sy = u[b].y - jy[b] * q;
-        const double wb = skid_weight(std::hypot(sx, sy));
+        const double wb = skid_weight(std::sqrt(sx * sx + sy * sy));
         again = again || std::fabs(wb - w[b]) > 1e-9;
         w[b] = wb;
       }
@@ -289,13 +359,18 @@ void Plant::articulated_step(double dt) {
     if (!again) break;
   }
 
-  // Slip: each module's velocity against its own block's.
-  for (size_t i = 0; i < 4; ++i) modules_[i].slip = {u[i].x - jx[i] * q, u[i].y - jy[i] * q};
+  // Slip: each module's velocity against its own block's (world).
+  for (size_t i = 0; i < 4; ++i) {
+    const double sx = u[i].x - jx[i] * q, sy = u[i].y - jy[i] * q;
+    modules_[i].slip = {ct * sx - st * sy, st * sx + ct * sy};
+  }
   // Integrate block 2 (the anchor of F_b's axes) and the hinge angles, then
   // rebuild every block from them, so the joints hold exactly.
   const double w2 = q(2);
-  const Pose2 b2 = block[1];
-  const Pose2 b2_new = {b2.x + q(0) * dt, b2.y + q(1) * dt, sm::wrap_pi(b2.theta + w2 * dt)};
+  const htetro::Vec2<double> a2_old = geometry_.axis[1];
+  const Pose2 b2_new = {pose_.x + ct * a2_old.x - st * a2_old.y + (ct * q(0) - st * q(1)) * dt,
+                        pose_.y + st * a2_old.x + ct * a2_old.y + (st * q(0) + ct * q(1)) * dt,
+                        sm::wrap_pi(pose_.theta + w2 * dt)};
   for (size_t k = 0; k < 3; ++k) {
     hinge_[k] += q(3 + static_cast<int>(k)) * dt;
     if (play_hinges & (1u << k)) {
@@ -309,10 +384,7 @@ void Plant::articulated_step(double dt) {
   const double c = std::cos(b2_new.theta), s = std::sin(b2_new.theta);
   const htetro::Vec2<double> a2 = geometry_.axis[1];
   pose_ = {b2_new.x - (c * a2.x - s * a2.y), b2_new.y - (s * a2.x + c * a2.y), b2_new.theta};
-  // Block 2's twist in F_b, for the reporting twist().
-  const double ct = std::cos(pose_.theta), st = std::sin(pose_.theta);
-  const double v2x = jx[1] * q, v2y = jy[1] * q;
-  twist_ = {ct * v2x + st * v2y, -st * v2x + ct * v2y, w2};
+  twist_ = {q(0), q(1), w2};  // block 2's twist in F_b, for the reporting twist()
   for (auto& m : modules_) m.heading = sm::wrap_pi(m.heading + m.yaw_rate * dt);
   // Play is taken up inside the joint (the model has no contact between
   // blocks); overlap is checked only while a hinge is released.

@@ -37,8 +37,8 @@
 //
 // Hinge play (HingeConfig::play > 0): a locked hinge is free within +-play
 // of the angle it locked at and rigid at the stops, so the articulated
-// solver runs every step (the all-locked fast path is taken only with no
-// play).
+// solver runs whenever a hinge is inside its play; the rigid fit is kept
+// (exactly) while every such hinge is pushed into a stop.
 #pragma once
 
 #include <array>
@@ -124,6 +124,8 @@ class Plant {
   /// Physics steps in which two blocks overlapped by more than
   /// kOverlapTolerance (a collision), since reset.
   uint32_t collision_steps() const { return collision_steps_; }
+  /// Physics steps solved by the articulated solver (not the rigid fast path), since reset.
+  uint32_t articulated_steps() const { return articulated_steps_; }
   /// Penetration two blocks may show before it counts as a collision [m].
   static constexpr double kOverlapTolerance = 0.002;
   const htetro::RobotParams<double>& params() const { return params_; }
@@ -137,6 +139,9 @@ class Plant {
   /// Huber weight of a module with slip speed s (1 below the friction limit).
   double skid_weight(double s) const { return s > skid_threshold_ ? skid_threshold_ / s : 1.0; }
   void articulated_step(double dt);
+  /// All hinges locked or jammed, play > 0: true when the rigid fit just
+  /// made is the exact solution (every play hinge held at a stop).
+  bool play_hinges_held() const;
   void count_collisions();
 
   htetro::RobotParams<double> params_;  ///< nominal (the controller's)
@@ -148,6 +153,8 @@ class Plant {
   std::array<double, 4> radius_left_{}, radius_right_{};  ///< true wheel radii [m]
   std::array<double, 4> traction_now_{1.0, 1.0, 1.0, 1.0};
   std::array<double, 4> slip_noise_{};  ///< OU state per module (relative)
+  std::array<htetro::Vec2<double>, 4> slip_body_{};  ///< rigid fit's slips in F_b [m/s]
+  std::array<double, 4> weight_{1.0, 1.0, 1.0, 1.0};  ///< their Huber weights
   double skid_threshold_ = 0.0;
   Rng rng_;
   double time_ = 0.0;
@@ -162,6 +169,7 @@ class Plant {
   uint8_t locked_ = 0x7;
   uint8_t jammed_ = 0;
   uint32_t collision_steps_ = 0;
+  uint32_t articulated_steps_ = 0;
 };
 
 
