@@ -19,7 +19,7 @@ const char* kUsage =
     "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]\n"
     "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
     "                  [--profile default|ideal|hardware] [--config FILE]\n"
-    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE]\n"
+    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE] [--sweep]\n"
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"

@@ -12,6 +12,7 @@
 #include "htetro_host/course.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
+#include "htetro_host/sweep.hpp"
 
 namespace htetro::host {
 
@@ -69,7 +70,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   std::string dir = "experiment";
   uint64_t seed = 1;
   unsigned jobs_n = 2;
-  bool plots = true, seed_given = false;
+  bool plots = true, seed_given = false, sweep = false, profile_given = false;
   std::string profile = "default", config_path;
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
@@ -83,8 +84,12 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
       seed_given = true;
     } else if (a == "--profile" && has) {
       profile = args[++k];
+      profile_given = true;
     } else if (a == "--ideal") {
       profile = "ideal";
+      profile_given = true;
+    } else if (a == "--sweep") {
+      sweep = true;
     } else if (a == "--config" && has) {
       config_path = args[++k];
     } else if (a == "--jobs" && has) {
@@ -98,6 +103,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
       return kExitBadInput;
     }
   }
+  if (sweep && !profile_given) profile = "hardware";  // the sweep scales the hardware profile unless told
   RunConfig cfg;
   if (const int rc = resolve_run_config("htetro experiment", profile, config_path, &cfg, err)) return rc;
   if (seed_given) cfg.sim.seed = seed;
@@ -106,6 +112,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
+  if (sweep) return run_sweep({dir, cfg, config_path, jobs_n, plots}, out, err);
 
   const htetro::Shape order[7] = {htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z, htetro::Shape::O,
                                   htetro::Shape::T, htetro::Shape::S, htetro::Shape::J};
