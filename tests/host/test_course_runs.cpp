@@ -7,6 +7,11 @@
 //    a broken steering loop (>= 0.03 m) fails.
 //  - ideal: 0.005 m. With no noise or lag the error comes from the tracker's
 //    own lag at the segment ends and starts (measured 0.0016-0.0017 m).
+//  - hardware (every effect of the hardware profile, seed 1): 0.05 m, the
+//    issue's bar. Measured 0.005-0.009 m (X), 0.005-0.006 m (Y); the 4x
+//    sweep stays near 0.02 m, so 0.05 m fails only on a real regression
+//    (e.g. the boot calibration not applied: the 4 deg mounting offset alone
+//    crabs the body by ~0.3 m over the course).
 // Completion within 60 s: the profile alone needs ~33 s (6.06 m at 0.2 m/s
 // plus ramps); alignment and settling add a few seconds.
 #include <gtest/gtest.h>
@@ -19,6 +24,7 @@ using htetro::Shape;
 namespace {
 constexpr double kRmsBoundDisturbed = 0.015;  // [m]
 constexpr double kRmsBoundIdeal = 0.005;      // [m]
+constexpr double kRmsBoundHardware = 0.05;    // [m]
 constexpr double kTimeBound = 60.0;           // [s]
 // Max module slip speed: measured <= 0.003 m/s ideal (transients happen while
 // aligning, at creep speed) and <= 0.015 m/s disturbed (encoder error and
@@ -64,6 +70,28 @@ TEST(CourseRun, OtherSeedsStayUnderTheTarget) {
     EXPECT_LT(s.rms_y, kRmsBoundDisturbed) << "seed " << seed;
   }
 }
+
+class HardwareCourseRun : public ::testing::TestWithParam<Shape> {};
+
+TEST_P(HardwareCourseRun, CompletesThePapersCourseUnderTheHardwareProfile) {
+  RunOptions o;
+  o.course = default_course();
+  o.shape = GetParam();
+  o.timeout = 120.0;
+  const RunSummary s = run_simulation(o, SimConfig::hardware());
+  ASSERT_TRUE(s.completed) << "reached " << s.waypoints_reached << " of 5 by t = " << s.time;
+  EXPECT_LT(s.time, kTimeBound);
+  EXPECT_LE(s.rms_x, kRmsBoundHardware);
+  EXPECT_LE(s.rms_y, kRmsBoundHardware);
+  EXPECT_GT(s.rms_x, 0.0);
+  EXPECT_LE(s.wheel_rate_peak, 15.0 + 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapes, HardwareCourseRun,
+                         ::testing::Values(Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J),
+                         [](const ::testing::TestParamInfo<Shape>& i) {
+                           return std::string(1, htetro::shape_letter(i.param));
+                         });
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, CourseRun,
                          ::testing::Combine(::testing::Values(Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T,
