@@ -8,10 +8,10 @@
 //  - ideal: 0.005 m. With no noise or lag the error comes from the tracker's
 //    own lag at the segment ends and starts (measured 0.0016-0.0017 m).
 //  - hardware (every effect of the hardware profile, seed 1): 0.05 m, the
-//    issue's bar. Measured 0.005-0.009 m (X), 0.005-0.006 m (Y); the 4x
-//    sweep stays near 0.02 m, so 0.05 m fails only on a real regression
-//    (e.g. the boot calibration not applied: the 4 deg mounting offset alone
-//    crabs the body by ~0.3 m over the course).
+//    issue's bar. Measured 0.005-0.009 m (X), 0.005-0.006 m (Y); even 4x
+//    the profile stays near 0.02 m. The position feedback hides a missing
+//    calibration (O uncalibrated: 0.009 / 0.006 m), so test_disturbances
+//    checks the calibration itself.
 // Completion within 60 s: the profile alone needs ~33 s (6.06 m at 0.2 m/s
 // plus ramps); alignment and settling add a few seconds.
 #include <gtest/gtest.h>
