@@ -5,10 +5,11 @@
 // `htetro experiment --config FILE`; `htetro config` prints the defaults.
 //
 // File format (every key optional; SI units, radians):
-//   profile = "default"      # or "ideal" (profile_by_name, htetro_sim/sim_config.hpp):
+//   profile = "default"      # or "ideal", "hardware" (profile_by_name, htetro_sim/sim_config.hpp):
 //                            # the starting point the keys below override
 //   [sim]        physics_dt, firmware_rate_hz, seed
-//   [sim.motor]  [sim.encoder]  [sim.pose]    the disturbance model
+//   [sim.motor]  [sim.encoder]  [sim.pose]  [sim.traction]  [sim.geometry]  [sim.hinge]
+//                                              the disturbance model
 //   [tracker]    TrackerConfig
 //   [robot]      the writable RobotParams rows of the parameter list
 // Unknown keys or sections, wrong types, values outside [min, max] and files
