@@ -7,6 +7,7 @@
 #include "htetro/hinge_chain.hpp"
 #include "htetro/hinge_move.hpp"
 #include "htetro/icr_locator.hpp"
+#include "htetro/icr_path_transient.hpp"
 #include "htetro/lock_points.hpp"
 #include "htetro/module_controller.hpp"
 #include "htetro/module_targets.hpp"

@@ -4,13 +4,16 @@
 //
 // Per tick (dt [s]):
 //   1. targets beta_i,d and speeds from the commanded body twist (layer 2);
-//   2. steering rates from SteeringTransient (parallel PID or lambda);
+//   2. steering rates from SteeringTransient (parallel PID or lambda), or,
+//      with transient_mode = 1, from IcrPathTransient (every commanded set
+//      from one ICR; the wheels then drive the path point's twist);
 //   3. propulsion: each module's target speed projected on its current
 //      heading, v_i = v_i,d cos(beta_i,e), so a module that still points the
 //      wrong way does not push across its wheels;
 //   4. wheel rates with the common propulsion scale (section III-C).
 #pragma once
 
+#include "htetro/icr_path_transient.hpp"
 #include "htetro/module_targets.hpp"
 #include "htetro/params.hpp"
 #include "htetro/shape.hpp"
@@ -26,6 +29,9 @@ struct ModuleCommand {
   TransientOutput<T> transient;  ///< steering rates, errors, mode, residual
   ModuleTarget<T> target[kModuleCount];  ///< beta_i,d and v_i,d
   T speed[kModuleCount];         ///< commanded module speeds after projection and scale [m/s]
+  /// The body twist the wheels drive (before the common scale): the command
+  /// (lambda rule), or the ICR path's current point (ICR path).
+  BodyTwist<T> executed;
 };
 
 template <typename T>
@@ -37,16 +43,26 @@ class ModuleController {
   void set_shape(Shape s) {
     geometry_ = shape_geometry<T>(s, params_.block_side);
     transient_.reset();
+    icr_path_.reset();
   }
   /// Replaces the parameters (geometry is recomputed for the new block side).
   void set_params(const RobotParams<T>& p) {
     params_ = p;
     geometry_ = shape_geometry<T>(geometry_.shape, params_.block_side);
     transient_.reset();
+    icr_path_.reset();
   }
-  void reset() { transient_.reset(); }
+  void reset() {
+    transient_.reset();
+    icr_path_.reset();
+  }
   /// See SteeringTransient::set_measure_concurrency.
-  void set_measure_concurrency(bool on) { transient_.set_measure_concurrency(on); }
+  void set_measure_concurrency(bool on) {
+    transient_.set_measure_concurrency(on);
+    icr_path_.set_measure_concurrency(on);
+  }
+  /// The ICR-path transient state (counters for tests and studies).
+  const IcrPathTransient<T>& icr_path() const { return icr_path_; }
 
   const RobotParams<T>& params() const { return params_; }
   const ShapeGeometry<T>& geometry() const { return geometry_; }
@@ -55,6 +71,14 @@ class ModuleController {
   /// beta[i] [rad]; dt [s] > 0.
   ModuleCommand<T> step(const BodyTwist<T>& command, const T beta[kModuleCount], T dt) {
     ModuleCommand<T> out;
+    if (transient_mode_is_icr_path(params_)) {
+      T v[kModuleCount];
+      icr_path_.step(command, geometry_, beta, dt, params_, &out.transient, out.target, &out.executed, v);
+      out.wheels = constrained_wheel_rates(v, out.transient.beta_dot, out.executed.omega, params_);
+      for (uint8_t i = 0; i < kModuleCount; ++i) out.speed[i] = v[i] * out.wheels.propulsion_scale;
+      return out;
+    }
+    out.executed = command;
     // Hysteresis on the forward/reverse choice (flip_hysteresis, 10 deg by
     // default) keeps a module from flipping back and forth when its target
     // sits near +-90 deg of it.
@@ -73,6 +97,7 @@ class ModuleController {
   RobotParams<T> params_;
   ShapeGeometry<T> geometry_;
   SteeringTransient<T> transient_;
+  IcrPathTransient<T> icr_path_;
 };
 
 }  // namespace htetro

@@ -57,6 +57,7 @@
   X(robot, SpeedEpsilon,     13, speed_epsilon,      "m/s",     1e-6,  0.01,   1e-4,   true,  false, speed_epsilon,      1, "module speeds below this count as zero: the module holds its steering angle") \
   X(firmware, WatchdogTimeout,14, watchdog_timeout,  "s",       0.05,  2.0,    0.25,   true,  false, safety.command_timeout_ms, 1e-3, "command watchdog: the wheels are at zero by then") \
   X(robot, SteerSettle,      15, steer_settle,       "rad",     1e-4,  0.1,    0.0025, true,  false, steer_settle,       1, "a transient ends when the reference module's remaining error falls below this (1.5 LSB of a 12-bit encoder)") \
+  X(robot, TransientMode,    21, transient_mode,     "-",       0.0,   1.0,    0.0,    true,  true,  transient_mode,     1, "steering transients: 0 = the paper's lambda rule, 1 = ICR path (every commanded set concurrent)") \
   X(robot, FlipHysteresis,   20, flip_hysteresis,    "rad",     0.0,   0.5,    0.17453292519943295, true, false, flip_hysteresis, 1, "hysteresis of the forward/reverse choice of a module (10 deg): no flipping near +-90 deg") \
   /* --- firmware: motors (MotorConfig) --- */ \
   X(firmware, CountsPerMotorRev, 16, counts_per_motor_rev, "counts", 1.0, 1e6, 2048.0, true, false, motor.counts_per_motor_rev, 1, "quadrature counts (x4) per motor revolution") \

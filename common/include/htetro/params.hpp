@@ -11,7 +11,8 @@
 //   layer 1: radius_max [m], k_theta [1/s], yaw_rate_max [rad/s];
 //   steering transients: steer_kp, steer_ki, steer_kd, steer_integral_max,
 //   steer_settle, parallel_tolerance [rad], speed_epsilon [m/s],
-//   flip_hysteresis [rad] (forward/reverse choice of module_targets).
+//   flip_hysteresis [rad] (forward/reverse choice of module_targets),
+//   transient_mode (0 lambda rule, 1 ICR path; see transient_mode_is_icr_path).
 #pragma once
 
 #include "htetro/param_list.hpp"
@@ -26,6 +27,13 @@ struct RobotParams {
   HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
 };
+
+/// Whether p selects the ICR-path transients (transient_mode 1) over the
+/// paper's lambda rule (0).
+template <typename T>
+bool transient_mode_is_icr_path(const RobotParams<T>& p) {
+  return p.transient_mode > static_cast<T>(0.5);
+}
 
 /// The same parameters in another scalar type (e.g. the host's double set
 /// for the firmware-side float controller).

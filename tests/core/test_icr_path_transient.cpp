@@ -1,0 +1,214 @@
+// ICR-path transients (icr_path_transient.hpp): properties over random
+// transients for all seven shapes, between ICRs anywhere, at infinity and
+// next to a module: every commanded set concurrent (<= 1 mm), the steering
+// rate limit respected, the flip chosen once, every module arriving.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "test_support.hpp"
+
+using htetro::BodyTwist;
+using htetro::Shape;
+using htetro::Vec2;
+
+namespace {
+
+constexpr double kDt = 0.02;  // 50 Hz
+
+enum class IcrKind { Finite, Infinity, NearModule, InPlace };
+
+/// A random twist (0.2 m/s or 0.8 rad/s scale) whose ICR is of the given kind.
+BodyTwist<double> random_twist(htetro_test::Rng& rng, const htetro::ShapeGeometry<double>& g, IcrKind kind) {
+  switch (kind) {
+    case IcrKind::Infinity: {
+      const double a = rng.uniform(-M_PI, M_PI);
+      return {0.2 * std::cos(a), 0.2 * std::sin(a), 0.0};
+    }
+    case IcrKind::InPlace: return {0.0, 0.0, rng.uniform(0, 1) < 0.5 ? -0.8 : 0.8};
+    case IcrKind::NearModule: {
+      const int m = static_cast<int>(rng.uniform(0, 4)) % 4;
+      const double r = rng.uniform(0.002, 0.03), a = rng.uniform(-M_PI, M_PI);
+      const Vec2<double> c{g.axis[m].x + r * std::cos(a), g.axis[m].y + r * std::sin(a)};
+      return htetro::twist_from_icr_point(c, rng.uniform(0, 1) < 0.5 ? -0.8 : 0.8);
+    }
+    case IcrKind::Finite:
+    default: {
+      const Vec2<double> c{rng.uniform(-3, 3), rng.uniform(-3, 3)};
+      return htetro::twist_from_icr_point(c, rng.uniform(0, 1) < 0.5 ? -0.2 : 0.2);
+    }
+  }
+}
+
+/// Steering angles that put each wheel on the line of its axis velocity
+/// under t, each module pointing forward or backward at random.
+void betas_for_twist(htetro_test::Rng& rng, const htetro::ShapeGeometry<double>& g, const BodyTwist<double>& t,
+                     double beta[4]) {
+  for (int i = 0; i < 4; ++i) {
+    const Vec2<double> u = htetro::point_velocity(t, g.axis[i]);
+    const double flip = rng.uniform(0, 1) < 0.5 ? M_PI : 0.0;
+    beta[i] = std::remainder(std::atan2(u.y, u.x) + flip - g.alpha[i], 2 * M_PI);
+  }
+}
+
+struct Stats {
+  double worst_m = 0;        // max LS distance of a commanded set's normals from their ICR [m]
+  double worst_sin = 0;      // max |sin| between a commanded line and the commanded ICR's line
+  double worst_rate = 0;     // max |beta_dot| [rad/s]
+  int flip_changes = 0;      // drive-direction changes of a module within a transient
+  int restarts = 0;          // transients started beyond the first
+  int not_arrived = 0;
+  int transients = 0;
+  double longest = 0;        // [s]
+};
+
+void run_one(Shape s, IcrKind from, IcrKind to, htetro_test::Rng& rng, Stats* st) {
+  htetro::RobotParams<double> p;
+  p.transient_mode = 1;
+  const auto g = htetro::shape_geometry<double>(s, p.block_side);
+  const BodyTwist<double> t0 = random_twist(rng, g, from), t1 = random_twist(rng, g, to);
+  double beta[4];
+  betas_for_twist(rng, g, t0, beta);
+  htetro::IcrPathTransient<double> tr;
+  int drive_sign[4] = {0, 0, 0, 0};
+  bool arrived = false;
+  int k = 0;
+  for (; k < 1500 && !arrived; ++k) {
+    htetro::TransientOutput<double> out;
+    htetro::ModuleTarget<double> tg[4];
+    BodyTwist<double> exec;
+    double speed[4];
+    tr.step(t1, g, beta, kDt, p, &out, tg, &exec, speed);
+    ASSERT_EQ(out.mode, htetro::TransientMode::IcrPath);
+    double phi_next[4];
+    bool all[4] = {true, true, true, true};
+    const htetro::Vec3<double> x = tr.commanded_icr();
+    const BodyTwist<double> unit{x.x, x.y, x.z / p.block_side};
+    for (int i = 0; i < 4; ++i) {
+      st->worst_rate = std::max(st->worst_rate, std::fabs(out.beta_dot[i]));
+      beta[i] += out.beta_dot[i] * kDt;
+      phi_next[i] = beta[i] + g.alpha[i];
+      // The commanded line against the line the commanded ICR asks for.
+      const Vec2<double> u = htetro::point_velocity(unit, g.axis[i]);
+      const double un = std::hypot(u.x, u.y);
+      if (un > 1e-3) {
+        const double c = std::cos(phi_next[i]), sn = std::sin(phi_next[i]);
+        st->worst_sin = std::max(st->worst_sin, std::fabs(c * u.y - sn * u.x) / un);
+        const int sign = c * u.x + sn * u.y >= 0 ? 1 : -1;
+        if (drive_sign[i] != 0 && sign != drive_sign[i]) ++st->flip_changes;
+        drive_sign[i] = sign;
+      }
+    }
+    const auto conc = htetro::normals_concurrency(g, phi_next, all, 0.0);
+    if (!conc.at_infinity) st->worst_m = std::max(st->worst_m, conc.residual_m);
+    arrived = out.progress >= 1.0;
+    for (int i = 0; i < 4 && arrived; ++i) {
+      if (tg[i].moving && std::fabs(std::remainder(tg[i].beta_d - beta[i], M_PI)) > 1e-9) arrived = false;
+    }
+  }
+  st->restarts += static_cast<int>(tr.transients_started()) - 1;
+  if (!arrived) ++st->not_arrived;
+  ++st->transients;
+  st->longest = std::max(st->longest, k * kDt);
+}
+
+class IcrPathTransientTest : public testing::TestWithParam<Shape> {};
+
+TEST_P(IcrPathTransientTest, EveryCommandedSetIsConcurrentWithinTheRateLimitAndTheFlipIsChosenOnce) {
+  const IcrKind kinds[4] = {IcrKind::Finite, IcrKind::Infinity, IcrKind::NearModule, IcrKind::InPlace};
+  const char* names[4] = {"finite", "infinity", "near a module", "in place"};
+  const double rate_max = htetro::RobotParams<double>{}.steer_rate_max;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; b < 4; ++b) {
+      htetro_test::Rng rng(1000 + 17 * static_cast<int>(GetParam()) + 4 * a + b);
+      Stats st;
+      for (int n = 0; n < 25; ++n) run_one(GetParam(), kinds[a], kinds[b], rng, &st);
+      SCOPED_TRACE(std::string(names[a]) + " -> " + names[b]);
+      EXPECT_LE(st.worst_m, 1e-3);
+      EXPECT_LE(st.worst_sin, 1e-9);
+      EXPECT_LE(st.worst_rate, rate_max * (1 + 1e-12));
+      EXPECT_EQ(st.flip_changes, 0);
+      EXPECT_EQ(st.restarts, 0);
+      EXPECT_EQ(st.not_arrived, 0);
+    }
+  }
+}
+
+TEST_P(IcrPathTransientTest, FloatControllerCommandsConcurrentSetsWithinOneMillimetre) {
+  // The firmware's build: ModuleController<float> with transient_mode = 1,
+  // ideal steering, random finite ICRs.
+  htetro::RobotParams<float> p;
+  p.transient_mode = 1.0f;
+  htetro::ModuleController<float> mc;
+  mc.set_params(p);
+  mc.set_shape(GetParam());
+  const auto gd = htetro::shape_geometry<double>(GetParam(), 0.25);
+  htetro_test::Rng rng(77 + static_cast<int>(GetParam()));
+  double worst = 0, worst_rate = 0;
+  for (int n = 0; n < 40; ++n) {
+    double b0[4];
+    betas_for_twist(rng, gd, random_twist(rng, gd, IcrKind::Finite), b0);
+    float beta[4] = {static_cast<float>(b0[0]), static_cast<float>(b0[1]), static_cast<float>(b0[2]),
+                     static_cast<float>(b0[3])};
+    const BodyTwist<double> t1 = random_twist(rng, gd, n % 2 ? IcrKind::Finite : IcrKind::Infinity);
+    mc.reset();
+    for (int k = 0; k < 200; ++k) {
+      const auto out = mc.step(BodyTwist<float>{static_cast<float>(t1.vx), static_cast<float>(t1.vy),
+                                                static_cast<float>(t1.omega)},
+                               beta, static_cast<float>(kDt));
+      double phi[4];
+      bool all[4] = {true, true, true, true};
+      for (int i = 0; i < 4; ++i) {
+        worst_rate = std::max(worst_rate, static_cast<double>(std::fabs(out.transient.beta_dot[i])));
+        beta[i] += out.transient.beta_dot[i] * static_cast<float>(kDt);
+        phi[i] = static_cast<double>(beta[i]) + gd.alpha[i];
+      }
+      const auto c = htetro::normals_concurrency(gd, phi, all, 0.0);
+      if (!c.at_infinity && std::hypot(c.icr.x, c.icr.y) < 50) worst = std::max(worst, c.residual_m);
+    }
+  }
+  EXPECT_LE(worst, 1e-3);
+  EXPECT_LE(worst_rate, 3.0 * (1 + 1e-6));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapes, IcrPathTransientTest, testing::ValuesIn(htetro_test::kAllShapes),
+                         htetro_test::shape_name);
+
+TEST(IcrPathTransient, DrivesThePathTwistAndReachesTheCommand) {
+  // From straight driving along +x to a turn about (0, 1.5): the body keeps
+  // moving during the transient and ends on exactly the commanded twist.
+  htetro::RobotParams<double> p;
+  p.transient_mode = 1;
+  htetro::ModuleController<double> mc;
+  mc.set_params(p);
+  mc.set_shape(Shape::O);
+  double beta[4];
+  const auto g = mc.geometry();
+  for (int i = 0; i < 4; ++i) beta[i] = -g.alpha[i];
+  const BodyTwist<double> target = htetro::twist_from_icr_point(Vec2<double>{0.0, 1.5}, 0.15);
+  double min_speed = 1e9;
+  htetro::ModuleCommand<double> out{};
+  for (int k = 0; k < 100; ++k) {
+    out = mc.step(target, beta, kDt);
+    min_speed = std::min(min_speed, std::hypot(out.executed.vx, out.executed.vy));
+    for (int i = 0; i < 4; ++i) beta[i] += out.transient.beta_dot[i] * kDt;
+  }
+  EXPECT_GT(min_speed, 0.1);  // cos(remaining arc) keeps most of the 0.225 m/s
+  EXPECT_NEAR(out.executed.vx, target.vx, 1e-9);
+  EXPECT_NEAR(out.executed.vy, target.vy, 1e-9);
+  EXPECT_NEAR(out.executed.omega, target.omega, 1e-9);
+  EXPECT_EQ(mc.icr_path().transients_started(), 1u);
+}
+
+TEST(IcrPathTransient, TheLambdaRuleStaysTheDefault) {
+  const htetro::RobotParams<double> p;
+  EXPECT_FALSE(htetro::transient_mode_is_icr_path(p));
+  htetro::ModuleController<double> mc;
+  double beta[4] = {0, 0, 0, 0};
+  const auto out = mc.step(BodyTwist<double>{0.1, 0.0, 0.3}, beta, kDt);
+  EXPECT_NE(out.transient.mode, htetro::TransientMode::IcrPath);
+}
+
+}  // namespace
