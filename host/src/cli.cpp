@@ -18,7 +18,7 @@ namespace {
 const char* kUsage =
     "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]\n"
     "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
-    "                  [--profile default|ideal] [--config FILE]\n"
+    "                  [--profile default|ideal] [--config FILE] [--transient lambda|icr-path]\n"
     "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE]\n"
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
@@ -34,6 +34,14 @@ bool parse_u64(const std::string& s, uint64_t* out) { return parse_unsigned(s, o
 bool parse_positive(const std::string& s, double* out) { return parse_decimal_in(s, 0.0, 1e7, out); }
 
 }  // namespace
+
+bool parse_transient_mode(const std::string& s, double* out) {
+  if (s == "lambda") return *out = 0.0, true;
+  if (s == "icr-path" || s == "icr_path") return *out = 1.0, true;
+  return false;
+}
+
+const char* transient_mode_name(double mode) { return mode > 0.5 ? "icr-path" : "lambda"; }
 
 int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
                        std::ostream& err) {
@@ -63,6 +71,7 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   uint64_t seed = 1;
   bool seed_given = false, quiet = false;
   std::string profile = "default", config_path;
+  double transient_mode = -1.0;  // < 0: from the configuration
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     auto value = [&](std::string* v) {
@@ -79,6 +88,10 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
       if (!value(&config_path)) return err << "htetro sim: --config needs a FILE\n", kExitBadInput;
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--transient") {
+      if (!value(&v) || !parse_transient_mode(v, &transient_mode)) {
+        return err << "htetro sim: --transient needs lambda or icr-path\n", kExitBadInput;
+      }
     } else if (a == "--shape") {
       if (!value(&v) || v.size() != 1 || !htetro::shape_from_letter(v[0], &o.shape)) {
         err << "htetro sim: --shape needs one of I L Z O T S J\n";
@@ -118,6 +131,7 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   if (const int rc = resolve_run_config("htetro sim", profile, config_path, &cfg, err)) return rc;
   if (seed_given) cfg.sim.seed = seed;
   seed = cfg.sim.seed;
+  if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
   o.params = cfg.robot;
   o.tracker = cfg.tracker;
   const bool ideal = cfg.profile == "ideal";
@@ -147,7 +161,8 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   const RunSummary s = run_simulation(o, sim);
   const bool log_ok = log.close();
   out << (ideal ? "ideal" : cfg.profile == "default" ? "disturbed" : cfg.profile.c_str()) << " simulation, seed "
-      << seed << (config_path.empty() ? "" : ", config " + config_path) << '\n';
+      << seed << (config_path.empty() ? "" : ", config " + config_path) << ", transients "
+      << transient_mode_name(o.params.transient_mode) << '\n';
   print_summary(out, s, o.shape);
   if (!log_ok) return err << "htetro sim: " << log.error() << '\n', kExitBadInput;
   if (!plot_path.empty()) {

@@ -58,6 +58,7 @@ struct Stats {
   double worst_sin = 0;      // max |sin| between a commanded line and the commanded ICR's line
   double worst_rate = 0;     // max |beta_dot| [rad/s]
   int flip_changes = 0;      // drive-direction changes of a module within a transient
+                             // (not counting the ICR passing over its axis)
   int restarts = 0;          // transients started beyond the first
   int not_arrived = 0;
   int transients = 0;
@@ -96,9 +97,16 @@ void run_one(Shape s, IcrKind from, IcrKind to, htetro_test::Rng& rng, Stats* st
       if (un > 1e-3) {
         const double c = std::cos(phi_next[i]), sn = std::sin(phi_next[i]);
         st->worst_sin = std::max(st->worst_sin, std::fabs(c * u.y - sn * u.x) / un);
+      }
+      // The drive direction, away from the ICR: within 5 cm of it (un <
+      // 0.2 |X_z|) a module the ICR passes over reverses on the same line.
+      if (un > 1e-3 + 0.2 * std::fabs(x.z)) {
+        const double c = std::cos(phi_next[i]), sn = std::sin(phi_next[i]);
         const int sign = c * u.x + sn * u.y >= 0 ? 1 : -1;
         if (drive_sign[i] != 0 && sign != drive_sign[i]) ++st->flip_changes;
         drive_sign[i] = sign;
+      } else {
+        drive_sign[i] = 0;
       }
     }
     const auto conc = htetro::normals_concurrency(g, phi_next, all, 0.0);

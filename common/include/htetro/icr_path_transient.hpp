@@ -12,9 +12,9 @@
 // Per tick, from the measured steering angles beta_i and the commanded twist:
 //   1. the start X_s: the ICR the measured lines agree on, the least-squares
 //      null vector of the 4x3 line matrix (rows n_i . u_i(X) = 0), by inverse
-//      iteration from the previous tick's commanded X (so a family of exact
-//      solutions, e.g. shape I's collinear modules driving sideways, resolves
-//      continuously) - the path restarts from where the modules ARE, so a
+//      iteration from the target (so a family of exact solutions, e.g. shape
+//      I's collinear modules driving sideways, resolves to the member nearest
+//      the target) - the path restarts from where the modules ARE, so a
 //      steering lag never winds up;
 //   2. the target X_1 from the command;
 //   3. the path X(t) = (1 - t) X_s + t X_1, t in [0, 1], a great-circle arc;
@@ -31,7 +31,8 @@
 //      the measured line to it over dt;
 //   6. the body keeps moving: the twist driven is the one of the path point,
 //      |command| kappa X(t)/|X(t)| with kappa = max(0, cos of the remaining
-//      arc), so a transient that starts far from the target does not push
+//      arc) (where the commanded lines leave a family of twists - collinear
+//      modules - the member nearest X_1), so a transient that starts far from the target does not push
 //      the body along an ICR the command did not ask for; each module's
 //      speed is that twist's axis velocity projected on its measured heading.
 //      The common propulsion scale (wheel_rates.hpp) then lets the slowest
@@ -87,8 +88,13 @@ class IcrPathTransient {
   uint32_t transients_started() const { return started_; }
   /// Ticks on which some module could not follow within one rate-limited step.
   uint32_t infeasible_ticks() const { return infeasible_; }
-  /// The ICR commanded on the last tick, as a unit vector (v_x, v_y, omega L).
-  Vec3<T> commanded_icr() const { return prev_; }
+  /// The ICR of the lines commanded on the last tick, X(t), as a unit vector
+  /// (v_x, v_y, omega L): every commanded line is exactly that ICR's.
+  Vec3<T> commanded_icr() const { return lines_icr_; }
+  /// The direction of the twist driven on the last tick: X(t), or where the
+  /// lines leave a family of twists the member nearest the target (its lines
+  /// within 1 mrad of the commanded ones).
+  Vec3<T> executed_icr() const { return prev_; }
 
   /// One tick. command: the body twist asked for; beta[i]: measured steering
   /// angles [rad]; dt [s] > 0. Writes the steering rates etc. into *out, the
@@ -135,7 +141,11 @@ class IcrPathTransient {
     const Vec3<T> x1 = {raw.x / norm, raw.y / norm, raw.z / norm};
 
     // 1. The ICR the measured lines agree on.
-    Vec3<T> xs = fit_start(g, h, inv_L, have_prev_ ? prev_ : x1);
+    // From X_1: where the measured lines leave a family of twists (shape I's
+    // collinear modules driving sideways: every ICR on their axis), the
+    // member nearest the target, so the path is the shortest; its sign is
+    // settled below.
+    Vec3<T> xs = fit_start(g, h, inv_L, x1);
 
     // Module velocities at the two ends, per unit X.
     Vec2<T> a[kModuleCount], b[kModuleCount];
@@ -202,8 +212,10 @@ class IcrPathTransient {
     const Vec3<T> xn = {(one - t) * xs.x + t * x1.x, (one - t) * xs.y + t * x1.y, (one - t) * xs.z + t * x1.z};
     const T xn_norm = sm::sqrt(xn.x * xn.x + xn.y * xn.y + xn.z * xn.z);
     T phi_next[kModuleCount];
+    Vec2<T> h_next[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       phi_next[i] = phi[i];
+      h_next[i] = h[i];
       const Vec2<T> u = {(one - t) * a[i].x + t * b[i].x, (one - t) * a[i].y + t * b[i].y};
       const T un = sm::hypot(u.x, u.y);
       if (!(un >= at_icr * xn_norm) || !sm::is_finite(un)) continue;  // at the ICR: hold
@@ -220,12 +232,30 @@ class IcrPathTransient {
       delta = sm::clamp(delta, -step_max, step_max);
       out->beta_dot[i] = delta / dt;
       phi_next[i] = phi[i] + delta;
+      h_next[i] = {u.x / un, u.y / un};
     }
 
     // 6. The twist driven: the path point, at the command's speed times the
     // agreement with the target.
     if (xn_norm > zero && sm::is_finite(xn_norm)) {
-      const Vec3<T> xh = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
+      // The twist of the commanded lines nearest the target: X(t) itself
+      // when the lines fix the ICR; when they do not (collinear modules on
+      // their common normal, e.g. shape I driving sideways), the member of
+      // the family nearest X_1, so noise in the measured lines never turns
+      // into motion the command did not ask for.
+      Vec3<T> xh = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
+      Vec3<T> xf = fit_start(g, h_next, inv_L, x1);
+      if (dot(xf, xn) < zero) xf = neg(xf);
+      // xf replaces X(t) only where the lines do not tell them apart (1 mrad).
+      const T tol = static_cast<T>(1e-3);
+      bool same_lines = true;
+      for (uint8_t i = 0; i < kModuleCount && same_lines; ++i) {
+        if (!use[i]) continue;
+        const Vec2<T> uf = axis_velocity(xf, g.axis[i], inv_L);
+        same_lines = sm::abs(cross(h_next[i], uf)) <= tol * sm::hypot(uf.x, uf.y);
+      }
+      if (same_lines) xh = xf;
+      lines_icr_ = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
       const T kappa = sm::max(zero, dot(xh, x1));
       const T scale = norm * kappa;
       *executed = BodyTwist<T>{scale * xh.x, scale * xh.y, scale * xh.z * inv_L};
@@ -364,6 +394,7 @@ class IcrPathTransient {
   }
 
   Vec3<T> prev_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};    ///< last commanded X
+  Vec3<T> lines_icr_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};  ///< X(t) of the last tick
   Vec3<T> target_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};  ///< last target X_1
   bool have_prev_ = false;  ///< false: the next tick starts a transient (after reset or a zero command)
   bool measure_ = true;

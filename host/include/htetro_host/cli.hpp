@@ -51,6 +51,11 @@ struct RunConfig;
 int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
                        std::ostream& err);
 
+/// `--transient lambda|icr-path` -> the transient_mode parameter (0 or 1); false otherwise.
+bool parse_transient_mode(const std::string& s, double* out);
+/// "lambda" or "icr-path" for a transient_mode value.
+const char* transient_mode_name(double mode);
+
 /// "x,y;x,y;..." of the start and the waypoints, for the plot scripts.
 std::string waypoint_argument(double start_x, double start_y, const std::vector<std::pair<double, double>>& w);
 
