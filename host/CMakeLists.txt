@@ -12,6 +12,7 @@ add_library(htetro_host
   src/plotting.cpp
   src/cli.cpp
   src/experiment.cpp
+  src/transients_study.cpp
   src/byte_transport.cpp
   src/link_client.cpp
   src/pose_input.cpp

@@ -20,6 +20,7 @@ const char* kUsage =
     "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
     "                  [--profile default|ideal] [--config FILE] [--transient lambda|icr-path]\n"
     "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE]\n"
+    "                         [--transient lambda|icr-path] [--transients [--transients-per-shape N]]\n"
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"

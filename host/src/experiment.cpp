@@ -12,6 +12,7 @@
 #include "htetro_host/course.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
+#include "htetro_host/transients_study.hpp"
 
 namespace htetro::host {
 
@@ -71,10 +72,23 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   unsigned jobs_n = 2;
   bool plots = true, seed_given = false;
   std::string profile = "default", config_path;
+  bool transients = false;
+  double transient_mode = -1.0;  // < 0: from the configuration
+  uint64_t per_shape = 1000;
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     const bool has = k + 1 < args.size();
-    if (a == "--out" && has) {
+    if (a == "--transients") {
+      transients = true;
+    } else if (a == "--transients-per-shape" && has) {
+      if (!parse_unsigned_in(args[++k], 1, 100000, &per_shape)) {
+        return err << "htetro experiment: --transients-per-shape needs 1..100000\n", kExitBadInput;
+      }
+    } else if (a == "--transient") {
+      if (!has || !parse_transient_mode(args[++k], &transient_mode)) {
+        return err << "htetro experiment: --transient needs lambda or icr-path\n", kExitBadInput;
+      }
+    } else if (a == "--out" && has) {
       dir = args[++k];
     } else if (a == "--seed" && has) {
       if (!parse_unsigned(args[++k], &seed)) {
@@ -102,6 +116,10 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   if (const int rc = resolve_run_config("htetro experiment", profile, config_path, &cfg, err)) return rc;
   if (seed_given) cfg.sim.seed = seed;
   seed = cfg.sim.seed;
+  if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
+  if (transients) {
+    return run_transients_study(dir, cfg, static_cast<int>(per_shape), jobs_n, plots, out, err);
+  }
   const bool first_ideal = cfg.profile == "ideal";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -147,6 +147,7 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   PortArgs port;
   std::string course_path, log_path, pose = "odom";
   bool quiet = false;
+  double transient_mode = -1.0;  // < 0: leave the firmware's parameter as it is
   SerialRobotConfig rc;
   for (size_t k = 0; k < args.size(); ++k) {
     bool used = false;
@@ -177,6 +178,10 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       if (!has || !parse_decimal_in(args[++k], 0.0, 1e7, &o.timeout)) {
         return err << "htetro track: --timeout needs a positive number of seconds\n", kExitBadInput;
       }
+    } else if (a == "--transient") {
+      if (!has || !parse_transient_mode(args[++k], &transient_mode)) {
+        return err << "htetro track: --transient needs lambda or icr-path\n", kExitBadInput;
+      }
     } else if (a == "--clear-faults") {
       rc.clear_faults = true;
     } else if (a == "--quiet") {
@@ -184,7 +189,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     } else if (a == "-h" || a == "--help") {
       out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT]\n"
              "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S]\n"
-             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet]\n"
+             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet] [--transient lambda|icr-path]\n"
+             "  --transient R     set the firmware's transient_mode parameter (lambda rule or ICR path) first\n"
              "  --pose-timeout S  stop the robot when the newest pose is older than S seconds (default 0.5);\n"
              "                    give up (exit 3) after 5 s without a pose\n"
              "  --pose-bind ADDR  address the UDP pose socket binds to (default 127.0.0.1)\n"
@@ -218,6 +224,12 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   SerialRobot robot(client, o.shape, o.params, o.start, rc);
   std::string e;
   if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro track: " << e << '\n', kExitLinkError;
+  if (transient_mode >= 0.0 &&
+      client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode), static_cast<float>(transient_mode)) !=
+          LinkResult::Ok) {
+    client.stop();
+    return err << "htetro track: the firmware refused transient_mode = " << transient_mode << '\n', kExitLinkError;
+  }
   // The log is created only now that the run starts: a failed connection
   // leaves an existing log untouched.
   LogWriter log;
