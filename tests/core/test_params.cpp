@@ -7,16 +7,16 @@ namespace {
 // RobotParams and params_cast are generated from the parameter list
 // (param_list.hpp); this size check tells when a field was added or removed
 // (then update the count here and in the test below).
-static_assert(sizeof(htetro::RobotParams<double>) == 16 * sizeof(double),
+static_assert(sizeof(htetro::RobotParams<double>) == 17 * sizeof(double),
               "RobotParams changed: update the field count of these tests");
 
 TEST(RobotParams, CastCopiesEveryField) {
   htetro::RobotParams<double> p;
   double* fields = reinterpret_cast<double*>(&p);
-  for (int i = 0; i < 16; ++i) fields[i] = 1.5 + i;  // distinct, exact in float
+  for (int i = 0; i < 17; ++i) fields[i] = 1.5 + i;  // distinct, exact in float
   const auto f = htetro::params_cast<float>(p);
   const float* out = reinterpret_cast<const float*>(&f);
-  for (int i = 0; i < 16; ++i) EXPECT_EQ(out[i], static_cast<float>(1.5 + i)) << "field " << i;
+  for (int i = 0; i < 17; ++i) EXPECT_EQ(out[i], static_cast<float>(1.5 + i)) << "field " << i;
 }
 
 TEST(RobotParams, DefaultsAreConsistent) {

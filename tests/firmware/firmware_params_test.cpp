@@ -74,7 +74,7 @@ class ParamBoardTest : public ::testing::Test {
 
 TEST_F(ParamBoardTest, EveryWritableIdRoundTripsThroughTheFirmware) {
   const std::vector<uint8_t> ids = writable_ids();
-  ASSERT_EQ(ids.size(), 37u);  // 13 RobotParams + 10 firmware + 2 x 7 lock entries
+  ASSERT_EQ(ids.size(), 38u);  // 14 RobotParams + 10 firmware + 2 x 7 lock entries
   for (uint8_t id : ids) {
     const float v = other_value(id, get(id));
     ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), CmdResult::Ok) << hl::param_name(id) << " = " << v;

@@ -41,7 +41,7 @@ TEST(ParamTable, EveryIdHasAUniqueNameAUnitADocAndADefaultInsideItsRange) {
     ASSERT_TRUE(hl::param_from_name(hl::param_name(id), &back));
     EXPECT_EQ(back, id);
   }
-  EXPECT_EQ(known, 16u + 1u + 4u + 5u + 2u * htetro::kShapeCount);
+  EXPECT_EQ(known, 17u + 1u + 4u + 5u + 2u * htetro::kShapeCount);
 }
 
 // Wire compatibility: the ids of protocol version 2 never change. A renumbered
@@ -91,7 +91,7 @@ TEST(ParamTable, RobotParamsDefaultsEqualTheTableDefaults) {
     ASSERT_TRUE(hl::read_robot_param(pd, id, &v));
     EXPECT_EQ(v, info.def) << hl::param_name(id);
   }
-  EXPECT_EQ(robot_rows, 16u);
+  EXPECT_EQ(robot_rows, 17u);
   EXPECT_NEAR(p.flip_hysteresis, 10.0 * 3.14159265358979 / 180.0, 1e-7);  // the former hard-coded 10 deg
 }
 

@@ -1,0 +1,68 @@
+// The transient mode reaches the firmware in the simulation: from the
+// config file ([robot] transient_mode) through SimRobot's parameter
+// interface, and the firmware's telemetry then reports the ICR-path mode.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "htetro_host/config_file.hpp"
+#include "htetro_host/course.hpp"
+#include "htetro_host/runner.hpp"
+#include "htetro_sim/sim_robot.hpp"
+
+namespace htetro::host {
+namespace {
+
+uint8_t mode_after_a_few_ticks(const RunConfig& cfg) {
+  SimRobot robot(htetro::Shape::O, cfg.robot, cfg.sim, Pose2{});
+  EXPECT_TRUE(robot.error().empty()) << robot.error();
+  uint8_t mode = 0xFF;
+  for (int k = 0; k < 20; ++k) {
+    robot.send_twist({0.1, 0.05, 0.2});
+    robot.wait_for(0.02);
+    if (const auto t = robot.receive_telemetry()) mode = t->mode;
+  }
+  return mode;
+}
+
+TEST(TransientMode, TheConfigFileSelectsTheIcrPathInTheFirmware) {
+  RunConfig cfg;
+  std::string e;
+  ASSERT_TRUE(load_config_text("[robot]\ntransient_mode = 1\n", "t.toml", "ideal", &cfg, &e)) << e;
+  EXPECT_EQ(cfg.robot.transient_mode, 1.0);
+  EXPECT_EQ(mode_after_a_few_ticks(cfg), static_cast<uint8_t>(htetro::TransientMode::IcrPath));
+}
+
+TEST(TransientMode, TheDefaultIsTheLambdaRule) {
+  RunConfig cfg;
+  std::string e;
+  ASSERT_TRUE(load_config_text("", "t.toml", "ideal", &cfg, &e)) << e;
+  EXPECT_EQ(cfg.robot.transient_mode, 0.0);
+  EXPECT_NE(mode_after_a_few_ticks(cfg), static_cast<uint8_t>(htetro::TransientMode::IcrPath));
+}
+
+TEST(TransientMode, TheConfigFileRefusesAModeOutsideTheTable) {
+  RunConfig cfg;
+  std::string e;
+  EXPECT_FALSE(load_config_text("[robot]\ntransient_mode = 2\n", "t.toml", "ideal", &cfg, &e));
+  EXPECT_NE(e.find("transient_mode"), std::string::npos) << e;
+}
+
+TEST(TransientMode, TheIcrPathCompletesThePapersCourse) {
+  RunConfig cfg;
+  ASSERT_TRUE(config_for_profile("default", &cfg));
+  RunOptions o;
+  o.course = default_course();
+  o.shape = htetro::Shape::S;
+  o.params = cfg.robot;
+  o.params.transient_mode = 1.0;
+  o.tracker = cfg.tracker;
+  const RunSummary s = run_simulation(o, cfg.sim);
+  EXPECT_TRUE(s.completed);
+  EXPECT_LT(s.time, 40.0);
+  EXPECT_LT(s.rms_x, 0.01);
+  EXPECT_LT(s.rms_y, 0.01);
+}
+
+}  // namespace
+}  // namespace htetro::host
