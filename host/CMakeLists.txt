@@ -13,6 +13,7 @@ add_library(htetro_host
   src/cli.cpp
   src/experiment.cpp
   src/sweep.cpp
+  src/transients_study.cpp
   src/byte_transport.cpp
   src/link_client.cpp
   src/pose_estimator.cpp

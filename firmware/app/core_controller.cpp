@@ -6,6 +6,8 @@ namespace fw {
 CoreController::CoreController() : geometry_(shape_geometry<float>(Shape::O, params_.block_side)) {
   fixed_.set_params(fixed::fixed_params(params_));
   fixed_.set_geometry(fixed::fixed_geometry(geometry_));
+  float_.set_params(params_);
+  float_.set_shape(Shape::O);
   last_ = fixed::FixedCommand();
 }
 
@@ -14,15 +16,36 @@ void CoreController::set_params(const RobotParams<float>& p) {
   geometry_ = shape_geometry<float>(geometry_.shape, params_.block_side);
   fixed_.set_params(fixed::fixed_params(params_));
   fixed_.set_geometry(fixed::fixed_geometry(geometry_));
+  float_.set_params(params_);
+  float_.set_shape(geometry_.shape);
 }
 
 void CoreController::set_shape(Shape s) {
   geometry_ = shape_geometry<float>(s, params_.block_side);
   fixed_.set_geometry(fixed::fixed_geometry(geometry_));
+  float_.set_shape(s);
 }
 
 void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
                           CoreOutput* out) {
+  last_was_float_ = transient_mode_is_icr_path(params_);
+  if (last_was_float_) {
+    float b[kModuleCount];
+    for (uint8_t i = 0; i < kModuleCount; ++i) b[i] = fixed::angle_to_rad(beta[i]);
+    const float dt = static_cast<float>(dt_us) * 1e-6f;
+    const ModuleCommand<float> c = float_.step(cmd, b, dt);
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      out->left[i] = c.wheels.left[i];
+      out->right[i] = c.wheels.right[i];
+      out->beta_d[i] = c.target[i].beta_d;
+      out->beta_dot[i] = c.transient.beta_dot[i];
+      last_phi_[i] = geometry_.alpha[i] + b[i] + c.transient.beta_dot[i] * dt;
+      last_moving_[i] = c.speed[i] != 0.0f || c.transient.beta_dot[i] != 0.0f;
+    }
+    out->propulsion_scale = c.wheels.propulsion_scale;
+    out->transient_mode = static_cast<uint8_t>(c.transient.mode);
+    return;
+  }
   const fixed::FixedTwist t = {fixed::to_q16(cmd.vx), fixed::to_q16(cmd.vy), fixed::to_q16(cmd.omega)};
   fixed_.step(t, beta, dt_q16_from_us(dt_us), &last_);
   for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -37,6 +60,7 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
 }
 
 float CoreController::measure_residual() const {
+  if (last_was_float_) return normals_concurrency(geometry_, last_phi_, last_moving_, params_.parallel_tolerance).residual_rad;
   float phi_next[kModuleCount];
   bool use[kModuleCount];
   for (uint8_t i = 0; i < kModuleCount; ++i) {

@@ -9,6 +9,10 @@
 // telemetry. The steering angles come in as binary angles (the integer
 // calibration's 1e-4 rad steps converted without float).
 //
+// The ICR-path transients (transient_mode 1, icr_path_transient.hpp) exist
+// only in the core's float ModuleController: with that mode selected the
+// tick runs there (the fixed tick implements the paper's modes).
+//
 // The non-concurrency of the commanded headings (telemetry's residual_rad)
 // is not part of the fixed tick: measure_residual() computes it with the
 // float reference (normals_concurrency) from the last step, on the ticks the
@@ -19,6 +23,7 @@
 
 #include "htetro/concurrency.hpp"
 #include "htetro/fixed/fixed_controller.hpp"
+#include "htetro/module_controller.hpp"
 #include "htetro/params.hpp"
 #include "htetro/shape.hpp"
 #include "htetro/twist.hpp"
@@ -44,7 +49,10 @@ class CoreController {
   void set_params(const RobotParams<float>& p);
   /// Sets the active shape; resets the transient state.
   void set_shape(Shape s);
-  void reset() { fixed_.reset(); }
+  void reset() {
+    fixed_.reset();
+    float_.reset();
+  }
   const ShapeGeometry<float>& geometry() const { return geometry_; }
 
   /// One tick: twist [m/s, rad/s], measured angles, dt = period_us x ticks [us].
@@ -58,6 +66,10 @@ class CoreController {
   fixed::FixedController fixed_;
   fixed::FixedCommand last_;
   fixed::Angle last_beta_[kModuleCount] = {0, 0, 0, 0};
+  ModuleController<float> float_;   ///< the ICR-path mode's tick
+  bool last_was_float_ = false;
+  float last_phi_[kModuleCount] = {0, 0, 0, 0};   ///< float tick: commanded headings in F_b [rad]
+  bool last_moving_[kModuleCount] = {false, false, false, false};
 };
 
 /// dt [us] -> Q16 s, rounded (no division).

@@ -167,6 +167,7 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   PortArgs port;
   std::string course_path, log_path, pose = "odom", truth;
   bool quiet = false;
+  double transient_mode = -1.0;  // < 0: leave the firmware's parameter as it is
   SerialRobotConfig rc;
   for (size_t k = 0; k < args.size(); ++k) {
     bool used = false;
@@ -214,6 +215,10 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       if (!has || !parse_decimal_in(args[++k], 0.0, 1e7, &o.timeout)) {
         return err << "htetro track: --timeout needs a positive number of seconds\n", kExitBadInput;
       }
+    } else if (a == "--transient") {
+      if (!has || !parse_transient_mode(args[++k], &transient_mode)) {
+        return err << "htetro track: --transient needs lambda or icr-path\n", kExitBadInput;
+      }
     } else if (a == "--clear-faults") {
       rc.clear_faults = true;
     } else if (a == "--quiet") {
@@ -222,7 +227,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--start X,Y,DEG]\n"
              "                    [--pose odom|udp:PORT|fused:udp:PORT|raw:udp:PORT] [--odom-std M,DEG] [--pose-std M,DEG]\n"
              "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--truth udp:PORT]\n"
-             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet]\n"
+             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet] [--transient lambda|icr-path]\n"
+             "  --transient R     set the firmware's transient_mode parameter (lambda rule or ICR path) first\n"
              "  --pose udp:PORT   localiser poses over UDP fused with odometry (= fused:udp:PORT, latency-\n"
              "                    compensated); raw:udp:PORT hands the tracker the UDP poses themselves\n"
              "  --odom-std M,DEG  odometry error growth per sqrt(metre) travelled (default 0.02,1.15)\n"
@@ -277,6 +283,12 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   SerialRobot robot(client, o.shape, o.params, o.start, rc);
   std::string e;
   if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro track: " << e << '\n', kExitLinkError;
+  if (transient_mode >= 0.0 &&
+      client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode), static_cast<float>(transient_mode)) !=
+          LinkResult::Ok) {
+    client.stop();
+    return err << "htetro track: the firmware refused transient_mode = " << transient_mode << '\n', kExitLinkError;
+  }
   // The log is created only now that the run starts: a failed connection
   // leaves an existing log untouched.
   LogWriter log;
