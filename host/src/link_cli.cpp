@@ -16,6 +16,7 @@
 #include "htetro_host/cli.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/link_cli_util.hpp"
+#include "htetro_host/transformer.hpp"
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/log_writer.hpp"
 #include "htetro_host/number_parse.hpp"
@@ -426,6 +427,48 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
   if (!sp) return open_rc;
   LinkClient client(*sp);
   if (const int rc = connect_client(client, cmd.c_str(), err)) return rc;
+  if (cmd == "shape") {
+    // Latched in one of the seven shapes: transform by the core's plan, the
+    // firmware executing each hinge move. Unlocked: confirm the shape the
+    // body is in (its switches must all be closed).
+    std::optional<link::Telemetry> now;
+    const auto wait_until = LinkClient::Clock::now() + std::chrono::milliseconds(500);
+    while (!now && LinkClient::Clock::now() < wait_until) {
+      client.poll(0.02);
+      for (const link::Telemetry& t : client.take_telemetry()) now = t;
+    }
+    if (!now) return err << "htetro shape: no telemetry\n", kExitLinkError;
+    if (now->mode == link::RunMode::Faulted) {
+      return err << "htetro shape: faults latched (" << fault_names(now->faults) << "); clear them first\n",
+             kExitLinkError;
+    }
+    const bool latched = (now->flags & link::flag::kLocked) != 0 && now->lattice != link::kNoLattice;
+    const htetro::HingeAnglesDeg here = latched ? htetro::lattice_state_angles(now->lattice) : htetro::HingeAnglesDeg{};
+    const htetro::HingeAnglesDeg named = htetro::hinge_angles_deg(now->shape);
+    const bool in_shape = latched && here.h[0] == named.h[0] && here.h[1] == named.h[1] && here.h[2] == named.h[2];
+    if (in_shape && now->shape == shape) {
+      out << "already latched in shape " << htetro::shape_letter(shape) << '\n';
+      return kExitOk;
+    }
+    htetro::Shape body = now->shape;
+    if (!latched && htetro::shape_from_switches(now->switches, &body)) {
+      // Unlocked, but the switches say which shape the body is in: latch it first.
+      out << "unlocked; the switches read shape " << htetro::shape_letter(body) << ": latching it\n";
+    }
+    if (in_shape || (!latched && htetro::shape_from_switches(now->switches, &body) && body != shape)) {
+      SerialRobot robot(client, body, htetro::RobotParams<double>(), Pose2{}, SerialRobotConfig{});
+      std::string e;
+      if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro shape: " << e << '\n', kExitLinkError;
+      out << "transforming " << htetro::shape_letter(body) << " -> " << htetro::shape_letter(shape) << '\n';
+      const TransformResult tr = transform_robot(robot, body, shape, &out);
+      if (!tr.ok) return err << "htetro shape: " << tr.error << '\n', kExitLinkError;
+      char b[96];
+      std::snprintf(b, sizeof b, "shape %c latched: %d moves in %.1f s\n", htetro::shape_letter(shape), tr.steps_done,
+                    tr.seconds);
+      out << b;
+      return kExitOk;
+    }
+  }
   LinkResult r = LinkResult::Ok;
   if (cmd == "unlock") {
     r = client.release_lock();

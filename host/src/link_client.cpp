@@ -9,13 +9,13 @@ namespace hl = htetro::link;
 const char* error_name(hl::Error e) {
   static const char* const n[] = {"Ok", "UnknownType", "BadLength", "NotFinite", "OutOfRange", "BadEnum",
                                   "UnknownParam", "ReadOnly", "WrongState", "FaultLatched", "NoHandshake",
-                                  "Stale", "Duplicate", "VersionMismatch", "Busy", "Internal"};
+                                  "Stale", "Duplicate", "VersionMismatch", "Busy", "Internal", "NoFreeMove"};
   const auto k = static_cast<size_t>(e);
   return k < sizeof n / sizeof n[0] ? n[k] : "?";
 }
 
 const char* mode_name(hl::RunMode m) {
-  static const char* const n[] = {"Inactive", "Idle", "Twist", "DirectDrive", "Unlocked", "Faulted"};
+  static const char* const n[] = {"Inactive", "Idle", "Twist", "DirectDrive", "Unlocked", "Faulted", "Transform"};
   const auto k = static_cast<size_t>(m);
   return k < sizeof n / sizeof n[0] ? n[k] : "?";
 }
@@ -23,7 +23,7 @@ const char* mode_name(hl::RunMode m) {
 std::string fault_names(uint16_t mask) {
   static const char* const n[] = {"watchdog", "motor_comms", "encoder", "motor_driver", "steer_limit", "lock",
                                   "shape_mismatch", "overrun", "estop", "calibration", "watchdog_reset",
-                                  "controller"};
+                                  "controller", "hinge_stall"};
   std::string s;
   for (unsigned b = 0; b < 16; ++b) {
     if (!(mask & (1u << b))) continue;
@@ -174,6 +174,7 @@ LinkResult LinkClient::stop() { return command(hl::StopCmd{0}); }
 LinkResult LinkClient::release_lock() { return command(hl::ReleaseLockCmd{0}); }
 LinkResult LinkClient::confirm_shape(htetro::Shape s) { return command(hl::ConfirmShapeCmd{0, s}); }
 LinkResult LinkClient::set_shape(htetro::Shape s) { return command(hl::SetShapeCmd{0, s}); }
+LinkResult LinkClient::move_hinge(uint8_t hinge, int16_t to_deg) { return command(hl::MoveHingeCmd{0, hinge, to_deg}); }
 LinkResult LinkClient::clear_faults(uint16_t mask) { return command(hl::ClearFaultsCmd{0, mask}); }
 LinkResult LinkClient::drive_module(uint8_t module, float left, float right) {
   return command(hl::DriveModuleCmd{0, module, left, right});

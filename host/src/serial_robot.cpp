@@ -24,6 +24,24 @@ bool Odometry::update(const hl::Telemetry& t) {
   }
   const double dt = static_cast<double>(static_cast<uint32_t>(t.time_us - last_time_us_)) * 1e-6;
   last_time_us_ = t.time_us;
+  if (t.shape != geometry_.shape && t.mode != hl::RunMode::Transform) {
+    // A transformation ended in another shape: block 2 (the anchor) kept its
+    // pose, the centroid F_b's origin moved with the new geometry.
+    const htetro::ShapeGeometry<double> g = htetro::shape_geometry<double>(t.shape, params_.block_side);
+    const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
+    const double bx = pose_.x + c * geometry_.axis[1].x - s * geometry_.axis[1].y;
+    const double by = pose_.y + s * geometry_.axis[1].x + c * geometry_.axis[1].y;
+    pose_.x = bx - (c * g.axis[1].x - s * g.axis[1].y);
+    pose_.y = by - (s * g.axis[1].x + c * g.axis[1].y);
+    geometry_ = g;
+  }
+  if (t.mode == hl::RunMode::Transform) {
+    // A hinge move: the anchor stands still and the body is not rigid, so
+    // the rigid-body fit of the wheels means nothing; keep the counts only.
+    for (size_t w = 0; w < hl::kWheels; ++w) last_counts_[w] = t.encoder[w];
+    twist_ = {0.0, 0.0, 0.0};
+    return false;
+  }
   double dphi[hl::kWheels];
   for (size_t w = 0; w < hl::kWheels; ++w) {
     const int32_t d = static_cast<int32_t>(static_cast<uint32_t>(t.encoder[w]) - static_cast<uint32_t>(last_counts_[w]));
@@ -142,6 +160,13 @@ LinkStatus SerialRobot::stop() {
   return fail(LinkStatus::Timeout, "link lost: the firmware did not acknowledge Stop");
 }
 
+LinkStatus SerialRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
+  const LinkResult r = client_.move_hinge(hinge, to_deg);
+  if (r == LinkResult::Ok) return LinkStatus::Ok;
+  if (r == LinkResult::Nacked) return fail(LinkStatus::Rejected, "move hinge refused: " + client_.nack_text());
+  return fail(r == LinkResult::Closed ? LinkStatus::Closed : LinkStatus::Timeout, "move hinge: no answer");
+}
+
 LinkStatus SerialRobot::send_twist(const htetro::BodyTwist<double>& t) {
   stopped_ = false;
   twist_ = {static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)};
@@ -182,6 +207,15 @@ void SerialRobot::on_telemetry(const hl::Telemetry& t) {
   m.mode = t.transient;
   m.residual_rad = t.residual_rad;
   m.propulsion_scale = t.propulsion_scale;
+  m.shape = t.shape;
+  m.faults = t.faults;
+  m.switches = t.switches;
+  m.magnets = t.magnets;
+  m.move_phase = hl::move_phase(t.move);
+  m.move_hinge = hl::move_hinge(t.move);
+  m.hinge_estimate = t.hinge_estimate;
+  m.lattice = t.lattice;
+  m.transforming = t.mode == hl::RunMode::Transform;
   telemetry_ = m;
 }
 
@@ -211,7 +245,8 @@ LinkStatus SerialRobot::wait_for(double seconds) {
     if (last_raw_ && last_raw_->mode == hl::RunMode::Faulted) {
       return fail(LinkStatus::Rejected, "the firmware faulted: " + fault_names(last_raw_->faults));
     }
-    if (!stopped_ && now() - last_twist_sent_ >= config_.twist_resend) {
+    const bool transforming = last_raw_ && last_raw_->mode == hl::RunMode::Transform;
+    if (!stopped_ && !transforming && now() - last_twist_sent_ >= config_.twist_resend) {
       if (send_twist({twist_.vx, twist_.vy, twist_.omega}) != LinkStatus::Ok) return LinkStatus::Closed;
     }
     if (now() >= until) return LinkStatus::Ok;

@@ -95,4 +95,19 @@ inline uint8_t unlocked_hinges(const HingeAnglesDeg& h) {
   return m;
 }
 
+/// The named shape whose latches are exactly the closed switches `closed`
+/// (one closed set per hinge), or false when the switches name none (a
+/// hinge without a closed set, or two closed sets on one hinge). Set 1
+/// latches hinge 1 at 180 or 90 deg: the shape decides which.
+inline bool shape_from_switches(uint8_t closed, Shape* out) {
+  for (uint8_t s = 0; s < kShapeCount; ++s) {
+    const uint8_t m = lock_mask(hinge_angles_deg(static_cast<Shape>(s)));
+    if ((closed & 0x7F) == m) {
+      *out = static_cast<Shape>(s);
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace htetro

@@ -66,6 +66,8 @@ class LinkClient {
   LinkResult set_shape(htetro::Shape s);
   LinkResult clear_faults(uint16_t mask = link::fault::kAll);
   LinkResult drive_module(uint8_t module, float left, float right);
+  /// One hinge move (hinge 0..2 to 0/90/180 deg); resent while it runs, the keep-alive.
+  LinkResult move_hinge(uint8_t hinge, int16_t to_deg);
   LinkResult get_param(uint8_t id, float* value);
   LinkResult set_param(uint8_t id, float value, float* now_in_effect = nullptr);
   /// Fire and forget (the Ack is counted when it arrives; a Nack is kept in nack()).

@@ -85,6 +85,8 @@ class SerialRobot final : public RobotInterface {
   LinkStatus wait_for(double seconds) override;
 
   const std::string& error() const { return error_; }
+  LinkStatus move_hinge(uint8_t hinge, int16_t to_deg) override;
+  std::string last_error() const override { return error_; }
   const Odometry& odometry() const { return *odometry_; }
   std::optional<link::Telemetry> last_raw() const { return last_raw_; }
   /// UDP pose input (nullptr in odometry mode).
