@@ -14,6 +14,8 @@ add_library(htetro_host
   src/experiment.cpp
   src/sweep.cpp
   src/transients_study.cpp
+  src/reshape_study.cpp
+  src/transform_log.cpp
   src/byte_transport.cpp
   src/link_client.cpp
   src/pose_estimator.cpp

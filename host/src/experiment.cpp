@@ -11,6 +11,7 @@
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/plotting.hpp"
+#include "htetro_host/reshape_study.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/sweep.hpp"
 #include "htetro_host/transients_study.hpp"
@@ -73,7 +74,8 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   unsigned jobs_n = 2;
   bool plots = true, seed_given = false, sweep = false, profile_given = false;
   std::string profile = "default", config_path;
-  bool transients = false;
+  bool transients = false, reshape = false;
+  std::string plot_dir;  // --reshape: figures of single transitions
   double transient_mode = -1.0;  // < 0: from the configuration
   uint64_t per_shape = 1000;
   for (size_t k = 0; k < args.size(); ++k) {
@@ -81,6 +83,9 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
     const bool has = k + 1 < args.size();
     if (a == "--transients") {
       transients = true;
+    } else if (a == "--reshape" || (a == "--plot-dir" && has)) {
+      reshape = true;
+      if (a == "--plot-dir") plot_dir = args[++k];
     } else if (a == "--transients-per-shape" && has) {
       if (!parse_unsigned_in(args[++k], 1, 100000, &per_shape)) {
         return err << "htetro experiment: --transients-per-shape needs 1..100000\n", kExitBadInput;
@@ -123,6 +128,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   if (seed_given) cfg.sim.seed = seed;
   seed = cfg.sim.seed;
   if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
+  if (reshape) return run_reshape_study({dir, plot_dir, cfg, jobs_n, plots}, out, err);
   if (transients) {
     return run_transients_study(dir, cfg, static_cast<int>(per_shape), jobs_n, plots, out, err);
   }

@@ -1,6 +1,6 @@
 # Host tests: simulator parts, tracker, CLI, and the full course runs.
 foreach(t rng course plant plant_hinges sensors disturbances tracker cli plan_cli stale_pose pose_input pose_estimator config_file
-        transformations transform_faults transient_mode)
+        transformations transform_faults transient_mode reshape_study)
   htetro_test(test_host_${t} SOURCES test_${t}.cpp LIBS htetro::host)
   target_compile_features(test_host_${t} PRIVATE cxx_std_17)
 endforeach()
@@ -19,6 +19,10 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME host_sim_writes_plot
            COMMAND sh -c "rm -f \"$1\" && \"$0\" sim --quiet --shape T --plot \"$1\" && test -s \"$1\""
                    $<TARGET_FILE:htetro> ${CMAKE_CURRENT_BINARY_DIR}/sim_T.png)
+  # `htetro experiment --reshape --plot-dir`: the study's map and two transformation figures.
+  add_test(NAME host_reshape_writes_plots
+           COMMAND sh -c "rm -rf \"$1\" && \"$0\" experiment --reshape --out \"$1\" --plot-dir \"$1\" && test -s \"$1/reshape.png\" && test -s \"$1/transform_O_I.png\" && test -s \"$1/transform_I_T.png\""
+                   $<TARGET_FILE:htetro> ${CMAKE_CURRENT_BINARY_DIR}/reshape)
   add_test(NAME host_sim_bad_course_exits_2
            COMMAND sh -c "\"$0\" sim --quiet --course /nonexistent.csv; test $? -eq 2" $<TARGET_FILE:htetro>)
 endif()
