@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Plots one shape transformation from a TransformLog CSV (htetro experiment
---reshape --plot-dir, htetro sim --reshape --plot): (a) the block outlines
-(squares of side l, rotated) at several instants of each hinge move, (b) the
-true hinge angles and the firmware's estimate against time, (c) the limit
-switches and magnets of sets 0..6 against time (stepped).
+--reshape --plot-dir, htetro sim --reshape --plot): top row, one panel per
+hinge move with the block outlines (squares of side l, rotated, world frame)
+at its start, two instants between and its end; bottom row, the true hinge
+angles and the firmware's estimate against time, and the limit switches and
+magnets of sets 0..6 against time (stepped).
 
 usage: plot_transform.py CSV PNG [--side METRES] [--title TEXT]
 """
@@ -63,43 +64,55 @@ def square(x, y, theta_deg, side):
     return [(x + c * dx - s * dy, y + s * dx + c * dy) for dx, dy in ((-h, -h), (h, -h), (h, h), (-h, h))]
 
 
-def draw_blocks(ax, c, side, spans):
-    colors = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
-    instants = []
-    for m, (a, b) in enumerate(spans):
-        for k in range(SNAPSHOTS_PER_MOVE):
-            instants.append((m, a + (b - a) * k // (SNAPSHOTS_PER_MOVE - 1), k))
-    if not instants:
-        instants = [(0, 0, SNAPSHOTS_PER_MOVE - 1)]
-    last_row = len(c["t"]) - 1
-    for m, i, k in instants:
-        final = k == SNAPSHOTS_PER_MOVE - 1
-        for blk in range(4):
-            pts = square(c["x%d" % (blk + 1)][i], c["y%d" % (blk + 1)][i], c["theta%d" % (blk + 1)][i], side)
-            fill = final and m == len(spans) - 1
-            ax.add_patch(Polygon(pts, closed=True, fill=fill, alpha=0.35 if fill else 1.0,
-                                 edgecolor=colors[blk], facecolor=colors[blk],
-                                 linewidth=1.6 if final else 0.7, linestyle="-" if final else ":"))
-    # The start shape, dashed grey, and block numbers at the end.
+COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
+
+
+def block_limits(c, side):
+    xs = [v for b in range(4) for v in c["x%d" % (b + 1)]]
+    ys = [v for b in range(4) for v in c["y%d" % (b + 1)]]
+    return (min(xs) - side, max(xs) + side), (min(ys) - side, max(ys) + side)
+
+
+def outline(ax, c, i, blk, side, **kw):
+    pts = square(c["x%d" % (blk + 1)][i], c["y%d" % (blk + 1)][i], c["theta%d" % (blk + 1)][i], side)
+    ax.add_patch(Polygon(pts, closed=True, **kw))
+
+
+def draw_move(ax, c, side, span, number, limits):
+    """One move: its start dashed, instants between dotted, its end filled."""
+    a, b = span
     for blk in range(4):
-        pts = square(c["x%d" % (blk + 1)][0], c["y%d" % (blk + 1)][0], c["theta%d" % (blk + 1)][0], side)
-        ax.add_patch(Polygon(pts, closed=True, fill=False, edgecolor="grey", linestyle="--", linewidth=1.0))
-        ax.text(c["x%d" % (blk + 1)][last_row], c["y%d" % (blk + 1)][last_row], str(blk + 1), ha="center",
-                va="center", fontsize=10, weight="bold", color=colors[blk])
-    xs = [c["x%d" % (b + 1)][i] for b in range(4) for i in range(len(c["t"]))]
-    ys = [c["y%d" % (b + 1)][i] for b in range(4) for i in range(len(c["t"]))]
-    ax.set_xlim(min(xs) - side, max(xs) + side)
-    ax.set_ylim(min(ys) - side, max(ys) + side)
+        outline(ax, c, a, blk, side, fill=False, edgecolor=COLORS[blk], linestyle="--", linewidth=1.0)
+        for k in range(1, SNAPSHOTS_PER_MOVE - 1):
+            i = a + (b - a) * k // (SNAPSHOTS_PER_MOVE - 1)
+            outline(ax, c, i, blk, side, fill=False, edgecolor=COLORS[blk], linestyle=":", linewidth=0.9)
+        outline(ax, c, b, blk, side, fill=True, alpha=0.35, edgecolor=COLORS[blk], facecolor=COLORS[blk],
+                linewidth=1.5)
+        ax.text(c["x%d" % (blk + 1)][b], c["y%d" % (blk + 1)][b], str(blk + 1), ha="center", va="center",
+                fontsize=10, weight="bold", color=COLORS[blk])
+    h = int(c["move_hinge"][b])
+    col = "h%d" % (h + 1)
+    ax.set_title("move %d: hinge %d, %.0f -> %.0f deg\n(%.1f-%.1f s)"
+                 % (number, h + 1, c[col][a], c[col][b], c["t"][a], c["t"][b]), fontsize=9)
+    ax.set_xlim(*limits[0])
+    ax.set_ylim(*limits[1])
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.set_title("(a) blocks: start dashed grey, %d instants per move dotted,\nend of each move solid, final filled"
-                 % SNAPSHOTS_PER_MOVE, fontsize=9)
-    ax.plot([], [], color="grey", linestyle="--", label="start")
-    for blk in range(4):
-        ax.plot([], [], color=colors[blk], label="block %d" % (blk + 1))
-    ax.legend(loc="best", fontsize=7)
     ax.grid(True, alpha=0.3)
+
+
+def legend_entries(ax):
+    """(handles, labels) explaining the block outlines of a move panel."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    h = [Line2D([], [], color="grey", linestyle="--"), Line2D([], [], color="grey", linestyle=":"),
+         Patch(facecolor="grey", alpha=0.35)]
+    labels = ["move start", "%d instants between" % (SNAPSHOTS_PER_MOVE - 2), "move end"]
+    for blk in range(4):
+        h.append(Line2D([], [], color=COLORS[blk], linewidth=3))
+        labels.append("block %d" % (blk + 1))
+    return h, labels
 
 
 def draw_hinges(ax, c, spans):
@@ -109,16 +122,18 @@ def draw_hinges(ax, c, spans):
     # The estimate is of the moving hinge only: drawn during the moves.
     est = [float("nan")] * len(t)
     for a, b in spans:
-        for i in range(a + 1, b + 1):
+        for i in range(a + 1, b):
             est[i] = c["estimate"][i]
     ax.plot(t, est, color="black", linestyle="--", linewidth=1.0, label="estimate (moving hinge)")
-    for a, b in spans:
-        ax.axvspan(t[a], t[b], color="0.92", zorder=0)
+    for m, (a, b) in enumerate(spans):
+        ax.axvspan(t[a], t[b], color="0.88" if m % 2 == 0 else "0.95", zorder=0)
+        ax.text((t[a] + t[b]) / 2, 187, "move %d" % (m + 1), ha="center", va="bottom", fontsize=8)
+    ax.set_ylim(-8, 200)
     ax.set_xlabel("time [s]")
     ax.set_ylabel("hinge angle [deg]")
     ax.set_yticks(range(0, 181, 45))
-    ax.set_title("(b) hinge angles (moves shaded)", fontsize=9)
-    ax.legend(loc="best", fontsize=7)
+    ax.set_title("hinge angles: plant truth and firmware estimate", fontsize=9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4, fontsize=8)
     ax.grid(True, alpha=0.4)
 
 
@@ -135,8 +150,8 @@ def draw_sets(ax, c):
     ax.set_yticklabels(["set %d" % k for k in range(SETS)])
     ax.set_ylim(-0.5, 2 * SETS)
     ax.set_xlabel("time [s]")
-    ax.set_title("(c) limit switches and magnets (high = closed / on)", fontsize=9)
-    ax.legend(loc="upper right", fontsize=7)
+    ax.set_title("limit switches and magnets per set (high = closed / on)", fontsize=9)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=8)
     ax.grid(True, axis="x", alpha=0.4)
 
 
@@ -150,11 +165,28 @@ def main():
         print("plot_transform.py: %s: no rows" % opts["csv"], file=sys.stderr)
         return 2
     spans = moves(c)
-    fig = plt.figure(figsize=(14, 5.5))
-    gs = fig.add_gridspec(1, 3, width_ratios=[1.1, 1.2, 1.2])
-    draw_blocks(fig.add_subplot(gs[0]), c, opts["side"], spans)
-    draw_hinges(fig.add_subplot(gs[1]), c, spans)
-    draw_sets(fig.add_subplot(gs[2]), c)
+    if not spans:
+        spans = [(0, len(c["t"]) - 1)]
+    n = len(spans)
+    limits = block_limits(c, opts["side"])
+    if n == 1:  # one row: the move, the hinges, the sets
+        fig = plt.figure(figsize=(17, 5.8))
+        gs = fig.add_gridspec(1, 3, width_ratios=[1.0, 1.1, 1.1])
+        ax = fig.add_subplot(gs[0])
+        draw_move(ax, c, opts["side"], spans[0], 1, limits)
+        ax.legend(*legend_entries(ax), loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4, fontsize=8)
+        draw_hinges(fig.add_subplot(gs[1]), c, spans)
+        draw_sets(fig.add_subplot(gs[2]), c)
+    else:  # top row one panel per move; bottom row the hinges and the sets
+        cols = 2 * n
+        fig = plt.figure(figsize=(4.6 * n + 2, 9))
+        gs = fig.add_gridspec(2, cols, height_ratios=[1.0, 0.9])
+        for m, span in enumerate(spans):
+            ax = fig.add_subplot(gs[0, 2 * m:2 * m + 2])
+            draw_move(ax, c, opts["side"], span, m + 1, limits)
+        ax.legend(*legend_entries(ax), loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0)
+        draw_hinges(fig.add_subplot(gs[1, :n]), c, spans)
+        draw_sets(fig.add_subplot(gs[1, n:]), c)
     title = opts["title"] or os.path.basename(opts["csv"])
     fig.suptitle("hTetro transformation " + title)
     fig.tight_layout()
