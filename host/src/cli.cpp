@@ -16,7 +16,7 @@ namespace htetro::host {
 namespace {
 
 const char* kUsage =
-    "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]\n"
+    "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--reshape S] [--course FILE] [--start X,Y,THETA_DEG]\n"
     "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
     "                  [--profile default|ideal|hardware] [--config FILE] [--transient lambda|icr-path]\n"
     "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE] [--sweep]\n"
@@ -99,6 +99,12 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
         err << "htetro sim: --shape needs one of I L Z O T S J\n";
         return kExitBadInput;
       }
+    } else if (a == "--reshape") {
+      if (!value(&v) || v.size() != 1 || !htetro::shape_from_letter(v[0], &o.reshape_to)) {
+        err << "htetro sim: --reshape needs one of I L Z O T S J\n";
+        return kExitBadInput;
+      }
+      o.reshape = true;
     } else if (a == "--course") {
       if (!value(&course_path)) return err << "htetro sim: --course needs a FILE\n", kExitBadInput;
     } else if (a == "--log") {

@@ -68,9 +68,18 @@ std::string parse_number(const std::string& field, const char* what, double* out
   return "";
 }
 
-/// Checks three fields x, y, theta[deg]; "" when fine.
+/// Checks three fields x, y, theta[deg] and an optional fourth, the shape
+/// letter to transform into at the waypoint; "" when fine.
 std::string parse_triplet(const std::vector<std::string>& f, Waypoint* w) {
-  if (f.size() != 3) return "expected 3 fields x,y,theta, found " + std::to_string(f.size());
+  if (f.size() != 3 && f.size() != 4) {
+    return "expected 3 fields x,y,theta (and an optional shape), found " + std::to_string(f.size());
+  }
+  if (f.size() == 4) {
+    if (f[3].size() != 1 || !htetro::shape_from_letter(f[3][0], &w->shape)) {
+      return "shape '" + quote_text(f[3]) + "' is not one of I L Z O T S J";
+    }
+    w->has_shape = true;
+  }
   double x = 0, y = 0, t = 0;
   std::string e = parse_number(f[0], "x", &x);
   if (e.empty()) e = parse_number(f[1], "y", &y);
@@ -110,7 +119,9 @@ CourseResult parse_course(std::istream& in, const std::string& name) {
       for (char c : t) {
         if (c != ' ' && c != '\t') h.push_back(c);
       }
-      if (h != "x,y,theta") return fail(number, "expected the header 'x,y,theta', found '" + quote_text(t) + "'");
+      if (h != "x,y,theta" && h != "x,y,theta,shape") {
+        return fail(number, "expected the header 'x,y,theta' or 'x,y,theta,shape', found '" + quote_text(t) + "'");
+      }
       header = true;
       continue;
     }

@@ -1,5 +1,7 @@
 #include "htetro_host/runner.hpp"
 
+#include "htetro_host/transformer.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -109,6 +111,49 @@ void accumulate(RunMetrics& m, const LogRow& r) {
   m.residual_max_m = std::max(m.residual_max_m, r.residual_m);
 }
 
+/// Stops the robot (bounded wait for zero wheels), transforms it into `to`
+/// by the core's plan, logging a row per telemetry frame, and restarts the
+/// tracker's segment from the first pose after it. false with
+/// s->transform_error set when the transformation failed.
+bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOptions& o, WaypointTracker& tracker,
+                          htetro::Shape* shape, htetro::Shape to, RunSummary* s) {
+  if (*shape == to) return true;
+  robot.stop();
+  for (int k = 0; k < 200; ++k) {  // at most 2 s for the wheels to reach zero
+    if (robot.wait_for(0.01) != LinkStatus::Ok) break;
+    const std::optional<ModuleTelemetry> t = robot.receive_telemetry();
+    if (!t) continue;
+    bool zero = true;
+    for (size_t i = 0; i < 4; ++i) zero = zero && t->wheel_left[i] == 0.0 && t->wheel_right[i] == 0.0;
+    if (zero) break;
+  }
+  const double t0 = robot.now();
+  if (o.progress != nullptr) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%st = %.2f s: transforming %c -> %c\n", o.progress_tty ? "\n" : "", t0,
+                  htetro::shape_letter(*shape), htetro::shape_letter(to));
+    *o.progress << b;
+  }
+  const TransformResult tr = transform_robot(robot, *shape, to, o.progress, [&](const ModuleTelemetry& t) {
+    if (o.log != nullptr) o.log->write(make_row(robot.now(), truth, std::nullopt, tracker, t));
+  });
+  s->transform_seconds += robot.now() - t0;
+  if (!tr.ok) {
+    s->transform_error = tr.error;
+    return false;
+  }
+  ++s->transformations;
+  *shape = to;
+  // The centroid moved with the new geometry: go on from the first pose after.
+  std::optional<PoseMeasurement> p;
+  for (int k = 0; k < 100 && !p; ++k) {
+    if (robot.wait_for(0.01) != LinkStatus::Ok) break;
+    p = robot.receive_pose();
+  }
+  tracker.restart_from(p ? p->pose : tracker.estimate(), robot.now(), to);
+  return true;
+}
+
 }  // namespace
 
 RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOptions& o) {
@@ -126,7 +171,14 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   double last_pose_arrival = start_time;  // robot time the newest pose arrived [s]
   bool have_pose = false, stale = false, warned_no_pose = false;
   double stale_since = 0.0;
-  while (!tracker.done() && robot.now() < o.timeout) {
+  htetro::Shape shape = o.shape;
+  size_t reached = 0;  // waypoints whose shape column has been handled
+  bool transform_failed = false;
+  if (o.reshape) {
+    transform_failed = !transform_during_run(robot, truth, o, tracker, &shape, o.reshape_to, &s);
+    last_pose_arrival = robot.now();  // the poses of the transformation went to it
+  }
+  while (!transform_failed && !tracker.done() && robot.now() < o.timeout) {
     if (o.interrupt != nullptr && *o.interrupt != 0) {
       s.interrupted_by = static_cast<int>(*o.interrupt);
       break;
@@ -172,7 +224,7 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
     }
     if (tel) {
       const LogRow row = make_row(now, truth, true_now, tracker, *tel);
-      if (!tracker.done()) {
+      if (!tracker.done() && !tel->transforming) {
         accumulate(metrics, row);
         const htetro::Vec2<double> ee = cross_track_error(tracker.segment(), row.pose_x, row.pose_y);
         est_x.add(ee.x);
@@ -182,6 +234,16 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
       if (o.log != nullptr) o.log->write(row);
       ++s.ticks;
     }
+    // A waypoint with a shape column reached: stop there and transform.
+    while (reached < tracker.waypoint_index()) {
+      const Waypoint& w = o.course.waypoints[reached++];
+      if (!w.has_shape) continue;
+      transform_failed = !transform_during_run(robot, truth, o, tracker, &shape, w.shape, &s);
+      last_pose_arrival = robot.now();
+      stale = false;
+      if (transform_failed) break;
+    }
+    if (transform_failed) break;
     const bool changed = tracker.waypoint_index() != shown_index;
     if (changed || (o.progress_tty && now >= next_show)) {
       shown_index = tracker.waypoint_index();
@@ -191,7 +253,8 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   }
   if (s.link == LinkStatus::Ok) robot.send_twist({0.0, 0.0, 0.0});
   show_progress(o, tracker, robot.now(), true);
-  s.completed = tracker.done();
+  s.completed = tracker.done() && !transform_failed;
+  s.final_shape = shape;
   s.has_truth = truth != nullptr || true_now.has_value();
   s.slip_measured = truth != nullptr;
   s.est_rms_x = est_x.rms();
@@ -228,6 +291,7 @@ void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) 
   const char* outcome = s.completed              ? "completed"
                         : s.interrupted_by != 0  ? "NOT completed (interrupted)"
                         : s.pose_lost            ? "NOT completed (poses lost)"
+                        : !s.transform_error.empty() ? "NOT completed (transformation failed)"
                         : s.link != LinkStatus::Ok ? "NOT completed (link failure)"
                                                  : "NOT completed (timeout)";
   char b[768];
@@ -262,6 +326,13 @@ void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) 
   std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  sim/wall ratio: %.1f\n",
                 s.wall_seconds > 0 ? s.time / s.wall_seconds : 0.0);
   out << b;
+  if (s.transformations > 0 || !s.transform_error.empty()) {
+    char t[96];
+    std::snprintf(t, sizeof t, "  transformations: %d in %.2f s, final shape %c (not in the RMS figures)\n",
+                  s.transformations, s.transform_seconds, htetro::shape_letter(s.final_shape));
+    out << t;
+  }
+  if (!s.transform_error.empty()) out << "  transformation failed: " << s.transform_error << '\n';
 }
 
 }  // namespace htetro::host

@@ -185,6 +185,15 @@ htetro::BodyTwist<double> WaypointTracker::on_pose(const PoseMeasurement& pose, 
 
 void WaypointTracker::hold(double now) { sent_.emplace_back(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0}); }
 
+void WaypointTracker::restart_from(const Pose2& pose, double now, htetro::Shape shape) {
+  geometry_ = htetro::shape_geometry<double>(shape, params_.block_side);
+  estimate_ = pose;
+  sent_.emplace_back(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0});
+  if (index_ >= course_.waypoints.size()) return;
+  segment_.a = {pose.x, pose.y, pose.theta};
+  start_segment(now);
+}
+
 void WaypointTracker::resume(double held_since, double now) {
   if (now > held_since) phase_start_ += now - held_since;
 }

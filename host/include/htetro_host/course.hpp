@@ -3,6 +3,8 @@
 // skipped. Every problem is reported as one line "FILE:LINE: problem".
 #pragma once
 
+#include "htetro/shape.hpp"
+
 #include <istream>
 #include <string>
 #include <vector>
@@ -13,6 +15,10 @@ struct Waypoint {
   double x = 0.0;      ///< [m]
   double y = 0.0;      ///< [m]
   double theta = 0.0;  ///< orientation [rad] (degrees in the file)
+  /// Optional fourth column `shape`: on reaching this waypoint the robot
+  /// stops and transforms into this shape, then goes on.
+  bool has_shape = false;
+  htetro::Shape shape = htetro::Shape::O;
 };
 
 struct Course {

@@ -36,6 +36,10 @@ struct RunSummary {
   double wall_seconds = 0.0;       ///< wall-clock time of the run [s]
   long ticks = 0;
   LinkStatus link = LinkStatus::Ok;  ///< not Ok: the robot's link failed and the run stopped early
+  int transformations = 0;         ///< shape transformations carried out
+  htetro::Shape final_shape = htetro::Shape::O;  ///< the shape at the end of the run
+  double transform_seconds = 0.0;  ///< robot time spent in them [s] (not in the RMS figures)
+  std::string transform_error;     ///< one line when a transformation failed (the run stops)
   /// False on a real robot (no ground truth): errors are against the host's
   /// own pose estimate; slip and the metre non-concurrency are not measured.
   bool has_truth = true;
@@ -66,6 +70,9 @@ struct RunOptions {
   LogWriter* log = nullptr;     ///< optional
   std::ostream* progress = nullptr;  ///< optional progress display
   bool progress_tty = false;    ///< rewrite one line (\r) instead of printing lines
+  /// Transform into this shape before the course (htetro sim --reshape).
+  bool reshape = false;
+  htetro::Shape reshape_to = htetro::Shape::O;
   /// Stale-pose rule: when no pose has arrived for pose_timeout seconds the
   /// robot is commanded to a zero twist and the tracker holds; the first
   /// fresh pose resumes it. After pose_give_up seconds without a pose (also

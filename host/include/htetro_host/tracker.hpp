@@ -82,6 +82,10 @@ class WaypointTracker {
   /// Poses are fresh again after a hold that began at `held_since`: the
   /// reference pauses for the held time instead of running ahead.
   void resume(double held_since, double now);
+  /// After a shape transformation at the current waypoint: the body now has
+  /// `shape`'s geometry and its centroid is at `pose`; the segment to the
+  /// next waypoint starts again from there (Align first).
+  void restart_from(const Pose2& pose, double now, htetro::Shape shape);
 
   TrackerPhase phase() const { return phase_; }
   bool done() const { return phase_ == TrackerPhase::Done; }

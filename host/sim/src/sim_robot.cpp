@@ -86,6 +86,12 @@ LinkStatus SimRobot::set_shape(htetro::Shape shape) {
   return LinkStatus::Ok;
 }
 
+LinkStatus SimRobot::stop() {
+  twist_ = {0.0f, 0.0f, 0.0f};
+  firmware_.stop();
+  return LinkStatus::Ok;
+}
+
 LinkStatus SimRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
   const fw::CmdResult r = firmware_.move_hinge(hinge, to_deg);
   if (r != fw::CmdResult::Ok) {

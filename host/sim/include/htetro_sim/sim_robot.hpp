@@ -38,6 +38,8 @@ class SimRobot final : public RobotInterface {
   /// (error() says which).
   LinkStatus wait_for(double seconds) override;
   LinkStatus move_hinge(uint8_t hinge, int16_t to_deg) override;
+  /// The firmware's Stop: wheels to zero, closed loop left (no held twist).
+  LinkStatus stop() override;
   std::string last_error() const override { return error_; }
 
   /// Ground truth, for logs and tests only (no tracker code reads it).
