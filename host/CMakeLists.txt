@@ -6,6 +6,9 @@ add_library(htetro_host
   src/course.cpp
   src/trapezoid.cpp
   src/tracker.cpp
+  src/layer1_feedback.cpp
+  src/path_follower.cpp
+  src/continuous_follower.cpp
   src/metrics.cpp
   src/log_writer.cpp
   src/runner.cpp

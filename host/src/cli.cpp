@@ -73,6 +73,7 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   bool seed_given = false, quiet = false;
   std::string profile = "default", config_path;
   double transient_mode = -1.0;  // < 0: from the configuration
+  int follower = -1;             // < 0: from the configuration
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     auto value = [&](std::string* v) {
@@ -92,6 +93,10 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     } else if (a == "--transient") {
       if (!value(&v) || !parse_transient_mode(v, &transient_mode)) {
         return err << "htetro sim: --transient needs lambda or icr-path\n", kExitBadInput;
+      }
+    } else if (a == "--follower") {
+      if (!value(&v) || !parse_follower_name(v, &follower)) {
+        return err << "htetro sim: --follower needs segments or continuous\n", kExitBadInput;
       }
     } else if (a == "--shape") {
       if (!value(&v) || v.size() != 1 || !htetro::shape_from_letter(v[0], &o.shape)) {
@@ -135,6 +140,7 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
   o.params = cfg.robot;
   o.tracker = cfg.tracker;
+  if (follower >= 0) o.tracker.follower = follower;
   const bool ideal = cfg.profile == "ideal";
   if (!course_path.empty()) {
     const CourseResult c = load_course(course_path);
@@ -163,7 +169,7 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   const bool log_ok = log.close();
   out << (ideal ? "ideal" : cfg.profile == "default" ? "disturbed" : cfg.profile.c_str()) << " simulation, seed "
       << seed << (config_path.empty() ? "" : ", config " + config_path) << ", transients "
-      << transient_mode_name(o.params.transient_mode) << '\n';
+      << transient_mode_name(o.params.transient_mode) << ", follower " << follower_name(o.tracker.follower) << '\n';
   print_summary(out, s, o.shape);
   if (!log_ok) return err << "htetro sim: " << log.error() << '\n', kExitBadInput;
   if (!plot_path.empty()) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "htetro_sim/plant.hpp"
@@ -13,7 +14,7 @@ namespace htetro::host {
 
 namespace {
 
-void show_progress(const RunOptions& o, const WaypointTracker& tr, double t, bool final_line) {
+void show_progress(const RunOptions& o, const PathFollower& tr, double t, bool final_line) {
   if (o.progress == nullptr) return;
   char buf[128];
   const size_t k = std::min(tr.waypoint_index() + 1, tr.waypoint_count());
@@ -42,7 +43,7 @@ void notice(const RunOptions& o, double t, const char* format, double a, double 
   *o.notices << line << '\n' << std::flush;
 }
 
-LogRow make_row(double t, const Plant* truth, const std::optional<Pose2>& true_pose, const WaypointTracker& tr,
+LogRow make_row(double t, const Plant* truth, const std::optional<Pose2>& true_pose, const PathFollower& tr,
                 const ModuleTelemetry& tel) {
   LogRow r;
   r.t = t;
@@ -113,7 +114,9 @@ void accumulate(RunMetrics& m, const LogRow& r) {
 
 RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
-  WaypointTracker tracker(o.course, o.start, o.shape, o.params, o.tracker);
+  // The one place the follower is chosen (TrackerConfig::follower).
+  const std::unique_ptr<PathFollower> follower = make_path_follower(o.course, o.start, o.shape, o.params, o.tracker);
+  PathFollower& tracker = *follower;
   RunMetrics metrics;
   RmsAccumulator est_x, est_y, pose_error;  // the estimate's cross-track error; |estimate - truth|
   std::optional<Pose2> true_now;

@@ -20,52 +20,20 @@
 #pragma once
 
 #include <cstddef>
-#include <deque>
 
 #include "htetro/htetro.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/layer1_feedback.hpp"
+#include "htetro_host/path_follower.hpp"
 #include "htetro_host/pose.hpp"
 #include "htetro_host/robot_interface.hpp"
 #include "htetro_host/trapezoid.hpp"
 
 namespace htetro::host {
 
-struct TrackerConfig {
-  double speed_max = 0.2;            ///< cruise speed along a segment [m/s]
-  double accel_max = 0.25;           ///< along-segment acceleration [m/s^2]
-  double yaw_rate_max = 0.4;         ///< orientation profile rate [rad/s]
-  double yaw_accel_max = 0.5;        ///< orientation profile acceleration [rad/s^2]
-  double k_pos = 1.5;                ///< position feedback gain [1/s]
-  double feedback_speed_max = 0.1;   ///< cap on the fed-back velocity [m/s]
-  double position_tolerance = 0.015; ///< waypoint reached: |p - p_wp| below [m]
-  double heading_tolerance = 0.035;  ///< and |theta - theta_wp| below [rad] (2 deg)
-  double hold_radius = 0.01;         ///< in Settle, no translation fed back inside this [m]
-  double align_tolerance = 0.07;     ///< modules aligned: |beta_d - beta| below [rad] (4 deg)
-  double align_speed = 0.003;        ///< module creep speed while aligning [m/s]
-  double align_timeout = 3.0;        ///< give up aligning after [s]
-  /// Only telemetry stamped this long after Align began counts: older frames
-  /// still show the targets of the previous command [s].
-  double align_settle_time = 0.1;
-  bool predict_latency = true;       ///< predict the pose over its latency
-  /// Pose filter: estimate = prediction + g (measurement - prediction), the
-  /// prediction from the last estimate and the twists sent since; 1 = raw poses.
-  double pose_filter_gain = 0.4;
-};
 
-enum class TrackerPhase : uint8_t { Align = 0, Track = 1, Settle = 2, Done = 3 };
 
-struct Segment {
-  Waypoint a;  ///< start (previous waypoint or start pose)
-  Waypoint b;  ///< the waypoint being tracked
-};
-
-/// The reference at one instant (world frame).
-struct Reference {
-  double x = 0.0, y = 0.0, theta = 0.0;     ///< [m], [m], [rad]
-  double vx = 0.0, vy = 0.0, omega = 0.0;   ///< [m/s], [m/s], [rad/s]
-};
-
-class WaypointTracker {
+class WaypointTracker final : public PathFollower {
  public:
   WaypointTracker(const Course& course, const Pose2& start, htetro::Shape shape,
                   const htetro::RobotParams<double>& params, const TrackerConfig& config);
@@ -73,32 +41,29 @@ class WaypointTracker {
   /// Layer 1 on a new pose; returns the twist to send. now: robot time [s];
   /// telemetry: the latest module telemetry (nullptr if none yet).
   htetro::BodyTwist<double> on_pose(const PoseMeasurement& pose, double now,
-                                    const ModuleTelemetry* telemetry);
+                                    const ModuleTelemetry* telemetry) override;
   /// The reference at time now [s].
-  Reference reference(double now) const;
+  Reference reference(double now) const override;
   /// The robot was commanded to stop at `now` (no fresh poses): the pose
   /// prediction integrates a zero twist from then on.
-  void hold(double now);
+  void hold(double now) override;
   /// Poses are fresh again after a hold that began at `held_since`: the
   /// reference pauses for the held time instead of running ahead.
-  void resume(double held_since, double now);
+  void resume(double held_since, double now) override;
 
-  TrackerPhase phase() const { return phase_; }
-  bool done() const { return phase_ == TrackerPhase::Done; }
+  TrackerPhase phase() const override { return phase_; }
+  bool done() const override { return phase_ == TrackerPhase::Done; }
   /// 0-based index of the waypoint being tracked (== count when done).
-  size_t waypoint_index() const { return index_; }
-  size_t waypoint_count() const { return course_.waypoints.size(); }
-  const Segment& segment() const { return segment_; }
+  size_t waypoint_index() const override { return index_; }
+  size_t waypoint_count() const override { return course_.waypoints.size(); }
+  const Segment& segment() const override { return segment_; }
   /// Pose estimate used by the last update (latency-predicted).
-  const Pose2& estimate() const { return estimate_; }
+  const Pose2& estimate() const override { return pose_.estimate(); }
   const htetro::IcrCommand<double>& last_icr() const { return icr_; }
 
  private:
   void start_segment(double now);
-  bool aligned(const ModuleTelemetry* t, double now) const;
-  Pose2 predict(const PoseMeasurement& m, double now) const;
-  Pose2 integrate_sent(Pose2 p, double from, double to) const;
-  htetro::BodyTwist<double> creep_twist(double theta) const;
+  htetro::BodyTwist<double> segment_creep(double theta) const;
 
   Course course_;
   htetro::RobotParams<double> params_;
@@ -111,14 +76,8 @@ class WaypointTracker {
   double length_ = 0.0;       ///< segment length [m]
   double turn_ = 0.0;         ///< heading change along the segment [rad]
   double phase_start_ = 0.0;  ///< time the current phase began [s]
-  Pose2 estimate_;
-  double estimate_time_ = -1.0;  ///< time of estimate_ [s]; < 0 before the first pose
+  PosePredictor pose_;
   htetro::IcrCommand<double> icr_{};
-  std::deque<std::pair<double, htetro::BodyTwist<double>>> sent_;  ///< (time, twist) history
 };
-
-/// The reference geometry for the error metrics: the point of segment s
-/// nearest p, and p minus it (world) [m].
-htetro::Vec2<double> cross_track_error(const Segment& s, double x, double y);
 
 }  // namespace htetro::host
