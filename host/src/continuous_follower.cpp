@@ -343,12 +343,23 @@ htetro::BodyTwist<double> ContinuousFollower::on_pose(const PoseMeasurement& pos
       phase_ = TrackerPhase::Done;
     }
   }
-  leg_time_ = phase_ == TrackerPhase::Track ? now - phase_start_ : 0.0;
+  leg_time_ = phase_ == TrackerPhase::Track    ? now - phase_start_
+              : phase_ == TrackerPhase::Settle ? legs_[leg_].duration()
+                                               : 0.0;
   if (phase_ != TrackerPhase::Done) update_segment(est, leg_time_);
   if (phase_ == TrackerPhase::Align) {
     out = leg_creep(legs_[leg_], est.theta);
   } else if (phase_ != TrackerPhase::Done) {
-    out = layer1_command(reference(now), est, phase_ == TrackerPhase::Settle, config_, params_).twist;
+    Reference r = reference(now);
+    if (phase_ == TrackerPhase::Track && params_.steer_kp > 0.0) {
+      // Steering lead: the modules follow their targets about 1 / steer_kp
+      // late, so the feed-forward velocity is the reference's that much ahead.
+      const Reference ahead = leg_reference(legs_[leg_], leg_time_ + 1.0 / params_.steer_kp);
+      r.vx = ahead.vx;
+      r.vy = ahead.vy;
+      r.omega = ahead.omega;
+    }
+    out = layer1_command(r, est, phase_ == TrackerPhase::Settle, config_, params_).twist;
   }
   pose_.sent(now, out);
   return out;
