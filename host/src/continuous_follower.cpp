@@ -26,7 +26,9 @@ double deflection(const Vertex& a, const Vertex& b, const Vertex& c) {
 /// point excluded when samples already exist.
 void add_line(std::vector<ContinuousFollower::Sample>& out, double x0, double y0, double x1, double y1) {
   const double len = std::hypot(x1 - x0, y1 - y0);
-  if (len <= 0.0) return;
+  // Nothing for a piece shorter than a micrometre (two arcs meeting at one
+  // point leave a rounding-error gap: a sample there has ds ~ 1e-17 m).
+  if (len < 1e-6) return;
   const double psi = std::atan2(y1 - y0, x1 - x0);
   const double s0 = out.empty() ? 0.0 : out.back().s;
   const int n = std::max(1, static_cast<int>(std::ceil(len / kSampleStep)));
@@ -195,6 +197,7 @@ void ContinuousFollower::time_parameterise(Leg& leg) const {
       // Worst step in the window (a module may reverse: mod pi).
       double rate = 0.0;
       for (size_t k = j0; k < j1; ++k) {
+        if (p[k + 1].s - p[k].s < 1e-9) continue;
         rate = std::max(rate, std::fabs(sm::wrap_half_pi(beta[k + 1][i] - beta[k][i])) / (p[k + 1].s - p[k].s));
       }
       if (rate > 0.0) v = std::min(v, steer / rate);

@@ -22,3 +22,8 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME host_sim_bad_course_exits_2
            COMMAND sh -c "\"$0\" sim --quiet --course /nonexistent.csv; test $? -eq 2" $<TARGET_FILE:htetro>)
 endif()
+
+# The continuous follower on the paper's course and courses/*.csv, every shape.
+htetro_test(test_host_continuous_follower SOURCES test_continuous_follower.cpp LIBS htetro::host)
+target_compile_features(test_host_continuous_follower PRIVATE cxx_std_17)
+target_compile_definitions(test_host_continuous_follower PRIVATE HTETRO_COURSES_DIR="${PROJECT_SOURCE_DIR}/courses")

@@ -1,0 +1,118 @@
+// The continuous follower (host/include/htetro_host/continuous_follower.hpp):
+// its plan (blended corners, limits, no stall) and complete runs in-process
+// on the paper's course and on courses/*.csv for every shape.
+//
+// Bounds for the runs (default disturbed profile, seed 1, cross-track error
+// per axis against the follower's own path, as RunSummary reports it):
+// RMS 0.008 m per axis. Measured 0.002-0.006 m; without the steering lead
+// (feed-forward of the reference 1 / steer_kp ahead) the paper's course
+// measures 0.007-0.009 m in X, so a lost lead or a broken corner blend
+// (an unblended 90 deg corner at 0.2 m/s: > 0.02 m) fails.
+// Time: the paper's course must be shorter than 33 s at the default
+// 0.2 m/s (the segment tracker: 38.5 s; the path alone needs ~30 s).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "htetro_host/continuous_follower.hpp"
+#include "htetro_host/runner.hpp"
+
+using namespace htetro::host;
+using htetro::Shape;
+
+namespace {
+constexpr double kRmsBound = 0.008;         // [m], per axis
+constexpr double kPaperCourseTime = 33.0;   // [s]
+const Shape kShapes[] = {Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J};
+const char* kCourses[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv"};
+
+Course course_file(const std::string& name) {
+  const CourseResult c = load_course(std::string(HTETRO_COURSES_DIR) + "/" + name);
+  EXPECT_TRUE(c.ok) << c.error;
+  return c.course;
+}
+
+TrackerConfig continuous() {
+  TrackerConfig c;
+  c.follower = 1;
+  return c;
+}
+}  // namespace
+
+TEST(ContinuousFollowerPlan, CornersAreBlendedWithinHalfTheShorterSegment) {
+  // A 90 deg corner between 1 m legs: arc radius 0.25 m, cut 0.25 (sqrt 2 - 1).
+  Course c;
+  c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
+  ContinuousFollower f(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, continuous());
+  ASSERT_EQ(f.leg_count(), 1u);
+  EXPECT_NEAR(f.corner_cut(), 0.25 * (std::sqrt(2.0) - 1.0), 1e-9);
+  double kappa_max = 0.0;
+  for (const auto& q : f.legs()[0].path) kappa_max = std::max(kappa_max, std::fabs(q.kappa));
+  EXPECT_NEAR(kappa_max, 4.0, 1e-9);
+  // Short legs (0.2 m): the tangent length is 0.1 m, the radius 0.1 m.
+  c.waypoints = {{0.2, 0.0, 0.0}, {0.2, 0.2, 0.0}};
+  ContinuousFollower g(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, continuous());
+  EXPECT_NEAR(g.corner_cut(), 0.1 * (std::sqrt(2.0) - 1.0), 1e-9);
+}
+
+TEST(ContinuousFollowerPlan, SpinsAndCuspsBreakThePathElseItIsOneLeg) {
+  const ContinuousFollower paper(default_course(), Pose2{}, Shape::O, htetro::RobotParams<double>{}, continuous());
+  EXPECT_EQ(paper.leg_count(), 1u);
+  const ContinuousFollower spin(course_file("spin_on_the_spot.csv"), Pose2{}, Shape::O,
+                                htetro::RobotParams<double>{}, continuous());
+  ASSERT_EQ(spin.leg_count(), 4u);  // run, spin, run, spin
+  EXPECT_TRUE(spin.legs()[1].spin);
+  EXPECT_NEAR(std::fabs(spin.legs()[1].turn), M_PI, 1e-9);
+  const ContinuousFollower zig(course_file("zigzag.csv"), Pose2{}, Shape::O, htetro::RobotParams<double>{},
+                               continuous());
+  EXPECT_EQ(zig.leg_count(), 2u);  // one cusp (the 160 deg corner)
+}
+
+TEST(ContinuousFollowerPlan, TimetableRespectsTheLimitsAndNeverStalls) {
+  const htetro::RobotParams<double> p{};
+  const TrackerConfig cfg = continuous();
+  for (const Shape shape : kShapes) {
+    for (const char* name : kCourses) {
+      const ContinuousFollower f(course_file(name), Pose2{}, shape, p, cfg);
+      for (const auto& leg : f.legs()) {
+        if (leg.spin) continue;
+        for (size_t j = 1; j < leg.path.size(); ++j) {
+          const auto& a = leg.path[j - 1];
+          const auto& b = leg.path[j];
+          ASSERT_LT(b.t - a.t, 0.2) << name << " shape " << htetro::shape_letter(shape) << " stalls at s = " << a.s;
+          EXPECT_LE(a.v, cfg.speed_max + 1e-12);
+          EXPECT_LE(a.v * a.v * std::fabs(a.kappa), cfg.lateral_accel_max + 1e-9);
+          EXPECT_LE(a.v * std::fabs(a.dtheta_ds), cfg.yaw_rate_max + 1e-9);
+        }
+      }
+    }
+  }
+}
+
+class ContinuousRun : public ::testing::TestWithParam<std::tuple<Shape, int>> {};
+
+TEST_P(ContinuousRun, CompletesWithinBounds) {
+  const Shape shape = std::get<0>(GetParam());
+  const int course = std::get<1>(GetParam());  // -1: the paper's course
+  RunOptions o;
+  o.course = course < 0 ? default_course() : course_file(kCourses[course]);
+  o.shape = shape;
+  o.tracker = continuous();
+  o.timeout = 120.0;
+  SimConfig sim = SimConfig::disturbed();
+  sim.seed = 1;
+  const RunSummary s = run_simulation(o, sim);
+  ASSERT_TRUE(s.completed) << "reached " << s.waypoints_reached << " of " << s.waypoint_count << " by t = " << s.time;
+  EXPECT_EQ(s.waypoints_reached, o.course.waypoints.size());
+  EXPECT_LT(s.rms_x, kRmsBound);
+  EXPECT_LT(s.rms_y, kRmsBound);
+  EXPECT_GT(s.rms_x + s.rms_y, 0.0);
+  EXPECT_LE(s.wheel_rate_peak, 15.0 + 1e-6);
+  if (course < 0) {
+    EXPECT_LT(s.time, kPaperCourseTime);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapesAllCourses, ContinuousRun,
+                         ::testing::Combine(::testing::ValuesIn(kShapes), ::testing::Values(-1, 0, 1, 2)));
