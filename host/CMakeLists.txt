@@ -17,6 +17,7 @@ add_library(htetro_host
   src/experiment.cpp
   src/sweep.cpp
   src/transients_study.cpp
+  src/follower_study.cpp
   src/byte_transport.cpp
   src/link_client.cpp
   src/pose_estimator.cpp
@@ -35,7 +36,8 @@ target_link_libraries(htetro_host PUBLIC htetro::core htetro_sim Eigen3::Eigen)
 target_compile_features(htetro_host PUBLIC cxx_std_17)
 target_compile_options(htetro_host PRIVATE ${HTETRO_WARNINGS})
 # Where `htetro` looks for tools/plot_*.py (overridable with HTETRO_TOOLS_DIR).
-target_compile_definitions(htetro_host PRIVATE HTETRO_TOOLS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools")
+target_compile_definitions(htetro_host PRIVATE HTETRO_TOOLS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools"
+                                               HTETRO_COURSES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/courses")
 find_package(tomlplusplus REQUIRED)  # Debian libtomlplusplus-dev (tools/install-deps.sh)
 target_link_libraries(htetro_host PRIVATE tomlplusplus::tomlplusplus)
 find_package(Threads REQUIRED)

@@ -21,6 +21,7 @@ const char* kUsage =
     "                  [--profile default|ideal|hardware] [--config FILE] [--transient lambda|icr-path]\n"
     "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE] [--sweep]\n"
     "                         [--transient lambda|icr-path] [--transients [--transients-per-shape N]]\n"
+    "                         [--follower segments|continuous] [--follower]   (alone: the follower study)\n"
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"

@@ -14,6 +14,7 @@
 #include "htetro_host/runner.hpp"
 #include "htetro_host/sweep.hpp"
 #include "htetro_host/transients_study.hpp"
+#include "htetro_host/follower_study.hpp"
 
 namespace htetro::host {
 
@@ -75,6 +76,8 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   std::string profile = "default", config_path;
   bool transients = false;
   double transient_mode = -1.0;  // < 0: from the configuration
+  int follower = -1;             // < 0: from the configuration
+  bool follower_study = false;
   uint64_t per_shape = 1000;
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
@@ -88,6 +91,16 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
     } else if (a == "--transient") {
       if (!has || !parse_transient_mode(args[++k], &transient_mode)) {
         return err << "htetro experiment: --transient needs lambda or icr-path\n", kExitBadInput;
+      }
+    } else if (a == "--follower") {
+      // Alone: the segments-vs-continuous study; with a name: that follower for the other runs.
+      if (has && parse_follower_name(args[k + 1], &follower)) {
+        ++k;
+      } else if (has && args[k + 1].rfind("--", 0) != 0) {
+        return err << "htetro experiment: --follower needs segments or continuous (or nothing: the study)\n",
+               kExitBadInput;
+      } else {
+        follower_study = true;
       }
     } else if (a == "--out" && has) {
       dir = args[++k];
@@ -123,6 +136,8 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   if (seed_given) cfg.sim.seed = seed;
   seed = cfg.sim.seed;
   if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
+  if (follower >= 0) cfg.tracker.follower = follower;
+  if (follower_study) return run_follower_study(dir, cfg, jobs_n, out, err);
   if (transients) {
     return run_transients_study(dir, cfg, static_cast<int>(per_shape), jobs_n, plots, out, err);
   }

@@ -219,6 +219,10 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       if (!has || !parse_transient_mode(args[++k], &transient_mode)) {
         return err << "htetro track: --transient needs lambda or icr-path\n", kExitBadInput;
       }
+    } else if (a == "--follower") {
+      if (!has || !parse_follower_name(args[++k], &o.tracker.follower)) {
+        return err << "htetro track: --follower needs segments or continuous\n", kExitBadInput;
+      }
     } else if (a == "--clear-faults") {
       rc.clear_faults = true;
     } else if (a == "--quiet") {
@@ -228,7 +232,9 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
              "                    [--pose odom|udp:PORT|fused:udp:PORT|raw:udp:PORT] [--odom-std M,DEG] [--pose-std M,DEG]\n"
              "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--truth udp:PORT]\n"
              "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet] [--transient lambda|icr-path]\n"
+             "                    [--follower segments|continuous]\n"
              "  --transient R     set the firmware's transient_mode parameter (lambda rule or ICR path) first\n"
+             "  --follower F      segments: the paper's tracker (stops at every waypoint); continuous: blended corners\n"
              "  --pose udp:PORT   localiser poses over UDP fused with odometry (= fused:udp:PORT, latency-\n"
              "                    compensated); raw:udp:PORT hands the tracker the UDP poses themselves\n"
              "  --odom-std M,DEG  odometry error growth per sqrt(metre) travelled (default 0.02,1.15)\n"
