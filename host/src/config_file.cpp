@@ -104,6 +104,7 @@ std::vector<ConfigKey> make_keys() {
       HTETRO_CONFIG_KEY("tracker", "pose_filter_gain", 0.001, 1.0, "-", "pose filter gain g; 1 = raw poses", tracker.pose_filter_gain),
       HTETRO_CONFIG_KEY("tracker", "follower", 0.0, 1.0, "-", "0 = segment tracker (the paper: stop and align at every waypoint), 1 = continuous follower (blended corners)", tracker.follower),
       HTETRO_CONFIG_KEY("tracker", "corner_radius", 0.0, 5.0, "m", "continuous follower: largest corner arc radius", tracker.corner_radius),
+      HTETRO_CONFIG_KEY("tracker", "corner_tolerance", 0.0, 5.0, "m", "continuous follower: largest distance the path passes a corner's waypoint at", tracker.corner_tolerance),
       HTETRO_CONFIG_KEY("tracker", "lateral_accel_max", 0.01, 10.0, "m/s^2", "continuous follower: lateral acceleration limit", tracker.lateral_accel_max),
       HTETRO_CONFIG_KEY("tracker", "limit_margin", 0.05, 1.0, "-", "continuous follower: fraction of the steering and wheel-rate limits the path may use", tracker.limit_margin),
       // --- [robot]: RobotParams (htetro/param_list.hpp) ---

@@ -129,7 +129,11 @@ void ContinuousFollower::plan(const Course& course, const Pose2& start) {
       const double half_short = 0.5 * std::min(dist(run[k - 1], run[k]), dist(run[k], run[k + 1]));
       const double tan_half = std::tan(0.5 * std::fabs(phi));
       double r = 0.0;
-      if (tan_half > 1e-9) r = std::min(config_.corner_radius, half_short / tan_half);
+      if (tan_half > 1e-9) {
+        r = std::min(config_.corner_radius, half_short / tan_half);
+        const double cut_per_radius = 1.0 / std::cos(0.5 * std::fabs(phi)) - 1.0;
+        r = std::min(r, config_.corner_tolerance / cut_per_radius);
+      }
       const double tl = r * tan_half;  // tangent length
       const double ux = (run[k].x - run[k - 1].x) / dist(run[k - 1], run[k]);
       const double uy = (run[k].y - run[k - 1].y) / dist(run[k - 1], run[k]);

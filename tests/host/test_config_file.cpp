@@ -91,7 +91,11 @@ TEST(ConfigFile, EveryFieldRoundTripsWithNonDefaultValues) {
   size_t i = 0;
   for (const ConfigKey& k : config_keys()) {
     double v = k.min + 0.3 * (k.max - k.min) + 1e-3 * static_cast<double>(i);  // distinct, awkward decimals
-    if (k.type == ConfigType::Integer) v = std::floor(std::min(v, 1e15));
+    if (k.type == ConfigType::Integer) {
+      v = std::floor(std::min(v, 1e15));
+      // A small range (0/1 selectors) can floor onto the default: step off it.
+      if (v == before[i]) v = v + 1.0 <= k.max ? v + 1.0 : v - 1.0;
+    }
     if (k.type == ConfigType::Bool) v = before[i] != 0.0 ? 0.0 : 1.0;
     if (v > k.max) v = k.max;
     k.set(c, v);

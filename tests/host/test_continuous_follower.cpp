@@ -54,6 +54,15 @@ TEST(ContinuousFollowerPlan, CornersAreBlendedWithinHalfTheShorterSegment) {
   c.waypoints = {{0.2, 0.0, 0.0}, {0.2, 0.2, 0.0}};
   ContinuousFollower g(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, continuous());
   EXPECT_NEAR(g.corner_cut(), 0.1 * (std::sqrt(2.0) - 1.0), 1e-9);
+  // A corner tolerance of 2 cm cuts the radius of the 1 m corner to 0.02 / (sqrt 2 - 1).
+  c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
+  TrackerConfig tight = continuous();
+  tight.corner_tolerance = 0.02;
+  ContinuousFollower h(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, tight);
+  EXPECT_NEAR(h.corner_cut(), 0.02, 1e-9);
+  double kappa_tight = 0.0;
+  for (const auto& q : h.legs()[0].path) kappa_tight = std::max(kappa_tight, std::fabs(q.kappa));
+  EXPECT_NEAR(kappa_tight, (std::sqrt(2.0) - 1.0) / 0.02, 1e-6);
 }
 
 TEST(ContinuousFollowerPlan, SpinsAndCuspsBreakThePathElseItIsOneLeg) {

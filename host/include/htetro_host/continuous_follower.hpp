@@ -3,10 +3,11 @@
 //
 // Path. The start pose and the waypoints form a polygon. Every corner is
 // blended by a circular arc tangent to both neighbouring segments, of radius
-//   r = min(corner_radius, (shorter neighbouring segment / 2) / tan(phi / 2))
+//   r = min(corner_radius, (shorter neighbouring segment / 2) / tan(phi / 2),
+//           corner_tolerance / (1 / cos(phi/2) - 1))
 // (phi: the corner's deflection), so each arc uses at most half of either
-// segment; the path passes the corner at r (1 / cos(phi/2) - 1) from the
-// waypoint (corner_cut()). The path is broken (the robot stops) only where a
+// segment and the path passes the corner's waypoint at
+// r (1 / cos(phi/2) - 1) <= corner_tolerance (corner_cut()). The path is broken (the robot stops) only where a
 // motion cannot be blended:
 //   - a cusp: deflection above kCuspDeflection (the path reverses);
 //   - a spin: a waypoint closer than kMinSectionLength to the previous one

@@ -32,6 +32,9 @@ struct TrackerConfig {
   /// Continuous follower: largest corner arc radius [m] (each corner's arc
   /// is also kept within half of the shorter neighbouring segment).
   double corner_radius = 0.25;
+  /// Continuous follower: largest distance the path may pass a corner's
+  /// waypoint at [m]; the arc radius is cut to r (1/cos(phi/2) - 1) <= this.
+  double corner_tolerance = 0.3;
   /// Continuous follower: lateral acceleration limit on the arcs [m/s^2].
   double lateral_accel_max = 0.3;
   /// Continuous follower: fraction of steer_rate_max / wheel_rate_max the
