@@ -67,10 +67,10 @@ void add_arc(std::vector<ContinuousFollower::Sample>& out, double r, double phi)
 
 ContinuousFollower::ContinuousFollower(const Course& course, const Pose2& start, htetro::Shape shape,
                                        const htetro::RobotParams<double>& params, const TrackerConfig& config)
-    : params_(params),
+    : FollowerBase(start, config),
+      params_(params),
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
-      config_(config),
-      pose_(start, config) {
+      config_(config) {
   waypoint_count_ = course.waypoints.size();
   goal_ = start;
   segment_.a = segment_.b = {start.x, start.y, start.theta};
@@ -329,12 +329,8 @@ void ContinuousFollower::update_segment(const Pose2& p, double t) {
 
 htetro::BodyTwist<double> ContinuousFollower::on_pose(const PoseMeasurement& pose, double now,
                                                       const ModuleTelemetry* telemetry) {
-  const Pose2& est = pose_.update(pose, now);
+  const Pose2& est = update_estimate(pose, now, telemetry, config_);
   htetro::BodyTwist<double> out{0.0, 0.0, 0.0};
-  if (phase_ == TrackerPhase::Align && modules_aligned(telemetry, phase_start_, now, config_)) {
-    phase_ = TrackerPhase::Track;
-    phase_start_ = now;
-  }
   if (phase_ == TrackerPhase::Track && now - phase_start_ >= legs_[leg_].duration()) {
     phase_start_ = now;
     if (leg_ + 1 < legs_.size()) {
@@ -370,12 +366,6 @@ htetro::BodyTwist<double> ContinuousFollower::on_pose(const PoseMeasurement& pos
   }
   pose_.sent(now, out);
   return out;
-}
-
-void ContinuousFollower::hold(double now) { pose_.sent(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0}); }
-
-void ContinuousFollower::resume(double held_since, double now) {
-  if (now > held_since) phase_start_ += now - held_since;
 }
 
 }  // namespace htetro::host

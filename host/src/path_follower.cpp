@@ -15,6 +15,22 @@ htetro::Vec2<double> cross_track_error(const Segment& s, double x, double y) {
   return {x - (s.a.x + u * dx), y - (s.a.y + u * dy)};
 }
 
+void FollowerBase::hold(double now) { pose_.sent(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0}); }
+
+void FollowerBase::resume(double held_since, double now) {
+  if (now > held_since) phase_start_ += now - held_since;
+}
+
+const Pose2& FollowerBase::update_estimate(const PoseMeasurement& pose, double now, const ModuleTelemetry* telemetry,
+                                           const TrackerConfig& config) {
+  pose_.update(pose, now);
+  if (phase_ == TrackerPhase::Align && modules_aligned(telemetry, phase_start_, now, config)) {
+    phase_ = TrackerPhase::Track;
+    phase_start_ = now;
+  }
+  return pose_.estimate();
+}
+
 std::unique_ptr<PathFollower> make_path_follower(const Course& course, const Pose2& start, htetro::Shape shape,
                                                  const htetro::RobotParams<double>& params,
                                                  const TrackerConfig& config) {

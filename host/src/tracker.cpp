@@ -13,11 +13,11 @@ constexpr double kInf = 1e300;
 
 WaypointTracker::WaypointTracker(const Course& course, const Pose2& start, htetro::Shape shape,
                                  const htetro::RobotParams<double>& params, const TrackerConfig& config)
-    : course_(course),
+    : FollowerBase(start, config),
+      course_(course),
       params_(params),
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
-      config_(config),
-      pose_(start, config) {
+      config_(config) {
   segment_.a = {start.x, start.y, start.theta};
   index_ = 0;
   if (course_.waypoints.empty()) {
@@ -75,12 +75,8 @@ htetro::BodyTwist<double> WaypointTracker::segment_creep(double theta) const {
 
 htetro::BodyTwist<double> WaypointTracker::on_pose(const PoseMeasurement& pose, double now,
                                                    const ModuleTelemetry* telemetry) {
-  const Pose2& est = pose_.update(pose, now);
+  const Pose2& est = update_estimate(pose, now, telemetry, config_);
   htetro::BodyTwist<double> out{0.0, 0.0, 0.0};
-  if (phase_ == TrackerPhase::Align && modules_aligned(telemetry, phase_start_, now, config_)) {
-    phase_ = TrackerPhase::Track;
-    phase_start_ = now;
-  }
   if (phase_ == TrackerPhase::Track && now - phase_start_ >= profile_.duration()) {
     phase_ = TrackerPhase::Settle;
     phase_start_ = now;
@@ -110,12 +106,6 @@ htetro::BodyTwist<double> WaypointTracker::on_pose(const PoseMeasurement& pose, 
   }
   pose_.sent(now, out);
   return out;
-}
-
-void WaypointTracker::hold(double now) { pose_.sent(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0}); }
-
-void WaypointTracker::resume(double held_since, double now) {
-  if (now > held_since) phase_start_ += now - held_since;
 }
 
 }  // namespace htetro::host

@@ -51,22 +51,21 @@ constexpr double kMinSectionLength = 0.02;
 /// Arc-length step of the sampled path [m].
 constexpr double kSampleStep = 0.002;
 
-class ContinuousFollower final : public PathFollower {
+class ContinuousFollower final : public FollowerBase {
  public:
   ContinuousFollower(const Course& course, const Pose2& start, htetro::Shape shape,
                      const htetro::RobotParams<double>& params, const TrackerConfig& config);
 
+  // PathFollower. segment(): the path's tangent at the sample nearest the
+  // estimate (within 0.3 m of the reference), 0.5 m either way, cut at the
+  // leg's ends; a spin's: its point. waypoint_index(): the waypoints whose
+  // place on the path the reference has passed.
+  const Segment& segment() const override { return segment_; }
+  size_t waypoint_count() const override { return waypoint_count_; }
+  size_t waypoint_index() const override;
+  Reference reference(double now) const override;
   htetro::BodyTwist<double> on_pose(const PoseMeasurement& pose, double now,
                                     const ModuleTelemetry* telemetry) override;
-  Reference reference(double now) const override;
-  void hold(double now) override;
-  void resume(double held_since, double now) override;
-  TrackerPhase phase() const override { return phase_; }
-  bool done() const override { return phase_ == TrackerPhase::Done; }
-  size_t waypoint_index() const override;
-  size_t waypoint_count() const override { return waypoint_count_; }
-  const Segment& segment() const override { return segment_; }
-  const Pose2& estimate() const override { return pose_.estimate(); }
 
   /// Planned duration of all Track phases (no Align, no Settle) [s].
   double planned_time() const;
@@ -104,12 +103,9 @@ class ContinuousFollower final : public PathFollower {
   htetro::RobotParams<double> params_;
   htetro::ShapeGeometry<double> geometry_;
   TrackerConfig config_;
-  PosePredictor pose_;
   std::vector<Leg> legs_;
   size_t leg_ = 0;
   size_t waypoint_count_ = 0;
-  TrackerPhase phase_ = TrackerPhase::Align;
-  double phase_start_ = 0.0;
   double leg_time_ = 0.0;  ///< time into the current leg at the last pose [s]
   double corner_cut_ = 0.0;
   Pose2 goal_;

@@ -57,6 +57,27 @@ class PathFollower {
   virtual const Pose2& estimate() const = 0;
 };
 
+/// What both followers share: the pose estimate, the phase and its clock,
+/// and so the stale-pose hold and resume.
+class FollowerBase : public PathFollower {
+ public:
+  void hold(double now) override;
+  void resume(double held_since, double now) override;
+  TrackerPhase phase() const override { return phase_; }
+  bool done() const override { return phase_ == TrackerPhase::Done; }
+  const Pose2& estimate() const override { return pose_.estimate(); }
+
+ protected:
+  FollowerBase(const Pose2& start, const TrackerConfig& config) : pose_(start, config) {}
+  /// The start of every on_pose: folds the pose into the estimate and ends
+  /// Align (-> Track, the phase clock restarted) once the modules are aligned.
+  const Pose2& update_estimate(const PoseMeasurement& pose, double now, const ModuleTelemetry* telemetry,
+                               const TrackerConfig& config);
+  PosePredictor pose_;
+  TrackerPhase phase_ = TrackerPhase::Align;
+  double phase_start_ = 0.0;  ///< time the current phase began [s]
+};
+
 /// The follower config.follower names (0: WaypointTracker, 1: ContinuousFollower).
 std::unique_ptr<PathFollower> make_path_follower(const Course& course, const Pose2& start, htetro::Shape shape,
                                                  const htetro::RobotParams<double>& params,

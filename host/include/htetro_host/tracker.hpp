@@ -33,32 +33,18 @@ namespace htetro::host {
 
 
 
-class WaypointTracker final : public PathFollower {
+class WaypointTracker final : public FollowerBase {
  public:
   WaypointTracker(const Course& course, const Pose2& start, htetro::Shape shape,
                   const htetro::RobotParams<double>& params, const TrackerConfig& config);
 
-  /// Layer 1 on a new pose; returns the twist to send. now: robot time [s];
-  /// telemetry: the latest module telemetry (nullptr if none yet).
+  // PathFollower (path_follower.hpp documents the contracts).
   htetro::BodyTwist<double> on_pose(const PoseMeasurement& pose, double now,
                                     const ModuleTelemetry* telemetry) override;
-  /// The reference at time now [s].
   Reference reference(double now) const override;
-  /// The robot was commanded to stop at `now` (no fresh poses): the pose
-  /// prediction integrates a zero twist from then on.
-  void hold(double now) override;
-  /// Poses are fresh again after a hold that began at `held_since`: the
-  /// reference pauses for the held time instead of running ahead.
-  void resume(double held_since, double now) override;
-
-  TrackerPhase phase() const override { return phase_; }
-  bool done() const override { return phase_ == TrackerPhase::Done; }
-  /// 0-based index of the waypoint being tracked (== count when done).
   size_t waypoint_index() const override { return index_; }
   size_t waypoint_count() const override { return course_.waypoints.size(); }
   const Segment& segment() const override { return segment_; }
-  /// Pose estimate used by the last update (latency-predicted).
-  const Pose2& estimate() const override { return pose_.estimate(); }
   const htetro::IcrCommand<double>& last_icr() const { return icr_; }
 
  private:
@@ -71,12 +57,9 @@ class WaypointTracker final : public PathFollower {
   TrackerConfig config_;
   size_t index_ = 0;
   Segment segment_;
-  TrackerPhase phase_ = TrackerPhase::Align;
   Trapezoid profile_;
   double length_ = 0.0;       ///< segment length [m]
   double turn_ = 0.0;         ///< heading change along the segment [rad]
-  double phase_start_ = 0.0;  ///< time the current phase began [s]
-  PosePredictor pose_;
   htetro::IcrCommand<double> icr_{};
 };
 
