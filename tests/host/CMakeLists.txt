@@ -27,3 +27,6 @@ endif()
 htetro_test(test_host_continuous_follower SOURCES test_continuous_follower.cpp LIBS htetro::host)
 target_compile_features(test_host_continuous_follower PRIVATE cxx_std_17)
 target_compile_definitions(test_host_continuous_follower PRIVATE HTETRO_COURSES_DIR="${PROJECT_SOURCE_DIR}/courses")
+# --follower: a bad name is bad input (exit 2) on sim, experiment and track.
+add_test(NAME host_follower_bad_name_exits_2
+         COMMAND sh -c "for c in sim experiment track; do \"$0\" $c --follower pure-pursuit >/dev/null 2>&1; test $? -eq 2 || exit 1; done" $<TARGET_FILE:htetro>)

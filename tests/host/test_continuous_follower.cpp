@@ -15,7 +15,9 @@
 #include <cmath>
 #include <string>
 
+#include "htetro_host/config_file.hpp"
 #include "htetro_host/continuous_follower.hpp"
+#include "htetro_host/tracker.hpp"
 #include "htetro_host/runner.hpp"
 
 using namespace htetro::host;
@@ -125,3 +127,20 @@ TEST_P(ContinuousRun, CompletesWithinBounds) {
 
 INSTANTIATE_TEST_SUITE_P(AllShapesAllCourses, ContinuousRun,
                          ::testing::Combine(::testing::ValuesIn(kShapes), ::testing::Values(-1, 0, 1, 2)));
+
+TEST(FollowerSelection, TheConfigFileKeyPicksTheFollower) {
+  RunConfig c;
+  std::string e;
+  ASSERT_TRUE(load_config_text("[tracker]\nfollower = 1\n", "f.toml", "default", &c, &e)) << e;
+  EXPECT_EQ(c.tracker.follower, 1);
+  const auto f = make_path_follower(default_course(), Pose2{}, Shape::O, c.robot, c.tracker);
+  EXPECT_NE(dynamic_cast<const ContinuousFollower*>(f.get()), nullptr);
+  ASSERT_TRUE(load_config_text("[tracker]\nfollower = 0\n", "f.toml", "default", &c, &e)) << e;
+  const auto g = make_path_follower(default_course(), Pose2{}, Shape::O, c.robot, c.tracker);
+  EXPECT_NE(dynamic_cast<const WaypointTracker*>(g.get()), nullptr);
+  EXPECT_FALSE(load_config_text("[tracker]\nfollower = 2\n", "f.toml", "default", &c, &e));
+  int v = -1;
+  EXPECT_TRUE(parse_follower_name("continuous", &v));
+  EXPECT_EQ(v, 1);
+  EXPECT_FALSE(parse_follower_name("pure-pursuit", &v));
+}
