@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "htetro_sim/plant.hpp"
@@ -15,7 +16,7 @@ namespace htetro::host {
 
 namespace {
 
-void show_progress(const RunOptions& o, const WaypointTracker& tr, double t, bool final_line) {
+void show_progress(const RunOptions& o, const PathFollower& tr, double t, bool final_line) {
   if (o.progress == nullptr) return;
   char buf[128];
   const size_t k = std::min(tr.waypoint_index() + 1, tr.waypoint_count());
@@ -44,7 +45,7 @@ void notice(const RunOptions& o, double t, const char* format, double a, double 
   *o.notices << line << '\n' << std::flush;
 }
 
-LogRow make_row(double t, const Plant* truth, const std::optional<Pose2>& true_pose, const WaypointTracker& tr,
+LogRow make_row(double t, const Plant* truth, const std::optional<Pose2>& true_pose, const PathFollower& tr,
                 const ModuleTelemetry& tel) {
   LogRow r;
   r.t = t;
@@ -115,7 +116,7 @@ void accumulate(RunMetrics& m, const LogRow& r) {
 /// by the core's plan, logging a row per telemetry frame, and restarts the
 /// tracker's segment from the first pose after it. false with
 /// s->transform_error set when the transformation failed.
-bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOptions& o, WaypointTracker& tracker,
+bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOptions& o, PathFollower& tracker,
                           htetro::Shape* shape, htetro::Shape to, RunSummary* s) {
   if (*shape == to) return true;
   robot.stop();
@@ -128,6 +129,7 @@ bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOp
     if (zero) break;
   }
   const double t0 = robot.now();
+  tracker.hold(t0);
   if (o.progress != nullptr) {
     char b[96];
     std::snprintf(b, sizeof b, "%st = %.2f s: transforming %c -> %c\n", o.progress_tty ? "\n" : "", t0,
@@ -150,6 +152,7 @@ bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOp
     if (robot.wait_for(0.01) != LinkStatus::Ok) break;
     p = robot.receive_pose();
   }
+  tracker.resume(t0, robot.now());
   tracker.restart_from(p ? p->pose : tracker.estimate(), robot.now(), to);
   return true;
 }
@@ -158,7 +161,9 @@ bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOp
 
 RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
-  WaypointTracker tracker(o.course, o.start, o.shape, o.params, o.tracker);
+  // The one place the follower is chosen (TrackerConfig::follower).
+  const std::unique_ptr<PathFollower> follower = make_path_follower(o.course, o.start, o.shape, o.params, o.tracker);
+  PathFollower& tracker = *follower;
   RunMetrics metrics;
   RmsAccumulator est_x, est_y, pose_error;  // the estimate's cross-track error; |estimate - truth|
   std::optional<Pose2> true_now;

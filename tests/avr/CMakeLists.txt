@@ -53,3 +53,10 @@ foreach(shape O S)
   endif()
   set_tests_properties(avr_track_course_${shape} PROPERTIES TIMEOUT 180 RUN_SERIAL ON DISABLED ${disabled})
 endforeach()
+
+# The real .elf transforms O -> I under simavr and confirms the lock (issue 9).
+add_test(NAME avr_shape_o_to_i
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shape_o_to_i.sh $<TARGET_FILE:htetro-avr-sim> $<TARGET_FILE:htetro>
+                 ${HTETRO_AVR_SIM_FIRMWARE})
+set_tests_properties(avr_shape_o_to_i PROPERTIES TIMEOUT 120 RUN_SERIAL ON
+                     PASS_REGULAR_EXPRESSION "shape I latched: 1 moves in")

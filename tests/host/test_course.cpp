@@ -22,6 +22,19 @@ TEST(Course, ParsesCommentsBlankLinesAndDegrees) {
   EXPECT_NEAR(r.course.waypoints[1].theta, M_PI / 2, 1e-12);
 }
 
+TEST(Course, OptionalShapeColumnTransformsAtThatWaypoint) {
+  const CourseResult r = parse("x,y,theta,shape\n0,1,0\n1,1,0,I\n2,1,0,o\n");
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.course.waypoints.size(), 3u);
+  EXPECT_FALSE(r.course.waypoints[0].has_shape);
+  EXPECT_TRUE(r.course.waypoints[1].has_shape);
+  EXPECT_EQ(r.course.waypoints[1].shape, htetro::Shape::I);
+  EXPECT_EQ(r.course.waypoints[2].shape, htetro::Shape::O);
+  const CourseResult bad = parse("x,y,theta,shape\n0,1,0,Q\n");
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.error.find("c.csv:2: shape 'Q' is not one of I L Z O T S J"), std::string::npos) << bad.error;
+}
+
 TEST(Course, DefaultIsThePapers) {
   const Course c = default_course();
   ASSERT_EQ(c.waypoints.size(), 5u);
@@ -59,7 +72,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"Inf", "x,y,theta\n0,inf,0\n", "c.csv:2: y 'inf' is not finite"},
                       BadCase{"Overflow", "x,y,theta\n1e400,0,0\n", "c.csv:2: x '1e400' is not finite"},
                       BadCase{"TooFewFields", "x,y,theta\n0,1\n", "c.csv:2: expected 3 fields"},
-                      BadCase{"TooManyFields", "x,y,theta\n0,1,0,4\n", "c.csv:2: expected 3 fields"},
+                      BadCase{"TooManyFields", "x,y,theta\n0,1,0,I,4\n", "c.csv:2: expected 3 fields x,y,theta (and an optional shape), found 5"},
                       BadCase{"AbsurdPosition", "x,y,theta\n0,1e5,0\n", "c.csv:2: position"},
                       BadCase{"AbsurdTheta", "x,y,theta\n0,1,720\n", "c.csv:2: theta 720 deg is absurd"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });

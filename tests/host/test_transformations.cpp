@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "htetro/htetro.hpp"
+#include "htetro_host/runner.hpp"
 #include "htetro_host/transformer.hpp"
 #include "htetro_sim/sim_robot.hpp"
 
@@ -66,6 +67,28 @@ TEST_P(Transformations, AllFortyTwoCompleteLatchedWithTheAnchorStill) {
       EXPECT_LE(o.turn, kAnchorTurnMax) << name;
     }
   }
+}
+
+// A course that changes shape twice (become I for the corridor, O after it):
+// it completes and the RMS bars of the course runs (test_course_runs.cpp:
+// 0.015 m disturbed) hold between the transformations.
+TEST(TransformationsOnACourse, TwoTransformationsAtWaypoints) {
+  RunOptions o;
+  Course c;
+  c.waypoints = {{0.0, 1.2, 0.0}, {0.5, 1.2, 0.0, true, Shape::I}, {0.8, 2.5, 0.0}, {0.3, 2.5, 0.0, true, Shape::O},
+                 {0.0, 5.0, 0.0}};
+  o.course = c;
+  o.shape = Shape::O;
+  o.timeout = 150.0;
+  SimConfig sim = SimConfig::disturbed();
+  sim.seed = 1;
+  const RunSummary s = run_simulation(o, sim);
+  ASSERT_TRUE(s.completed) << s.transform_error;
+  EXPECT_EQ(s.transformations, 2);
+  EXPECT_EQ(s.final_shape, Shape::O);
+  EXPECT_LT(s.rms_x, 0.015);
+  EXPECT_LT(s.rms_y, 0.015);
+  EXPECT_GT(s.transform_seconds, 5.0);  // two 180 deg moves
 }
 
 INSTANTIATE_TEST_SUITE_P(IdealAndDisturbed, Transformations, ::testing::Values(true, false),

@@ -154,6 +154,23 @@ TEST(SilLink, LinkLossMidCourseStopsTheRobotAndTheHostExitsNonZero) {
   EXPECT_LE(still, 250);
 }
 
+// `htetro shape` transforms the firmware on a pty by the core's plan: O -> I
+// -> O, each move confirmed by the simulated switches, and a second request
+// for the shape it is in does nothing.
+TEST(SilLink, ShapeCommandTransformsOToIAndBack) {
+  FwSim sim({"--ideal"});
+  ASSERT_FALSE(sim.path().empty());
+  for (const char* to : {"I", "O"}) {
+    std::ostringstream out, err;
+    ASSERT_EQ(run_cli({"shape", "--port", sim.path(), to}, out, err, false), kExitOk) << err.str() << out.str();
+    EXPECT_NE(out.str().find(std::string("shape ") + to + " latched: 1 moves in"), std::string::npos) << out.str();
+    EXPECT_NE(out.str().find("step 1/1: hinge 2"), std::string::npos) << out.str();
+  }
+  std::ostringstream out, err;
+  ASSERT_EQ(run_cli({"shape", "--port", sim.path(), "O"}, out, err, false), kExitOk) << err.str();
+  EXPECT_NE(out.str().find("already latched in shape O"), std::string::npos) << out.str();
+}
+
 // `htetro param` against the real firmware on a pty: list, set (stored), get.
 TEST(SilLink, ParamCommandListsSetsAndReadsBack) {
   FwSim sim({"--ideal"});
