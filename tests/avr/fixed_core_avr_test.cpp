@@ -9,6 +9,8 @@
 #include <simavr/sim_elf.h>
 #include <simavr/sim_io.h>
 
+#include "elf_firmware.hpp"
+
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
@@ -58,6 +60,7 @@ TEST(FixedCoreOnAvr, BitIdenticalToTheHostBuildAndPerModeCycles) {
   avr_init(avr);
   avr->frequency = 16000000;
   avr_load_firmware(avr, &fw);
+  htetro::avrsim::free_firmware(&fw, avr);  // the core holds its own copy of the images
   VectorRun run;
   avr_register_io_write(avr, 0x3E, gpior0, &run);  // GPIOR0
   avr_register_io_write(avr, 0x4A, gpior1, &run);  // GPIOR1

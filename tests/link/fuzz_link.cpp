@@ -63,6 +63,11 @@ void check_command(const uint8_t* p, size_t n) {
       check(hl::check_param_value(c.set_param.id, c.set_param.value) == hl::Error::Ok);
       reencode_equals(c.set_param, p, n);
       break;
+    case hl::MsgType::MoveHinge:
+      check(c.move_hinge.hinge < 3);
+      check(c.move_hinge.target_deg == 0 || c.move_hinge.target_deg == 90 || c.move_hinge.target_deg == 180);
+      reencode_equals(c.move_hinge, p, n);
+      break;
     default: check(false);
   }
 }

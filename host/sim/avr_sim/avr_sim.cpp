@@ -15,6 +15,8 @@ extern "C" {
 #include <simavr/sim_avr.h>
 #include <simavr/sim_cycle_timers.h>
 #include <simavr/sim_elf.h>
+
+#include "elf_firmware.hpp"
 #include <simavr/sim_io.h>
 #include <simavr/sim_irq.h>
 }
@@ -85,27 +87,6 @@ avr_cycle_count_t reply_timer(avr_t*, avr_cycle_count_t, void* param) {
 }
 void no_sleep(avr_t*, avr_cycle_count_t) {}
 
-/// Frees what elf_read_firmware allocated (flash, EEPROM, fuse and lock
-/// images, symbols). avr_load_firmware copies the images into the core; it
-/// keeps the symbols only for its trace table (libsimavr built with
-/// CONFIG_SIMAVR_TRACE: avr->trace_data set), and then they stay.
-void free_firmware(elf_firmware_t* fw, const avr_t* avr) {
-  std::free(fw->flash);
-  std::free(fw->eeprom);
-  std::free(fw->fuse);
-  std::free(fw->lockbits);
-  fw->flash = fw->eeprom = fw->fuse = fw->lockbits = nullptr;
-#if ELF_SYMBOLS
-  if (avr == nullptr || avr->trace_data == nullptr) {
-    for (uint32_t i = 0; i < fw->symbolcount; ++i) std::free(fw->symbol[i]);
-    std::free(fw->symbol);
-    fw->symbol = nullptr;
-    fw->symbolcount = 0;
-  }
-#else
-  (void)avr;
-#endif
-}
 
 // simavr logs to stdout; keep stdout for the pty path / JSON: errors go to
 // stderr, the rest ("Loaded ... .text") is dropped.
