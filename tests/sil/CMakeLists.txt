@@ -24,3 +24,7 @@ add_dependencies(test_sil_safety htetro-fw-sim htetro)
 htetro_test(test_roboclaw_model SOURCES test_roboclaw_model.cpp LIBS htetro_sim)
 # The firmware on the SITL board against a robot whose RoboClaw units are wired at other addresses.
 htetro_test(test_miswired_roboclaw SOURCES test_miswired_roboclaw.cpp LIBS htetro_sim)
+# One firmware: the command-interface path of `htetro sim` and the LinkServer
+# path of htetro-fw-sim send the same wheel commands tick by tick.
+htetro_test(test_one_firmware SOURCES test_one_firmware.cpp LIBS htetro_sim)
+target_compile_features(test_one_firmware PRIVATE cxx_std_17)
