@@ -1,5 +1,5 @@
 // CUI AMT20x (AMT203) absolute encoder, 12 bit, SPI mode 0
-// (reference/encoders.md).
+// (docs/hardware.md, "Steering encoders").
 //
 // read(): send rd_pos (0x10), ignore the byte clocked in with it (it
 // predates the command), then NOPs (0x00) while the reply is not the

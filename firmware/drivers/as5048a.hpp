@@ -1,5 +1,5 @@
 // AMS AS5048A absolute encoder, 14 bit, SPI mode 1, 16-bit frames sent MSB
-// first, chip select raised between frames (reference/encoders.md).
+// first, chip select raised between frames (docs/hardware.md, "Steering encoders").
 //
 // Frame: bit 15 even parity, bit 14 read (command) / EF (reply), bits 13..0
 // address or data. The reply to a command arrives in the next frame, so

@@ -1,4 +1,4 @@
-// Native HAL fakes with test-side setters (style.md: WPILib HALSIM-like):
+// Native HAL fakes with test-side setters (in the manner of WPILib's HALSIM):
 // unit tests drive time, inputs and faults through these without hooks in production code. Native only (they
 // use the C++ standard library).
 #pragma once

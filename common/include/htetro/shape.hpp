@@ -1,5 +1,5 @@
 // The seven hTetro shapes and their geometry, computed from the hinge chain
-// (conventions.md, "one consistent corner-hinge model"; erratum E5: the
+// (docs/kinematics.md, "Shapes from the hinge chain"; erratum E5: the
 // paper's Table II is not used).
 //
 // Chain model, block side l: lay the chain out as I along +x with block k

@@ -19,7 +19,7 @@
 //      RoboClaw velocity loop);
 //   2. module i moves along its wheel heading psi_i (world) at
 //      v_i = f_i (r_L w_L + r_R w_R)/2 and turns in the world at
-//      f_i (r_R w_R - r_L w_L)/(2 d)  (conventions.md E1, E2), i.e. psi_i
+//      f_i (r_R w_R - r_L w_L)/(2 d)  (docs/kinematics.md, E1, E2), i.e. psi_i
 //      integrates from the wheel difference; r_L, r_R are the true wheel
 //      radii (GeometryConfig), f_i the traction factor with its slip noise
 //      (TractionConfig);
