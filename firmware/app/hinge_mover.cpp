@@ -7,6 +7,7 @@ namespace fw {
 
 constexpr float HingeMover::kSteerToleranceRad;
 constexpr float HingeMover::kOvershootMarginDeg;
+constexpr float HingeMover::kOvershootMarginFraction;
 constexpr float HingeMover::kCreepRate;
 constexpr float HingeMover::kAccelMax;
 constexpr float HingeMover::kRateCap;
@@ -54,6 +55,9 @@ void HingeMover::start(const HingeAnglesDeg& from, uint8_t hinge, int16_t to_deg
   // wheels allow over the sweep, doubled, plus 3 s for the creep to the switch.
   const float rate_max = hinge_rate_limit(h_, hinge, p, kRateCap);
   const float sweep = sm::abs(target_rad_ - h_[hinge]);
+  // The estimate integrates the wheels: traction loss makes it run ahead of
+  // the hinge in proportion to the sweep, so the margin grows with it.
+  overshoot_margin_ = kOvershootMarginDeg * kDegToRad + kOvershootMarginFraction * sweep;
   const float t = rate_max > 0.0f ? sweep / rate_max + rate_max / kAccelMax : 10.0f;
   time_limit_us_ = static_cast<uint32_t>((2.0f * t + 3.0f) * 1e6f);
   phase_ = MovePhase::Steering;
@@ -113,7 +117,7 @@ MoveEnd HingeMover::update(const MoveInputs& in, const RobotParams<float>& p, Wh
       return MoveEnd::None;
     }
     const float past = (h_[hinge_] - target_rad_) * direction_;  // > 0: beyond the target
-    if (past > kOvershootMarginDeg * kDegToRad || in_phase > time_limit_us_) return fail(MoveEnd::Stalled, wheels);
+    if (past > overshoot_margin_ || in_phase > time_limit_us_) return fail(MoveEnd::Stalled, wheels);
     const float rate_max = hinge_rate_limit(h_, hinge_, p, kRateCap);
     float w = hinge_rate_command(target_rad_ - h_[hinge_], rate_, in.dt, rate_max, kAccelMax);
     // Never slower than the creep toward the target before the switch closes

@@ -23,7 +23,9 @@
 // magnets of the latched hinges stay on):
 //   Morphology  a switch of a hinge that should stay latched opened;
 //   Stalled     the target switch has not closed by the estimated angle plus
-//               kOvershootMarginDeg, or by the time limit (a stalled or
+//               kOvershootMarginDeg + kOvershootMarginFraction x the sweep
+//               (the wheel-based estimate runs ahead under traction loss),
+//               or by the time limit (a stalled or
 //               blocked hinge), or the modules could not steer in time.
 // The mover never decides whether a move may start: Firmware::move_hinge
 // checks the preconditions (at rest, latched, a collision-free lattice move).
@@ -56,7 +58,8 @@ struct MoveInputs {
 class HingeMover {
  public:
   static constexpr float kSteerToleranceRad = 0.035f;   ///< pre-steer done within 2 deg
-  static constexpr float kOvershootMarginDeg = 8.0f;    ///< estimate past the target without the switch: stalled
+  static constexpr float kOvershootMarginDeg = 8.0f;    ///< estimate past the target without the switch: stalled,
+  static constexpr float kOvershootMarginFraction = 0.2f;  ///< ... plus this fraction of the sweep
   static constexpr float kCreepRate = 0.05f;            ///< [rad/s] toward the target once the profile has stopped
   static constexpr float kAccelMax = 0.5f;              ///< hinge acceleration limit [rad/s^2]
   static constexpr float kRateCap = 0.6f;               ///< hinge rate cap [rad/s]
@@ -104,6 +107,7 @@ class HingeMover {
   uint8_t target_bit_ = 0;
   bool target_seen_open_ = false;  ///< the target switch opened since the turn began (same set at both ends)
   bool steering_chosen_ = false;
+  float overshoot_margin_ = 0.0f;  ///< [rad]
   uint32_t phase_since_us_ = 0;
   uint32_t time_limit_us_ = 0;
   uint8_t latch_ticks_ = 0;

@@ -69,6 +69,28 @@ TEST_P(Transformations, AllFortyTwoCompleteLatchedWithTheAnchorStill) {
   }
 }
 
+// Under the hardware-like profile (hinge play, traction loss, skid, geometry
+// errors) every transition still completes and latches without overlap.
+// Regression: the latch held a hinge wherever its switch closed (up to 1 deg
+// off the lattice angle) and play then opened that switch mid-move
+// (morphology), and the wheel-based estimate ran past the fixed 8 deg
+// margin under traction loss (stall): 17 of 42 completed.
+TEST(TransformationsHardware, AllFortyTwoCompleteUnderTheHardwareProfile) {
+  bool ok = false;
+  const SimConfig sim = profile_by_name("hardware", &ok);
+  ASSERT_TRUE(ok);
+  for (Shape a : kShapes) {
+    for (Shape b : kShapes) {
+      if (a == b) continue;
+      const Outcome o = run(a, b, sim);
+      const std::string name = std::string(1, htetro::shape_letter(a)) + " -> " + htetro::shape_letter(b);
+      EXPECT_TRUE(o.result.ok) << name << ": " << o.result.error;
+      EXPECT_EQ(o.collisions, 0u) << name;
+      EXPECT_LE(o.drift, 0.02) << name;  // 2 cm: the plausible-hardware bound (ideal/default: 1 cm)
+    }
+  }
+}
+
 // A course that changes shape twice (become I for the corridor, O after it):
 // it completes and the RMS bars of the course runs (test_course_runs.cpp:
 // 0.015 m disturbed) hold between the transformations.

@@ -101,7 +101,9 @@ void Plant::set_locked_hinges(uint8_t mask) {
   mask = static_cast<uint8_t>(mask & 0x7);
   const uint8_t rising = static_cast<uint8_t>(mask & ~locked_);
   for (size_t k = 0; k < 3; ++k) {
-    if (rising & (1u << k)) lock_angle_[k] = hinge_[k];
+    // The latch holds its hinge at the lattice angle (the magnet pulls it
+    // in from where the switch closed); any play is about that angle.
+    if (rising & (1u << k)) lock_angle_[k] = latch_[k];
   }
   locked_ = mask;
 }
@@ -189,16 +191,18 @@ void Plant::update_module_kinematics() {
 }
 
 bool Plant::latch_pulling() const {
-  if (play_ > 0.0) return false;  // with play the hinge moves in its band instead
   for (size_t k = 0; k < 3; ++k) {
-    if (((locked_ & ~jammed_) >> k) & 1u && std::fabs(latch_[k] - hinge_[k]) > 1e-9) return true;
+    if (((locked_ & ~jammed_) >> k) & 1u && std::fabs(latch_[k] - hinge_[k]) > play_ + 1e-9) return true;
   }
   return false;
 }
 
 double Plant::latch_pull(size_t k, double dt) const {
-  if (play_ > 0.0 || !((locked_ >> k) & 1u) || ((jammed_ >> k) & 1u)) return 0.0;
-  const double gap = latch_[k] - hinge_[k];
+  if (!((locked_ >> k) & 1u) || ((jammed_ >> k) & 1u)) return 0.0;
+  // Onto the latch angle, or to the edge of the play band about it.
+  double gap = latch_[k] - hinge_[k];
+  if (std::fabs(gap) <= play_) return 0.0;
+  gap -= gap > 0.0 ? play_ : -play_;
   if (std::fabs(gap) <= kLatchPullRate * dt) return gap / dt;  // closes this step
   return std::clamp(gap / kLatchPullTime, -kLatchPullRate, kLatchPullRate);
 }
@@ -332,7 +336,15 @@ void Plant::articulated_step(double dt) {
   across(2, 3, 2, 1.0);
   across(1, 0, 0, -1.0);
 
-  const uint8_t play_hinges = play_ > 0.0 ? static_cast<uint8_t>(locked_ & ~jammed_) : 0;
+  // Hinges free within their play band this step (a held hinge outside its
+  // band is pulled in by its latch at a prescribed rate, like a rigid one).
+  uint8_t play_hinges = 0;
+  if (play_ > 0.0) {
+    for (size_t k = 0; k < 3; ++k) {
+      const bool inside = std::fabs(hinge_[k] - lock_angle_[k]) <= play_ + 1e-12;
+      if (((locked_ & ~jammed_) >> k) & 1u && inside) play_hinges = static_cast<uint8_t>(play_hinges | (1u << k));
+    }
+  }
   uint8_t held = static_cast<uint8_t>((locked_ | jammed_) & ~play_hinges);
   std::array<double, 4> w = {1.0, 1.0, 1.0, 1.0};
   const bool limited = std::isfinite(skid_threshold_);
