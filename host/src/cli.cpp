@@ -1,4 +1,5 @@
 #include "htetro_host/cli.hpp"
+#include "htetro_host/transform_log.hpp"
 
 #include <cerrno>
 #include <cstdlib>
@@ -173,6 +174,8 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     o.progress = &err;
     o.progress_tty = err_is_tty;
   }
+  TransformLog transform_log;
+  if (!plot_path.empty()) o.transform_log = &transform_log;
   const RunSummary s = run_simulation(o, sim);
   const bool log_ok = log.close();
   out << (ideal ? "ideal" : cfg.profile == "default" ? "disturbed" : cfg.profile.c_str()) << " simulation, seed "
@@ -194,6 +197,22 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     }
     out << "plot written to " << plot_path << '\n';
     if (!tmp_log.empty()) std::remove(tmp_log.c_str());
+    if (!transform_log.rows().empty()) {
+      // A run with a transformation: the block outlines at instants of each
+      // move, hinge angles, switches and magnets against time.
+      const std::string stem = plot_path.size() > 4 && plot_path.compare(plot_path.size() - 4, 4, ".png") == 0
+                                   ? plot_path.substr(0, plot_path.size() - 4)
+                                   : plot_path;
+      const std::string csv = stem + "_transform.csv", png = stem + "_transform.png";
+      if (!transform_log.write_csv(csv)) return err << "htetro sim: cannot write " << csv << '\n', kExitBadInput;
+      if (run_plot_script("plot_transform.py", {csv, png, "--side", std::to_string(o.params.block_side), "--title",
+                                                title + ", transformation"},
+                          &e) != 0) {
+        err << "htetro sim: transformation plot failed: " << e << " (data kept in " << csv << ")\n";
+        return kExitToolFailed;
+      }
+      out << "transformation plot written to " << png << '\n';
+    }
   }
   return s.completed ? kExitOk : kExitTimeout;
 }

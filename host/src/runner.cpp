@@ -1,5 +1,6 @@
 #include "htetro_host/runner.hpp"
 
+#include "htetro_host/transform_log.hpp"
 #include "htetro_host/transformer.hpp"
 
 #include <algorithm>
@@ -138,6 +139,7 @@ bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOp
   }
   const TransformResult tr = transform_robot(robot, *shape, to, o.progress, [&](const ModuleTelemetry& t) {
     if (o.log != nullptr) o.log->write(make_row(robot.now(), truth, std::nullopt, tracker, t));
+    if (o.transform_log != nullptr && truth != nullptr) o.transform_log->add(*truth, robot.now(), t);
   });
   s->transform_seconds += robot.now() - t0;
   if (!tr.ok) {

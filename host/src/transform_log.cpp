@@ -12,10 +12,11 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 }
 
-void TransformLog::add(const SimRobot& robot, const ModuleTelemetry& t) {
-  const Plant& p = robot.plant();
+void TransformLog::add(const SimRobot& robot, const ModuleTelemetry& t) { add(robot.plant(), robot.now(), t); }
+
+void TransformLog::add(const Plant& p, double now, const ModuleTelemetry& t) {
   Row r;
-  r.t = robot.now();
+  r.t = now;
   for (int k = 0; k < 3; ++k) r.hinge_deg[static_cast<size_t>(k)] = p.hinge(k) * kDeg;
   r.estimate_deg = t.hinge_estimate * kDeg;
   r.move_hinge = t.move_hinge;

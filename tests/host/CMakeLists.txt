@@ -23,6 +23,10 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME host_reshape_writes_plots
            COMMAND sh -c "rm -rf \"$1\" && \"$0\" experiment --reshape --out \"$1\" --plot-dir \"$1\" && test -s \"$1/reshape.png\" && test -s \"$1/transform_O_I.png\" && test -s \"$1/transform_I_T.png\""
                    $<TARGET_FILE:htetro> ${CMAKE_CURRENT_BINARY_DIR}/reshape)
+  # A run with a transformation also writes the transformation figure.
+  add_test(NAME host_sim_reshape_writes_transform_plot
+           COMMAND sh -c "rm -f \"$1\" \"$2\" && \"$0\" sim --quiet --shape O --reshape I --plot \"$1\" && test -s \"$1\" && test -s \"$2\""
+                   $<TARGET_FILE:htetro> ${CMAKE_CURRENT_BINARY_DIR}/reshape_O_I.png ${CMAKE_CURRENT_BINARY_DIR}/reshape_O_I_transform.png)
   add_test(NAME host_sim_bad_course_exits_2
            COMMAND sh -c "\"$0\" sim --quiet --course /nonexistent.csv; test $? -eq 2" $<TARGET_FILE:htetro>)
 endif()

@@ -70,6 +70,9 @@ struct RunOptions {
   LogWriter* log = nullptr;     ///< optional
   std::ostream* progress = nullptr;  ///< optional progress display
   bool progress_tty = false;    ///< rewrite one line (\r) instead of printing lines
+  /// Optional: rows of every transformation (truth from the plant), for the
+  /// transformation figure (tools/plot_transform.py).
+  class TransformLog* transform_log = nullptr;
   /// Transform into this shape before the course (htetro sim --reshape).
   bool reshape = false;
   htetro::Shape reshape_to = htetro::Shape::O;

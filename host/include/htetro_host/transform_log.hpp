@@ -14,6 +14,7 @@
 namespace htetro::host {
 
 class SimRobot;
+class Plant;
 
 class TransformLog {
  public:
@@ -31,6 +32,8 @@ class TransformLog {
 
   /// Records the plant's state now and the frame t (call from a TelemetryObserver).
   void add(const SimRobot& robot, const ModuleTelemetry& t);
+  /// The same from the plant and the robot time now [s].
+  void add(const Plant& plant, double now, const ModuleTelemetry& t);
   const std::vector<Row>& rows() const { return rows_; }
   /// The CSV header line (no newline): t,h1,h2,h3,estimate,move_hinge,phase,
   /// switches,magnets,x1,y1,theta1,..,x4,y4,theta4 (units as in Row).
