@@ -467,7 +467,13 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
       if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro shape: " << e << '\n', kExitLinkError;
       out << "transforming " << htetro::shape_letter(body) << " -> " << htetro::shape_letter(shape) << '\n';
       const TransformResult tr = transform_robot(robot, body, shape, &out);
-      if (!tr.ok) return err << "htetro shape: " << tr.error << '\n', kExitLinkError;
+      if (!tr.ok) {
+        // Refused before anything moved (e.g. the robot is driving): a bad
+        // request, exit 2; a move that failed on the way: a robot error, 3.
+        const bool refused_first = tr.steps_done == 0 && tr.error.find(": refused: ") != std::string::npos;
+        err << "htetro shape: " << tr.error << '\n';
+        return refused_first ? kExitBadInput : kExitLinkError;
+      }
       char b[96];
       std::snprintf(b, sizeof b, "shape %c latched: %d moves in %.1f s\n", htetro::shape_letter(shape), tr.steps_done,
                     tr.seconds);
