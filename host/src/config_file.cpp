@@ -107,6 +107,17 @@ std::vector<ConfigKey> make_keys() {
       HTETRO_CONFIG_KEY("tracker", "corner_tolerance", 0.0, 5.0, "m", "continuous follower: largest distance the path passes a corner's waypoint at", tracker.corner_tolerance),
       HTETRO_CONFIG_KEY("tracker", "lateral_accel_max", 0.01, 10.0, "m/s^2", "continuous follower: lateral acceleration limit", tracker.lateral_accel_max),
       HTETRO_CONFIG_KEY("tracker", "limit_margin", 0.05, 1.0, "-", "continuous follower: fraction of the steering and wheel-rate limits the path may use", tracker.limit_margin),
+      // --- [fusion]: FusionConfig, the pose estimator's per-source standard deviations ---
+      HTETRO_CONFIG_KEY("fusion", "odom_xy_std", 1e-6, 10.0, "m/sqrt(m)", "odometry position error growth per sqrt(metre travelled)", fusion.odom_xy_std),
+      HTETRO_CONFIG_KEY("fusion", "odom_theta_std", 1e-6, 3.2, "rad/sqrt(m+rad)", "odometry heading error growth per sqrt(metre travelled + radian turned)", fusion.odom_theta_std),
+      HTETRO_CONFIG_KEY("fusion", "pose_xy_std", 1e-6, 10.0, "m", "localiser position noise per axis", fusion.pose_xy_std),
+      HTETRO_CONFIG_KEY("fusion", "pose_theta_std", 1e-6, 3.2, "rad", "localiser heading noise", fusion.pose_theta_std),
+      HTETRO_CONFIG_KEY("fusion", "start_xy_std", 1e-6, 100.0, "m", "uncertainty of the start pose per axis", fusion.start_xy_std),
+      HTETRO_CONFIG_KEY("fusion", "start_theta_std", 1e-6, 3.2, "rad", "uncertainty of the start heading", fusion.start_theta_std),
+      HTETRO_CONFIG_KEY("fusion", "gate_sigma", 0.0, 100.0, "sigma", "refuse a fix further than this many sigma from the prediction; 0 = no gate", fusion.gate_sigma),
+      HTETRO_CONFIG_KEY("fusion", "gate_reset", 1.0, 1000.0, "fixes", "accept a fix after this many refusals in a row", fusion.gate_reset),
+      HTETRO_CONFIG_KEY("fusion", "history", 0.1, 10.0, "s", "odometry kept for replaying from a late fix; older fixes are refused", fusion.history),
+      HTETRO_CONFIG_KEY("fusion", "dead_reckoning_max", 0.0, 60.0, "s", "fused poses go on this long after the last accepted fix", fusion.dead_reckoning_max),
       // --- [robot]: RobotParams (htetro/param_list.hpp) ---
       HTETRO_PARAM_LIST(HTETRO_X)
       // clang-format on
@@ -250,6 +261,29 @@ bool load_config_file(const std::string& path, const std::string& base_profile, 
   std::ostringstream s;
   s << f.rdbuf();
   return load_config_text(s.str(), path, base_profile, out, error);
+}
+
+bool apply_fusion_config(const std::string& path, bool keep_odom, bool keep_pose, FusionConfig* fusion,
+                         std::ostream& notices, std::string* error) {
+  RunConfig c, defaults;
+  if (!load_config_file(path, "default", &c, error)) return false;
+  config_for_profile(c.profile, &defaults);
+  std::string ignored;
+  for (const ConfigKey& k : config_keys()) {
+    if (k.section != "fusion" && k.get(c) != k.get(defaults)) ignored += " " + k.section + "." + k.key;
+  }
+  if (!ignored.empty()) notices << "htetro track: " << path << ": only [fusion] applies to track; ignored:" << ignored << '\n';
+  FusionConfig f = c.fusion;
+  if (keep_odom) {
+    f.odom_xy_std = fusion->odom_xy_std;
+    f.odom_theta_std = fusion->odom_theta_std;
+  }
+  if (keep_pose) {
+    f.pose_xy_std = fusion->pose_xy_std;
+    f.pose_theta_std = fusion->pose_theta_std;
+  }
+  *fusion = f;
+  return true;
 }
 
 void print_config(std::ostream& out, const RunConfig& c) {

@@ -14,6 +14,7 @@
 
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/link_cli_util.hpp"
 #include "htetro_host/transformer.hpp"
@@ -170,6 +171,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   bool quiet = false;
   double transient_mode = -1.0;  // < 0: leave the firmware's parameter as it is
   SerialRobotConfig rc;
+  std::string config_path;
+  bool odom_std_given = false, pose_std_given = false;
   for (size_t k = 0; k < args.size(); ++k) {
     bool used = false;
     std::string e;
@@ -196,11 +199,15 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
         return err << "htetro track: " << (pe.empty() ? "--start needs X,Y,THETA_DEG" : pe) << '\n', kExitBadInput;
       }
       o.start = {w.x, w.y, w.theta};
+    } else if (a == "--config" && has) {
+      config_path = args[++k];
     } else if (a == "--odom-std") {
+      odom_std_given = true;
       if (!has || !parse_std_pair(args[++k], &rc.fusion.odom_xy_std, &rc.fusion.odom_theta_std)) {
         return err << "htetro track: --odom-std needs M,DEG (0 < M < 10, 0 < DEG < 180)\n", kExitBadInput;
       }
     } else if (a == "--pose-std") {
+      pose_std_given = true;
       if (!has || !parse_std_pair(args[++k], &rc.fusion.pose_xy_std, &rc.fusion.pose_theta_std)) {
         return err << "htetro track: --pose-std needs M,DEG (0 < M < 10, 0 < DEG < 180)\n", kExitBadInput;
       }
@@ -233,13 +240,15 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
              "                    [--pose odom|udp:PORT|fused:udp:PORT|raw:udp:PORT] [--odom-std M,DEG] [--pose-std M,DEG]\n"
              "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--truth udp:PORT]\n"
              "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet] [--transient lambda|icr-path]\n"
-             "                    [--follower segments|continuous]\n"
+             "                    [--follower segments|continuous] [--config FILE]\n"
              "  --transient R     set the firmware's transient_mode parameter (lambda rule or ICR path) first\n"
              "  --follower F      segments: the paper's tracker (stops at every waypoint); continuous: blended corners\n"
              "  --pose udp:PORT   localiser poses over UDP fused with odometry (= fused:udp:PORT, latency-\n"
              "                    compensated); raw:udp:PORT hands the tracker the UDP poses themselves\n"
              "  --odom-std M,DEG  odometry error growth per sqrt(metre) travelled (default 0.02,1.15)\n"
              "  --pose-std M,DEG  localiser noise per pose (default 0.03,1.15)\n"
+             "  --config FILE     the fusion's standard deviations from FILE's [fusion] section (htetro config);\n"
+             "                    --odom-std / --pose-std given on the command line win\n"
              "  --truth udp:PORT  ground truth 't x y theta' over UDP (htetro-fw-sim/-avr-sim --truth-port):\n"
              "                    the summary gives the true error beside the estimated one\n"
              "  --pose-timeout S  stop the robot when the newest pose is older than S seconds (default 0.5);\n"
@@ -250,6 +259,12 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       return kExitOk;
     } else {
       return err << "htetro track: unknown option '" << a << "'\n", kExitBadInput;
+    }
+  }
+  if (!config_path.empty()) {
+    std::string e;
+    if (!apply_fusion_config(config_path, odom_std_given, pose_std_given, &rc.fusion, err, &e)) {
+      return err << "htetro track: " << e << '\n', kExitBadInput;
     }
   }
   if (pose != "odom") {

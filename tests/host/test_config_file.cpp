@@ -177,4 +177,51 @@ TEST(ConfigFile, TheCommandsTakeConfigAndProfile) {
   expect_same(back, ideal);
 }
 
+TEST(ConfigFile, FusionStandardDeviationsAreKeysWithUnitRangeAndChecks) {
+  std::ostringstream cfg, err;
+  ASSERT_EQ(run_cli({"config"}, cfg, err, false), kExitOk);
+  EXPECT_NE(cfg.str().find("\n[fusion]\n"), std::string::npos) << cfg.str();
+  EXPECT_NE(cfg.str().find("# localiser position noise per axis [m], 1e-06 .. 10.0\npose_xy_std = 0.03\n"), std::string::npos)
+      << cfg.str();
+  EXPECT_NE(cfg.str().find("[rad/sqrt(m+rad)], 1e-06 .. 3.2\nodom_theta_std = 0.02\n"), std::string::npos);
+  RunConfig c;
+  std::string e;
+  ASSERT_TRUE(load_config_text("[fusion]\npose_xy_std = 0.08\nodom_xy_std = 0.05\ngate_reset = 7\n", "f.toml", "default", &c, &e)) << e;
+  EXPECT_EQ(c.fusion.pose_xy_std, 0.08);
+  EXPECT_EQ(c.fusion.odom_xy_std, 0.05);
+  EXPECT_EQ(c.fusion.gate_reset, 7);
+  EXPECT_EQ(c.fusion.pose_theta_std, FusionConfig().pose_theta_std);
+  EXPECT_EQ(load_error("[fusion]\npose_xy_std = 0.0\n"), "run.toml:2: fusion.pose_xy_std: 0.0 is outside [1e-06, 10.0] m");
+  EXPECT_EQ(load_error("[fusion]\n\nodom_theta_std = -0.1\n"),
+            "run.toml:3: fusion.odom_theta_std: -0.1 is outside [1e-06, 3.2] rad/sqrt(m+rad)");
+  EXPECT_EQ(load_error("[fusion]\npose_std = 0.1\n"), "run.toml:2: fusion.pose_std: unknown key (htetro config lists them)");
+  EXPECT_EQ(load_error("[fusion]\ngate_reset = 0\n"), "run.toml:2: fusion.gate_reset: 0 is outside [1, 1000]");
+}
+
+TEST(ConfigFile, TrackTakesTheFusionSectionAndTheCommandLineWins) {
+  const std::string path = testing::TempDir() + "/htetro_fusion.toml";
+  {
+    std::ofstream f(path);
+    f << "[fusion]\npose_xy_std = 0.07\npose_theta_std = 0.05\nodom_xy_std = 0.04\n[tracker]\nspeed_max = 0.1\n";
+  }
+  FusionConfig f;
+  f.pose_xy_std = 0.2;  // as if --pose-std 0.2,... was given
+  std::ostringstream notes;
+  std::string e;
+  ASSERT_TRUE(apply_fusion_config(path, false, true, &f, notes, &e)) << e;
+  EXPECT_EQ(f.odom_xy_std, 0.04);
+  EXPECT_EQ(f.pose_xy_std, 0.2);
+  EXPECT_EQ(f.pose_theta_std, FusionConfig().pose_theta_std);
+  EXPECT_EQ(notes.str(), "htetro track: " + path + ": only [fusion] applies to track; ignored: tracker.speed_max\n");
+  {
+    std::ofstream bad(path);
+    bad << "[fusion]\npose_xy_std = 11\n";
+  }
+  // Checked before the port is opened: exit 2 naming the file, line and key.
+  std::ostringstream out, err;
+  EXPECT_EQ(run_cli({"track", "--port", "/dev/htetro-no-such-port", "--config", path, "--quiet"}, out, err, false),
+            kExitBadInput);
+  EXPECT_EQ(err.str(), "htetro track: " + path + ":2: fusion.pose_xy_std: 11.0 is outside [1e-06, 10.0] m\n");
+}
+
 }  // namespace

@@ -11,6 +11,9 @@
 //   [sim.motor]  [sim.encoder]  [sim.pose]  [sim.traction]  [sim.geometry]  [sim.hinge]
 //                                              the disturbance model
 //   [tracker]    TrackerConfig
+//   [fusion]     FusionConfig: per-source standard deviations of the pose
+//                estimator (`htetro track --config FILE`; --odom-std and
+//                --pose-std override them)
 //   [robot]      the writable RobotParams rows of the parameter list
 // Unknown keys or sections, wrong types, values outside [min, max] and files
 // that are not TOML are errors: one line "FILE:LINE: KEY: what" (exit 2).
@@ -41,6 +44,7 @@
 #include <vector>
 
 #include "htetro/params.hpp"
+#include "htetro_host/pose_estimator.hpp"
 #include "htetro_host/tracker.hpp"
 #include "htetro_sim/sim_config.hpp"
 
@@ -51,6 +55,7 @@ struct RunConfig {
   std::string profile = "default";  ///< the profile the file started from
   SimConfig sim = SimConfig::disturbed();
   TrackerConfig tracker;
+  FusionConfig fusion;  ///< odometry + localiser fusion (htetro track, the localisation study)
   htetro::RobotParams<double> robot;
 };
 
@@ -107,6 +112,14 @@ bool load_config_file(const std::string& path, const std::string& base_profile, 
 /// The same for TOML text (name: what errors call the file).
 bool load_config_text(const std::string& text, const std::string& name, const std::string& base_profile,
                       RunConfig* out, std::string* error);
+
+/// `htetro track --config FILE`: *fusion from FILE's [fusion] section (over
+/// the default profile), keeping the odometry std devs already in *fusion
+/// when keep_odom and the localiser's when keep_pose (given on the command
+/// line). Keys FILE sets in other sections do not apply to track: one notice
+/// line on `notices` names them. false with *error = "path:line: key: what".
+bool apply_fusion_config(const std::string& path, bool keep_odom, bool keep_pose, FusionConfig* fusion,
+                         std::ostream& notices, std::string* error);
 
 /// c as a commented TOML file: every key with its unit, range and doc;
 /// loading it back gives c again (values printed round-trip exact).
