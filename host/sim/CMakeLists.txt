@@ -12,6 +12,7 @@ add_library(htetro_sim STATIC
   src/sitl_board.cpp
   src/sim_robot.cpp
   src/steering_calibration.cpp
+  src/truth_publisher.cpp
 )
 target_include_directories(htetro_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            # header-only host interfaces the robot implements (robot_interface.hpp, pose.hpp)

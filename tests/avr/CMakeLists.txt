@@ -8,6 +8,17 @@ endif()
 
 htetro_test(avr_sim_test SOURCES avr_sim_test.cpp LIBS htetro_avr_sim)
 
+# htetro-avr-sim --truth-port: the plant's pose over UDP (~2 s real time).
+htetro_test(avr_truth_test SOURCES avr_truth_test.cpp LIBS htetro::host)
+target_include_directories(avr_truth_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/sil)
+target_compile_features(avr_truth_test PRIVATE cxx_std_17)
+target_compile_definitions(avr_truth_test PRIVATE HTETRO_AVR_SIM_EXE="$<TARGET_FILE:htetro-avr-sim>"
+                                                  HTETRO_AVR_SIM_FIRMWARE="${HTETRO_AVR_SIM_FIRMWARE}")
+add_dependencies(avr_truth_test htetro-avr-sim)
+if(TARGET htetro_fw_avr)
+  add_dependencies(avr_truth_test htetro_fw_avr)
+endif()
+
 # The fixed-point tick on the AVR (the sub-build's fixed-core-vectors.elf)
 # against the host build of the same vectors: bit-identical, per-mode cycles.
 set(HTETRO_FIXED_VECTOR_CASES 500)
@@ -43,10 +54,15 @@ set_tests_properties(avr_sim_bench_json PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
 # host's keep-alive past the firmware's command watchdog (host/sim/avr_sim/pacing.hpp).
 # Shapes O and S (the issue asks for O and one of S, T, Z; T and Z complete
 # too by hand, ~40 s of real time each, kept out of ctest for time).
+# O with ground truth: track reports the true error beside the estimate.
 foreach(shape O S)
+  set(truth "")
+  if(shape STREQUAL "O")
+    set(truth truth)
+  endif()
   add_test(NAME avr_track_course_${shape}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/track_course.sh $<TARGET_FILE:htetro-avr-sim> $<TARGET_FILE:htetro>
-                   ${HTETRO_AVR_SIM_FIRMWARE} ${shape})
+                   ${HTETRO_AVR_SIM_FIRMWARE} ${shape} ${truth})
   set(disabled ON)
   if(HTETRO_AVR_COURSE_COMPLETES)
     set(disabled OFF)

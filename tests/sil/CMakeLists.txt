@@ -28,3 +28,8 @@ htetro_test(test_miswired_roboclaw SOURCES test_miswired_roboclaw.cpp LIBS htetr
 # path of htetro-fw-sim send the same wheel commands tick by tick.
 htetro_test(test_one_firmware SOURCES test_one_firmware.cpp LIBS htetro_sim)
 target_compile_features(test_one_firmware PRIVATE cxx_std_17)
+# Ground truth over UDP (--truth-port) from htetro-fw-sim (~1 s real time).
+htetro_test(test_sil_truth SOURCES test_sil_truth.cpp LIBS htetro::host htetro_sim)
+target_compile_features(test_sil_truth PRIVATE cxx_std_17)
+target_compile_definitions(test_sil_truth PRIVATE HTETRO_FW_SIM_EXE="$<TARGET_FILE:htetro-fw-sim>")
+add_dependencies(test_sil_truth htetro-fw-sim)

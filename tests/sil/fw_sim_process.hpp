@@ -1,5 +1,5 @@
-// A running htetro-fw-sim for the SIL tests: its pty path, its stderr in a
-// temp file; stopped (SIGTERM, reaped) on destruction.
+// A running htetro-fw-sim (or htetro-avr-sim) for the SIL tests: its pty
+// path, its stderr in a temp file; stopped (SIGTERM, reaped) on destruction.
 #pragma once
 
 #include <signal.h>
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace htetro_test {
@@ -17,7 +18,12 @@ namespace htetro_test {
 /// A running htetro-fw-sim: its pty path, its stderr in a temp file.
 class FwSim {
  public:
-  explicit FwSim(std::vector<std::string> args) {
+#ifdef HTETRO_FW_SIM_EXE
+  explicit FwSim(std::vector<std::string> args) : FwSim(HTETRO_FW_SIM_EXE, std::move(args)) {}
+#endif
+  /// Another simulator with the same conventions (htetro-avr-sim: pty path
+  /// on the first stdout line).
+  FwSim(const std::string& exe, std::vector<std::string> args) {
     char tmpl[] = "/tmp/htetro_fwsim_XXXXXX";
     const int fd = ::mkstemp(tmpl);
     err_path_ = tmpl;
@@ -27,10 +33,10 @@ class FwSim {
     if (pid_ == 0) {
       ::dup2(p[1], STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);
-      std::vector<char*> argv{const_cast<char*>(HTETRO_FW_SIM_EXE)};
+      std::vector<char*> argv{const_cast<char*>(exe.c_str())};
       for (std::string& s : args) argv.push_back(s.data());
       argv.push_back(nullptr);
-      ::execv(HTETRO_FW_SIM_EXE, argv.data());
+      ::execv(exe.c_str(), argv.data());
       ::_exit(127);
     }
     ::close(fd);

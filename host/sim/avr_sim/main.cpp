@@ -1,8 +1,11 @@
 // htetro-avr-sim: the real ATmega2560 firmware under simavr (docs/avr_sim.md).
 //
-//   htetro-avr-sim [--shape S] [--ideal] [--seconds T] FIRMWARE.elf
+//   htetro-avr-sim [--shape S] [--ideal] [--seconds T] [--truth-port PORT] FIRMWARE.elf
 //       serves the host link on a pseudo-terminal (path = first stdout line),
 //       paced to real time; `htetro track --port <path>` drives it.
+//       --truth-port: the plant's true pose to UDP 127.0.0.1:PORT every
+//       20 ms of simulated time, "t x y theta" (htetro_sim/truth_publisher.hpp),
+//       for `htetro track --truth udp:PORT`, as htetro-fw-sim does.
 //   htetro-avr-sim --bench [--shape S] FIRMWARE.elf
 //       drives the paper's course itself with the host code `htetro track`
 //       runs (LinkClient + SerialRobot) over an in-process byte pipe, in real
@@ -12,12 +15,15 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "avr_sim.hpp"
+#include "htetro_sim/truth_publisher.hpp"
 #include "bench.hpp"
 #include "budget.hpp"
 #include "pacing.hpp"
@@ -29,11 +35,12 @@ std::atomic<bool> g_stop{false};  // lock-free: safe to set from a signal handle
 void on_signal(int) { g_stop = true; }
 
 int usage() {
-  std::cerr << "usage: htetro-avr-sim [--bench] [--shape O|S|T|Z|I|L|J] [--ideal] [--seconds T] FIRMWARE.elf\n";
+  std::cerr << "usage: htetro-avr-sim [--bench] [--shape O|S|T|Z|I|L|J] [--ideal] [--seconds T] [--truth-port PORT] "
+               "FIRMWARE.elf\n";
   return 2;
 }
 
-int serve(htetro::avrsim::Options opt, double seconds) {
+int serve(htetro::avrsim::Options opt, double seconds, int truth_port) {
   using namespace htetro::avrsim;
   PtyLink pty;
   std::string err;
@@ -49,8 +56,20 @@ int serve(htetro::avrsim::Options opt, double seconds) {
   std::cout << pty.path() << std::endl;
   std::cerr << "htetro-avr-sim: " << opt.elf << " on simulated atmega2560 @16 MHz, host link " << pty.path()
             << ", shape " << htetro::shape_letter(opt.shape) << "\n";
+  std::unique_ptr<htetro::sim::TruthPublisher> truth;
+  if (truth_port > 0) {
+    truth = std::make_unique<htetro::sim::TruthPublisher>(truth_port);
+    if (!truth->ok()) {
+      std::cerr << "htetro-avr-sim: --truth-port: " << truth->error() << "\n";
+      return 1;
+    }
+  }
   HostIo io;
-  io.read = [&pty](std::vector<uint8_t>* in) { pty.read_available(in); };
+  // Called once per 1 ms slice of simulated time (pacing.hpp).
+  io.read = [&pty, &truth, &sim](std::vector<uint8_t>* in) {
+    if (truth) truth->update(sim.time_s(), sim.plant().pose());
+    pty.read_available(in);
+  };
   io.write = [&pty](const std::vector<uint8_t>& out) { pty.write(out); };
   // Real time (pacing.hpp): simavr runs a few times faster than the chip.
   PacingReport rep;
@@ -71,6 +90,7 @@ int main(int argc, char** argv) {
   htetro::avrsim::Options opt;
   bool bench = false;
   double seconds = 0.0;
+  int truth_port = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--bench") {
@@ -80,6 +100,11 @@ int main(int argc, char** argv) {
     } else if (a == "--shape" && i + 1 < argc) {
       const std::string s = argv[++i];
       if (s.size() != 1 || !htetro::shape_from_letter(s[0], &opt.shape)) return usage();
+    } else if (a == "--truth-port" && i + 1 < argc) {
+      char* end = nullptr;
+      const long p = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || p < 1 || p > 65535) return usage();
+      truth_port = static_cast<int>(p);
     } else if (a == "--seconds" && i + 1 < argc) {
       seconds = std::atof(argv[++i]);
     } else if (!a.empty() && a[0] == '-') {
@@ -93,5 +118,5 @@ int main(int argc, char** argv) {
   signal(SIGTERM, on_signal);
   signal(SIGPIPE, SIG_IGN);
   if (bench) return htetro::avrsim::run_bench(opt, std::cout, std::cerr);
-  return serve(opt, seconds);
+  return serve(opt, seconds, truth_port);
 }

@@ -12,10 +12,7 @@
 // --cut-link-after: SECONDS after the first wheel motion the pty goes silent
 //   both ways (link loss); the simulator reports on stderr when the command
 //   watchdog tripped and when the wheels stood still, then keeps running.
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -23,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -31,6 +29,7 @@
 #include "drivers/amt20x.hpp"
 #include "htetro_sim/sim_config.hpp"
 #include "htetro_sim/sitl_board.hpp"
+#include "htetro_sim/truth_publisher.hpp"
 #include "pty_stream.hpp"
 
 namespace {
@@ -91,13 +90,13 @@ int main(int argc, char** argv) {
     }
   }
 
-  int truth_fd = -1;
-  sockaddr_in truth_to{};
+  std::unique_ptr<sim::TruthPublisher> truth;
   if (truth_port > 0) {
-    truth_fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    truth_to.sin_family = AF_INET;
-    truth_to.sin_port = htons(static_cast<uint16_t>(truth_port));
-    truth_to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    truth = std::make_unique<sim::TruthPublisher>(static_cast<int>(truth_port));
+    if (!truth->ok()) {
+      std::fprintf(stderr, "htetro-fw-sim: --truth-port: %s\n", truth->error().c_str());
+      return 1;
+    }
   }
   sim::PtyStream pty;
   if (!pty.ok()) {
@@ -142,12 +141,7 @@ int main(int argc, char** argv) {
     board.advance(1e-3);
     const double t = board.time();
     if (ms % 20 == 0) ++ticks_run;
-    if (truth_fd >= 0 && ms % 20 == 0) {
-      const host::Pose2 p = devices.plant().pose();
-      char line[96];
-      const int n = std::snprintf(line, sizeof line, "%.4f %.6f %.6f %.6f\n", t, p.x, p.y, p.theta);
-      ::sendto(truth_fd, line, static_cast<size_t>(n), 0, reinterpret_cast<const sockaddr*>(&truth_to), sizeof truth_to);
-    }
+    if (truth && ms % 20 == 0) truth->update(t, devices.plant().pose());
     pty.pump();
     if (pty.bytes_in() != rx_seen) {
       rx_seen = pty.bytes_in();

@@ -1,0 +1,29 @@
+// Ground truth from htetro-avr-sim (--truth-port), the real .elf under
+// simavr: the plant's pose every 20 ms of simulated time, as htetro-fw-sim
+// publishes it (tests/sil/test_sil_truth.cpp), for `htetro track --truth`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fw_sim_process.hpp"
+#include "truth_receiver.hpp"
+
+namespace {
+
+TEST(AvrSimTruth, PublishesThePlantPoseEveryTick) {
+  htetro_test::TruthReceiver rx;
+  ASSERT_TRUE(rx.ok());
+  htetro_test::FwSim sim(HTETRO_AVR_SIM_EXE, {"--ideal", "--shape", "O", "--truth-port", std::to_string(rx.port()),
+                                              HTETRO_AVR_SIM_FIRMWARE});
+  ASSERT_FALSE(sim.path().empty()) << sim.stderr_text();
+  const std::vector<htetro::host::PoseMeasurement> poses = rx.collect(1.5);
+  htetro_test::expect_one_pose_per_tick(poses, 20u);
+  ASSERT_FALSE(HasFatalFailure()) << sim.stderr_text();
+  // Nobody drives it: the plant stands at the start pose (the origin).
+  EXPECT_NEAR(poses.back().pose.x, 0.0, 1e-6);
+  EXPECT_NEAR(poses.back().pose.y, 0.0, 1e-6);
+  EXPECT_NEAR(poses.back().pose.theta, 0.0, 1e-6);
+  EXPECT_TRUE(sim.alive());
+}
+
+}  // namespace
