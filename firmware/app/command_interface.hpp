@@ -5,7 +5,7 @@
 //
 // Motion commands (set_twist, set_icr, direct_drive, stop) feed the command
 // watchdog: without one for SafetyConfig::command_timeout_ms (250 ms) the
-// wheels ramp to zero and kFaultCommandTimeout latches. Telemetry and
+// wheels ramp to zero and link::fault::kWatchdog latches. Telemetry and
 // parameter calls do not feed it.
 #pragma once
 
@@ -18,20 +18,6 @@
 
 namespace htetro {
 namespace fw {
-
-enum class CmdResult : uint8_t {
-  Ok = 0,
-  RefusedUnlocked = 1,     ///< closed-loop motion needs Locked(active shape)
-  RefusedFaulted = 2,      ///< a motion-blocking fault is latched
-  RefusedMoving = 3,       ///< parameters/shape/calibration change only at rest
-  InvalidArgument = 4,     ///< out of range, non-finite, unknown id
-  RefusedCalibration = 5,  ///< closed loop needs a valid calibration table
-  StorageError = 6,
-  RefusedCollision = 7,    ///< move_hinge: blocks would collide on that sweep (no free lattice move)
-};
-
-/// Transform: a hinge move of a shape transformation runs (move_hinge()).
-enum class DriveMode : uint8_t { Idle = 0, ClosedLoop = 1, Direct = 2, Transform = 3 };
 
 /// Parameter ids of get_param/set_param: the link protocol's table
 /// (htetro/link/param_table.hpp) is the one list of ids and ranges; values
@@ -49,7 +35,7 @@ struct Telemetry {
   bool params_defaulted;   ///< Firmware::params_defaulted(): the EEPROM parameter block was bad at boot
   uint8_t encoder_fault_modules;  ///< bit i: module i's encoder faulted
   uint8_t bus_fault_modules;      ///< bit i: module i's RoboClaw faulted
-  DriveMode mode;
+  link::RunMode mode;
   uint8_t lock_state;      ///< LockState
   Shape lock_shape;
   Shape active_shape;
@@ -62,7 +48,7 @@ struct Telemetry {
   uint16_t beta_raw[4];    ///< raw encoder counts
   float wheel_left[4];     ///< wheel rates sent [rad/s]
   float wheel_right[4];
-  int32_t wheel_count_left[4];  ///< RoboClaw encoder counts (cmd 78)
+  int32_t wheel_count_left[4];  ///< wheel-encoder counts (cmd 78), positive forward (MotorBus)
   int32_t wheel_count_right[4];
   float residual_rad;      ///< core's non-concurrency of the commanded headings
   float propulsion_scale;
@@ -77,53 +63,51 @@ struct Telemetry {
   uint8_t move_hinge;      ///< its hinge, 0..2
   float hinge_estimate;    ///< its estimated hinge angle [rad]
   uint8_t lattice;         ///< lattice state index of the lock (link::kNoLattice: not locked)
-  uint8_t invert_left_mask;   ///< MotorConfig's: bit i, module i's left motor runs backwards
-  uint8_t invert_right_mask;
 };
 
 class CommandInterface {
  public:
   /// Closed-loop body twist in F_b (v_x, v_y [m/s], omega [rad/s]).
-  virtual CmdResult set_twist(const BodyTwist<float>& t) = 0;
+  virtual link::Error set_twist(const BodyTwist<float>& t) = 0;
   /// Closed-loop command in ICR form (twist.hpp IcrForm), via to_twist().
-  virtual CmdResult set_icr(const IcrForm<float>& f) = 0;
+  virtual link::Error set_icr(const IcrForm<float>& f) = 0;
   /// Zero wheels this tick, leave closed-loop/direct mode. Always accepted.
-  virtual CmdResult stop() = 0;
+  virtual link::Error stop() = 0;
   /// Magnets off, lock Unlocked; stops closed-loop motion.
-  virtual CmdResult release_lock() = 0;
+  virtual link::Error release_lock() = 0;
   /// Starts confirming shape s: its switches must all close within
   /// lock_timeout_ms, then its magnets are energised.
-  virtual CmdResult confirm_shape(Shape s) = 0;
+  virtual link::Error confirm_shape(Shape s) = 0;
   /// The shape the controller uses; only at rest.
-  virtual CmdResult set_active_shape(Shape s) = 0;
+  virtual link::Error set_active_shape(Shape s) = 0;
   /// Direct drive of one module's wheels [rad/s, positive forward]; allowed
   /// while unlocked (transformations). Other modules keep their last values.
-  virtual CmdResult direct_drive(uint8_t module, float left, float right) = 0;
+  virtual link::Error direct_drive(uint8_t module, float left, float right) = 0;
   /// One hinge move of a shape transformation (docs/transformation.md):
   /// hinge 0..2 to the lattice angle to_deg (0, 90, 180). Only at rest,
   /// latched in a lattice state, with no fault, and for a collision-free
   /// move; then the firmware steers, releases, turns and re-latches by
   /// itself. The same call while that move runs is its keep-alive (motion
   /// command: it feeds the watchdog); stop() aborts it.
-  virtual CmdResult move_hinge(uint8_t hinge, int16_t to_deg) = 0;
+  virtual link::Error move_hinge(uint8_t hinge, int16_t to_deg) = 0;
   /// Clears all latched faults; conditions still present latch again.
-  virtual CmdResult clear_faults() = 0;
+  virtual link::Error clear_faults() = 0;
   virtual void telemetry(Telemetry* out) const = 0;
   /// Control ticks run since boot (Telemetry::tick_count, without the copy).
   virtual uint32_t tick_count() const = 0;
   /// Control ticks between two telemetry frames (1 = every tick).
   virtual uint8_t telemetry_every_ticks() const { return 1; }
-  virtual CmdResult get_param(ParamId id, float* value) const = 0;
+  virtual link::Error get_param(ParamId id, float* value) const = 0;
   /// Checks value with link::check_param_value (the one range check),
   /// then applies it and stores every parameter in EEPROM (blocking, ~20 ms
   /// on the AVR per changed value); only at rest. StorageError: applied, but
   /// not stored.
-  virtual CmdResult set_param(ParamId id, float value) = 0;
-  virtual CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const = 0;
+  virtual link::Error set_param(ParamId id, float value) = 0;
+  virtual link::Error get_calibration(uint8_t module, ModuleCalibration* out) const = 0;
   /// Replaces module's calibration in RAM (valid at once); only at rest.
-  virtual CmdResult set_calibration(uint8_t module, const ModuleCalibration& c) = 0;
+  virtual link::Error set_calibration(uint8_t module, const ModuleCalibration& c) = 0;
   /// Writes the calibration table to EEPROM (blocking, ~0.5 s); only at rest.
-  virtual CmdResult store_calibration() = 0;
+  virtual link::Error store_calibration() = 0;
 
  protected:
   ~CommandInterface() = default;

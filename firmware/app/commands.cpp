@@ -6,96 +6,96 @@
 namespace htetro {
 namespace fw {
 
-CmdResult Firmware::check_motion_allowed() const {
-  if (faults_ & kMotionBlockingFaults) return CmdResult::RefusedFaulted;
-  return CmdResult::Ok;
+link::Error Firmware::check_motion_allowed() const {
+  if (faults_ & link::fault::kMotionBlocking) return link::Error::FaultLatched;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::set_twist(const BodyTwist<float>& t) {
-  if (!sm::is_finite(t.vx) || !sm::is_finite(t.vy) || !sm::is_finite(t.omega)) return CmdResult::InvalidArgument;
-  const CmdResult ok = check_motion_allowed();
-  if (ok != CmdResult::Ok) return ok;
-  if (!cal_ok_) return CmdResult::RefusedCalibration;
-  if (!lock_.locked_in(active_shape_)) return CmdResult::RefusedUnlocked;
-  if (mode_ != DriveMode::ClosedLoop) controller_.reset();
+link::Error Firmware::set_twist(const BodyTwist<float>& t) {
+  if (!sm::is_finite(t.vx) || !sm::is_finite(t.vy) || !sm::is_finite(t.omega)) return link::Error::OutOfRange;
+  const link::Error ok = check_motion_allowed();
+  if (ok != link::Error::Ok) return ok;
+  if (!cal_ok_) return link::Error::FaultLatched;
+  if (!lock_.locked_in(active_shape_)) return link::Error::WrongState;
+  if (mode_ != link::RunMode::Twist) controller_.reset();
   twist_ = t;
-  mode_ = DriveMode::ClosedLoop;
+  mode_ = link::RunMode::Twist;
   note_command();
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::set_icr(const IcrForm<float>& f) {
+link::Error Firmware::set_icr(const IcrForm<float>& f) {
   if (!sm::is_finite(f.gamma) || !sm::is_finite(f.speed) || !sm::is_finite(f.omega)) {
-    return CmdResult::InvalidArgument;
+    return link::Error::OutOfRange;
   }
   return set_twist(to_twist(f));
 }
 
-CmdResult Firmware::stop() {
-  if (mode_ == DriveMode::Transform) abort_move();
-  mode_ = DriveMode::Idle;
+link::Error Firmware::stop() {
+  if (mode_ == link::RunMode::Transform) abort_move();
+  mode_ = link::RunMode::Idle;
   twist_ = {0.0f, 0.0f, 0.0f};
   direct_ = zero_wheels();
   stop_now_ = true;
   note_command();
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::release_lock() {
+link::Error Firmware::release_lock() {
   // Only at rest: releasing the magnets under turning wheels would let the
   // body fold (docs/protocol.md, state table).
-  if (!at_rest()) return CmdResult::RefusedMoving;
+  if (!at_rest()) return link::Error::WrongState;
   lock_.release();
   hal_.magnets->set_mask(lock_.magnets());
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::confirm_shape(Shape s) {
-  if (static_cast<uint8_t>(s) >= kShapeCount) return CmdResult::InvalidArgument;
-  if (!at_rest()) return CmdResult::RefusedMoving;
+link::Error Firmware::confirm_shape(Shape s) {
+  if (static_cast<uint8_t>(s) >= kShapeCount) return link::Error::OutOfRange;
+  if (!at_rest()) return link::Error::WrongState;
   lock_.confirm(s, hal_.clock->micros());
   hal_.magnets->set_mask(lock_.magnets());
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::set_active_shape(Shape s) {
-  if (static_cast<uint8_t>(s) >= kShapeCount) return CmdResult::InvalidArgument;
-  if (!at_rest()) return CmdResult::RefusedMoving;
+link::Error Firmware::set_active_shape(Shape s) {
+  if (static_cast<uint8_t>(s) >= kShapeCount) return link::Error::OutOfRange;
+  if (!at_rest()) return link::Error::WrongState;
   active_shape_ = s;
   controller_.set_shape(s);
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::direct_drive(uint8_t module, float left, float right) {
-  if (module >= 4 || !sm::is_finite(left) || !sm::is_finite(right)) return CmdResult::InvalidArgument;
-  const CmdResult ok = check_motion_allowed();
-  if (ok != CmdResult::Ok) return ok;
-  if (mode_ == DriveMode::Transform || mode_ == DriveMode::ClosedLoop) return CmdResult::RefusedMoving;
+link::Error Firmware::direct_drive(uint8_t module, float left, float right) {
+  if (module >= 4 || !sm::is_finite(left) || !sm::is_finite(right)) return link::Error::OutOfRange;
+  const link::Error ok = check_motion_allowed();
+  if (ok != link::Error::Ok) return ok;
+  if (mode_ == link::RunMode::Transform || mode_ == link::RunMode::Twist) return link::Error::WrongState;
   const RobotParams<float>& p = controller_.params();
   // Unlocked (magnets off), the body could fold under the wheels: refused,
   // unless manual mode was asked for (manual_wheel_rate > 0), which caps
   // every wheel at that rate.
   const bool locked = lock_.locked_in(active_shape_);
-  if (!locked && !(cfg_.safety.manual_wheel_rate > 0.0f)) return CmdResult::RefusedUnlocked;
+  if (!locked && !(cfg_.safety.manual_wheel_rate > 0.0f)) return link::Error::WrongState;
   const float w = locked ? p.wheel_rate_max : sm::min(p.wheel_rate_max, cfg_.safety.manual_wheel_rate);
   left = sm::clamp(left, -w, w);
   right = sm::clamp(right, -w, w);
   // Steering-rate limit: on the spot, beta_dot = r_w (w_R - w_L) / (2 d).
   limit_differential(&left, &right, 2.0f * p.wheel_to_centre * p.steer_rate_max / p.wheel_radius);
-  if (mode_ != DriveMode::Direct) direct_ = zero_wheels();
+  if (mode_ != link::RunMode::DirectDrive) direct_ = zero_wheels();
   direct_.left[module] = left;
   direct_.right[module] = right;
-  mode_ = DriveMode::Direct;
+  mode_ = link::RunMode::DirectDrive;
   note_command();
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::clear_faults() {
+link::Error Firmware::clear_faults() {
   // Not a motion command: it does not feed the command watchdog, and it ends
   // any motion in progress (e.g. the watchdog ramp) so the stale twist or
   // direct-drive rates are never resumed; run_tick() keeps ramping down.
   if (!at_rest()) {
-    mode_ = DriveMode::Idle;
+    mode_ = link::RunMode::Idle;
     twist_ = {0.0f, 0.0f, 0.0f};
     direct_ = zero_wheels();
   }
@@ -104,8 +104,8 @@ CmdResult Firmware::clear_faults() {
   bus_fault_modules_ = 0;
   bus_.reset_offline();
   failsafe_pending_ = 0x0F;  // units powered or reset since boot: cmd 14 again, next tick
-  if (!cal_ok_) latch(kFaultCalibration);
-  return CmdResult::Ok;
+  if (!cal_ok_) latch(link::fault::kCalibration);
+  return link::Error::Ok;
 }
 
 void Firmware::telemetry(Telemetry* t) const {
@@ -149,8 +149,6 @@ void Firmware::telemetry(Telemetry* t) const {
   t->move_hinge = mover_.hinge();
   t->hinge_estimate = mover_.phase() == MovePhase::Idle ? link::float_from_bits(0x7FC00000u) : mover_.estimate_rad();
   t->lattice = lock_.locked() ? lattice_state_index(lock_.lattice()) : link::kNoLattice;
-  t->invert_left_mask = cfg_.motor.invert_left_mask;
-  t->invert_right_mask = cfg_.motor.invert_right_mask;
 }
 
 bool Firmware::set_telemetry_hz(uint8_t hz) {
@@ -159,24 +157,24 @@ bool Firmware::set_telemetry_hz(uint8_t hz) {
   return true;
 }
 
-CmdResult Firmware::get_calibration(uint8_t module, ModuleCalibration* out) const {
-  if (module >= 4) return CmdResult::InvalidArgument;
+link::Error Firmware::get_calibration(uint8_t module, ModuleCalibration* out) const {
+  if (module >= 4) return link::Error::OutOfRange;
   *out = cal_.module[module];
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::set_calibration(uint8_t module, const ModuleCalibration& c) {
-  if (module >= 4) return CmdResult::InvalidArgument;
-  if (!at_rest()) return CmdResult::RefusedMoving;
+link::Error Firmware::set_calibration(uint8_t module, const ModuleCalibration& c) {
+  if (module >= 4) return link::Error::OutOfRange;
+  if (!at_rest()) return link::Error::WrongState;
   cal_.module[module] = c;
   cal_ok_ = true;
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
-CmdResult Firmware::store_calibration() {
-  if (!at_rest()) return CmdResult::RefusedMoving;
+link::Error Firmware::store_calibration() {
+  if (!at_rest()) return link::Error::WrongState;
   const CalStatus st = fw::store_calibration(*hal_.storage, cal_);
-  return st == CalStatus::Ok ? CmdResult::Ok : CmdResult::StorageError;
+  return st == CalStatus::Ok ? link::Error::Ok : link::Error::Internal;
 }
 
 }  // namespace fw

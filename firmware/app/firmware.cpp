@@ -16,6 +16,7 @@ Firmware::Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder)
       direct_(zero_wheels()),
       output_(zero_wheels()) {
   cfg_.lock = default_lock_table();
+  bus_.set_motor_sense(cfg_.motor);
 }
 
 void Firmware::apply_bus_config() {
@@ -24,11 +25,11 @@ void Firmware::apply_bus_config() {
 }
 
 void Firmware::begin() {
-  if (hal_.system->reset_by_watchdog()) latch(kFaultWatchdogReset);
+  if (hal_.system->reset_by_watchdog()) latch(link::fault::kWatchdogReset);
   cal_ok_ = load_calibration(*hal_.storage, &cal_) == CalStatus::Ok;
   if (!cal_ok_) {
     cal_ = identity_calibration();
-    latch(kFaultCalibration);
+    latch(link::fault::kCalibration);
   }
   controller_.set_params(RobotParams<float>());
   load_params();
@@ -80,7 +81,7 @@ void Firmware::read_encoders() {
       }
     } else {
       encoder_fault_modules_ |= static_cast<uint8_t>(1u << i);
-      latch(kFaultEncoder);
+      latch(link::fault::kEncoder);
     }
   }
 }
@@ -89,11 +90,10 @@ void Firmware::send_outputs() {
   const float qpps_per_rad = qpps_per_rad_s(cfg_.motor.counts_per_wheel_rev());
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
-    const float l = (cfg_.motor.invert_left_mask & bit) ? -output_.left[i] : output_.left[i];
-    const float r = (cfg_.motor.invert_right_mask & bit) ? -output_.right[i] : output_.right[i];
-    if (!bus_.send_speeds(i, rad_s_to_qpps_scaled(l, qpps_per_rad), rad_s_to_qpps_scaled(r, qpps_per_rad))) {
+    if (!bus_.send_speeds(i, rad_s_to_qpps_scaled(output_.left[i], qpps_per_rad),
+                          rad_s_to_qpps_scaled(output_.right[i], qpps_per_rad))) {
       bus_fault_modules_ |= bit;
-      latch(kFaultMotorBus);
+      latch(link::fault::kMotorComms);
     }
   }
   if (failsafe_phase_ == 0) failsafe_pending_ |= static_cast<uint8_t>(1u << failsafe_slot_);
@@ -145,10 +145,10 @@ void Firmware::run_tick(uint8_t ticks) {
   const uint8_t failed = bus_.take_failed_modules();
   if (failed) {
     bus_fault_modules_ |= failed;
-    latch(kFaultMotorBus);
+    latch(link::fault::kMotorComms);
   }
-  if (bus_.driver_error_modules()) latch(kFaultMotorDriver);
-  if (!cal_ok_) latch(kFaultCalibration);
+  if (bus_.driver_error_modules()) latch(link::fault::kMotorDriver);
+  if (!cal_ok_) latch(link::fault::kCalibration);
 
   // 1. steering encoders.
   probe(kEncodersBegin);
@@ -159,13 +159,13 @@ void Firmware::run_tick(uint8_t ticks) {
   // hinge move owns the lock and the magnets while it runs.
   sample_switches(hal_.clock->micros());
   const uint8_t opened = debouncer_.take_opened();
-  if (mode_ == DriveMode::Transform) measure_wheel_rates(dt);
-  const LockEvent ev = mode_ == DriveMode::Transform
+  if (mode_ == link::RunMode::Transform) measure_wheel_rates(dt);
+  const LockEvent ev = mode_ == link::RunMode::Transform
                            ? LockEvent::None
                            : lock_.update(debouncer_.stable(), t0, cfg_.lock,
                                           static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u, opened);
-  if (ev == LockEvent::Lost) latch(kFaultMorphology);
-  if (ev == LockEvent::Timeout) latch(kFaultLockTimeout);
+  if (ev == LockEvent::Lost) latch(link::fault::kShapeMismatch);
+  if (ev == LockEvent::Timeout) latch(link::fault::kLock);
   hal_.magnets->set_mask(lock_.magnets());
 
   // 3. command watchdog: stop-by in its last stop window (wheels at zero at
@@ -173,20 +173,20 @@ void Firmware::run_tick(uint8_t ticks) {
   const uint32_t timeout_us = static_cast<uint32_t>(cfg_.safety.command_timeout_ms) * 1000u;
   const uint32_t window_us = static_cast<uint32_t>(cfg_.safety.command_stop_window_ms) * 1000u;
   const uint32_t silent_us = t0 - last_command_us_;
-  if (mode_ != DriveMode::Idle && silent_us > timeout_us) latch(kFaultCommandTimeout);
-  const bool stop_by = mode_ != DriveMode::Idle && (faults_ & kFaultCommandTimeout) == 0 &&
+  if (mode_ != link::RunMode::Idle && silent_us > timeout_us) latch(link::fault::kWatchdog);
+  const bool stop_by = mode_ != link::RunMode::Idle && (faults_ & link::fault::kWatchdog) == 0 &&
                        silent_us + window_us >= timeout_us;
-  if (mode_ == DriveMode::ClosedLoop && !lock_.locked_in(active_shape_)) {
+  if (mode_ == link::RunMode::Twist && !lock_.locked_in(active_shape_)) {
     stop_now_ = true;  // lock released or lost under closed loop
-    mode_ = DriveMode::Idle;
+    mode_ = link::RunMode::Idle;
   }
 
   // 4. the core, or direct drive.
   WheelSet target = zero_wheels();
-  const bool hard = (faults_ & kHardStopFaults) != 0;
+  const bool hard = (faults_ & link::fault::kHardStop) != 0;
   // Idle with wheels still turning (clear_faults() mid-ramp): keep the ramp.
-  const bool ramp = (faults_ & kFaultCommandTimeout) != 0 || mode_ == DriveMode::Idle;
-  if (mode_ == DriveMode::ClosedLoop && !hard) {
+  const bool ramp = (faults_ & link::fault::kWatchdog) != 0 || mode_ == link::RunMode::Idle;
+  if (mode_ == link::RunMode::Twist && !hard) {
     const BodyTwist<float> cmd = ramp ? BodyTwist<float>{0.0f, 0.0f, 0.0f} : twist_;
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();
@@ -216,12 +216,12 @@ void Firmware::run_tick(uint8_t ticks) {
     }
     propulsion_scale_ = out.propulsion_scale;
     if (!finite) {
-      latch(kFaultController);
+      latch(link::fault::kController);
       target = zero_wheels();
     }
-  } else if (mode_ == DriveMode::Direct) {
+  } else if (mode_ == link::RunMode::DirectDrive) {
     target = direct_;
-  } else if (mode_ == DriveMode::Transform) {
+  } else if (mode_ == link::RunMode::Transform) {
     if (hard || ramp) {
       abort_move();  // another fault (or the watchdog) ends the move; the wheels stop below
     } else {
@@ -231,7 +231,7 @@ void Firmware::run_tick(uint8_t ticks) {
 
   // 5. supervisor.
   probe(kOutputsBegin);
-  const bool hard_now = (faults_ & kHardStopFaults) != 0 || stop_now_;
+  const bool hard_now = (faults_ & link::fault::kHardStop) != 0 || stop_now_;
   const RobotParams<float>& p = controller_.params();
   const OutputLimits lim = {p.wheel_rate_max, cfg_.safety.wheel_accel_max, cfg_.safety.watchdog_ramp};
   const OutputMode om = hard_now ? OutputMode::HardStop : (ramp ? OutputMode::Ramp : OutputMode::Track);
@@ -245,8 +245,8 @@ void Firmware::run_tick(uint8_t ticks) {
   }
   stop_now_ = false;
   if (hard_now || (ramp && all_zero(output_))) {
-    if (mode_ == DriveMode::Transform) abort_move();
-    mode_ = DriveMode::Idle;
+    if (mode_ == link::RunMode::Transform) abort_move();
+    mode_ = link::RunMode::Idle;
     twist_ = {0.0f, 0.0f, 0.0f};
     direct_ = zero_wheels();
   }

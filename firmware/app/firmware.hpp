@@ -31,7 +31,7 @@
 #include "app/command_interface.hpp"
 #include "app/config.hpp"
 #include "app/core_controller.hpp"
-#include "app/faults.hpp"
+#include "htetro/link/vocabulary.hpp"
 #include "app/hinge_mover.hpp"
 #include "app/motor_bus.hpp"
 #include "app/shape_lock.hpp"
@@ -62,25 +62,25 @@ class Firmware : public CommandInterface {
   void poll();
 
   // --- CommandInterface (app/commands.cpp, app/params.cpp) ---
-  CmdResult set_twist(const BodyTwist<float>& t) override;
-  CmdResult set_icr(const IcrForm<float>& f) override;
-  CmdResult stop() override;
-  CmdResult release_lock() override;
-  CmdResult confirm_shape(Shape s) override;
-  CmdResult set_active_shape(Shape s) override;
-  CmdResult direct_drive(uint8_t module, float left, float right) override;
-  CmdResult clear_faults() override;
-  CmdResult move_hinge(uint8_t hinge, int16_t to_deg) override;
+  link::Error set_twist(const BodyTwist<float>& t) override;
+  link::Error set_icr(const IcrForm<float>& f) override;
+  link::Error stop() override;
+  link::Error release_lock() override;
+  link::Error confirm_shape(Shape s) override;
+  link::Error set_active_shape(Shape s) override;
+  link::Error direct_drive(uint8_t module, float left, float right) override;
+  link::Error clear_faults() override;
+  link::Error move_hinge(uint8_t hinge, int16_t to_deg) override;
   void telemetry(Telemetry* out) const override;
   uint32_t tick_count() const override { return tick_count_; }
   uint8_t telemetry_every_ticks() const override { return fw::telemetry_every_ticks(cfg_.link.telemetry_hz); }
   /// Sets the telemetry rate [Hz]: 50, 25 or 10; false (unchanged) otherwise.
   bool set_telemetry_hz(uint8_t hz);
-  CmdResult get_param(ParamId id, float* value) const override;
-  CmdResult set_param(ParamId id, float value) override;
-  CmdResult get_calibration(uint8_t module, ModuleCalibration* out) const override;
-  CmdResult set_calibration(uint8_t module, const ModuleCalibration& c) override;
-  CmdResult store_calibration() override;
+  link::Error get_param(ParamId id, float* value) const override;
+  link::Error set_param(ParamId id, float value) override;
+  link::Error get_calibration(uint8_t module, ModuleCalibration* out) const override;
+  link::Error set_calibration(uint8_t module, const ModuleCalibration& c) override;
+  link::Error store_calibration() override;
 
   const FirmwareConfig& config() const { return cfg_; }
   /// True when the parameter block in EEPROM was corrupt, of another version
@@ -88,7 +88,7 @@ class Firmware : public CommandInterface {
   /// the next successful store (set_param). Telemetry flag kParamsDefaulted.
   bool params_defaulted() const { return params_defaulted_; }
   uint16_t faults() const { return faults_; }
-  DriveMode mode() const { return mode_; }
+  link::RunMode mode() const { return mode_; }
   const ShapeLock& lock() const { return lock_; }
   const WheelSet& output() const { return output_; }
   const HingeMover& mover() const { return mover_; }
@@ -101,10 +101,10 @@ class Firmware : public CommandInterface {
   void sample_switches(uint32_t now_us);
   void send_outputs();
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
-  bool at_rest() const { return mode_ == DriveMode::Idle && all_zero(output_); }
+  bool at_rest() const { return mode_ == link::RunMode::Idle && all_zero(output_); }
   void note_command();
   void apply_bus_config();
-  CmdResult check_motion_allowed() const;
+  link::Error check_motion_allowed() const;
   // --- shape transformation (app/transform.cpp) ---
   /// Wheel rates of the last tick from the RoboClaw encoder counts [rad/s].
   void measure_wheel_rates(float dt);
@@ -119,7 +119,7 @@ class Firmware : public CommandInterface {
   /// Stores an allowed value: RobotParams rows into *p, the others into cfg_.
   void apply_param(uint8_t id, float value, RobotParams<float>* p);
   /// Writes every writable parameter to the EEPROM block (app/param_store.hpp).
-  CmdResult store_params();
+  link::Error store_params();
   /// Boot: the EEPROM block's values, or the defaults and params_defaulted_.
   void load_params();
 
@@ -141,7 +141,7 @@ class Firmware : public CommandInterface {
   float wheel_rate_left_[4] = {0, 0, 0, 0};   ///< measured [rad/s]
   float wheel_rate_right_[4] = {0, 0, 0, 0};
 
-  DriveMode mode_ = DriveMode::Idle;
+  link::RunMode mode_ = link::RunMode::Idle;
   BodyTwist<float> twist_ = {0.0f, 0.0f, 0.0f};
   WheelSet direct_;
   WheelSet output_;

@@ -1,6 +1,5 @@
 #include "app/link_server.hpp"
 
-#include "app/faults.hpp"
 #include "app/shape_lock.hpp"
 #include "hal/probe.hpp"
 #include "htetro/link/send.hpp"
@@ -8,29 +7,19 @@
 namespace htetro {
 namespace fw {
 
-uint16_t link_faults(uint16_t f) {
-  uint16_t out = 0;
-  if (f & kFaultCommandTimeout) out |= link::fault::kWatchdog;
-  if (f & kFaultMorphology) out |= link::fault::kShapeMismatch;
-  if (f & kFaultEncoder) out |= link::fault::kEncoder;
-  if (f & kFaultMotorBus) out |= link::fault::kMotorComms;
-  if (f & kFaultMotorDriver) out |= link::fault::kOvercurrent;
-  if (f & kFaultLockTimeout) out |= link::fault::kLock;
-  if (f & kFaultCalibration) out |= link::fault::kCalibration;
-  if (f & kFaultWatchdogReset) out |= link::fault::kWatchdogReset;
-  if (f & kFaultController) out |= link::fault::kController;
-  if (f & kFaultHingeStall) out |= link::fault::kHingeStall;
-  return out;
-}
+namespace {
+/// OutOfRange from the firmware's own checks (direct calls only: the parser
+/// catches what the wire can carry) names the first argument's offset.
+constexpr uint8_t kOutOfRangeDetail = 3;
+}  // namespace
 
 link::RunMode link_mode(const Telemetry& t, bool handshake) {
   if (!handshake) return link::RunMode::Inactive;
-  if (t.faults & kMotionBlockingFaults) return link::RunMode::Faulted;
-  if (t.mode == DriveMode::Direct) return link::RunMode::DirectDrive;
-  if (t.mode == DriveMode::Transform) return link::RunMode::Transform;
+  if (t.faults & link::fault::kMotionBlocking) return link::RunMode::Faulted;
+  if (t.mode == link::RunMode::DirectDrive || t.mode == link::RunMode::Transform) return t.mode;
   const bool locked = t.lock_state == static_cast<uint8_t>(LockState::Locked) && t.lock_shape == t.active_shape;
   if (!locked) return link::RunMode::Unlocked;
-  return t.mode == DriveMode::ClosedLoop ? link::RunMode::Twist : link::RunMode::Idle;
+  return t.mode;  // Idle or Twist
 }
 
 void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out) {
@@ -45,7 +34,7 @@ void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out
   }
   out->switches = in.switches;
   out->magnets = in.magnets;
-  out->faults = link_faults(in.faults);
+  out->faults = in.faults;
   out->mode = link_mode(in, handshake);
   out->shape = in.active_shape;
   uint8_t flags = 0;
@@ -95,36 +84,25 @@ void LinkServer::drain() {
   }
 }
 
-link::ParseResult LinkServer::refuse(const link::ParseResult& r, CmdResult res) const {
+link::ParseResult LinkServer::refuse(const link::ParseResult& r, link::Error res) const {
+  // The NACK detail of each refusal the firmware makes (docs/protocol.md, "Error codes").
+  Telemetry t;
+  commands_.telemetry(&t);
+  uint8_t detail = 0;
   switch (res) {
-    case CmdResult::Ok: return r;
-    case CmdResult::RefusedFaulted:
-    case CmdResult::RefusedCalibration: {
-      Telemetry t;
-      commands_.telemetry(&t);
-      return link::parse_error(link::Error::FaultLatched, r.type, r.seq,
-                               static_cast<uint8_t>(link_faults(t.faults) & 0xFFu));
-    }
-    case CmdResult::RefusedUnlocked:
-    case CmdResult::RefusedMoving: {
-      Telemetry t;
-      commands_.telemetry(&t);
-      return link::parse_error(link::Error::WrongState, r.type, r.seq,
-                               static_cast<uint8_t>(link_mode(t, handshake_)));
-    }
-    case CmdResult::InvalidArgument: return link::parse_error(link::Error::OutOfRange, r.type, r.seq, 3);
-    case CmdResult::StorageError: return link::parse_error(link::Error::Internal, r.type, r.seq, 6);
-    case CmdResult::RefusedCollision: {
-      Telemetry t;
-      commands_.telemetry(&t);
-      return link::parse_error(link::Error::NoFreeMove, r.type, r.seq, t.lattice);
-    }
+    case link::Error::Ok: return r;
+    case link::Error::FaultLatched: detail = static_cast<uint8_t>(t.faults & 0xFFu); break;
+    case link::Error::WrongState: detail = static_cast<uint8_t>(link_mode(t, handshake_)); break;
+    case link::Error::OutOfRange: detail = kOutOfRangeDetail; break;
+    case link::Error::Internal: detail = link::kInternalStorage; break;
+    case link::Error::NoFreeMove: detail = t.lattice; break;
+    default: break;
   }
-  return link::parse_error(link::Error::Internal, r.type, r.seq, 0);
+  return link::parse_error(res, r.type, r.seq, detail);
 }
 
 link::ParseResult LinkServer::execute(const link::Command& c, link::ParseResult r) {
-  CmdResult res = CmdResult::Ok;
+  link::Error res = link::Error::Ok;
   switch (c.type) {
     case link::MsgType::Twist: {
       const BodyTwist<float> t = {c.twist.vx, c.twist.vy, c.twist.omega};
@@ -143,14 +121,14 @@ link::ParseResult LinkServer::execute(const link::Command& c, link::ParseResult 
     case link::MsgType::ReleaseLock: res = commands_.release_lock(); break;
     case link::MsgType::ConfirmShape:
       res = commands_.set_active_shape(c.confirm_shape.shape);
-      if (res == CmdResult::Ok) res = commands_.confirm_shape(c.confirm_shape.shape);
+      if (res == link::Error::Ok) res = commands_.confirm_shape(c.confirm_shape.shape);
       break;
     case link::MsgType::SetShape: res = commands_.set_active_shape(c.set_shape.shape); break;
     case link::MsgType::DriveModule:
       res = commands_.direct_drive(c.drive_module.module, c.drive_module.left, c.drive_module.right);
       break;
     case link::MsgType::DriveAll:
-      for (uint8_t m = 0; m < link::kModules && res == CmdResult::Ok; ++m) {
+      for (uint8_t m = 0; m < link::kModules && res == link::Error::Ok; ++m) {
         res = commands_.direct_drive(m, c.drive_all.rate[2 * m], c.drive_all.rate[2 * m + 1]);
       }
       break;
@@ -161,14 +139,14 @@ link::ParseResult LinkServer::execute(const link::Command& c, link::ParseResult 
       const uint8_t id = c.type == link::MsgType::GetParam ? c.get_param.id : c.set_param.id;
       if (c.type == link::MsgType::SetParam) res = commands_.set_param(static_cast<ParamId>(id), c.set_param.value);
       float v = 0.0f;
-      if (res == CmdResult::Ok) res = commands_.get_param(static_cast<ParamId>(id), &v);
-      if (res != CmdResult::Ok) return refuse(r, res);
+      if (res == link::Error::Ok) res = commands_.get_param(static_cast<ParamId>(id), &v);
+      if (res != link::Error::Ok) return refuse(r, res);
       queue(link::ParamValue{r.seq, id, v});
       return r;
     }
     default: return link::parse_error(link::Error::UnknownType, r.type, r.seq, 0);
   }
-  if (res != CmdResult::Ok) return refuse(r, res);
+  if (res != link::Error::Ok) return refuse(r, res);
   queue(link::Ack{r.seq, r.type});
   return r;
 }
@@ -225,13 +203,6 @@ void LinkServer::send_telemetry() {
   last_tick_ = t.tick_count;
   link::Telemetry m;
   to_link_telemetry(t, handshake_, &m);
-  // Encoder counts positive forward: undo the motor inversion of MotorConfig
-  // (the masks come with the telemetry: no float parameter reads per frame).
-  const uint8_t il = t.invert_left_mask, ir = t.invert_right_mask;
-  for (uint8_t i = 0; i < 4; ++i) {
-    if (il & (1u << i)) m.encoder[2 * i] = -m.encoder[2 * i];
-    if (ir & (1u << i)) m.encoder[2 * i + 1] = -m.encoder[2 * i + 1];
-  }
   const link::FrameCounters& k = decoder_.counters();
   m.bad_frames = static_cast<uint16_t>(k.bad_frame + k.overlong);
   m.bad_crc = k.bad_crc;

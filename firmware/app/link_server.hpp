@@ -44,8 +44,6 @@
 namespace htetro {
 namespace fw {
 
-/// Firmware fault bits (app/faults.hpp) -> protocol fault bits (link::fault).
-uint16_t link_faults(uint16_t fw_faults);
 /// The protocol's run mode for a firmware state.
 link::RunMode link_mode(const Telemetry& t, bool handshake);
 /// Firmware telemetry -> protocol telemetry (counters are the caller's).
@@ -78,7 +76,7 @@ class LinkServer {
  private:
   void handle_frame(const uint8_t* p, size_t n);
   link::ParseResult execute(const link::Command& c, link::ParseResult r);
-  link::ParseResult refuse(const link::ParseResult& r, CmdResult res) const;
+  link::ParseResult refuse(const link::ParseResult& r, link::Error res) const;
   void send_telemetry();
   template <typename M>
   bool queue(const M& m);

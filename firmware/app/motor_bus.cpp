@@ -15,7 +15,9 @@ bool MotorBus::submit(uint8_t module, const Request& r, Kind kind) {
   return lines_[line]->submit(r, this, static_cast<uint8_t>((kind << 2) | (module & 3)), offline ? 1 : 0);
 }
 
-bool MotorBus::send_speeds(uint8_t module, int32_t m1, int32_t m2) {
+bool MotorBus::send_speeds(uint8_t module, int32_t left, int32_t right) {
+  int32_t m1 = inverted(module, 0) ? -left : left;
+  int32_t m2 = inverted(module, 1) ? -right : right;
   if (offline_ & (1u << module)) m1 = m2 = 0;  // an offline unit is only ever told to stop
   return submit(module, roboclaw::drive_speeds(cfg_.address[module], m1, m2), kSpeeds);
 }

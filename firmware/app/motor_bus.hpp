@@ -1,7 +1,9 @@
 // The four RoboClaw units over the transaction engines of the two lines.
 //
 // Module i is unit BusConfig::address[i] on line BusConfig::line[i]; left
-// wheel = M1, right wheel = M2. Requests are queued (never waited for);
+// wheel = M1, right wheel = M2. The one place the motor inversion
+// (MotorConfig::invert_*_mask) is applied: speeds in and encoder counts out
+// are positive forward above this class, in the unit's own sense below it. Requests are queued (never waited for);
 // outcomes arrive through on_reply() during poll() and are kept per module:
 // wheel-encoder counts (cmd 78), status flags (cmd 90), battery (cmd 24) and
 // a mask of modules whose transaction failed, which the firmware takes once
@@ -21,9 +23,13 @@ class MotorBus : public roboclaw::ReplySink {
   MotorBus(roboclaw::Engine& line0, roboclaw::Engine& line1) : lines_{&line0, &line1} {}
 
   void configure(const BusConfig& cfg) { cfg_ = cfg; }
+  /// The motor senses to apply, read at every use (a SetParam of an
+  /// invert mask takes effect at once); motor must outlive the bus.
+  void set_motor_sense(const MotorConfig& motor) { motor_ = &motor; }
 
   // Each returns false when the line's queue is full (nothing queued).
-  bool send_speeds(uint8_t module, int32_t m1_qpps, int32_t m2_qpps);  ///< cmd 37
+  /// cmd 37; left/right [qpps], positive forward.
+  bool send_speeds(uint8_t module, int32_t left_qpps, int32_t right_qpps);
   bool send_serial_timeout(uint8_t module);                            ///< cmd 14
   bool request_encoders(uint8_t module);                               ///< cmd 78
   bool request_status(uint8_t module);                                 ///< cmd 90
@@ -44,7 +50,10 @@ class MotorBus : public roboclaw::ReplySink {
   /// Modules whose last cmd 90 reply had any flag set (bit i).
   uint8_t driver_error_modules() const { return driver_error_; }
 
-  int32_t encoder(uint8_t module, uint8_t motor) const { return enc_[module][motor]; }
+  /// Wheel-encoder count of module's motor (0 left, 1 right), positive forward.
+  int32_t encoder(uint8_t module, uint8_t motor) const {
+    return inverted(module, motor) ? -enc_[module][motor] : enc_[module][motor];
+  }
   uint32_t status(uint8_t module) const { return status_[module]; }
   uint16_t battery_decivolts(uint8_t module) const { return battery_[module]; }
   roboclaw::TxStatus last_failure(uint8_t module) const { return last_failure_[module]; }
@@ -58,10 +67,15 @@ class MotorBus : public roboclaw::ReplySink {
  private:
   enum Kind : uint8_t { kSpeeds = 0, kTimeout = 1, kEncoders = 2, kStatus = 3, kBattery = 4 };
   bool submit(uint8_t module, const roboclaw::Request& r, Kind kind);
+  bool inverted(uint8_t module, uint8_t motor) const {
+    if (!motor_) return false;
+    return (((motor ? motor_->invert_right_mask : motor_->invert_left_mask) >> module) & 1u) != 0;
+  }
 
   roboclaw::Engine* lines_[2];
   BusConfig cfg_;
-  int32_t enc_[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+  const MotorConfig* motor_ = nullptr;
+  int32_t enc_[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};  ///< as the units count them
   uint32_t status_[4] = {0, 0, 0, 0};
   uint16_t battery_[4] = {0, 0, 0, 0};
   roboclaw::TxStatus last_failure_[4] = {roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok,

@@ -34,26 +34,26 @@ bool writable_id(uint8_t i, uint8_t* id) {
 
 bool block_entry(const void* context, uint8_t i, uint8_t* id, float* value) {
   if (!writable_id(i, id)) return false;
-  return static_cast<const Firmware*>(context)->get_param(static_cast<ParamId>(*id), value) == CmdResult::Ok;
+  return static_cast<const Firmware*>(context)->get_param(static_cast<ParamId>(*id), value) == link::Error::Ok;
 }
 
 }  // namespace
 
-CmdResult Firmware::get_param(ParamId id, float* v) const {
+link::Error Firmware::get_param(ParamId id, float* v) const {
   const uint8_t k = static_cast<uint8_t>(id);
   const RobotParams<float>& p = controller_.params();
   (void)p;
   switch (k) {
 #define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                       \
-  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : *v = p.N; return CmdResult::Ok;)                             \
+  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : *v = p.N; return link::Error::Ok;)                             \
   HTETRO_PARAM_IF_FIRMWARE_##KIND(case (ID) : *v = static_cast<float>(cfg_.F) * static_cast<float>(S); \
-                                  return CmdResult::Ok;)                                                \
-  HTETRO_PARAM_IF_LOCK_##KIND(HTETRO_PARAM_CASES_lock(ID) *v = cfg_.lock.shape[k - (ID)].F; return CmdResult::Ok;)
+                                  return link::Error::Ok;)                                                \
+  HTETRO_PARAM_IF_LOCK_##KIND(HTETRO_PARAM_CASES_lock(ID) *v = cfg_.lock.shape[k - (ID)].F; return link::Error::Ok;)
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
     default: break;
   }
-  return CmdResult::InvalidArgument;
+  return link::Error::OutOfRange;
 }
 
 bool Firmware::param_allowed(uint8_t k, float v) const {
@@ -80,10 +80,10 @@ void Firmware::apply_param(uint8_t k, float v, RobotParams<float>* p) {
   }
 }
 
-CmdResult Firmware::set_param(ParamId id, float v) {
+link::Error Firmware::set_param(ParamId id, float v) {
   const uint8_t k = static_cast<uint8_t>(id);
-  if (!param_allowed(k, v)) return CmdResult::InvalidArgument;
-  if (!at_rest()) return CmdResult::RefusedMoving;
+  if (!param_allowed(k, v)) return link::Error::OutOfRange;
+  if (!at_rest()) return link::Error::WrongState;
   RobotParams<float> p = controller_.params();
   apply_param(k, v, &p);
   if (link::robot_param_field(&p, k) != nullptr) controller_.set_params(p);
@@ -92,10 +92,10 @@ CmdResult Firmware::set_param(ParamId id, float v) {
   return store_params();
 }
 
-CmdResult Firmware::store_params() {
-  if (store_param_block(*hal_.storage, block_entry, this) != ParamBlockStatus::Ok) return CmdResult::StorageError;
+link::Error Firmware::store_params() {
+  if (store_param_block(*hal_.storage, block_entry, this) != ParamBlockStatus::Ok) return link::Error::Internal;
   params_defaulted_ = false;  // the block now holds the values in use
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
 void Firmware::load_params() {

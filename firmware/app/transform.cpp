@@ -23,42 +23,41 @@ bool shape_of_lattice(const HingeAnglesDeg& h, Shape* out) {
 
 }  // namespace
 
-CmdResult Firmware::move_hinge(uint8_t hinge, int16_t to_deg) {
-  if (hinge >= kHingeCount || (to_deg != 0 && to_deg != 90 && to_deg != 180)) return CmdResult::InvalidArgument;
-  if (mode_ == DriveMode::Transform && mover_.active()) {
-    if (mover_.hinge() != hinge || mover_.target_deg() != to_deg) return CmdResult::RefusedMoving;
+link::Error Firmware::move_hinge(uint8_t hinge, int16_t to_deg) {
+  if (hinge >= kHingeCount || (to_deg != 0 && to_deg != 90 && to_deg != 180)) return link::Error::OutOfRange;
+  if (mode_ == link::RunMode::Transform && mover_.active()) {
+    if (mover_.hinge() != hinge || mover_.target_deg() != to_deg) return link::Error::WrongState;
     note_command();  // the keep-alive of the running move
-    return CmdResult::Ok;
+    return link::Error::Ok;
   }
-  if (faults_ & kMotionBlockingFaults) return CmdResult::RefusedFaulted;
-  if (!at_rest()) return CmdResult::RefusedMoving;
-  if (!lock_.locked()) return CmdResult::RefusedUnlocked;
+  if (faults_ & link::fault::kMotionBlocking) return link::Error::FaultLatched;
+  if (!at_rest()) return link::Error::WrongState;
+  if (!lock_.locked()) return link::Error::WrongState;
   const HingeAnglesDeg from = lock_.lattice();
-  if (from.h[hinge] == to_deg) return CmdResult::InvalidArgument;
+  if (from.h[hinge] == to_deg) return link::Error::OutOfRange;
   // The collision-free moves of the lattice (block_overlap.hpp sweep check,
   // precomputed: transform_plan.hpp).
   const TransitionGraph g = default_transition_graph();
   const uint8_t state = lattice_state_index(from);
   const uint8_t move_bit = static_cast<uint8_t>(kLatticeValues * hinge + to_deg / kLatticeStepDeg);
-  if (((g.free_move[state] >> move_bit) & 1u) == 0) return CmdResult::RefusedCollision;
+  if (((g.free_move[state] >> move_bit) & 1u) == 0) return link::Error::NoFreeMove;
   mover_.start(from, hinge, to_deg, hal_.clock->micros(), controller_.params());
   lock_.begin_move();
   lock_.set_magnets(mover_.magnets());
   hal_.magnets->set_mask(lock_.magnets());
-  mode_ = DriveMode::Transform;
+  mode_ = link::RunMode::Transform;
   note_command();
-  return CmdResult::Ok;
+  return link::Error::Ok;
 }
 
 void Firmware::measure_wheel_rates(float dt) {
   const float to_rad_s = 2.0f * sm::pi<float>() / (cfg_.motor.counts_per_wheel_rev() * dt);
   for (uint8_t i = 0; i < 4; ++i) {
-    const uint8_t bit = static_cast<uint8_t>(1u << i);
     const int32_t l = bus_.encoder(i, 0), r = bus_.encoder(i, 1);
     const float dl = static_cast<float>(l - last_counts_[i][0]) * to_rad_s;
     const float dr = static_cast<float>(r - last_counts_[i][1]) * to_rad_s;
-    wheel_rate_left_[i] = (cfg_.motor.invert_left_mask & bit) ? -dl : dl;
-    wheel_rate_right_[i] = (cfg_.motor.invert_right_mask & bit) ? -dr : dr;
+    wheel_rate_left_[i] = dl;
+    wheel_rate_right_[i] = dr;
     last_counts_[i][0] = l;
     last_counts_[i][1] = r;
   }
@@ -87,18 +86,18 @@ WheelSet Firmware::run_move(float dt, uint8_t opened) {
         lock_.adopt(h, false, active_shape_, lock_mask(h), mover_.magnets());
       }
       hal_.magnets->set_mask(lock_.magnets());
-      mode_ = DriveMode::Idle;
+      mode_ = link::RunMode::Idle;
       break;
     }
     case MoveEnd::Morphology:
-      latch(kFaultMorphology);
+      latch(link::fault::kShapeMismatch);
       lock_.lose(mover_.magnets());
-      mode_ = DriveMode::Idle;
+      mode_ = link::RunMode::Idle;
       break;
     case MoveEnd::Stalled:
-      latch(kFaultHingeStall);
+      latch(link::fault::kHingeStall);
       lock_.lose(mover_.magnets());
-      mode_ = DriveMode::Idle;
+      mode_ = link::RunMode::Idle;
       break;
   }
   return w;

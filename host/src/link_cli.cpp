@@ -90,7 +90,7 @@ double wait_for_zero_wheels(LinkClient& c, double seconds) {
   const auto t0 = LinkClient::Clock::now();
   const auto until = t0 + std::chrono::duration<double>(seconds);
   while (LinkClient::Clock::now() < until) {
-    if (c.poll(0.02) == LinkResult::Closed) return -1.0;
+    if (c.poll(0.02) == LinkStatus::Closed) return -1.0;
     for (const link::Telemetry& t : c.take_telemetry()) {
       bool zero = true;
       for (float w : t.wheel_rate) zero = zero && w == 0.0f;
@@ -117,9 +117,9 @@ std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::o
 
 int connect_client(LinkClient& c, const char* cmd, std::ostream& err) {
   std::string e;
-  LinkResult r = LinkResult::Timeout;
-  for (int i = 0; i < 3 && r == LinkResult::Timeout; ++i) r = c.handshake(&e);
-  if (r != LinkResult::Ok) {
+  LinkStatus r = LinkStatus::Timeout;
+  for (int i = 0; i < 3 && r == LinkStatus::Timeout; ++i) r = c.handshake(&e);
+  if (r != LinkStatus::Ok) {
     err << "htetro " << cmd << ": " << e << '\n';
     return kExitLinkError;
   }
@@ -292,7 +292,7 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro track: " << e << '\n', kExitLinkError;
   if (transient_mode >= 0.0 &&
       client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode), static_cast<float>(transient_mode)) !=
-          LinkResult::Ok) {
+          LinkStatus::Ok) {
     client.stop();
     return err << "htetro track: the firmware refused transient_mode = " << transient_mode << '\n', kExitLinkError;
   }
@@ -397,7 +397,7 @@ int run_monitor_command(const std::vector<std::string>& args, std::ostream& out,
   bool lost_reported = false;
   for (;;) {
     if (duration > 0 && std::chrono::duration<double>(LinkClient::Clock::now() - t0).count() > duration) break;
-    if (client.poll(0.05) == LinkResult::Closed || client.telemetry_lost()) {
+    if (client.poll(0.05) == LinkStatus::Closed || client.telemetry_lost()) {
       if (!lost_reported) err << "htetro monitor: no telemetry, reconnecting...\n";
       lost_reported = true;
       std::string e;
@@ -481,18 +481,18 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
       return kExitOk;
     }
   }
-  LinkResult r = LinkResult::Ok;
+  LinkStatus r = LinkStatus::Ok;
   if (cmd == "unlock") {
     r = client.release_lock();
   } else if (cmd == "clear-faults") {
     r = client.clear_faults();
   } else {
     r = client.stop();
-    if (r == LinkResult::Ok) r = client.set_shape(shape);
-    if (r == LinkResult::Ok) r = client.confirm_shape(shape);
+    if (r == LinkStatus::Ok) r = client.set_shape(shape);
+    if (r == LinkStatus::Ok) r = client.confirm_shape(shape);
   }
-  if (r != LinkResult::Ok) {
-    err << "htetro " << cmd << ": " << (r == LinkResult::Nacked ? client.nack_text() : "no answer") << '\n';
+  if (r != LinkStatus::Ok) {
+    err << "htetro " << cmd << ": " << (r == LinkStatus::Rejected ? client.nack_text() : "no answer") << '\n';
     return kExitLinkError;
   }
   // Report the state a little later (the lock needs its switches and a tick).

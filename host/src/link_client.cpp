@@ -6,29 +6,13 @@ namespace htetro::host {
 
 namespace hl = htetro::link;
 
-const char* error_name(hl::Error e) {
-  static const char* const n[] = {"Ok", "UnknownType", "BadLength", "NotFinite", "OutOfRange", "BadEnum",
-                                  "UnknownParam", "ReadOnly", "WrongState", "FaultLatched", "NoHandshake",
-                                  "Stale", "Duplicate", "VersionMismatch", "Busy", "Internal", "NoFreeMove"};
-  const auto k = static_cast<size_t>(e);
-  return k < sizeof n / sizeof n[0] ? n[k] : "?";
-}
-
-const char* mode_name(hl::RunMode m) {
-  static const char* const n[] = {"Inactive", "Idle", "Twist", "DirectDrive", "Unlocked", "Faulted", "Transform"};
-  const auto k = static_cast<size_t>(m);
-  return k < sizeof n / sizeof n[0] ? n[k] : "?";
-}
-
 std::string fault_names(uint16_t mask) {
-  static const char* const n[] = {"watchdog", "motor_comms", "encoder", "motor_driver", "steer_limit", "lock",
-                                  "shape_mismatch", "overrun", "estop", "calibration", "watchdog_reset",
-                                  "controller", "hinge_stall"};
   std::string s;
-  for (unsigned b = 0; b < 16; ++b) {
+  for (uint8_t b = 0; b < 16; ++b) {
     if (!(mask & (1u << b))) continue;
     if (!s.empty()) s += ',';
-    s += b < sizeof n / sizeof n[0] ? n[b] : ("bit" + std::to_string(b));
+    const char* name = hl::fault_name(b);
+    s += name ? std::string(name) : "bit" + std::to_string(b);
   }
   return s.empty() ? "-" : s;
 }
@@ -81,13 +65,13 @@ void LinkClient::handle(const hl::Reply& r) {
   }
 }
 
-LinkResult LinkClient::poll(double timeout_s) {
+LinkStatus LinkClient::poll(double timeout_s) {
   uint8_t buf[512];
   double wait = timeout_s;
   for (;;) {
     const long n = transport_.read(buf, sizeof buf, wait);
-    if (n < 0) return LinkResult::Closed;
-    if (n == 0) return LinkResult::Ok;
+    if (n < 0) return LinkStatus::Closed;
+    if (n == 0) return LinkStatus::Ok;
     stats_.bytes_rx += static_cast<uint64_t>(n);
     for (long i = 0; i < n; ++i) {
       const hl::FrameStatus st = decoder_.feed(buf[i]);
@@ -112,7 +96,7 @@ LinkResult LinkClient::poll(double timeout_s) {
 }
 
 template <typename M>
-LinkResult LinkClient::command(M m, float* param_out) {
+LinkStatus LinkClient::command(M m, float* param_out) {
   for (int attempt = 0; attempt < config_.attempts; ++attempt) {
     m.seq = next_seq();
     waiting_seq_ = m.seq;
@@ -120,34 +104,34 @@ LinkResult LinkClient::command(M m, float* param_out) {
     got_reply_ = got_nack_ = got_hello_ = false;
     if (!send(m)) {
       waiting_ = false;
-      return LinkResult::Closed;
+      return LinkStatus::Closed;
     }
     const auto until = Clock::now() + std::chrono::duration<double>(config_.reply_timeout);
     while (!got_reply_ && Clock::now() < until) {
       const double left = std::chrono::duration<double>(until - Clock::now()).count();
-      if (poll(left > 0.02 ? 0.02 : (left > 0 ? left : 0)) == LinkResult::Closed) {
+      if (poll(left > 0.02 ? 0.02 : (left > 0 ? left : 0)) == LinkStatus::Closed) {
         waiting_ = false;
-        return LinkResult::Closed;
+        return LinkStatus::Closed;
       }
     }
     waiting_ = false;
     if (got_reply_) {
-      if (got_nack_) return LinkResult::Nacked;
+      if (got_nack_) return LinkStatus::Rejected;
       if (param_out) *param_out = param_value_;
-      return LinkResult::Ok;
+      return LinkStatus::Ok;
     }
   }
-  return LinkResult::Timeout;
+  return LinkStatus::Timeout;
 }
 
-LinkResult LinkClient::handshake(std::string* error) {
-  const LinkResult r = command(hl::HelloCmd{0, hl::kProtocolVersion});
-  if (r == LinkResult::Timeout) {
+LinkStatus LinkClient::handshake(std::string* error) {
+  const LinkStatus r = command(hl::HelloCmd{0, hl::kProtocolVersion});
+  if (r == LinkStatus::Timeout) {
     if (error) *error = "no answer to the handshake (is the firmware running and the baud rate right?)";
     return r;
   }
-  if (r != LinkResult::Ok) {
-    if (error) *error = r == LinkResult::Closed ? "the link closed during the handshake" : "handshake refused: " + nack_text();
+  if (r != LinkStatus::Ok) {
+    if (error) *error = r == LinkStatus::Closed ? "the link closed during the handshake" : "handshake refused: " + nack_text();
     return r;
   }
   info_.protocol_version = hello_.protocol_version;
@@ -165,28 +149,28 @@ LinkResult LinkClient::handshake(std::string* error) {
                     hello_.fw_patch, hello_.build_id);
       *error = b;
     }
-    return LinkResult::VersionMismatch;
+    return LinkStatus::VersionMismatch;
   }
-  return LinkResult::Ok;
+  return LinkStatus::Ok;
 }
 
-LinkResult LinkClient::stop() { return command(hl::StopCmd{0}); }
-LinkResult LinkClient::release_lock() { return command(hl::ReleaseLockCmd{0}); }
-LinkResult LinkClient::confirm_shape(htetro::Shape s) { return command(hl::ConfirmShapeCmd{0, s}); }
-LinkResult LinkClient::set_shape(htetro::Shape s) { return command(hl::SetShapeCmd{0, s}); }
-LinkResult LinkClient::move_hinge(uint8_t hinge, int16_t to_deg) { return command(hl::MoveHingeCmd{0, hinge, to_deg}); }
-LinkResult LinkClient::clear_faults(uint16_t mask) { return command(hl::ClearFaultsCmd{0, mask}); }
-LinkResult LinkClient::drive_module(uint8_t module, float left, float right) {
+LinkStatus LinkClient::stop() { return command(hl::StopCmd{0}); }
+LinkStatus LinkClient::release_lock() { return command(hl::ReleaseLockCmd{0}); }
+LinkStatus LinkClient::confirm_shape(htetro::Shape s) { return command(hl::ConfirmShapeCmd{0, s}); }
+LinkStatus LinkClient::set_shape(htetro::Shape s) { return command(hl::SetShapeCmd{0, s}); }
+LinkStatus LinkClient::move_hinge(uint8_t hinge, int16_t to_deg) { return command(hl::MoveHingeCmd{0, hinge, to_deg}); }
+LinkStatus LinkClient::clear_faults(uint16_t mask) { return command(hl::ClearFaultsCmd{0, mask}); }
+LinkStatus LinkClient::drive_module(uint8_t module, float left, float right) {
   return command(hl::DriveModuleCmd{0, module, left, right});
 }
-LinkResult LinkClient::get_param(uint8_t id, float* value) { return command(hl::GetParamCmd{0, id}, value); }
-LinkResult LinkClient::set_param(uint8_t id, float value, float* now_in_effect) {
+LinkStatus LinkClient::get_param(uint8_t id, float* value) { return command(hl::GetParamCmd{0, id}, value); }
+LinkStatus LinkClient::set_param(uint8_t id, float value, float* now_in_effect) {
   return command(hl::SetParamCmd{0, id, value}, now_in_effect);
 }
 
-LinkResult LinkClient::send_twist(float vx, float vy, float omega) {
+LinkStatus LinkClient::send_twist(float vx, float vy, float omega) {
   ++stats_.twist_frames;
-  return send(hl::TwistCmd{next_seq(), vx, vy, omega}, &stats_.twist_bytes) ? LinkResult::Ok : LinkResult::Closed;
+  return send(hl::TwistCmd{next_seq(), vx, vy, omega}, &stats_.twist_bytes) ? LinkStatus::Ok : LinkStatus::Closed;
 }
 
 std::vector<hl::Telemetry> LinkClient::take_telemetry() {

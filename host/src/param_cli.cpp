@@ -99,8 +99,8 @@ int run_param_command(const std::vector<std::string>& args, std::ostream& out, s
   if (!sp) return kExitLinkError;
   LinkClient client(*sp);
   if (const int rc = connect_client(client, "param", err)) return rc;
-  auto failed = [&](LinkResult r, uint8_t which) {
-    if (r == LinkResult::Nacked) {
+  auto failed = [&](LinkStatus r, uint8_t which) {
+    if (r == LinkStatus::Rejected) {
       err << "htetro param: " << hl::param_name(which) << ": " << client.nack_text() << '\n';
       return bad_input_nack(client.nack().error) ? kExitBadInput : kExitLinkError;
     }
@@ -109,8 +109,8 @@ int run_param_command(const std::vector<std::string>& args, std::ostream& out, s
   };
   if (pos.size() == 2) {
     float now = 0.0f;
-    const LinkResult r = client.set_param(id, value, &now);
-    if (r != LinkResult::Ok) return failed(r, id);
+    const LinkStatus r = client.set_param(id, value, &now);
+    if (r != LinkStatus::Ok) return failed(r, id);
     out << param_line(id, now) << '\n';
     return kExitOk;
   }
@@ -118,8 +118,8 @@ int run_param_command(const std::vector<std::string>& args, std::ostream& out, s
   for (uint8_t k = 0; k < hl::kParamIdLimit; ++k) {
     if (hl::param_name(k) == nullptr || (!pos.empty() && k != id)) continue;
     float v = 0.0f;
-    const LinkResult r = client.get_param(k, &v);
-    if (r != LinkResult::Ok) return failed(r, k);
+    const LinkStatus r = client.get_param(k, &v);
+    if (r != LinkStatus::Ok) return failed(r, k);
     out << param_line(k, v) << '\n';
   }
   return kExitOk;

@@ -76,12 +76,12 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
     return s;
   };
   std::string e;
-  LinkResult r = LinkResult::Timeout;
-  for (int attempt = 0; attempt < 3 && r == LinkResult::Timeout; ++attempt) r = client_.handshake(&e);
-  if (r != LinkResult::Ok) return failed(r == LinkResult::VersionMismatch ? LinkStatus::Rejected : LinkStatus::Closed, e);
+  LinkStatus r = LinkStatus::Timeout;
+  for (int attempt = 0; attempt < 3 && r == LinkStatus::Timeout; ++attempt) r = client_.handshake(&e);
+  if (r != LinkStatus::Ok) return failed(r == LinkStatus::VersionMismatch ? LinkStatus::Rejected : LinkStatus::Closed, e);
   float cpr = 0.0f, gear = 0.0f;
-  if (client_.get_param(static_cast<uint8_t>(hl::ParamId::CountsPerMotorRev), &cpr) != LinkResult::Ok ||
-      client_.get_param(static_cast<uint8_t>(hl::ParamId::GearRatio), &gear) != LinkResult::Ok) {
+  if (client_.get_param(static_cast<uint8_t>(hl::ParamId::CountsPerMotorRev), &cpr) != LinkStatus::Ok ||
+      client_.get_param(static_cast<uint8_t>(hl::ParamId::GearRatio), &gear) != LinkStatus::Ok) {
     return failed(LinkStatus::Timeout, "cannot read the motor parameters: " + client_.nack_text());
   }
   odometry_ = std::make_unique<Odometry>(shape_, params_, static_cast<double>(cpr) * gear, start_);
@@ -94,7 +94,7 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
     udp_ = std::make_unique<UdpPoseInput>(uc);
     if (!udp_->ok()) return failed(LinkStatus::Rejected, udp_->error());
   }
-  if (client_.stop() != LinkResult::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
+  if (client_.stop() != LinkStatus::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
   // Latched faults are history the operator must see (watchdog reset,
   // morphology, encoder): never cleared silently.
   if (!await_telemetry(1.0)) return failed(LinkStatus::Timeout, "no telemetry from the firmware");
@@ -104,7 +104,7 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
                                             "; refusing to move (inspect them, then pass --clear-faults)");
   }
   if (latched != 0) {
-    if (client_.clear_faults() != LinkResult::Ok) {
+    if (client_.clear_faults() != LinkStatus::Ok) {
       return failed(LinkStatus::Timeout, "clear-faults refused: " + client_.nack_text());
     }
     if (config_.notices) *config_.notices << "cleared latched faults: " << fault_names(latched) << '\n' << std::flush;
@@ -119,9 +119,9 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   while (LinkClient::Clock::now() < until) {
     if (LinkClient::Clock::now() - keep_alive > std::chrono::milliseconds(100)) {
       keep_alive = LinkClient::Clock::now();
-      if (client_.stop() != LinkResult::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
+      if (client_.stop() != LinkStatus::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
     }
-    if (client_.poll(0.02) == LinkResult::Closed) return failed(LinkStatus::Closed, "the link closed");
+    if (client_.poll(0.02) == LinkStatus::Closed) return failed(LinkStatus::Closed, "the link closed");
     for (const hl::Telemetry& t : client_.take_telemetry()) {
       last_raw_ = t;
       odometry_->update(t);
@@ -141,10 +141,10 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
 
 LinkStatus SerialRobot::set_shape(htetro::Shape shape) {
   shape_ = shape;
-  if (client_.set_shape(shape) != LinkResult::Ok) return fail(LinkStatus::Rejected, "set-shape refused: " + client_.nack_text());
+  if (client_.set_shape(shape) != LinkStatus::Ok) return fail(LinkStatus::Rejected, "set-shape refused: " + client_.nack_text());
   // Unlocked or locked in another shape: confirm (the firmware checks the switches).
   if (!last_raw_ || !(last_raw_->flags & hl::flag::kLocked) || last_raw_->shape != shape) {
-    if (client_.confirm_shape(shape) != LinkResult::Ok) {
+    if (client_.confirm_shape(shape) != LinkStatus::Ok) {
       return fail(LinkStatus::Rejected, "confirm-shape refused: " + client_.nack_text());
     }
   }
@@ -154,24 +154,24 @@ LinkStatus SerialRobot::set_shape(htetro::Shape shape) {
 LinkStatus SerialRobot::stop() {
   stopped_ = true;
   twist_ = {0.0f, 0.0f, 0.0f};
-  const LinkResult r = client_.stop();
-  if (r == LinkResult::Ok) return LinkStatus::Ok;
-  if (r == LinkResult::Nacked) return fail(LinkStatus::Rejected, "stop refused: " + client_.nack_text());
+  const LinkStatus r = client_.stop();
+  if (r == LinkStatus::Ok) return LinkStatus::Ok;
+  if (r == LinkStatus::Rejected) return fail(LinkStatus::Rejected, "stop refused: " + client_.nack_text());
   return fail(LinkStatus::Timeout, "link lost: the firmware did not acknowledge Stop");
 }
 
 LinkStatus SerialRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
-  const LinkResult r = client_.move_hinge(hinge, to_deg);
-  if (r == LinkResult::Ok) return LinkStatus::Ok;
-  if (r == LinkResult::Nacked) return fail(LinkStatus::Rejected, "move hinge refused: " + client_.nack_text());
-  return fail(r == LinkResult::Closed ? LinkStatus::Closed : LinkStatus::Timeout, "move hinge: no answer");
+  const LinkStatus r = client_.move_hinge(hinge, to_deg);
+  if (r == LinkStatus::Ok) return LinkStatus::Ok;
+  if (r == LinkStatus::Rejected) return fail(LinkStatus::Rejected, "move hinge refused: " + client_.nack_text());
+  return fail(r == LinkStatus::Closed ? LinkStatus::Closed : LinkStatus::Timeout, "move hinge: no answer");
 }
 
 LinkStatus SerialRobot::send_twist(const htetro::BodyTwist<double>& t) {
   stopped_ = false;
   twist_ = {static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)};
   last_twist_sent_ = now();
-  if (client_.send_twist(twist_.vx, twist_.vy, twist_.omega) != LinkResult::Ok) {
+  if (client_.send_twist(twist_.vx, twist_.vy, twist_.omega) != LinkStatus::Ok) {
     return fail(LinkStatus::Closed, "the link closed");
   }
   return LinkStatus::Ok;
@@ -223,7 +223,7 @@ LinkStatus SerialRobot::wait_for(double seconds) {
   const double until = now() + seconds;
   for (;;) {
     const double left = until - now();
-    if (client_.poll(left > 0.0 ? left : 0.0) == LinkResult::Closed) {
+    if (client_.poll(left > 0.0 ? left : 0.0) == LinkStatus::Closed) {
       return fail(LinkStatus::Closed, "link lost: the serial device closed");
     }
     for (const hl::Telemetry& t : client_.take_telemetry()) on_telemetry(t);
@@ -256,7 +256,7 @@ LinkStatus SerialRobot::wait_for(double seconds) {
 bool SerialRobot::await_telemetry(double seconds) {
   const auto until = LinkClient::Clock::now() + std::chrono::duration<double>(seconds);
   while (LinkClient::Clock::now() < until) {
-    if (client_.poll(0.02) == LinkResult::Closed) return false;
+    if (client_.poll(0.02) == LinkStatus::Closed) return false;
     for (const hl::Telemetry& t : client_.take_telemetry()) {
       last_raw_ = t;
       if (odometry_) odometry_->update(t);

@@ -83,11 +83,11 @@ struct Driving {
     EXPECT_TRUE(ok) << e;
     if (!ok) return;
     sim.run_for_us(200000);  // boot: bytes sent before the UART is enabled are lost
-    ok = client.handshake(&e) == htetro::host::LinkResult::Ok;
+    ok = client.handshake(&e) == htetro::host::LinkStatus::Ok;
     EXPECT_TRUE(ok) << e;
-    ok = ok && client.clear_faults() == htetro::host::LinkResult::Ok;
-    ok = ok && client.set_shape(s) == htetro::host::LinkResult::Ok;
-    ok = ok && client.confirm_shape(s) == htetro::host::LinkResult::Ok;
+    ok = ok && client.clear_faults() == htetro::host::LinkStatus::Ok;
+    ok = ok && client.set_shape(s) == htetro::host::LinkStatus::Ok;
+    ok = ok && client.confirm_shape(s) == htetro::host::LinkStatus::Ok;
     EXPECT_TRUE(ok) << client.nack_text();
     const double until = sim.time_s() + 3.0;
     bool locked = false;

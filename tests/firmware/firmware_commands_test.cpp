@@ -12,8 +12,8 @@ constexpr float kCpr = 2048.0f * 30.0f;
 TEST_F(FirmwareTest, MotionRefusedWhileUnlocked) {
   fw.begin();
   tick();
-  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedUnlocked);
-  EXPECT_EQ(fw.set_icr({0.0f, 0.1f, 0.0f}), CmdResult::RefusedUnlocked);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), link::Error::WrongState);
+  EXPECT_EQ(fw.set_icr({0.0f, 0.1f, 0.0f}), link::Error::WrongState);
   tick();
   EXPECT_TRUE(all_units_stopped());
 }
@@ -21,8 +21,8 @@ TEST_F(FirmwareTest, MotionRefusedWhileUnlocked) {
 TEST_F(FirmwareTest, LockedInAnotherShapeThanTheActiveOneIsRefused) {
   fw.begin();
   lock(Shape::I);
-  ASSERT_EQ(fw.set_active_shape(Shape::O), CmdResult::Ok);
-  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedUnlocked);
+  ASSERT_EQ(fw.set_active_shape(Shape::O), link::Error::Ok);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), link::Error::WrongState);
 }
 
 TEST_F(FirmwareTest, ConfirmEnergisesTheShapesMagnetsOnceItsSwitchesClose) {
@@ -48,47 +48,68 @@ TEST_F(FirmwareTest, ConfirmTimeoutIsReported) {
   EXPECT_EQ(fw.lock().state(), LockState::Confirming);
   ticks_n(2);
   EXPECT_EQ(fw.lock().state(), LockState::Unlocked);
-  EXPECT_TRUE(fw.faults() & kFaultLockTimeout);
+  EXPECT_TRUE(fw.faults() & link::fault::kLock);
   EXPECT_EQ(magnets.mask, 0);
 }
 
 TEST_F(FirmwareTest, DirectDriveSendsQppsWithMirroredRightMotor) {
   fw.begin();
   lock(Shape::O);
-  ASSERT_EQ(fw.direct_drive(2, 1.0f, 1.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.direct_drive(2, 1.0f, 1.0f), link::Error::Ok);
   tick();
   EXPECT_EQ(unit(2).speed_m1, 9778);   // 1 rad/s * 61440 / 2 pi = 9778.49
   EXPECT_EQ(unit(2).speed_m2, -9778);  // right motor mirrored
   EXPECT_EQ(unit(0).speed_m1, 0);
-  EXPECT_EQ(fw.stop(), CmdResult::Ok);
+  EXPECT_EQ(fw.stop(), link::Error::Ok);
   tick();
   EXPECT_TRUE(all_units_stopped());
+}
+
+TEST_F(FirmwareTest, InvertMaskFlipsSpeedsSentAndCountsReadTogether) {
+  // MotorBus is the one place the inversion is applied: a SetParam of the
+  // mask flips the speed on the wire and the count read back, so above the
+  // bus both stay positive forward.
+  fw.begin();
+  lock(Shape::O);
+  ASSERT_EQ(fw.set_param(ParamId::InvertLeftMask, 4.0f), link::Error::Ok);  // module 2's left motor
+  ASSERT_EQ(fw.set_param(ParamId::InvertRightMask, 0.0f), link::Error::Ok);
+  unit(2).enc_m1 = -500;
+  unit(2).enc_m2 = 300;
+  ASSERT_EQ(fw.direct_drive(2, 1.0f, 1.0f), link::Error::Ok);
+  tick();
+  EXPECT_EQ(unit(2).speed_m1, -9778);
+  EXPECT_EQ(unit(2).speed_m2, 9778);
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_EQ(t.wheel_count_left[2], 500);
+  EXPECT_EQ(t.wheel_count_right[2], 300);
+  EXPECT_FLOAT_EQ(t.wheel_left[2], 1.0f);  // the commanded rate, forward
 }
 
 TEST_F(FirmwareTest, DirectDriveIsRateAndSteeringLimited) {
   fw.begin();
   lock(Shape::O);
-  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), CmdResult::Ok);
-  ASSERT_EQ(fw.direct_drive(0, -100.0f, 100.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), link::Error::Ok);
+  ASSERT_EQ(fw.direct_drive(0, -100.0f, 100.0f), link::Error::Ok);
   tick();
   // wheel limit 15 rad/s, then |R - L| <= 2 d beta_dot_max / r_w = 13.714 about the mean 0
   const float half = 0.08f * 3.0f / 0.035f;
   EXPECT_NEAR(fw.output().left[0], -half, 1e-4f);
   EXPECT_NEAR(fw.output().right[0], half, 1e-4f);
-  EXPECT_EQ(fw.direct_drive(4, 0.0f, 0.0f), CmdResult::InvalidArgument);
-  EXPECT_EQ(fw.direct_drive(0, 0.0f / 0.0f, 0.0f), CmdResult::InvalidArgument);
+  EXPECT_EQ(fw.direct_drive(4, 0.0f, 0.0f), link::Error::OutOfRange);
+  EXPECT_EQ(fw.direct_drive(0, 0.0f / 0.0f, 0.0f), link::Error::OutOfRange);
 }
 
 TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   fw.begin();
-  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), link::Error::Ok);
   lock(Shape::S);
   encoder.counts[0] = 100;
   encoder.counts[1] = 4000;
   encoder.counts[2] = 512;
   encoder.counts[3] = 1024;
   const BodyTwist<float> cmd = {0.15f, 0.05f, 0.2f};
-  ASSERT_EQ(fw.set_twist(cmd), CmdResult::Ok);
+  ASSERT_EQ(fw.set_twist(cmd), link::Error::Ok);
   tick();
   // The same computation with the core directly: the firmware runs the
   // fixed-point tick on the angles of its integer calibration (identity here).
@@ -121,7 +142,7 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   EXPECT_TRUE(any);
   Telemetry t;
   fw.telemetry(&t);
-  EXPECT_EQ(t.mode, DriveMode::ClosedLoop);
+  EXPECT_EQ(t.mode, link::RunMode::Twist);
   EXPECT_EQ(t.beta[2], beta[2]);
   EXPECT_NEAR(t.beta[2], sm::wrap_pi(encoder.counts[2] * 2.0f * sm::pi<float>() / 4096.0f), 0.5e-4f);
   EXPECT_EQ(t.beta_raw[1], 4000);
@@ -130,9 +151,9 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
 TEST_F(FirmwareTest, IcrCommandIsTheTwistOfToTwist) {
   fw.begin();
   lock(Shape::I);
-  ASSERT_EQ(fw.set_icr({0.3f, 0.2f, 0.1f}), CmdResult::Ok);
+  ASSERT_EQ(fw.set_icr({0.3f, 0.2f, 0.1f}), link::Error::Ok);
   tick();
-  EXPECT_EQ(fw.mode(), DriveMode::ClosedLoop);
+  EXPECT_EQ(fw.mode(), link::RunMode::Twist);
   EXPECT_FALSE(all_units_stopped());
 }
 
@@ -140,16 +161,16 @@ TEST_F(FirmwareTest, IcrCommandIsTheTwistOfToTwist) {
 // release under turning wheels would let the body fold.
 TEST_F(FirmwareTest, ReleasingTheLockWhileMovingIsRefused) {
   start_moving();
-  EXPECT_EQ(fw.release_lock(), CmdResult::RefusedMoving);
-  EXPECT_EQ(fw.confirm_shape(Shape::O), CmdResult::RefusedMoving);
-  EXPECT_EQ(fw.set_active_shape(Shape::O), CmdResult::RefusedMoving);
+  EXPECT_EQ(fw.release_lock(), link::Error::WrongState);
+  EXPECT_EQ(fw.confirm_shape(Shape::O), link::Error::WrongState);
+  EXPECT_EQ(fw.set_active_shape(Shape::O), link::Error::WrongState);
   tick();
-  EXPECT_EQ(fw.mode(), DriveMode::ClosedLoop);
+  EXPECT_EQ(fw.mode(), link::RunMode::Twist);
   EXPECT_TRUE(fw.lock().locked_in(Shape::I));
   fw.stop();
   ticks_n(20);
   EXPECT_TRUE(all_units_stopped());
-  EXPECT_EQ(fw.release_lock(), CmdResult::Ok);
+  EXPECT_EQ(fw.release_lock(), link::Error::Ok);
   EXPECT_EQ(fw.lock().state(), LockState::Unlocked);
 }
 
@@ -159,73 +180,73 @@ TEST_F(FirmwareTest, ReleasingTheLockWhileMovingIsRefused) {
 TEST_F(FirmwareTest, DirectDriveWhileUnlockedNeedsManualModeAndIsCapped) {
   fw.begin();
   ASSERT_FALSE(fw.lock().locked_in(Shape::O));
-  EXPECT_EQ(fw.direct_drive(0, 5.0f, 5.0f), CmdResult::RefusedUnlocked);
+  EXPECT_EQ(fw.direct_drive(0, 5.0f, 5.0f), link::Error::WrongState);
   tick();
   EXPECT_TRUE(all_units_stopped());
-  ASSERT_EQ(fw.set_param(ParamId::ManualWheelRate, 1.5f), CmdResult::Ok);
-  EXPECT_EQ(fw.direct_drive(0, 5.0f, 5.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.set_param(ParamId::ManualWheelRate, 1.5f), link::Error::Ok);
+  EXPECT_EQ(fw.direct_drive(0, 5.0f, 5.0f), link::Error::Ok);
   ticks_n(5);
   EXPECT_FLOAT_EQ(fw.output().left[0], 1.5f);
   EXPECT_FLOAT_EQ(fw.output().right[0], 1.5f);
   // Direct drive during closed-loop motion is refused too (Stop first).
-  ASSERT_EQ(fw.stop(), CmdResult::Ok);
+  ASSERT_EQ(fw.stop(), link::Error::Ok);
   ticks_n(20);
   lock(Shape::I);
-  ASSERT_EQ(fw.stop(), CmdResult::Ok);
+  ASSERT_EQ(fw.stop(), link::Error::Ok);
   ticks_n(20);
-  ASSERT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::Ok);
-  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::RefusedMoving);
+  ASSERT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), link::Error::Ok);
+  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), link::Error::WrongState);
 }
 
 TEST_F(FirmwareTest, ParametersAreRangeCheckedAndOnlyChangedAtRest) {
   fw.begin();
   float v = 0;
-  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &v), CmdResult::Ok);
+  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &v), link::Error::Ok);
   EXPECT_FLOAT_EQ(v, 15.0f);
-  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 100.0f), CmdResult::InvalidArgument);  // past the hard cap
-  EXPECT_EQ(fw.set_param(ParamId::SteerRateMax, -1.0f), CmdResult::InvalidArgument);
-  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 10.0f), CmdResult::Ok);
-  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &v), CmdResult::Ok);
+  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 100.0f), link::Error::OutOfRange);  // past the hard cap
+  EXPECT_EQ(fw.set_param(ParamId::SteerRateMax, -1.0f), link::Error::OutOfRange);
+  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 10.0f), link::Error::Ok);
+  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &v), link::Error::Ok);
   EXPECT_FLOAT_EQ(v, 10.0f);
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(60), 1.0f), CmdResult::InvalidArgument);
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(60), 1.0f), link::Error::OutOfRange);
   const uint8_t z = static_cast<uint8_t>(ParamId::LockSwitches) + static_cast<uint8_t>(Shape::Z);
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(z), 0x7F), CmdResult::Ok);
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(z), 0x7F), link::Error::Ok);
   EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::Z)].switches, 0x7F);
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(z), 200.0f), CmdResult::InvalidArgument);
-  EXPECT_EQ(fw.set_param(ParamId::SerialTimeoutTenths, 7.0f), CmdResult::Ok);
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(z), 200.0f), link::Error::OutOfRange);
+  EXPECT_EQ(fw.set_param(ParamId::SerialTimeoutTenths, 7.0f), link::Error::Ok);
   tick();
   EXPECT_EQ(unit(3).serial_timeout, 7);
   lock(Shape::O);
-  ASSERT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.direct_drive(0, 1.0f, 1.0f), link::Error::Ok);
   tick();
-  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 12.0f), CmdResult::RefusedMoving);
+  EXPECT_EQ(fw.set_param(ParamId::WheelRateMax, 12.0f), link::Error::WrongState);
 }
 
 TEST_F(FirmwareTest, LockSwitchMaskMustMonitorEveryHinge) {
   fw.begin();
   const uint8_t i = static_cast<uint8_t>(ParamId::LockSwitches) + static_cast<uint8_t>(Shape::I);
   const uint8_t before = fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches;
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0.0f), CmdResult::InvalidArgument);  // no monitoring
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x01), CmdResult::InvalidArgument);  // hinges 2, 3 unwatched
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x1D), CmdResult::InvalidArgument);  // hinge 3 unwatched
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x60), CmdResult::InvalidArgument);  // hinges 1, 2 unwatched
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0.0f), link::Error::OutOfRange);  // no monitoring
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x01), link::Error::OutOfRange);  // hinges 2, 3 unwatched
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x1D), link::Error::OutOfRange);  // hinge 3 unwatched
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x60), link::Error::OutOfRange);  // hinges 1, 2 unwatched
   EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches, before);  // unchanged
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x25), CmdResult::Ok);  // one switch per hinge
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x25), link::Error::Ok);  // one switch per hinge
   EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches, 0x25);
   // With the mask refused, the lock cannot confirm with no switch closed.
   switches.closed = 0;
   tick();
-  ASSERT_EQ(fw.set_param(static_cast<ParamId>(i), 0.0f), CmdResult::InvalidArgument);
-  ASSERT_EQ(fw.confirm_shape(Shape::I), CmdResult::Ok);
+  ASSERT_EQ(fw.set_param(static_cast<ParamId>(i), 0.0f), link::Error::OutOfRange);
+  ASSERT_EQ(fw.confirm_shape(Shape::I), link::Error::Ok);
   ticks_n(3);
   EXPECT_FALSE(fw.lock().locked_in(Shape::I));
 }
 
 TEST_F(FirmwareTest, WheelRateLimitParameterIsEnforced) {
   fw.begin();
-  ASSERT_EQ(fw.set_param(ParamId::WheelRateMax, 2.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.set_param(ParamId::WheelRateMax, 2.0f), link::Error::Ok);
   lock(Shape::O);
-  ASSERT_EQ(fw.direct_drive(1, 5.0f, 5.0f), CmdResult::Ok);
+  ASSERT_EQ(fw.direct_drive(1, 5.0f, 5.0f), link::Error::Ok);
   ticks_n(3);
   EXPECT_FLOAT_EQ(fw.output().left[1], 2.0f);
   EXPECT_EQ(unit(1).speed_m1, rad_s_to_qpps(2.0f, kCpr));
@@ -236,14 +257,14 @@ TEST_F(FirmwareTest, CalibrationCommandsStoreAValidTable) {
   fw.begin();
   ModuleCalibration c = identity_calibration().module[0];
   c.offset = 5000;  // 0.5 rad
-  ASSERT_EQ(fw.set_calibration(1, c), CmdResult::Ok);
-  ASSERT_EQ(fw.store_calibration(), CmdResult::Ok);
+  ASSERT_EQ(fw.set_calibration(1, c), link::Error::Ok);
+  ASSERT_EQ(fw.store_calibration(), link::Error::Ok);
   CalibrationTable t;
   ASSERT_EQ(load_calibration(storage, &t), CalStatus::Ok);
   EXPECT_EQ(t.module[1].offset, 5000);
   fw.clear_faults();
   tick();
-  EXPECT_FALSE(fw.faults() & kFaultCalibration);
+  EXPECT_FALSE(fw.faults() & link::fault::kCalibration);
   encoder.counts[1] = 1024;  // pi/2
   tick();
   Telemetry tel;
@@ -261,8 +282,10 @@ TEST_F(FirmwareTest, TelemetryReportsTimingAndBus) {
   Telemetry t;
   fw.telemetry(&t);
   EXPECT_GT(t.tick_count, 40u);
+  // Counts positive forward: the right motors are mirrored by default
+  // (invert_right_mask 15), so M2's -77 is 77 forward.
   EXPECT_EQ(t.wheel_count_left[2], 1234);
-  EXPECT_EQ(t.wheel_count_right[2], -77);
+  EXPECT_EQ(t.wheel_count_right[2], 77);
   EXPECT_EQ(t.battery_dv[2], 118);
   EXPECT_EQ(t.lock_state, static_cast<uint8_t>(LockState::Locked));
   EXPECT_EQ(t.active_shape, Shape::I);

@@ -49,8 +49,8 @@ class FirmwareTest : public ::testing::Test {
   void lock(Shape s) {
     switches.closed = fw.config().lock.shape[static_cast<uint8_t>(s)].switches;
     ticks_n(1);  // debounce
-    ASSERT_EQ(fw.set_active_shape(s), CmdResult::Ok);
-    ASSERT_EQ(fw.confirm_shape(s), CmdResult::Ok);
+    ASSERT_EQ(fw.set_active_shape(s), link::Error::Ok);
+    ASSERT_EQ(fw.confirm_shape(s), link::Error::Ok);
     tick();
     ASSERT_TRUE(fw.lock().locked_in(s));
   }
@@ -66,7 +66,7 @@ class FirmwareTest : public ::testing::Test {
   void start_moving() {
     fw.begin();
     lock(Shape::I);
-    ASSERT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::Ok);
+    ASSERT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), link::Error::Ok);
     for (int i = 0; i < 5; ++i) {
       fw.set_twist({0.2f, 0.0f, 0.0f});
       tick();

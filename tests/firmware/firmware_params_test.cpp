@@ -18,7 +18,6 @@
 namespace {
 
 using namespace htetro;
-using fw::CmdResult;
 using fw::ParamId;
 namespace hl = htetro::link;
 
@@ -57,7 +56,7 @@ class ParamBoardTest : public ::testing::Test {
   }
   float get(uint8_t id) {
     float v = -12345.0f;
-    EXPECT_EQ(firmware->get_param(static_cast<ParamId>(id), &v), CmdResult::Ok) << hl::param_name(id);
+    EXPECT_EQ(firmware->get_param(static_cast<ParamId>(id), &v), hl::Error::Ok) << hl::param_name(id);
     return v;
   }
   bool flag_in_telemetry() {
@@ -77,7 +76,7 @@ TEST_F(ParamBoardTest, EveryWritableIdRoundTripsThroughTheFirmware) {
   ASSERT_EQ(ids.size(), 39u);  // 14 RobotParams + 11 firmware + 2 x 7 lock entries
   for (uint8_t id : ids) {
     const float v = other_value(id, get(id));
-    ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), CmdResult::Ok) << hl::param_name(id) << " = " << v;
+    ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), hl::Error::Ok) << hl::param_name(id) << " = " << v;
     EXPECT_FLOAT_EQ(get(id), v) << hl::param_name(id);
   }
 }
@@ -89,24 +88,24 @@ TEST_F(ParamBoardTest, OutOfRangeAndFractionalValuesAreRefusedAndChangeNothing) 
     const float before = get(id);
     const float span = info.max - info.min;
     EXPECT_EQ(firmware->set_param(static_cast<ParamId>(id), info.max + 0.01f * span + 1.0f),
-              CmdResult::InvalidArgument)
+              hl::Error::OutOfRange)
         << hl::param_name(id);
     EXPECT_EQ(firmware->set_param(static_cast<ParamId>(id), info.min - 0.01f * span - 1.0f),
-              CmdResult::InvalidArgument)
+              hl::Error::OutOfRange)
         << hl::param_name(id);
     if (info.integer) {
-      EXPECT_EQ(firmware->set_param(static_cast<ParamId>(id), info.min + 0.5f), CmdResult::InvalidArgument)
+      EXPECT_EQ(firmware->set_param(static_cast<ParamId>(id), info.min + 0.5f), hl::Error::OutOfRange)
           << hl::param_name(id);
     }
     EXPECT_EQ(get(id), before) << hl::param_name(id);
   }
   // Read-only ids are refused too.
-  EXPECT_EQ(firmware->set_param(ParamId::BlockSide, 0.25f), CmdResult::InvalidArgument);
+  EXPECT_EQ(firmware->set_param(ParamId::BlockSide, 0.25f), hl::Error::OutOfRange);
 }
 
 TEST_F(ParamBoardTest, FlipHysteresisIsAParameterOfTheController) {
   EXPECT_FLOAT_EQ(get(static_cast<uint8_t>(ParamId::FlipHysteresis)), 10.0f * 3.14159265f / 180.0f);
-  ASSERT_EQ(firmware->set_param(ParamId::FlipHysteresis, 0.25f), CmdResult::Ok);
+  ASSERT_EQ(firmware->set_param(ParamId::FlipHysteresis, 0.25f), hl::Error::Ok);
   boot();
   EXPECT_EQ(get(static_cast<uint8_t>(ParamId::FlipHysteresis)), 0.25f);
 }
@@ -116,7 +115,7 @@ TEST_F(ParamBoardTest, ParametersSurviveAReset) {
   std::vector<std::pair<uint8_t, float>> set;
   for (uint8_t id : writable_ids()) {
     const float v = other_value(id, get(id));
-    ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), CmdResult::Ok) << hl::param_name(id);
+    ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), hl::Error::Ok) << hl::param_name(id);
     set.emplace_back(id, v);
   }
   boot();
@@ -124,12 +123,12 @@ TEST_F(ParamBoardTest, ParametersSurviveAReset) {
   EXPECT_FALSE(flag_in_telemetry());
   for (const auto& p : set) EXPECT_FLOAT_EQ(get(p.first), p.second) << hl::param_name(p.first);
   // The calibration beside the block is intact.
-  EXPECT_EQ(firmware->faults() & fw::kFaultCalibration, 0u);
+  EXPECT_EQ(firmware->faults() & hl::fault::kCalibration, 0u);
 }
 
 TEST_F(ParamBoardTest, ACorruptBlockFallsBackToTheDefaultsAndSaysSo) {
-  ASSERT_EQ(firmware->set_param(ParamId::SteerKp, 9.0f), CmdResult::Ok);
-  ASSERT_EQ(firmware->set_param(ParamId::DebounceMs, 9.0f), CmdResult::Ok);
+  ASSERT_EQ(firmware->set_param(ParamId::SteerKp, 9.0f), hl::Error::Ok);
+  ASSERT_EQ(firmware->set_param(ParamId::DebounceMs, 9.0f), hl::Error::Ok);
   boot();
   ASSERT_EQ(get(static_cast<uint8_t>(ParamId::SteerKp)), 9.0f);
   board.storage().bytes[fw::kParamEepromAddress + fw::kParamHeaderSize + 7] ^= 0x10;  // one bit of entry 1
@@ -144,7 +143,7 @@ TEST_F(ParamBoardTest, ACorruptBlockFallsBackToTheDefaultsAndSaysSo) {
   }
   EXPECT_EQ(firmware->config().safety.debounce_ms, 5u);
   // The next accepted set stores a good block and clears the flag.
-  ASSERT_EQ(firmware->set_param(ParamId::SteerKp, 7.0f), CmdResult::Ok);
+  ASSERT_EQ(firmware->set_param(ParamId::SteerKp, 7.0f), hl::Error::Ok);
   EXPECT_FALSE(firmware->params_defaulted());
   boot();
   EXPECT_FALSE(firmware->params_defaulted());
@@ -152,7 +151,7 @@ TEST_F(ParamBoardTest, ACorruptBlockFallsBackToTheDefaultsAndSaysSo) {
 }
 
 TEST_F(ParamBoardTest, ABlockOfAnotherVersionFallsBackToTheDefaults) {
-  ASSERT_EQ(firmware->set_param(ParamId::SteerKp, 9.0f), CmdResult::Ok);
+  ASSERT_EQ(firmware->set_param(ParamId::SteerKp, 9.0f), hl::Error::Ok);
   board.storage().bytes[fw::kParamEepromAddress + 2] = fw::kParamBlockVersion + 1;
   boot();
   EXPECT_TRUE(firmware->params_defaulted());

@@ -26,7 +26,7 @@ TEST_F(FirmwareTest, ClearFaultsResendsTheRoboClawFailsafe) {
   for (uint8_t m = 0; m < 4; ++m) unit(m).failure = sim::RoboClawLine::Failure::Silent;
   fw.begin();
   ticks_n(12);  // the boot requests (3 tries each) have all failed
-  ASSERT_TRUE(fw.faults() & kFaultMotorBus);
+  ASSERT_TRUE(fw.faults() & link::fault::kMotorComms);
   // The operator powers the motors: the units come up without the failsafe.
   for (uint8_t m = 0; m < 4; ++m) {
     unit(m).failure = sim::RoboClawLine::Failure::None;
@@ -60,11 +60,11 @@ TEST_F(FirmwareTest, WatchdogResetIsReportedAndMotionRefusedUntilCleared) {
   sys.watchdog_reset = true;
   fw.begin();
   lock(Shape::I);
-  EXPECT_TRUE(fw.faults() & kFaultWatchdogReset);
-  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);
-  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::RefusedFaulted);
+  EXPECT_TRUE(fw.faults() & link::fault::kWatchdogReset);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), link::Error::FaultLatched);
+  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), link::Error::FaultLatched);
   fw.clear_faults();
-  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::Ok);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), link::Error::Ok);
 }
 
 TEST_F(FirmwareTest, CommandWatchdogStopsTheWheelsByTheTimeoutAndLatches) {
@@ -87,7 +87,7 @@ TEST_F(FirmwareTest, CommandWatchdogStopsTheWheelsByTheTimeoutAndLatches) {
     if (first_slower_us == 0 && now < cruise - 1e-4f) first_slower_us = silent;
     if (first_zero_us == 0 && all_zero(fw.output())) first_zero_us = silent;
     prev = now;
-    EXPECT_FALSE(fw.faults() & kFaultCommandTimeout) << "at " << silent << " us";  // not before the timeout
+    EXPECT_FALSE(fw.faults() & link::fault::kWatchdog) << "at " << silent << " us";  // not before the timeout
   }
   // Full speed until the stop window opens, then a ramp (not a step) that
   // ends at zero before the timeout: the wheels are stopped by 250 ms.
@@ -96,12 +96,12 @@ TEST_F(FirmwareTest, CommandWatchdogStopsTheWheelsByTheTimeoutAndLatches) {
   EXPECT_LE(first_zero_us, timeout_us);
   EXPECT_TRUE(all_units_stopped());
   tick();  // past the timeout: latched, held at zero
-  EXPECT_TRUE(fw.faults() & kFaultCommandTimeout);
+  EXPECT_TRUE(fw.faults() & link::fault::kWatchdog);
   EXPECT_TRUE(all_zero(fw.output()));
-  EXPECT_EQ(fw.mode(), DriveMode::Idle);
-  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);  // latched
+  EXPECT_EQ(fw.mode(), link::RunMode::Idle);
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), link::Error::FaultLatched);  // latched
   fw.clear_faults();
-  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::Ok);
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), link::Error::Ok);
 }
 
 TEST_F(FirmwareTest, ACommandInTheStopWindowResumesWithoutAFault) {
@@ -128,8 +128,8 @@ TEST_F(FirmwareTest, ClearFaultsDuringTheWatchdogRampDoesNotRestartTheStaleTwist
   ASSERT_GT(prev, 0.0f);
   const float ramp_step = fw.config().safety.watchdog_ramp * 0.02f;
   for (int i = 0; i < 100; ++i) {
-    EXPECT_EQ(fw.clear_faults(), CmdResult::Ok);
-    EXPECT_EQ(fw.mode(), DriveMode::Idle);
+    EXPECT_EQ(fw.clear_faults(), link::Error::Ok);
+    EXPECT_EQ(fw.mode(), link::RunMode::Idle);
     tick();
     const float now = fw.output().left[0];
     EXPECT_LE(now, prev) << "tick " << i;                     // never back up
@@ -138,10 +138,10 @@ TEST_F(FirmwareTest, ClearFaultsDuringTheWatchdogRampDoesNotRestartTheStaleTwist
   }
   EXPECT_TRUE(all_zero(fw.output()));
   EXPECT_TRUE(all_units_stopped());
-  EXPECT_EQ(fw.mode(), DriveMode::Idle);
+  EXPECT_EQ(fw.mode(), link::RunMode::Idle);
   // A real motion command still works afterwards.
   fw.clear_faults();
-  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::Ok);
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), link::Error::Ok);
 }
 
 TEST_F(FirmwareTest, ClearFaultsDoesNotFeedTheCommandWatchdog) {
@@ -150,7 +150,7 @@ TEST_F(FirmwareTest, ClearFaultsDoesNotFeedTheCommandWatchdog) {
     fw.clear_faults();
     tick();
   }
-  EXPECT_EQ(fw.mode(), DriveMode::Idle);  // the first clear already ended the motion
+  EXPECT_EQ(fw.mode(), link::RunMode::Idle);  // the first clear already ended the motion
   ticks_n(60);
   EXPECT_TRUE(all_zero(fw.output()));
   EXPECT_TRUE(all_units_stopped());
@@ -170,14 +170,14 @@ TEST_F(FirmwareTest, MorphologyFaultStopsWithinOneTick) {
   fw.set_twist({0.2f, 0.0f, 0.0f});
   switches.closed = static_cast<uint8_t>(switches.closed & ~0x20);  // block 4's switch opens
   tick();  // debounce (5 ms) + the tick
-  EXPECT_TRUE(fw.faults() & kFaultMorphology);
+  EXPECT_TRUE(fw.faults() & link::fault::kShapeMismatch);
   EXPECT_EQ(fw.lock().state(), LockState::Lost);
   EXPECT_TRUE(all_zero(fw.output()));
   EXPECT_TRUE(all_units_stopped());
   Telemetry t;
   fw.telemetry(&t);
-  EXPECT_TRUE(t.faults & kFaultMorphology);
-  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), CmdResult::RefusedFaulted);
+  EXPECT_TRUE(t.faults & link::fault::kShapeMismatch);
+  EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), link::Error::FaultLatched);
 }
 
 TEST_F(FirmwareTest, SwitchOpeningShorterThanATickBetweenTicksIsAMorphologyFault) {
@@ -199,7 +199,7 @@ TEST_F(FirmwareTest, SwitchOpeningShorterThanATickBetweenTicksIsAMorphologyFault
   Telemetry t;
   fw.telemetry(&t);
   EXPECT_EQ(t.switches & sw, sw);  // closed again at the tick
-  EXPECT_TRUE(fw.faults() & kFaultMorphology);
+  EXPECT_TRUE(fw.faults() & link::fault::kShapeMismatch);
   EXPECT_EQ(fw.lock().state(), LockState::Lost);
   EXPECT_TRUE(all_zero(fw.output()));
   EXPECT_TRUE(all_units_stopped());
@@ -215,7 +215,7 @@ TEST_F(FirmwareTest, MorphologyStopWhenEveryPassLastsATick) {
   const uint8_t sw = static_cast<uint8_t>(required & -required);
   switches.closed = static_cast<uint8_t>(switches.closed & ~sw);
   int passes = 0;
-  while (!(fw.faults() & kFaultMorphology) && passes < 10) {
+  while (!(fw.faults() & link::fault::kShapeMismatch) && passes < 10) {
     fw.set_twist({0.2f, 0.0f, 0.0f});
     clock.advance_us(20000);
     ticks.pending = 1;
@@ -232,7 +232,7 @@ TEST_F(FirmwareTest, EncoderFaultStopsAndReportsTheModule) {
   encoder.status[2] = EncoderStatus::Timeout;
   fw.set_twist({0.2f, 0.0f, 0.0f});
   tick();
-  EXPECT_TRUE(fw.faults() & kFaultEncoder);
+  EXPECT_TRUE(fw.faults() & link::fault::kEncoder);
   EXPECT_TRUE(all_units_stopped());
   Telemetry t;
   fw.telemetry(&t);
@@ -246,7 +246,7 @@ TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
     fw.set_twist({0.2f, 0.0f, 0.0f});
     tick();
   }
-  EXPECT_TRUE(fw.faults() & kFaultMotorBus);
+  EXPECT_TRUE(fw.faults() & link::fault::kMotorComms);
   EXPECT_TRUE(all_zero(fw.output()));
   // Every unit, the silent one included (it still receives, it only does
   // not answer), has been told zero speeds.
@@ -264,7 +264,7 @@ TEST_F(FirmwareTest, OfflineUnitGetsOneZeroSpeedPacketPerTickAndNoReads) {
   start_moving();
   unit(1).failure = sim::RoboClawLine::Failure::Silent;
   ticks_n(4);
-  ASSERT_TRUE(fw.faults() & kFaultMotorBus);
+  ASSERT_TRUE(fw.faults() & link::fault::kMotorComms);
   const uint32_t drives = unit(1).drive_commands;
   const size_t tx = line0.tx.size();
   Telemetry t0;
@@ -291,7 +291,7 @@ TEST_F(FirmwareTest, BadCrcAndGarbageRepliesAreBusFaults) {
       fw.set_twist({0.2f, 0.0f, 0.0f});
       tick();
     }
-    EXPECT_TRUE(fw.faults() & kFaultMotorBus) << int(f);
+    EXPECT_TRUE(fw.faults() & link::fault::kMotorComms) << int(f);
     EXPECT_TRUE(all_zero(fw.output()));
     for (uint8_t m = 0; m < 4; ++m) {  // the failing unit 3 included
       EXPECT_EQ(unit(m).speed_m1, 0) << int(f) << " unit " << int(m);
@@ -310,7 +310,7 @@ TEST_F(FirmwareTest, RoboClawErrorFlagsStop) {
     fw.set_twist({0.2f, 0.0f, 0.0f});
     tick();
   }
-  EXPECT_TRUE(fw.faults() & kFaultMotorDriver);
+  EXPECT_TRUE(fw.faults() & link::fault::kMotorDriver);
   EXPECT_TRUE(all_units_stopped());
   Telemetry t;
   fw.telemetry(&t);
@@ -321,12 +321,12 @@ TEST_F(FirmwareTest, CorruptCalibrationIsReportedAndClosedLoopRefused) {
   storage.bytes[kCalEepromAddress + 30] ^= 0x01;
   fw.begin();
   lock(Shape::I);
-  EXPECT_TRUE(fw.faults() & kFaultCalibration);
-  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), CmdResult::RefusedCalibration);
+  EXPECT_TRUE(fw.faults() & link::fault::kCalibration);
+  EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), link::Error::FaultLatched);
   fw.clear_faults();
   tick();
-  EXPECT_TRUE(fw.faults() & kFaultCalibration);  // still corrupt: latches again
-  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), CmdResult::Ok);  // direct drive needs no calibration
+  EXPECT_TRUE(fw.faults() & link::fault::kCalibration);  // still corrupt: latches again
+  EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), link::Error::Ok);  // direct drive needs no calibration
 }
 
 TEST_F(FirmwareTest, MissedTicksAndLongTicksCountAsOverruns) {

@@ -228,7 +228,7 @@ TEST_F(LinkServerTest, ParametersGoThroughTheOneTable) {
   ASSERT_EQ(nk.size(), 1u);
   EXPECT_EQ(nk[0].nack.error, hl::Error::OutOfRange);
   float w = 0.0f;
-  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &w), CmdResult::Ok);
+  ASSERT_EQ(fw.get_param(ParamId::WheelRateMax, &w), hl::Error::Ok);
   EXPECT_EQ(w, 10.0f);
 }
 
@@ -239,10 +239,10 @@ TEST_F(LinkServerTest, FirmwareDefaultsEqualTheParameterTable) {
     hl::ParamInfo info;
     float v = -1.0f;
     if (!hl::param_info(id, &info)) {
-      EXPECT_EQ(fw.get_param(static_cast<ParamId>(id), &v), CmdResult::InvalidArgument) << int(id);
+      EXPECT_EQ(fw.get_param(static_cast<ParamId>(id), &v), hl::Error::OutOfRange) << int(id);
       continue;
     }
-    ASSERT_EQ(fw.get_param(static_cast<ParamId>(id), &v), CmdResult::Ok) << hl::param_name(id);
+    ASSERT_EQ(fw.get_param(static_cast<ParamId>(id), &v), hl::Error::Ok) << hl::param_name(id);
     if (id >= static_cast<uint8_t>(hl::ParamId::LockMagnets)) continue;  // the computed lock table
     EXPECT_FLOAT_EQ(v, info.def) << hl::param_name(id);
   }

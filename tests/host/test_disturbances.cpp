@@ -263,7 +263,7 @@ TEST(Calibration, RemovesTheMountingOffsetToWithinOneCount) {
     for (size_t i = 0; i < 4; ++i) {
       const double error = sum[i] / ticks;  // calibrated reading minus truth [rad]
       htetro::fw::ModuleCalibration cal{};
-      ASSERT_EQ(robot.firmware().get_calibration(static_cast<uint8_t>(i), &cal), htetro::fw::CmdResult::Ok);
+      ASSERT_EQ(robot.firmware().get_calibration(static_cast<uint8_t>(i), &cal), htetro::link::Error::Ok);
       const double stored = cal.offset * 1e-4;
       if (calibrate) {
         EXPECT_NEAR(stored, c.encoder.mount_offset[i], kLsb) << "module " << i;

@@ -63,7 +63,7 @@ TEST(TransformFaults, LatchedHingeSwitchOpeningMidMoveStopsAtOnce) {
   start_turning(r);
   r.board().devices().force_switch_open(5, true);  // hinge 3's latch opens
   const double opened = r.now();
-  const double stopped = run_until(r, 0.5, [&] { return (r.firmware().faults() & fw::kFaultMorphology) != 0; });
+  const double stopped = run_until(r, 0.5, [&] { return (r.firmware().faults() & htetro::link::fault::kShapeMismatch) != 0; });
   ASSERT_GT(stopped, 0.0);
   r.wait_for(kTick);  // the tick that latched it sends zero
   EXPECT_TRUE(wheels_zero(r.firmware()));
@@ -83,7 +83,7 @@ TEST(TransformFaults, BlockedHingeIsAStallFault) {
       r.move_hinge(kHinge, kTo);
       sent = r.now();
     }
-    return (r.firmware().faults() & fw::kFaultHingeStall) != 0;
+    return (r.firmware().faults() & htetro::link::fault::kHingeStall) != 0;
   });
   ASSERT_GT(t, 0.0) << "a jammed hinge must end in a stall fault";
   r.wait_for(kTick);
@@ -99,7 +99,7 @@ TEST(TransformFaults, LinkCutMidMoveStopsByTheWatchdog) {
   const double zero = run_until(r, 1.0, [&] { return wheels_zero(r.firmware()); });
   ASSERT_GT(zero, 0.0);
   EXPECT_LE(zero - cut, 0.25 + kTick);
-  const double tripped = run_until(r, 1.0, [&] { return (r.firmware().faults() & fw::kFaultCommandTimeout) != 0; });
+  const double tripped = run_until(r, 1.0, [&] { return (r.firmware().faults() & htetro::link::fault::kWatchdog) != 0; });
   EXPECT_GT(tripped + 1e-9, zero - kTick);
   EXPECT_EQ(r.board().devices().magnets() & kHeldSets, kHeldSets);
 }
@@ -110,7 +110,7 @@ TEST(TransformFaults, MovesAreRefusedWhileDrivingFaultedOrUnlatched) {
   ASSERT_EQ(r.send_twist({0.1, 0.0, 0.0}), LinkStatus::Ok);
   r.wait_for(0.2);
   EXPECT_EQ(r.move_hinge(kHinge, kTo), LinkStatus::Rejected);
-  EXPECT_NE(r.last_error().find("moving"), std::string::npos) << r.last_error();
+  EXPECT_NE(r.last_error().find("WrongState (mode Twist)"), std::string::npos) << r.last_error();
   // A move through another block: O's hinge 1 to 180 folds block 1 onto block 4.
   r.send_twist({0.0, 0.0, 0.0});
   r.firmware().stop();
@@ -118,12 +118,12 @@ TEST(TransformFaults, MovesAreRefusedWhileDrivingFaultedOrUnlatched) {
   EXPECT_EQ(r.move_hinge(0, 180), LinkStatus::Rejected);
   EXPECT_NE(r.last_error().find("collide"), std::string::npos) << r.last_error();
   // Not latched in a known state (lock released).
-  ASSERT_EQ(r.firmware().release_lock(), fw::CmdResult::Ok);
+  ASSERT_EQ(r.firmware().release_lock(), htetro::link::Error::Ok);
   EXPECT_EQ(r.move_hinge(kHinge, kTo), LinkStatus::Rejected);
-  EXPECT_NE(r.last_error().find("not locked"), std::string::npos) << r.last_error();
+  EXPECT_NE(r.last_error().find("WrongState (mode Unlocked)"), std::string::npos) << r.last_error();
   // Faulted.
   r.board().devices().force_switch_open(0, true);
-  ASSERT_EQ(r.firmware().confirm_shape(Shape::O), fw::CmdResult::Ok);
+  ASSERT_EQ(r.firmware().confirm_shape(Shape::O), htetro::link::Error::Ok);
   r.wait_for(2.5);  // the lock times out: fault
   EXPECT_NE(r.firmware().faults(), 0);
   EXPECT_EQ(r.move_hinge(kHinge, kTo), LinkStatus::Rejected);

@@ -4,6 +4,7 @@
 htetro_test(link_tests
   SOURCES test_crc16.cpp test_frame_encoder.cpp test_frame_decoder.cpp test_commands.cpp
           test_replies.cpp test_telemetry.cpp test_parse.cpp test_param_table.cpp test_sequence.cpp
+          test_vocabulary.cpp
   LIBS htetro::core)
 
 # --- AVR: every link header compiles for the ATmega2560 ---------------------

@@ -25,7 +25,7 @@ hl::Telemetry sample() {
   }
   t.switches = 0xA5;
   t.magnets = 0x0F;
-  t.faults = hl::fault::kWatchdog | hl::fault::kEstop;
+  t.faults = hl::fault::kWatchdog | hl::fault::kHingeStall;
   t.mode = hl::RunMode::Twist;
   t.shape = htetro::Shape::S;
   t.flags = hl::flag::kHandshake | hl::flag::kLocked;
@@ -83,7 +83,7 @@ TEST(Telemetry, FieldsSitAtTheirDocumentedOffsets) {
   EXPECT_EQ(static_cast<int16_t>(p[45] | (p[46] << 8)), -15000);  // rate[0] = -15 rad/s in 1e-3
   EXPECT_EQ(p[61], 0xA5);
   EXPECT_EQ(p[62], 0x0F);
-  EXPECT_EQ(p[63] | (p[64] << 8), hl::fault::kWatchdog | hl::fault::kEstop);
+  EXPECT_EQ(p[63] | (p[64] << 8), hl::fault::kWatchdog | hl::fault::kHingeStall);
   EXPECT_EQ(p[65], static_cast<uint8_t>(hl::RunMode::Twist));
   EXPECT_EQ(p[66], static_cast<uint8_t>(htetro::Shape::S));
   EXPECT_EQ(p[76] | (p[77] << 8), 0xFFFE);

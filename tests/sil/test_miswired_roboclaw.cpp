@@ -11,7 +11,7 @@
 
 #include <algorithm>
 
-#include "app/faults.hpp"
+#include "htetro/link/vocabulary.hpp"
 #include "app/firmware.hpp"
 #include "htetro_sim/sitl_board.hpp"
 
@@ -53,7 +53,7 @@ Outcome drive(const fw::BusConfig& wiring, double seconds) {
 
 TEST(MiswiredRoboClaw, CorrectlyWiredRobotDrivesWithoutMotorBusFault) {
   const Outcome o = drive(fw::BusConfig{}, 1.0);
-  EXPECT_EQ(o.faults & fw::kFaultMotorBus, 0u);
+  EXPECT_EQ(o.faults & htetro::link::fault::kMotorComms, 0u);
   EXPECT_GT(o.max_wheel_command, 1.0) << "the robot drives";
 }
 
@@ -61,7 +61,7 @@ TEST(MiswiredRoboClaw, WrongUnitAddressFaultsTheMotorBusAndStopsEveryWheel) {
   fw::BusConfig wiring;
   wiring.address[2] = 0x84;  // the firmware asks for 0x82 on line 1: nobody answers
   const Outcome o = drive(wiring, 1.0);
-  EXPECT_NE(o.faults & fw::kFaultMotorBus, 0u) << "faults 0x" << std::hex << o.faults;
+  EXPECT_NE(o.faults & htetro::link::fault::kMotorComms, 0u) << "faults 0x" << std::hex << o.faults;
   EXPECT_EQ(o.max_wheel_command, 0.0) << "all wheel commands zero";
   EXPECT_EQ(o.peak_wheel_command, 0.0) << "no wheel ever moved: the fault came before motion";
 }

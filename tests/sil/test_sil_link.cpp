@@ -58,9 +58,9 @@ TEST(SilLink, BadInputIsRejectedAndNeverMovesTheRobot) {
   std::unique_ptr<SerialPort> port = SerialPort::open(sim.path(), 115200, &e);
   ASSERT_TRUE(port) << e;
   LinkClient c(*port);
-  ASSERT_EQ(c.handshake(&e), LinkResult::Ok) << e;
-  ASSERT_EQ(c.set_shape(htetro::Shape::O), LinkResult::Ok);
-  ASSERT_EQ(c.confirm_shape(htetro::Shape::O), LinkResult::Ok);
+  ASSERT_EQ(c.handshake(&e), LinkStatus::Ok) << e;
+  ASSERT_EQ(c.set_shape(htetro::Shape::O), LinkStatus::Ok);
+  ASSERT_EQ(c.confirm_shape(htetro::Shape::O), LinkStatus::Ok);
   std::optional<hl::Telemetry> t0 = settle(c, 0.3);
   ASSERT_TRUE(t0);
   ASSERT_EQ(t0->mode, hl::RunMode::Idle);  // locked and ready: a good twist would move it
@@ -98,9 +98,9 @@ TEST(SilLink, BadInputIsRejectedAndNeverMovesTheRobot) {
   EXPECT_TRUE(sim.alive());
 
   // Still serving: a fresh command is accepted, a replay of it is a Duplicate.
-  ASSERT_EQ(c.stop(), LinkResult::Ok);
-  ASSERT_EQ(c.send_twist(0.0f, 0.0f, 0.0f), LinkResult::Ok);
-  EXPECT_EQ(c.stop(), LinkResult::Ok);
+  ASSERT_EQ(c.stop(), LinkStatus::Ok);
+  ASSERT_EQ(c.send_twist(0.0f, 0.0f, 0.0f), LinkStatus::Ok);
+  EXPECT_EQ(c.stop(), LinkStatus::Ok);
 }
 
 TEST(SilLink, WrongProtocolVersionIsRefusedWithAClearMessage) {

@@ -184,11 +184,11 @@ TEST(TrackFaults, LatchedFaultsAreReportedAndKeptUnlessClearFaultsIsGiven) {
     std::unique_ptr<SerialPort> port = SerialPort::open(sim.path(), 115200, &e);
     ASSERT_TRUE(port) << e;
     LinkClient c(*port);
-    ASSERT_EQ(c.handshake(&e), LinkResult::Ok) << e;
-    ASSERT_EQ(c.set_shape(htetro::Shape::O), LinkResult::Ok);
-    ASSERT_EQ(c.confirm_shape(htetro::Shape::O), LinkResult::Ok);
+    ASSERT_EQ(c.handshake(&e), LinkStatus::Ok) << e;
+    ASSERT_EQ(c.set_shape(htetro::Shape::O), LinkStatus::Ok);
+    ASSERT_EQ(c.confirm_shape(htetro::Shape::O), LinkStatus::Ok);
     settle(c, 0.3);
-    ASSERT_EQ(c.send_twist(0.05f, 0.0f, 0.0f), LinkResult::Ok);
+    ASSERT_EQ(c.send_twist(0.05f, 0.0f, 0.0f), LinkStatus::Ok);
     const std::optional<hl::Telemetry> t = settle(c, 0.8);
     ASSERT_TRUE(t);
     ASSERT_NE(t->faults & hl::fault::kWatchdog, 0) << fault_names(t->faults);

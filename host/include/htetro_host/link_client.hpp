@@ -12,6 +12,7 @@
 
 #include "htetro/link/link.hpp"
 #include "htetro_host/byte_transport.hpp"
+#include "htetro_host/link_status.hpp"
 
 namespace htetro::host {
 
@@ -22,14 +23,6 @@ struct LinkClientConfig {
   /// watchdog: the robot's safety is the firmware's (it stops by 250 ms); the
   /// host only has to notice, and a 2-core host stalls for 300 ms at times.
   double telemetry_timeout = 0.5;
-};
-
-enum class LinkResult : uint8_t {
-  Ok = 0,
-  Timeout = 1,          ///< no reply within reply_timeout x attempts
-  Nacked = 2,           ///< the firmware refused (nack() says why)
-  Closed = 3,           ///< transport closed or failed
-  VersionMismatch = 4,  ///< the firmware speaks another protocol version
 };
 
 struct FirmwareInfo {
@@ -56,26 +49,26 @@ class LinkClient {
   explicit LinkClient(ByteTransport& transport, LinkClientConfig config = {});
 
   /// Hello with kProtocolVersion; on VersionMismatch *error says both versions.
-  LinkResult handshake(std::string* error);
+  LinkStatus handshake(std::string* error);
   const FirmwareInfo& firmware() const { return info_; }
 
-  // Commands that wait for their Ack (or ParamValue). On Nacked, nack() is the reason.
-  LinkResult stop();
-  LinkResult release_lock();
-  LinkResult confirm_shape(htetro::Shape s);
-  LinkResult set_shape(htetro::Shape s);
-  LinkResult clear_faults(uint16_t mask = link::fault::kAll);
-  LinkResult drive_module(uint8_t module, float left, float right);
+  // Commands that wait for their Ack (or ParamValue). On Rejected, nack() is the reason.
+  LinkStatus stop();
+  LinkStatus release_lock();
+  LinkStatus confirm_shape(htetro::Shape s);
+  LinkStatus set_shape(htetro::Shape s);
+  LinkStatus clear_faults(uint16_t mask = link::fault::kAll);
+  LinkStatus drive_module(uint8_t module, float left, float right);
   /// One hinge move (hinge 0..2 to 0/90/180 deg); resent while it runs, the keep-alive.
-  LinkResult move_hinge(uint8_t hinge, int16_t to_deg);
-  LinkResult get_param(uint8_t id, float* value);
-  LinkResult set_param(uint8_t id, float value, float* now_in_effect = nullptr);
+  LinkStatus move_hinge(uint8_t hinge, int16_t to_deg);
+  LinkStatus get_param(uint8_t id, float* value);
+  LinkStatus set_param(uint8_t id, float value, float* now_in_effect = nullptr);
   /// Fire and forget (the Ack is counted when it arrives; a Nack is kept in nack()).
-  LinkResult send_twist(float vx, float vy, float omega);
+  LinkStatus send_twist(float vx, float vy, float omega);
 
   /// Reads whatever arrived, waiting up to timeout_s for the first byte.
   /// Returns Closed when the transport failed.
-  LinkResult poll(double timeout_s);
+  LinkStatus poll(double timeout_s);
   /// Telemetry frames received since the last call, oldest first.
   std::vector<link::Telemetry> take_telemetry();
   /// Seconds since the last telemetry frame (since construction if none).
@@ -92,7 +85,7 @@ class LinkClient {
   template <typename M>
   bool send(const M& m, uint64_t* bytes = nullptr);
   template <typename M>
-  LinkResult command(M m, float* param_out = nullptr);
+  LinkStatus command(M m, float* param_out = nullptr);
   void handle(const link::Reply& r);
   uint16_t next_seq() { return ++seq_; }
 
@@ -116,11 +109,9 @@ class LinkClient {
   bool got_hello_ = false;
 };
 
-/// Name of an error code ("WrongState").
-const char* error_name(link::Error e);
-/// Name of a run mode ("Idle").
-const char* mode_name(link::RunMode m);
-/// Names of the fault bits set in mask, comma-separated ("watchdog,encoder"), "-" for none.
+// Names of error codes and run modes: link::error_name, link::mode_name.
+/// Names of the fault bits set in mask, comma-separated ("watchdog,encoder"), "-" for none; a
+/// reserved bit as "bit4".
 std::string fault_names(uint16_t mask);
 
 }  // namespace htetro::host

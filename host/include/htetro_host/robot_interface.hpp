@@ -10,11 +10,10 @@
 #include <string>
 
 #include "htetro/htetro.hpp"
+#include "htetro_host/link_status.hpp"
 #include "htetro_host/pose.hpp"
 
 namespace htetro::host {
-
-enum class LinkStatus : uint8_t { Ok = 0, Closed = 1, Timeout = 2, Rejected = 3 };
 
 /// What the module-controller side reports once per firmware tick.
 struct ModuleTelemetry {

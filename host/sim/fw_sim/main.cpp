@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
       pty.cut(true);
       std::fprintf(stderr, "htetro-fw-sim: link cut at t = %.3f s (last byte from the host at %.3f s)\n", t, last_rx);
     }
-    if (cut_at >= 0.0 && tripped < 0.0 && (firmware.faults() & fw::kFaultCommandTimeout)) {
+    if (cut_at >= 0.0 && tripped < 0.0 && (firmware.faults() & htetro::link::fault::kWatchdog)) {
       tripped = t;
       std::fprintf(stderr, "htetro-fw-sim: watchdog tripped %.0f ms after the last command byte\n",
                    (tripped - last_rx) * 1e3);

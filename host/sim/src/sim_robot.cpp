@@ -15,18 +15,18 @@ constexpr double kLockTimeout = 3.0;   ///< [s] of simulated time
 constexpr int kPollsPerStep = 2;       ///< main-loop passes per physics step (as htetro-fw-sim)
 constexpr int kCalibrationTicks = 50;  ///< ticks averaged by the boot calibration (1 s)
 
-const char* cmd_result_name(fw::CmdResult r) {
-  switch (r) {
-    case fw::CmdResult::Ok: return "ok";
-    case fw::CmdResult::RefusedUnlocked: return "refused: not locked";
-    case fw::CmdResult::RefusedFaulted: return "refused: fault latched";
-    case fw::CmdResult::RefusedMoving: return "refused: moving";
-    case fw::CmdResult::InvalidArgument: return "refused: invalid argument";
-    case fw::CmdResult::RefusedCalibration: return "refused: no calibration";
-    case fw::CmdResult::StorageError: return "storage error";
-    case fw::CmdResult::RefusedCollision: return "refused: the blocks would collide";
+/// The firmware's refusal in the wire's words, with the state it names:
+/// "refused: WrongState (mode Twist)", "refused: NoFreeMove (the blocks would collide)".
+std::string refusal_text(const fw::Firmware& firmware, link::Error r) {
+  std::string s = std::string("refused: ") + link::error_name(r);
+  if (r == link::Error::WrongState) {
+    fw::Telemetry t;
+    firmware.telemetry(&t);
+    s += std::string(" (mode ") + link::mode_name(fw::link_mode(t, true)) + ")";
+  } else if (r == link::Error::NoFreeMove) {
+    s += " (the blocks would collide)";
   }
-  return "?";
+  return s;
 }
 
 }  // namespace
@@ -45,15 +45,15 @@ SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& param
     float v = 0.0f;
     if (!link::read_robot_param(params, id, &v)) continue;
     float now_v = 0.0f;
-    if (firmware_.get_param(static_cast<link::ParamId>(id), &now_v) == fw::CmdResult::Ok && now_v == v) continue;
-    const fw::CmdResult r = firmware_.set_param(static_cast<link::ParamId>(id), v);
-    if (r != fw::CmdResult::Ok) error_ = std::string("parameter ") + link::param_name(id) + " " + cmd_result_name(r);
+    if (firmware_.get_param(static_cast<link::ParamId>(id), &now_v) == link::Error::Ok && now_v == v) continue;
+    const link::Error r = firmware_.set_param(static_cast<link::ParamId>(id), v);
+    if (r != link::Error::Ok) error_ = std::string("parameter ") + link::param_name(id) + " " + refusal_text(firmware_, r);
   }
   if (config.encoder.calibrate) {  // the modules stand at beta = 0 (PlantDevices' start)
     const sim::SteeringCalibration cal = sim::calibrate_steering_offsets(
         firmware_, [this] { physics_step(); }, {0.0, 0.0, 0.0, 0.0}, kCalibrationTicks);
-    if (cal.result != fw::CmdResult::Ok && error_.empty()) {
-      error_ = std::string("steering calibration ") + cmd_result_name(cal.result);
+    if (cal.result != link::Error::Ok && error_.empty()) {
+      error_ = std::string("steering calibration ") + refusal_text(firmware_, cal.result);
     }
   }
   set_shape(shape);
@@ -75,10 +75,10 @@ SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& param
 }
 
 LinkStatus SimRobot::set_shape(htetro::Shape shape) {
-  fw::CmdResult r = firmware_.set_active_shape(shape);
-  if (r == fw::CmdResult::Ok && !firmware_.lock().locked_in(shape)) r = firmware_.confirm_shape(shape);
-  if (r != fw::CmdResult::Ok) {
-    error_ = std::string("set-shape ") + cmd_result_name(r);
+  link::Error r = firmware_.set_active_shape(shape);
+  if (r == link::Error::Ok && !firmware_.lock().locked_in(shape)) r = firmware_.confirm_shape(shape);
+  if (r != link::Error::Ok) {
+    error_ = std::string("set-shape ") + refusal_text(firmware_, r);
     return LinkStatus::Rejected;
   }
   geometry_ = htetro::shape_geometry<double>(shape, params_.block_side);
@@ -93,10 +93,10 @@ LinkStatus SimRobot::stop() {
 }
 
 LinkStatus SimRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
-  const fw::CmdResult r = firmware_.move_hinge(hinge, to_deg);
-  if (r != fw::CmdResult::Ok) {
+  const link::Error r = firmware_.move_hinge(hinge, to_deg);
+  if (r != link::Error::Ok) {
     error_ = std::string("move hinge ") + std::to_string(hinge + 1) + " to " + std::to_string(to_deg) + " deg " +
-             cmd_result_name(r);
+             refusal_text(firmware_, r);
     return LinkStatus::Rejected;
   }
   return LinkStatus::Ok;
@@ -109,9 +109,9 @@ LinkStatus SimRobot::send_twist(const htetro::BodyTwist<double>& t) {
 
 LinkStatus SimRobot::send_held_twist() {
   last_twist_sent_ = now();
-  const fw::CmdResult r = firmware_.set_twist(twist_);
-  if (r != fw::CmdResult::Ok) {
-    error_ = std::string("twist ") + cmd_result_name(r);
+  const link::Error r = firmware_.set_twist(twist_);
+  if (r != link::Error::Ok) {
+    error_ = std::string("twist ") + refusal_text(firmware_, r);
     return LinkStatus::Rejected;
   }
   return LinkStatus::Ok;
@@ -156,14 +156,14 @@ void SimRobot::on_tick() {
   t.residual_rad = c.residual_rad;
   t.propulsion_scale = f.propulsion_scale;
   t.shape = f.active_shape;
-  t.faults = fw::link_faults(f.faults);
+  t.faults = f.faults;
   t.switches = f.switches;
   t.magnets = f.magnets;
   t.move_phase = f.move_phase;
   t.move_hinge = f.move_hinge;
   t.hinge_estimate = f.hinge_estimate;
   t.lattice = f.lattice;
-  t.transforming = f.mode == fw::DriveMode::Transform;
+  t.transforming = f.mode == link::RunMode::Transform;
   if (f.active_shape != geometry_shape_) {  // a transformation ended in another shape
     geometry_shape_ = f.active_shape;
     geometry_ = htetro::shape_geometry<double>(f.active_shape, params_.block_side);
@@ -174,7 +174,7 @@ void SimRobot::on_tick() {
 LinkStatus SimRobot::wait_for(double seconds) {
   const long steps = std::lround(seconds / config_.physics_dt);
   for (long k = 0; k < steps; ++k) {
-    if (firmware_.mode() == fw::DriveMode::ClosedLoop && now() - last_twist_sent_ >= kTwistResend - 1e-9) {
+    if (firmware_.mode() == link::RunMode::Twist && now() - last_twist_sent_ >= kTwistResend - 1e-9) {
       if (send_held_twist() != LinkStatus::Ok) return LinkStatus::Rejected;
     }
     physics_step();

@@ -25,7 +25,7 @@ SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw, const s
   }
   for (uint8_t i = 0; i < 4; ++i) {
     fw::ModuleCalibration c{};
-    if ((out.result = fw.get_calibration(i, &c)) != fw::CmdResult::Ok) return out;
+    if ((out.result = fw.get_calibration(i, &c)) != link::Error::Ok) return out;
     const double mean = std::atan2(sum_s[i], sum_c[i]);
     out.mean_raw[i] = mean;
     // The correction the firmware will apply at this raw angle, without the offset.
@@ -36,7 +36,7 @@ SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw, const s
     const double offset = htetro::sm::wrap_pi(mean - known_beta[i] - correction);
     c.offset = static_cast<int16_t>(std::lround(offset / static_cast<double>(fw::kCalUnitRad)));
     out.offset[i] = static_cast<double>(c.offset) * static_cast<double>(fw::kCalUnitRad);
-    if ((out.result = fw.set_calibration(i, c)) != fw::CmdResult::Ok) return out;
+    if ((out.result = fw.set_calibration(i, c)) != link::Error::Ok) return out;
   }
   out.result = fw.store_calibration();
   return out;

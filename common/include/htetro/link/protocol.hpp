@@ -1,11 +1,14 @@
 // Protocol constants shared by the host and the firmware: version, message
-// types, error codes, run modes, fault and flag bits, and payload sizes.
+// types, flag bits and payload sizes (error codes, run modes and fault bits:
+// vocabulary.hpp).
 // Byte layouts are in docs/protocol.md; the codecs are commands.hpp,
 // replies.hpp and telemetry.hpp.
 #pragma once
 
 #include <stdint.h>
 #include <string.h>  // size_t
+
+#include "htetro/link/vocabulary.hpp"
 
 namespace htetro {
 namespace link {
@@ -44,57 +47,7 @@ enum class MsgType : uint8_t {
   Telemetry = 0x85,
 };
 
-/// Why a payload or a command was rejected (NACK error byte, parser result).
-enum class Error : uint8_t {
-  Ok = 0,
-  UnknownType = 1,      ///< type byte not in the table; detail = 0
-  BadLength = 2,        ///< payload size wrong for its type; detail = expected size
-  NotFinite = 3,        ///< a float is NaN or inf; detail = its byte offset (SetParam: parameter id)
-  OutOfRange = 4,       ///< a value outside its bounds; detail = byte offset (SetParam: parameter id)
-  BadEnum = 5,          ///< shape, module, mode or error byte out of range; detail = its byte offset
-  UnknownParam = 6,     ///< parameter id not in the table; detail = id
-  ReadOnly = 7,         ///< parameter cannot be set; detail = id
-  WrongState = 8,       ///< not allowed in the current mode; detail = RunMode
-  FaultLatched = 9,     ///< motion refused until ClearFaults; detail = low byte of faults
-  NoHandshake = 10,     ///< no successful Hello yet; detail = 0
-  Stale = 11,           ///< sequence number older than the last one seen; detail = 0
-  Duplicate = 12,       ///< sequence number equal to the last one seen (replay); detail = 0
-  VersionMismatch = 13, ///< Hello with another protocol version; detail = firmware's version low byte
-  Busy = 14,            ///< a shape change or lock is in progress; detail = 0
-  Internal = 15,        ///< firmware could not carry the command out; detail = firmware-defined
-  NoFreeMove = 16,      ///< MoveHinge: that hinge move would make blocks collide; detail = lattice state index
-};
-constexpr uint8_t kErrorCount = 17;
-
-/// The firmware's run mode, as reported in telemetry.
-enum class RunMode : uint8_t {
-  Inactive = 0,     ///< powered, no handshake yet: commands other than Hello refused
-  Idle = 1,         ///< locked, wheels stopped, accepting commands
-  Twist = 2,        ///< following body twist / ICR commands
-  DirectDrive = 3,  ///< following per-module wheel-rate commands
-  Unlocked = 4,     ///< hinge lock released for reconfiguration; no motion
-  Faulted = 5,      ///< a fault is latched; wheels stopped until ClearFaults
-  Transform = 6,    ///< a hinge move (MoveHinge) is in progress
-};
-constexpr uint8_t kRunModeCount = 7;
-
-/// Fault bitmask bits (telemetry faults, ClearFaults mask).
-namespace fault {
-constexpr uint16_t kWatchdog = 1u << 0;       ///< no command within the watchdog timeout
-constexpr uint16_t kMotorComms = 1u << 1;     ///< a motor driver did not answer
-constexpr uint16_t kEncoder = 1u << 2;        ///< implausible encoder reading
-constexpr uint16_t kOvercurrent = 1u << 3;    ///< motor driver reported overcurrent
-constexpr uint16_t kSteerLimit = 1u << 4;     ///< steering angle outside its range
-constexpr uint16_t kLock = 1u << 5;           ///< hinge magnet did not engage/release
-constexpr uint16_t kShapeMismatch = 1u << 6;  ///< switches disagree with the active shape
-constexpr uint16_t kOverrun = 1u << 7;        ///< control tick overran repeatedly
-constexpr uint16_t kEstop = 1u << 8;          ///< emergency stop input
-constexpr uint16_t kCalibration = 1u << 9;    ///< steering calibration missing or corrupt
-constexpr uint16_t kWatchdogReset = 1u << 10; ///< the last reset came from the hardware watchdog
-constexpr uint16_t kController = 1u << 11;    ///< the controller produced a non-finite output
-constexpr uint16_t kHingeStall = 1u << 12;    ///< a hinge move's target switch did not close in time (stalled or blocked hinge)
-constexpr uint16_t kAll = 0xFFFFu;
-}  // namespace fault
+// Error, RunMode and the fault bits: vocabulary.hpp.
 
 /// Telemetry flags byte.
 namespace flag {

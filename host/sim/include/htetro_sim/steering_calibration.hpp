@@ -27,7 +27,7 @@
 namespace htetro::sim {
 
 struct SteeringCalibration {
-  fw::CmdResult result = fw::CmdResult::Ok;  ///< of set_calibration / store_calibration
+  link::Error result = link::Error::Ok;  ///< of set_calibration / store_calibration
   std::array<double, 4> offset{};             ///< the offsets stored [rad]
   std::array<double, 4> mean_raw{};           ///< circular mean of the raw readings [rad], (-pi, pi]
 };
