@@ -124,7 +124,7 @@ class Rig {
   bool pass() {
     const uint8_t magnets_before = magnets_.mask;
     const fw::WheelSet out_before = fw_.output();
-    const bool moving_hinge_before = fw_.mode() == fw::DriveMode::Transform;
+    const bool moving_hinge_before = fw_.mode() == htetro::link::RunMode::Transform;
     const uint8_t hinge_before = fw_.mover().hinge();
 
     clock_.advance_us(kPollUs);
@@ -150,7 +150,7 @@ class Rig {
     }
 
     const fw::WheelSet& out = fw_.output();
-    const fw::DriveMode mode = fw_.mode();
+    const htetro::link::RunMode mode = fw_.mode();
     result_.modes_seen = static_cast<uint8_t>(result_.modes_seen | (1u << static_cast<uint8_t>(mode)));
     result_.locked_seen = result_.locked_seen || fw_.lock().locked();
     result_.accepted = server_.accepted();
@@ -159,7 +159,7 @@ class Rig {
       ++result_.ticks;
       if (!fw::all_zero(out)) ++result_.moving_ticks;
     }
-    const bool moving_hinge = mode == fw::DriveMode::Transform || moving_hinge_before;
+    const bool moving_hinge = mode == htetro::link::RunMode::Transform || moving_hinge_before;
 
     // wheel_limit
     const float peak = max_abs(out);

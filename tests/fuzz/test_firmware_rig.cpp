@@ -8,7 +8,7 @@
 
 namespace {
 
-using htetro::fw::DriveMode;
+using DriveMode = htetro::link::RunMode;
 using namespace htetro_fuzz;
 
 bool entered(const RigResult& r, DriveMode m) { return (r.modes_seen >> static_cast<uint8_t>(m)) & 1u; }
@@ -25,10 +25,10 @@ TEST(FirmwareFuzzRig, EverySeedHoldsTheInvariantsAndReachesItsState) {
     EXPECT_GT(r.moving_ticks, 5u) << s.name << ": the seed must move the robot";
     EXPECT_GT(r.accepted, 4u) << s.name;
     if (s.name.find("twist") != std::string::npos) {
-      EXPECT_TRUE(entered(r, DriveMode::ClosedLoop)) << s.name;
+      EXPECT_TRUE(entered(r, DriveMode::Twist)) << s.name;
     }
     if (s.name.find("direct") != std::string::npos || s.name.find("manual") != std::string::npos) {
-      EXPECT_TRUE(entered(r, DriveMode::Direct)) << s.name;
+      EXPECT_TRUE(entered(r, DriveMode::DirectDrive)) << s.name;
     }
     if (s.name == "hinge_move") {
       EXPECT_TRUE(entered(r, DriveMode::Transform)) << s.name;
