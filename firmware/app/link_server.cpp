@@ -35,11 +35,14 @@ link::RunMode link_mode(const Telemetry& t, bool handshake) {
 
 void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out) {
   out->time_us = in.tick_start_us;
+  // Encoder counts positive forward: undo the motor inversion of MotorConfig
+  // (the masks come with the telemetry: no float parameter reads per frame).
+  const uint8_t il = in.invert_left_mask, ir = in.invert_right_mask;
   for (uint8_t i = 0; i < 4; ++i) {
     out->steer[i] = in.beta[i];
     out->beta_d[i] = in.beta_d[i];
-    out->encoder[2 * i] = in.wheel_count_left[i];
-    out->encoder[2 * i + 1] = in.wheel_count_right[i];
+    out->encoder[2 * i] = (il & (1u << i)) ? -in.wheel_count_left[i] : in.wheel_count_left[i];
+    out->encoder[2 * i + 1] = (ir & (1u << i)) ? -in.wheel_count_right[i] : in.wheel_count_right[i];
     out->wheel_rate[2 * i] = in.wheel_left[i];
     out->wheel_rate[2 * i + 1] = in.wheel_right[i];
   }
@@ -225,13 +228,6 @@ void LinkServer::send_telemetry() {
   last_tick_ = t.tick_count;
   link::Telemetry m;
   to_link_telemetry(t, handshake_, &m);
-  // Encoder counts positive forward: undo the motor inversion of MotorConfig
-  // (the masks come with the telemetry: no float parameter reads per frame).
-  const uint8_t il = t.invert_left_mask, ir = t.invert_right_mask;
-  for (uint8_t i = 0; i < 4; ++i) {
-    if (il & (1u << i)) m.encoder[2 * i] = -m.encoder[2 * i];
-    if (ir & (1u << i)) m.encoder[2 * i + 1] = -m.encoder[2 * i + 1];
-  }
   const link::FrameCounters& k = decoder_.counters();
   m.bad_frames = static_cast<uint16_t>(k.bad_frame + k.overlong);
   m.bad_crc = k.bad_crc;

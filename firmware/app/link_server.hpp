@@ -48,7 +48,8 @@ namespace fw {
 uint16_t link_faults(uint16_t fw_faults);
 /// The protocol's run mode for a firmware state.
 link::RunMode link_mode(const Telemetry& t, bool handshake);
-/// Firmware telemetry -> protocol telemetry (counters are the caller's).
+/// Firmware telemetry -> protocol telemetry: wheel encoder counts positive
+/// forward (the motor inversion undone); the link counters are the caller's.
 void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out);
 
 class LinkServer {

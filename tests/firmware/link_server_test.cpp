@@ -262,5 +262,24 @@ TEST_F(LinkServerTest, TelemetryRateIsOneFrameEveryOneTwoOrFiveTicks) {
   }
 }
 
+TEST(ToLinkTelemetry, EncoderCountsArePositiveForwardForEveryCaller) {
+  // The protocol's counts are positive forward; the inversion is undone in
+  // to_link_telemetry itself (not only on the link), so every user of the
+  // conversion (the in-process simulator's estimator, tests) sees the same.
+  fw::Telemetry t{};
+  for (int i = 0; i < 4; ++i) {
+    t.wheel_count_left[i] = 100 + i;
+    t.wheel_count_right[i] = -(200 + i);
+  }
+  t.invert_left_mask = 0x04;   // module 2's left motor mirrored
+  t.invert_right_mask = 0x0F;  // every right motor mirrored (the default)
+  hl::Telemetry m;
+  fw::to_link_telemetry(t, true, &m);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(m.encoder[2 * i], i == 2 ? -(100 + i) : 100 + i) << i;
+    EXPECT_EQ(m.encoder[2 * i + 1], 200 + i) << i;
+  }
+}
+
 }  // namespace
 }  // namespace fwtest
