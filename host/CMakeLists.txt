@@ -20,6 +20,8 @@ add_library(htetro_host
   src/reshape_study.cpp
   src/transform_log.cpp
   src/follower_study.cpp
+  src/localisation_study.cpp
+  src/localised_sim_robot.cpp
   src/byte_transport.cpp
   src/link_client.cpp
   src/pose_estimator.cpp

@@ -24,6 +24,7 @@ const char* kUsage =
     "                         [--transient lambda|icr-path] [--transients [--transients-per-shape N]]\n"
     "                         [--reshape [--plot-dir DIR]]   (all 42 shape transitions: reshape.md)\n"
     "                         [--follower segments|continuous] [--follower]   (alone: the follower study)\n"
+    "                         [--localisation [--localisation-runs N]]   (odometry vs localiser vs fused: localisation.md)\n"
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"

@@ -16,6 +16,7 @@
 #include "htetro_host/sweep.hpp"
 #include "htetro_host/transients_study.hpp"
 #include "htetro_host/follower_study.hpp"
+#include "htetro_host/localisation_study.hpp"
 
 namespace htetro::host {
 
@@ -80,6 +81,8 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   double transient_mode = -1.0;  // < 0: from the configuration
   int follower = -1;             // < 0: from the configuration
   bool follower_study = false;
+  bool localisation = false;     // --localisation: odometry vs localiser vs fused
+  uint64_t localisation_runs = 5;
   uint64_t per_shape = 1000;
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
@@ -106,6 +109,12 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
                kExitBadInput;
       } else {
         follower_study = true;
+      }
+    } else if (a == "--localisation") {
+      localisation = true;
+    } else if (a == "--localisation-runs" && has) {
+      if (!parse_unsigned_in(args[++k], 1, 100, &localisation_runs)) {
+        return err << "htetro experiment: --localisation-runs needs 1..100\n", kExitBadInput;
       }
     } else if (a == "--out" && has) {
       dir = args[++k];
@@ -143,6 +152,9 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
   if (follower >= 0) cfg.tracker.follower = follower;
   if (follower_study) return run_follower_study(dir, cfg, jobs_n, out, err);
+  if (localisation) {
+    return run_localisation_study(dir, cfg, static_cast<int>(localisation_runs), jobs_n, out, err);
+  }
   if (reshape) return run_reshape_study({dir, plot_dir, cfg, jobs_n, plots}, out, err);
   if (transients) {
     return run_transients_study(dir, cfg, static_cast<int>(per_shape), jobs_n, plots, out, err);
