@@ -24,11 +24,14 @@ link::RunMode link_mode(const Telemetry& t, bool handshake) {
 
 void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out) {
   out->time_us = in.tick_start_us;
+  // Encoder counts positive forward: undo the motor inversion of MotorConfig
+  // (the masks come with the telemetry: no float parameter reads per frame).
+  const uint8_t il = in.invert_left_mask, ir = in.invert_right_mask;
   for (uint8_t i = 0; i < 4; ++i) {
     out->steer[i] = in.beta[i];
     out->beta_d[i] = in.beta_d[i];
-    out->encoder[2 * i] = in.wheel_count_left[i];
-    out->encoder[2 * i + 1] = in.wheel_count_right[i];
+    out->encoder[2 * i] = (il & (1u << i)) ? -in.wheel_count_left[i] : in.wheel_count_left[i];
+    out->encoder[2 * i + 1] = (ir & (1u << i)) ? -in.wheel_count_right[i] : in.wheel_count_right[i];
     out->wheel_rate[2 * i] = in.wheel_left[i];
     out->wheel_rate[2 * i + 1] = in.wheel_right[i];
   }
