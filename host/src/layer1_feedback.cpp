@@ -13,12 +13,7 @@ Pose2 PosePredictor::integrate_sent(Pose2 p, double from, double to) const {
     const double t0 = std::max(from, sent_[k].first);
     const double t1 = (k + 1 < sent_.size()) ? std::min(to, sent_[k + 1].first) : to;
     if (t1 <= t0) continue;
-    const htetro::BodyTwist<double>& tw = sent_[k].second;
-    const double dt = t1 - t0;
-    const double mid = p.theta + 0.5 * tw.omega * dt;
-    p.x += (std::cos(mid) * tw.vx - std::sin(mid) * tw.vy) * dt;
-    p.y += (std::sin(mid) * tw.vx + std::cos(mid) * tw.vy) * dt;
-    p.theta = sm::wrap_pi(p.theta + tw.omega * dt);
+    p = htetro::integrate_twist(p, sent_[k].second, t1 - t0);
   }
   return p;
 }

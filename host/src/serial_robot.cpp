@@ -28,11 +28,10 @@ bool Odometry::update(const hl::Telemetry& t) {
     // A transformation ended in another shape: block 2 (the anchor) kept its
     // pose, the centroid F_b's origin moved with the new geometry.
     const htetro::ShapeGeometry<double> g = htetro::shape_geometry<double>(t.shape, params_.block_side);
-    const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
-    const double bx = pose_.x + c * geometry_.axis[1].x - s * geometry_.axis[1].y;
-    const double by = pose_.y + s * geometry_.axis[1].x + c * geometry_.axis[1].y;
-    pose_.x = bx - (c * g.axis[1].x - s * g.axis[1].y);
-    pose_.y = by - (s * g.axis[1].x + c * g.axis[1].y);
+    const htetro::Vec2<double> b2 = htetro::body_to_world(pose_, geometry_.axis[1]);
+    const htetro::Vec2<double> to_b2 = htetro::rotate(g.axis[1], pose_.theta);
+    pose_.x = b2.x - to_b2.x;
+    pose_.y = b2.y - to_b2.y;
     geometry_ = g;
   }
   if (t.mode == hl::RunMode::Transform) {
@@ -56,10 +55,7 @@ bool Odometry::update(const hl::Telemetry& t) {
     v[i] = htetro::module_speed_from_wheels(dphi[2 * i] / dt, dphi[2 * i + 1] / dt, params_.wheel_radius);
   }
   htetro::forward_kinematics(geometry_, phi, v, &twist_);
-  const double mid = pose_.theta + 0.5 * twist_.omega * dt;
-  pose_.x += (std::cos(mid) * twist_.vx - std::sin(mid) * twist_.vy) * dt;
-  pose_.y += (std::sin(mid) * twist_.vx + std::cos(mid) * twist_.vy) * dt;
-  pose_.theta = sm::wrap_pi(pose_.theta + twist_.omega * dt);
+  pose_ = htetro::integrate_twist(pose_, twist_, dt);
   return true;
 }
 
@@ -270,13 +266,11 @@ bool SerialRobot::accept_udp_pose(const PoseMeasurement& p) {
   const Pose2 odom = odometry_ ? odometry_->pose() : Pose2{};
   if (have_fix_) {
     // The motion odometry saw since the last fix, applied to that fix.
-    const double dx = odom.x - odom_at_fix_.x, dy = odom.y - odom_at_fix_.y;
-    const double c = std::cos(odom_at_fix_.theta), s = std::sin(odom_at_fix_.theta);
-    const double bx = c * dx + s * dy, by = -s * dx + c * dy;  // in the body frame at the fix
-    const double cf = std::cos(fix_.theta), sf = std::sin(fix_.theta);
+    const htetro::Vec2<double> moved = htetro::world_to_body(odom_at_fix_, {odom.x, odom.y});  // F_b at the fix
+    const htetro::Vec2<double> at = htetro::body_to_world(fix_, moved);
     Pose2 predicted;
-    predicted.x = fix_.x + cf * bx - sf * by;
-    predicted.y = fix_.y + sf * bx + cf * by;
+    predicted.x = at.x;
+    predicted.y = at.y;
     predicted.theta = fix_.theta + (odom.theta - odom_at_fix_.theta);
     if (!pose_jump_ok(predicted, p.pose, config_.pose_jump_m, config_.pose_jump_rad)) {
       udp_->count_jump();

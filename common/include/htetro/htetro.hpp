@@ -12,6 +12,7 @@
 #include "htetro/module_controller.hpp"
 #include "htetro/module_targets.hpp"
 #include "htetro/params.hpp"
+#include "htetro/pose.hpp"
 #include "htetro/pid.hpp"
 #include "htetro/scalar_math.hpp"
 #include "htetro/shape.hpp"

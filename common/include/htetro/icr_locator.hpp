@@ -14,6 +14,7 @@
 #pragma once
 
 #include "htetro/params.hpp"
+#include "htetro/pose.hpp"
 #include "htetro/scalar_math.hpp"
 #include "htetro/twist.hpp"
 
@@ -28,15 +29,7 @@ struct IcrCommand {
   BodyTwist<T> twist;  ///< the equivalent body twist (v_x, v_y, omega)
 };
 
-/// Rotates a world-frame vector into F_b for a robot at yaw theta [rad]
-/// (eq. (error); the paper prints R(theta), the inverse R(-theta) is meant
-/// for a world-to-body error).
-template <typename T>
-Vec2<T> world_to_body(Vec2<T> w, T theta) {
-  const T c = sm::cos(theta);
-  const T s = sm::sin(theta);
-  return {c * w.x + s * w.y, -s * w.x + c * w.y};
-}
+// world_to_body (eq. (error)): htetro/pose.hpp.
 
 /// R_d of eq. (alterradius) with the theta_dot_d -> 0 limit (E8) [m].
 /// speed V [m/s], theta_dot_d [rad/s], radius_max [m].

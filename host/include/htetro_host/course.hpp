@@ -4,6 +4,7 @@
 #pragma once
 
 #include "htetro/shape.hpp"
+#include "htetro_host/pose.hpp"
 
 #include <istream>
 #include <string>
@@ -11,10 +12,8 @@
 
 namespace htetro::host {
 
-struct Waypoint {
-  double x = 0.0;      ///< [m]
-  double y = 0.0;      ///< [m]
-  double theta = 0.0;  ///< orientation [rad] (degrees in the file)
+/// A pose to reach (theta in degrees in the file, radians here).
+struct Waypoint : Pose2 {
   /// Optional fourth column `shape`: on reaching this waypoint the robot
   /// stops and transforms into this shape, then goes on.
   bool has_shape = false;

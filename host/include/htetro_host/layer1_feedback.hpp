@@ -16,10 +16,9 @@
 
 namespace htetro::host {
 
-/// The reference at one instant (world frame).
-struct Reference {
-  double x = 0.0, y = 0.0, theta = 0.0;     ///< [m], [m], [rad]
-  double vx = 0.0, vy = 0.0, omega = 0.0;   ///< [m/s], [m/s], [rad/s]
+/// The reference at one instant: a pose and its rate (world frame).
+struct Reference : Pose2 {
+  double vx = 0.0, vy = 0.0, omega = 0.0;  ///< [m/s], [m/s], [rad/s]
 };
 
 /// The pose estimate: each measurement predicted forward over its latency

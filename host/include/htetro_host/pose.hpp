@@ -1,13 +1,12 @@
 // Poses as the tracker and the robots exchange them: world frame, SI units.
+// The pose type and its helpers are the core's (htetro/pose.hpp).
 #pragma once
+
+#include "htetro/pose.hpp"
 
 namespace htetro::host {
 
-struct Pose2 {
-  double x = 0.0;      ///< [m], world
-  double y = 0.0;      ///< [m], world
-  double theta = 0.0;  ///< yaw [rad], CCW
-};
+using Pose2 = htetro::Pose2<double>;
 
 /// A pose as the tracker receives it.
 struct PoseMeasurement {

@@ -182,9 +182,8 @@ void Plant::update_module_kinematics() {
     beyond = body_slips(&slip);
     if (change < 1e-12) break;
   }
-  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
   for (size_t i = 0; i < 4; ++i) {
-    modules_[i].slip = {c * slip[i].x - s * slip[i].y, s * slip[i].x + c * slip[i].y};  // world
+    modules_[i].slip = htetro::rotate(slip[i], pose_.theta);  // world
     slip_body_[i] = slip[i];
     weight_[i] = limited ? skid_weight(std::sqrt(slip[i].x * slip[i].x + slip[i].y * slip[i].y)) : 1.0;
   }
@@ -253,11 +252,7 @@ void Plant::step(double dt) {
     articulated_step(dt);
     return;
   }
-  const double mid = pose_.theta + 0.5 * twist_.omega * dt;
-  const double c = std::cos(mid), s = std::sin(mid);
-  pose_.x += (c * twist_.vx - s * twist_.vy) * dt;
-  pose_.y += (s * twist_.vx + c * twist_.vy) * dt;
-  pose_.theta = sm::wrap_pi(pose_.theta + twist_.omega * dt);
+  pose_ = htetro::integrate_twist(pose_, twist_, dt);
   for (auto& m : modules_) m.heading = sm::wrap_pi(m.heading + m.yaw_rate * dt);
 }
 
@@ -267,9 +262,7 @@ double Plant::beta(int i) const {
 }
 
 htetro::Vec2<double> Plant::axis_world(int i) const {
-  const htetro::Vec2<double> a = geometry_.axis[static_cast<size_t>(i)];
-  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
-  return {pose_.x + c * a.x - s * a.y, pose_.y + s * a.x + c * a.y};
+  return htetro::body_to_world(pose_, geometry_.axis[static_cast<size_t>(i)]);
 }
 
 Pose2 Plant::block_pose(int i) const {
@@ -280,10 +273,8 @@ Pose2 Plant::block_pose(int i) const {
 htetro::Vec2<double> Plant::hinge_point(int k) const {
   // Hinge k+1 is the upper corner of block k+1's edge towards block k+2:
   // (+l/2, +l/2) in block k+1's own axes (0-based block k).
-  const Pose2 b = block_pose(k);
   const double h = 0.5 * block_side_;
-  const double c = std::cos(b.theta), s = std::sin(b.theta);
-  return {b.x + c * h - s * h, b.y + s * h + c * h};
+  return htetro::body_to_world(block_pose(k), htetro::Vec2<double>{h, h});
 }
 
 void Plant::articulated_step(double dt) {
