@@ -30,6 +30,8 @@ add_library(htetro_host
   src/transformer.cpp
   src/number_parse.cpp
   src/config_file.cpp
+  src/config_cli.cpp
+  src/transient_mode.cpp
   src/param_cli.cpp
 )
 add_library(htetro::host ALIAS htetro_host)

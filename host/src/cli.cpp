@@ -39,14 +39,6 @@ bool parse_positive(const std::string& s, double* out) { return parse_decimal_in
 
 }  // namespace
 
-bool parse_transient_mode(const std::string& s, double* out) {
-  if (s == "lambda") return *out = 0.0, true;
-  if (s == "icr-path" || s == "icr_path") return *out = 1.0, true;
-  return false;
-}
-
-const char* transient_mode_name(double mode) { return mode > 0.5 ? "icr-path" : "lambda"; }
-
 int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
                        std::ostream& err) {
   if (!config_for_profile(profile, out)) {

@@ -10,7 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "htetro_host/cli.hpp"
+#include "htetro_host/exit_status.hpp"
+#include "htetro_host/transient_mode.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/continuous_follower.hpp"
 #include "htetro_host/course.hpp"

@@ -19,7 +19,7 @@
 #include <fstream>
 #include <thread>
 
-#include "htetro_host/cli.hpp"
+#include "htetro_host/exit_status.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/transform_log.hpp"
 #include "htetro_host/transformer.hpp"

@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "htetro_host/cli.hpp"
+#include "htetro_host/exit_status.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/plotting.hpp"

@@ -21,13 +21,10 @@
 #include <string>
 #include <vector>
 
-namespace htetro::host {
+#include "htetro_host/exit_status.hpp"
+#include "htetro_host/transient_mode.hpp"
 
-constexpr int kExitOk = 0;
-constexpr int kExitTimeout = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitLinkError = 3;
-constexpr int kExitToolFailed = 4;
+namespace htetro::host {
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
 
@@ -44,17 +41,14 @@ int run_plan_command(const std::vector<std::string>& args, std::ostream& out, st
 int run_experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 /// `htetro param --port DEV [NAME [VALUE]]`: lists, reads or sets firmware parameters.
 int run_param_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// `htetro config [--profile P] [--config FILE]`: prints the configuration as TOML.
+int run_config_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 struct RunConfig;
 /// The defaults of `profile` with the config file (if any) over them;
 /// kExitOk, or kExitBadInput after one line "cmd: what" on err.
 int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
                        std::ostream& err);
-
-/// `--transient lambda|icr-path` -> the transient_mode parameter (0 or 1); false otherwise.
-bool parse_transient_mode(const std::string& s, double* out);
-/// "lambda" or "icr-path" for a transient_mode value.
-const char* transient_mode_name(double mode);
 
 /// "x,y;x,y;..." of the start and the waypoints, for the plot scripts.
 std::string waypoint_argument(double start_x, double start_y, const std::vector<std::pair<double, double>>& w);

@@ -112,7 +112,4 @@ bool load_config_text(const std::string& text, const std::string& name, const st
 /// loading it back gives c again (values printed round-trip exact).
 void print_config(std::ostream& out, const RunConfig& c);
 
-/// `htetro config [--profile P]`: prints the defaults (cli.hpp).
-int run_config_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
-
 }  // namespace htetro::host
