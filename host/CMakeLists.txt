@@ -1,56 +1,29 @@
-# Host side: the waypoint tracker, the serial link and the `htetro` CLI; the
-# simulation lives in sim/.
-# C++17 (host only; the core stays C++14). Eigen is used by the plant's
-# cross-check and the tests.
-add_library(htetro_host
-  src/course.cpp
-  src/trapezoid.cpp
-  src/tracker.cpp
-  src/layer1_feedback.cpp
-  src/path_follower.cpp
-  src/continuous_follower.cpp
-  src/metrics.cpp
-  src/log_writer.cpp
-  src/runner.cpp
-  src/plotting.cpp
-  src/cli.cpp
-  src/experiment.cpp
-  src/sweep.cpp
-  src/transients_study.cpp
-  src/reshape_study.cpp
-  src/transform_log.cpp
-  src/follower_study.cpp
-  src/byte_transport.cpp
-  src/link_client.cpp
-  src/pose_estimator.cpp
-  src/pose_input.cpp
-  src/serial_robot.cpp
-  src/link_cli.cpp
-  src/plan_cli.cpp
-  src/transformer.cpp
-  src/number_parse.cpp
-  src/config_file.cpp
-  src/config_cli.cpp
-  src/transient_mode.cpp
-  src/param_cli.cpp
-)
-add_library(htetro::host ALIAS htetro_host)
-target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(htetro_host PUBLIC htetro::core htetro_sim Eigen3::Eigen)
-target_compile_features(htetro_host PUBLIC cxx_std_17)
-target_compile_options(htetro_host PRIVATE ${HTETRO_WARNINGS})
-# Where `htetro` looks for tools/plot_*.py (overridable with HTETRO_TOOLS_DIR).
-target_compile_definitions(htetro_host PRIVATE HTETRO_TOOLS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools"
-                                               HTETRO_COURSES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/courses")
-find_package(tomlplusplus REQUIRED)  # Debian libtomlplusplus-dev (tools/install-deps.sh)
-target_link_libraries(htetro_host PRIVATE tomlplusplus::tomlplusplus)
+# Host side, in rooms by concern (docs/architecture.md gives the layer rules,
+# checked by the ctest host_layer_rules). Each room is a library with its own
+# include dir, all exposing "htetro_host/<name>.hpp"; a room links only the
+# rooms below it:
+#   base     - the shared vocabulary: pose, RobotInterface, exit status, strict numbers
+#   sim/     - plant, device models, SITL board, SimRobot, htetro-fw-sim, htetro-avr-sim
+#   link     - transports, link client, serial robot, pose input and estimator
+#   tracking - reference profile, tracker, path followers, runner, metrics, logs, studies
+#   cli      - the `htetro` commands, one file a command, and their dispatch
+# C++17 (host only; the core stays C++14).
 find_package(Threads REQUIRED)
-target_link_libraries(htetro_host PUBLIC Threads::Threads)
+
+add_subdirectory(base)
+# Simulation: plant, device models, SITL board, SimRobot, htetro-fw-sim and
+# htetro-avr-sim (whose bench drives the tracker over the link).
+add_subdirectory(sim)
+add_subdirectory(link)
+add_subdirectory(tracking)
+add_subdirectory(cli)
+
+# Every host room, for the tests.
+add_library(htetro_host INTERFACE)
+add_library(htetro::host ALIAS htetro_host)
+target_link_libraries(htetro_host INTERFACE htetro_host_cli htetro_host_tracking htetro_host_link htetro_host_base)
 
 add_executable(htetro app/main.cpp)
-target_link_libraries(htetro PRIVATE htetro_host)
+target_link_libraries(htetro PRIVATE htetro_host_cli)
 target_compile_features(htetro PRIVATE cxx_std_17)
 target_compile_options(htetro PRIVATE ${HTETRO_WARNINGS})
-
-# Simulation: plant, device models, SITL board, htetro-fw-sim, htetro-avr-sim.
-add_subdirectory(sim)

@@ -22,7 +22,8 @@ add_library(htetro_avr_sim STATIC
 target_include_directories(htetro_avr_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # simavr's headers are not warning-clean: -isystem.
 target_include_directories(htetro_avr_sim SYSTEM PUBLIC ${HTETRO_SIMAVR_INCLUDE})
-target_link_libraries(htetro_avr_sim PUBLIC htetro_host htetro_sim ${HTETRO_SIMAVR_LIB} ${HTETRO_ELF_LIB}
+# The bench drives the tracker over the link (tracking, link); nothing of the CLI.
+target_link_libraries(htetro_avr_sim PUBLIC htetro_host_tracking htetro_host_link htetro_sim ${HTETRO_SIMAVR_LIB} ${HTETRO_ELF_LIB}
                       Threads::Threads util)
 target_compile_features(htetro_avr_sim PUBLIC cxx_std_17)
 target_compile_options(htetro_avr_sim PRIVATE ${HTETRO_WARNINGS})

@@ -1,0 +1,11 @@
+# The host's shared vocabulary: the pose types, the abstract robot every room
+# drives or implements, the exit status of every command, and the one strict
+# number rule. Depends on the core only.
+add_library(htetro_host_base STATIC
+  src/number_parse.cpp
+  src/transient_mode.cpp
+)
+target_include_directories(htetro_host_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(htetro_host_base PUBLIC htetro::core)
+target_compile_features(htetro_host_base PUBLIC cxx_std_17)
+target_compile_options(htetro_host_base PRIVATE ${HTETRO_WARNINGS})
