@@ -3,9 +3,16 @@
 # `htetro` executable and the tests.
 add_library(htetro_host_cli STATIC
   src/cli.cpp
+  src/command_helpers.cpp
+  src/link_cli_util.cpp
+  src/stop_signal.cpp
+  src/sim_cli.cpp
+  src/sil_cli.cpp
+  src/track_cli.cpp
+  src/monitor_cli.cpp
+  src/lock_cli.cpp
   src/config_cli.cpp
   src/experiment.cpp
-  src/link_cli.cpp
   src/plan_cli.cpp
   src/param_cli.cpp
 )

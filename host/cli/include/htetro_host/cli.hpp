@@ -26,6 +26,9 @@
 
 namespace htetro::host {
 
+/// The usage lines of every command (cli.cpp).
+extern const char* const kUsage;
+
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
 
 int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,

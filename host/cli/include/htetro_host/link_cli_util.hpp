@@ -1,5 +1,5 @@
 // Shared pieces of the commands that talk to a firmware over a serial port
-// (link_cli.cpp, param_cli.cpp).
+// (track_cli, monitor_cli, lock_cli and param_cli.cpp).
 #pragma once
 
 #include <memory>

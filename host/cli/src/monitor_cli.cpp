@@ -1,0 +1,70 @@
+// `htetro monitor`: prints the firmware's telemetry, one line a frame (cli.hpp).
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "htetro_host/byte_transport.hpp"
+#include "htetro_host/cli.hpp"
+#include "htetro_host/link_cli_util.hpp"
+#include "htetro_host/link_client.hpp"
+#include "htetro_host/number_parse.hpp"
+
+namespace htetro::host {
+
+namespace {
+
+void print_telemetry(std::ostream& out, const link::Telemetry& t) {
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "t=%10.3f mode=%-11s shape=%c faults=%s beta=[%+.3f %+.3f %+.3f %+.3f] "
+                "wheels=[%+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f] sw=0x%02x mag=0x%02x "
+                "bad=%u crc=%u rej=%u seq=%u",
+                t.time_us * 1e-6, mode_name(t.mode), htetro::shape_letter(t.shape), fault_names(t.faults).c_str(),
+                t.steer[0], t.steer[1], t.steer[2], t.steer[3], t.wheel_rate[0], t.wheel_rate[1], t.wheel_rate[2],
+                t.wheel_rate[3], t.wheel_rate[4], t.wheel_rate[5], t.wheel_rate[6], t.wheel_rate[7], t.switches,
+                t.magnets, t.bad_frames, t.bad_crc, t.rejected, t.last_seq);
+  out << b << '\n' << std::flush;
+}
+
+}  // namespace
+
+int run_monitor_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  PortArgs port;
+  double duration = -1.0;
+  for (size_t k = 0; k < args.size(); ++k) {
+    bool used = false;
+    std::string e;
+    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro monitor: " << e << '\n', kExitBadInput;
+    if (used) continue;
+    if (args[k] == "--duration" && k + 1 < args.size()) {
+      if (!parse_decimal_in(args[++k], 0.0, 1e7, &duration)) {
+        return err << "htetro monitor: --duration needs a positive number of seconds\n", kExitBadInput;
+      }
+    } else {
+      return err << "htetro monitor: unknown option '" << args[k] << "'\n", kExitBadInput;
+    }
+  }
+  int open_rc = kExitLinkError;
+  std::unique_ptr<SerialPort> sp = open_port(port, "monitor", err, &open_rc);
+  if (!sp) return open_rc;
+  LinkClient client(*sp);
+  const auto t0 = LinkClient::Clock::now();
+  bool lost_reported = false;
+  for (;;) {
+    if (duration > 0 && std::chrono::duration<double>(LinkClient::Clock::now() - t0).count() > duration) break;
+    if (client.poll(0.05) == LinkResult::Closed || client.telemetry_lost()) {
+      if (!lost_reported) err << "htetro monitor: no telemetry, reconnecting...\n";
+      lost_reported = true;
+      std::string e;
+      if (client.since_telemetry() > 1.0 && !sp->reopen(&e)) ::usleep(200000);
+    }
+    for (const link::Telemetry& t : client.take_telemetry()) {
+      lost_reported = false;
+      print_telemetry(out, t);
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace htetro::host
