@@ -2,7 +2,9 @@
 # drives or implements, the exit status of every command, and the one strict
 # number rule. Depends on the core only.
 add_library(htetro_host_base STATIC
+  src/mask_text.cpp
   src/number_parse.cpp
+  src/robot_stop.cpp
   src/transient_mode.cpp
 )
 target_include_directories(htetro_host_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -8,6 +8,7 @@
 
 #include "htetro/transform_plan.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/mask_text.hpp"
 
 namespace htetro::host {
 
@@ -17,17 +18,6 @@ const char* kPlanUsage =
     "usage: htetro plan FROM TO [--clearance F] [--unlatched-rests]\n"
     "       htetro plan --table [--clearance F] [--unlatched-rests]\n"
     "  FROM, TO: one of I L Z O T S J; F: footprint clearance as a fraction of the block side\n";
-
-// "3,4" for a mask of 1-based items (bit i = item i + first); "-" when empty.
-std::string list_bits(uint8_t mask, int first) {
-  std::string s;
-  for (int i = 0; i < 8; ++i) {
-    if (!((mask >> i) & 1)) continue;
-    if (!s.empty()) s += ',';
-    s += std::to_string(i + first);
-  }
-  return s.empty() ? "-" : s;
-}
 
 std::string angles(const HingeAnglesDeg& h) {
   std::ostringstream s;
@@ -147,16 +137,16 @@ int run_plan_command(const std::vector<std::string>& args, std::ostream& out, st
     move << s.from_deg << " -> " << s.to_deg;
     char line[160];
     std::snprintf(line, sizeof line, "%-4d  %-5d  %-16s  %-13s  %-16s  %-16s  %s\n", j + 1, s.hinge + 1,
-                  move.str().c_str(), list_bits(s.moving_blocks, 1).c_str(),
-                  list_bits(s.magnets_released, 0).c_str(),
-                  s.switches_confirm ? list_bits(s.switches_confirm, 0).c_str() : "none (no latch)",
-                  list_bits(s.locks_held, 0).c_str());
+                  move.str().c_str(), mask_items(s.moving_blocks, 1).c_str(),
+                  mask_items(s.magnets_released, 0).c_str(),
+                  s.switches_confirm ? mask_items(s.switches_confirm, 0).c_str() : "none (no latch)",
+                  mask_items(s.locks_held, 0).c_str());
     out << line;
   }
   out << "cost: " << p.swept_deg << " deg swept, " << int(p.step_count) << (p.step_count == 1 ? " move" : " moves")
       << '\n';
   if (p.goal_unlocked) {
-    out << "note: no EM/LS set latches hinge(s) " << list_bits(p.goal_unlocked, 1) << " at the goal angle\n";
+    out << "note: no EM/LS set latches hinge(s) " << mask_items(p.goal_unlocked, 1) << " at the goal angle\n";
   }
   return kExitOk;
 }

@@ -11,6 +11,7 @@
 #include "htetro_host/log_writer.hpp"
 #include "htetro_host/number_parse.hpp"
 #include "htetro_host/pose_input.hpp"
+#include "htetro_host/robot_stop.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/serial_robot.hpp"
 #include "htetro_host/stop_signal.hpp"
@@ -18,22 +19,6 @@
 namespace htetro::host {
 
 namespace {
-
-/// After Stop: reads telemetry until every wheel rate reads zero or
-/// `seconds` pass; the time it took [s], or a negative value on timeout.
-double wait_for_zero_wheels(LinkClient& c, double seconds) {
-  const auto t0 = LinkClient::Clock::now();
-  const auto until = t0 + std::chrono::duration<double>(seconds);
-  while (LinkClient::Clock::now() < until) {
-    if (c.poll(0.02) == LinkResult::Closed) return -1.0;
-    for (const link::Telemetry& t : c.take_telemetry()) {
-      bool zero = true;
-      for (float w : t.wheel_rate) zero = zero && w == 0.0f;
-      if (zero) return std::chrono::duration<double>(LinkClient::Clock::now() - t0).count();
-    }
-  }
-  return -1.0;
-}
 
 /// "M,DEG" -> metres and radians, both > 0 and finite (--odom-std, --pose-std).
 bool parse_std_pair(const std::string& text, double* m, double* rad) {
@@ -217,9 +202,9 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     };
   }
   const RunSummary s = run_course(robot, nullptr, o);
-  client.stop();
+  if (s.interrupted_by == 0 && !s.pose_lost) client.stop();
   if (s.interrupted_by != 0 || s.pose_lost) {
-    const double t = wait_for_zero_wheels(client, 1.0);
+    const double t = stop_and_wait_for_zero_wheels(robot, 1.0);
     if (t >= 0.0) {
       char b[100];
       std::snprintf(b, sizeof b, "robot stopped: wheels reported at zero %.0f ms after Stop", t * 1e3);

@@ -1,4 +1,5 @@
 #include "htetro_host/runner.hpp"
+#include "htetro_host/robot_stop.hpp"
 
 #include "htetro_host/transform_log.hpp"
 #include "htetro_host/transformer.hpp"
@@ -120,15 +121,7 @@ void accumulate(RunMetrics& m, const LogRow& r) {
 bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOptions& o, PathFollower& tracker,
                           htetro::Shape* shape, htetro::Shape to, RunSummary* s) {
   if (*shape == to) return true;
-  robot.stop();
-  for (int k = 0; k < 200; ++k) {  // at most 2 s for the wheels to reach zero
-    if (robot.wait_for(0.01) != LinkStatus::Ok) break;
-    const std::optional<ModuleTelemetry> t = robot.receive_telemetry();
-    if (!t) continue;
-    bool zero = true;
-    for (size_t i = 0; i < 4; ++i) zero = zero && t->wheel_left[i] == 0.0 && t->wheel_right[i] == 0.0;
-    if (zero) break;
-  }
+  stop_and_wait_for_zero_wheels(robot, 2.0);  // at most 2 s for the wheels to reach zero
   const double t0 = robot.now();
   tracker.hold(t0);
   if (o.progress != nullptr) {

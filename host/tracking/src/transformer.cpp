@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "htetro_host/link_client.hpp"
+#include "htetro_host/mask_text.hpp"
 
 namespace htetro::host {
 
@@ -11,16 +12,6 @@ namespace {
 
 constexpr uint8_t kPhaseDone = 4;    // fw::MovePhase::Done
 constexpr uint8_t kPhaseFailed = 5;  // fw::MovePhase::Failed
-
-std::string bits_list(uint8_t mask) {
-  std::string s;
-  for (int k = 0; k < 8; ++k) {
-    if (!(mask & (1u << k))) continue;
-    if (!s.empty()) s += ",";
-    s += std::to_string(k);
-  }
-  return s.empty() ? "-" : s;
-}
 
 std::string step_name(int index, int count, const htetro::PlanStep& s) {
   char b[96];
@@ -35,14 +26,14 @@ std::string describe_move_failure(const htetro::PlanStep& step, const ModuleTele
   char b[256];
   if ((t.faults & link::fault::kShapeMismatch) && opened) {
     std::snprintf(b, sizeof b, "morphology failure: switch %s of a latched hinge opened (faults %s)",
-                  bits_list(opened).c_str(), fault_names(t.faults).c_str());
+                  mask_items(opened).c_str(), fault_names(t.faults).c_str());
   } else if (t.faults & link::fault::kHingeStall) {
     std::snprintf(b, sizeof b, "hinge %d stalled: switch %s did not close (estimated %.1f of %d deg)", step.hinge + 1,
-                  bits_list(step.switches_confirm).c_str(), t.hinge_estimate * 180.0 / M_PI, step.to_deg);
+                  mask_items(step.switches_confirm).c_str(), t.hinge_estimate * 180.0 / M_PI, step.to_deg);
   } else if (t.faults) {
     std::snprintf(b, sizeof b, "the firmware stopped the move (faults %s)", fault_names(t.faults).c_str());
   } else {
-    std::snprintf(b, sizeof b, "the move ended without latching (switches %s)", bits_list(t.switches).c_str());
+    std::snprintf(b, sizeof b, "the move ended without latching (switches %s)", mask_items(t.switches).c_str());
   }
   return b;
 }
@@ -100,7 +91,7 @@ TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetr
     if (progress) {
       char b[160];
       std::snprintf(b, sizeof b, "%s: latched in %.2f s (switch %s closed)\n", name.c_str(), took,
-                    bits_list(s.switches_confirm).c_str());
+                    mask_items(s.switches_confirm).c_str());
       *progress << b << std::flush;
     }
   }
