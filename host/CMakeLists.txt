@@ -11,7 +11,7 @@
 find_package(Threads REQUIRED)
 
 add_subdirectory(base)
-# Simulation: plant, device models, SITL board, SimRobot, htetro-fw-sim and
+# Simulation: plant, device models, SITL board, SimRobot, the pty, htetro-fw-sim and
 # htetro-avr-sim (whose bench drives the tracker over the link).
 add_subdirectory(sim)
 add_subdirectory(link)

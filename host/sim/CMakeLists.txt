@@ -12,10 +12,11 @@ add_library(htetro_sim STATIC
   src/sitl_board.cpp
   src/sim_robot.cpp
   src/steering_calibration.cpp
+  src/pty.cpp
 )
 target_include_directories(htetro_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # htetro_host_base: the RobotInterface SimRobot implements and the pose types.
-target_link_libraries(htetro_sim PUBLIC htetro_host_base htetro::core htetro_fw_app Eigen3::Eigen)
+target_link_libraries(htetro_sim PUBLIC htetro_host_base htetro::core htetro_fw_app Eigen3::Eigen util)  # util: openpty
 target_compile_features(htetro_sim PUBLIC cxx_std_17)
 target_compile_options(htetro_sim PRIVATE ${HTETRO_WARNINGS})
 

@@ -17,7 +17,6 @@ add_library(htetro_avr_sim STATIC
   budget.cpp
   bench.cpp
   pacing.cpp
-  pty_link.cpp
 )
 target_include_directories(htetro_avr_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # simavr's headers are not warning-clean: -isystem.

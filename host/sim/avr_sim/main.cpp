@@ -20,8 +20,8 @@
 #include "avr_sim.hpp"
 #include "bench.hpp"
 #include "budget.hpp"
+#include "htetro_sim/pty.hpp"
 #include "pacing.hpp"
-#include "pty_link.hpp"
 
 namespace {
 
@@ -35,12 +35,12 @@ int usage() {
 
 int serve(htetro::avrsim::Options opt, double seconds) {
   using namespace htetro::avrsim;
-  PtyLink pty;
-  std::string err;
-  if (!pty.open(&err)) {
-    std::cerr << "htetro-avr-sim: " << err << "\n";
+  htetro::sim::Pty pty;
+  if (!pty.ok()) {
+    std::cerr << "htetro-avr-sim: " << pty.error() << "\n";
     return 1;
   }
+  std::string err;
   AvrSim sim(opt);
   if (!sim.load(&err)) {
     std::cerr << "htetro-avr-sim: " << err << "\n";
@@ -51,7 +51,7 @@ int serve(htetro::avrsim::Options opt, double seconds) {
             << ", shape " << htetro::shape_letter(opt.shape) << "\n";
   HostIo io;
   io.read = [&pty](std::vector<uint8_t>* in) { pty.read_available(in); };
-  io.write = [&pty](const std::vector<uint8_t>& out) { pty.write(out); };
+  io.write = [&pty](const std::vector<uint8_t>& out) { pty.write(out.data(), out.size()); };
   // Real time (pacing.hpp): simavr runs a few times faster than the chip.
   PacingReport rep;
   const bool ok = run_real_time(sim, io, g_stop, seconds, &rep, &std::cerr);

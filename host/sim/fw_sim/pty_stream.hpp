@@ -1,6 +1,5 @@
-// The firmware's host ByteStream on the master side of a pseudo-terminal.
-// The slave is opened raw (cfmakeraw) and kept open, so a host may close
-// and reopen it (reconnection) without the master seeing a hang-up.
+// The firmware's host ByteStream on a simulator's pseudo-terminal
+// (htetro_sim/pty.hpp), with fault injection (a cut link).
 #pragma once
 
 #include <cstdint>
@@ -8,18 +7,18 @@
 #include <string>
 
 #include "hal/byte_stream.hpp"
+#include "htetro_sim/pty.hpp"
 
 namespace htetro::sim {
 
 class PtyStream final : public fw::hal::ByteStream {
  public:
   /// Opens a pty pair; ok() false and error() set on failure.
-  PtyStream();
-  ~PtyStream();
-  bool ok() const { return master_ >= 0; }
-  const std::string& error() const { return error_; }
-  const std::string& path() const { return path_; }
-  int master_fd() const { return master_; }
+  PtyStream() = default;
+  bool ok() const { return pty_.ok(); }
+  const std::string& error() const { return pty_.error(); }
+  const std::string& path() const { return pty_.path(); }
+  int master_fd() const { return pty_.master_fd(); }
 
   uint8_t write(const uint8_t* data, uint8_t n) override;
   uint8_t tx_free() const override { return connected_ ? 255 : 0; }
@@ -34,10 +33,7 @@ class PtyStream final : public fw::hal::ByteStream {
   uint64_t bytes_out() const { return bytes_out_; }
 
  private:
-  int master_ = -1;
-  int slave_ = -1;
-  std::string path_;
-  std::string error_;
+  Pty pty_;
   std::deque<uint8_t> rx_;
   bool connected_ = true;
   uint64_t bytes_in_ = 0, bytes_out_ = 0;
