@@ -26,8 +26,8 @@
 #include "htetro_sim/truth_publisher.hpp"
 #include "bench.hpp"
 #include "budget.hpp"
+#include "htetro_sim/pty.hpp"
 #include "pacing.hpp"
-#include "pty_link.hpp"
 
 namespace {
 
@@ -42,12 +42,12 @@ int usage() {
 
 int serve(htetro::avrsim::Options opt, double seconds, int truth_port) {
   using namespace htetro::avrsim;
-  PtyLink pty;
-  std::string err;
-  if (!pty.open(&err)) {
-    std::cerr << "htetro-avr-sim: " << err << "\n";
+  htetro::sim::Pty pty;
+  if (!pty.ok()) {
+    std::cerr << "htetro-avr-sim: " << pty.error() << "\n";
     return 1;
   }
+  std::string err;
   AvrSim sim(opt);
   if (!sim.load(&err)) {
     std::cerr << "htetro-avr-sim: " << err << "\n";
@@ -70,7 +70,7 @@ int serve(htetro::avrsim::Options opt, double seconds, int truth_port) {
     if (truth) truth->update(sim.time_s(), sim.plant().pose());
     pty.read_available(in);
   };
-  io.write = [&pty](const std::vector<uint8_t>& out) { pty.write(out); };
+  io.write = [&pty](const std::vector<uint8_t>& out) { pty.write(out.data(), out.size()); };
   // Real time (pacing.hpp): simavr runs a few times faster than the chip.
   PacingReport rep;
   const bool ok = run_real_time(sim, io, g_stop, seconds, &rep, &std::cerr);

@@ -191,4 +191,12 @@ LinkStatus SimRobot::wait_for(double seconds) {
   return LinkStatus::Ok;
 }
 
+link::Telemetry SimRobot::link_telemetry() const {
+  fw::Telemetry ft;
+  firmware_.telemetry(&ft);
+  link::Telemetry lt;
+  fw::to_link_telemetry(ft, true, &lt);
+  return lt;
+}
+
 }  // namespace htetro::host

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "app/firmware.hpp"
+#include "htetro/link/telemetry.hpp"
 #include "htetro_host/robot_interface.hpp"
 #include "htetro_sim/sensors.hpp"
 #include "htetro_sim/sim_config.hpp"
@@ -45,6 +46,8 @@ class SimRobot final : public RobotInterface {
   /// Ground truth, for logs and tests only (no tracker code reads it).
   const Plant& plant() const { return board_.devices().plant(); }
   const fw::Firmware& firmware() const { return firmware_; }
+  /// The firmware's telemetry as the link would carry it (wheel counts positive forward).
+  link::Telemetry link_telemetry() const;
   /// The firmware's command interface (calibration, parameters; tests).
   fw::Firmware& firmware() { return firmware_; }
   sim::SitlBoard& board() { return board_; }
