@@ -18,7 +18,7 @@ target_include_directories(htetro_test_doubles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(htetro_test_doubles PUBLIC htetro_fw_app)
 target_compile_options(htetro_test_doubles PRIVATE ${HTETRO_WARNINGS})
 
-foreach(part core firmware host link avr sil layers)
+foreach(part core firmware host link avr sil layers cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

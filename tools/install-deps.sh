@@ -10,7 +10,7 @@ PACKAGES=(
   gcc-avr avr-libc binutils-avr avrdude
   simavr libsimavr-dev libelf-dev
   python3-matplotlib python3-numpy
-  libtomlplusplus-dev
+  libtomlplusplus-dev libcli11-dev
   clang libclang-rt-14-dev
 )
 missing=()

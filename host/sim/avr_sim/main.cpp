@@ -20,6 +20,7 @@
 #include "avr_sim.hpp"
 #include "bench.hpp"
 #include "budget.hpp"
+#include "htetro_host/command_line.hpp"
 #include "htetro_sim/pty.hpp"
 #include "pacing.hpp"
 
@@ -27,11 +28,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};  // lock-free: safe to set from a signal handler
 void on_signal(int) { g_stop = true; }
-
-int usage() {
-  std::cerr << "usage: htetro-avr-sim [--bench] [--shape O|S|T|Z|I|L|J] [--ideal] [--seconds T] FIRMWARE.elf\n";
-  return 2;
-}
 
 int serve(htetro::avrsim::Options opt, double seconds) {
   using namespace htetro::avrsim;
@@ -69,26 +65,23 @@ int serve(htetro::avrsim::Options opt, double seconds) {
 
 int main(int argc, char** argv) {
   htetro::avrsim::Options opt;
-  bool bench = false;
+  bool bench = false, ideal = false;
   double seconds = 0.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--bench") {
-      bench = true;
-    } else if (a == "--ideal") {
-      opt.sim = htetro::host::SimConfig::ideal();
-    } else if (a == "--shape" && i + 1 < argc) {
-      const std::string s = argv[++i];
-      if (s.size() != 1 || !htetro::shape_from_letter(s[0], &opt.shape)) return usage();
-    } else if (a == "--seconds" && i + 1 < argc) {
-      seconds = std::atof(argv[++i]);
-    } else if (!a.empty() && a[0] == '-') {
-      return usage();
-    } else {
-      opt.elf = a;
-    }
-  }
-  if (opt.elf.empty()) return usage();
+  std::string shape = "O";
+  CLI::App app("The real ATmega2560 firmware (FIRMWARE.elf) under simavr, its devices simulated: serves the host "
+               "link on a pseudo-terminal (its path is the first line of stdout) in real time, or with --bench "
+               "drives the paper's course itself and prints one JSON object of budget figures (docs/avr_sim.md).",
+               "htetro-avr-sim");
+  app.add_option("FIRMWARE.elf", opt.elf, "the firmware to run (an AVR ELF file)")->required();
+  app.add_flag("--bench", bench, "drive the paper's course in-process with the host's tracker; print JSON figures");
+  app.add_option("--shape", shape, "the shape the robot starts in")->check(htetro::host::shape_letter_check())
+      ->capture_default_str();
+  app.add_flag("--ideal", ideal, "no disturbances (noise, slip, delays) in the simulated devices and plant");
+  app.add_option("--seconds", seconds, "serve for this long [s] of simulated time; 0: until SIGINT/SIGTERM")
+      ->check(htetro::host::decimal_in(0.0, 1e7, true))->capture_default_str();
+  if (const int rc = htetro::host::parse_command_line(app, argc, argv, std::cout, std::cerr); rc >= 0) return rc;
+  htetro::shape_from_letter(shape[0], &opt.shape);
+  if (ideal) opt.sim = htetro::host::SimConfig::ideal();
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   signal(SIGPIPE, SIG_IGN);

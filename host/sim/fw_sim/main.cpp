@@ -4,7 +4,7 @@
 // link served on a pseudo-terminal whose path is the first line of stdout.
 // Runs in real time: 1 ms plant steps paced by the wall clock, a 50 Hz tick.
 //
-//   htetro-fw-sim [--shape S] [--ideal] [--seed N] [--start X,Y,THETA_DEG]
+//   htetro-fw-sim [--shape S] [--ideal] [--seed N] [--start X,Y,THETA_DEG]   (--help: every option)
 //                 [--protocol N] [--cut-link-after SECONDS] [--duration SECONDS] [--truth-port PORT]
 // --truth-port: every tick (20 ms) the plant's true pose goes to UDP
 // 127.0.0.1:PORT as one line "t x y theta" (simulated time [s], [m], [m],
@@ -31,65 +31,69 @@
 #include "drivers/amt20x.hpp"
 #include "htetro_sim/sim_config.hpp"
 #include "htetro_sim/sitl_board.hpp"
+#include "htetro_host/command_line.hpp"
+#include "htetro_host/number_parse.hpp"
 #include "pty_stream.hpp"
+
+using namespace htetro;
 
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: htetro-fw-sim [--shape S] [--ideal] [--seed N] [--start X,Y,THETA_DEG] [--protocol N]\n"
-               "                     [--cut-link-after SECONDS] [--duration SECONDS] [--truth-port PORT]\n");
-  return 2;
+/// "X,Y,THETA_DEG": three strict decimals [m], [m], [deg].
+bool parse_start(const std::string& text, host::Pose2* out) {
+  double v[3];
+  size_t from = 0;
+  for (int i = 0; i < 3; ++i) {
+    const size_t comma = i < 2 ? text.find(',', from) : text.size();
+    if (comma == std::string::npos) return false;
+    if (!host::parse_decimal(text.substr(from, comma - from), &v[i])) return false;
+    from = comma + 1;
+  }
+  *out = {v[0], v[1], v[2] * M_PI / 180.0};
+  return true;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace htetro;
   Shape shape = Shape::O;
   host::SimConfig sim = host::SimConfig::disturbed();
   host::Pose2 start;
   long protocol = -1;
   double cut_after = -1.0, duration = -1.0;
   long truth_port = 0;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    const char* v = k + 1 < argc ? argv[k + 1] : nullptr;
-    if (a == "--shape" && v && std::strlen(v) == 1 && shape_from_letter(v[0], &shape)) {
-      ++k;
-    } else if (a == "--ideal") {
-      const uint64_t seed = sim.seed;
-      sim = host::SimConfig::ideal();
-      sim.seed = seed;
-    } else if (a == "--seed" && v) {
-      sim.seed = std::strtoull(v, nullptr, 10);
-      ++k;
-    } else if (a == "--start" && v) {
-      double x, y, th;
-      if (std::sscanf(v, "%lf,%lf,%lf", &x, &y, &th) != 3) return usage();
-      start = {x, y, th * M_PI / 180.0};
-      ++k;
-    } else if (a == "--protocol" && v) {
-      protocol = std::strtol(v, nullptr, 10);
-      ++k;
-    } else if (a == "--cut-link-after" && v) {
-      cut_after = std::strtod(v, nullptr);
-      ++k;
-    } else if (a == "--truth-port" && v) {
-      char* end = nullptr;
-      truth_port = std::strtol(v, &end, 10);
-      if (*end != '\0' || truth_port < 1 || truth_port > 65535) return usage();
-      ++k;
-    } else if (a == "--duration" && v) {
-      duration = std::strtod(v, nullptr);
-      ++k;
-    } else {
-      return usage();
-    }
-  }
+  std::string shape_text = "O", start_text = "0,0,0";
+  bool ideal = false;
+  uint64_t seed = sim.seed;
+  CLI::App app("The firmware application compiled natively, its devices simulated by the plant, the host link on a "
+               "pseudo-terminal whose path is the first line of stdout; real time (1 ms plant steps, a 50 Hz tick).",
+               "htetro-fw-sim");
+  app.add_option("--shape", shape_text, "the shape the robot starts in")->check(host::shape_letter_check())
+      ->capture_default_str();
+  app.add_flag("--ideal", ideal, "no disturbances (noise, slip, delays) in the simulated devices and plant");
+  app.add_option("--seed", seed, "seed of the disturbances' random numbers")
+      ->check(host::unsigned_in(0, UINT64_MAX))->capture_default_str();
+  app.add_option("--start", start_text, "start pose X,Y [m] and heading THETA_DEG [deg]")
+      ->type_name("X,Y,THETA_DEG")->check(CLI::Validator([](std::string& t) -> std::string {
+        host::Pose2 p;
+        return parse_start(t, &p) ? "" : "'" + t + "' is not X,Y,THETA_DEG (three decimal numbers)";
+      }, "X,Y,THETA_DEG"))->capture_default_str();
+  app.add_option("--protocol", protocol, "link protocol version the firmware reports (tests a mismatch); "
+                 "default: the firmware's own")->check(host::unsigned_in(0, 65535));
+  app.add_option("--cut-link-after", cut_after, "[s] after the first wheel motion the pty goes silent both ways "
+                 "(link loss); default: never")->check(host::decimal_in(0.0, 1e7, true));
+  app.add_option("--duration", duration, "run for this long [s] of wall time, then exit; default: until "
+                 "SIGINT/SIGTERM")->check(host::decimal_in(0.0, 1e7));
+  app.add_option("--truth-port", truth_port, "UDP port on 127.0.0.1 for the plant's true pose every tick, "
+                 "\"t x y theta\" ([s] [m] [m] [rad]); default: none")->check(host::unsigned_in(1, 65535));
+  if (const int rc = host::parse_command_line(app, argc, argv, std::cout, std::cerr); rc >= 0) return rc;
+  shape_from_letter(shape_text[0], &shape);
+  if (ideal) sim = host::SimConfig::ideal();
+  sim.seed = seed;
+  parse_start(start_text, &start);
 
   int truth_fd = -1;
   sockaddr_in truth_to{};

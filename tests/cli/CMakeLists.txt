@@ -1,0 +1,23 @@
+# Command lines end to end (CLI11): --help lists every option with its unit or
+# default, and every numeric option refuses bad numbers (5x, 80abc, hex, ...)
+# with exit 2 and one line naming the option.
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_FOUND)
+  return()
+endif()
+set(CHECK_CLI ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py)
+
+add_test(NAME cli_fw_sim_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro-fw-sim>
+                 --help-has --shape=O --help-has --ideal=disturbances --help-has --seed==1
+                 --help-has --start=[m] --help-has --start==0,0,0 --help-has --protocol=default
+                 --help-has --cut-link-after=[s] --help-has --duration=[s] --help-has --truth-port=[rad]
+                 --numeric --seed --numeric --protocol --numeric --cut-link-after --numeric --duration
+                 --numeric --truth-port --numeric --start)
+if(TARGET htetro-avr-sim)
+  add_test(NAME cli_avr_sim_help_and_numbers
+           COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro-avr-sim> --arg none.elf
+                   --help-has FIRMWARE.elf=REQUIRED --help-has --bench=JSON --help-has --shape==O
+                   --help-has --ideal=disturbances --help-has --seconds=[s] --help-has --seconds==0
+                   --numeric --seconds)
+endif()
