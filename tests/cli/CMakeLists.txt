@@ -21,3 +21,13 @@ if(TARGET htetro-avr-sim)
                    --help-has --ideal=disturbances --help-has --seconds=[s] --help-has --seconds==0
                    --numeric --seconds)
 endif()
+
+# `htetro` commands parsed by CLI11 so far (the others keep their hand parsers).
+add_test(NAME cli_htetro_config_help
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg config
+                 --help-has --profile==default --help-has --profile=hardware --help-has --ideal=ideal
+                 --help-has --config=FILE)
+add_test(NAME cli_htetro_monitor_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg monitor
+                 --help-has --port=DEV --help-has --baud==115200 --help-has --baud=[baud] --help-has --duration=[s]
+                 --numeric --duration --numeric --baud)

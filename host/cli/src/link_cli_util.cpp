@@ -30,6 +30,20 @@ bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, b
   return true;
 }
 
+void add_port_options(CLI::App& app, PortArgs* p) {
+  app.add_option("--port", p->port, "the firmware's serial device (e.g. /dev/ttyACM0, or a simulator's pty)")
+      ->type_name("DEV");
+  app.add_option("--baud", p->baud, "the serial rate [baud]")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            uint64_t b = 0;
+            if (parse_unsigned_in(text, 1, 4000000, &b) && SerialPort::baud_supported(static_cast<unsigned>(b))) return "";
+            return "'" + text + "' is not a supported rate (9600 19200 38400 57600 115200 230400 460800 500000 1000000)";
+          },
+          "RATE"))
+      ->capture_default_str();
+}
+
 namespace {
 
 /// Exit status for a failed SerialPort::open: a path that is not a serial

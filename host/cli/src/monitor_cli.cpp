@@ -6,9 +6,9 @@
 
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/command_line.hpp"
 #include "htetro_host/link_cli_util.hpp"
 #include "htetro_host/link_client.hpp"
-#include "htetro_host/number_parse.hpp"
 
 namespace htetro::host {
 
@@ -32,19 +32,12 @@ void print_telemetry(std::ostream& out, const link::Telemetry& t) {
 int run_monitor_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   PortArgs port;
   double duration = -1.0;
-  for (size_t k = 0; k < args.size(); ++k) {
-    bool used = false;
-    std::string e;
-    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro monitor: " << e << '\n', kExitBadInput;
-    if (used) continue;
-    if (args[k] == "--duration" && k + 1 < args.size()) {
-      if (!parse_decimal_in(args[++k], 0.0, 1e7, &duration)) {
-        return err << "htetro monitor: --duration needs a positive number of seconds\n", kExitBadInput;
-      }
-    } else {
-      return err << "htetro monitor: unknown option '" << args[k] << "'\n", kExitBadInput;
-    }
-  }
+  CLI::App app("Prints the firmware's telemetry, one line a frame, reconnecting when the link is lost.",
+               "htetro monitor");
+  add_port_options(app, &port);
+  app.add_option("--duration", duration, "stop after this long [s]; default: until interrupted")
+      ->check(decimal_in(0.0, 1e7));
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
   int open_rc = kExitLinkError;
   std::unique_ptr<SerialPort> sp = open_port(port, "monitor", err, &open_rc);
   if (!sp) return open_rc;

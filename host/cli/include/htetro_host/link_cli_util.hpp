@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/link_client.hpp"
 
@@ -17,6 +19,9 @@ struct PortArgs {
   unsigned baud = 115200;
 };
 
+/// --port DEV and --baud N on a CLI11 command line (the baud rate strict
+/// and one of SerialPort's supported rates).
+void add_port_options(CLI::App& app, PortArgs* p);
 /// Consumes --port/--baud at args[*k] (*used = true); false with *e on a bad value.
 bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e);
 /// Opens the port; nullptr after one line "htetro cmd: what" on err and, if
