@@ -31,3 +31,11 @@ add_test(NAME cli_htetro_monitor_help_and_numbers
          COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg monitor
                  --help-has --port=DEV --help-has --baud==115200 --help-has --baud=[baud] --help-has --duration=[s]
                  --numeric --duration --numeric --baud)
+add_test(NAME cli_htetro_shape_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg shape --arg O
+                 --help-has SHAPE=REQUIRED --help-has SHAPE=I|L|Z|O|T|S|J --help-has --baud==115200 --numeric --baud)
+foreach(cmd unlock clear-faults)
+  add_test(NAME cli_htetro_${cmd}_help_and_numbers
+           COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg ${cmd}
+                   --help-has --port=DEV --help-has --baud=[baud] --numeric --baud)
+endforeach()

@@ -6,6 +6,7 @@
 
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/command_line.hpp"
 #include "htetro_host/link_cli_util.hpp"
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/serial_robot.hpp"
@@ -17,19 +18,16 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
                      std::ostream& err) {
   PortArgs port;
   htetro::Shape shape = htetro::Shape::O;
-  bool have_shape = false;
-  for (size_t k = 0; k < args.size(); ++k) {
-    bool used = false;
-    std::string e;
-    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro " << cmd << ": " << e << '\n', kExitBadInput;
-    if (used) continue;
-    if (cmd == "shape" && args[k].size() == 1 && htetro::shape_from_letter(args[k][0], &shape)) {
-      have_shape = true;
-    } else {
-      return err << "htetro " << cmd << ": unknown argument '" << args[k] << "'\n", kExitBadInput;
-    }
-  }
-  if (cmd == "shape" && !have_shape) return err << "htetro shape: needs one of I L Z O T S J\n", kExitBadInput;
+  std::string letter;
+  const char* what = cmd == "shape"    ? "Latches the robot in SHAPE: transforms by the core's plan when latched in one of the "
+                                         "seven shapes, or confirms the shape an unlocked body's switches read."
+                     : cmd == "unlock" ? "Releases the shape lock (the link's ReleaseLock command)."
+                                       : "Clears the firmware's latched faults.";
+  CLI::App app(what, "htetro " + cmd);
+  add_port_options(app, &port);
+  if (cmd == "shape") app.add_option("SHAPE", letter, "the shape to latch")->check(shape_letter_check())->required();
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
+  if (cmd == "shape") htetro::shape_from_letter(letter[0], &shape);
   int open_rc = kExitLinkError;
   std::unique_ptr<SerialPort> sp = open_port(port, cmd.c_str(), err, &open_rc);
   if (!sp) return open_rc;
