@@ -39,3 +39,15 @@ foreach(cmd unlock clear-faults)
            COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg ${cmd}
                    --help-has --port=DEV --help-has --baud=[baud] --numeric --baud)
 endforeach()
+add_test(NAME cli_htetro_param_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg param --arg steer_kp
+                 --help-has --baud==115200 --help-has "NAME VALUE=unit" --numeric --baud)
+# A lenient VALUE (hex, trailing letters, inf) is refused before any port is opened.
+foreach(v 0x10 5x inf)
+  add_test(NAME cli_htetro_param_value_${v}_exits_2
+           COMMAND sh -c "\"$0\" param steer_kp $1 2>&1 | grep -q \"steer_kp: '$1' is not a number\" && \"$0\" param steer_kp $1; test $? -eq 2"
+                   $<TARGET_FILE:htetro> ${v})
+endforeach()
+add_test(NAME cli_htetro_param_missing_port_exits_2
+         COMMAND sh -c "\"$0\" param 2>&1 | grep -q 'htetro param: --port DEV is required' && \"$0\" param; test $? -eq 2"
+                 $<TARGET_FILE:htetro>)

@@ -5,10 +5,11 @@
 // parameters in its EEPROM). Warns when the firmware's telemetry says its
 // stored parameter block was bad at boot (flag kParamsDefaulted).
 #include <cstdio>
-#include <cstdlib>
 
 #include "htetro/link/param_table.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/command_line.hpp"
+#include "htetro_host/number_parse.hpp"
 #include "htetro_host/link_cli_util.hpp"
 
 namespace htetro::host {
@@ -54,21 +55,15 @@ void warn_if_defaulted(LinkClient& c, std::ostream& err) {
 int run_param_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   PortArgs port;
   std::vector<std::string> pos;
-  for (size_t k = 0; k < args.size(); ++k) {
-    bool used = false;
-    std::string e;
-    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro param: " << e << '\n', kExitBadInput;
-    if (used) continue;
-    if (args[k] == "-h" || args[k] == "--help") {
-      out << "usage: htetro param --port DEV [--baud N] [NAME [VALUE]]\n"
-             "  no NAME: list every parameter (value, unit, range); NAME: print it; NAME VALUE: set and store it\n";
-      return kExitOk;
-    }
-    if (args[k].size() > 1 && args[k][0] == '-' && args[k][1] == '-') {
-      return err << "htetro param: unknown option '" << args[k] << "'\n", kExitBadInput;
-    }
-    pos.push_back(args[k]);
-  }
+  CLI::App app("The firmware's parameters over the serial link: without NAME, every parameter with its value, unit "
+               "and range; with NAME, its value; with NAME VALUE, sets it (the firmware checks it and stores all "
+               "parameters in its EEPROM).",
+               "htetro param");
+  add_port_options(app, &port);
+  app.add_option("NAME VALUE", pos, "a parameter's name (the list names them) and a decimal value in its unit")
+      ->expected(0, 2)
+      ->type_name("[NAME [VALUE]]");
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
   if (pos.size() > 2) return err << "htetro param: too many arguments (NAME [VALUE])\n", kExitBadInput;
   uint8_t id = 0;
   if (!pos.empty() && !hl::param_from_name(pos[0].c_str(), &id)) {
@@ -77,9 +72,8 @@ int run_param_command(const std::vector<std::string>& args, std::ostream& out, s
   }
   float value = 0.0f;
   if (pos.size() == 2) {
-    char* end = nullptr;
-    const double v = std::strtod(pos[1].c_str(), &end);
-    if (pos[1].empty() || *end != '\0') {
+    double v = 0.0;
+    if (!parse_decimal(pos[1], &v)) {
       return err << "htetro param: " << pos[0] << ": '" << pos[1] << "' is not a number\n", kExitBadInput;
     }
     value = static_cast<float>(v);
@@ -95,8 +89,9 @@ int run_param_command(const std::vector<std::string>& args, std::ostream& out, s
       return err << "htetro param: " << b << '\n', kExitBadInput;
     }
   }
-  std::unique_ptr<SerialPort> sp = open_port(port, "param", err);
-  if (!sp) return kExitLinkError;
+  int open_rc = kExitLinkError;
+  std::unique_ptr<SerialPort> sp = open_port(port, "param", err, &open_rc);
+  if (!sp) return open_rc;
   LinkClient client(*sp);
   if (const int rc = connect_client(client, "param", err)) return rc;
   auto failed = [&](LinkResult r, uint8_t which) {
