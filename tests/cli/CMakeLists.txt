@@ -1,0 +1,53 @@
+# Command lines end to end (CLI11): --help lists every option with its unit or
+# default, and every numeric option refuses bad numbers (5x, 80abc, hex, ...)
+# with exit 2 and one line naming the option.
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_FOUND)
+  return()
+endif()
+set(CHECK_CLI ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py)
+
+add_test(NAME cli_fw_sim_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro-fw-sim>
+                 --help-has --shape=O --help-has --ideal=disturbances --help-has --seed==1
+                 --help-has --start=[m] --help-has --start==0,0,0 --help-has --protocol=default
+                 --help-has --cut-link-after=[s] --help-has --duration=[s] --help-has --truth-port=[rad]
+                 --numeric --seed --numeric --protocol --numeric --cut-link-after --numeric --duration
+                 --numeric --truth-port --numeric --start)
+if(TARGET htetro-avr-sim)
+  add_test(NAME cli_avr_sim_help_and_numbers
+           COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro-avr-sim> --arg none.elf
+                   --help-has FIRMWARE.elf=REQUIRED --help-has --bench=JSON --help-has --shape==O
+                   --help-has --ideal=disturbances --help-has --seconds=[s] --help-has --seconds==0
+                   --numeric --seconds)
+endif()
+
+# `htetro` commands parsed by CLI11 so far (the others keep their hand parsers).
+add_test(NAME cli_htetro_config_help
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg config
+                 --help-has --profile==default --help-has --profile=hardware --help-has --ideal=ideal
+                 --help-has --config=FILE)
+add_test(NAME cli_htetro_monitor_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg monitor
+                 --help-has --port=DEV --help-has --baud==115200 --help-has --baud=[baud] --help-has --duration=[s]
+                 --numeric --duration --numeric --baud)
+add_test(NAME cli_htetro_shape_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg shape --arg O
+                 --help-has SHAPE=REQUIRED --help-has SHAPE=I|L|Z|O|T|S|J --help-has --baud==115200 --numeric --baud)
+foreach(cmd unlock clear-faults)
+  add_test(NAME cli_htetro_${cmd}_help_and_numbers
+           COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg ${cmd}
+                   --help-has --port=DEV --help-has --baud=[baud] --numeric --baud)
+endforeach()
+add_test(NAME cli_htetro_param_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg param --arg steer_kp
+                 --help-has --baud==115200 --help-has "NAME VALUE=unit" --numeric --baud)
+# A lenient VALUE (hex, trailing letters, inf) is refused before any port is opened.
+foreach(v 0x10 5x inf)
+  add_test(NAME cli_htetro_param_value_${v}_exits_2
+           COMMAND sh -c "\"$0\" param steer_kp $1 2>&1 | grep -q \"steer_kp: '$1' is not a number\" && \"$0\" param steer_kp $1; test $? -eq 2"
+                   $<TARGET_FILE:htetro> ${v})
+endforeach()
+add_test(NAME cli_htetro_param_missing_port_exits_2
+         COMMAND sh -c "\"$0\" param 2>&1 | grep -q 'htetro param: --port DEV is required' && \"$0\" param; test $? -eq 2"
+                 $<TARGET_FILE:htetro>)
