@@ -35,7 +35,7 @@ CmdResult Firmware::stop() {
   if (mode_ == DriveMode::Transform) abort_move();
   mode_ = DriveMode::Idle;
   twist_ = {0.0f, 0.0f, 0.0f};
-  direct_ = zero_wheels();
+  direct_ = zero_rates();
   stop_now_ = true;
   note_command();
   return CmdResult::Ok;
@@ -82,9 +82,9 @@ CmdResult Firmware::direct_drive(uint8_t module, float left, float right) {
   right = sm::clamp(right, -w, w);
   // Steering-rate limit: on the spot, beta_dot = r_w (w_R - w_L) / (2 d).
   limit_differential(&left, &right, 2.0f * p.wheel_to_centre * p.steer_rate_max / p.wheel_radius);
-  if (mode_ != DriveMode::Direct) direct_ = zero_wheels();
-  direct_.left[module] = left;
-  direct_.right[module] = right;
+  if (mode_ != DriveMode::Direct) direct_ = zero_rates();
+  direct_.left[module] = mrad_from_rad(left);
+  direct_.right[module] = mrad_from_rad(right);
   mode_ = DriveMode::Direct;
   note_command();
   return CmdResult::Ok;
@@ -97,7 +97,7 @@ CmdResult Firmware::clear_faults() {
   if (!at_rest()) {
     mode_ = DriveMode::Idle;
     twist_ = {0.0f, 0.0f, 0.0f};
-    direct_ = zero_wheels();
+    direct_ = zero_rates();
   }
   faults_ = 0;
   encoder_fault_modules_ = 0;
@@ -131,8 +131,8 @@ void Firmware::telemetry(Telemetry* t) const {
     t->beta_d[i] = beta_d_[i];
     t->beta_dot[i] = beta_dot_[i];
     t->beta_raw[i] = beta_raw_[i];
-    t->wheel_left[i] = output_.left[i];
-    t->wheel_right[i] = output_.right[i];
+    t->wheel_left[i] = static_cast<float>(output_.left[i]) * 1e-3f;
+    t->wheel_right[i] = static_cast<float>(output_.right[i]) * 1e-3f;
     t->wheel_count_left[i] = bus_.encoder(i, 0);
     t->wheel_count_right[i] = bus_.encoder(i, 1);
     t->battery_dv[i] = bus_.battery_decivolts(i);

@@ -14,14 +14,6 @@
 #ifndef HTETRO_FW_CONTROL_HZ
 #define HTETRO_FW_CONTROL_HZ 50
 #endif
-#ifndef HTETRO_FW_TELEMETRY_HZ
-// Telemetry frames per second: 50, 25 or 10 (one frame every 1, 2 or 5
-// control ticks). Default 50: a frame is 95 bytes on the wire, 41 % of the
-// 115200-baud line at 50 Hz (docs/protocol.md, "Link budget"), so every tick
-// fits with 59 % to spare, and the host's odometry integrates the encoder
-// counts of every tick.
-#define HTETRO_FW_TELEMETRY_HZ 50
-#endif
 #ifndef HTETRO_FW_BOOT_MAGNETS
 #define HTETRO_FW_BOOT_MAGNETS 0x00  // magnets energised at boot (bit k = magnet k)
 #endif
@@ -110,10 +102,9 @@ inline bool switches_watch_every_hinge(uint8_t switches) {
 }
 
 struct LinkConfig {
-  /// Telemetry rate [Hz]: 50, 25 or 10 (anything else is taken as 50).
-  /// Not yet a link parameter (ParamId): the parameter table is being
-  /// rewritten; it becomes one then.
-  uint8_t telemetry_hz = HTETRO_FW_TELEMETRY_HZ;
+  /// Telemetry rate [Hz]: 50, 25 or 10 (anything else is taken as 50); the
+  /// link parameter telemetry_hz (default 25: docs/protocol.md, "Link budget").
+  uint8_t telemetry_hz = static_cast<uint8_t>(param_default_whole(link::ParamId::TelemetryHz));
 };
 
 /// Control ticks between two telemetry frames at the 50 Hz control rate:

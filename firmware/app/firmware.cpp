@@ -1,6 +1,5 @@
 #include "app/firmware.hpp"
 
-#include "drivers/units.hpp"
 #include "hal/probe.hpp"
 
 namespace htetro {
@@ -13,8 +12,8 @@ Firmware::Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder)
       line1_(*hal.motor_line[1], *hal.clock),
       bus_(line0_, line1_),
       cal_(identity_calibration()),
-      direct_(zero_wheels()),
-      output_(zero_wheels()) {
+      direct_(zero_rates()),
+      output_(zero_rates()) {
   cfg_.lock = default_lock_table();
 }
 
@@ -32,6 +31,7 @@ void Firmware::begin() {
   }
   controller_.set_params(RobotParams<float>());
   load_params();
+  refresh_output_scales();
   lock_.reset(HTETRO_FW_BOOT_MAGNETS & hal::kLockPointMask);
   hal_.magnets->set_mask(lock_.magnets());
   debouncer_.reset(cfg_.safety.debounce_ms, hal_.switches->read_closed_mask());
@@ -85,13 +85,28 @@ void Firmware::read_encoders() {
   }
 }
 
+void Firmware::refresh_output_scales() {
+  qpps_scale_ = qpps_scale(cfg_.motor.counts_per_wheel_rev());
+  const float period_s = static_cast<float>(hal_.ticks->period_us()) * 1e-6f;
+  // mrad/s per period, rounded; the ranges of the table keep them far below 2^31.
+  limits_one_tick_.rate_max = mrad_from_rad(controller_.params().wheel_rate_max);
+  limits_one_tick_.track_step = static_cast<int32_t>(cfg_.safety.wheel_accel_max * period_s * 1000.0f + 0.5f);
+  limits_one_tick_.ramp_step = static_cast<int32_t>(cfg_.safety.watchdog_ramp * period_s * 1000.0f + 0.5f);
+}
+
+RateLimits Firmware::tick_limits(uint8_t ticks) const {
+  RateLimits l = limits_one_tick_;
+  l.track_step *= ticks;
+  l.ramp_step *= ticks;
+  return l;
+}
+
 void Firmware::send_outputs() {
-  const float qpps_per_rad = qpps_per_rad_s(cfg_.motor.counts_per_wheel_rev());
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
-    const float l = (cfg_.motor.invert_left_mask & bit) ? -output_.left[i] : output_.left[i];
-    const float r = (cfg_.motor.invert_right_mask & bit) ? -output_.right[i] : output_.right[i];
-    if (!bus_.send_speeds(i, rad_s_to_qpps_scaled(l, qpps_per_rad), rad_s_to_qpps_scaled(r, qpps_per_rad))) {
+    const int16_t l = (cfg_.motor.invert_left_mask & bit) ? static_cast<int16_t>(-output_.left[i]) : output_.left[i];
+    const int16_t r = (cfg_.motor.invert_right_mask & bit) ? static_cast<int16_t>(-output_.right[i]) : output_.right[i];
+    if (!bus_.send_speeds(i, mrad_s_to_qpps(l, qpps_scale_), mrad_s_to_qpps(r, qpps_scale_))) {
       bus_fault_modules_ |= bit;
       latch(kFaultMotorBus);
     }
@@ -136,7 +151,9 @@ void Firmware::run_tick(uint8_t ticks) {
   tick_start_us_ = t0;
   if (ticks > 1) overruns_ = static_cast<uint16_t>(overruns_ + ticks - 1);
   const uint32_t period_us = hal_.ticks->period_us();
-  const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(ticks > 5 ? 5 : ticks);
+  const uint8_t merged = ticks > 5 ? 5 : ticks;  ///< periods this tick stands for
+  const uint32_t dt_us = period_us * merged;
+  const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(merged);
   ++tick_count_;
   advance_phases();
 
@@ -182,7 +199,7 @@ void Firmware::run_tick(uint8_t ticks) {
   }
 
   // 4. the core, or direct drive.
-  WheelSet target = zero_wheels();
+  WheelRates target = zero_rates();
   const bool hard = (faults_ & kHardStopFaults) != 0;
   // Idle with wheels still turning (clear_faults() mid-ramp): keep the ramp.
   const bool ramp = (faults_ & kFaultCommandTimeout) != 0 || mode_ == DriveMode::Idle;
@@ -191,7 +208,7 @@ void Firmware::run_tick(uint8_t ticks) {
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();
     CoreOutput out;
-    controller_.step(cmd, beta_angle_, period_us * (ticks > 5 ? 5u : ticks), &out);
+    controller_.step(cmd, beta_angle_, dt_us, &out);
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
@@ -203,11 +220,12 @@ void Firmware::run_tick(uint8_t ticks) {
       residual_rad_ = controller_.measure_residual();
       probe(kResidualEnd);
     }
+    // The core's float output, converted once to mrad/s (the core's boundary).
     bool finite = true;
     for (uint8_t i = 0; i < 4; ++i) {
-      target.left[i] = out.left[i];
-      target.right[i] = out.right[i];
-      finite = finite && sm::is_finite(target.left[i]) && sm::is_finite(target.right[i]);
+      target.left[i] = mrad_from_rad(out.left[i]);
+      target.right[i] = mrad_from_rad(out.right[i]);
+      finite = finite && sm::is_finite(out.left[i]) && sm::is_finite(out.right[i]);
     }
     transient_mode_ = out.transient_mode;
     for (uint8_t i = 0; i < 4; ++i) {
@@ -217,7 +235,7 @@ void Firmware::run_tick(uint8_t ticks) {
     propulsion_scale_ = out.propulsion_scale;
     if (!finite) {
       latch(kFaultController);
-      target = zero_wheels();
+      target = zero_rates();
     }
   } else if (mode_ == DriveMode::Direct) {
     target = direct_;
@@ -225,30 +243,28 @@ void Firmware::run_tick(uint8_t ticks) {
     if (hard || ramp) {
       abort_move();  // another fault (or the watchdog) ends the move; the wheels stop below
     } else {
-      target = run_move(dt, opened);
+      target = rates_from(run_move(dt, opened));
     }
   }
 
   // 5. supervisor.
   probe(kOutputsBegin);
   const bool hard_now = (faults_ & kHardStopFaults) != 0 || stop_now_;
-  const RobotParams<float>& p = controller_.params();
-  const OutputLimits lim = {p.wheel_rate_max, cfg_.safety.wheel_accel_max, cfg_.safety.watchdog_ramp};
   const OutputMode om = hard_now ? OutputMode::HardStop : (ramp ? OutputMode::Ramp : OutputMode::Track);
   if (stop_by && !hard_now) {
-    const float remaining = silent_us >= timeout_us ? 0.0f : static_cast<float>(timeout_us - silent_us) * 1e-6f;
+    const int32_t remaining_us = silent_us >= timeout_us ? 0 : static_cast<int32_t>(timeout_us - silent_us);
     // The deadline is the first tick at or after the timeout: one tick of
     // margin so the zero is sent on the tick before it.
-    output_ = stop_by_deadline(output_, remaining - dt, dt);
+    output_ = stop_by_deadline(output_, remaining_us - static_cast<int32_t>(dt_us), dt_us);
   } else {
-    output_ = limit_outputs(output_, target, om, lim, dt);
+    output_ = limit_outputs(output_, target, om, tick_limits(merged));
   }
   stop_now_ = false;
   if (hard_now || (ramp && all_zero(output_))) {
     if (mode_ == DriveMode::Transform) abort_move();
     mode_ = DriveMode::Idle;
     twist_ = {0.0f, 0.0f, 0.0f};
-    direct_ = zero_wheels();
+    direct_ = zero_rates();
   }
 
   // 6. bus requests for this tick.

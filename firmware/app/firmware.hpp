@@ -16,9 +16,10 @@
 //   3. checks the command watchdog;
 //   4. runs the core's fixed-point tick (CoreController) toward the latest
 //      twist (closed loop) or takes the direct-drive wheel rates;
-//   5. passes the wheel rates through the supervisor's limits (hard stop,
-//      watchdog ramp, rate and slew limits);
-//   6. queues cmd 37 (rad/s -> QPPS) and cmd 78 for every module, plus one
+//   5. passes the wheel rates (integer mrad/s from here on: the core's float
+//      output is converted once) through the supervisor's limits (hard
+//      stop, watchdog ramp, rate and slew limits);
+//   6. queues cmd 37 (mrad/s -> QPPS, integer) and cmd 78 for every module, plus one
 //      housekeeping read (cmd 90 / 24) every few ticks, and the RoboClaw
 //      serial-timeout failsafe (cmd 14): to every unit after clear_faults(),
 //      and to one unit every kFailsafeEveryTicks in rotation, so a unit that
@@ -40,6 +41,7 @@
 #include "drivers/calibration.hpp"
 #include "drivers/debouncer.hpp"
 #include "drivers/roboclaw_engine.hpp"
+#include "drivers/units.hpp"
 #include "hal/hal.hpp"
 #include "htetro/module_controller.hpp"
 
@@ -90,7 +92,9 @@ class Firmware : public CommandInterface {
   uint16_t faults() const { return faults_; }
   DriveMode mode() const { return mode_; }
   const ShapeLock& lock() const { return lock_; }
-  const WheelSet& output() const { return output_; }
+  /// The wheel rates sent last [rad/s] (converted: tests, not the tick).
+  WheelSet output() const { return wheels_from(output_); }
+  const WheelRates& output_rates() const { return output_; }
   const HingeMover& mover() const { return mover_; }
 
  private:
@@ -100,6 +104,11 @@ class Firmware : public CommandInterface {
   /// Feeds the debouncer one raw switch sample taken at now_us.
   void sample_switches(uint32_t now_us);
   void send_outputs();
+  /// The integer output scales from the parameters (boot, set_param): QPPS
+  /// per mrad/s and the supervisor's per-tick limits. Float, off the tick.
+  void refresh_output_scales();
+  /// The supervisor's limits for a tick of `ticks` periods (<= 5).
+  RateLimits tick_limits(uint8_t ticks) const;
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
   bool at_rest() const { return mode_ == DriveMode::Idle && all_zero(output_); }
   void note_command();
@@ -143,8 +152,10 @@ class Firmware : public CommandInterface {
 
   DriveMode mode_ = DriveMode::Idle;
   BodyTwist<float> twist_ = {0.0f, 0.0f, 0.0f};
-  WheelSet direct_;
-  WheelSet output_;
+  WheelRates direct_;
+  WheelRates output_;
+  QppsScale qpps_scale_ = {0, 0, 32768};
+  RateLimits limits_one_tick_ = {0, 0, 0};  ///< for one period
   bool stop_now_ = false;
   uint32_t last_command_us_ = 0;
   uint16_t faults_ = 0;

@@ -243,14 +243,20 @@ void LinkServer::send_telemetry() {
 
 void LinkServer::poll() {
   drain();
-  for (uint8_t i = 0; i < kMaxRxPerPoll; ++i) {
+  // Bounded work per call: at most one frame handled or one telemetry
+  // frame encoded, never both; bytes after a complete frame wait in the
+  // receive ring for the next pass (microseconds later).
+  bool handled = false;
+  for (uint8_t i = 0; i < kMaxRxPerPoll && !handled; ++i) {
     const int16_t b = host_.read();
     if (b < 0) break;
     if (decoder_.feed(static_cast<uint8_t>(b)) == link::FrameStatus::Frame) {
       handle_frame(decoder_.payload(), decoder_.payload_size());
+      handled = true;
     }
   }
-  if (commands_.tick_count() - last_tick_ >= commands_.telemetry_every_ticks() || !sent_any_telemetry_) {
+  if (!handled &&
+      (commands_.tick_count() - last_tick_ >= commands_.telemetry_every_ticks() || !sent_any_telemetry_)) {
     send_telemetry();
   }
   drain();

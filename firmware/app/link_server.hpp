@@ -60,8 +60,11 @@ class LinkServer {
   LinkServer(CommandInterface& commands, hal::ByteStream& host);
 
   /// Every main-loop pass: drain the transmit ring, feed received bytes to
-  /// the decoder and dispatch each good frame, and queue one Telemetry frame
-  /// whenever the firmware's tick count advanced. Never blocks.
+  /// the decoder until one good frame is complete and dispatch it, or, when
+  /// no frame completed, queue the Telemetry frame that is due (one every
+  /// telemetry_every_ticks() ticks). Never blocks; bounded: one frame's
+  /// work (a command or a telemetry frame) a call, plus up to kMaxRxPerPoll
+  /// bytes of decoding and the ring's drain.
   void poll();
 
   /// Test hook: the protocol version this server speaks and advertises

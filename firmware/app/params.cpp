@@ -60,6 +60,8 @@ bool Firmware::param_allowed(uint8_t k, float v) const {
   if (link::check_param_value(k, v) != link::Error::Ok) return false;
   // A shape's switch mask must watch every hinge (one switch or more in
   // each block's group), else the lock confirms and never reports Lost.
+  // The telemetry rate is one of the three whole-tick divisors of 50 Hz.
+  if (k == static_cast<uint8_t>(ParamId::TelemetryHz)) return v == 50.0f || v == 25.0f || v == 10.0f;
   const uint8_t ls = static_cast<uint8_t>(ParamId::LockSwitches);
   if (k >= ls && k < ls + kShapeCount) {
     return switches_watch_every_hinge(static_cast<uint8_t>(v));
@@ -89,6 +91,7 @@ CmdResult Firmware::set_param(ParamId id, float v) {
   if (link::robot_param_field(&p, k) != nullptr) controller_.set_params(p);
   if (id == ParamId::DebounceMs) debouncer_.reset(cfg_.safety.debounce_ms, debouncer_.stable());
   if (id == ParamId::SerialTimeoutTenths) apply_bus_config();
+  refresh_output_scales();
   return store_params();
 }
 

@@ -12,7 +12,7 @@
 #if defined(HTETRO_FW_ENCODER_AS5048A)
 #include "drivers/as5048a.hpp"
 #else
-#include "drivers/amt20x.hpp"
+#include "avr/encoder_sampler.hpp"
 #endif
 
 using namespace htetro::fw;
@@ -32,7 +32,7 @@ avr::System sys;
 #if defined(HTETRO_FW_ENCODER_AS5048A)
 As5048a encoder(spi);
 #else
-Amt20x encoder(spi, clock);
+avr::Amt20xSampler& encoder = avr::encoder_sampler();  // interrupt-driven, sampled before each tick
 #endif
 
 const hal::Hal board = {{&serial1, &serial2}, &serial0, &spi, &magnets, &switches, &clock, &ticks, &eeprom, &sys};
@@ -71,6 +71,9 @@ int main() {
   serial1.begin(HTETRO_FW_ROBOCLAW_BAUD);
   serial2.begin(HTETRO_FW_ROBOCLAW_BAUD);
   ticks.init(HTETRO_FW_CONTROL_HZ);
+#if !defined(HTETRO_FW_ENCODER_AS5048A)
+  encoder.init();
+#endif
   sei();
   app.begin();
   for (;;) {

@@ -5,7 +5,7 @@ set(HTETRO_FW_PORT "/dev/ttyACM0" CACHE STRING "serial port of the Mega for `fla
 set(HTETRO_FW_AVR_OPTS -ffunction-sections -fdata-sections -mcall-prologues)
 target_compile_options(htetro_fw_app PRIVATE ${HTETRO_FW_AVR_OPTS})
 
-add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp)
+add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp avr/encoder_sampler.cpp)
 set_target_properties(htetro-fw PROPERTIES SUFFIX ".elf")
 target_compile_options(htetro-fw PRIVATE ${HTETRO_WARNINGS} ${HTETRO_FW_AVR_OPTS})
 target_link_libraries(htetro-fw PRIVATE htetro_fw_app m)

@@ -24,13 +24,12 @@ bool Amt20x::command_until(uint8_t cs, uint8_t cmd, uint8_t want) {
 EncoderStatus Amt20x::read(uint8_t module, uint16_t* counts) {
   if (module >= 4) return EncoderStatus::BadModule;
   if (!kToggleCsPerByte) spi_.begin(module, hal::SpiMode::Mode0);
-  EncoderStatus st = EncoderStatus::Timeout;
-  if (command_until(module, kRdPos, kRdPos)) {
-    const uint8_t msb = xfer(module, kNop);
-    const uint8_t lsb = xfer(module, kNop);
-    *counts = static_cast<uint16_t>(((msb & 0x0F) << 8) | lsb);
-    st = EncoderStatus::Ok;
-  }
+  Amt20xRead seq;
+  uint8_t out = seq.start();
+  Amt20xRead::Step step = Amt20xRead::Step::Send;
+  while (step == Amt20xRead::Step::Send) step = seq.on_byte(xfer(module, out), &out);
+  const EncoderStatus st = step == Amt20xRead::Step::Done ? EncoderStatus::Ok : EncoderStatus::Timeout;
+  if (st == EncoderStatus::Ok) *counts = seq.counts();
   if (!kToggleCsPerByte) spi_.end(module);
   return st;
 }

@@ -10,6 +10,11 @@
 // kByteGapUs (20 us) separates bytes, as the datasheet asks.
 // Chip select: held low for the whole command by default; set
 // kToggleCsPerByte to raise it around every byte (the common Mega example).
+//
+// The rd_pos exchange is one byte machine, Amt20xRead, shared by the
+// blocking read() (tests, the SITL board) and the AVR's interrupt-driven
+// sampler (avr/encoder_sampler.hpp), which clocks the same bytes from the
+// SPI interrupt with the 20 us gaps timed by Timer3.
 #pragma once
 
 #include "drivers/abs_encoder.hpp"
@@ -18,6 +23,25 @@
 
 namespace htetro {
 namespace fw {
+
+/// One rd_pos exchange, byte by byte: start() gives the first byte to send;
+/// every byte clocked in goes to on_byte(), which says what to send next or
+/// that the exchange ended (counts() valid after Done). No I/O of its own.
+class Amt20xRead {
+ public:
+  enum class Step : uint8_t { Send = 0, Done = 1, Timeout = 2 };
+  inline uint8_t start();
+  /// in: the byte clocked in with the last byte sent; *next: the byte to send on Send.
+  /// Inline: the AVR sampler runs it in the SPI interrupt.
+  inline Step on_byte(uint8_t in, uint8_t* next);
+  uint16_t counts() const { return counts_; }
+
+ private:
+  uint8_t stage_ = 0;  ///< 0 command sent, 1 polling for the echo, 2 MSB due, 3 LSB due
+  uint8_t polls_ = 0;
+  uint8_t msb_ = 0;
+  uint16_t counts_ = 0;
+};
 
 class Amt20x : public AbsoluteEncoder {
  public:
@@ -44,6 +68,34 @@ class Amt20x : public AbsoluteEncoder {
   hal::SpiBus& spi_;
   hal::Clock& clock_;
 };
+
+uint8_t Amt20xRead::start() {
+  stage_ = 0;
+  polls_ = 0;
+  return Amt20x::kRdPos;
+}
+
+Amt20xRead::Step Amt20xRead::on_byte(uint8_t in, uint8_t* next) {
+  *next = Amt20x::kNop;
+  switch (stage_) {
+    case 0:  // the byte clocked in with rd_pos predates it: never the echo
+      stage_ = 1;
+      return Step::Send;
+    case 1:
+      if (in == Amt20x::kRdPos) {
+        stage_ = 2;
+        return Step::Send;
+      }
+      return ++polls_ >= Amt20x::kMaxPolls ? Step::Timeout : Step::Send;
+    case 2:
+      msb_ = in;
+      stage_ = 3;
+      return Step::Send;
+    default:
+      counts_ = static_cast<uint16_t>(((msb_ & 0x0F) << 8) | in);
+      return Step::Done;
+  }
+}
 
 }  // namespace fw
 }  // namespace htetro

@@ -21,5 +21,22 @@ float qpps_to_rad_s(int32_t qpps, float counts_per_wheel_rev) {
   return static_cast<float>(qpps) * (2.0f * sm::pi<float>()) / counts_per_wheel_rev;
 }
 
+QppsScale qpps_scale(float counts_per_wheel_rev) {
+  const float per_mrad = qpps_per_rad_s(counts_per_wheel_rev) * 1e-3f;
+  QppsScale s = {0, 0, 32768};
+  if (!(per_mrad > 0.0f)) return s;  // NaN, zero or negative: every rate sends 0
+  if (per_mrad * 32767.0f >= static_cast<float>(kQppsLimit)) {
+    s.sat_mrad = static_cast<uint16_t>(static_cast<float>(kQppsLimit) / per_mrad);
+  }
+  s.whole = static_cast<uint32_t>(per_mrad);
+  const uint32_t f = static_cast<uint32_t>((per_mrad - static_cast<float>(s.whole)) * 65536.0f + 0.5f);
+  if (f >= 65536u) {
+    ++s.whole;
+  } else {
+    s.frac = static_cast<uint16_t>(f);
+  }
+  return s;
+}
+
 }  // namespace fw
 }  // namespace htetro

@@ -6,6 +6,11 @@
 //   qpps  = omega [rad/s] * counts_per_wheel_rev / (2 pi), rounded to nearest
 //   omega = qpps * 2 pi / counts_per_wheel_rev
 // The result saturates at +-kQppsLimit.
+//
+// The tick's path is integer: wheel rates in mrad/s (app/supervisor.hpp
+// WheelRates) times a QppsScale computed once per motor configuration
+// (qpps_scale(), float at configuration time only): two 16x32-bit
+// multiplies, no float, no division (mrad_s_to_qpps()).
 #pragma once
 
 #include <stdint.h>
@@ -22,6 +27,22 @@ inline float qpps_per_rad_s(float counts_per_wheel_rev) { return counts_per_whee
 /// per-tick path: one multiply, no division, a rounding, a saturation).
 int32_t rad_s_to_qpps_scaled(float omega_rad_s, float qpps_per_rad);
 float qpps_to_rad_s(int32_t qpps, float counts_per_wheel_rev);
+
+/// QPPS per mrad/s = whole + frac / 2^16; |mrad| >= sat_mrad saturates.
+struct QppsScale {
+  uint32_t whole;
+  uint16_t frac;
+  uint16_t sat_mrad;  ///< 32768 (never) unless the product can pass kQppsLimit
+};
+QppsScale qpps_scale(float counts_per_wheel_rev);
+/// mrad [mrad/s] -> QPPS, rounded to nearest (within one count of the exact
+/// product), saturated at +-kQppsLimit.
+inline int32_t mrad_s_to_qpps(int16_t mrad, const QppsScale& s) {
+  const uint16_t a = static_cast<uint16_t>(mrad < 0 ? -static_cast<int32_t>(mrad) : mrad);
+  if (a >= s.sat_mrad) return mrad < 0 ? -kQppsLimit : kQppsLimit;
+  const uint32_t q = static_cast<uint32_t>(a) * s.whole + ((static_cast<uint32_t>(a) * s.frac + 0x8000u) >> 16);
+  return mrad < 0 ? -static_cast<int32_t>(q) : static_cast<int32_t>(q);
+}
 
 }  // namespace fw
 }  // namespace htetro

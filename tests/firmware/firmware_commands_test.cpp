@@ -73,8 +73,8 @@ TEST_F(FirmwareTest, DirectDriveIsRateAndSteeringLimited) {
   tick();
   // wheel limit 15 rad/s, then |R - L| <= 2 d beta_dot_max / r_w = 13.714 about the mean 0
   const float half = 0.08f * 3.0f / 0.035f;
-  EXPECT_NEAR(fw.output().left[0], -half, 1e-4f);
-  EXPECT_NEAR(fw.output().right[0], half, 1e-4f);
+  EXPECT_NEAR(fw.output().left[0], -half, 0.5e-3f);  // wheel rates are sent in mrad/s
+  EXPECT_NEAR(fw.output().right[0], half, 0.5e-3f);
   EXPECT_EQ(fw.direct_drive(4, 0.0f, 0.0f), CmdResult::InvalidArgument);
   EXPECT_EQ(fw.direct_drive(0, 0.0f / 0.0f, 0.0f), CmdResult::InvalidArgument);
 }
@@ -112,8 +112,11 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   const ModuleCommand<float> out = ref.step(cmd, beta, 0.02f);
   bool any = false;
   for (uint8_t m = 0; m < 4; ++m) {
-    EXPECT_EQ(unit(m).speed_m1, rad_s_to_qpps(htetro::fixed::from_q16(f.left[m]), kCpr)) << int(m);
-    EXPECT_EQ(unit(m).speed_m2, rad_s_to_qpps(-htetro::fixed::from_q16(f.right[m]), kCpr)) << int(m);
+    // The tick's integer path: the core's rate in mrad/s, then mrad/s -> QPPS.
+    const QppsScale qs = qpps_scale(kCpr);
+    EXPECT_EQ(unit(m).speed_m1, mrad_s_to_qpps(mrad_from_rad(htetro::fixed::from_q16(f.left[m])), qs)) << int(m);
+    EXPECT_EQ(unit(m).speed_m2, mrad_s_to_qpps(static_cast<int16_t>(-mrad_from_rad(htetro::fixed::from_q16(f.right[m]))), qs))
+        << int(m);
     EXPECT_NEAR(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr), 0.015 * kCpr / (2 * M_PI)) << int(m);
     EXPECT_NEAR(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr), 0.015 * kCpr / (2 * M_PI)) << int(m);
     any = any || unit(m).speed_m1 != 0;

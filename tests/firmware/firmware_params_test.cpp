@@ -38,6 +38,7 @@ float other_value(uint8_t id, float now) {
   EXPECT_TRUE(hl::param_info(id, &info));
   const uint8_t ls = static_cast<uint8_t>(ParamId::LockSwitches);
   if (id >= ls && id < ls + kShapeCount) return now == 0x7F ? 0x25 : 0x7F;
+  if (id == static_cast<uint8_t>(ParamId::TelemetryHz)) return now == 50.0f ? 10.0f : 50.0f;  // 50, 25 or 10 only
   float v = info.min + 0.375f * (info.max - info.min);
   if (info.integer) v = static_cast<float>(static_cast<int32_t>(v));
   // Three decimals: a value the scaled fields (watchdog_timeout in ms) hold exactly.
@@ -74,7 +75,7 @@ class ParamBoardTest : public ::testing::Test {
 
 TEST_F(ParamBoardTest, EveryWritableIdRoundTripsThroughTheFirmware) {
   const std::vector<uint8_t> ids = writable_ids();
-  ASSERT_EQ(ids.size(), 39u);  // 14 RobotParams + 11 firmware + 2 x 7 lock entries
+  ASSERT_EQ(ids.size(), 40u);  // 14 RobotParams + 12 firmware + 2 x 7 lock entries
   for (uint8_t id : ids) {
     const float v = other_value(id, get(id));
     ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), CmdResult::Ok) << hl::param_name(id) << " = " << v;

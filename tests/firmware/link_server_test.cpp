@@ -106,6 +106,7 @@ TEST_F(LinkServerTest, WrongProtocolVersionIsRefusedAndLeavesTheLinkClosed) {
 TEST_F(LinkServerTest, TwistIsAckedAndMovesTheWheelsReplayIsRejected) {
   fw.begin();
   lock(Shape::I);
+  ASSERT_TRUE(fw.set_telemetry_hz(50));  // a frame every tick: the reply's effect shows on the next
   handshake();
   send(hl::TwistCmd{101, 0.2f, 0.0f, 0.0f});
   for (int i = 0; i < 5; ++i) link_tick();
@@ -169,6 +170,7 @@ TEST_F(LinkServerTest, CorruptedFramesAreCountedNeverAnsweredNeverExecuted) {
 
 TEST_F(LinkServerTest, OneTelemetryFramePerTickWithStateMapped) {
   fw.begin();
+  ASSERT_TRUE(fw.set_telemetry_hz(50));
   handshake();
   for (int i = 0; i < 10; ++i) link_tick();
   const std::vector<hl::Reply> t = of_type(hl::MsgType::Telemetry);
@@ -250,9 +252,9 @@ TEST_F(LinkServerTest, FirmwareDefaultsEqualTheParameterTable) {
 
 TEST_F(LinkServerTest, TelemetryRateIsOneFrameEveryOneTwoOrFiveTicks) {
   fw.begin();
-  EXPECT_EQ(fw.config().link.telemetry_hz, 50);  // default (docs/protocol.md link budget)
+  EXPECT_EQ(fw.config().link.telemetry_hz, 25);  // default (docs/protocol.md link budget)
   EXPECT_FALSE(fw.set_telemetry_hz(33));
-  EXPECT_EQ(fw.config().link.telemetry_hz, 50);
+  EXPECT_EQ(fw.config().link.telemetry_hz, 25);
   for (uint8_t hz : {uint8_t{50}, uint8_t{25}, uint8_t{10}}) {
     ASSERT_TRUE(fw.set_telemetry_hz(hz));
     link_tick();
@@ -260,6 +262,44 @@ TEST_F(LinkServerTest, TelemetryRateIsOneFrameEveryOneTwoOrFiveTicks) {
     for (int i = 0; i < 20; ++i) link_tick();
     EXPECT_EQ(of_type(hl::MsgType::Telemetry).size(), 20u * hz / 50u) << int(hz) << " Hz";
   }
+}
+
+// Bounded poll: two frames waiting and a telemetry frame due take three
+// calls, one frame's work each (before, one call did all three: up to
+// ~120,000 cycles on the ATmega2560).
+TEST_F(LinkServerTest, PollHandlesOneFrameACallAndDefersTelemetry) {
+  fw.begin();
+  lock(Shape::O);
+  handshake();
+  replies();
+  ticks.pending = 1;
+  fw.poll();  // a tick: telemetry due
+  send(hl::StopCmd{101});
+  send(hl::StopCmd{102});
+  const uint16_t before = server.accepted();
+  server.poll();
+  EXPECT_EQ(server.accepted(), before + 1);
+  EXPECT_TRUE(of_type(hl::MsgType::Telemetry).empty());
+  server.poll();
+  EXPECT_EQ(server.accepted(), before + 2);
+  EXPECT_TRUE(of_type(hl::MsgType::Telemetry).empty());
+  server.poll();
+  EXPECT_EQ(of_type(hl::MsgType::Telemetry).size(), 1u);
+}
+
+TEST_F(LinkServerTest, TelemetryRateIsTheParameterTelemetryHz) {
+  fw.begin();
+  float v = 0.0f;
+  ASSERT_EQ(fw.get_param(ParamId::TelemetryHz, &v), CmdResult::Ok);
+  EXPECT_EQ(v, 25.0f);
+  EXPECT_EQ(fw.set_param(ParamId::TelemetryHz, 33.0f), CmdResult::InvalidArgument);  // in range, not a divisor
+  EXPECT_EQ(fw.set_param(ParamId::TelemetryHz, 60.0f), CmdResult::InvalidArgument);
+  ASSERT_EQ(fw.set_param(ParamId::TelemetryHz, 10.0f), CmdResult::Ok);
+  EXPECT_EQ(fw.telemetry_every_ticks(), 5);
+  link_tick();
+  replies();
+  for (int i = 0; i < 20; ++i) link_tick();
+  EXPECT_EQ(of_type(hl::MsgType::Telemetry).size(), 4u);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "htetro/scalar_math.hpp"
 
 using namespace htetro::fw;
@@ -35,4 +37,28 @@ TEST(Units, SaturatesAndRejectsNan) {
   EXPECT_EQ(rad_s_to_qpps(1e12f, kCpr), kQppsLimit);
   EXPECT_EQ(rad_s_to_qpps(-1e12f, kCpr), -kQppsLimit);
   EXPECT_EQ(rad_s_to_qpps(0.0f / 0.0f, kCpr), 0);
+}
+
+// The tick's integer conversion: within one count of the exact product
+// (double) for every mrad/s value, at the default and at extreme gearings.
+TEST(Units, IntegerQppsMatchesTheExactProductWithinOneCount) {
+  for (const double cpr : {4096.0, 61440.0, 2048.0 * 3.7, 1e6 * 1e4}) {
+    const QppsScale s = qpps_scale(static_cast<float>(cpr));
+    const double per_mrad = static_cast<float>(cpr) / (2.0 * M_PI) * 1e-3;
+    for (int32_t m = -32767; m <= 32767; m += 7) {
+      const double exact = m * per_mrad;
+      const int32_t q = mrad_s_to_qpps(static_cast<int16_t>(m), s);
+      if (exact >= kQppsLimit || exact <= -kQppsLimit) {
+        EXPECT_EQ(q, exact > 0 ? kQppsLimit : -kQppsLimit) << cpr << " " << m;
+      } else if (std::abs(exact) < kQppsLimit * 0.999) {
+        // float has 24 bits: the scale itself is good to ~1e-7 relative
+        EXPECT_NEAR(q, exact, 1.0 + std::abs(exact) * 2e-7) << cpr << " " << m;
+      }
+    }
+  }
+  const QppsScale d = qpps_scale(kCpr);
+  EXPECT_EQ(mrad_s_to_qpps(1000, d), 9778);  // 9778.49, as the float path
+  EXPECT_EQ(mrad_s_to_qpps(-1000, d), -9778);
+  EXPECT_EQ(mrad_s_to_qpps(0, d), 0);
+  EXPECT_EQ(mrad_s_to_qpps(1, d), 10);  // 9.78
 }

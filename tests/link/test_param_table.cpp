@@ -41,7 +41,7 @@ TEST(ParamTable, EveryIdHasAUniqueNameAUnitADocAndADefaultInsideItsRange) {
     ASSERT_TRUE(hl::param_from_name(hl::param_name(id), &back));
     EXPECT_EQ(back, id);
   }
-  EXPECT_EQ(known, 17u + 1u + 4u + 6u + 2u * htetro::kShapeCount);
+  EXPECT_EQ(known, 17u + 1u + 4u + 6u + 1u /* telemetry_hz */ + 2u * htetro::kShapeCount);
 }
 
 // Wire compatibility: the ids of protocol version 2 never change. A renumbered

@@ -78,7 +78,13 @@ struct Rig {
   void step() {
     board.advance(1e-3);
     for (int k = 0; k < 2; ++k) {
-      if (link) server.poll();  // frames are handled before the firmware's pass
+      // Frames are handled before the firmware's pass; LinkServer::poll
+      // handles one frame a call, and two can arrive in one millisecond
+      // (the twist resent at ~4.5 s and the Stop).
+      if (link) {
+        server.poll();
+        server.poll();
+      }
       firmware.poll();
     }
   }

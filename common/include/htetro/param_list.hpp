@@ -71,6 +71,8 @@
   X(firmware, DebounceMs,     28, debounce_ms,       "ms",      1.0,   100.0,  5.0,    true,  true,  safety.debounce_ms,      1, "limit-switch debounce (1 kHz sampling)") \
   X(firmware, SerialTimeoutTenths, 29, serial_timeout_tenths, "100 ms", 1.0, 50.0, 3.0, true, true, bus.serial_timeout_tenths, 1, "RoboClaw cmd 14 serial-timeout failsafe") \
   X(firmware, ManualWheelRate, 30, manual_wheel_rate, "rad/s",   0.0,   3.0,    0.0,    true,  false, safety.manual_wheel_rate, 1, "manual mode: direct drive while unlocked, wheels limited to this; 0 refuses it") \
+  /* --- firmware: the host link (LinkConfig; default from docs/protocol.md "Link budget") --- */ \
+  X(firmware, TelemetryHz,    22, telemetry_hz,      "Hz",      10.0,  50.0,   25.0,   true,  true,  link.telemetry_hz, 1, "telemetry frames per second: 50, 25 or 10 (one every 1st, 2nd or 5th tick)") \
   /* --- firmware: the lock table, + shape index --- */ \
   X(lock, LockMagnets,        32, lock_magnets,      "mask",    0.0,   127.0,  0.0,    true,  true,  magnets,  1, "magnets the shape energises") \
   X(lock, LockSwitches,       40, lock_switches,     "mask",    0.0,   127.0,  0.0,    true,  true,  switches, 1, "switches that must be closed (one or more per hinge)")

@@ -274,7 +274,7 @@ void AvrSim::on_magnet_pin() { dev_.set_magnets(static_cast<uint8_t>(avr_->data[
 
 void AvrSim::on_spi_out(uint8_t b) {
   ++stats_.spi_bytes;
-  ++spi_bytes_cur_;
+  if (in_loop_) ++spi_bytes_cur_;
   const uint8_t reply = dev_.spi_exchange(b);  // 0xFF when nobody is selected (MISO pulled up)
   avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_SPI_GETIRQ(0), SPI_IRQ_INPUT), reply);
 }
@@ -347,6 +347,7 @@ void AvrSim::on_gpior0(uint8_t v) {
       if (in_isr_) {
         isr_cycles_cur_ += c - isr_begin_;
         ++isr_count_cur_;
+        if (!in_loop_ && !in_link_ && first_tick_seen_) stats_.isr_cycles_outside += c - isr_begin_;
       }
       in_isr_ = false;
       break;

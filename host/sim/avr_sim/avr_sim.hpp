@@ -63,10 +63,16 @@ struct Stats {
   std::vector<uint64_t> residual_cycles;   ///< 0x81 -> 0x82 (non-concurrency measurement)
   std::vector<uint64_t> isr_cycles_per_tick;  ///< sum of 0x61 -> 0x62 bodies between two 0x01
   std::vector<uint32_t> isr_count_per_tick;
+  /// ISR bodies outside the tick (0x01..0x02) and LinkServer::poll (0x21..0x22)
+  /// markers: the background work (the encoder sampler's SPI bytes) no
+  /// other load figure holds.
+  uint64_t isr_cycles_outside = 0;
   std::vector<uint64_t> tick_starts;   ///< cycle of each 0x01
   /// RoboClaw bytes on the wire (both directions) per tick, per line
   /// (between consecutive 0x01 markers).
   std::array<std::vector<uint32_t>, 2> bus_bytes_per_tick;
+  /// SPI bytes clocked inside the tick markers (a blocking read waits for
+  /// each; the interrupt-driven sampler clocks its bytes between ticks).
   std::vector<uint32_t> spi_bytes_per_tick;
   uint64_t spi_bytes = 0;
   uint64_t host_bytes_in = 0, host_bytes_out = 0;

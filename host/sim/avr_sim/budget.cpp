@@ -94,6 +94,8 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
   const double all_cycles = (s.tick_starts.empty() ? 0.0 : static_cast<double>(sim.cycle() - s.tick_starts.front()));
   const double link_load = all_cycles > 0 ? link_busy / all_cycles : 0.0;
   const double link_poll_share = all_cycles > 0 ? link_total / all_cycles : 0.0;
+  // ISR bodies outside the tick and the link poll (the encoder sampler).
+  const double isr_outside_load = all_cycles > 0 ? static_cast<double>(s.isr_cycles_outside) / all_cycles : 0.0;
   // Missed Timer1 ticks: intervals between tick starts longer than one
   // nominal period are overruns (the firmware merges the pending ticks).
   const double nominal = 0.02 * f;
@@ -117,7 +119,8 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
     << ", \"cpu_load_50hz_worst_tick\": " << num(static_cast<double>(loop_max) / period_cycles)
     << ", \"cpu_load_50hz_spi_at_500khz\": " << num(load_hw) << ", \"link_poll_cycles\": " << min_med_max(s.link_cycles)
     << ", \"link_load\": " << num(link_load) << ", \"link_poll_share\": " << num(link_poll_share)
-    << ", \"cpu_load_with_link\": " << num(load + link_load) << ", \"missed_ticks\": " << missed
+    << ", \"cpu_load_with_link\": " << num(load + link_load) << ", \"isr_load_outside\": " << num(isr_outside_load)
+    << ", \"cpu_load_all\": " << num(load + link_load + isr_outside_load) << ", \"missed_ticks\": " << missed
     << ", \"bus_occupancy\": " << bus.str()
     << ", \"stack_high_water_bytes\": " << sim.stack_high_water_bytes()
     << ", \"stack_area_bytes\": " << sim.stack_area_bytes() << ", \"static_ram_bytes\": " << sim.static_ram_bytes()
