@@ -60,8 +60,8 @@ struct Telemetry {
   float beta_dot[4];       ///< the core's commanded steering rates of that step [rad/s]
   uint8_t transient_mode;  ///< htetro::TransientMode of the last closed-loop step
   uint16_t beta_raw[4];    ///< raw encoder counts
-  float wheel_left[4];     ///< wheel rates sent [rad/s]
-  float wheel_right[4];
+  int16_t wheel_left_mrad[4];   ///< wheel rates sent [mrad/s] (the supervisor's WheelRates)
+  int16_t wheel_right_mrad[4];
   int32_t wheel_count_left[4];  ///< RoboClaw encoder counts (cmd 78)
   int32_t wheel_count_right[4];
   float residual_rad;      ///< core's non-concurrency of the commanded headings

@@ -131,8 +131,8 @@ void Firmware::telemetry(Telemetry* t) const {
     t->beta_d[i] = beta_d_[i];
     t->beta_dot[i] = beta_dot_[i];
     t->beta_raw[i] = beta_raw_[i];
-    t->wheel_left[i] = static_cast<float>(output_.left[i]) * 1e-3f;
-    t->wheel_right[i] = static_cast<float>(output_.right[i]) * 1e-3f;
+    t->wheel_left_mrad[i] = output_.left[i];
+    t->wheel_right_mrad[i] = output_.right[i];
     t->wheel_count_left[i] = bus_.encoder(i, 0);
     t->wheel_count_right[i] = bus_.encoder(i, 1);
     t->battery_dv[i] = bus_.battery_decivolts(i);

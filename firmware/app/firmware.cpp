@@ -60,24 +60,17 @@ void Firmware::sample_switches(uint32_t now_us) {
 void Firmware::note_command() { last_command_us_ = hal_.clock->micros(); }
 
 void Firmware::read_encoders() {
-  // Integer calibration (no float, no division) when the encoder's counts
-  // per turn is a power of two (every supported encoder); the float path
-  // otherwise.
-  const uint16_t cpt = encoder_.counts_per_turn();
-  const uint8_t bits = calibration_counts_bits(cpt);
+  // Integer calibration (no float, no division): the encoder's counts per
+  // turn must be a power of two (every supported encoder: AMT20x 4096,
+  // AS5048A 16384); another counts per turn reads as an encoder fault.
+  const uint8_t bits = calibration_counts_bits(encoder_.counts_per_turn());
   for (uint8_t i = 0; i < 4; ++i) {
     uint16_t c = 0;
-    if (encoder_.read(i, &c) == EncoderStatus::Ok) {
+    if (bits && encoder_.read(i, &c) == EncoderStatus::Ok) {
       beta_raw_[i] = c;
-      if (bits) {
-        const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
-        beta_[i] = static_cast<float>(e4) * 1e-4f;
-        beta_angle_[i] = fixed::angle_from_e4(e4);
-      } else {
-        beta_[i] = apply_calibration(cal_.module[i], static_cast<float>(c) * (2.0f * sm::pi<float>()) /
-                                                         static_cast<float>(cpt));
-        beta_angle_[i] = fixed::angle_from_rad(beta_[i]);
-      }
+      const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
+      beta_[i] = static_cast<float>(e4) * 1e-4f;
+      beta_angle_[i] = fixed::angle_from_e4(e4);
     } else {
       encoder_fault_modules_ |= static_cast<uint8_t>(1u << i);
       latch(kFaultEncoder);
@@ -85,20 +78,18 @@ void Firmware::read_encoders() {
   }
 }
 
+namespace {
+/// a x b rounded to nearest, a, b >= 0 (configuration time: float).
+__attribute__((noinline)) int32_t rounded_product(float a, float b) { return static_cast<int32_t>(a * b + 0.5f); }
+}  // namespace
+
 void Firmware::refresh_output_scales() {
   qpps_scale_ = qpps_scale(cfg_.motor.counts_per_wheel_rev());
-  const float period_s = static_cast<float>(hal_.ticks->period_us()) * 1e-6f;
   // mrad/s per period, rounded; the ranges of the table keep them far below 2^31.
+  const float mrad_per_period = static_cast<float>(hal_.ticks->period_us()) * 1e-3f;
   limits_one_tick_.rate_max = mrad_from_rad(controller_.params().wheel_rate_max);
-  limits_one_tick_.track_step = static_cast<int32_t>(cfg_.safety.wheel_accel_max * period_s * 1000.0f + 0.5f);
-  limits_one_tick_.ramp_step = static_cast<int32_t>(cfg_.safety.watchdog_ramp * period_s * 1000.0f + 0.5f);
-}
-
-RateLimits Firmware::tick_limits(uint8_t ticks) const {
-  RateLimits l = limits_one_tick_;
-  l.track_step *= ticks;
-  l.ramp_step *= ticks;
-  return l;
+  limits_one_tick_.track_step = rounded_product(cfg_.safety.wheel_accel_max, mrad_per_period);
+  limits_one_tick_.ramp_step = rounded_product(cfg_.safety.watchdog_ramp, mrad_per_period);
 }
 
 void Firmware::send_outputs() {
@@ -257,7 +248,10 @@ void Firmware::run_tick(uint8_t ticks) {
     // margin so the zero is sent on the tick before it.
     output_ = stop_by_deadline(output_, remaining_us - static_cast<int32_t>(dt_us), dt_us);
   } else {
-    output_ = limit_outputs(output_, target, om, tick_limits(merged));
+    RateLimits lim = limits_one_tick_;  // for the `merged` periods this tick stands for
+    lim.track_step *= merged;
+    lim.ramp_step *= merged;
+    output_ = limit_outputs(output_, target, om, lim);
   }
   stop_now_ = false;
   if (hard_now || (ramp && all_zero(output_))) {

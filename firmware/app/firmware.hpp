@@ -107,8 +107,6 @@ class Firmware : public CommandInterface {
   /// The integer output scales from the parameters (boot, set_param): QPPS
   /// per mrad/s and the supervisor's per-tick limits. Float, off the tick.
   void refresh_output_scales();
-  /// The supervisor's limits for a tick of `ticks` periods (<= 5).
-  RateLimits tick_limits(uint8_t ticks) const;
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
   bool at_rest() const { return mode_ == DriveMode::Idle && all_zero(output_); }
   void note_command();

@@ -40,8 +40,8 @@ void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out
     out->beta_d[i] = in.beta_d[i];
     out->encoder[2 * i] = in.wheel_count_left[i];
     out->encoder[2 * i + 1] = in.wheel_count_right[i];
-    out->wheel_rate[2 * i] = in.wheel_left[i];
-    out->wheel_rate[2 * i + 1] = in.wheel_right[i];
+    out->wheel_mrad[2 * i] = in.wheel_left_mrad[i];
+    out->wheel_mrad[2 * i + 1] = in.wheel_right_mrad[i];
   }
   out->switches = in.switches;
   out->magnets = in.magnets;

@@ -61,7 +61,10 @@ bool Firmware::param_allowed(uint8_t k, float v) const {
   // A shape's switch mask must watch every hinge (one switch or more in
   // each block's group), else the lock confirms and never reports Lost.
   // The telemetry rate is one of the three whole-tick divisors of 50 Hz.
-  if (k == static_cast<uint8_t>(ParamId::TelemetryHz)) return v == 50.0f || v == 25.0f || v == 10.0f;
+  if (k == static_cast<uint8_t>(ParamId::TelemetryHz)) {  // a whole number in [10, 50] here
+    const uint8_t hz = static_cast<uint8_t>(v);
+    return hz == 50 || hz == 25 || hz == 10;
+  }
   const uint8_t ls = static_cast<uint8_t>(ParamId::LockSwitches);
   if (k >= ls && k < ls + kShapeCount) {
     return switches_watch_every_hinge(static_cast<uint8_t>(v));

@@ -6,13 +6,7 @@ namespace htetro {
 namespace fw {
 
 namespace {
-int32_t abs32(int32_t v) { return v < 0 ? -v : v; }
 int16_t clamp16(int32_t v, int16_t m) { return static_cast<int16_t>(v > m ? m : (v < -m ? -m : v)); }
-/// v x k / 2^15 rounded to nearest (half away from zero); 0 <= k <= 2^15.
-int16_t scale_q15(int16_t v, int32_t k) {
-  const int32_t a = ((v < 0 ? -static_cast<int32_t>(v) : v) * k + 0x4000) >> 15;
-  return static_cast<int16_t>(v < 0 ? -a : a);
-}
 }  // namespace
 
 WheelSet zero_wheels() {
@@ -55,18 +49,26 @@ WheelSet wheels_from(const WheelRates& r) {
 
 WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, OutputMode mode,
                          const RateLimits& lim) {
-  if (mode == OutputMode::HardStop) return zero_rates();
+  WheelRates out = zero_rates();
+  if (mode == OutputMode::HardStop) return out;
   const int32_t step = mode == OutputMode::Ramp ? lim.ramp_step : lim.track_step;
-  // Targets, clamped to the rate limit, their changes, and the largest change any wheel asks.
-  int32_t delta[8];
-  int32_t largest = 0;
-  for (uint8_t i = 0; i < 4; ++i) {
-    const int16_t gl = mode == OutputMode::Ramp ? 0 : clamp16(target.left[i], lim.rate_max);
-    const int16_t gr = mode == OutputMode::Ramp ? 0 : clamp16(target.right[i], lim.rate_max);
-    delta[i] = static_cast<int32_t>(gl) - previous.left[i];
-    delta[4 + i] = static_cast<int32_t>(gr) - previous.right[i];
-    if (abs32(delta[i]) > largest) largest = abs32(delta[i]);
-    if (abs32(delta[4 + i]) > largest) largest = abs32(delta[4 + i]);
+  // The eight wheels as two sides of four (one loop body: small flash).
+  const int16_t* const prev[2] = {previous.left, previous.right};
+  const int16_t* const goal[2] = {target.left, target.right};
+  int16_t* const res[2] = {out.left, out.right};
+  // Targets, clamped to the rate limit; each change as a magnitude (<= 65534:
+  // 16 bits) and a sign; the largest change any wheel asks.
+  uint16_t mag[2][4];
+  uint8_t negative = 0;  ///< bit 4 s + i: that change is negative
+  uint16_t largest = 0;
+  for (uint8_t s = 0; s < 2; ++s) {
+    for (uint8_t i = 0; i < 4; ++i) {
+      const int16_t g = mode == OutputMode::Ramp ? 0 : clamp16(goal[s][i], lim.rate_max);
+      const int32_t d = static_cast<int32_t>(g) - prev[s][i];
+      if (d < 0) negative |= static_cast<uint8_t>(1u << (4 * s + i));
+      mag[s][i] = static_cast<uint16_t>(d < 0 ? -d : d);
+      if (mag[s][i] > largest) largest = mag[s][i];
+    }
   }
   // One common fraction of the change for all eight wheels: clipping each
   // wheel on its own would change the ratios between the wheels (the
@@ -76,35 +78,36 @@ WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, O
   // 32 unsigned bits); the wheels with the largest change move by exactly
   // step, the others by their change x k rounded to nearest, which is
   // below step (an integer above a smaller real never rounds past it).
-  if (largest > step) {
-    const uint32_t k = (static_cast<uint32_t>(step) << 16) / static_cast<uint32_t>(largest);
-    for (uint8_t j = 0; j < 8; ++j) {
-      const uint32_t a = static_cast<uint32_t>(abs32(delta[j]));
-      const int32_t scaled =
-          a == static_cast<uint32_t>(largest) ? step : static_cast<int32_t>((a * k + 0x8000u) >> 16);
-      delta[j] = delta[j] < 0 ? -scaled : scaled;
+  const bool slew = static_cast<int32_t>(largest) > step;
+  const uint32_t k = slew ? (static_cast<uint32_t>(step) << 16) / largest : 0;
+  for (uint8_t s = 0; s < 2; ++s) {
+    for (uint8_t i = 0; i < 4; ++i) {
+      uint16_t m = mag[s][i];
+      if (slew) m = m == largest ? static_cast<uint16_t>(step) : static_cast<uint16_t>((m * k + 0x8000u) >> 16);
+      const int32_t d = (negative & (1u << (4 * s + i))) ? -static_cast<int32_t>(m) : m;
+      res[s][i] = clamp16(prev[s][i] + d, lim.rate_max);
     }
-  }
-  WheelRates out;
-  for (uint8_t i = 0; i < 4; ++i) {
-    out.left[i] = clamp16(previous.left[i] + delta[i], lim.rate_max);
-    out.right[i] = clamp16(previous.right[i] + delta[4 + i], lim.rate_max);
   }
   return out;
 }
 
 WheelRates stop_by_deadline(const WheelRates& previous, int32_t remaining_us, uint32_t dt_us) {
   if (remaining_us <= static_cast<int32_t>(dt_us)) return zero_rates();
-  // keep = 1 - dt / remaining in Q15 (dt <= 5 periods = 100,000 us: the
-  // shifted dt stays below 2^32); products rounded to nearest.
-  const int32_t keep =
-      32768 - static_cast<int32_t>((dt_us << 15) / static_cast<uint32_t>(remaining_us));
-  WheelRates out;
-  for (uint8_t i = 0; i < 4; ++i) {
-    out.left[i] = scale_q15(previous.left[i], keep);
-    out.right[i] = scale_q15(previous.right[i], keep);
+  // Every wheel x (1 - dt / remaining) is the ramp toward zero with the
+  // step dt / remaining of the largest rate: limit_outputs' one common
+  // fraction. largest x dt <= 32767 x 100,000 (5 periods) < 2^32.
+  uint16_t largest = 0;
+  const int16_t* const prev[2] = {previous.left, previous.right};
+  for (uint8_t s = 0; s < 2; ++s) {
+    for (uint8_t i = 0; i < 4; ++i) {
+      const int16_t v = prev[s][i];
+      const uint16_t a = static_cast<uint16_t>(v < 0 ? -v : v);
+      if (a > largest) largest = a;
+    }
   }
-  return out;
+  const uint32_t rem = static_cast<uint32_t>(remaining_us);
+  const RateLimits lim = {kMradMax, 0, static_cast<int32_t>((static_cast<uint32_t>(largest) * dt_us + rem / 2u) / rem)};
+  return limit_outputs(previous, zero_rates(), OutputMode::Ramp, lim);
 }
 
 void limit_differential(float* left, float* right, float max_difference) {

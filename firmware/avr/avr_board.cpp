@@ -70,7 +70,7 @@ namespace fw {
 namespace avr {
 
 // --- SPI --------------------------------------------------------------------
-void Spi::init() {
+void spi_init() {
   PM_CS_PORT |= static_cast<uint8_t>(0x0F << PM_CS_FIRST_BIT);
   PM_CS_DDR |= static_cast<uint8_t>(0x0F << PM_CS_FIRST_BIT);
   PM_SPI_PORT |= static_cast<uint8_t>(1 << PM_SPI_SS_BIT);  // SS high, output: stay master

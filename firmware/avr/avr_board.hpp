@@ -13,9 +13,13 @@ namespace htetro {
 namespace fw {
 namespace avr {
 
+/// SPI master at 500 kHz, chip selects high (the pins and clock; no
+/// transfer): Spi::init(), and the interrupt-driven encoder sampler alone.
+void spi_init();
+
 class Spi : public hal::SpiBus {
  public:
-  void init();  ///< master, 500 kHz, chip selects high
+  void init() { spi_init(); }
   void begin(uint8_t cs, hal::SpiMode mode) override;
   uint8_t transfer(uint8_t out) override;
   void end(uint8_t cs) override;

@@ -28,18 +28,18 @@ void Amt20xSampler::init() {
   TIMSK1 |= static_cast<uint8_t>(1 << OCIE1B);
 }
 
-void Amt20xSampler::begin_module() {
+__attribute__((always_inline)) inline void Amt20xSampler::begin_module() {
   PM_CS_PORT &= static_cast<uint8_t>(~(1 << (PM_CS_FIRST_BIT + module_)));
   next_out_ = seq_.start();
 }
 
-void Amt20xSampler::arm_gap() {
+__attribute__((always_inline)) inline void Amt20xSampler::arm_gap() {
   OCR3B = static_cast<uint16_t>(TCNT3 + Amt20x::kByteGapUs * kTimer3PerUs);
   TIFR3 = static_cast<uint8_t>(1 << OCF3B);
   TIMSK3 |= static_cast<uint8_t>(1 << OCIE3B);
 }
 
-void Amt20xSampler::on_set_start() {
+__attribute__((always_inline)) inline void Amt20xSampler::on_set_start() {
   if (module_ < 4) {
     ++late_starts_;
     return;
@@ -50,32 +50,29 @@ void Amt20xSampler::on_set_start() {
   SPDR = next_out_;
 }
 
-void Amt20xSampler::on_spi_byte() {
+__attribute__((always_inline)) inline void Amt20xSampler::on_spi_byte() {
   const uint8_t in = SPDR;
   const Amt20xRead::Step step = seq_.on_byte(in, &next_out_);
-  if (step == Amt20xRead::Step::Send) {
-    arm_gap();
-    return;
-  }
-  const uint8_t m = module_;
-  if (step == Amt20xRead::Step::Done) {
-    counts_work_[m] = seq_.counts();
-    ok_work_ |= static_cast<uint8_t>(1u << m);
-  }
-  PM_CS_PORT |= static_cast<uint8_t>(1 << (PM_CS_FIRST_BIT + m));
-  if (m < 3) {
+  if (step != Amt20xRead::Step::Send) {  // this module's exchange ended
+    const uint8_t m = module_;
+    if (step == Amt20xRead::Step::Done) {
+      counts_[m] = seq_.counts();
+      ok_work_ |= static_cast<uint8_t>(1u << m);
+    }
+    PM_CS_PORT |= static_cast<uint8_t>(1 << (PM_CS_FIRST_BIT + m));
+    if (m == 3) {  // the set is complete: publish it
+      ok_done_ = ok_work_;
+      done_gen_ = static_cast<uint8_t>(done_gen_ + 1);
+      module_ = 4;
+      return;
+    }
     module_ = static_cast<uint8_t>(m + 1);
     begin_module();
-    arm_gap();
-    return;
   }
-  for (uint8_t i = 0; i < 4; ++i) counts_done_[i] = counts_work_[i];
-  ok_done_ = ok_work_;
-  done_gen_ = static_cast<uint8_t>(done_gen_ + 1);
-  module_ = 4;
+  arm_gap();
 }
 
-void Amt20xSampler::on_gap_end() {
+__attribute__((always_inline)) inline void Amt20xSampler::on_gap_end() {
   TIMSK3 &= static_cast<uint8_t>(~(1 << OCIE3B));
   SPDR = next_out_;
 }
@@ -86,7 +83,7 @@ EncoderStatus Amt20xSampler::read(uint8_t module, uint16_t* counts) {
   cli();
   const uint8_t gen = done_gen_;
   const bool ok = (ok_done_ & (1u << module)) != 0;
-  const uint16_t c = counts_done_[module];
+  const uint16_t c = counts_[module];
   SREG = sreg;
   if (gen == taken_gen_[module]) return EncoderStatus::Timeout;  // no new set since the last read
   taken_gen_[module] = gen;

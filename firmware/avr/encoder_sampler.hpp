@@ -12,7 +12,7 @@
 // worst case (16 busy polls on every module) is 76 bytes, ~3.1 ms on the
 // board, inside kLeadUs. The tick reads a set 4 ms old at most.
 //
-// read(module) (main loop): the module's result of the last completed set,
+// read(module) (main loop): the module's latest reading once a set completed,
 // once: Timeout when the set failed for it, or when no set completed since
 // the last read of that module (a stuck sampler is an encoder fault, never
 // a stale angle). A set still running when the next compare B fires is not
@@ -39,23 +39,29 @@ class Amt20xSampler : public AbsoluteEncoder {
   uint16_t counts_per_turn() const override { return 4096; }
   uint16_t late_starts() const { return late_starts_; }
 
-  // Interrupt bodies (avr/encoder_sampler.cpp's ISRs).
-  void on_set_start();  ///< TIMER1_COMPB_vect
-  void on_spi_byte();   ///< SPI_STC_vect
-  void on_gap_end();    ///< TIMER3_COMPB_vect
+  // Interrupt bodies, inlined into avr/encoder_sampler.cpp's ISRs (an
+  // out-of-line call would make each ISR save every call-clobbered register).
+  inline void on_set_start();  ///< TIMER1_COMPB_vect
+  inline void on_spi_byte();   ///< SPI_STC_vect
+  inline void on_gap_end();    ///< TIMER3_COMPB_vect
 
  private:
-  void begin_module();
-  void arm_gap();
+  inline void begin_module();
+  inline void arm_gap();
 
+  // No member is volatile (a volatile member would need a run-time
+  // constructor): the ISRs own the working state, and read() takes the
+  // published set under cli(), whose memory clobber forces fresh loads.
   Amt20xRead seq_;
-  volatile uint8_t module_ = 4;  ///< module in progress; 4: no set running
+  uint8_t module_ = 4;  ///< module in progress; 4: no set running
   uint8_t next_out_ = 0;
-  uint8_t ok_work_ = 0;          ///< bit i: module i read in the running set
-  uint16_t counts_work_[4] = {0, 0, 0, 0};
-  volatile uint8_t ok_done_ = 0;  ///< the last completed set
-  uint16_t counts_done_[4] = {0, 0, 0, 0};
-  volatile uint8_t done_gen_ = 0;  ///< completed sets, wraps
+  uint8_t ok_work_ = 0;   ///< bit i: module i read in the running set
+  uint8_t ok_done_ = 0;   ///< the same of the last completed set
+  /// Each module's latest good reading, written as its exchange ends (a
+  /// set still running when the tick reads gives the fresher of two valid
+  /// samples, never a torn one: read() copies under cli()).
+  uint16_t counts_[4] = {0, 0, 0, 0};
+  uint8_t done_gen_ = 0;  ///< completed sets, wraps
   uint8_t taken_gen_[4] = {0, 0, 0, 0};
   uint16_t late_starts_ = 0;
 };

@@ -22,7 +22,9 @@ namespace {
 avr::Uart serial0({&UCSR0A, &UCSR0B, &UCSR0C, &UBRR0L, &UBRR0H, &UDR0});  // host (USB)
 avr::Uart serial1({&UCSR1A, &UCSR1B, &UCSR1C, &UBRR1L, &UBRR1H, &UDR1});  // RoboClaw line 0
 avr::Uart serial2({&UCSR2A, &UCSR2B, &UCSR2C, &UBRR2L, &UBRR2H, &UDR2});  // RoboClaw line 1
+#if defined(HTETRO_FW_ENCODER_AS5048A)
 avr::Spi spi;
+#endif
 avr::Clock clock;
 avr::TickTimer ticks;
 avr::Magnets magnets;
@@ -35,7 +37,12 @@ As5048a encoder(spi);
 avr::Amt20xSampler& encoder = avr::encoder_sampler();  // interrupt-driven, sampled before each tick
 #endif
 
-const hal::Hal board = {{&serial1, &serial2}, &serial0, &spi, &magnets, &switches, &clock, &ticks, &eeprom, &sys};
+#if defined(HTETRO_FW_ENCODER_AS5048A)
+hal::SpiBus* const spi_bus = &spi;
+#else
+hal::SpiBus* const spi_bus = nullptr;  // the sampler owns the SPI (no blocking transfers)
+#endif
+const hal::Hal board = {{&serial1, &serial2}, &serial0, spi_bus, &magnets, &switches, &clock, &ticks, &eeprom, &sys};
 Firmware app(board, encoder);
 LinkServer host_link(app, serial0);
 
@@ -65,7 +72,7 @@ extern "C" void __cxa_pure_virtual() {
 int main() {
   magnets.init();
   switches.init();
-  spi.init();
+  avr::spi_init();
   clock.init();
   serial0.begin(HTETRO_FW_HOST_BAUD);
   serial1.begin(HTETRO_FW_ROBOCLAW_BAUD);

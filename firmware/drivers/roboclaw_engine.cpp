@@ -11,7 +11,7 @@ bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t ma
   // The head is in flight unless the engine is Idle or settling before going Idle.
   const uint8_t first = (state_ == State::Idle || (state_ == State::Settling && !settle_retry_)) ? 0 : 1;
   for (uint8_t i = first; i < count_; ++i) {
-    Slot& q = queue_[(head_ + i) % kQueueDepth];
+    Slot& q = queue_[slot(i)];
     if (q.sink == sink && q.tag == tag) {
       q.req = req;
       q.max_tries = max_tries;
@@ -22,7 +22,7 @@ bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t ma
     ++refused_;
     return false;
   }
-  Slot& s = queue_[(head_ + count_) % kQueueDepth];
+  Slot& s = queue_[slot(count_)];
   s.req = req;
   s.sink = sink;
   s.tag = tag;
@@ -37,11 +37,11 @@ uint8_t Engine::cancel_address(uint8_t address) {
   uint8_t kept = first;
   uint8_t dropped = 0;
   for (uint8_t i = first; i < count_; ++i) {
-    const Slot s = queue_[(head_ + i) % kQueueDepth];
+    const Slot s = queue_[slot(i)];
     if (s.req.bytes[0] == address) {
       ++dropped;
     } else {
-      queue_[(head_ + kept) % kQueueDepth] = s;
+      queue_[slot(kept)] = s;
       ++kept;
     }
   }
@@ -78,7 +78,7 @@ void Engine::settle(TxStatus st, bool retry) {
 
 void Engine::finish(TxStatus st, uint8_t data_len) {
   const Slot done = queue_[head_];
-  head_ = static_cast<uint8_t>((head_ + 1) % kQueueDepth);
+  head_ = slot(1);
   --count_;
   state_ = State::Idle;
   if (st != TxStatus::Ok) settle(st, false);  // before the next request too

@@ -92,6 +92,13 @@ class Engine {
   TxStatus last_error() const { return last_error_; }
 
  private:
+  /// Queue slot of the i-th waiting request (i < kQueueDepth): a compare
+  /// and a subtraction, not a % by 10 (a library division on the AVR, ~200
+  /// cycles, up to 10 a submit).
+  uint8_t slot(uint8_t i) const {
+    const uint8_t k = static_cast<uint8_t>(head_ + i);
+    return k >= kQueueDepth ? static_cast<uint8_t>(k - kQueueDepth) : k;
+  }
   enum class State : uint8_t { Idle, Settling, Sending, Waiting };
   struct Slot {
     Request req;

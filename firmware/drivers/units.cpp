@@ -28,13 +28,9 @@ QppsScale qpps_scale(float counts_per_wheel_rev) {
   if (per_mrad * 32767.0f >= static_cast<float>(kQppsLimit)) {
     s.sat_mrad = static_cast<uint16_t>(static_cast<float>(kQppsLimit) / per_mrad);
   }
+  // The fraction truncated (< 2^-16 per mrad/s: under 0.5 count at 32,767 mrad/s).
   s.whole = static_cast<uint32_t>(per_mrad);
-  const uint32_t f = static_cast<uint32_t>((per_mrad - static_cast<float>(s.whole)) * 65536.0f + 0.5f);
-  if (f >= 65536u) {
-    ++s.whole;
-  } else {
-    s.frac = static_cast<uint16_t>(f);
-  }
+  s.frac = static_cast<uint16_t>((per_mrad - static_cast<float>(s.whole)) * 65536.0f);
   return s;
 }
 

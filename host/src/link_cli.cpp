@@ -93,7 +93,7 @@ double wait_for_zero_wheels(LinkClient& c, double seconds) {
     if (c.poll(0.02) == LinkResult::Closed) return -1.0;
     for (const link::Telemetry& t : c.take_telemetry()) {
       bool zero = true;
-      for (float w : t.wheel_rate) zero = zero && w == 0.0f;
+      for (int16_t w : t.wheel_mrad) zero = zero && w == 0;
       if (zero) return std::chrono::duration<double>(LinkClient::Clock::now() - t0).count();
     }
   }
@@ -135,8 +135,8 @@ void print_telemetry(std::ostream& out, const link::Telemetry& t) {
                 "wheels=[%+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f] sw=0x%02x mag=0x%02x "
                 "bad=%u crc=%u rej=%u seq=%u",
                 t.time_us * 1e-6, mode_name(t.mode), htetro::shape_letter(t.shape), fault_names(t.faults).c_str(),
-                t.steer[0], t.steer[1], t.steer[2], t.steer[3], t.wheel_rate[0], t.wheel_rate[1], t.wheel_rate[2],
-                t.wheel_rate[3], t.wheel_rate[4], t.wheel_rate[5], t.wheel_rate[6], t.wheel_rate[7], t.switches,
+                t.steer[0], t.steer[1], t.steer[2], t.steer[3], t.wheel_rate(0), t.wheel_rate(1), t.wheel_rate(2),
+                t.wheel_rate(3), t.wheel_rate(4), t.wheel_rate(5), t.wheel_rate(6), t.wheel_rate(7), t.switches,
                 t.magnets, t.bad_frames, t.bad_crc, t.rejected, t.last_seq);
   out << b << '\n' << std::flush;
 }

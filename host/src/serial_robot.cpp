@@ -200,8 +200,8 @@ void SerialRobot::on_telemetry(const hl::Telemetry& t) {
   for (size_t i = 0; i < 4; ++i) {
     m.beta[i] = t.steer[i];
     m.beta_d[i] = t.beta_d[i];
-    m.wheel_left[i] = t.wheel_rate[2 * i];
-    m.wheel_right[i] = t.wheel_rate[2 * i + 1];
+    m.wheel_left[i] = t.wheel_rate(static_cast<uint8_t>(2 * i));
+    m.wheel_right[i] = t.wheel_rate(static_cast<uint8_t>(2 * i + 1));
     m.speed[i] = htetro::module_speed_from_wheels(m.wheel_left[i], m.wheel_right[i], params_.wheel_radius);
   }
   m.mode = t.transient;

@@ -239,6 +239,19 @@ TEST_F(FirmwareTest, EncoderFaultStopsAndReportsTheModule) {
   EXPECT_EQ(t.encoder_fault_modules, 0x04);
 }
 
+// The tick's calibration is integer only (no float path): an encoder whose
+// counts per turn is not a power of two reads as an encoder fault on every
+// module (before, a float path converted it).
+TEST_F(FirmwareTest, EncoderWhoseCountsPerTurnIsNotAPowerOfTwoIsAnEncoderFault) {
+  encoder.cpt = 4000;
+  fw.begin();
+  tick();
+  EXPECT_TRUE(fw.faults() & kFaultEncoder);
+  Telemetry t;
+  fw.telemetry(&t);
+  EXPECT_EQ(t.encoder_fault_modules, 0x0F);
+}
+
 TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
   start_moving();
   unit(1).failure = sim::RoboClawLine::Failure::Silent;

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   t.shape = htetro::Shape::S;
   for (int w = 0; w < 8; ++w) {
     t.encoder[w] = 1000 * w - 3000;
-    t.wheel_rate[w] = 0.5f * static_cast<float>(w);
+    t.wheel_mrad[w] = static_cast<int16_t>(500 * w);
   }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const std::vector<std::pair<std::string, Bytes>> seeds = {

@@ -21,7 +21,7 @@ hl::Telemetry sample() {
   for (int i = 0; i < 4; ++i) t.steer[i] = steer[i];
   for (int w = 0; w < 8; ++w) {
     t.encoder[w] = (w % 2 ? -1 : 1) * (100000 * w + 17);
-    t.wheel_rate[w] = -15.0f + 4.2857f * static_cast<float>(w);
+    t.wheel_mrad[w] = static_cast<int16_t>(-15000 + 4286 * w);
   }
   t.switches = 0xA5;
   t.magnets = 0x0F;
@@ -54,7 +54,8 @@ TEST(Telemetry, RoundTripsWithinHalfAnLsb) {
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.steer[i], in.steer[i], 0.5e-4 + 1e-7) << i;
   for (int w = 0; w < 8; ++w) {
     EXPECT_EQ(out.encoder[w], in.encoder[w]);
-    EXPECT_NEAR(out.wheel_rate[w], in.wheel_rate[w], 0.5e-3 + 1e-6) << w;
+    EXPECT_EQ(out.wheel_mrad[w], in.wheel_mrad[w]) << w;  // integers: exact
+    EXPECT_NEAR(out.wheel_rate(w), in.wheel_mrad[w] * 1e-3, 1e-6) << w;
   }
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.beta_d[i], in.beta_d[i], 0.5e-4 + 1e-7) << i;
   EXPECT_EQ(out.transient, 2);

@@ -41,7 +41,7 @@ std::optional<hl::Telemetry> settle(LinkClient& c, double seconds) {
 
 double max_wheel(const hl::Telemetry& t) {
   double m = 0.0;
-  for (float w : t.wheel_rate) m = std::max(m, static_cast<double>(std::fabs(w)));
+  for (uint8_t w = 0; w < hl::kWheels; ++w) m = std::max(m, static_cast<double>(std::fabs(t.wheel_rate(w))));
   return m;
 }
 

@@ -140,8 +140,8 @@ void SimRobot::on_tick() {
   for (size_t i = 0; i < 4; ++i) {
     t.beta[i] = f.beta[i];
     t.beta_d[i] = f.beta_d[i];
-    t.wheel_left[i] = f.wheel_left[i];
-    t.wheel_right[i] = f.wheel_right[i];
+    t.wheel_left[i] = f.wheel_left_mrad[i] * 1e-3;  // [mrad/s] -> [rad/s]
+    t.wheel_right[i] = f.wheel_right_mrad[i] * 1e-3;
     t.speed[i] = params_.wheel_radius * 0.5 * (t.wheel_left[i] + t.wheel_right[i]);
     // The heading the core commanded for the end of this tick (as the core's
     // own residual measures it): measured angle plus one tick of steering rate.

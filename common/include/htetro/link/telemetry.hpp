@@ -1,6 +1,7 @@
 // Telemetry, firmware -> host once per control tick (50 Hz). 96-byte payload;
 // angles and rates are sent as scaled int16 to keep it compact (layout in
-// docs/protocol.md). The wire value -32768 means "not available" and decodes
+// docs/protocol.md); the wheel rates are kept as the wire's integers (mrad/s, no quantising
+// per frame). The wire value -32768 means "not available" and decodes
 // to NaN; encoding a NaN or inf sends it.
 #pragma once
 
@@ -27,8 +28,9 @@ struct Telemetry {
   uint32_t time_us;            ///< firmware clock at the start of the tick [us], wraps
   float steer[kModules];       ///< steering angles beta_i [rad]
   int32_t encoder[kWheels];    ///< wheel encoder counts, wheel w = 2 module + side
-  float wheel_rate[kWheels];   ///< wheel rates commanded to the motor drivers this tick [rad/s]
-                               ///< (measured rates: differences of encoder[] over time_us)
+  int16_t wheel_mrad[kWheels];  ///< wheel rates commanded to the motor drivers this tick [mrad/s],
+                                ///< the wire's integer (kNotAvailable: unknown); wheel_rate(w) in rad/s
+                                ///< (measured rates: differences of encoder[] over time_us)
   uint8_t switches;            ///< switch inputs, bit i = input i
   uint8_t magnets;             ///< hinge magnets energised, bit i = magnet i
   uint16_t faults;             ///< latched faults, fault::k*
@@ -48,6 +50,8 @@ struct Telemetry {
   uint8_t move;                ///< hinge move: bits 0-1 hinge (0..2), bits 2-4 fw MovePhase (0 idle)
   float hinge_estimate;        ///< the moving hinge's estimated angle [rad], 1 deg resolution (NaN when no move ran)
   uint8_t lattice;             ///< lattice state index h1/90 + 3 h2/90 + 9 h3/90 of the lock, kNoLattice when unknown
+  /// Wheel w's commanded rate [rad/s] (NaN when not available).
+  inline float wheel_rate(uint8_t w) const;
 };
 constexpr uint8_t kNoLattice = 0xFF;
 /// Phase of a hinge move in Telemetry::move (bits 2-4), as the firmware's MovePhase.
@@ -80,13 +84,15 @@ inline float dequantize(int16_t q, float lsb) {
   return q == kNotAvailable ? float_from_bits(0x7FC00000u) : static_cast<float>(q) * lsb;
 }
 
+inline float Telemetry::wheel_rate(uint8_t w) const { return dequantize(wheel_mrad[w], kWheelRateLsb); }
+
 inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
   if (cap < kTelemetrySize) return 0;
   out[0] = static_cast<uint8_t>(MsgType::Telemetry);
   put_u32(out + 1, m.time_us);
   for (uint8_t i = 0; i < kModules; ++i) put_i16(out + 5 + 2 * i, quantize(m.steer[i], kSteerPerLsb));
   for (uint8_t w = 0; w < kWheels; ++w) put_i32(out + 13 + 4 * w, m.encoder[w]);
-  for (uint8_t w = 0; w < kWheels; ++w) put_i16(out + 45 + 2 * w, quantize(m.wheel_rate[w], kWheelRatePerLsb));
+  for (uint8_t w = 0; w < kWheels; ++w) put_i16(out + 45 + 2 * w, m.wheel_mrad[w]);  // integer: no quantising
   out[61] = m.switches;
   out[62] = m.magnets;
   put_u16(out + 63, m.faults);
@@ -120,7 +126,7 @@ inline ParseResult decode(const uint8_t* p, size_t n, Telemetry* out) {
   m.time_us = get_u32(p + 1);
   for (uint8_t i = 0; i < kModules; ++i) m.steer[i] = dequantize(get_i16(p + 5 + 2 * i), kSteerLsb);
   for (uint8_t w = 0; w < kWheels; ++w) m.encoder[w] = get_i32(p + 13 + 4 * w);
-  for (uint8_t w = 0; w < kWheels; ++w) m.wheel_rate[w] = dequantize(get_i16(p + 45 + 2 * w), kWheelRateLsb);
+  for (uint8_t w = 0; w < kWheels; ++w) m.wheel_mrad[w] = get_i16(p + 45 + 2 * w);
   m.switches = p[61];
   m.magnets = p[62];
   m.faults = get_u16(p + 63);
