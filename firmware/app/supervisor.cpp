@@ -15,12 +15,6 @@ WheelSet zero_wheels() {
   return w;
 }
 
-WheelRates zero_rates() {
-  WheelRates w;
-  for (uint8_t i = 0; i < 4; ++i) w.left[i] = w.right[i] = 0;
-  return w;
-}
-
 int16_t mrad_from_rad(float rad_s) {
   const float m = rad_s * 1000.0f;
   if (!(m == m)) return 0;  // NaN

@@ -42,7 +42,7 @@ struct WheelRates {
 
 constexpr int16_t kMradMax = 32767;
 
-WheelRates zero_rates();
+inline WheelRates zero_rates() { return WheelRates{{0, 0, 0, 0}, {0, 0, 0, 0}}; }
 /// rad/s -> mrad/s, rounded to nearest, saturated to +-kMradMax; NaN -> 0.
 /// The float boundary (the core's output, direct-drive commands), not per wheel in the supervisor.
 int16_t mrad_from_rad(float rad_s);

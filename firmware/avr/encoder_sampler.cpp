@@ -10,19 +10,24 @@ namespace htetro {
 namespace fw {
 namespace avr {
 
+Amt20xSampler g_encoder_sampler;
+
 namespace {
-Amt20xSampler g_sampler;
-// Timer3 runs at 2 MHz (Clock): counts per microsecond.
-constexpr uint8_t kTimer3PerUs = 2;
+// Timer2 (8-bit, otherwise unused) times the gap: CTC at F_CPU / 8 = 2 MHz,
+// started per gap and stopped by its compare ISR (a one-shot), so the
+// microsecond clock's Timer3 is never touched.
+constexpr uint8_t kTimer2PerUs = 2;
 // Timer1 runs at F_CPU / 64: 4 us a count.
 constexpr uint16_t kTimer1Us = 4;
 }  // namespace
 
-Amt20xSampler& encoder_sampler() { return g_sampler; }
-
 void Amt20xSampler::init() {
   // SPI mode 0 (the AMT20x's), interrupt on every completed byte.
   SPCR = static_cast<uint8_t>((SPCR & ~((1 << CPOL) | (1 << CPHA))) | (1 << SPIE));
+  TCCR2B = 0;  // stopped until a gap starts
+  TCCR2A = static_cast<uint8_t>(1 << WGM21);  // CTC
+  OCR2A = static_cast<uint8_t>(Amt20x::kByteGapUs * kTimer2PerUs - 1);
+  TIMSK2 = static_cast<uint8_t>(1 << OCIE2A);
   OCR1B = static_cast<uint16_t>(OCR1A - kLeadUs / kTimer1Us);
   TIFR1 = static_cast<uint8_t>(1 << OCF1B);
   TIMSK1 |= static_cast<uint8_t>(1 << OCIE1B);
@@ -34,16 +39,13 @@ __attribute__((always_inline)) inline void Amt20xSampler::begin_module() {
 }
 
 __attribute__((always_inline)) inline void Amt20xSampler::arm_gap() {
-  OCR3B = static_cast<uint16_t>(TCNT3 + Amt20x::kByteGapUs * kTimer3PerUs);
-  TIFR3 = static_cast<uint8_t>(1 << OCF3B);
-  TIMSK3 |= static_cast<uint8_t>(1 << OCIE3B);
+  TCNT2 = 0;
+  TIFR2 = static_cast<uint8_t>(1 << OCF2A);
+  TCCR2B = static_cast<uint8_t>(1 << CS21);  // /8: start
 }
 
 __attribute__((always_inline)) inline void Amt20xSampler::on_set_start() {
-  if (module_ < 4) {
-    ++late_starts_;
-    return;
-  }
+  if (module_ < 4) return;  // the last set still runs: it is not restarted
   module_ = 0;
   ok_work_ = 0;
   begin_module();
@@ -73,7 +75,7 @@ __attribute__((always_inline)) inline void Amt20xSampler::on_spi_byte() {
 }
 
 __attribute__((always_inline)) inline void Amt20xSampler::on_gap_end() {
-  TIMSK3 &= static_cast<uint8_t>(~(1 << OCIE3B));
+  TCCR2B = 0;  // stop: one gap
   SPDR = next_out_;
 }
 
@@ -99,16 +101,16 @@ EncoderStatus Amt20xSampler::read(uint8_t module, uint16_t* counts) {
 // GPIOR0 kIsrBegin/kIsrEnd: the simavr bench counts these bodies per tick.
 ISR(TIMER1_COMPB_vect) {
   GPIOR0 = htetro::fw::kIsrBegin;
-  htetro::fw::avr::g_sampler.on_set_start();
+  htetro::fw::avr::g_encoder_sampler.on_set_start();
   GPIOR0 = htetro::fw::kIsrEnd;
 }
 ISR(SPI_STC_vect) {
   GPIOR0 = htetro::fw::kIsrBegin;
-  htetro::fw::avr::g_sampler.on_spi_byte();
+  htetro::fw::avr::g_encoder_sampler.on_spi_byte();
   GPIOR0 = htetro::fw::kIsrEnd;
 }
-ISR(TIMER3_COMPB_vect) {
+ISR(TIMER2_COMPA_vect) {
   GPIOR0 = htetro::fw::kIsrBegin;
-  htetro::fw::avr::g_sampler.on_gap_end();
+  htetro::fw::avr::g_encoder_sampler.on_gap_end();
   GPIOR0 = htetro::fw::kIsrEnd;
 }

@@ -6,8 +6,8 @@
 // (compare A) and starts a sample set: module 0..3 in turn, each the
 // rd_pos exchange of drivers/amt20x.hpp (Amt20xRead, the same byte machine
 // the blocking driver runs). SPI_STC_vect takes each byte clocked in and
-// arms Timer3's compare B for the datasheet's kByteGapUs gap; TIMER3_COMPB_vect
-// sends the next byte. A set is 16 bytes (no busy replies): ~0.7 ms on the
+// starts Timer2 (one-shot CTC) for the datasheet's kByteGapUs gap;
+// TIMER2_COMPA_vect stops it and sends the next byte. A set is 16 bytes (no busy replies): ~0.7 ms on the
 // board at 500 kHz, ~2 ms under simavr (a byte takes 100 us there); the
 // worst case (16 busy polls on every module) is 76 bytes, ~3.1 ms on the
 // board, inside kLeadUs. The tick reads a set 4 ms old at most.
@@ -16,7 +16,7 @@
 // once: Timeout when the set failed for it, or when no set completed since
 // the last read of that module (a stuck sampler is an encoder fault, never
 // a stale angle). A set still running when the next compare B fires is not
-// restarted (counted in late_starts()).
+// restarted.
 #pragma once
 
 #include <stdint.h>
@@ -37,13 +37,12 @@ class Amt20xSampler : public AbsoluteEncoder {
   void init();
   EncoderStatus read(uint8_t module, uint16_t* counts) override;
   uint16_t counts_per_turn() const override { return 4096; }
-  uint16_t late_starts() const { return late_starts_; }
 
   // Interrupt bodies, inlined into avr/encoder_sampler.cpp's ISRs (an
   // out-of-line call would make each ISR save every call-clobbered register).
   inline void on_set_start();  ///< TIMER1_COMPB_vect
   inline void on_spi_byte();   ///< SPI_STC_vect
-  inline void on_gap_end();    ///< TIMER3_COMPB_vect
+  inline void on_gap_end();    ///< TIMER2_COMPA_vect
 
  private:
   inline void begin_module();
@@ -63,11 +62,10 @@ class Amt20xSampler : public AbsoluteEncoder {
   uint16_t counts_[4] = {0, 0, 0, 0};
   uint8_t done_gen_ = 0;  ///< completed sets, wraps
   uint8_t taken_gen_[4] = {0, 0, 0, 0};
-  uint16_t late_starts_ = 0;
 };
 
 /// The board's one sampler (its ISRs use it).
-Amt20xSampler& encoder_sampler();
+extern Amt20xSampler g_encoder_sampler;
 
 }  // namespace avr
 }  // namespace fw

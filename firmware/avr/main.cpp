@@ -34,7 +34,7 @@ avr::System sys;
 #if defined(HTETRO_FW_ENCODER_AS5048A)
 As5048a encoder(spi);
 #else
-avr::Amt20xSampler& encoder = avr::encoder_sampler();  // interrupt-driven, sampled before each tick
+avr::Amt20xSampler& encoder = avr::g_encoder_sampler;  // interrupt-driven, sampled before each tick
 #endif
 
 #if defined(HTETRO_FW_ENCODER_AS5048A)

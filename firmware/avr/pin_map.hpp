@@ -13,6 +13,8 @@
 // | limit switches 0..6     | 37..31 (to GND, pull-up) | PC0..PC6 |
 // | control tick            | -                  | Timer1 CTC |
 // | microsecond clock       | -                  | Timer3 free-running, /8 |
+// | encoder sample start    | -                  | Timer1 compare B (4 ms before the tick) |
+// | encoder byte gap        | -                  | Timer2 one-shot CTC, /8 |
 #ifdef HTETRO_FW_PIN_MAP_INCLUDED
 #error "avr/pin_map.hpp included twice"
 #endif
