@@ -1,6 +1,5 @@
 #include "app/firmware.hpp"
 
-#include "drivers/units.hpp"
 #include "hal/probe.hpp"
 
 namespace htetro {
@@ -13,8 +12,8 @@ Firmware::Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder)
       line1_(*hal.motor_line[1], *hal.clock),
       bus_(line0_, line1_),
       cal_(identity_calibration()),
-      direct_(zero_wheels()),
-      output_(zero_wheels()) {
+      direct_(zero_rates()),
+      output_(zero_rates()) {
   cfg_.lock = default_lock_table();
   bus_.set_motor_sense(cfg_.motor);
 }
@@ -33,6 +32,7 @@ void Firmware::begin() {
   }
   controller_.set_params(RobotParams<float>());
   load_params();
+  refresh_output_scales();
   lock_.reset(HTETRO_FW_BOOT_MAGNETS & hal::kLockPointMask);
   hal_.magnets->set_mask(lock_.magnets());
   debouncer_.reset(cfg_.safety.debounce_ms, hal_.switches->read_closed_mask());
@@ -61,24 +61,17 @@ void Firmware::sample_switches(uint32_t now_us) {
 void Firmware::note_command() { last_command_us_ = hal_.clock->micros(); }
 
 void Firmware::read_encoders() {
-  // Integer calibration (no float, no division) when the encoder's counts
-  // per turn is a power of two (every supported encoder); the float path
-  // otherwise.
-  const uint16_t cpt = encoder_.counts_per_turn();
-  const uint8_t bits = calibration_counts_bits(cpt);
+  // Integer calibration (no float, no division): the encoder's counts per
+  // turn must be a power of two (every supported encoder: AMT20x 4096,
+  // AS5048A 16384); another counts per turn reads as an encoder fault.
+  const uint8_t bits = calibration_counts_bits(encoder_.counts_per_turn());
   for (uint8_t i = 0; i < 4; ++i) {
     uint16_t c = 0;
-    if (encoder_.read(i, &c) == EncoderStatus::Ok) {
+    if (bits && encoder_.read(i, &c) == EncoderStatus::Ok) {
       beta_raw_[i] = c;
-      if (bits) {
-        const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
-        beta_[i] = static_cast<float>(e4) * 1e-4f;
-        beta_angle_[i] = fixed::angle_from_e4(e4);
-      } else {
-        beta_[i] = apply_calibration(cal_.module[i], static_cast<float>(c) * (2.0f * sm::pi<float>()) /
-                                                         static_cast<float>(cpt));
-        beta_angle_[i] = fixed::angle_from_rad(beta_[i]);
-      }
+      const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
+      beta_[i] = static_cast<float>(e4) * 1e-4f;
+      beta_angle_[i] = fixed::angle_from_e4(e4);
     } else {
       encoder_fault_modules_ |= static_cast<uint8_t>(1u << i);
       latch(link::fault::kEncoder);
@@ -86,12 +79,24 @@ void Firmware::read_encoders() {
   }
 }
 
+namespace {
+/// a x b rounded to nearest, a, b >= 0 (configuration time: float).
+__attribute__((noinline)) int32_t rounded_product(float a, float b) { return static_cast<int32_t>(a * b + 0.5f); }
+}  // namespace
+
+void Firmware::refresh_output_scales() {
+  qpps_scale_ = qpps_scale(cfg_.motor.counts_per_wheel_rev());
+  // mrad/s per period, rounded; the ranges of the table keep them far below 2^31.
+  const float mrad_per_period = static_cast<float>(hal_.ticks->period_us()) * 1e-3f;
+  limits_one_tick_.rate_max = mrad_from_rad(controller_.params().wheel_rate_max);
+  limits_one_tick_.track_step = rounded_product(cfg_.safety.wheel_accel_max, mrad_per_period);
+  limits_one_tick_.ramp_step = rounded_product(cfg_.safety.watchdog_ramp, mrad_per_period);
+}
+
 void Firmware::send_outputs() {
-  const float qpps_per_rad = qpps_per_rad_s(cfg_.motor.counts_per_wheel_rev());
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
-    if (!bus_.send_speeds(i, rad_s_to_qpps_scaled(output_.left[i], qpps_per_rad),
-                          rad_s_to_qpps_scaled(output_.right[i], qpps_per_rad))) {
+    if (!bus_.send_speeds(i, mrad_s_to_qpps(output_.left[i], qpps_scale_), mrad_s_to_qpps(output_.right[i], qpps_scale_))) {
       bus_fault_modules_ |= bit;
       latch(link::fault::kMotorComms);
     }
@@ -136,7 +141,9 @@ void Firmware::run_tick(uint8_t ticks) {
   tick_start_us_ = t0;
   if (ticks > 1) overruns_ = static_cast<uint16_t>(overruns_ + ticks - 1);
   const uint32_t period_us = hal_.ticks->period_us();
-  const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(ticks > 5 ? 5 : ticks);
+  const uint8_t merged = ticks > 5 ? 5 : ticks;  ///< periods this tick stands for
+  const uint32_t dt_us = period_us * merged;
+  const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(merged);
   ++tick_count_;
   advance_phases();
 
@@ -182,7 +189,7 @@ void Firmware::run_tick(uint8_t ticks) {
   }
 
   // 4. the core, or direct drive.
-  WheelSet target = zero_wheels();
+  WheelRates target = zero_rates();
   const bool hard = (faults_ & link::fault::kHardStop) != 0;
   // Idle with wheels still turning (clear_faults() mid-ramp): keep the ramp.
   const bool ramp = (faults_ & link::fault::kWatchdog) != 0 || mode_ == link::RunMode::Idle;
@@ -191,7 +198,7 @@ void Firmware::run_tick(uint8_t ticks) {
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();
     CoreOutput out;
-    controller_.step(cmd, beta_angle_, period_us * (ticks > 5 ? 5u : ticks), &out);
+    controller_.step(cmd, beta_angle_, dt_us, &out);
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
@@ -203,11 +210,12 @@ void Firmware::run_tick(uint8_t ticks) {
       residual_rad_ = controller_.measure_residual();
       probe(kResidualEnd);
     }
+    // The core's float output, converted once to mrad/s (the core's boundary).
     bool finite = true;
     for (uint8_t i = 0; i < 4; ++i) {
-      target.left[i] = out.left[i];
-      target.right[i] = out.right[i];
-      finite = finite && sm::is_finite(target.left[i]) && sm::is_finite(target.right[i]);
+      target.left[i] = mrad_from_rad(out.left[i]);
+      target.right[i] = mrad_from_rad(out.right[i]);
+      finite = finite && sm::is_finite(out.left[i]) && sm::is_finite(out.right[i]);
     }
     transient_mode_ = out.transient_mode;
     for (uint8_t i = 0; i < 4; ++i) {
@@ -217,7 +225,7 @@ void Firmware::run_tick(uint8_t ticks) {
     propulsion_scale_ = out.propulsion_scale;
     if (!finite) {
       latch(link::fault::kController);
-      target = zero_wheels();
+      target = zero_rates();
     }
   } else if (mode_ == link::RunMode::DirectDrive) {
     target = direct_;
@@ -225,30 +233,31 @@ void Firmware::run_tick(uint8_t ticks) {
     if (hard || ramp) {
       abort_move();  // another fault (or the watchdog) ends the move; the wheels stop below
     } else {
-      target = run_move(dt, opened);
+      target = rates_from(run_move(dt, opened));
     }
   }
 
   // 5. supervisor.
   probe(kOutputsBegin);
   const bool hard_now = (faults_ & link::fault::kHardStop) != 0 || stop_now_;
-  const RobotParams<float>& p = controller_.params();
-  const OutputLimits lim = {p.wheel_rate_max, cfg_.safety.wheel_accel_max, cfg_.safety.watchdog_ramp};
   const OutputMode om = hard_now ? OutputMode::HardStop : (ramp ? OutputMode::Ramp : OutputMode::Track);
   if (stop_by && !hard_now) {
-    const float remaining = silent_us >= timeout_us ? 0.0f : static_cast<float>(timeout_us - silent_us) * 1e-6f;
+    const int32_t remaining_us = silent_us >= timeout_us ? 0 : static_cast<int32_t>(timeout_us - silent_us);
     // The deadline is the first tick at or after the timeout: one tick of
     // margin so the zero is sent on the tick before it.
-    output_ = stop_by_deadline(output_, remaining - dt, dt);
+    output_ = stop_by_deadline(output_, remaining_us - static_cast<int32_t>(dt_us), dt_us);
   } else {
-    output_ = limit_outputs(output_, target, om, lim, dt);
+    RateLimits lim = limits_one_tick_;  // for the `merged` periods this tick stands for
+    lim.track_step *= merged;
+    lim.ramp_step *= merged;
+    output_ = limit_outputs(output_, target, om, lim);
   }
   stop_now_ = false;
   if (hard_now || (ramp && all_zero(output_))) {
     if (mode_ == link::RunMode::Transform) abort_move();
     mode_ = link::RunMode::Idle;
     twist_ = {0.0f, 0.0f, 0.0f};
-    direct_ = zero_wheels();
+    direct_ = zero_rates();
   }
 
   // 6. bus requests for this tick.

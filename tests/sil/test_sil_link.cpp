@@ -41,7 +41,7 @@ std::optional<hl::Telemetry> settle(LinkClient& c, double seconds) {
 
 double max_wheel(const hl::Telemetry& t) {
   double m = 0.0;
-  for (float w : t.wheel_rate) m = std::max(m, static_cast<double>(std::fabs(w)));
+  for (uint8_t w = 0; w < hl::kWheels; ++w) m = std::max(m, static_cast<double>(std::fabs(t.wheel_rate(w))));
   return m;
 }
 
@@ -178,7 +178,7 @@ TEST(SilLink, ParamCommandListsSetsAndReadsBack) {
   std::ostringstream out, err;
   ASSERT_EQ(run_cli({"param", "--port", sim.path()}, out, err, false), kExitOk) << err.str();
   const std::string list = out.str();
-  EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), 42) << list;  // every id of the parameter list
+  EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), 43) << list;  // every id of the parameter list
   EXPECT_NE(list.find("steer_kp               = 6            1/s      [0 .. 50]\n"), std::string::npos) << list;
   EXPECT_NE(list.find("block_side             = 0.25         m        [0.05 .. 1] read-only\n"), std::string::npos);
   EXPECT_EQ(err.str(), "");  // blank EEPROM: no "defaulted" warning
