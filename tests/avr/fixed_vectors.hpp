@@ -51,10 +51,35 @@ constexpr uint16_t kTicksPerCase = 4;
 
 /// Runs `cases` random cases of kTicksPerCase ticks; around every step calls
 /// before() and after(mode) (the AVR program's probe markers). Returns the hash.
+/// The fast multiplies on operands of every size and sign, the extremes
+/// included (the AVR's inline asm against the host's 64-bit arithmetic).
+inline void hash_multiplies(Hash* hash, uint16_t count) {
+  Rng32 rng = {0x9E3779B9u};
+  const int32_t edge_a[4] = {fixed::kInt32Min, fixed::kInt32Max, -1, 0};
+  const int16_t edge_b[4] = {-32768, 32767, -1, 1};
+  for (uint16_t n = 0; n < count; ++n) {
+    int32_t a = static_cast<int32_t>(rng.next());
+    a >>= static_cast<uint8_t>(n % 31);  // every magnitude
+    int16_t b = static_cast<int16_t>(rng.next());
+    if (n < 16) {
+      a = edge_a[n % 4];
+      b = edge_b[n / 4];
+    }
+    hash->add(static_cast<uint32_t>(fixed::mul_s16<16>(a, b)));
+    // mul_s16<15> and <14> for the operands whose result fits int32
+    // (|b| <= 2^S or a small enough).
+    const int32_t a15 = a >> 1, a14 = a >> 2;
+    hash->add(static_cast<uint32_t>(fixed::mul_s16<15>(a15, b)));
+    hash->add(static_cast<uint32_t>(fixed::mul_s16<14>(a14, b)));
+    hash->add(static_cast<uint32_t>(static_cast<uint16_t>(fixed::q15(a))));
+  }
+}
+
 template <typename Before, typename After>
 uint32_t run(uint16_t cases, Before before, After after) {
   Rng32 rng = {0x1234567u};
   Hash hash;
+  hash_multiplies(&hash, 2000);
   const fixed::FixedParams params = fixed::fixed_params(RobotParams<float>());
   fixed::FixedController c;
   c.set_params(params);

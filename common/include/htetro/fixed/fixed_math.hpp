@@ -229,6 +229,93 @@ HTETRO_FIXED_INLINE void umul32(uint32_t a, uint32_t b, uint32_t* hi, uint32_t* 
 #endif
 }
 
+/// floor(a * b / 2^S) for a 16-bit signed b, S in 14..16 (|a b| < 2^47, so
+/// the result fits int32 whenever |b| <= 2^S). The fast multiply of the
+/// tick: unit quantities in Q15 (q15()), dt and small gains in 16 bits. On
+/// the AVR eight unsigned MULs and the two's-complement corrections (-a's
+/// sign: - b 2^16, -b's sign: - a), ~60 cycles inline with no call or
+/// register saves (mul_shift<S>: ~300 with its call). Unsigned MUL only: the
+/// FMULS form gave wrong results under simavr.
+template <uint8_t S>
+HTETRO_FIXED_INLINE int32_t mul_s16(int32_t a, int16_t b) {
+  static_assert(S >= 14 && S <= 16, "mul_s16: 14 <= S <= 16");
+#if defined(__AVR__)
+  int32_t r;  // bits 16..47 of the 48-bit product, then shifted to bits S..S+31
+  uint8_t low, zero;
+  __asm__(
+      "clr %2\n\t"
+      "mul %A3, %A4\n\t"
+      "mov %1, r1\n\t"
+      "clr %A0\n\t"
+      "clr %B0\n\t"
+      "clr %C0\n\t"
+      "clr %D0\n\t"
+      "mul %B3, %A4\n\t"
+      "add %1, r0\n\t"
+      "adc %A0, r1\n\t"
+      "mul %A3, %B4\n\t"
+      "add %1, r0\n\t"
+      "adc %A0, r1\n\t"
+      "adc %B0, %2\n\t"
+      "mul %C3, %A4\n\t"
+      "add %A0, r0\n\t"
+      "adc %B0, r1\n\t"
+      "adc %C0, %2\n\t"
+      "mul %B3, %B4\n\t"
+      "add %A0, r0\n\t"
+      "adc %B0, r1\n\t"
+      "adc %C0, %2\n\t"
+      "mul %D3, %A4\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "adc %D0, %2\n\t"
+      "mul %C3, %B4\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "adc %D0, %2\n\t"
+      "mul %D3, %B4\n\t"
+      "add %C0, r0\n\t"
+      "adc %D0, r1\n\t"
+      "clr r1\n\t"
+      "sbrs %D3, 7\n\t"
+      "rjmp 1f\n\t"
+      "sub %C0, %A4\n\t"
+      "sbc %D0, %B4\n\t"
+      "1:\n\t"
+      "sbrs %B4, 7\n\t"
+      "rjmp 2f\n\t"
+      "sub %A0, %A3\n\t"
+      "sbc %B0, %B3\n\t"
+      "sbc %C0, %C3\n\t"
+      "sbc %D0, %D3\n\t"
+      "2:\n\t"
+      : "=&r"(r), "=&r"(low), "=&r"(zero)
+      : "r"(a), "r"(b)
+      : "r0");
+  // Bits 16 - S.. of the low byte (bit 15, then bit 14) shifted in.
+  if (S <= 15) {
+    __asm__("lsl %1\n\trol %A0\n\trol %B0\n\trol %C0\n\trol %D0" : "+r"(r), "+r"(low));
+  }
+  if (S == 14) {
+    __asm__("lsl %1\n\trol %A0\n\trol %B0\n\trol %C0\n\trol %D0" : "+r"(r), "+r"(low));
+  }
+  return r;
+#else
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> S);
+#endif
+}
+
+/// A Q30 unit quantity in [-1, 1] as Q15 for mul_s16<15>: 1 saturates to
+/// 32767 / 32768 (-3e-5).
+inline int16_t q15(int32_t q30) {
+  if (q30 >= kQ30One) return 32767;
+  // q30 >> 15 from the top three bytes (a 32-bit shift by 15 is a bit loop
+  // under avr-gcc 5.4).
+  const uint32_t u = static_cast<uint32_t>(q30);
+  return static_cast<int16_t>(static_cast<uint16_t>((static_cast<uint16_t>(u >> 16) << 1) |
+                                                    (static_cast<uint8_t>(u >> 8) >> 7)));
+}
+
 inline uint32_t magnitude(int32_t a) { return a < 0 ? 0u - static_cast<uint32_t>(a) : static_cast<uint32_t>(a); }
 
 /// Hides a value from the optimiser (no code): keeps avr-gcc from fusing a
