@@ -49,10 +49,11 @@ struct FixedParams {
   uint32_t speed_epsilon_q24;  ///< [m/s], Q24
 };
 
-/// Shape geometry: steering-axis positions [m, Q16] and chassis offsets.
+/// Shape geometry: steering-axis positions [m, Q14: |x|, |y| < 2 m, the
+/// longest shape at the largest block side reaches 1.5 m] and chassis offsets.
 struct FixedGeometry {
-  int32_t x[kModuleCount];
-  int32_t y[kModuleCount];
+  int16_t x[kModuleCount];
+  int16_t y[kModuleCount];
   Angle alpha[kModuleCount];
 };
 
@@ -112,14 +113,14 @@ FixedParams fixed_params(const RobotParams<T>& p) {
   return f;
 }
 
-/// Positions rounded to Q16, chassis offsets snapped to multiples of 90 deg
+/// Positions rounded to Q14, chassis offsets snapped to multiples of 90 deg
 /// (they are, by construction of the shapes).
 template <typename T>
 FixedGeometry fixed_geometry(const ShapeGeometry<T>& g) {
   FixedGeometry f;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    f.x[i] = to_q16(static_cast<float>(g.axis[i].x));
-    f.y[i] = to_q16(static_cast<float>(g.axis[i].y));
+    f.x[i] = static_cast<int16_t>(to_q16(static_cast<float>(g.axis[i].x) * 0.25f));
+    f.y[i] = static_cast<int16_t>(to_q16(static_cast<float>(g.axis[i].y) * 0.25f));
     const float quarters = static_cast<float>(g.alpha[i]) * (2.0f / 3.14159265358979f);
     const int8_t q = static_cast<int8_t>(quarters >= 0.0f ? quarters + 0.5f : quarters - 0.5f);
     f.alpha[i] = static_cast<Angle>(static_cast<uint32_t>(static_cast<int32_t>(q)) << 30);
@@ -166,12 +167,14 @@ class FixedController {
   // Layer 2: beta_i,d, v_i,d and the target heading's unit vector.
   void targets(const FixedTwist& t, const Angle beta[kModuleCount], FixedCommand* out, int32_t dir_x[kModuleCount],
                int32_t dir_y[kModuleCount]) const {
+    // omega in Q24 (|omega| < 64 rad/s): omega x [Q24 x Q14 >> 14 = Q24].
+    const int32_t omega_q24 = t.omega * 256;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       // u = (vx - omega y, vy + omega x) [m/s] in Q24 (slow modules keep
       // their heading's precision: at 1e-4 m/s a Q16 u would have 6
       // significant bits); |u| < 2^7 m/s.
-      const int32_t ux = t.vx * 256 - mul_q16_to_q24(t.omega, g_.y[i]);
-      const int32_t uy = t.vy * 256 + mul_q16_to_q24(t.omega, g_.x[i]);
+      const int32_t ux = t.vx * 256 - mul_s16<14>(omega_q24, g_.y[i]);
+      const int32_t uy = t.vy * 256 + mul_s16<14>(omega_q24, g_.x[i]);
       if (!at_least(ux, uy, p_.speed_epsilon_q24)) {
         out->beta_d[i] = beta[i];
         out->speed_d[i] = 0;
@@ -186,8 +189,9 @@ class FixedController {
       const bool reverse = angle_abs(err) > angle_add(kAngleQuarter, p_.flip_hysteresis);
       int32_t c, s;
       sincos(heading, &s, &c);
-      // |u| as the projection of u on its own heading: Q24 x Q30 >> 30 = Q24, then Q16.
-      const int32_t speed = (mul_q30(ux, c) + mul_q30(uy, s)) / 256;
+      // |u| as the projection of u on its own heading: Q24 x Q15 >> 15 = Q24,
+      // then Q16 (a shift: avr-gcc calls the library divide for / 256).
+      const int32_t speed = (mul_s16<15>(ux, q15(c)) + mul_s16<15>(uy, q15(s))) >> 8;
       out->beta_d[i] = reverse ? angle_add(beta_fwd, kInt32Min) : beta_fwd;
       out->speed_d[i] = reverse ? -speed : speed;
       dir_x[i] = reverse ? -c : c;
@@ -207,11 +211,11 @@ class FixedController {
   /// (kp e + ki integral + kd (e - prev) / dt) dt = kp dt e + ki dt integral + kd (e - prev).
   int64_t pid_step(Angle e) {
     // integral += e dt, clamped [Angle s]; |e dt| << 2^31.
-    const int64_t integ = static_cast<int64_t>(integral_) + mul_q16(e, dt_q16_);
+    const int64_t integ = static_cast<int64_t>(integral_) + mul_s16<16>(e, dt16_);
     integral_ = static_cast<int32_t>(integ > p_.integral_max ? p_.integral_max
                                                             : (integ < -p_.integral_max ? -p_.integral_max : integ));
     // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s); limit_step clamps anyway.
-    int64_t step = mul_shift_sat<16>(e, kp_dt_);
+    int64_t step = mul_kp_dt(e);
     if (p_.ki != 0) step += mul_shift_sat<16>(integral_, ki_dt_);
     if (p_.kd != 0 && has_previous_) step += (static_cast<int64_t>(angle_sub(e, previous_)) * p_.kd) >> 16;
     previous_ = e;
@@ -219,12 +223,18 @@ class FixedController {
     return step;
   }
 
+  /// e kp dt [Angle], saturated: one 32 x 16 multiply while kp dt < 0.5
+  /// (kp 10, dt 0.02 s: 0.2), where the product cannot overflow.
+  int32_t mul_kp_dt(Angle e) const { return kp_dt_small_ ? mul_s16<16>(e, static_cast<int16_t>(kp_dt_)) : mul_shift_sat<16>(e, kp_dt_); }
+
   /// The per-dt constants, recomputed only when dt changes (the firmware's dt
   /// is the period times 1..5 ticks): gains x dt, step_max and 2 pi / dt.
   void set_dt(int32_t dt_q16) {
     if (dt_q16 == dt_q16_) return;
     dt_q16_ = dt_q16;
     kp_dt_ = mul_q16(p_.kp, dt_q16);
+    kp_dt_small_ = kp_dt_ >= 0 && kp_dt_ < 32768;
+    dt16_ = static_cast<int16_t>(dt_q16 < 32768 ? dt_q16 : 32767);  // dt < 0.5 s (the firmware caps it at 0.1 s)
     ki_dt_ = mul_q16(p_.ki, dt_q16);
     step_max_ = angle_from_rad_q16(mul_q16(p_.steer_rate_max, dt_q16));
     // beta_dot [rad/s, Q16] = delta [Angle] x (2 pi / 2^32) / dt x 2^16 = delta x k / 2^32,
@@ -280,18 +290,23 @@ class FixedController {
     } else if (spread(phi, use) <= p_.parallel_tolerance && spread(phi_d, use) <= p_.parallel_tolerance) {
       out->mode = TransientMode::Parallel;
       if (last_mode_ != TransientMode::Parallel) reset_pid();
-      // gamma_e = mean of the used errors (reciprocal of 1..4 in Q30).
-      static const int32_t kRecip[5] = {0, kQ30One, kQ30One / 2, 357913941L, kQ30One / 4};
-      Angle gamma_e = 0;
+      // gamma_e = mean of the used errors: the sum of quarters (|err| <=
+      // pi/2 = 2^30, so four quarters fit), times 4 / moving by shifts (4/3
+      // as 1 + 21845 / 2^16).
+      Angle quarters = 0;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
-        if (use[i]) gamma_e += mul_q30(err[i], kRecip[moving]);
+        if (use[i]) quarters += err[i] >> 2;
       }
+      const Angle gamma_e = moving == 4   ? quarters
+                            : moving == 2 ? quarters * 2
+                            : moving == 1 ? quarters * 4
+                                          : quarters + mul_s16<16>(quarters, 21845);  // 4/3 - 5e-6
       const Angle common = limit_step(pid_step(gamma_e), gamma_e, step_max);
       Angle remaining = 0;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
         if (!use[i]) continue;
         const Angle own_error = err[i] - gamma_e;  // both within +-pi/2: no overflow
-        const Angle own = limit_step(mul_shift_sat<16>(own_error, kp_dt_), own_error, step_max);
+        const Angle own = limit_step(mul_kp_dt(own_error), own_error, step_max);
         const int64_t sum_step = static_cast<int64_t>(common) + own;
         delta[i] = static_cast<Angle>(sum_step < -step_max ? -step_max : (sum_step > step_max ? step_max : sum_step));
         const Angle rem = angle_abs(err[i] - delta[i]);
@@ -429,6 +444,13 @@ class FixedController {
     return true;
   }
 
+  /// n / d < num / den for n >= 0, d > 0, num >= 0, den > 0 (exact).
+  static bool scale_below(int32_t n, int32_t d, int32_t num, int32_t den) {
+    if (num == den) return n < d;  // against 1: no products
+    return product_less(static_cast<uint32_t>(n), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
+                        static_cast<uint32_t>(d));
+  }
+
   // Section III-C: wheel rates with one common propulsion scale.
   void wheel_rates(int32_t omega, FixedCommand* out) const {
     const int32_t w = p_.wheel_rate_max;
@@ -436,7 +458,7 @@ class FixedController {
     int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
     int32_t steer_peak = 0;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      const int32_t v = mul_q30(out->speed_d[i], out->alignment[i]);  // m/s Q16
+      const int32_t v = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
       out->speed[i] = v;
       const int32_t vi = mul_q16(v, p_.inv_wheel_radius);              // rad/s Q16
       prop_l[i] = vi - k_omega;
@@ -450,29 +472,29 @@ class FixedController {
       for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_q30(steer[i], scale);
     }
     // s = min(1, min over wheels of (w -+ sign(P) S) / |P|), as num/den.
+    // While no wheel has limited it (num = den = 1) the comparison is n < d.
     int32_t num = 1, den = 1;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const int32_t pl = prop_l[i], pr = prop_r[i];
       const int32_t nl = pl < 0 ? w - steer[i] : w + steer[i], dl = abs32(pl);
       const int32_t nr = pr < 0 ? w + steer[i] : w - steer[i], dr = abs32(pr);
       // nl, nr >= 0: |steer| <= w after the steering scale.
-      if (dl > 0 && product_less(static_cast<uint32_t>(nl), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
-                                 static_cast<uint32_t>(dl))) {
+      if (dl > 0 && scale_below(nl, dl, num, den)) {
         num = nl;
         den = dl;
       }
-      if (dr > 0 && product_less(static_cast<uint32_t>(nr), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
-                                 static_cast<uint32_t>(dr))) {
+      if (dr > 0 && scale_below(nr, dr, num, den)) {
         num = nr;
         den = dr;
       }
     }
     const int32_t s = ratio_q30(num, den);  // clamp(num / den, 0, 1)
     out->propulsion_scale = s;
+    const bool full = s == kQ30One;  // no wheel limits the propulsion: no multiplies
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->left[i] = clamp32(mul_q30(prop_l[i], s) - steer[i], -w, w);
-      out->right[i] = clamp32(mul_q30(prop_r[i], s) + steer[i], -w, w);
-      out->speed[i] = mul_q30(out->speed[i], s);
+      out->left[i] = clamp32((full ? prop_l[i] : mul_q30(prop_l[i], s)) - steer[i], -w, w);
+      out->right[i] = clamp32((full ? prop_r[i] : mul_q30(prop_r[i], s)) + steer[i], -w, w);
+      if (!full) out->speed[i] = mul_q30(out->speed[i], s);
     }
   }
 
@@ -483,6 +505,8 @@ class FixedController {
   bool has_previous_ = false;
   int32_t dt_q16_ = 0;          ///< dt of the cached constants (0: none)
   int32_t kp_dt_ = 0, ki_dt_ = 0;  ///< gains x dt, Q16
+  bool kp_dt_small_ = false;       ///< kp_dt_ fits int16 (mul_kp_dt)
+  int16_t dt16_ = 0;               ///< dt [s] Q16 as int16
   Angle step_max_ = 0;          ///< steer_rate_max dt
   int32_t rate_per_angle_ = 0;  ///< 2 pi 2^32 / dt_q16 (set_dt)
   TransientMode last_mode_ = TransientMode::Idle;

@@ -365,13 +365,12 @@ inline int32_t mul_shift_sat(int32_t a, int32_t b) {
 inline int32_t mul_q30(int32_t a, int32_t b) { return mul_shift<30>(a, b); }
 inline int32_t mul_q16(int32_t a, int32_t b) { return mul_shift<16>(a, b); }
 
-/// (a * b) >> 8: Q16 x Q16 -> Q24.
-inline int32_t mul_q16_to_q24(int32_t a, int32_t b) { return mul_shift<8>(a, b); }
 
 /// a^2 + b^2 >= r^2, exactly (r >= 0).
 inline bool at_least(int32_t a, int32_t b, uint32_t r) {
   const uint32_t ax = magnitude(a), ay = magnitude(b);
   if (ax >= r || ay >= r) return true;
+  if (ax + ay < r) return false;  // |(a, b)| <= |a| + |b| (no overflow: both < r < 2^32 / 2)
   uint32_t h1, l1, h2, l2, hr, lr;
   umul32(ax, ax, &h1, &l1);
   umul32(ay, ay, &h2, &l2);
