@@ -72,6 +72,16 @@ inline void hash_multiplies(Hash* hash, uint16_t count) {
     hash->add(static_cast<uint32_t>(fixed::mul_s16<15>(a15, b)));
     hash->add(static_cast<uint32_t>(fixed::mul_s16<14>(a14, b)));
     hash->add(static_cast<uint32_t>(static_cast<uint16_t>(fixed::q15(a))));
+    // mul_s32 against the out-of-line mul_shift (both toward zero), and
+    // the byte-built shifts.
+    const int32_t c = static_cast<int32_t>(rng.next()) >> static_cast<uint8_t>((n / 31) % 31);
+    hash->add(static_cast<uint32_t>(fixed::mul_s32<16>(a >> 8, c)));
+    hash->add(static_cast<uint32_t>(fixed::mul_s32<30>(a, c >> 2)));
+    hash->add(static_cast<uint32_t>(fixed::mul_s32<32>(a, c)));
+    hash->add(fixed::mul_s32<32>(a, c) == fixed::mul_shift<32>(a, c) ? 1u : 0u);
+    hash->add(static_cast<uint32_t>(fixed::bits16<22>(static_cast<uint32_t>(a))) |
+              (static_cast<uint32_t>(fixed::bits16<6>(static_cast<uint32_t>(c))) << 16));
+    hash->add(static_cast<uint32_t>(fixed::sat_add32(a, c)));
   }
 }
 

@@ -257,6 +257,58 @@ TEST(FixedMath, MultipliesEqualSixtyFourBitArithmetic) {
   }
 }
 
+// The inline multiplies and helpers of the tick against 64-bit arithmetic
+// (on the host; tests/avr hashes the same functions on the AVR, where they
+// are inline asm, against this build).
+TEST(FixedMath, FastMultipliesAndByteShiftsEqualPlainArithmetic) {
+  htetro_test::Rng rng(13);
+  for (int n = 0; n < 500000; ++n) {
+    const int32_t a = static_cast<int32_t>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0))) >> (n % 31);
+    const int32_t b = static_cast<int32_t>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0))) >> ((n / 31) % 31);
+    const int16_t h = static_cast<int16_t>(b);
+    const int64_t p = static_cast<int64_t>(a) * h;
+    ASSERT_EQ(fixed::mul_s16<16>(a, h), static_cast<int32_t>(p >> 16)) << a << " * " << h;  // floor
+    ASSERT_EQ(fixed::mul_s16<15>(a >> 1, h), static_cast<int32_t>((static_cast<int64_t>(a >> 1) * h) >> 15));
+    ASSERT_EQ(fixed::mul_s16<14>(a >> 2, h), static_cast<int32_t>((static_cast<int64_t>(a >> 2) * h) >> 14));
+    ASSERT_EQ(fixed::mul_s32<32>(a, b), fixed::mul_shift<32>(a, b));
+    ASSERT_EQ(fixed::mul_s32<16>(a >> 16, b), fixed::mul_shift<16>(a >> 16, b));
+    if (std::llabs((static_cast<int64_t>(a) * b) >> 30) < 2147483647LL) {
+      ASSERT_EQ(fixed::mul_s32<30>(a, b), fixed::mul_shift<30>(a, b));
+    }
+    const int64_t sum = static_cast<int64_t>(a) + b;
+    ASSERT_EQ(fixed::sat_add32(a, b), sum > 2147483647LL ? 2147483647 : (sum < -2147483647LL ? -2147483647 : sum));
+    const uint32_t u = static_cast<uint32_t>(a);
+    ASSERT_EQ(fixed::bits16<0>(u), static_cast<uint16_t>(u));
+    ASSERT_EQ(fixed::bits16<6>(u), static_cast<uint16_t>(u >> 6));
+    ASSERT_EQ(fixed::bits16<12>(u), static_cast<uint16_t>(u >> 12));
+    ASSERT_EQ(fixed::bits16<22>(u), static_cast<uint16_t>(u >> 22));
+    ASSERT_EQ(fixed::bits16<30>(u), static_cast<uint16_t>(u >> 30));
+  }
+  EXPECT_EQ(fixed::q15(fixed::kQ30One), 32767);
+  EXPECT_EQ(fixed::q15(-fixed::kQ30One), -32768);
+  EXPECT_EQ(fixed::q15(fixed::kQ30One / 2), 16384);
+}
+
+// atan2_unit: the angle of atan2 and a unit vector at that angle.
+TEST(FixedMath, Atan2UnitGivesTheAngleAndItsUnitVector) {
+  htetro_test::Rng rng(17);
+  double worst = 0.0;
+  for (int n = 0; n < 200000; ++n) {
+    const double mag = std::pow(10.0, rng.uniform(-3.0, 9.0));
+    const int32_t y = static_cast<int32_t>(std::max(-2.1e9, std::min(2.1e9, rng.uniform(-1.0, 1.0) * mag)));
+    const int32_t x = static_cast<int32_t>(std::max(-2.1e9, std::min(2.1e9, rng.uniform(-1.0, 1.0) * mag)));
+    if (x == 0 && y == 0) continue;
+    int32_t c, s;
+    const Angle a = fixed::atan2_unit(y, x, &c, &s);
+    ASSERT_EQ(a, fixed::atan2(y, x));
+    const double t = std::atan2(static_cast<double>(y), static_cast<double>(x));
+    worst = std::max(worst, std::fabs(c / 1073741824.0 - std::cos(t)));
+    worst = std::max(worst, std::fabs(s / 1073741824.0 - std::sin(t)));
+  }
+  std::printf("atan2_unit worst component %.3g\n", worst);
+  EXPECT_LT(worst, 5e-6);
+}
+
 TEST(FixedMath, AnglesWrapAndFoldToLines) {
   EXPECT_EQ(fixed::angle_add(fixed::kInt32Max, 1), fixed::kInt32Min);
   EXPECT_EQ(fixed::angle_half_wrap(fixed::kAngleQuarter + 5), -fixed::kAngleQuarter + 5);

@@ -9,9 +9,9 @@
 // Differences from the reference, by design:
 //   - angles are binary (2^32 = 2 pi): wrap_pi is free, its range is
 //     [-pi, pi) instead of (-pi, pi];
-//   - the target heading's unit vector comes from the table sincos of its
-//     angle, the target speed from the projection of u on it (no sqrt,
-//     no division per module);
+//   - the target heading's unit vector comes from the ratio atan2 reads its
+//     table with (atan2_unit), the target speed from the projection of u
+//     on it (no sqrt, one division per module);
 //   - gamma_e's mean uses a reciprocal table instead of err / moving;
 //   - the progress ratio w / f is not reported (nothing reads it);
 //   - the non-concurrency measurement is not part of this tick.
@@ -183,12 +183,11 @@ class FixedController {
         out->moving[i] = false;
         continue;
       }
-      const Angle heading = atan2(uy, ux);
+      int32_t c, s;
+      const Angle heading = atan2_unit(uy, ux, &c, &s);
       const Angle beta_fwd = angle_sub(heading, g_.alpha[i]);
       const Angle err = angle_sub(beta_fwd, beta[i]);
       const bool reverse = angle_abs(err) > angle_add(kAngleQuarter, p_.flip_hysteresis);
-      int32_t c, s;
-      sincos(heading, &s, &c);
       // |u| as the projection of u on its own heading: Q24 x Q15 >> 15 = Q24,
       // then Q16 (a shift: avr-gcc calls the library divide for / 256).
       const int32_t speed = (mul_s16<15>(ux, q15(c)) + mul_s16<15>(uy, q15(s))) >> 8;
@@ -202,22 +201,23 @@ class FixedController {
 
   static Angle clamp_angle(Angle x, Angle lo, Angle hi) { return x < lo ? lo : (x > hi ? hi : x); }
   /// Clamps a step to +-step_max and never past the remaining error.
-  static Angle limit_step(int64_t proposed, Angle remaining, Angle step_max) {
-    const Angle s = static_cast<Angle>(proposed < -step_max ? -step_max : (proposed > step_max ? step_max : proposed));
+  static Angle limit_step(int32_t proposed, Angle remaining, Angle step_max) {
+    const Angle s = clamp_angle(proposed, -step_max, step_max);
     return remaining >= 0 ? clamp_angle(s, 0, remaining) : clamp_angle(s, remaining, 0);
   }
 
-  /// The PID's step for this tick, pid(e) * dt [Angle], unclamped:
+  /// The PID's step for this tick, pid(e) * dt [Angle], saturated to int32
+  /// (limit_step clamps it to +-step_max anyway):
   /// (kp e + ki integral + kd (e - prev) / dt) dt = kp dt e + ki dt integral + kd (e - prev).
-  int64_t pid_step(Angle e) {
-    // integral += e dt, clamped [Angle s]; |e dt| << 2^31.
-    const int64_t integ = static_cast<int64_t>(integral_) + mul_s16<16>(e, dt16_);
-    integral_ = static_cast<int32_t>(integ > p_.integral_max ? p_.integral_max
-                                                            : (integ < -p_.integral_max ? -p_.integral_max : integ));
-    // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s); limit_step clamps anyway.
-    int64_t step = mul_kp_dt(e);
-    if (p_.ki != 0) step += mul_shift_sat<16>(integral_, ki_dt_);
-    if (p_.kd != 0 && has_previous_) step += (static_cast<int64_t>(angle_sub(e, previous_)) * p_.kd) >> 16;
+  /// No 64-bit arithmetic: avr-gcc calls library routines for every int64
+  /// compare and add.
+  int32_t pid_step(Angle e) {
+    // integral += e dt, clamped [Angle s].
+    integral_ = clamp32(sat_add32(integral_, mul_s16<16>(e, dt16_)), -p_.integral_max, p_.integral_max);
+    // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s).
+    int32_t step = mul_kp_dt(e);
+    if (p_.ki != 0) step = sat_add32(step, mul_shift_sat<16>(integral_, ki_dt_));
+    if (p_.kd != 0 && has_previous_) step = sat_add32(step, mul_shift_sat<16>(angle_sub(e, previous_), p_.kd));
     previous_ = e;
     has_previous_ = true;
     return step;
@@ -307,8 +307,7 @@ class FixedController {
         if (!use[i]) continue;
         const Angle own_error = err[i] - gamma_e;  // both within +-pi/2: no overflow
         const Angle own = limit_step(mul_kp_dt(own_error), own_error, step_max);
-        const int64_t sum_step = static_cast<int64_t>(common) + own;
-        delta[i] = static_cast<Angle>(sum_step < -step_max ? -step_max : (sum_step > step_max ? step_max : sum_step));
+        delta[i] = clamp_angle(sat_add32(common, own), -step_max, step_max);
         const Angle rem = angle_abs(err[i] - delta[i]);
         remaining = rem > remaining ? rem : remaining;
       }
@@ -342,7 +341,7 @@ class FixedController {
           // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
           const int32_t f = ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
           for (uint8_t i = 0; i < kModuleCount; ++i) {
-            if (use[i]) delta[i] = clamp_angle(mul_q30(err[i], f), -step_max, step_max);
+            if (use[i]) delta[i] = clamp_angle(mul_q30_shared(err[i], f), -step_max, step_max);
           }
         }
       }
@@ -350,7 +349,7 @@ class FixedController {
     last_mode_ = out->mode;
     last_reference_ = m;
     // beta_dot = delta / dt [rad/s, Q16] (set_dt).
-    for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = mul_shift<32>(delta[i], rate_per_angle_);
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = mul_s32<32>(delta[i], rate_per_angle_);
   }
 
   /// Unit vectors of the current headings (Q30).
@@ -394,17 +393,17 @@ class FixedController {
       in_frame(hx[i], hy[i], cot, &s[i], &c[i]);
       in_frame(dir_x[i], dir_y[i], cot, &sd[i], &cd[i]);
       if (c[i] < near_singular || cd[i] < near_singular) return false;
-      if (mul_q30(c[i], cd[i]) + mul_q30(s[i], sd[i]) < 0) return false;
-      e[i] = mul_q30(sd[i], c[i]) - mul_q30(cd[i], s[i]);
+      if (mul_q30_shared(c[i], cd[i]) + mul_q30_shared(s[i], sd[i]) < 0) return false;
+      e[i] = mul_q30_shared(sd[i], c[i]) - mul_q30_shared(cd[i], s[i]);
     }
     int32_t sin_dm, cos_dm;
     sincos(dm, &sin_dm, &cos_dm);
-    const int32_t cos_next = mul_q30(c[m], cos_dm) - mul_q30(s[m], sin_dm);
+    const int32_t cos_next = mul_q30_shared(c[m], cos_dm) - mul_q30_shared(s[m], sin_dm);
     const int32_t sin_e = e[m];
     if (cos_next < near_singular || abs32(sin_e) < 1074) return false;  // 1e-6 in Q30
     // w_ref = clamp(sin_dm cd_m / (cos_next sin_e), 0, 1), Q30.
-    const int32_t n_ref = mul_q30(sin_dm, cd[m]);
-    const int32_t d_ref = mul_q30(cos_next, sin_e);  // != 0: cos_next >= 0.05, |sin_e| >= 1e-6
+    const int32_t n_ref = mul_q30_shared(sin_dm, cd[m]);
+    const int32_t d_ref = mul_q30_shared(cos_next, sin_e);  // != 0: cos_next >= 0.05, |sin_e| >= 1e-6
     int32_t w_ref = 0;
     if (n_ref != 0 && d_ref != 0 && (n_ref > 0) == (d_ref > 0)) {
       w_ref = ratio_q30(static_cast<int32_t>(magnitude(n_ref)), static_cast<int32_t>(magnitude(d_ref)));
@@ -419,14 +418,14 @@ class FixedController {
         have_st = true;
       }
       const int32_t sst = err[i] > 0 ? sin_st : -sin_st;
-      const int32_t cn = mul_q30(c[i], cos_st) - mul_q30(s[i], sst);
+      const int32_t cn = mul_q30_shared(c[i], cos_st) - mul_q30_shared(s[i], sst);
       if (cn < near_singular) return false;
-      const int32_t n = mul_q30(sst, cd[i]);
-      const int32_t d = mul_q30(cn, e[i]);
+      const int32_t n = mul_q30_shared(sst, cd[i]);
+      const int32_t d = mul_q30_shared(cn, e[i]);
       if (d == 0) continue;                          // +-inf or NaN in the reference: never taken
       if (n != 0 && ((n > 0) != (d > 0))) continue;  // wi < 0
       const int32_t an = static_cast<int32_t>(magnitude(n)), ad = static_cast<int32_t>(magnitude(d));
-      if (an >= mul_q30(ad, w)) continue;            // wi >= w
+      if (an >= mul_q30_shared(ad, w)) continue;            // wi >= w
       w = ratio_q30(an, ad);
     }
     for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -438,8 +437,8 @@ class FixedController {
       // The reference's step atan2(num c - den s, den c + num s) with
       // num = (1 - w) s cd + w sd c, den = c cd reduces (c^2 + s^2 = 1) to
       // atan2(c w e, cd + s w e), e = sd c - cd s: 4 multiplies instead of 9.
-      const int32_t we = mul_q30(w, e[i]);
-      delta[i] = clamp_angle(atan2(mul_q30(c[i], we), cd[i] + mul_q30(s[i], we)), -step_max, step_max);
+      const int32_t we = mul_q30_shared(w, e[i]);
+      delta[i] = clamp_angle(atan2(mul_q30_shared(c[i], we), cd[i] + mul_q30_shared(s[i], we)), -step_max, step_max);
     }
     return true;
   }
@@ -454,22 +453,22 @@ class FixedController {
   // Section III-C: wheel rates with one common propulsion scale.
   void wheel_rates(int32_t omega, FixedCommand* out) const {
     const int32_t w = p_.wheel_rate_max;
-    const int32_t k_omega = mul_q16(p_.k_steer, omega);
+    const int32_t k_omega = mul_s32<16>(p_.k_steer, omega);
     int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
     int32_t steer_peak = 0;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const int32_t v = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
       out->speed[i] = v;
-      const int32_t vi = mul_q16(v, p_.inv_wheel_radius);              // rad/s Q16
+      const int32_t vi = mul_s32<16>(v, p_.inv_wheel_radius);              // rad/s Q16
       prop_l[i] = vi - k_omega;
       prop_r[i] = vi + k_omega;
-      steer[i] = mul_q16(p_.k_steer, out->beta_dot[i]);
+      steer[i] = mul_s32<16>(p_.k_steer, out->beta_dot[i]);
       steer_peak = max32(steer_peak, abs32(steer[i]));
     }
     out->steering_saturated = steer_peak > w;
     if (out->steering_saturated) {
       const int32_t scale = ratio_q30(w, steer_peak);
-      for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_q30(steer[i], scale);
+      for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_q30_shared(steer[i], scale);
     }
     // s = min(1, min over wheels of (w -+ sign(P) S) / |P|), as num/den.
     // While no wheel has limited it (num = den = 1) the comparison is n < d.
@@ -492,9 +491,9 @@ class FixedController {
     out->propulsion_scale = s;
     const bool full = s == kQ30One;  // no wheel limits the propulsion: no multiplies
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->left[i] = clamp32((full ? prop_l[i] : mul_q30(prop_l[i], s)) - steer[i], -w, w);
-      out->right[i] = clamp32((full ? prop_r[i] : mul_q30(prop_r[i], s)) + steer[i], -w, w);
-      if (!full) out->speed[i] = mul_q30(out->speed[i], s);
+      out->left[i] = clamp32((full ? prop_l[i] : mul_q30_shared(prop_l[i], s)) - steer[i], -w, w);
+      out->right[i] = clamp32((full ? prop_r[i] : mul_q30_shared(prop_r[i], s)) + steer[i], -w, w);
+      if (!full) out->speed[i] = mul_q30_shared(out->speed[i], s);
     }
   }
 

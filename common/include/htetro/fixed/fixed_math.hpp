@@ -328,6 +328,24 @@ inline T opaque(T x) {
   return x;
 }
 
+/// (uint16_t)(x >> S) for a constant S, from x's bytes: avr-gcc 5.4
+/// compiles a 32-bit shift by a constant as a loop of single-bit shifts
+/// (x >> 22 alone ~150 cycles); here at most one byte move and a 16-bit
+/// shift by < 8 (and for S < 16 the byte shifted in from above).
+template <uint8_t S>
+inline uint16_t bits16(uint32_t x) {
+  static_assert(S <= 16 + 15, "bits16: S < 32");
+  if (S >= 24) return static_cast<uint16_t>(opaque(static_cast<uint8_t>(x >> 24)) >> ((S - 24) & 7));
+  if (S >= 16) return static_cast<uint16_t>(opaque(static_cast<uint16_t>(x >> 16)) >> ((S - 16) & 15));
+  if (S >= 8) {
+    const uint16_t mid = static_cast<uint16_t>(opaque(static_cast<uint16_t>(x >> 8)) >> ((S - 8) & 7));
+    const uint16_t top = static_cast<uint16_t>(opaque(static_cast<uint8_t>(x >> 24)) << ((24 - S) & 15));
+    return S == 8 ? mid : static_cast<uint16_t>(mid | top);
+  }
+  const uint16_t mid = static_cast<uint16_t>(opaque(static_cast<uint16_t>(x >> 8)) << ((8 - S) & 15));
+  return static_cast<uint16_t>(mid | (static_cast<uint8_t>(x) >> (S & 7)));
+}
+
 /// (hi:lo) >> S, low 32 bits, 1 <= S <= 32. The low word's shift starts from
 /// its top byte or half: avr-gcc 5.4 compiles a 32-bit shift by a constant
 /// as a loop of single-bit shifts (lo >> 30 alone ~150 cycles).
@@ -363,8 +381,43 @@ inline int32_t mul_shift_sat(int32_t a, int32_t b) {
   return ((a < 0) != (b < 0)) ? static_cast<int32_t>(0u - r) : static_cast<int32_t>(r);
 }
 inline int32_t mul_q30(int32_t a, int32_t b) { return mul_shift<30>(a, b); }
+
+/// mul_shift<S> (a * b / 2^S rounded toward zero, the low 32 bits; the
+/// caller keeps the result in range), 16 <= S <= 32, inline: umul32's
+/// sixteen MULs on the raw bits, the two's-complement corrections on the
+/// high word (a < 0: - b 2^32, b < 0: - a 2^32), 2^S - 1 added to a
+/// negative product (toward zero), then byte-aligned shifts: ~170 cycles
+/// with no call, register saves or magnitudes (mul_shift<S>: ~350).
+template <uint8_t S>
+HTETRO_FIXED_INLINE int32_t mul_s32(int32_t a, int32_t b) {
+  static_assert(S >= 16 && S <= 32, "mul_s32: 16 <= S <= 32");
+#if defined(__AVR__)
+  uint32_t hi, lo;
+  umul32(static_cast<uint32_t>(a), static_cast<uint32_t>(b), &hi, &lo);
+  if (a < 0) hi -= static_cast<uint32_t>(b);
+  if (b < 0) hi -= static_cast<uint32_t>(a);
+  if ((a < 0) != (b < 0)) {
+    const uint32_t mask = S == 32 ? 0xFFFFFFFFUL : ((1UL << (S & 31)) - 1u);
+    const uint32_t l2 = lo + mask;
+    hi += l2 < lo ? 1u : 0u;
+    lo = l2;
+  }
+  return static_cast<int32_t>(shift_pair<S>(hi, lo));
+#else
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) / (static_cast<int64_t>(1) << S));
+#endif
+}
 inline int32_t mul_q16(int32_t a, int32_t b) { return mul_shift<16>(a, b); }
 
+
+#if defined(__GNUC__)
+#define HTETRO_FIXED_NOINLINE __attribute__((noinline))
+#else
+#define HTETRO_FIXED_NOINLINE
+#endif
+/// mul_s32<30> out of line: the lambda rule's and the scales' twenty call
+/// sites share one copy (inline, ~400 B of flash each).
+HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) { return mul_s32<30>(a, b); }
 
 /// a^2 + b^2 >= r^2, exactly (r >= 0).
 inline bool at_least(int32_t a, int32_t b, uint32_t r) {
@@ -392,6 +445,13 @@ inline int32_t clamp32(int32_t x, int32_t lo, int32_t hi) { return x < lo ? lo :
 inline int32_t abs32(int32_t x) { return x < 0 ? -x : x; }
 inline int32_t min32(int32_t a, int32_t b) { return a < b ? a : b; }
 inline int32_t max32(int32_t a, int32_t b) { return a > b ? a : b; }
+/// a + b saturated to +-(2^31 - 1) (the overflow from the signs, no int64).
+inline int32_t sat_add32(int32_t a, int32_t b) {
+  const uint32_t r = static_cast<uint32_t>(a) + static_cast<uint32_t>(b);
+  const bool overflow = ((a < 0) == (b < 0)) && ((static_cast<int32_t>(r) < 0) != (a < 0));
+  if (overflow) return a < 0 ? -kInt32Max : kInt32Max;
+  return static_cast<int32_t>(r);
+}
 /// Saturates a 64-bit value to int32.
 inline int32_t sat32(int64_t x) {
   return x > kInt32Max ? kInt32Max : (x < kInt32Min ? kInt32Min : static_cast<int32_t>(x));
@@ -424,6 +484,54 @@ template <typename Tag = void>
 struct Tables {
   static const int32_t sin_quarter[257];  ///< sin(i pi/512), Q30
   static const int32_t atan_unit[257];    ///< atan(i / 256), Angle
+  static const int32_t inv_hypot[257];    ///< 1 / sqrt(1 + (i / 256)^2) = cos(atan(i / 256)), Q30
+};
+
+template <typename Tag>
+const int32_t Tables<Tag>::inv_hypot[257] HTETRO_FIXED_FLASH = {
+    1073741824L, 1073733632L, 1073709057L, 1073668104L, 1073610776L, 1073537083L,
+    1073447033L, 1073340641L, 1073217920L, 1073078886L, 1072923560L, 1072751962L,
+    1072564116L, 1072360048L, 1072139785L, 1071903357L, 1071650796L, 1071382137L,
+    1071097417L, 1070796674L, 1070479948L, 1070147283L, 1069798723L, 1069434316L,
+    1069054110L, 1068658156L, 1068246509L, 1067819221L, 1067376351L, 1066917958L,
+    1066444103L, 1065954848L, 1065450257L, 1064930399L, 1064395340L, 1063845151L,
+    1063279905L, 1062699675L, 1062104536L, 1061494566L, 1060869843L, 1060230449L,
+    1059576465L, 1058907974L, 1058225064L, 1057527819L, 1056816329L, 1056090684L,
+    1055350975L, 1054597294L, 1053829736L, 1053048397L, 1052253372L, 1051444761L,
+    1050622662L, 1049787177L, 1048938407L, 1048076454L, 1047201424L, 1046313422L,
+    1045412553L, 1044498926L, 1043572647L, 1042633828L, 1041682578L, 1040719008L,
+    1039743230L, 1038755357L, 1037755503L, 1036743782L, 1035720310L, 1034685203L,
+    1033638576L, 1032580548L, 1031511236L, 1030430759L, 1029339235L, 1028236784L,
+    1027123526L, 1025999582L, 1024865073L, 1023720119L, 1022564842L, 1021399364L,
+    1020223809L, 1019038297L, 1017842952L, 1016637896L, 1015423254L, 1014199148L,
+    1012965702L, 1011723039L, 1010471282L, 1009210557L, 1007940985L, 1006662691L,
+    1005375799L, 1004080432L, 1002776713L, 1001464766L, 1000144713L, 998816679L,
+    997480786L, 996137156L, 994785912L, 993427177L, 992061071L, 990687716L,
+    989307235L, 987919747L, 986525373L, 985124233L, 983716448L, 982302136L,
+    980881416L, 979454407L, 978021226L, 976581991L, 975136819L, 973685827L,
+    972229129L, 970766843L, 969299081L, 967825958L, 966347588L, 964864084L,
+    963375557L, 961882120L, 960383883L, 958880957L, 957373451L, 955861474L,
+    954345134L, 952824539L, 951299795L, 949771008L, 948238283L, 946701726L,
+    945161439L, 943617526L, 942070088L, 940519227L, 938965043L, 937407637L,
+    935847107L, 934283551L, 932717066L, 931147750L, 929575697L, 928001002L,
+    926423759L, 924844061L, 923262001L, 921677670L, 920091157L, 918502554L,
+    916911948L, 915319428L, 913725080L, 912128991L, 910531246L, 908931929L,
+    907331124L, 905728913L, 904125379L, 902520602L, 900914662L, 899307638L,
+    897699609L, 896090651L, 894480842L, 892870257L, 891258971L, 889647058L,
+    888034590L, 886421640L, 884808279L, 883194577L, 881580605L, 879966430L,
+    878352121L, 876737744L, 875123366L, 873509052L, 871894866L, 870280872L,
+    868667133L, 867053711L, 865440666L, 863828060L, 862215951L, 860604398L,
+    858993459L, 857383191L, 855773651L, 854164893L, 852556972L, 850949943L,
+    849343858L, 847738769L, 846134728L, 844531786L, 842929993L, 841329398L,
+    839730049L, 838131995L, 836535281L, 834939955L, 833346062L, 831753647L,
+    830162753L, 828573425L, 826985705L, 825399634L, 823815255L, 822232607L,
+    820651732L, 819072667L, 817495451L, 815920123L, 814346719L, 812775277L,
+    811205831L, 809638419L, 808073073L, 806509828L, 804948718L, 803389776L,
+    801833033L, 800278521L, 798726272L, 797176315L, 795628681L, 794083398L,
+    792540496L, 791000003L, 789461945L, 787926351L, 786393246L, 784862657L,
+    783334608L, 781809126L, 780286233L, 778765954L, 777248313L, 775733331L,
+    774221032L, 772711437L, 771204567L, 769700443L, 768199086L, 766700516L,
+    765204751L, 763711812L, 762221715L, 760734481L, 759250125L,
 };
 
 template <typename Tag>
@@ -546,13 +654,13 @@ inline int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
 /// sin of the first quarter: x in [0, 2^30] (0 .. pi/2), Q30.
 inline int32_t sin_first_quarter(uint32_t x) {
   if (x >= (1UL << 30)) return kQ30One;
-  return table_lerp(Tables<>::sin_quarter, static_cast<uint16_t>(x >> 22), static_cast<uint16_t>(x >> 6));
+  return table_lerp(Tables<>::sin_quarter, bits16<22>(x), bits16<6>(x));
 }
 
 /// sin and cos of an angle, Q30.
 inline void sincos(Angle a, int32_t* s, int32_t* c) {
   const uint32_t u = static_cast<uint32_t>(a);
-  const uint8_t quadrant = static_cast<uint8_t>(u >> 30);
+  const uint8_t quadrant = static_cast<uint8_t>(bits16<30>(u));
   const uint32_t x = u & ((1UL << 30) - 1u);
   const int32_t sx = sin_first_quarter(x);
   const int32_t cx = sin_first_quarter((1UL << 30) - x);
@@ -567,36 +675,71 @@ inline void sincos(Angle a, int32_t* s, int32_t* c) {
 /// cos of an angle, Q30, from one table interpolation (sincos needs two).
 inline int32_t cos_q30(Angle a) {
   const uint32_t u = static_cast<uint32_t>(a) + (1UL << 30);  // cos a = sin(a + pi/2)
-  const uint8_t quadrant = static_cast<uint8_t>(u >> 30);
+  const uint8_t quadrant = static_cast<uint8_t>(bits16<30>(u));
   const uint32_t x = u & ((1UL << 30) - 1u);
   const int32_t v = sin_first_quarter((quadrant & 1) ? (1UL << 30) - x : x);
   return quadrant >= 2 ? -v : v;
 }
 
-/// atan2(y, x) as an angle, for any common scale of y and x; atan2(0, 0) = 0.
-inline Angle atan2(int32_t y, int32_t x) {
-  if (x == 0 && y == 0) return 0;
-  // Magnitudes in uint32 (|kInt32Min| fits), then the octant.
-  uint32_t ax = x < 0 ? 0u - static_cast<uint32_t>(x) : static_cast<uint32_t>(x);
-  uint32_t ay = y < 0 ? 0u - static_cast<uint32_t>(y) : static_cast<uint32_t>(y);
-  const bool swap = ay > ax;
-  uint32_t num = swap ? ax : ay;
-  uint32_t den = swap ? ay : ax;
+/// The octant reduction both atan2 forms share: |y|, |x| ordered, their
+/// ratio min / max in [0, 1] with 20 fraction bits.
+struct Octant {
+  uint32_t ratio;  ///< min(|x|, |y|) / max(|x|, |y|), Q20
+  bool swap;       ///< |y| > |x|
+};
+inline Octant octant(int32_t y, int32_t x) {
+  // Magnitudes in uint32 (|kInt32Min| fits).
+  uint32_t ax = magnitude(x);
+  uint32_t ay = magnitude(y);
+  Octant o;
+  o.swap = ay > ax;
+  uint32_t num = o.swap ? ax : ay;
+  uint32_t den = o.swap ? ay : ax;
   // The ratio num/den in [0, 1] with 20 fraction bits (den < 2^31 first):
   // table index r >> 12 (0..256), fraction (r & 0xFFF) << 4.
   if (den >= (1UL << 31)) {
     den >>= 1;
     num >>= 1;
   }
-  const uint32_t r = num >= den ? (1UL << 20) : fraction_bits(num, den, 20);
-  uint32_t t = static_cast<uint32_t>(r >= (1UL << 20) ? table_read(Tables<>::atan_unit, 256)
-                                                      : table_lerp(Tables<>::atan_unit, static_cast<uint16_t>(r >> 12),
-                                                                   static_cast<uint16_t>((r & 0xFFFu) << 4)));
-  if (swap) t = (1UL << 30) - t;  // atan(1/q) = pi/2 - atan(q)
+  o.ratio = num >= den ? (1UL << 20) : fraction_bits(num, den, 20);
+  return o;
+}
+/// A table at a Q20 ratio in [0, 1].
+inline int32_t table_at_ratio(const int32_t* t, uint32_t r) {
+  return r >= (1UL << 20) ? table_read(t, 256)
+                          : table_lerp(t, bits16<12>(r), static_cast<uint16_t>(bits16<0>(r) << 4));
+}
+/// The octant's angle, atan(ratio) folded out to the quadrants of (x, y).
+inline Angle octant_angle(const Octant& o, int32_t y, int32_t x) {
+  uint32_t t = static_cast<uint32_t>(table_at_ratio(Tables<>::atan_unit, o.ratio));
+  if (o.swap) t = (1UL << 30) - t;  // atan(1/q) = pi/2 - atan(q)
   uint32_t a = t;
   if (x < 0) a = (1UL << 31) - a;  // pi - angle
   if (y < 0) a = 0u - a;
   return static_cast<Angle>(a);
+}
+
+/// atan2(y, x) as an angle, for any common scale of y and x; atan2(0, 0) = 0.
+inline Angle atan2(int32_t y, int32_t x) {
+  if (x == 0 && y == 0) return 0;
+  return octant_angle(octant(y, x), y, x);
+}
+
+/// atan2(y, x) and the unit vector (c, s) of (x, y) in Q30 from the same
+/// ratio q: the larger component cos(atan q) = 1 / sqrt(1 + q^2) by table
+/// (within 2e-6), the smaller q times it (within 3e-6), instead
+/// of a sincos of the angle. (x, y) != (0, 0).
+inline Angle atan2_unit(int32_t y, int32_t x, int32_t* c, int32_t* s) {
+  const Octant o = octant(y, x);
+  const int32_t major = table_at_ratio(Tables<>::inv_hypot, o.ratio);
+  // Q30 x Q20 >> 20 (a Q15 q, ~4e-5, moved lambda ticks across their branch
+  // thresholds).
+  const int32_t minor = mul_s32<20>(major, static_cast<int32_t>(o.ratio));
+  const int32_t ux = o.swap ? minor : major;
+  const int32_t uy = o.swap ? major : minor;
+  *c = x < 0 ? -ux : ux;
+  *s = y < 0 ? -uy : uy;
+  return octant_angle(o, y, x);
 }
 
 }  // namespace fixed
