@@ -55,7 +55,7 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
     out->beta_d[i] = fixed::angle_to_rad(last_.beta_d[i]);
     out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
   }
-  out->propulsion_scale = static_cast<float>(last_.propulsion_scale) * (1.0f / 1073741824.0f);
+  out->propulsion_scale = fixed::scale_pow2<-30>(static_cast<float>(last_.propulsion_scale));
   out->transient_mode = static_cast<uint8_t>(last_.mode);
 }
 

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "test_support.hpp"
 
@@ -307,6 +308,28 @@ TEST(FixedMath, Atan2UnitGivesTheAngleAndItsUnitVector) {
   }
   std::printf("atan2_unit worst component %.3g\n", worst);
   EXPECT_LT(worst, 5e-6);
+}
+
+// The boundary's power-of-two scaling by exponent bits equals the float
+// multiply bit for bit, on every kind of float (zero, denormal, normal,
+// huge, infinite, NaN).
+TEST(FixedConversions, ScalePow2EqualsTheFloatMultiply) {
+  uint32_t x = 7;
+  auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); };
+  for (int n = 0; n < 2000000; ++n) {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    float f;
+    std::memcpy(&f, &x, sizeof f);
+    ASSERT_TRUE(same(fixed::scale_pow2<16>(f), f * 65536.0f)) << f;
+    ASSERT_TRUE(same(fixed::scale_pow2<-16>(f), f * (1.0f / 65536.0f))) << f;
+    ASSERT_TRUE(same(fixed::scale_pow2<-30>(f), f * (1.0f / 1073741824.0f))) << f;
+  }
+  EXPECT_EQ(fixed::to_q16(0.5f), 32768);
+  EXPECT_EQ(fixed::to_q16(-1.25f), -81920);
+  EXPECT_EQ(fixed::from_q16(-98304), -1.5f);
+  EXPECT_EQ(fixed::from_q16(0), 0.0f);
 }
 
 TEST(FixedMath, AnglesWrapAndFoldToLines) {

@@ -76,12 +76,33 @@ struct FixedCommand {
 
 // --- conversions (set-up time and the firmware's boundary; float) ----------
 
+/// x * 2^K, exactly as the float multiply computes it, by the exponent
+/// bits when x and the result are normal (~15 cycles on the AVR against
+/// ~120 for __mulsf3; the tick's boundary converts ~20 values), else by the
+/// multiply (zero, denormals, overflow, infinities, NaN).
+template <int K>
+inline float scale_pow2(float x) {
+  static_assert(K > -64 && K < 64 && K != 0, "scale_pow2: 0 < |K| < 64");
+  uint32_t b;
+  __builtin_memcpy(&b, &x, sizeof b);
+  const int16_t e = static_cast<int16_t>(bits16<23>(b) & 0xFFu);  // biased exponent
+  if (e > 0 && e < 255 && e + K > 0 && e + K < 255) {
+    const uint32_t step = static_cast<uint32_t>(K > 0 ? K : -K) << 23;
+    b = K > 0 ? b + step : b - step;
+    float r;
+    __builtin_memcpy(&r, &b, sizeof r);
+    return r;
+  }
+  constexpr float kFactor = K > 0 ? static_cast<float>(1ULL << (K & 63)) : 1.0f / static_cast<float>(1ULL << ((-K) & 63));
+  return x * kFactor;
+}
+
 /// x * 2^16 rounded to nearest (exact scaling, one rounding).
 inline int32_t to_q16(float x) {
-  const float s = x * 65536.0f;
+  const float s = scale_pow2<16>(x);
   return static_cast<int32_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
 }
-inline float from_q16(int32_t q) { return static_cast<float>(q) * (1.0f / 65536.0f); }
+inline float from_q16(int32_t q) { return scale_pow2<-16>(static_cast<float>(q)); }
 /// rad in Q16 -> Angle: q16 * 2^32 / (2 pi 2^16) = q16 * 10430.378..., in integers.
 inline Angle angle_from_rad_q16(int32_t q16) {
   return mul_shift<16>(q16, 683565276L);
@@ -136,6 +157,7 @@ class FixedController {
 
   void set_params(const FixedParams& p) {
     p_ = p;
+    k_steer_x4_ = p.k_steer * 4;
     dt_q16_ = 0;  // the per-dt constants follow the gains
     reset();
   }
@@ -459,10 +481,15 @@ class FixedController {
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const int32_t v = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
       out->speed[i] = v;
-      const int32_t vi = mul_s32<16>(v, p_.inv_wheel_radius);              // rad/s Q16
+      // v / r_w [rad/s Q16]: one 32 x 16 multiply with v in Q15 while
+      // |v| < 1 m/s (within 2^-15 m/s), the full one above.
+      const int32_t vi = (v > -65536 && v < 65536) ? mul_s16<15>(p_.inv_wheel_radius, static_cast<int16_t>(v >> 1))
+                                                   : mul_s32<16>(v, p_.inv_wheel_radius);
       prop_l[i] = vi - k_omega;
       prop_r[i] = vi + k_omega;
-      steer[i] = mul_s32<16>(p_.k_steer, out->beta_dot[i]);
+      // k beta_dot [rad/s Q16]: beta_dot in Q12 (|beta_dot| <= steer_rate_max
+      // <= 6 rad/s < 8, within 2.4e-4 rad/s), k_steer x 4 (d / r_w <= 100).
+      steer[i] = mul_s16<14>(k_steer_x4_, static_cast<int16_t>(out->beta_dot[i] >> 4));
       steer_peak = max32(steer_peak, abs32(steer[i]));
     }
     out->steering_saturated = steer_peak > w;
@@ -508,6 +535,7 @@ class FixedController {
   int16_t dt16_ = 0;               ///< dt [s] Q16 as int16
   Angle step_max_ = 0;          ///< steer_rate_max dt
   int32_t rate_per_angle_ = 0;  ///< 2 pi 2^32 / dt_q16 (set_dt)
+  int32_t k_steer_x4_ = 0;      ///< d / r_w, Q18 (wheel_rates)
   TransientMode last_mode_ = TransientMode::Idle;
   uint8_t last_reference_ = 0xFF;
 };

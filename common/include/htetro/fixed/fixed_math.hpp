@@ -307,7 +307,7 @@ HTETRO_FIXED_INLINE int32_t mul_s16(int32_t a, int16_t b) {
 
 /// A Q30 unit quantity in [-1, 1] as Q15 for mul_s16<15>: 1 saturates to
 /// 32767 / 32768 (-3e-5).
-inline int16_t q15(int32_t q30) {
+HTETRO_FIXED_INLINE int16_t q15(int32_t q30) {
   if (q30 >= kQ30One) return 32767;
   // q30 >> 15 from the top three bytes (a 32-bit shift by 15 is a bit loop
   // under avr-gcc 5.4).
