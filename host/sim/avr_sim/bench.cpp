@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "budget.hpp"
+#include "htetro/link/param_table.hpp"
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/link_client.hpp"
@@ -21,8 +22,9 @@ namespace host = htetro::host;
 // odometry poses, run_course without a truth plant), over an in-process
 // byte pipe instead of the pty; the simulation runs on its own thread,
 // paced to real time like `htetro-avr-sim` serving the pty.
-int run_bench(const Options& opt, std::ostream& out, std::ostream& err) {
+int run_bench(const Options& opt, std::ostream& out, std::ostream& err, double transient_mode) {
   host::RunOptions ro;
+  if (transient_mode >= 0.0) ro.params.transient_mode = transient_mode;
   ro.course = host::default_course();
   ro.shape = opt.shape;
   ro.timeout = 120.0;  // the course takes ~40 s
@@ -65,6 +67,10 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err) {
     host::SerialRobot robot(client, ro.shape, ro.params, ro.start, host::SerialRobotConfig{});
     if (robot.connect(&e) != host::LinkStatus::Ok) {
       err << "htetro-avr-sim --bench: " << e << "\n";
+    } else if (transient_mode >= 0.0 &&
+               client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode), static_cast<float>(transient_mode)) !=
+                   host::LinkResult::Ok) {
+      err << "htetro-avr-sim --bench: the firmware refused transient_mode = " << transient_mode << "\n";
     } else {
       s = host::run_course(robot, nullptr, ro);
       if (robot.last_raw()) x.firmware_overruns = robot.last_raw()->overruns;

@@ -8,6 +8,8 @@
 
 namespace htetro::avrsim {
 
-int run_bench(const Options& opt, std::ostream& out, std::ostream& err);
+/// transient_mode >= 0: set the firmware's transient_mode parameter (0 the
+/// lambda rule, 1 the ICR path) over the link before the course.
+int run_bench(const Options& opt, std::ostream& out, std::ostream& err, double transient_mode = -1.0);
 
 }  // namespace htetro::avrsim

@@ -19,6 +19,7 @@
 
 #include "avr_sim.hpp"
 #include "bench.hpp"
+#include "htetro_host/cli.hpp"
 #include "budget.hpp"
 #include "pacing.hpp"
 #include "pty_link.hpp"
@@ -29,7 +30,8 @@ std::atomic<bool> g_stop{false};  // lock-free: safe to set from a signal handle
 void on_signal(int) { g_stop = true; }
 
 int usage() {
-  std::cerr << "usage: htetro-avr-sim [--bench] [--shape O|S|T|Z|I|L|J] [--ideal] [--seconds T] FIRMWARE.elf\n";
+  std::cerr << "usage: htetro-avr-sim [--bench [--transient lambda|icr-path]] [--shape O|S|T|Z|I|L|J] [--ideal] [--seconds T]"
+               " FIRMWARE.elf\n";
   return 2;
 }
 
@@ -71,10 +73,16 @@ int main(int argc, char** argv) {
   htetro::avrsim::Options opt;
   bool bench = false;
   double seconds = 0.0;
+  double transient_mode = -1.0;  // < 0: the firmware's default
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--bench") {
       bench = true;
+    } else if (a == "--transient" && i + 1 < argc) {
+      if (!htetro::host::parse_transient_mode(argv[++i], &transient_mode)) {
+        std::cerr << "htetro-avr-sim: --transient needs lambda or icr-path\n";
+        return 2;
+      }
     } else if (a == "--ideal") {
       opt.sim = htetro::host::SimConfig::ideal();
     } else if (a == "--shape" && i + 1 < argc) {
@@ -92,6 +100,6 @@ int main(int argc, char** argv) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   signal(SIGPIPE, SIG_IGN);
-  if (bench) return htetro::avrsim::run_bench(opt, std::cout, std::cerr);
+  if (bench) return htetro::avrsim::run_bench(opt, std::cout, std::cerr, transient_mode);
   return serve(opt, seconds);
 }
