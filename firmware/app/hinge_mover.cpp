@@ -53,7 +53,11 @@ void HingeMover::start(const HingeAnglesDeg& from, uint8_t hinge, int16_t to_deg
   phase_since_us_ = now_us;
   // Time limit of the turn: the trapezoid's duration at the slowest rate the
   // wheels allow over the sweep, doubled, plus 3 s for the creep to the switch.
+  // The levers (module positions from the hinge in each moving block's own
+  // frame) do not change while the hinge turns: the wheel limit's rate is
+  // computed once here, the wheel rates per unit hinge rate at the turn's start.
   const float rate_max = hinge_rate_limit(h_, hinge, p, kRateCap);
+  rate_max_ = rate_max;
   const float sweep = sm::abs(target_rad_ - h_[hinge]);
   // The estimate integrates the wheels: traction loss makes it run ahead of
   // the hinge in proportion to the sweep, so the margin grows with it.
@@ -93,6 +97,13 @@ MoveEnd HingeMover::update(const MoveInputs& in, const RobotParams<float>& p, Wh
       add_steering(steer_rate(beta_d_[i], in.beta[i], p), p, &wheels->left[i], &wheels->right[i]);
     }
     if (aligned) {
+      // Wheel rates per unit hinge rate for the whole turn (the headings
+      // chosen above are held, so the flip choice does not change either).
+      const HingeMoveCommand<float> unit = hinge_move_command(h_, hinge_, 1.0f, in.beta, p, p.flip_hysteresis);
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        unit_left_[i] = unit.left[i];
+        unit_right_[i] = unit.right[i];
+      }
       *wheels = zero_wheels();
       magnets_ = static_cast<uint8_t>(magnets_ & ~hinge_lock_group(hinge_));
       phase_ = MovePhase::Turning;
@@ -118,18 +129,16 @@ MoveEnd HingeMover::update(const MoveInputs& in, const RobotParams<float>& p, Wh
     }
     const float past = (h_[hinge_] - target_rad_) * direction_;  // > 0: beyond the target
     if (past > overshoot_margin_ || in_phase > time_limit_us_) return fail(MoveEnd::Stalled, wheels);
-    const float rate_max = hinge_rate_limit(h_, hinge_, p, kRateCap);
-    float w = hinge_rate_command(target_rad_ - h_[hinge_], rate_, in.dt, rate_max, kAccelMax);
+    float w = hinge_rate_command(target_rad_ - h_[hinge_], rate_, in.dt, rate_max_, kAccelMax);
     // Never slower than the creep toward the target before the switch closes
     // (the estimate may be short or long of the true angle).
     w = direction_ * sm::max(direction_ * w, kCreepRate);
     w = sm::clamp(w, rate_ - kAccelMax * in.dt, rate_ + kAccelMax * in.dt);
     rate_ = w;
-    const HingeMoveCommand<float> c = hinge_move_command(h_, hinge_, w, in.beta, p, p.flip_hysteresis);
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       if (!((moving_ >> i) & 1u)) continue;
-      wheels->left[i] = c.left[i];
-      wheels->right[i] = c.right[i];
+      wheels->left[i] = unit_left_[i] * w;  // hinge_move_command is linear in the rate
+      wheels->right[i] = unit_right_[i] * w;
       // Hold the heading against disturbances while the block turns.
       add_steering(steer_rate(beta_d_[i], in.beta[i], p), p, &wheels->left[i], &wheels->right[i]);
     }

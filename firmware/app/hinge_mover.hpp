@@ -108,6 +108,9 @@ class HingeMover {
   bool target_seen_open_ = false;  ///< the target switch opened since the turn began (same set at both ends)
   bool steering_chosen_ = false;
   float overshoot_margin_ = 0.0f;  ///< [rad]
+  float rate_max_ = 0.0f;          ///< hinge_rate_limit of the move [rad/s] (the levers are constant)
+  float unit_left_[4] = {0.0f, 0.0f, 0.0f, 0.0f};   ///< wheel rates per unit hinge rate, from the turn's start
+  float unit_right_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   uint32_t phase_since_us_ = 0;
   uint32_t time_limit_us_ = 0;
   uint8_t latch_ticks_ = 0;

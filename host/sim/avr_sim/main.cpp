@@ -10,6 +10,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstring>
@@ -60,6 +61,12 @@ int serve(htetro::avrsim::Options opt, double seconds) {
   std::cerr << "htetro-avr-sim: stopped at t = " << sim.time_s() << " s (" << rep.wall_s << " s wall, largest lag "
             << rep.max_lag_s << " s, " << rep.dropped_s << " s dropped in " << rep.resyncs << " resyncs), "
             << sim.stats().loop_cycles.size() << " ticks, " << sim.watchdog_resets() << " resets\n";
+  std::vector<uint64_t> loop = sim.stats().loop_cycles;  // the tick's cycles, for a served session (e.g. a shape move)
+  if (!loop.empty()) {
+    std::sort(loop.begin(), loop.end());
+    std::cerr << "htetro-avr-sim: loop cycles min " << loop.front() << " median " << loop[loop.size() / 2] << " max "
+              << loop.back() << "\n";
+  }
   if (!ok) {
     std::cerr << "htetro-avr-sim: the core stopped (crash)\n";
     return 1;
