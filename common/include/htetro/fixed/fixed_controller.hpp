@@ -415,7 +415,12 @@ class FixedController {
       in_frame(hx[i], hy[i], cot, &s[i], &c[i]);
       in_frame(dir_x[i], dir_y[i], cot, &sd[i], &cd[i]);
       if (c[i] < near_singular || cd[i] < near_singular) return false;
-      if (mul_q30_shared(c[i], cd[i]) + mul_q30_shared(s[i], sd[i]) < 0) return false;
+      // c cd + s sd < 0 needs s and sd of opposite signs (c, cd >= 0.05 here,
+      // and the products round toward zero): otherwise no products.
+      if ((s[i] < 0) != (sd[i] < 0) && s[i] != 0 && sd[i] != 0 &&
+          mul_q30_shared(c[i], cd[i]) + mul_q30_shared(s[i], sd[i]) < 0) {
+        return false;
+      }
       e[i] = mul_q30_shared(sd[i], c[i]) - mul_q30_shared(cd[i], s[i]);
     }
     int32_t sin_dm, cos_dm;
