@@ -191,6 +191,11 @@ class FixedController {
                int32_t dir_y[kModuleCount]) const {
     // omega in Q24 (|omega| < 64 rad/s): omega x [Q24 x Q14 >> 14 = Q24].
     const int32_t omega_q24 = t.omega * 256;
+    // The heading and speed of the last u computed: a pure translation gives
+    // every module the same u, and then one atan2 serves all four.
+    int32_t last_ux = 0, last_uy = 0, c = kQ30One, s = 0, speed = 0;
+    Angle heading = 0;
+    bool have_last = false;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       // u = (vx - omega y, vy + omega x) [m/s] in Q24 (slow modules keep
       // their heading's precision: at 1e-4 m/s a Q16 u would have 6
@@ -205,14 +210,18 @@ class FixedController {
         out->moving[i] = false;
         continue;
       }
-      int32_t c, s;
-      const Angle heading = atan2_unit(uy, ux, &c, &s);
+      if (!have_last || ux != last_ux || uy != last_uy) {
+        heading = atan2_unit(uy, ux, &c, &s);
+        // |u| as the projection of u on its own heading: Q24 x Q15 >> 15 = Q24,
+        // then Q16 (a shift: avr-gcc calls the library divide for / 256).
+        speed = (mul_s16<15>(ux, q15(c)) + mul_s16<15>(uy, q15(s))) >> 8;
+        last_ux = ux;
+        last_uy = uy;
+        have_last = true;
+      }
       const Angle beta_fwd = angle_sub(heading, g_.alpha[i]);
       const Angle err = angle_sub(beta_fwd, beta[i]);
       const bool reverse = angle_abs(err) > angle_add(kAngleQuarter, p_.flip_hysteresis);
-      // |u| as the projection of u on its own heading: Q24 x Q15 >> 15 = Q24,
-      // then Q16 (a shift: avr-gcc calls the library divide for / 256).
-      const int32_t speed = (mul_s16<15>(ux, q15(c)) + mul_s16<15>(uy, q15(s))) >> 8;
       out->beta_d[i] = reverse ? angle_add(beta_fwd, kInt32Min) : beta_fwd;
       out->speed_d[i] = reverse ? -speed : speed;
       dir_x[i] = reverse ? -c : c;
