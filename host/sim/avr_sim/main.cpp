@@ -13,6 +13,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -25,6 +26,7 @@
 #include "avr_sim.hpp"
 #include "htetro_sim/truth_publisher.hpp"
 #include "bench.hpp"
+#include "htetro_host/transient_mode.hpp"
 #include "budget.hpp"
 #include "htetro_host/command_line.hpp"
 #include "htetro_sim/pty.hpp"
@@ -72,6 +74,12 @@ int serve(htetro::avrsim::Options opt, double seconds, int truth_port) {
   std::cerr << "htetro-avr-sim: stopped at t = " << sim.time_s() << " s (" << rep.wall_s << " s wall, largest lag "
             << rep.max_lag_s << " s, " << rep.dropped_s << " s dropped in " << rep.resyncs << " resyncs), "
             << sim.stats().loop_cycles.size() << " ticks, " << sim.watchdog_resets() << " resets\n";
+  std::vector<uint64_t> loop = sim.stats().loop_cycles;  // the tick's cycles, for a served session (e.g. a shape move)
+  if (!loop.empty()) {
+    std::sort(loop.begin(), loop.end());
+    std::cerr << "htetro-avr-sim: loop cycles min " << loop.front() << " median " << loop[loop.size() / 2] << " max "
+              << loop.back() << "\n";
+  }
   if (!ok) {
     std::cerr << "htetro-avr-sim: the core stopped (crash)\n";
     return 1;
@@ -97,6 +105,9 @@ int main(int argc, char** argv) {
   app.add_flag("--ideal", ideal, "no disturbances (noise, slip, delays) in the simulated devices and plant");
   app.add_option("--seconds", seconds, "serve for this long [s] of simulated time; 0: until SIGINT/SIGTERM")
       ->check(htetro::host::decimal_in(0.0, 1e7, true))->capture_default_str();
+  std::string transient = "firmware";
+  app.add_option("--transient", transient, "with --bench: set the firmware's transient_mode first (lambda rule "
+                 "or ICR path); default: the firmware's own")->check(CLI::IsMember({"lambda", "icr-path", "firmware"}));
   int truth_port = 0;
   app.add_option("--truth-port", truth_port, "UDP port on 127.0.0.1 for the plant's true pose every 20 ms, "
                  "\"t x y theta\" ([s] [m] [m] [rad]); default: none")->check(htetro::host::unsigned_in(1, 65535));
@@ -106,6 +117,8 @@ int main(int argc, char** argv) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   signal(SIGPIPE, SIG_IGN);
-  if (bench) return htetro::avrsim::run_bench(opt, std::cout, std::cerr);
+  double transient_mode = -1.0;  // < 0: the firmware's default
+  if (transient != "firmware") htetro::host::parse_transient_mode(transient, &transient_mode);
+  if (bench) return htetro::avrsim::run_bench(opt, std::cout, std::cerr, transient_mode);
   return serve(opt, seconds, truth_port);
 }

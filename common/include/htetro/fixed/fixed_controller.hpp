@@ -9,9 +9,9 @@
 // Differences from the reference, by design:
 //   - angles are binary (2^32 = 2 pi): wrap_pi is free, its range is
 //     [-pi, pi) instead of (-pi, pi];
-//   - the target heading's unit vector comes from the table sincos of its
-//     angle, the target speed from the projection of u on it (no sqrt,
-//     no division per module);
+//   - the target heading's unit vector comes from the ratio atan2 reads its
+//     table with (atan2_unit), the target speed from the projection of u
+//     on it (no sqrt, one division per module);
 //   - gamma_e's mean uses a reciprocal table instead of err / moving;
 //   - the progress ratio w / f is not reported (nothing reads it);
 //   - the non-concurrency measurement is not part of this tick.
@@ -49,10 +49,11 @@ struct FixedParams {
   uint32_t speed_epsilon_q24;  ///< [m/s], Q24
 };
 
-/// Shape geometry: steering-axis positions [m, Q16] and chassis offsets.
+/// Shape geometry: steering-axis positions [m, Q14: |x|, |y| < 2 m, the
+/// longest shape at the largest block side reaches 1.5 m] and chassis offsets.
 struct FixedGeometry {
-  int32_t x[kModuleCount];
-  int32_t y[kModuleCount];
+  int16_t x[kModuleCount];
+  int16_t y[kModuleCount];
   Angle alpha[kModuleCount];
 };
 
@@ -75,12 +76,33 @@ struct FixedCommand {
 
 // --- conversions (set-up time and the firmware's boundary; float) ----------
 
+/// x * 2^K, exactly as the float multiply computes it, by the exponent
+/// bits when x and the result are normal (~15 cycles on the AVR against
+/// ~120 for __mulsf3; the tick's boundary converts ~20 values), else by the
+/// multiply (zero, denormals, overflow, infinities, NaN).
+template <int K>
+inline float scale_pow2(float x) {
+  static_assert(K > -64 && K < 64 && K != 0, "scale_pow2: 0 < |K| < 64");
+  uint32_t b;
+  __builtin_memcpy(&b, &x, sizeof b);
+  const int16_t e = static_cast<int16_t>(bits16<23>(b) & 0xFFu);  // biased exponent
+  if (e > 0 && e < 255 && e + K > 0 && e + K < 255) {
+    const uint32_t step = static_cast<uint32_t>(K > 0 ? K : -K) << 23;
+    b = K > 0 ? b + step : b - step;
+    float r;
+    __builtin_memcpy(&r, &b, sizeof r);
+    return r;
+  }
+  constexpr float kFactor = K > 0 ? static_cast<float>(1ULL << (K & 63)) : 1.0f / static_cast<float>(1ULL << ((-K) & 63));
+  return x * kFactor;
+}
+
 /// x * 2^16 rounded to nearest (exact scaling, one rounding).
 inline int32_t to_q16(float x) {
-  const float s = x * 65536.0f;
+  const float s = scale_pow2<16>(x);
   return static_cast<int32_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
 }
-inline float from_q16(int32_t q) { return static_cast<float>(q) * (1.0f / 65536.0f); }
+inline float from_q16(int32_t q) { return scale_pow2<-16>(static_cast<float>(q)); }
 /// rad in Q16 -> Angle: q16 * 2^32 / (2 pi 2^16) = q16 * 10430.378..., in integers.
 inline Angle angle_from_rad_q16(int32_t q16) {
   return mul_shift<16>(q16, 683565276L);
@@ -112,14 +134,14 @@ FixedParams fixed_params(const RobotParams<T>& p) {
   return f;
 }
 
-/// Positions rounded to Q16, chassis offsets snapped to multiples of 90 deg
+/// Positions rounded to Q14, chassis offsets snapped to multiples of 90 deg
 /// (they are, by construction of the shapes).
 template <typename T>
 FixedGeometry fixed_geometry(const ShapeGeometry<T>& g) {
   FixedGeometry f;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    f.x[i] = to_q16(static_cast<float>(g.axis[i].x));
-    f.y[i] = to_q16(static_cast<float>(g.axis[i].y));
+    f.x[i] = static_cast<int16_t>(to_q16(static_cast<float>(g.axis[i].x) * 0.25f));
+    f.y[i] = static_cast<int16_t>(to_q16(static_cast<float>(g.axis[i].y) * 0.25f));
     const float quarters = static_cast<float>(g.alpha[i]) * (2.0f / 3.14159265358979f);
     const int8_t q = static_cast<int8_t>(quarters >= 0.0f ? quarters + 0.5f : quarters - 0.5f);
     f.alpha[i] = static_cast<Angle>(static_cast<uint32_t>(static_cast<int32_t>(q)) << 30);
@@ -135,6 +157,7 @@ class FixedController {
 
   void set_params(const FixedParams& p) {
     p_ = p;
+    k_steer_x4_ = p.k_steer * 4;
     dt_q16_ = 0;  // the per-dt constants follow the gains
     reset();
   }
@@ -166,12 +189,19 @@ class FixedController {
   // Layer 2: beta_i,d, v_i,d and the target heading's unit vector.
   void targets(const FixedTwist& t, const Angle beta[kModuleCount], FixedCommand* out, int32_t dir_x[kModuleCount],
                int32_t dir_y[kModuleCount]) const {
+    // omega in Q24 (|omega| < 64 rad/s): omega x [Q24 x Q14 >> 14 = Q24].
+    const int32_t omega_q24 = t.omega * 256;
+    // The heading and speed of the last u computed: a pure translation gives
+    // every module the same u, and then one atan2 serves all four.
+    int32_t last_ux = 0, last_uy = 0, c = kQ30One, s = 0, speed = 0;
+    Angle heading = 0;
+    bool have_last = false;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       // u = (vx - omega y, vy + omega x) [m/s] in Q24 (slow modules keep
       // their heading's precision: at 1e-4 m/s a Q16 u would have 6
       // significant bits); |u| < 2^7 m/s.
-      const int32_t ux = t.vx * 256 - mul_q16_to_q24(t.omega, g_.y[i]);
-      const int32_t uy = t.vy * 256 + mul_q16_to_q24(t.omega, g_.x[i]);
+      const int32_t ux = t.vx * 256 - mul_s16<14>(omega_q24, g_.y[i]);
+      const int32_t uy = t.vy * 256 + mul_s16<14>(omega_q24, g_.x[i]);
       if (!at_least(ux, uy, p_.speed_epsilon_q24)) {
         out->beta_d[i] = beta[i];
         out->speed_d[i] = 0;
@@ -180,14 +210,18 @@ class FixedController {
         out->moving[i] = false;
         continue;
       }
-      const Angle heading = atan2(uy, ux);
+      if (!have_last || ux != last_ux || uy != last_uy) {
+        heading = atan2_unit(uy, ux, &c, &s);
+        // |u| as the projection of u on its own heading: Q24 x Q15 >> 15 = Q24,
+        // then Q16 (a shift: avr-gcc calls the library divide for / 256).
+        speed = (mul_s16<15>(ux, q15(c)) + mul_s16<15>(uy, q15(s))) >> 8;
+        last_ux = ux;
+        last_uy = uy;
+        have_last = true;
+      }
       const Angle beta_fwd = angle_sub(heading, g_.alpha[i]);
       const Angle err = angle_sub(beta_fwd, beta[i]);
       const bool reverse = angle_abs(err) > angle_add(kAngleQuarter, p_.flip_hysteresis);
-      int32_t c, s;
-      sincos(heading, &s, &c);
-      // |u| as the projection of u on its own heading: Q24 x Q30 >> 30 = Q24, then Q16.
-      const int32_t speed = (mul_q30(ux, c) + mul_q30(uy, s)) / 256;
       out->beta_d[i] = reverse ? angle_add(beta_fwd, kInt32Min) : beta_fwd;
       out->speed_d[i] = reverse ? -speed : speed;
       dir_x[i] = reverse ? -c : c;
@@ -198,26 +232,31 @@ class FixedController {
 
   static Angle clamp_angle(Angle x, Angle lo, Angle hi) { return x < lo ? lo : (x > hi ? hi : x); }
   /// Clamps a step to +-step_max and never past the remaining error.
-  static Angle limit_step(int64_t proposed, Angle remaining, Angle step_max) {
-    const Angle s = static_cast<Angle>(proposed < -step_max ? -step_max : (proposed > step_max ? step_max : proposed));
+  static Angle limit_step(int32_t proposed, Angle remaining, Angle step_max) {
+    const Angle s = clamp_angle(proposed, -step_max, step_max);
     return remaining >= 0 ? clamp_angle(s, 0, remaining) : clamp_angle(s, remaining, 0);
   }
 
-  /// The PID's step for this tick, pid(e) * dt [Angle], unclamped:
+  /// The PID's step for this tick, pid(e) * dt [Angle], saturated to int32
+  /// (limit_step clamps it to +-step_max anyway):
   /// (kp e + ki integral + kd (e - prev) / dt) dt = kp dt e + ki dt integral + kd (e - prev).
-  int64_t pid_step(Angle e) {
-    // integral += e dt, clamped [Angle s]; |e dt| << 2^31.
-    const int64_t integ = static_cast<int64_t>(integral_) + mul_q16(e, dt_q16_);
-    integral_ = static_cast<int32_t>(integ > p_.integral_max ? p_.integral_max
-                                                            : (integ < -p_.integral_max ? -p_.integral_max : integ));
-    // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s); limit_step clamps anyway.
-    int64_t step = mul_shift_sat<16>(e, kp_dt_);
-    if (p_.ki != 0) step += mul_shift_sat<16>(integral_, ki_dt_);
-    if (p_.kd != 0 && has_previous_) step += (static_cast<int64_t>(angle_sub(e, previous_)) * p_.kd) >> 16;
+  /// No 64-bit arithmetic: avr-gcc calls library routines for every int64
+  /// compare and add.
+  int32_t pid_step(Angle e) {
+    // integral += e dt, clamped [Angle s].
+    integral_ = clamp32(sat_add32(integral_, mul_s16<16>(e, dt16_)), -p_.integral_max, p_.integral_max);
+    // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s).
+    int32_t step = mul_kp_dt(e);
+    if (p_.ki != 0) step = sat_add32(step, mul_shift_sat<16>(integral_, ki_dt_));
+    if (p_.kd != 0 && has_previous_) step = sat_add32(step, mul_shift_sat<16>(angle_sub(e, previous_), p_.kd));
     previous_ = e;
     has_previous_ = true;
     return step;
   }
+
+  /// e kp dt [Angle], saturated: one 32 x 16 multiply while kp dt < 0.5
+  /// (kp 10, dt 0.02 s: 0.2), where the product cannot overflow.
+  int32_t mul_kp_dt(Angle e) const { return kp_dt_small_ ? mul_s16<16>(e, static_cast<int16_t>(kp_dt_)) : mul_shift_sat<16>(e, kp_dt_); }
 
   /// The per-dt constants, recomputed only when dt changes (the firmware's dt
   /// is the period times 1..5 ticks): gains x dt, step_max and 2 pi / dt.
@@ -225,6 +264,8 @@ class FixedController {
     if (dt_q16 == dt_q16_) return;
     dt_q16_ = dt_q16;
     kp_dt_ = mul_q16(p_.kp, dt_q16);
+    kp_dt_small_ = kp_dt_ >= 0 && kp_dt_ < 32768;
+    dt16_ = static_cast<int16_t>(dt_q16 < 32768 ? dt_q16 : 32767);  // dt < 0.5 s (the firmware caps it at 0.1 s)
     ki_dt_ = mul_q16(p_.ki, dt_q16);
     step_max_ = angle_from_rad_q16(mul_q16(p_.steer_rate_max, dt_q16));
     // beta_dot [rad/s, Q16] = delta [Angle] x (2 pi / 2^32) / dt x 2^16 = delta x k / 2^32,
@@ -280,20 +321,24 @@ class FixedController {
     } else if (spread(phi, use) <= p_.parallel_tolerance && spread(phi_d, use) <= p_.parallel_tolerance) {
       out->mode = TransientMode::Parallel;
       if (last_mode_ != TransientMode::Parallel) reset_pid();
-      // gamma_e = mean of the used errors (reciprocal of 1..4 in Q30).
-      static const int32_t kRecip[5] = {0, kQ30One, kQ30One / 2, 357913941L, kQ30One / 4};
-      Angle gamma_e = 0;
+      // gamma_e = mean of the used errors: the sum of quarters (|err| <=
+      // pi/2 = 2^30, so four quarters fit), times 4 / moving by shifts (4/3
+      // as 1 + 21845 / 2^16).
+      Angle quarters = 0;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
-        if (use[i]) gamma_e += mul_q30(err[i], kRecip[moving]);
+        if (use[i]) quarters += err[i] >> 2;
       }
+      const Angle gamma_e = moving == 4   ? quarters
+                            : moving == 2 ? quarters * 2
+                            : moving == 1 ? quarters * 4
+                                          : quarters + mul_s16<16>(quarters, 21845);  // 4/3 - 5e-6
       const Angle common = limit_step(pid_step(gamma_e), gamma_e, step_max);
       Angle remaining = 0;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
         if (!use[i]) continue;
         const Angle own_error = err[i] - gamma_e;  // both within +-pi/2: no overflow
-        const Angle own = limit_step(mul_shift_sat<16>(own_error, kp_dt_), own_error, step_max);
-        const int64_t sum_step = static_cast<int64_t>(common) + own;
-        delta[i] = static_cast<Angle>(sum_step < -step_max ? -step_max : (sum_step > step_max ? step_max : sum_step));
+        const Angle own = limit_step(mul_kp_dt(own_error), own_error, step_max);
+        delta[i] = clamp_angle(sat_add32(common, own), -step_max, step_max);
         const Angle rem = angle_abs(err[i] - delta[i]);
         remaining = rem > remaining ? rem : remaining;
       }
@@ -327,7 +372,7 @@ class FixedController {
           // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
           const int32_t f = ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
           for (uint8_t i = 0; i < kModuleCount; ++i) {
-            if (use[i]) delta[i] = clamp_angle(mul_q30(err[i], f), -step_max, step_max);
+            if (use[i]) delta[i] = clamp_angle(mul_q30_shared(err[i], f), -step_max, step_max);
           }
         }
       }
@@ -335,7 +380,7 @@ class FixedController {
     last_mode_ = out->mode;
     last_reference_ = m;
     // beta_dot = delta / dt [rad/s, Q16] (set_dt).
-    for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = mul_shift<32>(delta[i], rate_per_angle_);
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = mul_s32<32>(delta[i], rate_per_angle_);
   }
 
   /// Unit vectors of the current headings (Q30).
@@ -379,17 +424,22 @@ class FixedController {
       in_frame(hx[i], hy[i], cot, &s[i], &c[i]);
       in_frame(dir_x[i], dir_y[i], cot, &sd[i], &cd[i]);
       if (c[i] < near_singular || cd[i] < near_singular) return false;
-      if (mul_q30(c[i], cd[i]) + mul_q30(s[i], sd[i]) < 0) return false;
-      e[i] = mul_q30(sd[i], c[i]) - mul_q30(cd[i], s[i]);
+      // c cd + s sd < 0 needs s and sd of opposite signs (c, cd >= 0.05 here,
+      // and the products round toward zero): otherwise no products.
+      if ((s[i] < 0) != (sd[i] < 0) && s[i] != 0 && sd[i] != 0 &&
+          mul_q30_shared(c[i], cd[i]) + mul_q30_shared(s[i], sd[i]) < 0) {
+        return false;
+      }
+      e[i] = mul_q30_shared(sd[i], c[i]) - mul_q30_shared(cd[i], s[i]);
     }
     int32_t sin_dm, cos_dm;
     sincos(dm, &sin_dm, &cos_dm);
-    const int32_t cos_next = mul_q30(c[m], cos_dm) - mul_q30(s[m], sin_dm);
+    const int32_t cos_next = mul_q30_shared(c[m], cos_dm) - mul_q30_shared(s[m], sin_dm);
     const int32_t sin_e = e[m];
     if (cos_next < near_singular || abs32(sin_e) < 1074) return false;  // 1e-6 in Q30
     // w_ref = clamp(sin_dm cd_m / (cos_next sin_e), 0, 1), Q30.
-    const int32_t n_ref = mul_q30(sin_dm, cd[m]);
-    const int32_t d_ref = mul_q30(cos_next, sin_e);  // != 0: cos_next >= 0.05, |sin_e| >= 1e-6
+    const int32_t n_ref = mul_q30_shared(sin_dm, cd[m]);
+    const int32_t d_ref = mul_q30_shared(cos_next, sin_e);  // != 0: cos_next >= 0.05, |sin_e| >= 1e-6
     int32_t w_ref = 0;
     if (n_ref != 0 && d_ref != 0 && (n_ref > 0) == (d_ref > 0)) {
       w_ref = ratio_q30(static_cast<int32_t>(magnitude(n_ref)), static_cast<int32_t>(magnitude(d_ref)));
@@ -404,14 +454,14 @@ class FixedController {
         have_st = true;
       }
       const int32_t sst = err[i] > 0 ? sin_st : -sin_st;
-      const int32_t cn = mul_q30(c[i], cos_st) - mul_q30(s[i], sst);
+      const int32_t cn = mul_q30_shared(c[i], cos_st) - mul_q30_shared(s[i], sst);
       if (cn < near_singular) return false;
-      const int32_t n = mul_q30(sst, cd[i]);
-      const int32_t d = mul_q30(cn, e[i]);
+      const int32_t n = mul_q30_shared(sst, cd[i]);
+      const int32_t d = mul_q30_shared(cn, e[i]);
       if (d == 0) continue;                          // +-inf or NaN in the reference: never taken
       if (n != 0 && ((n > 0) != (d > 0))) continue;  // wi < 0
       const int32_t an = static_cast<int32_t>(magnitude(n)), ad = static_cast<int32_t>(magnitude(d));
-      if (an >= mul_q30(ad, w)) continue;            // wi >= w
+      if (an >= mul_q30_shared(ad, w)) continue;            // wi >= w
       w = ratio_q30(an, ad);
     }
     for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -423,56 +473,68 @@ class FixedController {
       // The reference's step atan2(num c - den s, den c + num s) with
       // num = (1 - w) s cd + w sd c, den = c cd reduces (c^2 + s^2 = 1) to
       // atan2(c w e, cd + s w e), e = sd c - cd s: 4 multiplies instead of 9.
-      const int32_t we = mul_q30(w, e[i]);
-      delta[i] = clamp_angle(atan2(mul_q30(c[i], we), cd[i] + mul_q30(s[i], we)), -step_max, step_max);
+      const int32_t we = mul_q30_shared(w, e[i]);
+      delta[i] = clamp_angle(atan2(mul_q30_shared(c[i], we), cd[i] + mul_q30_shared(s[i], we)), -step_max, step_max);
     }
     return true;
+  }
+
+  /// n / d < num / den for n >= 0, d > 0, num >= 0, den > 0 (exact).
+  static bool scale_below(int32_t n, int32_t d, int32_t num, int32_t den) {
+    if (num == den) return n < d;  // against 1: no products
+    return product_less(static_cast<uint32_t>(n), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
+                        static_cast<uint32_t>(d));
   }
 
   // Section III-C: wheel rates with one common propulsion scale.
   void wheel_rates(int32_t omega, FixedCommand* out) const {
     const int32_t w = p_.wheel_rate_max;
-    const int32_t k_omega = mul_q16(p_.k_steer, omega);
+    const int32_t k_omega = mul_s32<16>(p_.k_steer, omega);
     int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
     int32_t steer_peak = 0;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      const int32_t v = mul_q30(out->speed_d[i], out->alignment[i]);  // m/s Q16
+      const int32_t v = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
       out->speed[i] = v;
-      const int32_t vi = mul_q16(v, p_.inv_wheel_radius);              // rad/s Q16
+      // v / r_w [rad/s Q16]: one 32 x 16 multiply with v in Q15 while
+      // |v| < 1 m/s (within 2^-15 m/s), the full one above.
+      const int32_t vi = (v > -65536 && v < 65536) ? mul_s16<15>(p_.inv_wheel_radius, static_cast<int16_t>(v >> 1))
+                                                   : mul_s32<16>(v, p_.inv_wheel_radius);
       prop_l[i] = vi - k_omega;
       prop_r[i] = vi + k_omega;
-      steer[i] = mul_q16(p_.k_steer, out->beta_dot[i]);
+      // k beta_dot [rad/s Q16]: beta_dot in Q12 (|beta_dot| <= steer_rate_max
+      // <= 6 rad/s < 8, within 2.4e-4 rad/s), k_steer x 4 (d / r_w <= 100).
+      steer[i] = mul_s16<14>(k_steer_x4_, static_cast<int16_t>(out->beta_dot[i] >> 4));
       steer_peak = max32(steer_peak, abs32(steer[i]));
     }
     out->steering_saturated = steer_peak > w;
     if (out->steering_saturated) {
       const int32_t scale = ratio_q30(w, steer_peak);
-      for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_q30(steer[i], scale);
+      for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_q30_shared(steer[i], scale);
     }
     // s = min(1, min over wheels of (w -+ sign(P) S) / |P|), as num/den.
+    // While no wheel has limited it (num = den = 1) the comparison is n < d.
     int32_t num = 1, den = 1;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const int32_t pl = prop_l[i], pr = prop_r[i];
       const int32_t nl = pl < 0 ? w - steer[i] : w + steer[i], dl = abs32(pl);
       const int32_t nr = pr < 0 ? w + steer[i] : w - steer[i], dr = abs32(pr);
       // nl, nr >= 0: |steer| <= w after the steering scale.
-      if (dl > 0 && product_less(static_cast<uint32_t>(nl), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
-                                 static_cast<uint32_t>(dl))) {
+      if (dl > 0 && scale_below(nl, dl, num, den)) {
         num = nl;
         den = dl;
       }
-      if (dr > 0 && product_less(static_cast<uint32_t>(nr), static_cast<uint32_t>(den), static_cast<uint32_t>(num),
-                                 static_cast<uint32_t>(dr))) {
+      if (dr > 0 && scale_below(nr, dr, num, den)) {
         num = nr;
         den = dr;
       }
     }
     const int32_t s = ratio_q30(num, den);  // clamp(num / den, 0, 1)
     out->propulsion_scale = s;
+    const bool full = s == kQ30One;  // no wheel limits the propulsion: no multiplies
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->left[i] = clamp32(mul_q30(prop_l[i], s) - steer[i], -w, w);
-      out->right[i] = clamp32(mul_q30(prop_r[i], s) + steer[i], -w, w);
-      out->speed[i] = mul_q30(out->speed[i], s);
+      out->left[i] = clamp32((full ? prop_l[i] : mul_q30_shared(prop_l[i], s)) - steer[i], -w, w);
+      out->right[i] = clamp32((full ? prop_r[i] : mul_q30_shared(prop_r[i], s)) + steer[i], -w, w);
+      if (!full) out->speed[i] = mul_q30_shared(out->speed[i], s);
     }
   }
 
@@ -483,8 +545,11 @@ class FixedController {
   bool has_previous_ = false;
   int32_t dt_q16_ = 0;          ///< dt of the cached constants (0: none)
   int32_t kp_dt_ = 0, ki_dt_ = 0;  ///< gains x dt, Q16
+  bool kp_dt_small_ = false;       ///< kp_dt_ fits int16 (mul_kp_dt)
+  int16_t dt16_ = 0;               ///< dt [s] Q16 as int16
   Angle step_max_ = 0;          ///< steer_rate_max dt
   int32_t rate_per_angle_ = 0;  ///< 2 pi 2^32 / dt_q16 (set_dt)
+  int32_t k_steer_x4_ = 0;      ///< d / r_w, Q18 (wheel_rates)
   TransientMode last_mode_ = TransientMode::Idle;
   uint8_t last_reference_ = 0xFF;
 };
