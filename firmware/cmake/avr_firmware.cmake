@@ -38,7 +38,7 @@ else()
                     COMMAND ${CMAKE_COMMAND} -E false)
 endif()
 
-# The fixed-point tick's test vectors for simavr (tests/avr/fixed_core_avr_test):
+# The fixed-point tick's test vectors for simavr (tests/avr/test_fixed_core_avr.cpp):
 # the same core flags as the firmware.
 add_executable(fixed-core-vectors ${PROJECT_SOURCE_DIR}/tests/avr/fixed_vectors_avr.cpp)
 set_target_properties(fixed-core-vectors PROPERTIES SUFFIX ".elf")

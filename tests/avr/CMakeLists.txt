@@ -6,12 +6,12 @@ if(NOT TARGET htetro_avr_sim)
   return()
 endif()
 
-htetro_test(avr_sim_test SOURCES avr_sim_test.cpp LIBS htetro_avr_sim)
+htetro_test(avr_sim_test SOURCES test_avr_sim.cpp LIBS htetro_avr_sim)
 
 # The fixed-point tick on the AVR (the sub-build's fixed-core-vectors.elf)
 # against the host build of the same vectors: bit-identical, per-mode cycles.
 set(HTETRO_FIXED_VECTOR_CASES 500)
-htetro_test(fixed_core_avr_test SOURCES fixed_core_avr_test.cpp LIBS htetro_avr_sim htetro::core)
+htetro_test(fixed_core_avr_test SOURCES test_fixed_core_avr.cpp LIBS htetro_avr_sim htetro::core)
 get_filename_component(fw_avr_bin ${HTETRO_AVR_SIM_FIRMWARE} DIRECTORY)
 target_compile_definitions(fixed_core_avr_test PRIVATE HTETRO_FIXED_VECTORS_ELF="${fw_avr_bin}/fixed-core-vectors.elf"
                                                        HTETRO_FIXED_VECTOR_CASES=${HTETRO_FIXED_VECTOR_CASES})

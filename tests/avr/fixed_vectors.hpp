@@ -1,6 +1,6 @@
 // Deterministic test vectors for the fixed-point tick, shared by the AVR
 // program (fixed_vectors_avr.cpp, run under simavr) and the host test
-// (fixed_core_avr_test.cpp): the same integer generator, the same cases,
+// (test_fixed_core_avr.cpp): the same integer generator, the same cases,
 // and an FNV-1a hash of every output field, so "bit-identical" is one
 // comparison. Plain C++14, <stdint.h> only (it compiles for the AVR).
 #pragma once

@@ -1,7 +1,10 @@
-// Helpers shared by the core tests: a fixed-seed generator and shape lists.
+// Helpers shared by the core tests: a fixed-seed generator; the shape list
+// (all_shapes.hpp, tests/support).
 #pragma once
 
 #include <htetro/htetro.hpp>
+
+#include "../support/all_shapes.hpp"
 
 #include <array>
 #include <cstdint>
@@ -9,14 +12,6 @@
 #include <string>
 
 namespace htetro_test {
-
-constexpr std::array<htetro::Shape, 7> kAllShapes = {htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z,
-                                                     htetro::Shape::O, htetro::Shape::T, htetro::Shape::S,
-                                                     htetro::Shape::J};
-
-inline std::string shape_name(const testing::TestParamInfo<htetro::Shape>& info) {
-  return std::string(1, htetro::shape_letter(info.param));
-}
 
 /// Uniform doubles from a fixed seed (mt19937_64 output is specified by the
 /// standard, so the sequence is the same on every platform).

@@ -12,6 +12,8 @@
 // 0.2 m/s (the segment tracker: 38.5 s; the path alone needs ~30 s).
 #include <gtest/gtest.h>
 
+#include "../support/all_shapes.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -26,7 +28,7 @@ using htetro::Shape;
 namespace {
 constexpr double kRmsBound = 0.008;         // [m], per axis
 constexpr double kPaperCourseTime = 33.0;   // [s]
-const Shape kShapes[] = {Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J};
+using htetro_test::kAllShapes;
 const char* kCourses[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv"};
 
 Course course_file(const std::string& name) {
@@ -83,7 +85,7 @@ TEST(ContinuousFollowerPlan, SpinsAndCuspsBreakThePathElseItIsOneLeg) {
 TEST(ContinuousFollowerPlan, TimetableRespectsTheLimitsAndNeverStalls) {
   const htetro::RobotParams<double> p{};
   const TrackerConfig cfg = continuous();
-  for (const Shape shape : kShapes) {
+  for (const Shape shape : kAllShapes) {
     for (const char* name : kCourses) {
       const ContinuousFollower f(course_file(name), Pose2{}, shape, p, cfg);
       for (const auto& leg : f.legs()) {
@@ -126,7 +128,7 @@ TEST_P(ContinuousRun, CompletesWithinBounds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllShapesAllCourses, ContinuousRun,
-                         ::testing::Combine(::testing::ValuesIn(kShapes), ::testing::Values(-1, 0, 1, 2)));
+                         ::testing::Combine(::testing::ValuesIn(kAllShapes), ::testing::Values(-1, 0, 1, 2)));
 
 TEST(FollowerSelection, TheConfigFileKeyPicksTheFollower) {
   RunConfig c;

@@ -16,6 +16,8 @@
 // plus ramps); alignment and settling add a few seconds.
 #include <gtest/gtest.h>
 
+#include "../support/all_shapes.hpp"
+
 #include "htetro_host/runner.hpp"
 
 using namespace htetro::host;
@@ -88,14 +90,10 @@ TEST_P(HardwareCourseRun, CompletesThePapersCourseUnderTheHardwareProfile) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, HardwareCourseRun,
-                         ::testing::Values(Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J),
-                         [](const ::testing::TestParamInfo<Shape>& i) {
-                           return std::string(1, htetro::shape_letter(i.param));
-                         });
+                         ::testing::ValuesIn(htetro_test::kAllShapes), htetro_test::shape_name);
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, CourseRun,
-                         ::testing::Combine(::testing::Values(Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T,
-                                                              Shape::S, Shape::J),
+                         ::testing::Combine(::testing::ValuesIn(htetro_test::kAllShapes),
                                             ::testing::Bool()),
                          [](const ::testing::TestParamInfo<std::tuple<Shape, bool>>& i) {
                            return std::string(1, htetro::shape_letter(std::get<0>(i.param))) +

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/all_shapes.hpp"
+
 #include <cmath>
 
 #include "htetro_sim/rng.hpp"
@@ -11,7 +13,7 @@ using htetro::Shape;
 
 namespace {
 constexpr double kFitTolerance = 1e-9;  // closed form vs QR, double precision [m/s, rad/s]
-const Shape kShapes[] = {Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J};
+using htetro_test::kAllShapes;
 }  // namespace
 
 class PlantShapes : public ::testing::TestWithParam<Shape> {};
@@ -85,7 +87,7 @@ TEST_P(PlantShapes, OneModuleAcrossTheOthersSlips) {
   EXPECT_GT(std::hypot(plant.module(0).slip.x, plant.module(0).slip.y), 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, PlantShapes, ::testing::ValuesIn(kShapes),
+INSTANTIATE_TEST_SUITE_P(All, PlantShapes, ::testing::ValuesIn(kAllShapes),
                          [](const ::testing::TestParamInfo<Shape>& i) {
                            return std::string(1, htetro::shape_letter(i.param));
                          });

@@ -5,6 +5,8 @@
 // and default disturbed.
 #include <gtest/gtest.h>
 
+#include "../support/all_shapes.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -18,7 +20,7 @@ using htetro::Shape;
 
 namespace {
 
-constexpr Shape kShapes[] = {Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J};
+using htetro_test::kAllShapes;
 constexpr double kAnchorDriftMax = 0.01;               // [m] (issue 9: block 2 moves <= 1 cm)
 constexpr double kAnchorTurnMax = M_PI / 180.0;        // [rad] (<= 1 deg)
 
@@ -51,8 +53,8 @@ class Transformations : public ::testing::TestWithParam<bool> {};
 
 TEST_P(Transformations, AllFortyTwoCompleteLatchedWithTheAnchorStill) {
   SimConfig sim = GetParam() ? SimConfig::ideal() : SimConfig::disturbed();
-  for (Shape a : kShapes) {
-    for (Shape b : kShapes) {
+  for (Shape a : kAllShapes) {
+    for (Shape b : kAllShapes) {
       if (a == b) continue;
       const std::string name = std::string(1, htetro::shape_letter(a)) + " -> " + htetro::shape_letter(b);
       const Outcome o = run(a, b, sim);
@@ -79,8 +81,8 @@ TEST(TransformationsHardware, AllFortyTwoCompleteUnderTheHardwareProfile) {
   bool ok = false;
   const SimConfig sim = profile_by_name("hardware", &ok);
   ASSERT_TRUE(ok);
-  for (Shape a : kShapes) {
-    for (Shape b : kShapes) {
+  for (Shape a : kAllShapes) {
+    for (Shape b : kAllShapes) {
       if (a == b) continue;
       const Outcome o = run(a, b, sim);
       const std::string name = std::string(1, htetro::shape_letter(a)) + " -> " + htetro::shape_letter(b);
