@@ -42,3 +42,15 @@ set_tests_properties(demo_rejects_bad_arguments PROPERTIES WILL_FAIL TRUE)
 add_test(NAME demo_prints_seven_shapes COMMAND htetro-demo 0.0 2.0 0.2)
 set_tests_properties(demo_prints_seven_shapes PROPERTIES
   PASS_REGULAR_EXPRESSION "shape J.*\n.*\n  1 .*\n  2 .*\n  3 .*\n  4 ")
+
+# clang-tidy (.clang-tidy) over the core and link headers and the two ends of
+# the link; bounded to a few translation units so it runs in seconds.
+find_program(HTETRO_CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
+if(HTETRO_CLANG_TIDY)
+  add_test(NAME clang_tidy
+           COMMAND ${CMAKE_COMMAND} -DCLANG_TIDY=${HTETRO_CLANG_TIDY} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DBUILD_DIR=${CMAKE_BINARY_DIR} -P ${PROJECT_SOURCE_DIR}/tools/clang_tidy_check.cmake)
+  set_tests_properties(clang_tidy PROPERTIES TIMEOUT 120)
+else()
+  message(WARNING "clang-tidy not found: ctest clang_tidy is skipped")
+endif()
