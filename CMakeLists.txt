@@ -15,8 +15,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# Strict warnings on the project's own code.
-set(HTETRO_WARNINGS -Wall -Wextra -Wshadow -Werror)
+# Strict warnings on the project's own code: every project target links
+# htetro::warnings (PRIVATE). htetro::conversion_warnings adds -Wconversion
+# -Wsign-conversion -Wdouble-promotion for the native compilers; it is linked
+# by the code that passes it (the firmware application), the rest of the tree
+# is to follow (host printf arguments, sim index arithmetic). avr-gcc 5.4
+# reports every compound assignment to a uint8_t (x |= bit) under
+# -Wconversion, so the AVR build keeps the base set; the same firmware sources
+# get the full set in the native build.
+add_library(htetro_warnings INTERFACE)
+add_library(htetro::warnings ALIAS htetro_warnings)
+target_compile_options(htetro_warnings INTERFACE -Wall -Wextra -Wshadow -Werror)
+add_library(htetro_conversion_warnings INTERFACE)
+add_library(htetro::conversion_warnings ALIAS htetro_conversion_warnings)
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  target_compile_options(htetro_conversion_warnings INTERFACE -Wconversion -Wsign-conversion -Wdouble-promotion)
+endif()
 
 add_subdirectory(common)
 

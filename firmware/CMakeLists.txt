@@ -41,7 +41,7 @@ add_library(htetro_fw_app STATIC
 )
 target_include_directories(htetro_fw_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(htetro_fw_app PUBLIC htetro_core)
-target_compile_options(htetro_fw_app PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_fw_app PRIVATE htetro::warnings htetro::conversion_warnings)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/avr_firmware.cmake)

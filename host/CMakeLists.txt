@@ -36,7 +36,7 @@ add_library(htetro::host ALIAS htetro_host)
 target_include_directories(htetro_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(htetro_host PUBLIC htetro::core htetro_sim Eigen3::Eigen)
 target_compile_features(htetro_host PUBLIC cxx_std_17)
-target_compile_options(htetro_host PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_host PRIVATE htetro::warnings)
 # Where `htetro` looks for tools/plot_*.py (overridable with HTETRO_TOOLS_DIR).
 target_compile_definitions(htetro_host PRIVATE HTETRO_TOOLS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools"
                                                HTETRO_COURSES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/courses")
@@ -48,7 +48,7 @@ target_link_libraries(htetro_host PUBLIC Threads::Threads)
 add_executable(htetro app/main.cpp)
 target_link_libraries(htetro PRIVATE htetro_host)
 target_compile_features(htetro PRIVATE cxx_std_17)
-target_compile_options(htetro PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro PRIVATE htetro::warnings)
 
 # Simulation: plant, device models, SITL board, htetro-fw-sim, htetro-avr-sim.
 add_subdirectory(sim)

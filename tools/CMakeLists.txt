@@ -36,7 +36,7 @@ htetro_avr_header_check(fixed_core_compiles_for_atmega2560 ${PROJECT_SOURCE_DIR}
 # one ICR given on the command line.
 add_executable(htetro-demo demo/htetro_demo.cpp)
 target_link_libraries(htetro-demo PRIVATE htetro::core)
-target_compile_options(htetro-demo PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro-demo PRIVATE htetro::warnings)
 add_test(NAME demo_rejects_bad_arguments COMMAND htetro-demo 1.0 abc)
 set_tests_properties(demo_rejects_bad_arguments PROPERTIES WILL_FAIL TRUE)
 add_test(NAME demo_prints_seven_shapes COMMAND htetro-demo 0.0 2.0 0.2)

@@ -69,7 +69,8 @@ class MotorBus : public roboclaw::ReplySink {
   bool submit(uint8_t module, const roboclaw::Request& r, Kind kind);
   bool inverted(uint8_t module, uint8_t motor) const {
     if (!motor_) return false;
-    return (((motor ? motor_->invert_right_mask : motor_->invert_left_mask) >> module) & 1u) != 0;
+    const unsigned mask = motor ? motor_->invert_right_mask : motor_->invert_left_mask;
+    return ((mask >> module) & 1u) != 0;
   }
 
   roboclaw::Engine* lines_[2];

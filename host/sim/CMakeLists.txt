@@ -18,7 +18,7 @@ target_include_directories(htetro_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            ${PROJECT_SOURCE_DIR}/host/include)
 target_link_libraries(htetro_sim PUBLIC htetro::core htetro_fw_app Eigen3::Eigen)
 target_compile_features(htetro_sim PUBLIC cxx_std_17)
-target_compile_options(htetro_sim PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_sim PRIVATE htetro::warnings)
 
 add_subdirectory(fw_sim)
 add_subdirectory(avr_sim)  # skips itself when libsimavr is missing

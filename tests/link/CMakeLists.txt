@@ -31,7 +31,7 @@ endif()
 # The seed generator is an ordinary (g++) program; the fuzzer itself is built
 # by clang++ inside the ctest, so the default g++ build needs no clang flags.
 add_executable(link_fuzz_seeds fuzz_seeds.cpp)
-target_compile_options(link_fuzz_seeds PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(link_fuzz_seeds PRIVATE htetro::warnings)
 target_link_libraries(link_fuzz_seeds PRIVATE htetro::core)
 
 set(HTETRO_FUZZ_SECONDS 60 CACHE STRING "Seconds the link fuzzer runs in ctest (-max_total_time)")
@@ -39,7 +39,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set(HTETRO_LINK_CLANGXX ${CMAKE_CXX_COMPILER})
   # A clang build also gets the fuzzer as a regular target, for local runs.
   add_executable(link_fuzzer fuzz_link.cpp)
-  target_compile_options(link_fuzzer PRIVATE ${HTETRO_WARNINGS} -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(link_fuzzer PRIVATE htetro::warnings)
+  target_compile_options(link_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(link_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(link_fuzzer PRIVATE htetro::core)
 else()

@@ -25,11 +25,11 @@ target_include_directories(htetro_avr_sim SYSTEM PUBLIC ${HTETRO_SIMAVR_INCLUDE}
 target_link_libraries(htetro_avr_sim PUBLIC htetro_host htetro_sim ${HTETRO_SIMAVR_LIB} ${HTETRO_ELF_LIB}
                       Threads::Threads util)
 target_compile_features(htetro_avr_sim PUBLIC cxx_std_17)
-target_compile_options(htetro_avr_sim PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_avr_sim PRIVATE htetro::warnings)
 
 add_executable(htetro-avr-sim main.cpp)
 target_link_libraries(htetro-avr-sim PRIVATE htetro_avr_sim)
-target_compile_options(htetro-avr-sim PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro-avr-sim PRIVATE htetro::warnings)
 
 # The firmware the tests and the bench run: the native build's AVR sub-build.
 set(HTETRO_AVR_SIM_FIRMWARE ${CMAKE_BINARY_DIR}/firmware-avr/bin/htetro-fw.elf CACHE FILEPATH

@@ -3,4 +3,4 @@
 add_executable(htetro-fw-sim main.cpp pty_stream.cpp)
 target_link_libraries(htetro-fw-sim PRIVATE htetro_sim util)
 target_compile_features(htetro-fw-sim PRIVATE cxx_std_17)
-target_compile_options(htetro-fw-sim PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro-fw-sim PRIVATE htetro::warnings)
