@@ -10,6 +10,7 @@
 #include "fake_encoders.hpp"
 #include "fake_hal.hpp"
 #include "htetro_sim/roboclaw_model.hpp"
+#include "htetro_sim/sitl_board.hpp"
 
 namespace fwtest {
 
@@ -80,8 +81,8 @@ class FirmwareTest : public ::testing::Test {
   fake::Magnets magnets;
   fake::Switches switches;
   fake::Clock clock;
-  fake::Ticks ticks;
-  fake::Storage storage;
+  sim::SitlTicks ticks;      // the SITL board's own tick source and EEPROM
+  sim::SitlStorage storage;
   fake::System sys;
   fake::Encoder encoder;
   hal::Hal hal_;

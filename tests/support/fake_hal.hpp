@@ -23,18 +23,8 @@ class Clock : public hal::Clock {
   uint32_t now_us = 0;
 };
 
-/// Tick source: the test adds due ticks.
-class Ticks : public hal::TickSource {
- public:
-  uint8_t take_ticks() override {
-    const uint8_t n = pending;
-    pending = 0;
-    return n;
-  }
-  uint32_t period_us() const override { return period; }
-  uint8_t pending = 0;
-  uint32_t period = 20000;
-};
+// Tick source and EEPROM of the firmware suites: the SITL board's
+// (htetro_sim/sitl_board.hpp: sim::SitlTicks, sim::SitlStorage).
 
 /// A byte stream with an unbounded-ish transmit log and a receive queue.
 class ByteStream : public hal::ByteStream {
@@ -85,6 +75,7 @@ class Switches : public hal::SwitchBank {
 };
 
 /// 4 KB EEPROM, erased (0xFF) at construction.
+/// Scripted EEPROM for the driver suites: `fail` makes every access fail.
 class Storage : public hal::Storage {
  public:
   Storage();
