@@ -26,4 +26,4 @@ target_link_libraries(htetro_host INTERFACE htetro_host_cli htetro_host_tracking
 add_executable(htetro app/main.cpp)
 target_link_libraries(htetro PRIVATE htetro_host_cli)
 target_compile_features(htetro PRIVATE cxx_std_17)
-target_compile_options(htetro PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro PRIVATE htetro::warnings)

@@ -7,7 +7,8 @@ target_compile_options(htetro_fw_app PRIVATE ${HTETRO_FW_AVR_OPTS})
 
 add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp avr/encoder_sampler.cpp)
 set_target_properties(htetro-fw PROPERTIES SUFFIX ".elf")
-target_compile_options(htetro-fw PRIVATE ${HTETRO_WARNINGS} ${HTETRO_FW_AVR_OPTS})
+target_link_libraries(htetro-fw PRIVATE htetro::warnings)
+target_compile_options(htetro-fw PRIVATE ${HTETRO_FW_AVR_OPTS})
 target_link_libraries(htetro-fw PRIVATE htetro_fw_app m)
 target_link_options(htetro-fw PRIVATE -Wl,--gc-sections -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/htetro-fw.map)
 if(HTETRO_FW_ENCODER STREQUAL "AS5048A")
@@ -38,10 +39,11 @@ else()
                     COMMAND ${CMAKE_COMMAND} -E false)
 endif()
 
-# The fixed-point tick's test vectors for simavr (tests/avr/fixed_core_avr_test):
+# The fixed-point tick's test vectors for simavr (tests/avr/test_fixed_core_avr.cpp):
 # the same core flags as the firmware.
 add_executable(fixed-core-vectors ${PROJECT_SOURCE_DIR}/tests/avr/fixed_vectors_avr.cpp)
 set_target_properties(fixed-core-vectors PROPERTIES SUFFIX ".elf")
-target_compile_options(fixed-core-vectors PRIVATE ${HTETRO_WARNINGS} ${HTETRO_FW_AVR_OPTS})
+target_link_libraries(fixed-core-vectors PRIVATE htetro::warnings)
+target_compile_options(fixed-core-vectors PRIVATE ${HTETRO_FW_AVR_OPTS})
 target_compile_definitions(fixed-core-vectors PRIVATE HTETRO_FIXED_VECTOR_CASES=500)
 target_link_libraries(fixed-core-vectors PRIVATE htetro_core m)

@@ -12,4 +12,4 @@ target_include_directories(htetro_host_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 find_package(CLI11 CONFIG REQUIRED)  # Debian libcli11-dev (tools/install-deps.sh)
 target_link_libraries(htetro_host_base PUBLIC htetro::core CLI11::CLI11)
 target_compile_features(htetro_host_base PUBLIC cxx_std_17)
-target_compile_options(htetro_host_base PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_host_base PRIVATE htetro::warnings)

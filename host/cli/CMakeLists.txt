@@ -20,4 +20,4 @@ target_include_directories(htetro_host_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(htetro_host_cli PUBLIC htetro_host_tracking htetro_host_link htetro_host_base htetro_sim
                       htetro::core)
 target_compile_features(htetro_host_cli PUBLIC cxx_std_17)
-target_compile_options(htetro_host_cli PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_host_cli PRIVATE htetro::warnings)

@@ -11,4 +11,4 @@ add_library(htetro_host_link STATIC
 target_include_directories(htetro_host_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(htetro_host_link PUBLIC htetro_host_base htetro::core Threads::Threads)
 target_compile_features(htetro_host_link PUBLIC cxx_std_17)
-target_compile_options(htetro_host_link PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_host_link PRIVATE htetro::warnings)

@@ -27,7 +27,7 @@ target_include_directories(htetro_host_tracking PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(htetro_host_tracking PUBLIC htetro_host_base htetro_host_link htetro_sim htetro::core
                       Eigen3::Eigen Threads::Threads)
 target_compile_features(htetro_host_tracking PUBLIC cxx_std_17)
-target_compile_options(htetro_host_tracking PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_host_tracking PRIVATE htetro::warnings)
 # Where `htetro` looks for tools/plot_*.py (overridable with HTETRO_TOOLS_DIR).
 target_compile_definitions(htetro_host_tracking PRIVATE HTETRO_TOOLS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/tools"
                                                         HTETRO_COURSES_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/courses")

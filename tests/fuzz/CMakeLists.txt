@@ -7,12 +7,12 @@ set(HTETRO_FW_FUZZ_RIG ${CMAKE_CURRENT_SOURCE_DIR}/firmware_rig.cpp ${CMAKE_CURR
 add_library(htetro_fw_fuzz_rig STATIC ${HTETRO_FW_FUZZ_RIG})
 target_include_directories(htetro_fw_fuzz_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(htetro_fw_fuzz_rig PUBLIC htetro_test_doubles htetro_sim)
-target_compile_options(htetro_fw_fuzz_rig PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(htetro_fw_fuzz_rig PRIVATE htetro::warnings)
 
 htetro_test(fw_fuzz_rig_test SOURCES test_firmware_rig.cpp LIBS htetro_fw_fuzz_rig)
 
 add_executable(fw_fuzz_seeds write_firmware_seeds.cpp)
-target_compile_options(fw_fuzz_seeds PRIVATE ${HTETRO_WARNINGS})
+target_link_libraries(fw_fuzz_seeds PRIVATE htetro::warnings)
 target_link_libraries(fw_fuzz_seeds PRIVATE htetro_fw_fuzz_rig)
 
 set(HTETRO_FW_FUZZ_SECONDS 60 CACHE STRING "Seconds the firmware fuzzer runs in ctest (-max_total_time)")

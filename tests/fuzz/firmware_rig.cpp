@@ -11,6 +11,7 @@
 #include "fake_hal.hpp"
 #include "htetro/link/link.hpp"
 #include "htetro_sim/roboclaw_model.hpp"
+#include "htetro_sim/sitl_board.hpp"
 
 namespace htetro_fuzz {
 
@@ -214,7 +215,7 @@ class Rig {
   fw::fake::Magnets magnets_;
   fw::fake::Switches switches_;
   fw::fake::Clock clock_;
-  fw::fake::Ticks ticks_;
+  htetro::sim::SitlTicks ticks_;
   fw::fake::Storage storage_;
   fw::fake::System sys_;
   fw::fake::Encoder encoder_;
