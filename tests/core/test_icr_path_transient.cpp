@@ -189,6 +189,80 @@ TEST_P(IcrPathTransientTest, FloatControllerCommandsConcurrentSetsWithinOneMilli
 INSTANTIATE_TEST_SUITE_P(AllShapes, IcrPathTransientTest, testing::ValuesIn(htetro_test::kAllShapes),
                          htetro_test::shape_name);
 
+/// One transient with steering that lags its command (the firmware's wheel
+/// slew limit: the realised rate moves toward the commanded one by at most
+/// accel dt per tick) from misaligned start angles (each module off its
+/// line by up to +-0.09 rad). Every commanded set of DRIVING modules (speed
+/// != 0) must be concurrent; rates within the limit.
+void run_lagging(Shape s, IcrKind from, IcrKind to, htetro_test::Rng& rng, Stats* st, int* waits) {
+  htetro::RobotParams<double> p;
+  p.transient_mode = 1;
+  htetro::ModuleController<double> mc;
+  mc.set_params(p);
+  mc.set_shape(s);
+  const auto g = mc.geometry();
+  const BodyTwist<double> t0 = random_twist(rng, g, from), t1 = random_twist(rng, g, to);
+  double beta[4], rate[4] = {0, 0, 0, 0};
+  betas_for_twist(rng, g, t0, beta);
+  for (double& b : beta) b += rng.uniform(-0.09, 0.09);
+  const double accel = 65.0;  // [rad/s^2]: 150 rad/s^2 of wheel slew, r_w / d = 0.4375
+  bool arrived = false;
+  for (int k = 0; k < 1500 && !arrived; ++k) {
+    const auto out = mc.step(t1, beta, kDt);
+    double phi_next[4];
+    bool driving[4];
+    for (int i = 0; i < 4; ++i) {
+      st->worst_rate = std::max(st->worst_rate, std::fabs(out.transient.beta_dot[i]));
+      phi_next[i] = beta[i] + out.transient.beta_dot[i] * kDt + g.alpha[i];
+      driving[i] = out.speed[i] != 0.0;
+      const double dr = std::max(-accel * kDt, std::min(accel * kDt, out.transient.beta_dot[i] - rate[i]));
+      rate[i] += dr;
+      beta[i] += rate[i] * kDt;
+    }
+    const auto conc = htetro::normals_concurrency(g, phi_next, driving, 0.0);
+    if (!conc.at_infinity) st->worst_m = std::max(st->worst_m, conc.residual_m);
+    arrived = out.transient.progress >= 1.0;
+    for (int i = 0; i < 4 && arrived; ++i) {
+      if (out.target[i].moving && std::fabs(std::remainder(out.target[i].beta_d - beta[i], M_PI)) > 1e-3) {
+        arrived = false;
+      }
+    }
+  }
+  *waits = static_cast<int>(mc.icr_path().infeasible_ticks());
+  if (!arrived) ++st->not_arrived;
+  ++st->transients;
+}
+
+TEST_P(IcrPathTransientTest, LaggingMisalignedSteeringNeverDrivesANonConcurrentSet) {
+  const IcrKind kinds[4] = {IcrKind::Finite, IcrKind::Infinity, IcrKind::NearModule, IcrKind::InPlace};
+  const char* names[4] = {"finite", "infinity", "near a module", "in place"};
+  const double rate_max = htetro::RobotParams<double>{}.steer_rate_max;
+  int waited = 0;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; b < 4; ++b) {
+      htetro_test::Rng rng(5000 + 17 * static_cast<int>(GetParam()) + 4 * a + b);
+      Stats st;
+      for (int n = 0; n < 25; ++n) {
+        int w = 0;
+        run_lagging(GetParam(), kinds[a], kinds[b], rng, &st, &w);
+        waited += w;
+      }
+      SCOPED_TRACE(std::string(names[a]) + " -> " + names[b]);
+      EXPECT_LE(st.worst_m, 1e-3);
+      EXPECT_LE(st.worst_rate, rate_max * (1 + 1e-12));
+      // Arrival under lag is not asserted: shape I turning in place (its
+      // module 1 0.4 mm from the centroid) can chase its line forever, the
+      // measured fit moving the ICR as that module turns (README, "Steering
+      // transients"). Every other shape and case arrives.
+      if (GetParam() != Shape::I) {
+        EXPECT_EQ(st.not_arrived, 0);
+      }
+    }
+  }
+  // The misaligned starts do need waiting somewhere: the case is exercised.
+  EXPECT_GT(waited, 0);
+}
+
 TEST(IcrPathTransient, DrivesThePathTwistAndReachesTheCommand) {
   // From straight driving along +x to a turn about (0, 1.5): the body keeps
   // moving during the transient and ends on exactly the commanded twist.

@@ -49,11 +49,18 @@
 // reset) and when the target jumps by more than kRestartCos (about 6 degrees
 // on the sphere) in one tick; a target that drifts is followed by continuity.
 //
-// When the measured lines are already farther than one rate-limited step
-// from every concurrent set (a module lagging far behind its command), a
-// module's step is clamped to the limit and that tick's set is not exactly
-// concurrent; the count is kept (infeasible_ticks) and the residual is
-// measured as in the lambda modes.
+// Lagging modules. The path starts from the measured lines' ICR; when some
+// module is farther than one rate-limited step from it (the measured set is
+// not concurrent: modules lag their commands by different amounts, or start
+// misaligned), it starts from the last commanded ICR instead if every module
+// is within a step of that (the time scaling then lets the path advance only
+// by what the most lagging module has left of its step). When neither is
+// within a step of every module, no concurrent set can be commanded within
+// the rate limit: the body waits - no propulsion, every speed exactly 0 -
+// while the modules turn toward the measured ICR's lines at the limit
+// (counted in infeasible_ticks). A module at the ICR (1e-4 L from it) does
+// not drive either. So every set of lines commanded WITH propulsion is
+// exactly concurrent.
 //
 // C++14, no standard library, no heap: compiles for the ATmega2560.
 #pragma once
@@ -86,7 +93,8 @@ class IcrPathTransient {
   /// Transients started since construction (a new transient chooses the
   /// flip; see the header comment).
   uint32_t transients_started() const { return started_; }
-  /// Ticks on which some module could not follow within one rate-limited step.
+  /// Ticks on which the body waited: no concurrent set was within one
+  /// rate-limited step of every measured line.
   uint32_t infeasible_ticks() const { return infeasible_; }
   /// The ICR of the lines commanded on the last tick, X(t), as a unit vector
   /// (v_x, v_y, omega L): every commanded line is exactly that ICR's.
@@ -140,86 +148,90 @@ class IcrPathTransient {
     }
     const Vec3<T> x1 = {raw.x / norm, raw.y / norm, raw.z / norm};
 
-    // 1. The ICR the measured lines agree on.
-    // From X_1: where the measured lines leave a family of twists (shape I's
-    // collinear modules driving sideways: every ICR on their axis), the
-    // member nearest the target, so the path is the shortest; its sign is
-    // settled below.
+    // 1. Where the path starts: the commanded ICR of the last tick (the
+    // modules were sent to its lines; a lagging module is waited for by the
+    // time scaling below), or, at a transient from rest, the ICR the
+    // measured lines agree on. From X_1: where the measured lines leave a
+    // family of twists (shape I's collinear modules driving sideways: every
+    // ICR on their axis), the member nearest the target, so the path is the
+    // shortest; its sign is settled below.
     Vec3<T> xs = fit_start(g, h, inv_L, x1);
 
-    // Module velocities at the two ends, per unit X.
+    // Module velocities at the target, per unit X.
     Vec2<T> a[kModuleCount], b[kModuleCount];
     T b_norm[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       b[i] = axis_velocity(x1, g.axis[i], inv_L);
       b_norm[i] = sm::hypot(b[i].x, b[i].y);
     }
-    // Below this |u| per unit X a module's axis is at the ICR (1e-4 L away):
-    // its line is free, it holds its angle.
-    const T at_icr = static_cast<T>(1e-4);
 
     // 2. The flip: a new transient picks the sign of X_s, else continuity.
     const bool jumped = have_prev_ && dot(x1, target_) < kRestartCos();
     const bool fresh = !have_prev_ || jumped;
     if (!fresh && dot(xs, prev_) < zero) xs = neg(xs);
     if (fresh) {
-      if (dot(xs, x1) < zero) xs = neg(xs);  // tie-break: the shorter arc
-      // Largest turn on each arc: min cos on the + arc vs min(-cos) on the - arc.
-      T cmin = one, cmax = -one;
-      bool any = false;
-      for (uint8_t i = 0; i < kModuleCount; ++i) {
-        const Vec2<T> ai = axis_velocity(xs, g.axis[i], inv_L);
-        const T an = sm::hypot(ai.x, ai.y);
-        if (an < at_icr || b_norm[i] < at_icr) continue;
-        const T c = (ai.x * b[i].x + ai.y * b[i].y) / (an * b_norm[i]);
-        cmin = sm::min(cmin, c);
-        cmax = sm::max(cmax, c);
-        any = true;
-      }
-      if (any && cmin + cmax < zero) xs = neg(xs);
+      xs = choose_flip(g, xs, x1, b, b_norm, inv_L);
       ++started_;
     }
-    for (uint8_t i = 0; i < kModuleCount; ++i) a[i] = axis_velocity(xs, g.axis[i], inv_L);
 
-    // 4. Time scaling.
+    // 3./4. Time scaling from the measured lines. t is limited so that the
+    // line of X(t) stays within one rate-limited step of each measured line
+    // (a lagging module, already part of a step behind, lets the path advance
+    // only by what is left); when some module is more than a step from the
+    // start's lines, the path restarts from the measured lines' own ICR if
+    // every module is within a step of that; otherwise the body waits
+    // (no propulsion) while every module steers toward that ICR's lines.
     const T step_max = p.steer_rate_max * dt;
     const T s_max = sm::sin(step_max);
     const T sin_settle = sm::sin(p.steer_settle);
     bool settled = true;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (b_norm[i] < at_icr) continue;
+      if (b_norm[i] < kAtIcr()) continue;
       if (sm::abs(cross(h[i], b[i])) > sin_settle * b_norm[i]) settled = false;
     }
-    T t = one;
-    if (!settled && p.steer_kp > zero) t = sm::min(one, p.steer_kp * dt);
+    T t_cap = one;
+    if (!settled && p.steer_kp > zero) t_cap = sm::min(one, p.steer_kp * dt);
     uint8_t limiting = 0;
-    bool any_infeasible = false;
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      const Vec2<T> d = {b[i].x - a[i].x, b[i].y - a[i].y};
-      const T ti = largest_step(h[i], a[i], d, s_max);
-      if (ti < zero) {
-        any_infeasible = true;
-        continue;
-      }
-      if (ti < t) {
-        t = ti;
-        limiting = i;
+    T t = path_step(g, h, xs, b, inv_L, s_max, t_cap, &limiting);
+    bool wait = false;
+    if (t < zero && have_prev_) {
+      Vec3<T> xm = lines_icr_;
+      if (dot(xm, xs) < zero) xm = neg(xm);
+      const T tm = path_step(g, h, xm, b, inv_L, s_max, t_cap, &limiting);
+      if (tm >= zero) {
+        xs = xm;
+        t = tm;
       }
     }
-    if (any_infeasible) ++infeasible_;
+    if (t < zero) {
+      wait = true;
+      t = zero;
+      ++infeasible_;
+    }
+    for (uint8_t i = 0; i < kModuleCount; ++i) a[i] = axis_velocity(xs, g.axis[i], inv_L);
+    const T at_icr = kAtIcr();
 
     // 5. The commanded lines: those of X(t).
     const Vec3<T> xn = {(one - t) * xs.x + t * x1.x, (one - t) * xs.y + t * x1.y, (one - t) * xs.z + t * x1.z};
     const T xn_norm = sm::sqrt(xn.x * xn.x + xn.y * xn.y + xn.z * xn.z);
     T phi_next[kModuleCount];
     Vec2<T> h_next[kModuleCount];
+    bool held[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       phi_next[i] = phi[i];
       h_next[i] = h[i];
-      const Vec2<T> u = {(one - t) * a[i].x + t * b[i].x, (one - t) * a[i].y + t * b[i].y};
-      const T un = sm::hypot(u.x, u.y);
-      if (!(un >= at_icr * xn_norm) || !sm::is_finite(un)) continue;  // at the ICR: hold
-      use[i] = true;
+      Vec2<T> u = {(one - t) * a[i].x + t * b[i].x, (one - t) * a[i].y + t * b[i].y};
+      T un = sm::hypot(u.x, u.y);
+      held[i] = !(un >= at_icr * xn_norm) || !sm::is_finite(un);
+      if (held[i]) {
+        // At the ICR its line is free and it does not drive: it turns
+        // toward the line it leaves the ICR along (b - a), or holds.
+        u = {b[i].x - a[i].x, b[i].y - a[i].y};
+        un = sm::hypot(u.x, u.y);
+        if (!(un >= at_icr) || !sm::is_finite(un)) continue;
+      } else {
+        use[i] = !wait;
+      }
       T cr = cross(h[i], u);
       T dt_ = h[i].x * u.x + h[i].y * u.y;
       if (dt_ < zero) {  // the line, not the direction
@@ -227,16 +239,17 @@ class IcrPathTransient {
         dt_ = -dt_;
       }
       T delta = sm::atan2(cr, dt_);
-      // Feasible modules are within step_max by construction (the clamp only
-      // removes rounding at the boundary); an infeasible one is held to it.
+      // Driving modules are within step_max by construction (the clamp only
+      // removes rounding at the boundary); while the body waits, or for a
+      // module at the ICR, a module is turned at the limit.
       delta = sm::clamp(delta, -step_max, step_max);
       out->beta_dot[i] = delta / dt;
       phi_next[i] = phi[i] + delta;
-      h_next[i] = {u.x / un, u.y / un};
+      if (!held[i]) h_next[i] = {u.x / un, u.y / un};
     }
 
     // 6. The twist driven: the path point, at the command's speed times the
-    // agreement with the target.
+    // agreement with the target; none while the body waits.
     if (xn_norm > zero && sm::is_finite(xn_norm)) {
       // The twist of the commanded lines nearest the target: X(t) itself
       // when the lines fix the ICR; when they do not (collinear modules on
@@ -250,16 +263,17 @@ class IcrPathTransient {
       const T tol = static_cast<T>(1e-3);
       bool same_lines = true;
       for (uint8_t i = 0; i < kModuleCount && same_lines; ++i) {
-        if (!use[i]) continue;
+        if (held[i]) continue;
         const Vec2<T> uf = axis_velocity(xf, g.axis[i], inv_L);
         same_lines = sm::abs(cross(h_next[i], uf)) <= tol * sm::hypot(uf.x, uf.y);
       }
       if (same_lines) xh = xf;
       lines_icr_ = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
-      const T kappa = sm::max(zero, dot(xh, x1));
+      const T kappa = wait ? zero : sm::max(zero, dot(xh, x1));
       const T scale = norm * kappa;
       *executed = BodyTwist<T>{scale * xh.x, scale * xh.y, scale * xh.z * inv_L};
       for (uint8_t i = 0; i < kModuleCount; ++i) {
+        if (held[i] || wait) continue;  // exactly 0: a module at the ICR, or waiting, does not drive
         const Vec2<T> v = point_velocity(*executed, g.axis[i]);
         speed[i] = v.x * h[i].x + v.y * h[i].y;
       }
@@ -293,6 +307,64 @@ class IcrPathTransient {
   static T dot(const Vec3<T>& u, const Vec3<T>& v) { return u.x * v.x + u.y * v.y + u.z * v.z; }
   static Vec3<T> neg(const Vec3<T>& u) { return {-u.x, -u.y, -u.z}; }
   static T cross(Vec2<T> u, Vec2<T> v) { return u.x * v.y - u.y * v.x; }
+
+  /// Below this |u| per unit X a module's axis is at the ICR (1e-4 L away):
+  /// its line is free, it does not drive.
+  static T kAtIcr() { return static_cast<T>(1e-4); }
+
+  /// The sign of X_s for a new transient: the arc with the smaller largest
+  /// module turn (X_s and -X_s are the same lines); ties go to the shorter arc.
+  static Vec3<T> choose_flip(const ShapeGeometry<T>& g, Vec3<T> xs, const Vec3<T>& x1, const Vec2<T> b[kModuleCount],
+                             const T b_norm[kModuleCount], T inv_L) {
+    const T zero = static_cast<T>(0);
+    const T one = static_cast<T>(1);
+    if (dot(xs, x1) < zero) xs = neg(xs);  // tie-break: the shorter arc
+    T cmin = one, cmax = -one;
+    bool any = false;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const Vec2<T> ai = axis_velocity(xs, g.axis[i], inv_L);
+      const T an = sm::hypot(ai.x, ai.y);
+      if (an < kAtIcr() || b_norm[i] < kAtIcr()) continue;
+      const T c = (ai.x * b[i].x + ai.y * b[i].y) / (an * b_norm[i]);
+      cmin = sm::min(cmin, c);
+      cmax = sm::max(cmax, c);
+      any = true;
+    }
+    if (any && cmin + cmax < zero) xs = neg(xs);
+    return xs;
+  }
+
+  /// The largest t in [0, t_cap] such that, for every module not at the
+  /// ICR of X_s, the line of u_i(X(t')) stays within asin(s) of the measured
+  /// line h_i for all t' in [0, t]; *limiting is the module that sets it.
+  /// A module at the start's ICR constrains nothing (its line is free; it
+  /// does not drive until it leaves the ICR within a step of its line).
+  /// -1 when some module is farther than asin(s) from its line at X_s.
+  static T path_step(const ShapeGeometry<T>& g, const Vec2<T> h[kModuleCount], const Vec3<T>& xs,
+                     const Vec2<T> b[kModuleCount], T inv_L, T s, T t_cap, uint8_t* limiting) {
+    T t = t_cap;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const Vec2<T> a = axis_velocity(xs, g.axis[i], inv_L);
+      const Vec2<T> d = {b[i].x - a.x, b[i].y - a.y};
+      if (sm::hypot(a.x, a.y) < kAtIcr()) {
+        // Leaving the ICR: its line tends to that of d; until it is within a
+        // step of it, the path waits at the start (t = 0).
+        const T dn = sm::hypot(d.x, d.y);
+        if (dn >= kAtIcr() && sm::abs(cross(h[i], d)) > s * dn && t > static_cast<T>(0)) {
+          t = static_cast<T>(0);
+          *limiting = i;
+        }
+        continue;
+      }
+      const T ti = largest_step(h[i], a, d, s);
+      if (ti < static_cast<T>(0)) return static_cast<T>(-1);
+      if (ti < t) {
+        t = ti;
+        *limiting = i;
+      }
+    }
+    return t;
+  }
 
   /// u_i(X): the velocity of an axis at p for the scaled twist X.
   static Vec2<T> axis_velocity(const Vec3<T>& x, Vec2<T> p, T inv_L) {
