@@ -107,6 +107,7 @@ std::vector<ConfigKey> make_keys() {
       HTETRO_CONFIG_KEY("tracker", "corner_tolerance", 0.0, 5.0, "m", "continuous follower: largest distance the path passes a corner's waypoint at", tracker.corner_tolerance),
       HTETRO_CONFIG_KEY("tracker", "lateral_accel_max", 0.01, 10.0, "m/s^2", "continuous follower: lateral acceleration limit", tracker.lateral_accel_max),
       HTETRO_CONFIG_KEY("tracker", "limit_margin", 0.05, 1.0, "-", "continuous follower: fraction of the steering and wheel-rate limits the path may use", tracker.limit_margin),
+      HTETRO_CONFIG_KEY("tracker", "cruise_speed", 0.0, 2.0, "m/s", "continuous follower: cruise speed, 0 = as fast as the limits allow (limit_margin of the wheel rate)", tracker.cruise_speed),
       // --- [robot]: RobotParams (htetro/param_list.hpp) ---
       HTETRO_PARAM_LIST(HTETRO_X)
       // clang-format on

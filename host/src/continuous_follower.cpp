@@ -72,15 +72,16 @@ ContinuousFollower::ContinuousFollower(const Course& course, const Pose2& start,
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
       config_(config) {
   waypoint_count_ = course.waypoints.size();
+  course_ = course;
   goal_ = start;
   segment_.a = segment_.b = {start.x, start.y, start.theta};
-  plan(course, start);
+  plan(course, start, 0);
   if (legs_.empty()) phase_ = TrackerPhase::Done;
 }
 
-void ContinuousFollower::plan(const Course& course, const Pose2& start) {
-  std::vector<Vertex> pts{{start.x, start.y, start.theta, 0}};
-  for (size_t k = 0; k < course.waypoints.size(); ++k) {
+void ContinuousFollower::plan(const Course& course, const Pose2& start, size_t first) {
+  std::vector<Vertex> pts{{start.x, start.y, start.theta, first}};
+  for (size_t k = first; k < course.waypoints.size(); ++k) {
     const Waypoint& w = course.waypoints[k];
     pts.push_back({w.x, w.y, w.theta, k + 1});
   }
@@ -103,7 +104,10 @@ void ContinuousFollower::plan(const Course& course, const Pose2& start) {
     cur.push_back(pts[k]);
     const bool cusp = k + 1 < pts.size() && dist(pts[k], pts[k + 1]) >= kMinSectionLength &&
                       std::fabs(deflection(pts[k - 1], pts[k], pts[k + 1])) > kCuspDeflection;
-    if (cusp) close();
+    // A waypoint with a shape column: the robot stops ON it to transform
+    // (restart_from then plans the rest from where the new centroid is).
+    const bool transform_here = k + 1 < pts.size() && course.waypoints[pts[k].reached - 1].has_shape;
+    if (cusp || transform_here) close();
   }
   close();
 
@@ -192,7 +196,7 @@ void ContinuousFollower::time_parameterise(Leg& leg) const {
   const double wheel = config_.limit_margin * params_.wheel_rate_max * params_.wheel_radius;
   constexpr size_t kWindow = 5;  // d beta / ds over +-1 cm
   for (size_t j = 0; j < n; ++j) {
-    double v = config_.speed_max;
+    double v = continuous_cruise_speed(config_, params_.wheel_rate_max, params_.wheel_radius);
     if (std::fabs(p[j].kappa) > 0.0) v = std::min(v, std::sqrt(config_.lateral_accel_max / std::fabs(p[j].kappa)));
     if (std::fabs(p[j].dtheta_ds) > 0.0) v = std::min(v, config_.yaw_rate_max / std::fabs(p[j].dtheta_ds));
     const size_t j0 = j >= kWindow ? j - kWindow : 0, j1 = std::min(n - 1, j + kWindow);
@@ -231,7 +235,7 @@ double ContinuousFollower::planned_time() const {
 
 size_t ContinuousFollower::waypoint_index() const {
   if (phase_ == TrackerPhase::Done) return waypoint_count_;
-  size_t reached = 0;
+  size_t reached = first_;
   for (size_t l = 0; l < leg_; ++l) reached = std::max(reached, legs_[l].marks.back().second);
   if (phase_ == TrackerPhase::Track || phase_ == TrackerPhase::Settle) {
     for (const auto& m : legs_[leg_].marks) {
@@ -368,9 +372,21 @@ htetro::BodyTwist<double> ContinuousFollower::on_pose(const PoseMeasurement& pos
   return out;
 }
 
-void ContinuousFollower::restart_from(const Pose2& pose, double /*now*/, htetro::Shape shape) {
+void ContinuousFollower::restart_from(const Pose2& pose, double now, htetro::Shape shape) {
   geometry_ = htetro::shape_geometry<double>(shape, params_.block_side);
   pose_ = PosePredictor(pose, config_);
+  // The centroid moved with the geometry: a new path from where it is now
+  // through the waypoints not yet reached (the new shape's limits), starting
+  // with Align.
+  const size_t first = phase_ == TrackerPhase::Done ? waypoint_count_ : waypoint_index();
+  legs_.clear();
+  leg_ = 0;
+  leg_time_ = 0.0;
+  first_ = first;
+  plan(course_, pose, first);
+  phase_start_ = now;
+  phase_ = legs_.empty() ? TrackerPhase::Done : TrackerPhase::Align;
+  if (!legs_.empty()) update_segment(pose, 0.0);
 }
 
 }  // namespace htetro::host

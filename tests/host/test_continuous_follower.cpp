@@ -8,8 +8,9 @@
 // (feed-forward of the reference 1 / steer_kp ahead) the paper's course
 // measures 0.007-0.009 m in X, so a lost lead or a broken corner blend
 // (an unblended 90 deg corner at 0.2 m/s: > 0.02 m) fails.
-// Time: the paper's course must be shorter than 33 s at the default
-// 0.2 m/s (the segment tracker: 38.5 s; the path alone needs ~30 s).
+// Time: the paper's course must take at most 27.0 s with the default
+// options (30 % below the segment tracker's 38.6 s; cruise speed from the
+// limits, 0.2625 m/s: measured 25.55-25.65 s; at 0.2 m/s it took 30.1 s).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,7 +26,7 @@ using htetro::Shape;
 
 namespace {
 constexpr double kRmsBound = 0.008;         // [m], per axis
-constexpr double kPaperCourseTime = 33.0;   // [s]
+constexpr double kPaperCourseTime = 27.0;   // [s]
 const Shape kShapes[] = {Shape::I, Shape::L, Shape::Z, Shape::O, Shape::T, Shape::S, Shape::J};
 const char* kCourses[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv"};
 
@@ -92,13 +93,58 @@ TEST(ContinuousFollowerPlan, TimetableRespectsTheLimitsAndNeverStalls) {
           const auto& a = leg.path[j - 1];
           const auto& b = leg.path[j];
           ASSERT_LT(b.t - a.t, 0.2) << name << " shape " << htetro::shape_letter(shape) << " stalls at s = " << a.s;
-          EXPECT_LE(a.v, cfg.speed_max + 1e-12);
+          EXPECT_LE(a.v, continuous_cruise_speed(cfg, p.wheel_rate_max, p.wheel_radius) + 1e-12);
           EXPECT_LE(a.v * a.v * std::fabs(a.kappa), cfg.lateral_accel_max + 1e-9);
           EXPECT_LE(a.v * std::fabs(a.dtheta_ds), cfg.yaw_rate_max + 1e-9);
         }
       }
     }
   }
+}
+
+TEST(ContinuousFollowerPlan, TheDefaultCruiseSpeedComesFromTheWheelLimit) {
+  const htetro::RobotParams<double> p{};
+  TrackerConfig cfg = continuous();
+  EXPECT_NEAR(continuous_cruise_speed(cfg, p.wheel_rate_max, p.wheel_radius),
+              cfg.limit_margin * p.wheel_rate_max * p.wheel_radius, 1e-12);
+  cfg.cruise_speed = 0.15;
+  EXPECT_EQ(continuous_cruise_speed(cfg, p.wheel_rate_max, p.wheel_radius), 0.15);
+}
+
+TEST(ContinuousFollowerPlan, AWaypointWithAShapeColumnIsAStop) {
+  // Without a shape column the corner at (1, 0) is blended: one leg. With
+  // one the path stops on the waypoint (two legs, the first ending there).
+  Course c;
+  c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
+  const htetro::RobotParams<double> p{};
+  EXPECT_EQ(ContinuousFollower(c, Pose2{}, Shape::O, p, continuous()).leg_count(), 1u);
+  c.waypoints[0].has_shape = true;
+  c.waypoints[0].shape = Shape::I;
+  const ContinuousFollower f(c, Pose2{}, Shape::O, p, continuous());
+  ASSERT_EQ(f.leg_count(), 2u);
+  EXPECT_NEAR(f.legs()[0].path.back().x, 1.0, 1e-9);
+  EXPECT_NEAR(f.legs()[0].path.back().y, 0.0, 1e-9);
+  EXPECT_EQ(f.legs()[0].path.back().v, 0.0);
+}
+
+// Regression: the follower went on along its old path after a
+// transformation (the centroid had moved with the geometry): corridor.csv
+// measured RMS 0.065 m. It now stops on the waypoint and re-plans from the
+// new centroid.
+TEST(ContinuousFollowerRun, ReplansAfterATransformationAtAWaypoint) {
+  RunOptions o;
+  o.course = course_file("corridor.csv");
+  o.shape = Shape::O;
+  o.tracker = continuous();
+  o.timeout = 150.0;
+  SimConfig sim = SimConfig::disturbed();
+  sim.seed = 1;
+  const RunSummary s = run_simulation(o, sim);
+  ASSERT_TRUE(s.completed) << s.transform_error << " reached " << s.waypoints_reached;
+  EXPECT_EQ(s.transformations, 2);
+  EXPECT_EQ(s.final_shape, Shape::O);
+  EXPECT_LE(std::hypot(s.rms_x, s.rms_y), 0.01);
+  EXPECT_LE(s.err_max, 0.03);
 }
 
 class ContinuousRun : public ::testing::TestWithParam<std::tuple<Shape, int>> {};

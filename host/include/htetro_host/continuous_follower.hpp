@@ -13,6 +13,8 @@
 //   - a spin: a waypoint closer than kMinSectionLength to the previous one
 //     (a heading change with no room to blend it): stop, turn on the spot
 //     (trapezoid at yaw_rate_max / yaw_accel_max), go on.
+//   - a waypoint with a shape column: the robot stops on it to transform,
+//     and restart_from() plans the rest from the new centroid.
 // The pieces between breaks are "legs".
 //
 // Heading. Between consecutive waypoints the heading follows a smoothstep in
@@ -64,8 +66,10 @@ class ContinuousFollower final : public FollowerBase {
   size_t waypoint_count() const override { return waypoint_count_; }
   size_t waypoint_index() const override;
   Reference reference(double now) const override;
-  /// A transformation: new geometry and estimate; the path (and its
-  /// timetable, paused by hold/resume around the transformation) goes on.
+  /// A transformation: new geometry and estimate, and a new path from
+  /// `pose` through the waypoints not yet reached (Align first). The path
+  /// stops on every waypoint with a shape column, so the robot transforms
+  /// there and not on a blended corner.
   void restart_from(const Pose2& pose, double now, htetro::Shape shape) override;
   htetro::BodyTwist<double> on_pose(const PoseMeasurement& pose, double now,
                                     const ModuleTelemetry* telemetry) override;
@@ -97,7 +101,8 @@ class ContinuousFollower final : public FollowerBase {
   const std::vector<Leg>& legs() const { return legs_; }
 
  private:
-  void plan(const Course& course, const Pose2& start);
+  /// Plans legs_ from start through course.waypoints[first..].
+  void plan(const Course& course, const Pose2& start, size_t first);
   void time_parameterise(Leg& leg) const;
   Reference leg_reference(const Leg& leg, double t) const;
   htetro::BodyTwist<double> leg_creep(const Leg& leg, double theta) const;
@@ -106,9 +111,11 @@ class ContinuousFollower final : public FollowerBase {
   htetro::RobotParams<double> params_;
   htetro::ShapeGeometry<double> geometry_;
   TrackerConfig config_;
+  Course course_;
   std::vector<Leg> legs_;
   size_t leg_ = 0;
   size_t waypoint_count_ = 0;
+  size_t first_ = 0;  ///< waypoints reached before the current plan began
   double leg_time_ = 0.0;  ///< time into the current leg at the last pose [s]
   double corner_cut_ = 0.0;
   Pose2 goal_;

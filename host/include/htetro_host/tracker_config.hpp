@@ -40,6 +40,17 @@ struct TrackerConfig {
   /// Continuous follower: fraction of steer_rate_max / wheel_rate_max the
   /// reference may ask for (the rest is left to the feedback).
   double limit_margin = 0.5;
+  /// Continuous follower: cruise speed [m/s]; 0 (the default): as fast as
+  /// the limits allow, limit_margin * wheel_rate_max * wheel_radius on a
+  /// straight (0.2625 m/s with the default parameters; the curvature,
+  /// steering and wheel limits slow it on arcs and heading changes). The
+  /// segment tracker's cruise speed is speed_max.
+  double cruise_speed = 0.0;
 };
+
+/// The continuous follower's cruise speed (cruise_speed, or the limits') [m/s].
+inline double continuous_cruise_speed(const TrackerConfig& c, double wheel_rate_max, double wheel_radius) {
+  return c.cruise_speed > 0.0 ? c.cruise_speed : c.limit_margin * wheel_rate_max * wheel_radius;
+}
 
 }  // namespace htetro::host
