@@ -27,6 +27,7 @@ const char* kUsage =
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"
+    "                        [--follower segments|continuous]\n"
     "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]\n"
     "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--clear-faults]\n"
     "       htetro monitor --port DEV [--baud N]\n"

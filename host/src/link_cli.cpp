@@ -556,6 +556,14 @@ int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std
       sim_args.push_back(args[k + 1]);
       track_args.push_back(a);
       track_args.push_back(args[++k]);
+    } else if (a == "--follower") {
+      // Checked here so the message names the command the user typed.
+      int f = 0;
+      if (k + 1 >= args.size() || !parse_follower_name(args[k + 1], &f)) {
+        return err << "htetro sim --sil: --follower needs segments or continuous\n", kExitBadInput;
+      }
+      track_args.push_back(a);
+      track_args.push_back(args[++k]);
     } else if (a == "--plot") {
       return err << "htetro sim --sil: --plot is not supported (use --log and tools/plot_run.py)\n", kExitBadInput;
     } else {

@@ -10,6 +10,15 @@ add_dependencies(test_sil_link htetro-fw-sim)
 add_test(NAME sil_course_through_pty COMMAND htetro sim --sil --quiet --timeout 120)
 # Real time: run alone so a loaded machine does not starve the 250 ms link timeouts.
 set_tests_properties(sil_course_through_pty PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "completed in")
+# The same with the continuous follower (~30 s real time): done in 20-29 s,
+# which only the continuous follower does (the segment tracker: ~38.6 s);
+# and a bad follower name refused before the simulator starts (exit 2, one
+# line naming it).
+add_test(NAME sil_course_continuous_through_pty COMMAND htetro sim --sil --quiet --timeout 120 --follower continuous)
+set_tests_properties(sil_course_continuous_through_pty PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+                     PASS_REGULAR_EXPRESSION "completed in 2[0-9][.]")
+add_test(NAME sil_follower_bad_name_exits_2
+         COMMAND sh -c "m=$(\"$0\" sim --sil --follower pure-pursuit 2>&1 >/dev/null); test $? -eq 2 && test \"$m\" = 'htetro sim --sil: --follower needs segments or continuous'" $<TARGET_FILE:htetro>)
 
 # The plant-coupled device layer (host/sim): fault-injection hooks, encoder convention.
 htetro_test(test_plant_devices SOURCES test_plant_devices.cpp LIBS htetro_sim)
