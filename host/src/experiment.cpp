@@ -142,7 +142,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   seed = cfg.sim.seed;
   if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
   if (follower >= 0) cfg.tracker.follower = follower;
-  if (follower_study) return run_follower_study(dir, cfg, jobs_n, out, err);
+  if (follower_study) return run_follower_study(dir, cfg, jobs_n, plots, out, err);
   if (reshape) return run_reshape_study({dir, plot_dir, cfg, jobs_n, plots}, out, err);
   if (transients) {
     return run_transients_study(dir, cfg, static_cast<int>(per_shape), jobs_n, plots, out, err);

@@ -1,6 +1,7 @@
 #include "htetro_host/follower_study.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/continuous_follower.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_sim/sim_robot.hpp"
 
@@ -23,13 +25,39 @@ namespace {
 
 const htetro::Shape kOrder[7] = {htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z, htetro::Shape::O,
                                  htetro::Shape::T, htetro::Shape::S, htetro::Shape::J};
-const char* kCourseFiles[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv"};
+const char* kCourseFiles[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv", "corridor.csv"};
+/// The runs whose true centroid track goes into follower_traces.csv (and
+/// the figure): shape O on the paper's course, each follower at its default.
+constexpr htetro::Shape kTraceShape = htetro::Shape::O;
 
 struct Variant {
   int follower;        ///< TrackerConfig::follower
-  double speed_scale;  ///< cruise speed / the configured speed_max
+  /// Cruise speed / the configured speed_max; 0: the follower's default
+  /// (segments: speed_max; continuous: continuous_cruise_speed).
+  double speed_scale;
 };
-const Variant kVariants[] = {{0, 1.0}, {1, 1.0}, {0, 1.25}, {1, 1.25}};
+// Each follower at its default, then both at the same speed (1.25 speed_max
+// for the segment tracker, speed_max for the continuous follower).
+const Variant kVariants[] = {{0, 0.0}, {1, 0.0}, {0, 1.25}, {1, 1.0}};
+
+/// The cruise speed a variant runs at [m/s].
+double variant_speed(const Variant& v, const RunConfig& cfg) {
+  if (v.speed_scale > 0.0) return cfg.tracker.speed_max * v.speed_scale;
+  return v.follower == 1 ? continuous_cruise_speed(cfg.tracker, cfg.robot.wheel_rate_max, cfg.robot.wheel_radius)
+                         : cfg.tracker.speed_max;
+}
+
+/// The tracker settings of a variant.
+TrackerConfig variant_tracker(const Variant& v, const RunConfig& cfg) {
+  TrackerConfig t = cfg.tracker;
+  t.follower = v.follower;
+  if (v.follower == 1) {
+    t.cruise_speed = variant_speed(v, cfg);
+  } else {
+    t.speed_max = variant_speed(v, cfg);
+  }
+  return t;
+}
 
 struct NamedCourse {
   std::string name;
@@ -44,6 +72,8 @@ struct Job {
   /// approach to the waypoint [m]: how far the robot passes a corner.
   double corner_miss = 0.0;
   double corner_cut_planned = 0.0;  ///< continuous: the plan's largest corner cut [m]
+  bool trace = false;               ///< keep the true centroid track
+  std::vector<std::array<double, 3>> track;  ///< (t [s], x, y [m]) of the true centroid
 };
 
 void run_job(Job& j, const NamedCourse& c, const RunConfig& cfg) {
@@ -51,9 +81,7 @@ void run_job(Job& j, const NamedCourse& c, const RunConfig& cfg) {
   o.course = c.course;
   o.shape = j.shape;
   o.params = cfg.robot;
-  o.tracker = cfg.tracker;
-  o.tracker.follower = kVariants[j.variant].follower;
-  o.tracker.speed_max *= kVariants[j.variant].speed_scale;
+  o.tracker = variant_tracker(kVariants[j.variant], cfg);
   o.timeout = 200.0;
   SimRobot robot(o.shape, o.params, cfg.sim, o.start);
   const size_t n = c.course.waypoints.size();
@@ -61,6 +89,7 @@ void run_job(Job& j, const NamedCourse& c, const RunConfig& cfg) {
   const Plant& plant = robot.plant();
   o.true_pose = [&]() -> std::optional<Pose2> {
     const Pose2 p = plant.pose();
+    if (j.trace) j.track.push_back({robot.now(), p.x, p.y});
     for (size_t k = 0; k < n; ++k) {
       closest[k] = std::min(closest[k], std::hypot(p.x - c.course.waypoints[k].x, p.y - c.course.waypoints[k].y));
     }
@@ -73,15 +102,16 @@ void run_job(Job& j, const NamedCourse& c, const RunConfig& cfg) {
   }
 }
 
-std::string variant_name(const Variant& v, double speed) {
+std::string variant_name(const Variant& v, const RunConfig& cfg) {
   char b[64];
-  std::snprintf(b, sizeof b, "%s %.2f m/s", follower_name(v.follower), speed * v.speed_scale);
+  std::snprintf(b, sizeof b, "%s %.4g m/s%s", follower_name(v.follower), variant_speed(v, cfg),
+                v.speed_scale > 0.0 ? "" : " (default)");
   return b;
 }
 
 }  // namespace
 
-int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs_n, std::ostream& out,
+int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs_n, bool plots, std::ostream& out,
                        std::ostream& err) {
   const char* env = std::getenv("HTETRO_COURSES_DIR");
   const std::string course_dir = env != nullptr ? env : HTETRO_COURSES_DIR_DEFAULT;
@@ -98,7 +128,11 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
   std::vector<Job> jobs;
   for (size_t c = 0; c < courses.size(); ++c) {
     for (size_t v = 0; v < std::size(kVariants); ++v) {
-      for (htetro::Shape s : kOrder) jobs.push_back({c, v, s, {}, 0.0, 0.0});
+      for (htetro::Shape s : kOrder) {
+        Job j{c, v, s, {}, 0.0, 0.0, false, {}};
+        j.trace = c == 0 && s == kTraceShape && kVariants[v].speed_scale == 0.0;
+        jobs.push_back(j);
+      }
     }
   }
   std::atomic<size_t> next{0};
@@ -110,7 +144,6 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
   }
   for (std::thread& t : pool) t.join();
 
-  const double speed = cfg.tracker.speed_max;
   std::ofstream csv(dir + "/follower.csv");
   csv << "course,follower,speed_max,shape,completed,time_s,rms_cross_x_m,rms_cross_y_m,rms_cross_m,err_max_m,"
          "corner_miss_m,corner_cut_planned_m,slip_rms,slip_max,wheel_rate_peak\n";
@@ -124,7 +157,9 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
     << cfg.tracker.corner_radius
     << " m (and <= half the shorter neighbouring segment), speed limited by lateral acceleration, steering rate "
        "and wheel rates, stops only at cusps and spins (host/include/htetro_host/continuous_follower.hpp). "
-       "Each at the configured cruise speed and at 1.25 times it.\n\n"
+       "Each at its default cruise speed (segments: speed_max; continuous: cruise_speed, by default "
+       "limit_margin * wheel_rate_max * wheel_radius), then both at one speed (the segment tracker at 1.25 "
+       "speed_max, the continuous follower at speed_max).\n\n"
        "Columns: time = course time [s]; RMS cross-track = RMS over the run of the true centroid's distance "
        "from the follower's own reference path (the segment; for the continuous follower its blended path), "
        "the norm of the X and Y figures `htetro sim` prints [m]; max err = its largest value [m]; corner miss = "
@@ -157,7 +192,7 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
         char b[400];
         std::snprintf(b, sizeof b, "%s,%s,%.3f,%c,%d,%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f\n",
                       courses[c].name.c_str(), follower_name(kVariants[v].follower),
-                      speed * kVariants[v].speed_scale, htetro::shape_letter(j.shape), s.completed ? 1 : 0, s.time,
+                      variant_speed(kVariants[v], cfg), htetro::shape_letter(j.shape), s.completed ? 1 : 0, s.time,
                       s.rms_x, s.rms_y, r, s.err_max, j.corner_miss, j.corner_cut_planned, s.slip_rms, s.slip_max,
                       s.wheel_rate_peak);
         csv << b;
@@ -165,7 +200,7 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
       char b[400], cutb[32] = "";
       if (kVariants[v].follower == 1) std::snprintf(cutb, sizeof cutb, " (%.3f)", cut);
       std::snprintf(b, sizeof b, "| %s | %s | %d/7 | %.2f-%.2f | %.4f | %.4f | %.4f%s | %.4f | %.4f | %.2f |\n",
-                    courses[c].name.c_str(), variant_name(kVariants[v], speed).c_str(), done, t0, t1, rms, emax,
+                    courses[c].name.c_str(), variant_name(kVariants[v], cfg).c_str(), done, t0, t1, rms, emax,
                     miss, cutb, srms, smax, wheel);
       f << b;
     }
@@ -176,15 +211,54 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
     const RunSummary& s = j.s;
     char b[400];
     std::snprintf(b, sizeof b, "| %s | %s | %c | %s%.2f | %.4f / %.4f | %.4f | %.4f | %.4f | %.4f / %.4f | %.2f |\n",
-                  courses[j.course].name.c_str(), variant_name(kVariants[j.variant], speed).c_str(),
+                  courses[j.course].name.c_str(), variant_name(kVariants[j.variant], cfg).c_str(),
                   htetro::shape_letter(j.shape), s.completed ? "" : "NOT completed ", s.time, s.rms_x, s.rms_y,
                   std::hypot(s.rms_x, s.rms_y), s.err_max, j.corner_miss, s.slip_rms, s.slip_max, s.wheel_rate_peak);
     f << b;
   }
-  f << "\nData: follower.csv.\n";
+  f << "\nFigure: follower.png (shape O, paper's course: paths and speed profiles). Data: follower.csv, "
+       "follower_traces.csv, follower_plan.csv.\n";
   f.close();
   csv.close();
+  // The figure's data: the true centroid tracks of the traced runs and the
+  // continuous follower's plan for the same course and shape.
+  std::ofstream tr(dir + "/follower_traces.csv");
+  tr << "follower,t_s,x_m,y_m\n";
+  for (const Job& j : jobs) {
+    for (const auto& q : j.track) {
+      char b[128];
+      std::snprintf(b, sizeof b, "%s,%.3f,%.5f,%.5f\n", follower_name(kVariants[j.variant].follower), q[0], q[1], q[2]);
+      tr << b;
+    }
+  }
+  std::ofstream pl(dir + "/follower_plan.csv");
+  pl << "leg,t_s,x_m,y_m,v_mps\n";
+  {
+    const TrackerConfig t = variant_tracker(kVariants[1], cfg);
+    const ContinuousFollower plan(courses[0].course, Pose2{}, kTraceShape, cfg.robot, t);
+    double t0 = 0.0;
+    for (size_t l = 0; l < plan.legs().size(); ++l) {
+      const ContinuousFollower::Leg& leg = plan.legs()[l];
+      for (size_t k = 0; k < leg.path.size(); k += 10) {
+        const ContinuousFollower::Sample& q = leg.path[k];
+        char b[128];
+        std::snprintf(b, sizeof b, "%zu,%.4f,%.5f,%.5f,%.5f\n", l, t0 + q.t, q.x, q.y, q.v);
+        pl << b;
+      }
+      t0 += leg.duration();
+    }
+  }
+  tr.close();
+  pl.close();
   out << "follower study written to " << dir << "/follower.md\n";
+  if (plots) {
+    std::string e;
+    if (run_plot_script("plot_follower.py", {dir}, &e) != 0) {
+      err << "htetro experiment: plots failed: " << e << '\n';
+    } else {
+      out << "figure written to " << dir << "/follower.png\n";
+    }
+  }
   return all ? kExitOk : kExitTimeout;
 }
 

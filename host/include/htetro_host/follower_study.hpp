@@ -10,13 +10,15 @@ namespace htetro::host {
 
 struct RunConfig;
 
-/// Runs every shape on every course with each follower variant (segments at
-/// the configured cruise speed, continuous at it, and both at 1.25 times it)
-/// in the simulation of cfg (jobs threads); writes dir/follower.md and
-/// dir/follower.csv. Courses are read from HTETRO_COURSES_DIR (environment)
+/// Runs every shape on every course with each follower variant (each at its
+/// default cruise speed, then segments at 1.25 speed_max and continuous at
+/// speed_max) in the simulation of cfg (jobs threads); writes
+/// dir/follower.md, dir/follower.csv, the traced runs' data
+/// (follower_traces.csv, follower_plan.csv) and, with plots,
+/// dir/follower.png (tools/plot_follower.py). Courses are read from HTETRO_COURSES_DIR (environment)
 /// or the repository's courses/. Returns kExitOk, kExitTimeout (a run not
 /// completed) or kExitBadInput.
-int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs, std::ostream& out,
+int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs, bool plots, std::ostream& out,
                        std::ostream& err);
 
 }  // namespace htetro::host
