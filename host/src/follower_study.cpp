@@ -89,7 +89,8 @@ void run_job(Job& j, const NamedCourse& c, const RunConfig& cfg) {
   const Plant& plant = robot.plant();
   o.true_pose = [&]() -> std::optional<Pose2> {
     const Pose2 p = plant.pose();
-    if (j.trace) j.track.push_back({robot.now(), p.x, p.y});
+    // One sample per 20 ms of the traced runs (the pose loop runs faster).
+    if (j.trace && (j.track.empty() || robot.now() >= j.track.back()[0] + 0.02)) j.track.push_back({robot.now(), p.x, p.y});
     for (size_t k = 0; k < n; ++k) {
       closest[k] = std::min(closest[k], std::hypot(p.x - c.course.waypoints[k].x, p.y - c.course.waypoints[k].y));
     }
