@@ -7,7 +7,7 @@
 //   - the RobotParams binding robot_param_field (link/param_binding.hpp),
 //   - the firmware's get_param/set_param and its config defaults
 //     (firmware/app/params.cpp, firmware/app/config.hpp),
-//   - the host's TOML [robot] section (host/src/config_file.cpp).
+//   - the host's TOML [robot] section (host/tracking/src/config_file.cpp).
 // The expansions are switch statements and in-class initialisers, never
 // arrays: on the AVR the limits stay immediates in flash (no .data).
 //

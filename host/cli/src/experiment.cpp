@@ -151,7 +151,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   seed = cfg.sim.seed;
   if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
   if (follower >= 0) cfg.tracker.follower = follower;
-  if (follower_study) return run_follower_study(dir, cfg, jobs_n, out, err);
+  if (follower_study) return run_follower_study(dir, cfg, jobs_n, plots, out, err);
   if (localisation) {
     return run_localisation_study(dir, cfg, static_cast<int>(localisation_runs), jobs_n, out, err);
   }

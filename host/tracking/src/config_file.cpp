@@ -106,6 +106,7 @@ std::vector<ConfigKey> make_keys() {
       HTETRO_CONFIG_KEY("tracker", "corner_tolerance", 0.0, 5.0, "m", "continuous follower: largest distance the path passes a corner's waypoint at", tracker.corner_tolerance),
       HTETRO_CONFIG_KEY("tracker", "lateral_accel_max", 0.01, 10.0, "m/s^2", "continuous follower: lateral acceleration limit", tracker.lateral_accel_max),
       HTETRO_CONFIG_KEY("tracker", "limit_margin", 0.05, 1.0, "-", "continuous follower: fraction of the steering and wheel-rate limits the path may use", tracker.limit_margin),
+      HTETRO_CONFIG_KEY("tracker", "cruise_speed", 0.0, 2.0, "m/s", "continuous follower: cruise speed, 0 = as fast as the limits allow (limit_margin of the wheel rate)", tracker.cruise_speed),
       // --- [fusion]: FusionConfig, the pose estimator's per-source standard deviations ---
       HTETRO_CONFIG_KEY("fusion", "odom_xy_std", 1e-6, 10.0, "m/sqrt(m)", "odometry position error growth per sqrt(metre travelled)", fusion.odom_xy_std),
       HTETRO_CONFIG_KEY("fusion", "odom_theta_std", 1e-6, 3.2, "rad/sqrt(m+rad)", "odometry heading error growth per sqrt(metre travelled + radian turned)", fusion.odom_theta_std),

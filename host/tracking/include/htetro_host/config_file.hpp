@@ -20,7 +20,7 @@
 //
 // The loader is a table of rows, config_keys(): section, key, the field,
 // min, max, unit, doc. Adding a key = adding ONE row to config_keys() in
-// host/src/config_file.cpp, e.g. for a new SimConfig field
+// host/tracking/src/config_file.cpp, e.g. for a new SimConfig field
 // `double traction = 1.0;` in MotorConfig:
 //
 //   HTETRO_CONFIG_KEY("sim.motor", "traction", 0.0, 1.0, "-",

@@ -2,7 +2,7 @@
 // vs the two fused, all seven shapes on the paper's course, the estimator in
 // the loop of the in-process simulator (localised_sim_robot.hpp), with the
 // localiser of issue 11 item 15: 5 Hz, 150 ms latency, 3 cm noise and
-// occasional jumps (host/src/localisation_study.cpp).
+// occasional jumps (host/tracking/src/localisation_study.cpp).
 #pragma once
 
 #include <ostream>

@@ -1,7 +1,7 @@
 // `htetro experiment --reshape`: all 42 shape transitions in the in-process
 // simulator (the real firmware on the SITL board executes the core's plan,
 // the articulated plant turns the hinges), measured against the plant's
-// truth (host/src/reshape_study.cpp).
+// truth (host/tracking/src/reshape_study.cpp).
 #pragma once
 
 #include <ostream>

@@ -1,5 +1,5 @@
 // `htetro experiment --transients`: the lambda rule vs the ICR-path
-// transients for all seven shapes (host/src/transients_study.cpp).
+// transients for all seven shapes (host/tracking/src/transients_study.cpp).
 #pragma once
 
 #include <ostream>
