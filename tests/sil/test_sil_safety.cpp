@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <thread>
 
@@ -131,7 +132,9 @@ TEST_P(TrackSignal, StopsTheRobotKeepsWholeLogRowsPrintsTheSummaryAndExits128Plu
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, TrackSignal, ::testing::Values(SIGINT, SIGTERM),
-                         [](const ::testing::TestParamInfo<int>& i) { return i.param == SIGINT ? "SIGINT" : "SIGTERM"; });
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return i.param == SIGINT ? "SIGINT" : "SIGTERM";
+                         });
 
 /// The pid of p's only child, or -1.
 pid_t child_of(pid_t p) {
@@ -194,7 +197,8 @@ TEST(TrackFaults, LatchedFaultsAreReportedAndKeptUnlessClearFaultsIsGiven) {
     ASSERT_NE(t->faults & hl::fault::kWatchdog, 0) << fault_names(t->faults);
   }
   std::ostringstream out, err;
-  EXPECT_EQ(run_cli({"track", "--port", sim.path(), "--quiet", "--timeout", "1"}, out, err, false), kExitLinkError);
+  EXPECT_EQ(run_cli({"track", "--port", sim.path(), "--quiet", "--timeout", "1"}, out, err, false),
+            kExitLinkError);
   EXPECT_NE(err.str().find("latched faults: "), std::string::npos) << err.str();
   EXPECT_NE(err.str().find("--clear-faults"), std::string::npos) << err.str();
   const std::string refused = err.str();
@@ -209,7 +213,8 @@ TEST(TrackFaults, LatchedFaultsAreReportedAndKeptUnlessClearFaultsIsGiven) {
     EXPECT_NE(t->faults & hl::fault::kWatchdog, 0) << "track cleared the fault: " << fault_names(t->faults);
   }
   std::ostringstream out2, err2;
-  EXPECT_EQ(run_cli({"track", "--port", sim.path(), "--quiet", "--timeout", "1", "--clear-faults"}, out2, err2, false),
+  EXPECT_EQ(run_cli({"track", "--port", sim.path(), "--quiet", "--timeout", "1", "--clear-faults"}, out2,
+                    err2, false),
             kExitTimeout)
       << err2.str();
   EXPECT_NE(err2.str().find("cleared latched faults: "), std::string::npos) << err2.str();
@@ -235,12 +240,35 @@ void send_line(int fd, int port, const std::string& text) {
   ::sendto(fd, text.data(), text.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
 }
 
+/// Waits until another socket holds UDP `port` on loopback (our own bind then
+/// fails with EADDRINUSE), so that datagrams sent after it are not lost before
+/// the receiver listens. False after `seconds`.
+bool wait_until_udp_port_bound(int port, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const bool taken = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE;
+    ::close(fd);
+    if (taken) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 TEST(TrackUdpPoses, SpoofedAndBadPosesAreCountedAndLostPosesStopTheRobot) {
   FwSim sim({"--ideal"});
   ASSERT_FALSE(sim.path().empty());
   const int port = free_udp_port();
   std::atomic<bool> done{false};
+  bool listening = false;
   std::thread localiser([&] {
+    // Poses sent before `track` listens would be lost (it connects to the
+    // firmware first, slowly on a loaded machine): start once it holds the port.
+    listening = wait_until_udp_port_bound(port, 20.0);
     const int good = ::socket(AF_INET, SOCK_DGRAM, 0), spoof = ::socket(AF_INET, SOCK_DGRAM, 0);
     // 10 Hz start poses for 2 s, then silence; a spoofer, a NaN, a backward
     // and a far-future stamp in between.
@@ -260,18 +288,20 @@ TEST(TrackUdpPoses, SpoofedAndBadPosesAreCountedAndLostPosesStopTheRobot) {
   });
   std::ostringstream out, err;
   const auto t0 = std::chrono::steady_clock::now();
-  const int rc = run_cli({"track", "--port", sim.path(), "--quiet", "--pose", "udp:" + std::to_string(port),
-                          "--timeout", "30"},
-                         out, err, false);
+  const int rc = run_cli(
+      {"track", "--port", sim.path(), "--quiet", "--pose", "udp:" + std::to_string(port), "--timeout", "30"},
+      out, err, false);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   done = true;
   localiser.join();
+  ASSERT_TRUE(listening) << "track never bound UDP port " << port << "\n" << err.str();
   EXPECT_EQ(rc, kExitLinkError) << err.str() << out.str();
   EXPECT_LT(took, 12.0);
   EXPECT_NE(err.str().find("robot stopped, waiting for poses"), std::string::npos) << err.str();
   EXPECT_NE(err.str().find("no pose for 5.0 s"), std::string::npos) << err.str();
   EXPECT_NE(err.str().find("pose input: ignoring poses from 127.0.0.1:"), std::string::npos) << err.str();
-  EXPECT_NE(out.str().find("non-finite 1, other sender 1, non-monotonic 1, far-future 1, jump 1"), std::string::npos)
+  EXPECT_NE(out.str().find("non-finite 1, other sender 1, non-monotonic 1, far-future 1, jump 1"),
+            std::string::npos)
       << out.str();
   EXPECT_NE(out.str().find("NOT completed (poses lost)"), std::string::npos) << out.str();
 }
@@ -310,8 +340,9 @@ TEST(SerialPortExclusive, ANonRootUserCanOpenThePortAfterAnotherProgramClosedIt)
     std::unique_ptr<SerialPort> port = SerialPort::open(sim.path(), 115200, &e);
     ASSERT_TRUE(port) << e;
   }
-  const std::string cmd = "/usr/bin/setpriv --reuid=65534 --regid=65534 --clear-groups " + std::string(HTETRO_EXE) +
-                          " monitor --port " + sim.path() + " --duration 0.3 >/dev/null 2>/tmp/htetro_nonroot_err";
+  const std::string cmd = "/usr/bin/setpriv --reuid=65534 --regid=65534 --clear-groups " +
+                          std::string(HTETRO_EXE) + " monitor --port " + sim.path() +
+                          " --duration 0.3 >/dev/null 2>/tmp/htetro_nonroot_err";
   const int st = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp("/tmp/htetro_nonroot_err");
   std::remove("/tmp/htetro_nonroot_err");
