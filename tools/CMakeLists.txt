@@ -54,3 +54,14 @@ if(HTETRO_CLANG_TIDY)
 else()
   message(WARNING "clang-tidy not found: ctest clang_tidy is skipped")
 endif()
+
+# clang-format (.clang-format) over every C++ source: a check, not a reformat.
+find_program(HTETRO_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(HTETRO_CLANG_FORMAT)
+  add_test(NAME clang_format
+           COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${HTETRO_CLANG_FORMAT} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -P ${PROJECT_SOURCE_DIR}/tools/format_check.cmake)
+  set_tests_properties(clang_format PROPERTIES TIMEOUT 120)
+else()
+  message(WARNING "clang-format not found: ctest clang_format is skipped")
+endif()

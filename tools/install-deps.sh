@@ -11,7 +11,7 @@ PACKAGES=(
   simavr libsimavr-dev libelf-dev
   python3-matplotlib python3-numpy
   libtomlplusplus-dev libcli11-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format clang-tidy
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -147,7 +147,8 @@ void Firmware::telemetry(Telemetry* t) const {
   t->stack_unused = hal_.system->stack_unused_bytes();
   t->move_phase = static_cast<uint8_t>(mover_.phase());
   t->move_hinge = mover_.hinge();
-  t->hinge_estimate = mover_.phase() == MovePhase::Idle ? link::float_from_bits(0x7FC00000u) : mover_.estimate_rad();
+  t->hinge_estimate =
+      mover_.phase() == MovePhase::Idle ? link::float_from_bits(0x7FC00000u) : mover_.estimate_rad();
   t->lattice = lock_.locked() ? lattice_state_index(lock_.lattice()) : link::kNoLattice;
 }
 

@@ -28,20 +28,24 @@ constexpr float param_field_scale(link::ParamId id) {
   HTETRO_PARAM_IF_FIRMWARE_##KIND(case link::ParamId::E : return static_cast<float>(S);)
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return 1.0f;
 }
 /// Default of a `firmware` row in its FirmwareConfig field's unit: the
 /// table's default / SCALE (e.g. watchdog_timeout 0.25 s -> 250 ms).
-constexpr float param_default_field(link::ParamId id) { return link::param_default(id) / param_field_scale(id); }
+constexpr float param_default_field(link::ParamId id) {
+  return link::param_default(id) / param_field_scale(id);
+}
 /// The same, rounded, for the integer fields (all their ranges are >= 0).
 constexpr uint32_t param_default_whole(link::ParamId id) {
   return static_cast<uint32_t>(param_default_field(id) + 0.5f);
 }
 
 struct MotorConfig {
-  float counts_per_motor_rev = param_default_field(link::ParamId::CountsPerMotorRev);  ///< counts (x4) per motor rev
+  float counts_per_motor_rev =
+      param_default_field(link::ParamId::CountsPerMotorRev);         ///< counts (x4) per motor rev
   float gear_ratio = param_default_field(link::ParamId::GearRatio);  ///< motor revs per wheel rev
   /// Bit i set: module i's motor runs backwards for a positive (forward)
   /// wheel rate. Default: right motors mirrored. Left wheel = RoboClaw M1,
@@ -58,8 +62,9 @@ struct BusConfig {
   /// RoboClaw cmd 14 failsafe [x 100 ms]
   uint8_t serial_timeout_tenths =
       static_cast<uint8_t>(param_default_whole(link::ParamId::SerialTimeoutTenths));
-  uint8_t status_bytes = 4;           ///< cmd 90 reply size: 2 (old firmware) or 4
-  uint8_t housekeeping_every = 2;     ///< ticks between status/battery reads (8 slots: each unit's status every 16 ticks)
+  uint8_t status_bytes = 4;  ///< cmd 90 reply size: 2 (old firmware) or 4
+  uint8_t housekeeping_every =
+      2;  ///< ticks between status/battery reads (8 slots: each unit's status every 16 ticks)
 };
 
 struct SafetyConfig {
@@ -69,9 +74,11 @@ struct SafetyConfig {
   /// that they reach zero at command_timeout_ms (a command in between resumes
   /// motion; only the expiry latches the fault) [ms].
   uint16_t command_stop_window_ms = 100;
-  float watchdog_ramp = param_default_field(link::ParamId::WatchdogRamp);  ///< after a command timeout [rad/s^2]
+  float watchdog_ramp =
+      param_default_field(link::ParamId::WatchdogRamp);  ///< after a command timeout [rad/s^2]
   float wheel_accel_max = param_default_field(link::ParamId::WheelAccelMax);  ///< slew limit [rad/s^2]
-  uint16_t lock_timeout_ms = static_cast<uint16_t>(param_default_whole(link::ParamId::LockTimeoutMs));  ///< [ms]
+  uint16_t lock_timeout_ms =
+      static_cast<uint16_t>(param_default_whole(link::ParamId::LockTimeoutMs));                ///< [ms]
   uint8_t debounce_ms = static_cast<uint8_t>(param_default_whole(link::ParamId::DebounceMs));  ///< [ms]
   /// Manual mode: direct drive while the hinges are unlocked, each wheel at
   /// most this [rad/s]; 0 (default) refuses direct drive while unlocked.
@@ -112,9 +119,12 @@ struct LinkConfig {
 inline uint8_t telemetry_every_ticks(uint8_t telemetry_hz) {
   static_assert(HTETRO_FW_CONTROL_HZ == 50, "telemetry_every_ticks assumes the 50 Hz control rate");
   switch (telemetry_hz) {
-    case 25: return 2;
-    case 10: return 5;
-    default: return 1;
+    case 25:
+      return 2;
+    case 10:
+      return 5;
+    default:
+      return 1;
   }
 }
 

@@ -60,12 +60,13 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
 }
 
 float CoreController::measure_residual() const {
-  if (last_was_float_) return normals_concurrency(geometry_, last_phi_, last_moving_, params_.parallel_tolerance).residual_rad;
+  if (last_was_float_)
+    return normals_concurrency(geometry_, last_phi_, last_moving_, params_.parallel_tolerance).residual_rad;
   float phi_next[kModuleCount];
   bool use[kModuleCount];
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    phi_next[i] = fixed::angle_to_rad(fixed::angle_add(fixed::angle_add(last_beta_[i], fixed_.geometry().alpha[i]),
-                                                       last_.delta[i]));
+    phi_next[i] = fixed::angle_to_rad(
+        fixed::angle_add(fixed::angle_add(last_beta_[i], fixed_.geometry().alpha[i]), last_.delta[i]));
     use[i] = last_.moving[i];
   }
   return normals_concurrency(geometry_, phi_next, use, params_.parallel_tolerance).residual_rad;

@@ -32,7 +32,7 @@ namespace htetro {
 namespace fw {
 
 struct CoreOutput {
-  float left[kModuleCount];   ///< wheel rates [rad/s]
+  float left[kModuleCount];  ///< wheel rates [rad/s]
   float right[kModuleCount];
   float beta_d[kModuleCount];    ///< steering targets [rad]
   float beta_dot[kModuleCount];  ///< steering rates [rad/s]
@@ -56,7 +56,8 @@ class CoreController {
   const ShapeGeometry<float>& geometry() const { return geometry_; }
 
   /// One tick: twist [m/s, rad/s], measured angles, dt = period_us x ticks [us].
-  void step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us, CoreOutput* out);
+  void step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
+            CoreOutput* out);
   /// Non-concurrency [rad] of the headings the last step commands (float).
   float measure_residual() const;
 
@@ -66,9 +67,9 @@ class CoreController {
   fixed::FixedController fixed_;
   fixed::FixedCommand last_;
   fixed::Angle last_beta_[kModuleCount] = {0, 0, 0, 0};
-  ModuleController<float> float_;   ///< the ICR-path mode's tick
+  ModuleController<float> float_;  ///< the ICR-path mode's tick
   bool last_was_float_ = false;
-  float last_phi_[kModuleCount] = {0, 0, 0, 0};   ///< float tick: commanded headings in F_b [rad]
+  float last_phi_[kModuleCount] = {0, 0, 0, 0};  ///< float tick: commanded headings in F_b [rad]
   bool last_moving_[kModuleCount] = {false, false, false, false};
 };
 

@@ -58,7 +58,9 @@ void Firmware::sample_switches(uint32_t now_us) {
   debouncer_.update(static_cast<uint8_t>(hal_.switches->read_closed_mask() & hal::kLockPointMask), now_us);
 }
 
-void Firmware::note_command() { last_command_us_ = hal_.clock->micros(); }
+void Firmware::note_command() {
+  last_command_us_ = hal_.clock->micros();
+}
 
 void Firmware::read_encoders() {
   // Integer calibration (no float, no division): the encoder's counts per
@@ -81,7 +83,9 @@ void Firmware::read_encoders() {
 
 namespace {
 /// a x b rounded to nearest, a, b >= 0 (configuration time: float).
-__attribute__((noinline)) int32_t rounded_product(float a, float b) { return static_cast<int32_t>(a * b + 0.5f); }
+__attribute__((noinline)) int32_t rounded_product(float a, float b) {
+  return static_cast<int32_t>(a * b + 0.5f);
+}
 }  // namespace
 
 void Firmware::refresh_output_scales() {
@@ -96,7 +100,8 @@ void Firmware::refresh_output_scales() {
 void Firmware::send_outputs() {
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
-    if (!bus_.send_speeds(i, mrad_s_to_qpps(output_.left[i], qpps_scale_), mrad_s_to_qpps(output_.right[i], qpps_scale_))) {
+    if (!bus_.send_speeds(i, mrad_s_to_qpps(output_.left[i], qpps_scale_),
+                          mrad_s_to_qpps(output_.right[i], qpps_scale_))) {
       bus_fault_modules_ |= bit;
       latch(link::fault::kMotorComms);
     }
@@ -104,7 +109,8 @@ void Firmware::send_outputs() {
   if (failsafe_phase_ == 0) failsafe_pending_ |= static_cast<uint8_t>(1u << failsafe_slot_);
   for (uint8_t i = 0; i < 4; ++i) {
     const uint8_t bit = static_cast<uint8_t>(1u << i);
-    if ((failsafe_pending_ & bit) && bus_.send_serial_timeout(i)) failsafe_pending_ &= static_cast<uint8_t>(~bit);
+    if ((failsafe_pending_ & bit) && bus_.send_serial_timeout(i))
+      failsafe_pending_ &= static_cast<uint8_t>(~bit);
   }
   for (uint8_t i = 0; i < 4; ++i) bus_.request_encoders(i);
   if (housekeeping_phase_ == 0) {

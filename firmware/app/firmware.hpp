@@ -32,7 +32,6 @@
 #include "app/command_interface.hpp"
 #include "app/config.hpp"
 #include "app/core_controller.hpp"
-#include "htetro/link/vocabulary.hpp"
 #include "app/hinge_mover.hpp"
 #include "app/motor_bus.hpp"
 #include "app/shape_lock.hpp"
@@ -43,6 +42,7 @@
 #include "drivers/roboclaw_engine.hpp"
 #include "drivers/units.hpp"
 #include "hal/hal.hpp"
+#include "htetro/link/vocabulary.hpp"
 #include "htetro/module_controller.hpp"
 
 namespace htetro {
@@ -145,7 +145,7 @@ class Firmware : public CommandInterface {
   Shape active_shape_ = Shape::O;
   HingeMover mover_;
   int32_t last_counts_[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
-  float wheel_rate_left_[4] = {0, 0, 0, 0};   ///< measured [rad/s]
+  float wheel_rate_left_[4] = {0, 0, 0, 0};  ///< measured [rad/s]
   float wheel_rate_right_[4] = {0, 0, 0, 0};
 
   link::RunMode mode_ = link::RunMode::Idle;

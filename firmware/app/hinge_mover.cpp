@@ -99,7 +99,8 @@ MoveEnd HingeMover::update(const MoveInputs& in, const RobotParams<float>& p, Wh
     if (aligned) {
       // Wheel rates per unit hinge rate for the whole turn (the headings
       // chosen above are held, so the flip choice does not change either).
-      const HingeMoveCommand<float> unit = hinge_move_command(h_, hinge_, 1.0f, in.beta, p, p.flip_hysteresis);
+      const HingeMoveCommand<float> unit =
+          hinge_move_command(h_, hinge_, 1.0f, in.beta, p, p.flip_hysteresis);
       for (uint8_t i = 0; i < kModuleCount; ++i) {
         unit_left_[i] = unit.left[i];
         unit_right_[i] = unit.right[i];

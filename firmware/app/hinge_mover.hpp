@@ -57,24 +57,28 @@ struct MoveInputs {
 
 class HingeMover {
  public:
-  static constexpr float kSteerToleranceRad = 0.035f;   ///< pre-steer done within 2 deg
-  static constexpr float kOvershootMarginDeg = 8.0f;    ///< estimate past the target without the switch: stalled,
+  static constexpr float kSteerToleranceRad = 0.035f;  ///< pre-steer done within 2 deg
+  static constexpr float kOvershootMarginDeg =
+      8.0f;  ///< estimate past the target without the switch: stalled,
   static constexpr float kOvershootMarginFraction = 0.2f;  ///< ... plus this fraction of the sweep
-  static constexpr float kCreepRate = 0.05f;            ///< [rad/s] toward the target once the profile has stopped
-  static constexpr float kAccelMax = 0.5f;              ///< hinge acceleration limit [rad/s^2]
-  static constexpr float kRateCap = 0.6f;               ///< hinge rate cap [rad/s]
+  static constexpr float kCreepRate = 0.05f;  ///< [rad/s] toward the target once the profile has stopped
+  static constexpr float kAccelMax = 0.5f;    ///< hinge acceleration limit [rad/s^2]
+  static constexpr float kRateCap = 0.6f;     ///< hinge rate cap [rad/s]
   static constexpr uint32_t kSteerTimeLimitUs = 3000000u;
-  static constexpr uint32_t kLatchTicks = 2;            ///< ticks with zero wheels and the new magnet on
+  static constexpr uint32_t kLatchTicks = 2;  ///< ticks with zero wheels and the new magnet on
 
   /// Begins a move of `hinge` (0..2) from the lattice state `from` [deg] to
   /// to_deg [deg]. The caller has checked that the move is allowed.
-  void start(const HingeAnglesDeg& from, uint8_t hinge, int16_t to_deg, uint32_t now_us, const RobotParams<float>& p);
+  void start(const HingeAnglesDeg& from, uint8_t hinge, int16_t to_deg, uint32_t now_us,
+             const RobotParams<float>& p);
   /// One control tick: wheel rates for the four modules in *wheels.
   MoveEnd update(const MoveInputs& in, const RobotParams<float>& p, WheelSet* wheels);
   /// Ends the move now (another fault stopped the robot): Failed.
   void abort() { phase_ = MovePhase::Failed; }
 
-  bool active() const { return phase_ == MovePhase::Steering || phase_ == MovePhase::Turning || phase_ == MovePhase::Latching; }
+  bool active() const {
+    return phase_ == MovePhase::Steering || phase_ == MovePhase::Turning || phase_ == MovePhase::Latching;
+  }
   MovePhase phase() const { return phase_; }
   uint8_t hinge() const { return hinge_; }
   int16_t target_deg() const { return to_deg_; }
@@ -98,8 +102,8 @@ class HingeMover {
   int16_t to_deg_ = 0;
   float h_[3] = {0.0f, 0.0f, 0.0f};  ///< estimated hinge angles [rad]
   float target_rad_ = 0.0f;
-  float direction_ = 1.0f;           ///< sign of the move
-  float rate_ = 0.0f;                ///< hinge rate commanded last tick [rad/s]
+  float direction_ = 1.0f;  ///< sign of the move
+  float rate_ = 0.0f;       ///< hinge rate commanded last tick [rad/s]
   float beta_d_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   uint8_t moving_ = 0;
   uint8_t magnets_ = 0;
@@ -109,7 +113,7 @@ class HingeMover {
   bool steering_chosen_ = false;
   float overshoot_margin_ = 0.0f;  ///< [rad]
   float rate_max_ = 0.0f;          ///< hinge_rate_limit of the move [rad/s] (the levers are constant)
-  float unit_left_[4] = {0.0f, 0.0f, 0.0f, 0.0f};   ///< wheel rates per unit hinge rate, from the turn's start
+  float unit_left_[4] = {0.0f, 0.0f, 0.0f, 0.0f};  ///< wheel rates per unit hinge rate, from the turn's start
   float unit_right_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   uint32_t phase_since_us_ = 0;
   uint32_t time_limit_us_ = 0;

@@ -17,7 +17,8 @@ link::RunMode link_mode(const Telemetry& t, bool handshake) {
   if (!handshake) return link::RunMode::Inactive;
   if (t.faults & link::fault::kMotionBlocking) return link::RunMode::Faulted;
   if (t.mode == link::RunMode::DirectDrive || t.mode == link::RunMode::Transform) return t.mode;
-  const bool locked = t.lock_state == static_cast<uint8_t>(LockState::Locked) && t.lock_shape == t.active_shape;
+  const bool locked =
+      t.lock_state == static_cast<uint8_t>(LockState::Locked) && t.lock_shape == t.active_shape;
   if (!locked) return link::RunMode::Unlocked;
   return t.mode;  // Idle or Twist
 }
@@ -53,7 +54,8 @@ void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out
   out->lattice = in.lattice;
 }
 
-LinkServer::LinkServer(CommandInterface& commands, hal::ByteStream& host) : commands_(commands), host_(host) {}
+LinkServer::LinkServer(CommandInterface& commands, hal::ByteStream& host)
+    : commands_(commands), host_(host) {}
 
 bool LinkServer::queue_bytes(const uint8_t* b, size_t n) {
   if (n == 0 || n > static_cast<size_t>(kTxRing - tx_used_)) {
@@ -90,13 +92,25 @@ link::ParseResult LinkServer::refuse(const link::ParseResult& r, link::Error res
   commands_.telemetry(&t);
   uint8_t detail = 0;
   switch (res) {
-    case link::Error::Ok: return r;
-    case link::Error::FaultLatched: detail = static_cast<uint8_t>(t.faults & 0xFFu); break;
-    case link::Error::WrongState: detail = static_cast<uint8_t>(link_mode(t, handshake_)); break;
-    case link::Error::OutOfRange: detail = kOutOfRangeDetail; break;
-    case link::Error::Internal: detail = link::kInternalStorage; break;
-    case link::Error::NoFreeMove: detail = t.lattice; break;
-    default: break;
+    case link::Error::Ok:
+      return r;
+    case link::Error::FaultLatched:
+      detail = static_cast<uint8_t>(t.faults & 0xFFu);
+      break;
+    case link::Error::WrongState:
+      detail = static_cast<uint8_t>(link_mode(t, handshake_));
+      break;
+    case link::Error::OutOfRange:
+      detail = kOutOfRangeDetail;
+      break;
+    case link::Error::Internal:
+      detail = link::kInternalStorage;
+      break;
+    case link::Error::NoFreeMove:
+      detail = t.lattice;
+      break;
+    default:
+      break;
   }
   return link::parse_error(res, r.type, r.seq, detail);
 }
@@ -117,13 +131,19 @@ link::ParseResult LinkServer::execute(const link::Command& c, link::ParseResult 
       res = commands_.set_icr(f);
       break;
     }
-    case link::MsgType::Stop: res = commands_.stop(); break;
-    case link::MsgType::ReleaseLock: res = commands_.release_lock(); break;
+    case link::MsgType::Stop:
+      res = commands_.stop();
+      break;
+    case link::MsgType::ReleaseLock:
+      res = commands_.release_lock();
+      break;
     case link::MsgType::ConfirmShape:
       res = commands_.set_active_shape(c.confirm_shape.shape);
       if (res == link::Error::Ok) res = commands_.confirm_shape(c.confirm_shape.shape);
       break;
-    case link::MsgType::SetShape: res = commands_.set_active_shape(c.set_shape.shape); break;
+    case link::MsgType::SetShape:
+      res = commands_.set_active_shape(c.set_shape.shape);
+      break;
     case link::MsgType::DriveModule:
       res = commands_.direct_drive(c.drive_module.module, c.drive_module.left, c.drive_module.right);
       break;
@@ -132,19 +152,25 @@ link::ParseResult LinkServer::execute(const link::Command& c, link::ParseResult 
         res = commands_.direct_drive(m, c.drive_all.rate[2 * m], c.drive_all.rate[2 * m + 1]);
       }
       break;
-    case link::MsgType::ClearFaults: res = commands_.clear_faults(); break;
-    case link::MsgType::MoveHinge: res = commands_.move_hinge(c.move_hinge.hinge, c.move_hinge.target_deg); break;
+    case link::MsgType::ClearFaults:
+      res = commands_.clear_faults();
+      break;
+    case link::MsgType::MoveHinge:
+      res = commands_.move_hinge(c.move_hinge.hinge, c.move_hinge.target_deg);
+      break;
     case link::MsgType::GetParam:
     case link::MsgType::SetParam: {
       const uint8_t id = c.type == link::MsgType::GetParam ? c.get_param.id : c.set_param.id;
-      if (c.type == link::MsgType::SetParam) res = commands_.set_param(static_cast<ParamId>(id), c.set_param.value);
+      if (c.type == link::MsgType::SetParam)
+        res = commands_.set_param(static_cast<ParamId>(id), c.set_param.value);
       float v = 0.0f;
       if (res == link::Error::Ok) res = commands_.get_param(static_cast<ParamId>(id), &v);
       if (res != link::Error::Ok) return refuse(r, res);
       queue(link::ParamValue{r.seq, id, v});
       return r;
     }
-    default: return link::parse_error(link::Error::UnknownType, r.type, r.seq, 0);
+    default:
+      return link::parse_error(link::Error::UnknownType, r.type, r.seq, 0);
   }
   if (res != link::Error::Ok) return refuse(r, res);
   queue(link::Ack{r.seq, r.type});

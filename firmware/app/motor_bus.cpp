@@ -22,7 +22,8 @@ bool MotorBus::send_speeds(uint8_t module, int32_t left, int32_t right) {
   return submit(module, roboclaw::drive_speeds(cfg_.address[module], m1, m2), kSpeeds);
 }
 bool MotorBus::send_serial_timeout(uint8_t module) {
-  return submit(module, roboclaw::set_serial_timeout(cfg_.address[module], cfg_.serial_timeout_tenths), kTimeout);
+  return submit(module, roboclaw::set_serial_timeout(cfg_.address[module], cfg_.serial_timeout_tenths),
+                kTimeout);
 }
 bool MotorBus::request_encoders(uint8_t module) {
   return submit(module, roboclaw::read_encoders(cfg_.address[module]), kEncoders);
@@ -39,7 +40,9 @@ void MotorBus::poll() {
   lines_[1]->poll();
 }
 
-bool MotorBus::idle() const { return lines_[0]->idle() && lines_[1]->idle(); }
+bool MotorBus::idle() const {
+  return lines_[0]->idle() && lines_[1]->idle();
+}
 
 uint8_t MotorBus::take_failed_modules() {
   const uint8_t f = failed_;
@@ -47,9 +50,15 @@ uint8_t MotorBus::take_failed_modules() {
   return f;
 }
 
-uint16_t MotorBus::retries() const { return static_cast<uint16_t>(lines_[0]->retries() + lines_[1]->retries()); }
-uint16_t MotorBus::refused() const { return static_cast<uint16_t>(lines_[0]->refused() + lines_[1]->refused()); }
-uint16_t MotorBus::failures() const { return static_cast<uint16_t>(lines_[0]->failures() + lines_[1]->failures()); }
+uint16_t MotorBus::retries() const {
+  return static_cast<uint16_t>(lines_[0]->retries() + lines_[1]->retries());
+}
+uint16_t MotorBus::refused() const {
+  return static_cast<uint16_t>(lines_[0]->refused() + lines_[1]->refused());
+}
+uint16_t MotorBus::failures() const {
+  return static_cast<uint16_t>(lines_[0]->failures() + lines_[1]->failures());
+}
 
 void MotorBus::on_reply(uint8_t tag, TxStatus st, const uint8_t* data, uint8_t n) {
   const uint8_t module = tag & 3;

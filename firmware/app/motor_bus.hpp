@@ -3,11 +3,10 @@
 // Module i is unit BusConfig::address[i] on line BusConfig::line[i]; left
 // wheel = M1, right wheel = M2. The one place the motor inversion
 // (MotorConfig::invert_*_mask) is applied: speeds in and encoder counts out
-// are positive forward above this class, in the unit's own sense below it. Requests are queued (never waited for);
-// outcomes arrive through on_reply() during poll() and are kept per module:
-// wheel-encoder counts (cmd 78), status flags (cmd 90), battery (cmd 24) and
-// a mask of modules whose transaction failed, which the firmware takes once
-// per tick and turns into a fault.
+// are positive forward above this class, in the unit's own sense below it. Requests are queued (never waited
+// for); outcomes arrive through on_reply() during poll() and are kept per module: wheel-encoder counts (cmd
+// 78), status flags (cmd 90), battery (cmd 24) and a mask of modules whose transaction failed, which the
+// firmware takes once per tick and turns into a fault.
 #pragma once
 
 #include <stdint.h>
@@ -30,10 +29,10 @@ class MotorBus : public roboclaw::ReplySink {
   // Each returns false when the line's queue is full (nothing queued).
   /// cmd 37; left/right [qpps], positive forward.
   bool send_speeds(uint8_t module, int32_t left_qpps, int32_t right_qpps);
-  bool send_serial_timeout(uint8_t module);                            ///< cmd 14
-  bool request_encoders(uint8_t module);                               ///< cmd 78
-  bool request_status(uint8_t module);                                 ///< cmd 90
-  bool request_battery(uint8_t module);                                ///< cmd 24
+  bool send_serial_timeout(uint8_t module);  ///< cmd 14
+  bool request_encoders(uint8_t module);     ///< cmd 78
+  bool request_status(uint8_t module);       ///< cmd 90
+  bool request_battery(uint8_t module);      ///< cmd 24
 
   void poll();
   bool idle() const;
@@ -79,8 +78,8 @@ class MotorBus : public roboclaw::ReplySink {
   int32_t enc_[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};  ///< as the units count them
   uint32_t status_[4] = {0, 0, 0, 0};
   uint16_t battery_[4] = {0, 0, 0, 0};
-  roboclaw::TxStatus last_failure_[4] = {roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok,
-                                         roboclaw::TxStatus::Ok};
+  roboclaw::TxStatus last_failure_[4] = {roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok,
+                                         roboclaw::TxStatus::Ok, roboclaw::TxStatus::Ok};
   uint8_t failed_ = 0;
   uint8_t offline_ = 0;
   uint8_t driver_error_ = 0;

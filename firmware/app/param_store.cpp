@@ -17,7 +17,8 @@ void put_entry(uint8_t* b, uint8_t id, float v) {
 }
 
 uint16_t entry_address(uint8_t i) {
-  return static_cast<uint16_t>(kParamEepromAddress + kParamHeaderSize + static_cast<uint16_t>(i) * kParamEntrySize);
+  return static_cast<uint16_t>(kParamEepromAddress + kParamHeaderSize +
+                               static_cast<uint16_t>(i) * kParamEntrySize);
 }
 
 }  // namespace
@@ -64,8 +65,8 @@ ParamBlockStatus store_param_block(hal::Storage& s, ParamEntrySource next, const
     put_entry(e, id, v);
     if (!s.write(entry_address(n), e, kParamEntrySize)) return ParamBlockStatus::StorageError;
   }
-  uint8_t h[kParamHeaderSize] = {static_cast<uint8_t>(kParamMagic & 0xFF), static_cast<uint8_t>(kParamMagic >> 8),
-                                 kParamBlockVersion, n};
+  uint8_t h[kParamHeaderSize] = {static_cast<uint8_t>(kParamMagic & 0xFF),
+                                 static_cast<uint8_t>(kParamMagic >> 8), kParamBlockVersion, n};
   uint16_t crc = crc16_update(kCrcCcittFalseInit, h, kParamHeaderSize);
   for (uint8_t i = 0; i < n; ++i) {
     uint8_t e[kParamEntrySize];

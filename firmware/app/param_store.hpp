@@ -32,11 +32,11 @@ constexpr uint16_t kParamBlockReserved = kParamHeaderSize + kParamBlockMaxEntrie
 
 enum class ParamBlockStatus : uint8_t {
   Ok = 0,
-  Blank = 1,        ///< never stored: the header is erased (0xFF) or zero; not an error
+  Blank = 1,  ///< never stored: the header is erased (0xFF) or zero; not an error
   BadMagic = 2,
-  BadVersion = 3,   ///< another layout version (or an entry count past the reserve)
+  BadVersion = 3,  ///< another layout version (or an entry count past the reserve)
   BadChecksum = 4,
-  BadEntry = 5,     ///< an entry's id is not writable or its value is refused (the caller says)
+  BadEntry = 5,  ///< an entry's id is not writable or its value is refused (the caller says)
   StorageError = 6,
 };
 

@@ -14,9 +14,15 @@ namespace {
 
 /// A FirmwareConfig field from a wire value / SCALE: float as is, integer
 /// fields rounded (their ranges are >= 0 and whole).
-inline void assign(float* f, float v) { *f = v; }
-inline void assign(uint8_t* f, float v) { *f = static_cast<uint8_t>(v + 0.5f); }
-inline void assign(uint16_t* f, float v) { *f = static_cast<uint16_t>(v + 0.5f); }
+inline void assign(float* f, float v) {
+  *f = v;
+}
+inline void assign(uint8_t* f, float v) {
+  *f = static_cast<uint8_t>(v + 0.5f);
+}
+inline void assign(uint16_t* f, float v) {
+  *f = static_cast<uint16_t>(v + 0.5f);
+}
 
 /// The i-th writable id (table order), for the EEPROM block; false past the last.
 bool writable_id(uint8_t i, uint8_t* id) {
@@ -34,7 +40,8 @@ bool writable_id(uint8_t i, uint8_t* id) {
 
 bool block_entry(const void* context, uint8_t i, uint8_t* id, float* value) {
   if (!writable_id(i, id)) return false;
-  return static_cast<const Firmware*>(context)->get_param(static_cast<ParamId>(*id), value) == link::Error::Ok;
+  return static_cast<const Firmware*>(context)->get_param(static_cast<ParamId>(*id), value) ==
+         link::Error::Ok;
 }
 
 }  // namespace
@@ -44,14 +51,19 @@ link::Error Firmware::get_param(ParamId id, float* v) const {
   const RobotParams<float>& p = controller_.params();
   (void)p;
   switch (k) {
-#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                       \
-  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : *v = p.N; return link::Error::Ok;)                             \
-  HTETRO_PARAM_IF_FIRMWARE_##KIND(case (ID) : *v = static_cast<float>(cfg_.F) * static_cast<float>(S); \
-                                  return link::Error::Ok;)                                                \
-  HTETRO_PARAM_IF_LOCK_##KIND(HTETRO_PARAM_CASES_lock(ID) *v = cfg_.lock.shape[k - (ID)].F; return link::Error::Ok;)
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                   \
+  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID)                                                            \
+                               : * v = p.N;                                                         \
+                               return link::Error::Ok;)                                             \
+      HTETRO_PARAM_IF_FIRMWARE_##KIND(case (ID)                                                     \
+                                      : * v = static_cast<float>(cfg_.F) * static_cast<float>(S);   \
+                                      return link::Error::Ok;)                                      \
+          HTETRO_PARAM_IF_LOCK_##KIND(HTETRO_PARAM_CASES_lock(ID)* v = cfg_.lock.shape[k - (ID)].F; \
+                                      return link::Error::Ok;)
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return link::Error::OutOfRange;
 }
@@ -75,13 +87,19 @@ bool Firmware::param_allowed(uint8_t k, float v) const {
 void Firmware::apply_param(uint8_t k, float v, RobotParams<float>* p) {
   (void)p;
   switch (k) {
-#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                        \
-  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : p->N = v; break;)                                             \
-  HTETRO_PARAM_IF_FIRMWARE_##KIND(case (ID) : assign(&cfg_.F, v * (1.0f / static_cast<float>(S))); break;) \
-  HTETRO_PARAM_IF_LOCK_##KIND(HTETRO_PARAM_CASES_lock(ID) cfg_.lock.shape[k - (ID)].F = static_cast<uint8_t>(v); break;)
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                          \
+  HTETRO_PARAM_IF_ROBOT_##KIND(case (ID)                                                   \
+                               : p->N = v;                                                 \
+                               break;)                                                     \
+      HTETRO_PARAM_IF_FIRMWARE_##KIND(case (ID)                                            \
+                                      : assign(&cfg_.F, v*(1.0f / static_cast<float>(S))); \
+                                      break;)                                              \
+          HTETRO_PARAM_IF_LOCK_##KIND(                                                     \
+              HTETRO_PARAM_CASES_lock(ID) cfg_.lock.shape[k - (ID)].F = static_cast<uint8_t>(v); break;)
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -99,7 +117,8 @@ link::Error Firmware::set_param(ParamId id, float v) {
 }
 
 link::Error Firmware::store_params() {
-  if (store_param_block(*hal_.storage, block_entry, this) != ParamBlockStatus::Ok) return link::Error::Internal;
+  if (store_param_block(*hal_.storage, block_entry, this) != ParamBlockStatus::Ok)
+    return link::Error::Internal;
   params_defaulted_ = false;  // the block now holds the values in use
   return link::Error::Ok;
 }

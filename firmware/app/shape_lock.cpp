@@ -31,8 +31,8 @@ void ShapeLock::adopt(const HingeAnglesDeg& h, bool named, Shape s, uint8_t requ
   magnets_ = magnets;
 }
 
-LockEvent ShapeLock::update(uint8_t switches_closed, uint32_t now_us, const LockTable& table, uint32_t timeout_us,
-                            uint8_t opened_since) {
+LockEvent ShapeLock::update(uint8_t switches_closed, uint32_t now_us, const LockTable& table,
+                            uint32_t timeout_us, uint8_t opened_since) {
   const LockEntry& e = table.shape[static_cast<uint8_t>(shape_)];
   switch (state_) {
     case LockState::Confirming:

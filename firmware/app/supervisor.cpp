@@ -6,7 +6,9 @@ namespace htetro {
 namespace fw {
 
 namespace {
-int16_t clamp16(int32_t v, int16_t m) { return static_cast<int16_t>(v > m ? m : (v < -m ? -m : v)); }
+int16_t clamp16(int32_t v, int16_t m) {
+  return static_cast<int16_t>(v > m ? m : (v < -m ? -m : v));
+}
 }  // namespace
 
 WheelSet zero_wheels() {
@@ -77,7 +79,8 @@ WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, O
   for (uint8_t s = 0; s < 2; ++s) {
     for (uint8_t i = 0; i < 4; ++i) {
       uint16_t m = mag[s][i];
-      if (slew) m = m == largest ? static_cast<uint16_t>(step) : static_cast<uint16_t>((m * k + 0x8000u) >> 16);
+      if (slew)
+        m = m == largest ? static_cast<uint16_t>(step) : static_cast<uint16_t>((m * k + 0x8000u) >> 16);
       const int32_t d = (negative & (1u << (4 * s + i))) ? -static_cast<int32_t>(m) : m;
       res[s][i] = clamp16(prev[s][i] + d, lim.rate_max);
     }
@@ -100,7 +103,8 @@ WheelRates stop_by_deadline(const WheelRates& previous, int32_t remaining_us, ui
     }
   }
   const uint32_t rem = static_cast<uint32_t>(remaining_us);
-  const RateLimits lim = {kMradMax, 0, static_cast<int32_t>((static_cast<uint32_t>(largest) * dt_us + rem / 2u) / rem)};
+  const RateLimits lim = {kMradMax, 0,
+                          static_cast<int32_t>((static_cast<uint32_t>(largest) * dt_us + rem / 2u) / rem)};
   return limit_outputs(previous, zero_rates(), OutputMode::Ramp, lim);
 }
 

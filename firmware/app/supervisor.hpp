@@ -42,7 +42,9 @@ struct WheelRates {
 
 constexpr int16_t kMradMax = 32767;
 
-inline WheelRates zero_rates() { return WheelRates{{0, 0, 0, 0}, {0, 0, 0, 0}}; }
+inline WheelRates zero_rates() {
+  return WheelRates{{0, 0, 0, 0}, {0, 0, 0, 0}};
+}
 /// rad/s -> mrad/s, rounded to nearest, saturated to +-kMradMax; NaN -> 0.
 /// The float boundary (the core's output, direct-drive commands), not per wheel in the supervisor.
 int16_t mrad_from_rad(float rad_s);
@@ -60,7 +62,8 @@ struct RateLimits {
 };
 
 /// One tick of the limits; one 32-bit division when the step limits the change.
-WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, OutputMode mode, const RateLimits& lim);
+WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, OutputMode mode,
+                         const RateLimits& lim);
 
 /// The watchdog's stop-by stage: scales every wheel of `previous` by
 /// (1 - dt / remaining), so that repeated every tick the wheels fall

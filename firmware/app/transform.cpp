@@ -64,14 +64,15 @@ void Firmware::measure_wheel_rates(float dt) {
 }
 
 WheelSet Firmware::run_move(float dt, uint8_t opened) {
-  const MoveInputs in = {beta_, wheel_rate_left_, wheel_rate_right_, debouncer_.stable(), opened, dt,
-                         hal_.clock->micros()};
+  const MoveInputs in = {beta_, wheel_rate_left_,    wheel_rate_right_, debouncer_.stable(), opened,
+                         dt,    hal_.clock->micros()};
   WheelSet w;
   const MoveEnd end = mover_.update(in, controller_.params(), &w);
   lock_.set_magnets(mover_.magnets());
   hal_.magnets->set_mask(lock_.magnets());
   switch (end) {
-    case MoveEnd::None: break;
+    case MoveEnd::None:
+      break;
     case MoveEnd::Done: {
       const HingeAnglesDeg h = mover_.lattice();
       Shape s = active_shape_;

@@ -53,7 +53,9 @@ extern "C" void htetro_early_init() {
           : "r24", "r25", "r30", "r31", "memory");
 }
 
-ISR(WDT_vect) { g_wdt_magic = kWdtMagic; }  // then the next time-out resets
+ISR(WDT_vect) {
+  g_wdt_magic = kWdtMagic;
+}  // then the next time-out resets
 ISR(TIMER3_OVF_vect) {
   GPIOR0 = htetro::fw::kIsrBegin;
   g_clock_high_us += 32768u;
@@ -77,7 +79,7 @@ void spi_init() {
   PM_SPI_DDR |= static_cast<uint8_t>((1 << PM_SPI_SS_BIT) | (1 << PM_SPI_SCK_BIT) | (1 << PM_SPI_MOSI_BIT));
   PM_SPI_DDR &= static_cast<uint8_t>(~(1 << PM_SPI_MISO_BIT));
   SPCR = static_cast<uint8_t>((1 << SPE) | (1 << MSTR) | (1 << SPR1));  // F_CPU/64 ...
-  SPSR = static_cast<uint8_t>(1 << SPI2X);                               // ... x2 = 500 kHz
+  SPSR = static_cast<uint8_t>(1 << SPI2X);                              // ... x2 = 500 kHz
 }
 
 void Spi::begin(uint8_t cs, hal::SpiMode mode) {
@@ -94,7 +96,9 @@ uint8_t Spi::transfer(uint8_t out) {
   return SPDR;
 }
 
-void Spi::end(uint8_t cs) { PM_CS_PORT |= static_cast<uint8_t>(1 << (PM_CS_FIRST_BIT + (cs & 3))); }
+void Spi::end(uint8_t cs) {
+  PM_CS_PORT |= static_cast<uint8_t>(1 << (PM_CS_FIRST_BIT + (cs & 3)));
+}
 
 // --- clock ------------------------------------------------------------------
 void Clock::init() {
@@ -154,7 +158,9 @@ void Switches::init() {
   PM_SWITCH_PORT |= PM_SWITCH_MASK;  // pull-ups
 }
 
-uint8_t Switches::read_closed_mask() { return static_cast<uint8_t>(~PM_SWITCH_PIN & PM_SWITCH_MASK); }
+uint8_t Switches::read_closed_mask() {
+  return static_cast<uint8_t>(~PM_SWITCH_PIN & PM_SWITCH_MASK);
+}
 
 // --- EEPROM -----------------------------------------------------------------
 static void eeprom_wait() {
@@ -221,7 +227,9 @@ void System::kick_watchdog() {
   }
 }
 
-bool System::reset_by_watchdog() const { return (g_mcusr_at_boot & (1 << WDRF)) != 0; }
+bool System::reset_by_watchdog() const {
+  return (g_mcusr_at_boot & (1 << WDRF)) != 0;
+}
 
 extern "C" uint8_t _end;
 extern "C" uint8_t __stack;

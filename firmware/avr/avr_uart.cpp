@@ -7,7 +7,6 @@ namespace htetro {
 namespace fw {
 namespace avr {
 
-
 void Uart::begin(uint32_t baud) {
   // U2X: UBRR = F_CPU / (8 baud) - 1, rounded as Arduino does
   // (115200 -> 16, 117,647 baud, +2.1 %).
@@ -40,7 +39,9 @@ uint8_t Uart::tx_free() const {
   return static_cast<uint8_t>((kRing - 1) - ((tx_head_ - tx_tail_) & (kRing - 1)));
 }
 
-uint8_t Uart::available() const { return static_cast<uint8_t>((rx_head_ - rx_tail_) & (kRing - 1)); }
+uint8_t Uart::available() const {
+  return static_cast<uint8_t>((rx_head_ - rx_tail_) & (kRing - 1));
+}
 
 int16_t Uart::read() {
   if (rx_head_ == rx_tail_) return -1;

@@ -24,7 +24,7 @@ constexpr uint16_t kTimer1Us = 4;
 void Amt20xSampler::init() {
   // SPI mode 0 (the AMT20x's), interrupt on every completed byte.
   SPCR = static_cast<uint8_t>((SPCR & ~((1 << CPOL) | (1 << CPHA))) | (1 << SPIE));
-  TCCR2B = 0;  // stopped until a gap starts
+  TCCR2B = 0;                                 // stopped until a gap starts
   TCCR2A = static_cast<uint8_t>(1 << WGM21);  // CTC
   OCR2A = static_cast<uint8_t>(Amt20x::kByteGapUs * kTimer2PerUs - 1);
   TIMSK2 = static_cast<uint8_t>(1 << OCIE2A);

@@ -54,8 +54,8 @@ class Amt20xSampler : public AbsoluteEncoder {
   Amt20xRead seq_;
   uint8_t module_ = 4;  ///< module in progress; 4: no set running
   uint8_t next_out_ = 0;
-  uint8_t ok_work_ = 0;   ///< bit i: module i read in the running set
-  uint8_t ok_done_ = 0;   ///< the same of the last completed set
+  uint8_t ok_work_ = 0;  ///< bit i: module i read in the running set
+  uint8_t ok_done_ = 0;  ///< the same of the last completed set
   /// Each module's latest good reading, written as its exchange ends (a
   /// set still running when the tick reads gives the fresher of two valid
   /// samples, never a torn one: read() copies under cli()).

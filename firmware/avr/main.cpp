@@ -40,9 +40,10 @@ avr::Amt20xSampler& encoder = avr::g_encoder_sampler;  // interrupt-driven, samp
 #if defined(HTETRO_FW_ENCODER_AS5048A)
 hal::SpiBus* const spi_bus = &spi;
 #else
-hal::SpiBus* const spi_bus = nullptr;  // the sampler owns the SPI (no blocking transfers)
+hal::SpiBus* const spi_bus = nullptr;                  // the sampler owns the SPI (no blocking transfers)
 #endif
-const hal::Hal board = {{&serial1, &serial2}, &serial0, spi_bus, &magnets, &switches, &clock, &ticks, &eeprom, &sys};
+const hal::Hal board = {
+    {&serial1, &serial2}, &serial0, spi_bus, &magnets, &switches, &clock, &ticks, &eeprom, &sys};
 Firmware app(board, encoder);
 LinkServer host_link(app, serial0);
 

@@ -21,7 +21,9 @@ inline uint16_t crc16_update(uint16_t crc, const uint8_t* data, uint16_t n) {
   return link::crc16_update(crc, data, static_cast<size_t>(n));
 }
 
-inline uint16_t crc16_xmodem(const uint8_t* data, uint16_t n) { return crc16_update(kCrcXmodemInit, data, n); }
+inline uint16_t crc16_xmodem(const uint8_t* data, uint16_t n) {
+  return crc16_update(kCrcXmodemInit, data, n);
+}
 
 }  // namespace fw
 }  // namespace htetro

@@ -146,7 +146,8 @@ void Engine::poll() {
         break;
       case State::Sending: {
         const Request& req = queue_[head_].req;
-        sent_ = static_cast<uint8_t>(sent_ + line_.write(req.bytes + sent_, static_cast<uint8_t>(req.length - sent_)));
+        sent_ = static_cast<uint8_t>(
+            sent_ + line_.write(req.bytes + sent_, static_cast<uint8_t>(req.length - sent_)));
         if (sent_ < req.length) return;
         state_ = State::Waiting;
         wait_start_us_ = clock_.micros();

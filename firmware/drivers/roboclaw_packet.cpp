@@ -18,9 +18,13 @@ uint32_t be_u32(const uint8_t* p) {
          (static_cast<uint32_t>(p[2]) << 8) | static_cast<uint32_t>(p[3]);
 }
 
-int32_t be_s32(const uint8_t* p) { return static_cast<int32_t>(be_u32(p)); }
+int32_t be_s32(const uint8_t* p) {
+  return static_cast<int32_t>(be_u32(p));
+}
 
-uint16_t be_u16(const uint8_t* p) { return static_cast<uint16_t>((p[0] << 8) | p[1]); }
+uint16_t be_u16(const uint8_t* p) {
+  return static_cast<uint16_t>((p[0] << 8) | p[1]);
+}
 
 Request make_write(uint8_t address, uint8_t command, const uint8_t* data, uint8_t n) {
   Request r;
@@ -57,8 +61,12 @@ static Request drive_one(uint8_t address, uint8_t command, int32_t qpps) {
   return make_write(address, command, d, 4);
 }
 
-Request drive_speed_m1(uint8_t address, int32_t qpps) { return drive_one(address, kDriveSpeedM1, qpps); }
-Request drive_speed_m2(uint8_t address, int32_t qpps) { return drive_one(address, kDriveSpeedM2, qpps); }
+Request drive_speed_m1(uint8_t address, int32_t qpps) {
+  return drive_one(address, kDriveSpeedM1, qpps);
+}
+Request drive_speed_m2(uint8_t address, int32_t qpps) {
+  return drive_one(address, kDriveSpeedM2, qpps);
+}
 
 Request drive_speeds(uint8_t address, int32_t m1_qpps, int32_t m2_qpps) {
   uint8_t d[8];
@@ -89,7 +97,9 @@ Request drive_accel_speeds(uint8_t address, uint32_t accel, int32_t m1_qpps, int
   return make_write(address, kDriveAccelSpeeds, d, 12);
 }
 
-Request reset_encoders(uint8_t address) { return make_write(address, kResetEncoders, nullptr, 0); }
+Request reset_encoders(uint8_t address) {
+  return make_write(address, kResetEncoders, nullptr, 0);
+}
 
 Request set_velocity_pid(uint8_t address, uint8_t motor, uint32_t d, uint32_t p, uint32_t i, uint32_t qpps) {
   uint8_t b[16];
@@ -106,9 +116,15 @@ Request read_encoder(uint8_t address, uint8_t motor) {
 Request read_speed(uint8_t address, uint8_t motor) {
   return make_read(address, motor == 2 ? kReadSpeedM2 : kReadSpeedM1, 5);
 }
-Request read_encoders(uint8_t address) { return make_read(address, kReadEncoders, 8); }
-Request read_speeds(uint8_t address) { return make_read(address, kReadSpeeds, 8); }
-Request read_battery(uint8_t address) { return make_read(address, kReadBattery, 2); }
+Request read_encoders(uint8_t address) {
+  return make_read(address, kReadEncoders, 8);
+}
+Request read_speeds(uint8_t address) {
+  return make_read(address, kReadSpeeds, 8);
+}
+Request read_battery(uint8_t address) {
+  return make_read(address, kReadBattery, 2);
+}
 
 Request read_version(uint8_t address) {
   Request r = make_read(address, kReadVersion, 0);

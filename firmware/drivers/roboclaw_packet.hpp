@@ -48,7 +48,7 @@ enum class ReplyKind : uint8_t {
 
 struct Request {
   uint8_t bytes[kMaxRequest];
-  uint8_t length;     ///< bytes to send
+  uint8_t length;  ///< bytes to send
   ReplyKind kind;
   uint8_t reply_len;  ///< Fixed: data bytes expected (CRC excluded)
 };
@@ -59,14 +59,14 @@ Request make_write(uint8_t address, uint8_t command, const uint8_t* data, uint8_
 /// A read of reply_len data bytes (ReplyKind::Fixed).
 Request make_read(uint8_t address, uint8_t command, uint8_t reply_len);
 
-Request set_serial_timeout(uint8_t address, uint8_t tenths_of_second);  // 14
-Request drive_speed_m1(uint8_t address, int32_t qpps);                  // 35
-Request drive_speed_m2(uint8_t address, int32_t qpps);                  // 36
-Request drive_speeds(uint8_t address, int32_t m1_qpps, int32_t m2_qpps);  // 37
-Request drive_accel_speed_m1(uint8_t address, uint32_t accel, int32_t qpps);  // 38
-Request drive_accel_speed_m2(uint8_t address, uint32_t accel, int32_t qpps);  // 39
+Request set_serial_timeout(uint8_t address, uint8_t tenths_of_second);                          // 14
+Request drive_speed_m1(uint8_t address, int32_t qpps);                                          // 35
+Request drive_speed_m2(uint8_t address, int32_t qpps);                                          // 36
+Request drive_speeds(uint8_t address, int32_t m1_qpps, int32_t m2_qpps);                        // 37
+Request drive_accel_speed_m1(uint8_t address, uint32_t accel, int32_t qpps);                    // 38
+Request drive_accel_speed_m2(uint8_t address, uint32_t accel, int32_t qpps);                    // 39
 Request drive_accel_speeds(uint8_t address, uint32_t accel, int32_t m1_qpps, int32_t m2_qpps);  // 40
-Request reset_encoders(uint8_t address);                                // 20
+Request reset_encoders(uint8_t address);                                                        // 20
 /// cmd 28/29: gains are x65536 fixed point; note the D, P, I, QPPS order.
 Request set_velocity_pid(uint8_t address, uint8_t motor, uint32_t d, uint32_t p, uint32_t i, uint32_t qpps);
 Request read_encoder(uint8_t address, uint8_t motor);  // 16/17: s32 + status

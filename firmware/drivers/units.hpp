@@ -22,7 +22,9 @@ constexpr int32_t kQppsLimit = 2000000000;
 
 int32_t rad_s_to_qpps(float omega_rad_s, float counts_per_wheel_rev);
 /// QPPS per rad/s of the wheel: counts_per_wheel_rev / (2 pi), by a multiply.
-inline float qpps_per_rad_s(float counts_per_wheel_rev) { return counts_per_wheel_rev * 0.15915494309189535f; }
+inline float qpps_per_rad_s(float counts_per_wheel_rev) {
+  return counts_per_wheel_rev * 0.15915494309189535f;
+}
 /// rad_s_to_qpps with the factor of qpps_per_rad_s computed once (the
 /// per-tick path: one multiply, no division, a rounding, a saturation).
 int32_t rad_s_to_qpps_scaled(float omega_rad_s, float qpps_per_rad);
@@ -40,7 +42,8 @@ QppsScale qpps_scale(float counts_per_wheel_rev);
 inline int32_t mrad_s_to_qpps(int16_t mrad, const QppsScale& s) {
   const uint16_t a = static_cast<uint16_t>(mrad < 0 ? -static_cast<int32_t>(mrad) : mrad);
   if (a >= s.sat_mrad) return mrad < 0 ? -kQppsLimit : kQppsLimit;
-  const uint32_t q = static_cast<uint32_t>(a) * s.whole + ((static_cast<uint32_t>(a) * s.frac + 0x8000u) >> 16);
+  const uint32_t q =
+      static_cast<uint32_t>(a) * s.whole + ((static_cast<uint32_t>(a) * s.frac + 0x8000u) >> 16);
   return mrad < 0 ? -static_cast<int32_t>(q) : static_cast<int32_t>(q);
 }
 

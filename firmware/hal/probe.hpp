@@ -41,7 +41,9 @@ enum ProbeMarker : uint8_t {
 };
 
 #if defined(__AVR__)
-inline void probe(uint8_t marker) { GPIOR0 = marker; }
+inline void probe(uint8_t marker) {
+  GPIOR0 = marker;
+}
 #else
 /// Native hook; null by default.
 extern void (*g_probe_hook)(uint8_t marker);

@@ -13,8 +13,8 @@ namespace {
 TEST(AvrSimTruth, PublishesThePlantPoseEveryTick) {
   htetro_test::TruthReceiver rx;
   ASSERT_TRUE(rx.ok());
-  htetro_test::FwSim sim(HTETRO_AVR_SIM_EXE, {"--ideal", "--shape", "O", "--truth-port", std::to_string(rx.port()),
-                                              HTETRO_AVR_SIM_FIRMWARE});
+  htetro_test::FwSim sim(HTETRO_AVR_SIM_EXE, {"--ideal", "--shape", "O", "--truth-port",
+                                              std::to_string(rx.port()), HTETRO_AVR_SIM_FIRMWARE});
   ASSERT_FALSE(sim.path().empty()) << sim.stderr_text();
   const std::vector<htetro::host::PoseMeasurement> poses = rx.collect(1.5);
   htetro_test::expect_one_pose_per_tick(poses, 20u);

@@ -22,7 +22,9 @@ struct Rng32 {
     return s;
   }
   /// Uniform in [-range, range] (range < 2^31).
-  int32_t symmetric(uint32_t range) { return static_cast<int32_t>(next() % (2UL * range + 1UL)) - static_cast<int32_t>(range); }
+  int32_t symmetric(uint32_t range) {
+    return static_cast<int32_t>(next() % (2UL * range + 1UL)) - static_cast<int32_t>(range);
+  }
 };
 
 struct Hash {
@@ -97,7 +99,8 @@ uint32_t run(uint16_t cases, Before before, After after) {
     const Shape shape = static_cast<Shape>(rng.next() % kShapeCount);
     c.set_geometry(fixed::fixed_geometry(shape_geometry<float>(shape, 0.25f)));
     const uint32_t kind = rng.next() % 8;
-    fixed::FixedTwist t = {rng.symmetric(39321), rng.symmetric(39321), rng.symmetric(98304)};  // 0.6 m/s, 1.5 rad/s
+    fixed::FixedTwist t = {rng.symmetric(39321), rng.symmetric(39321),
+                           rng.symmetric(98304)};  // 0.6 m/s, 1.5 rad/s
     if (kind == 0) t.omega = 0;
     if (kind == 1) t.vx = t.vy = 0;
     if (kind == 2) t.vx = t.vy = t.omega = 0;

@@ -1,5 +1,5 @@
-// The real AVR firmware under simavr (host/sim/avr_sim): // the fault scenarios, driven in-process over the simulated USART0 by the
-// host's LinkClient (docs/avr_sim.md). Times are simulated time.
+// The real AVR firmware under simavr (host/sim/avr_sim): // the fault scenarios, driven in-process over the
+// simulated USART0 by the host's LinkClient (docs/avr_sim.md). Times are simulated time.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "app/config.hpp"
-#include "drivers/roboclaw_engine.hpp"
 #include "avr_sim.hpp"
+#include "drivers/roboclaw_engine.hpp"
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/link_client.hpp"
 
@@ -21,10 +21,10 @@ using htetro::avrsim::Options;
 using htetro::avrsim::RoboClawFailure;
 namespace hl = htetro::link;
 
-constexpr double kTick = 0.02;                 // firmware control period [s]
-constexpr double kCommandWatchdog = 0.25;      // fw SafetyConfig::command_timeout_ms
-constexpr double kStopWindow = 0.10;           // the watchdog may start stopping this long before expiry
-constexpr double kDebounce = 0.005;            // fw SafetyConfig::debounce_ms
+constexpr double kTick = 0.02;             // firmware control period [s]
+constexpr double kCommandWatchdog = 0.25;  // fw SafetyConfig::command_timeout_ms
+constexpr double kStopWindow = 0.10;       // the watchdog may start stopping this long before expiry
+constexpr double kDebounce = 0.005;        // fw SafetyConfig::debounce_ms
 
 Options options(htetro::Shape s) {
   Options o;
@@ -36,7 +36,8 @@ Options options(htetro::Shape s) {
 
 double max_wheel_command(const AvrSim& sim) {
   double m = 0.0;
-  for (int i = 0; i < 4; ++i) m = std::max({m, std::fabs(sim.wheel_command_left(i)), std::fabs(sim.wheel_command_right(i))});
+  for (int i = 0; i < 4; ++i)
+    m = std::max({m, std::fabs(sim.wheel_command_left(i)), std::fabs(sim.wheel_command_right(i))});
   return m;
 }
 
@@ -207,7 +208,8 @@ TEST(AvrSimFaults, RequiredSwitchOpeningStopsTheMotorsWithinOneTick) {
   ASSERT_TRUE(d.ok);
   d.drive(2.0);
   ASSERT_GT(max_wheel_command(d.sim), 1.0);
-  const uint8_t required = htetro::fw::default_lock_table().shape[static_cast<int>(htetro::Shape::O)].switches;
+  const uint8_t required =
+      htetro::fw::default_lock_table().shape[static_cast<int>(htetro::Shape::O)].switches;
   int k = 0;
   while (!(required & (1u << k))) ++k;
   const double t0 = d.sim.time_s();
@@ -225,8 +227,10 @@ TEST(AvrSimFaults, RequiredSwitchOpeningStopsTheMotorsWithinOneTick) {
   ASSERT_GE(t_seen, 0.0) << "telemetry never showed the switch open";
   ASSERT_GE(t_zero, 0.0) << "the motors did not stop";
   const double tick = observed_tick(d.sim);
-  std::printf("switch %d opened: seen by the firmware after %.4f s, all RoboClaws at zero after %.4f s "
-              "(tick %.4f s)\n", k, t_seen, t_zero, tick);
+  std::printf(
+      "switch %d opened: seen by the firmware after %.4f s, all RoboClaws at zero after %.4f s "
+      "(tick %.4f s)\n",
+      k, t_seen, t_zero, tick);
   // ... queues zero speeds: every unit holds zero within one tick of it.
   EXPECT_LE(t_zero, t_seen + tick);
   // End to end: the debounce is debounce_ms of time (by the samples'
@@ -260,8 +264,9 @@ void roboclaw_failure(RoboClawFailure f) {
     if (t_fault >= 0 && t_healthy < 0 && healthy_zero(d.sim, bad)) t_healthy = t;
     if (t_fault >= 0 && d.sim.all_wheel_commands_zero()) t_all = t;
   }
-  std::printf("RoboClaw failure: fault reported after %.3f s, healthy units at zero %.3f s, the failed unit %.3f s\n",
-              t_fault, t_healthy, t_all);
+  std::printf(
+      "RoboClaw failure: fault reported after %.3f s, healthy units at zero %.3f s, the failed unit %.3f s\n",
+      t_fault, t_healthy, t_all);
   ASSERT_GE(t_fault, 0.0) << "motor-comms fault not reported";
   ASSERT_GE(t_all, 0.0) << "the motors did not stop";
   // Detection: three tries of a 10 ms reply timeout with the line quiet for
@@ -280,7 +285,11 @@ void roboclaw_failure(RoboClawFailure f) {
   EXPECT_LE(t_all, t_fault + htetro::fw::BusConfig().serial_timeout_tenths * 0.1 + kTick);
 }
 
-TEST(AvrSimFaults, SilentRoboClawFaultsAndStops) { roboclaw_failure(RoboClawFailure::Silent); }
-TEST(AvrSimFaults, RoboClawWithBadCrcFaultsAndStops) { roboclaw_failure(RoboClawFailure::BadCrc); }
+TEST(AvrSimFaults, SilentRoboClawFaultsAndStops) {
+  roboclaw_failure(RoboClawFailure::Silent);
+}
+TEST(AvrSimFaults, RoboClawWithBadCrcFaultsAndStops) {
+  roboclaw_failure(RoboClawFailure::BadCrc);
+}
 
 }  // namespace

@@ -4,12 +4,9 @@
 // output of 2,000 ticks), and the cycles of each step on the AVR, per
 // transient mode: the worst case the firmware's core can take.
 #include <gtest/gtest.h>
-
 #include <simavr/sim_avr.h>
 #include <simavr/sim_elf.h>
 #include <simavr/sim_io.h>
-
-#include "elf_firmware.hpp"
 
 #include <algorithm>
 #include <cstdarg>
@@ -18,6 +15,7 @@
 #include <cstring>
 #include <vector>
 
+#include "elf_firmware.hpp"
 #include "fixed_vectors.hpp"
 
 namespace {
@@ -54,7 +52,8 @@ TEST(FixedCoreOnAvr, BitIdenticalToTheHostBuildAndPerModeCycles) {
   avr_global_logger_set(quiet);
   elf_firmware_t fw;
   std::memset(&fw, 0, sizeof fw);
-  ASSERT_EQ(elf_read_firmware(HTETRO_FIXED_VECTORS_ELF, &fw), 0) << "cannot read " << HTETRO_FIXED_VECTORS_ELF;
+  ASSERT_EQ(elf_read_firmware(HTETRO_FIXED_VECTORS_ELF, &fw), 0)
+      << "cannot read " << HTETRO_FIXED_VECTORS_ELF;
   avr_t* avr = avr_make_mcu_by_name("atmega2560");
   ASSERT_NE(avr, nullptr);
   avr_init(avr);
@@ -82,11 +81,13 @@ TEST(FixedCoreOnAvr, BitIdenticalToTheHostBuildAndPerModeCycles) {
     }
     if (f) std::fclose(f);
   }
-  ASSERT_TRUE(run.done) << "the AVR program did not finish (state " << state << ", cycle " << avr->cycle << ")";
+  ASSERT_TRUE(run.done) << "the AVR program did not finish (state " << state << ", cycle " << avr->cycle
+                        << ")";
   for (int k = 0; k < 100 && run.hash_bytes < 4; ++k) avr_run(avr);
   ASSERT_EQ(run.hash_bytes, 4);
 
-  const uint32_t host = htetro::fixed_vectors::run(HTETRO_FIXED_VECTOR_CASES, [] {}, [](uint8_t) {});
+  const uint32_t host = htetro::fixed_vectors::run(
+      HTETRO_FIXED_VECTOR_CASES, [] {}, [](uint8_t) {});
   EXPECT_EQ(run.hash, host) << "the AVR build's outputs differ from the host build's";
 
   const char* names[5] = {"idle", "parallel", "lambda_tan", "lambda_cot", "proportional"};
@@ -99,9 +100,9 @@ TEST(FixedCoreOnAvr, BitIdenticalToTheHostBuildAndPerModeCycles) {
       continue;
     }
     std::sort(v.begin(), v.end());
-    std::printf("AVR fixed tick %-12s: %5zu ticks, cycles min %llu median %llu max %llu\n", names[m], v.size(),
-                static_cast<unsigned long long>(v.front()), static_cast<unsigned long long>(v[v.size() / 2]),
-                static_cast<unsigned long long>(v.back()));
+    std::printf("AVR fixed tick %-12s: %5zu ticks, cycles min %llu median %llu max %llu\n", names[m],
+                v.size(), static_cast<unsigned long long>(v.front()),
+                static_cast<unsigned long long>(v[v.size() / 2]), static_cast<unsigned long long>(v.back()));
   }
   EXPECT_EQ(total, static_cast<size_t>(HTETRO_FIXED_VECTOR_CASES) * htetro::fixed_vectors::kTicksPerCase);
   avr_terminate(avr);

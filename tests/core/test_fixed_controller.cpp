@@ -11,8 +11,6 @@
 // inputs moved by at most 2e-5 (rad or m/s), agrees with the fixed result;
 // boundary cases must stay below 0.1 % of the ticks and every other tick
 // must meet the bars.
-#include "htetro/fixed/fixed_controller.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "htetro/fixed/fixed_controller.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -30,8 +29,12 @@ using htetro::fixed::Angle;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSteerTol = 0.05 * kPi / 180.0;  // [rad]
 
-double angle_rad(Angle a) { return static_cast<double>(a) * (2.0 * kPi / 4294967296.0); }
-double q16(int32_t q) { return static_cast<double>(q) / 65536.0; }
+double angle_rad(Angle a) {
+  return static_cast<double>(a) * (2.0 * kPi / 4294967296.0);
+}
+double q16(int32_t q) {
+  return static_cast<double>(q) / 65536.0;
+}
 double wrap(double a) {
   while (a > kPi) a -= 2.0 * kPi;
   while (a <= -kPi) a += 2.0 * kPi;
@@ -76,7 +79,9 @@ Diff compare(const ModuleCommand<double>& r, const fixed::FixedCommand& f, doubl
   return d;
 }
 
-bool within(const Diff& d, double wheel_tol) { return d.steer <= kSteerTol && d.wheel <= wheel_tol; }
+bool within(const Diff& d, double wheel_tol) {
+  return d.steer <= kSteerTol && d.wheel <= wheel_tol;
+}
 
 struct Case {
   Shape shape;
@@ -88,7 +93,9 @@ class Generator {
  public:
   explicit Generator(uint64_t seed) : rng_(seed) {}
   double u(double lo, double hi) { return rng_.uniform(lo, hi); }
-  Angle angle(double rad) { return fixed::angle_from_rad_q16(static_cast<int32_t>(std::lround(rad * 65536.0))); }
+  Angle angle(double rad) {
+    return fixed::angle_from_rad_q16(static_cast<int32_t>(std::lround(rad * 65536.0)));
+  }
   int32_t q(double x) { return static_cast<int32_t>(std::lround(x * 65536.0)); }
 
   Case next() {
@@ -96,10 +103,14 @@ class Generator {
     c.shape = static_cast<Shape>(static_cast<int>(u(0, 7)) % 7);
     const int kind = static_cast<int>(u(0, 10));
     double vx = u(-0.6, 0.6), vy = u(-0.6, 0.6), w = u(-1.5, 1.5);
-    if (kind == 0) w = 0.0;                       // translation: parallel targets
-    if (kind == 1) vx = vy = 0.0;                 // rotation in place
-    if (kind == 2) vx = vy = w = 0.0;             // idle
-    if (kind == 3) { vx *= 1e-3; vy *= 1e-3; w *= 1e-3; }  // around speed_epsilon
+    if (kind == 0) w = 0.0;            // translation: parallel targets
+    if (kind == 1) vx = vy = 0.0;      // rotation in place
+    if (kind == 2) vx = vy = w = 0.0;  // idle
+    if (kind == 3) {
+      vx *= 1e-3;
+      vy *= 1e-3;
+      w *= 1e-3;
+    }  // around speed_epsilon
     c.twist = {q(vx), q(vy), q(w)};
     const int beta_kind = static_cast<int>(u(0, 4));
     const double common = u(-kPi, kPi);
@@ -172,16 +183,19 @@ TEST(FixedController, MatchesTheDoubleReferenceOnRandomCasesInEveryMode) {
         }
         if (!explained && std::getenv("FIXED_DEBUG")) {
           for (uint8_t i = 0; i < kModuleCount; ++i) {
-            std::printf("m%d use %d/%d beta %.5f betad %.5f/%.5f err %.5f/%.5f step %.5f/%.5f L %.4f/%.4f R %.4f/%.4f\n", i,
-                        r.target[i].moving, f.moving[i], beta[i], r.target[i].beta_d, angle_rad(f.beta_d[i]),
-                        r.transient.beta_error[i], angle_rad(f.beta_error[i]), r.transient.beta_dot[i] * dt,
-                        angle_rad(f.delta[i]), r.wheels.left[i], q16(f.left[i]), r.wheels.right[i], q16(f.right[i]));
+            std::printf(
+                "m%d use %d/%d beta %.5f betad %.5f/%.5f err %.5f/%.5f step %.5f/%.5f L %.4f/%.4f R "
+                "%.4f/%.4f\n",
+                i, r.target[i].moving, f.moving[i], beta[i], r.target[i].beta_d, angle_rad(f.beta_d[i]),
+                r.transient.beta_error[i], angle_rad(f.beta_error[i]), r.transient.beta_dot[i] * dt,
+                angle_rad(f.delta[i]), r.wheels.left[i], q16(f.left[i]), r.wheels.right[i], q16(f.right[i]));
           }
           std::printf("ref %d/%d progress %.5f\n", r.transient.reference, f.reference, r.transient.progress);
         }
-        ASSERT_TRUE(explained) << "case " << n << " tick " << k << " shape " << shape_letter(c.shape) << " mode ref "
-                               << int(r.transient.mode) << " fixed " << int(f.mode) << ": steering diff "
-                               << d.steer * 180.0 / kPi << " deg, wheel diff " << d.wheel << " rad/s";
+        ASSERT_TRUE(explained) << "case " << n << " tick " << k << " shape " << shape_letter(c.shape)
+                               << " mode ref " << int(r.transient.mode) << " fixed " << int(f.mode)
+                               << ": steering diff " << d.steer * 180.0 / kPi << " deg, wheel diff "
+                               << d.wheel << " rad/s";
         ++boundary;
         // Both continue from the reference's state and the same angles.
         fx = fx_before;
@@ -198,10 +212,12 @@ TEST(FixedController, MatchesTheDoubleReferenceOnRandomCasesInEveryMode) {
       }
     }
   }
-  std::printf("fixed vs double: %ld ticks (idle %ld, parallel %ld, lambda_tan %ld, lambda_cot %ld, proportional %ld); "
-              "worst steering %.6f deg, worst wheel %.6f rad/s (%.4f %% of full scale); boundary cases %ld\n",
-              ticks, per_mode[0], per_mode[1], per_mode[2], per_mode[3], per_mode[4], worst_steer * 180.0 / kPi,
-              worst_wheel, 100.0 * worst_wheel / base.wheel_rate_max, boundary);
+  std::printf(
+      "fixed vs double: %ld ticks (idle %ld, parallel %ld, lambda_tan %ld, lambda_cot %ld, proportional "
+      "%ld); "
+      "worst steering %.6f deg, worst wheel %.6f rad/s (%.4f %% of full scale); boundary cases %ld\n",
+      ticks, per_mode[0], per_mode[1], per_mode[2], per_mode[3], per_mode[4], worst_steer * 180.0 / kPi,
+      worst_wheel, 100.0 * worst_wheel / base.wheel_rate_max, boundary);
   EXPECT_GE(ticks, 100000);
   for (int m = 0; m < 5; ++m) EXPECT_GE(per_mode[m], 200) << "mode " << m << " barely exercised";
   EXPECT_LE(boundary * 1000, ticks) << "more than 0.1 % boundary cases";
@@ -252,9 +268,11 @@ TEST(FixedMath, MultipliesEqualSixtyFourBitArithmetic) {
     } else {
       ASSERT_EQ(fixed::mul_shift_sat<30>(a, b), q30 > 0 ? 2147483647 : -2147483647);
     }
-    const uint32_t c = static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0)), d = static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0));
+    const uint32_t c = static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0)),
+                   d = static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0));
     ASSERT_EQ(fixed::product_less(fixed::magnitude(a), fixed::magnitude(b), c, d),
-              static_cast<unsigned __int128>(fixed::magnitude(a)) * fixed::magnitude(b) < static_cast<unsigned __int128>(c) * d);
+              static_cast<unsigned __int128>(fixed::magnitude(a)) * fixed::magnitude(b) <
+                  static_cast<unsigned __int128>(c) * d);
   }
 }
 
@@ -265,7 +283,8 @@ TEST(FixedMath, FastMultipliesAndByteShiftsEqualPlainArithmetic) {
   htetro_test::Rng rng(13);
   for (int n = 0; n < 500000; ++n) {
     const int32_t a = static_cast<int32_t>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0))) >> (n % 31);
-    const int32_t b = static_cast<int32_t>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0))) >> ((n / 31) % 31);
+    const int32_t b =
+        static_cast<int32_t>(static_cast<uint32_t>(rng.uniform(0.0, 4294967296.0))) >> ((n / 31) % 31);
     const int16_t h = static_cast<int16_t>(b);
     const int64_t p = static_cast<int64_t>(a) * h;
     ASSERT_EQ(fixed::mul_s16<16>(a, h), static_cast<int32_t>(p >> 16)) << a << " * " << h;  // floor
@@ -277,7 +296,8 @@ TEST(FixedMath, FastMultipliesAndByteShiftsEqualPlainArithmetic) {
       ASSERT_EQ(fixed::mul_s32<30>(a, b), fixed::mul_shift<30>(a, b));
     }
     const int64_t sum = static_cast<int64_t>(a) + b;
-    ASSERT_EQ(fixed::sat_add32(a, b), sum > 2147483647LL ? 2147483647 : (sum < -2147483647LL ? -2147483647 : sum));
+    ASSERT_EQ(fixed::sat_add32(a, b),
+              sum > 2147483647LL ? 2147483647 : (sum < -2147483647LL ? -2147483647 : sum));
     const uint32_t u = static_cast<uint32_t>(a);
     ASSERT_EQ(fixed::bits16<0>(u), static_cast<uint16_t>(u));
     ASSERT_EQ(fixed::bits16<6>(u), static_cast<uint16_t>(u >> 6));
@@ -315,7 +335,9 @@ TEST(FixedMath, Atan2UnitGivesTheAngleAndItsUnitVector) {
 // huge, infinite, NaN).
 TEST(FixedConversions, ScalePow2EqualsTheFloatMultiply) {
   uint32_t x = 7;
-  auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); };
+  auto same = [](float a, float b) {
+    return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+  };
   for (int n = 0; n < 2000000; ++n) {
     x ^= x << 13;
     x ^= x >> 17;

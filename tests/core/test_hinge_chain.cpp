@@ -110,7 +110,8 @@ TEST(SquareGap, EqualsTheDistanceForAxisAlignedAndIsNegativeWhenOverlapping) {
   // Corner-to-corner, rotated: disjoint by the diamond's own axis only.
   EXPECT_GT(htetro::square_gap(a, {{0.5 + std::sqrt(0.5) + 0.01, 0.5 + 0.01}, kPi / 4}, 1.0), 0.0);
   EXPECT_LT(htetro::square_gap(a, {{0.7, 0.7}, kPi / 4}, 1.0), 0.0);
-  EXPECT_NEAR(htetro::square_gap(a, {{0.9, 0.9}, kPi / 4}, 1.0), 0.9 * std::sqrt(2.0) - std::sqrt(0.5) - 0.5, 1e-12);
+  EXPECT_NEAR(htetro::square_gap(a, {{0.9, 0.9}, kPi / 4}, 1.0), 0.9 * std::sqrt(2.0) - std::sqrt(0.5) - 0.5,
+              1e-12);
 }
 
 TEST(SquareGap, IsALowerBoundOfTheCornerDistance) {
@@ -170,6 +171,7 @@ TEST(LockPoints, EveryShapeIsLatchedOnEveryHinge) {
 TEST(LockPoints, MaskOfEveryShapeIsTheFirmwareDefault) {
   const uint8_t expected[7] = {0x25, 0x45, 0x2A, 0x31, 0x4A, 0x49, 0x26};  // I L Z O T S J
   for (Shape s : kAllShapes) {
-    EXPECT_EQ(htetro::lock_mask(htetro::hinge_angles_deg(s)), expected[static_cast<int>(s)]) << htetro::shape_letter(s);
+    EXPECT_EQ(htetro::lock_mask(htetro::hinge_angles_deg(s)), expected[static_cast<int>(s)])
+        << htetro::shape_letter(s);
   }
 }

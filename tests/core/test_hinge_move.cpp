@@ -14,7 +14,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-htetro::RobotParams<double> params() { return htetro::RobotParams<double>(); }
+htetro::RobotParams<double> params() {
+  return htetro::RobotParams<double>();
+}
 
 // Velocity of block b's steering axis when hinge k turns at omega_h, by a
 // central difference of anchored_chain, expressed in block b's own frame.
@@ -79,7 +81,8 @@ TEST(HingeMove, MovingModulesSteerPerpendicularToTheLeverSoTheirLinesMeetAtTheHi
         // The lever is the real hinge-to-axis vector.
         EXPECT_NEAR(std::hypot(c.lever[i].x, c.lever[i].y), std::hypot(dx, dy), 1e-12);
         // Of the two headings, the one nearer the current steering angle.
-        EXPECT_LE(std::abs(htetro::sm::wrap_pi(c.beta_d[i] - beta_now[i])), kPi / 2 + htetro::sm::deg(10.0) + 1e-12);
+        EXPECT_LE(std::abs(htetro::sm::wrap_pi(c.beta_d[i] - beta_now[i])),
+                  kPi / 2 + htetro::sm::deg(10.0) + 1e-12);
       }
     }
   }
@@ -97,8 +100,10 @@ TEST(HingeMove, ModuleVelocityIsTheRigidMotionOfTheMovingSide) {
       for (int i = 0; i < 4; ++i) {
         if (!((c.moving >> i) & 1)) continue;
         const Vec2<double> want = axis_velocity_fd(h, k, i, omega_h, p.block_side);
-        EXPECT_NEAR(c.speed[i] * std::cos(c.beta_d[i]), want.x, 1e-8) << "hinge " << k + 1 << " module " << i + 1;
-        EXPECT_NEAR(c.speed[i] * std::sin(c.beta_d[i]), want.y, 1e-8) << "hinge " << k + 1 << " module " << i + 1;
+        EXPECT_NEAR(c.speed[i] * std::cos(c.beta_d[i]), want.x, 1e-8)
+            << "hinge " << k + 1 << " module " << i + 1;
+        EXPECT_NEAR(c.speed[i] * std::sin(c.beta_d[i]), want.y, 1e-8)
+            << "hinge " << k + 1 << " module " << i + 1;
         EXPECT_NEAR(std::abs(c.speed[i]), std::abs(omega_h) * std::hypot(c.lever[i].x, c.lever[i].y), 1e-12);
         EXPECT_DOUBLE_EQ(c.block_rate[i], htetro::moving_side_sign(k) * omega_h);
       }
@@ -168,7 +173,8 @@ TEST(HingeMove, WheelsFollowTheDifferentialModelAndStayWithinTheLimitAtTheRateBo
       // ...and 1 % more rate exceeds it.
       const auto over = htetro::hinge_move_command(h, k, 1.01 * w_max, beta_now, p);
       double peak_over = 0;
-      for (int i = 0; i < 4; ++i) peak_over = std::max({peak_over, std::abs(over.left[i]), std::abs(over.right[i])});
+      for (int i = 0; i < 4; ++i)
+        peak_over = std::max({peak_over, std::abs(over.left[i]), std::abs(over.right[i])});
       EXPECT_GT(peak_over, p.wheel_rate_max);
       // The cap applies.
       EXPECT_DOUBLE_EQ(htetro::hinge_rate_limit(h, k, p, 0.1), std::min(0.1, w_max));
@@ -189,7 +195,8 @@ TEST(HingeRateProfile, EndsOnTheTargetAtRestWithinTheRateAndAccelerationLimits) 
       EXPECT_FALSE(r.overshoot);
       // Close to the continuous trapezoid's duration (a few ticks more at most).
       const double d = std::abs(distance);
-      const double t = d >= rate_max * rate_max / accel ? d / rate_max + rate_max / accel : 2 * std::sqrt(d / accel);
+      const double t =
+          d >= rate_max * rate_max / accel ? d / rate_max + rate_max / accel : 2 * std::sqrt(d / accel);
       EXPECT_LE(r.ticks * dt, t + 3 * dt) << "dt " << dt << " distance " << distance;
       EXPECT_GE(r.ticks * dt, t - 3 * dt) << "dt " << dt << " distance " << distance;
     }
@@ -229,7 +236,8 @@ TEST(HingeRateEstimate, RecoversTheRateFromTheCommandedWheels) {
   htetro_test::Rng rng(24);
   for (int n = 0; n < 100; ++n) {
     const double h[3] = {rng.uniform(0, kPi), rng.uniform(0, kPi), rng.uniform(0, kPi)};
-    const double beta_now[4] = {rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)};
+    const double beta_now[4] = {rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3),
+                                rng.uniform(-3, 3)};
     const double omega_h = rng.uniform(-1, 1);
     for (uint8_t k = 0; k < 3; ++k) {
       const auto c = htetro::hinge_move_command(h, k, omega_h, beta_now, p);

@@ -8,7 +8,9 @@ using htetro::Vec2;
 
 namespace {
 
-htetro::RobotParams<double> params() { return htetro::RobotParams<double>{}; }
+htetro::RobotParams<double> params() {
+  return htetro::RobotParams<double>{};
+}
 
 TEST(IcrLocator, PositionErrorOnlyGivesDrivingDirectionAndNearlyNoRotation) {
   const auto p = params();

@@ -27,7 +27,8 @@ BodyTwist<double> random_twist(htetro_test::Rng& rng, const htetro::ShapeGeometr
       const double a = rng.uniform(-M_PI, M_PI);
       return {0.2 * std::cos(a), 0.2 * std::sin(a), 0.0};
     }
-    case IcrKind::InPlace: return {0.0, 0.0, rng.uniform(0, 1) < 0.5 ? -0.8 : 0.8};
+    case IcrKind::InPlace:
+      return {0.0, 0.0, rng.uniform(0, 1) < 0.5 ? -0.8 : 0.8};
     case IcrKind::NearModule: {
       const int m = static_cast<int>(rng.uniform(0, 4)) % 4;
       const double r = rng.uniform(0.002, 0.03), a = rng.uniform(-M_PI, M_PI);
@@ -44,8 +45,8 @@ BodyTwist<double> random_twist(htetro_test::Rng& rng, const htetro::ShapeGeometr
 
 /// Steering angles that put each wheel on the line of its axis velocity
 /// under t, each module pointing forward or backward at random.
-void betas_for_twist(htetro_test::Rng& rng, const htetro::ShapeGeometry<double>& g, const BodyTwist<double>& t,
-                     double beta[4]) {
+void betas_for_twist(htetro_test::Rng& rng, const htetro::ShapeGeometry<double>& g,
+                     const BodyTwist<double>& t, double beta[4]) {
   for (int i = 0; i < 4; ++i) {
     const Vec2<double> u = htetro::point_velocity(t, g.axis[i]);
     const double flip = rng.uniform(0, 1) < 0.5 ? M_PI : 0.0;
@@ -54,15 +55,15 @@ void betas_for_twist(htetro_test::Rng& rng, const htetro::ShapeGeometry<double>&
 }
 
 struct Stats {
-  double worst_m = 0;        // max LS distance of a commanded set's normals from their ICR [m]
-  double worst_sin = 0;      // max |sin| between a commanded line and the commanded ICR's line
-  double worst_rate = 0;     // max |beta_dot| [rad/s]
-  int flip_changes = 0;      // drive-direction changes of a module within a transient
-                             // (not counting the ICR passing over its axis)
-  int restarts = 0;          // transients started beyond the first
+  double worst_m = 0;     // max LS distance of a commanded set's normals from their ICR [m]
+  double worst_sin = 0;   // max |sin| between a commanded line and the commanded ICR's line
+  double worst_rate = 0;  // max |beta_dot| [rad/s]
+  int flip_changes = 0;   // drive-direction changes of a module within a transient
+                          // (not counting the ICR passing over its axis)
+  int restarts = 0;       // transients started beyond the first
   int not_arrived = 0;
   int transients = 0;
-  double longest = 0;        // [s]
+  double longest = 0;  // [s]
 };
 
 void run_one(Shape s, IcrKind from, IcrKind to, htetro_test::Rng& rng, Stats* st) {

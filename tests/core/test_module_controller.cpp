@@ -25,8 +25,8 @@ TEST_P(ModuleControllerTest, ConvergesToTheCommandedTwistWithinLimits) {
     for (int i = 0; i < 4; ++i) {
       ASSERT_LE(std::fabs(out.wheels.left[i]), p.wheel_rate_max + 1e-9);
       ASSERT_LE(std::fabs(out.wheels.right[i]), p.wheel_rate_max + 1e-9);
-      const double yaw =
-          htetro::module_yaw_rate_from_wheels(out.wheels.left[i], out.wheels.right[i], p.wheel_radius, p.wheel_to_centre);
+      const double yaw = htetro::module_yaw_rate_from_wheels(out.wheels.left[i], out.wheels.right[i],
+                                                             p.wheel_radius, p.wheel_to_centre);
       beta[i] += (yaw - cmd.omega * out.wheels.propulsion_scale) * 0.02;
     }
   }
@@ -60,9 +60,9 @@ TEST_P(ModuleControllerTest, FloatTickMatchesDouble) {
     cd.reset();
     cf.reset();
     const auto od = cd.step(t, bd, 0.02);
-    const auto of = cf.step(BodyTwist<float>{static_cast<float>(t.vx), static_cast<float>(t.vy),
-                                             static_cast<float>(t.omega)},
-                            bf, 0.02f);
+    const auto of = cf.step(
+        BodyTwist<float>{static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)}, bf,
+        0.02f);
     for (int i = 0; i < 4; ++i) {
       EXPECT_NEAR(std::remainder(of.target[i].beta_d - od.target[i].beta_d, 2 * M_PI), 0.0, 1e-4);
       EXPECT_NEAR(of.wheels.left[i], od.wheels.left[i], 1e-3 * (1 + std::fabs(od.wheels.left[i])));

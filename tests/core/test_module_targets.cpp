@@ -45,7 +45,8 @@ class ModuleTargetsTest : public testing::TestWithParam<Shape> {
         ASSERT_TRUE(m.moving);
         const T phi = m.beta_d + g.alpha[i];
         // Heading perpendicular to (ICR - p_i): E4.
-        const double dot = (std::cos(static_cast<double>(phi)) * dx + std::sin(static_cast<double>(phi)) * dy) / dist;
+        const double dot =
+            (std::cos(static_cast<double>(phi)) * dx + std::sin(static_cast<double>(phi)) * dy) / dist;
         EXPECT_NEAR(dot, 0.0, Tol<T>::angle) << "module " << i + 1;
         // Signed radius: ICR = p_i + r_i n_i and v_i = r_i omega (E10).
         const T r = htetro::signed_radius(g.axis[i], phi, icr);
@@ -53,8 +54,10 @@ class ModuleTargetsTest : public testing::TestWithParam<Shape> {
         EXPECT_NEAR(static_cast<double>(m.speed), static_cast<double>(r * omega), Tol<T>::speed * (1 + dist));
         // The module's velocity along its heading equals the rigid-body velocity.
         const auto u = htetro::point_velocity(t, g.axis[i]);
-        EXPECT_NEAR(static_cast<double>(m.speed * std::cos(phi)), static_cast<double>(u.x), Tol<T>::speed * (1 + dist));
-        EXPECT_NEAR(static_cast<double>(m.speed * std::sin(phi)), static_cast<double>(u.y), Tol<T>::speed * (1 + dist));
+        EXPECT_NEAR(static_cast<double>(m.speed * std::cos(phi)), static_cast<double>(u.x),
+                    Tol<T>::speed * (1 + dist));
+        EXPECT_NEAR(static_cast<double>(m.speed * std::sin(phi)), static_cast<double>(u.y),
+                    Tol<T>::speed * (1 + dist));
         // The nearer of the two headings is chosen: |beta_e| <= 90 deg.
         EXPECT_LE(std::fabs(std::remainder(static_cast<double>(m.beta_d - beta_now[i]), 2 * M_PI)),
                   M_PI / 2 + Tol<T>::angle);
@@ -63,8 +66,12 @@ class ModuleTargetsTest : public testing::TestWithParam<Shape> {
   }
 };
 
-TEST_P(ModuleTargetsTest, HeadingsArePerpendicularToTheIcrInDouble) { check_properties<double>(); }
-TEST_P(ModuleTargetsTest, HeadingsArePerpendicularToTheIcrInFloat) { check_properties<float>(); }
+TEST_P(ModuleTargetsTest, HeadingsArePerpendicularToTheIcrInDouble) {
+  check_properties<double>();
+}
+TEST_P(ModuleTargetsTest, HeadingsArePerpendicularToTheIcrInFloat) {
+  check_properties<float>();
+}
 
 TEST_P(ModuleTargetsTest, PureTranslationLimitGivesParallelHeadingsAndEqualSpeeds) {
   const auto g = htetro::shape_geometry<double>(GetParam(), 0.25);

@@ -2,9 +2,9 @@
 // produce a non-finite command. Every core function is fed NaN, +-inf, huge
 // and tiny values (float and double), alone and mixed with sane values.
 #include <gtest/gtest.h>
-#include <htetro/htetro.hpp>
 
 #include <cmath>
+#include <htetro/htetro.hpp>
 #include <limits>
 #include <vector>
 
@@ -17,9 +17,17 @@ using namespace htetro;
 template <typename T>
 std::vector<T> nasty() {
   const T inf = std::numeric_limits<T>::infinity();
-  return {std::numeric_limits<T>::quiet_NaN(), inf, -inf, std::numeric_limits<T>::max(),
-          -std::numeric_limits<T>::max(), static_cast<T>(1e30), static_cast<T>(-1e30), static_cast<T>(1e-30),
-          static_cast<T>(0), static_cast<T>(0.3), static_cast<T>(-2)};
+  return {std::numeric_limits<T>::quiet_NaN(),
+          inf,
+          -inf,
+          std::numeric_limits<T>::max(),
+          -std::numeric_limits<T>::max(),
+          static_cast<T>(1e30),
+          static_cast<T>(-1e30),
+          static_cast<T>(1e-30),
+          static_cast<T>(0),
+          static_cast<T>(0.3),
+          static_cast<T>(-2)};
 }
 
 template <typename T>
@@ -41,13 +49,15 @@ TYPED_TEST(NonFinite, ClampAlwaysReturnsAValueInItsRange) {
     EXPECT_TRUE(p >= static_cast<T>(1) && p <= static_cast<T>(3)) << x << " -> " << p;
   }
   // NaN goes to zero when zero is in range: a NaN rate request means "stop".
-  EXPECT_EQ(sm::clamp(std::numeric_limits<T>::quiet_NaN(), static_cast<T>(-5), static_cast<T>(5)), static_cast<T>(0));
+  EXPECT_EQ(sm::clamp(std::numeric_limits<T>::quiet_NaN(), static_cast<T>(-5), static_cast<T>(5)),
+            static_cast<T>(0));
 }
 
 TYPED_TEST(NonFinite, HypotDoesNotOverflowAndMatchesTheTrueLength) {
   using T = TypeParam;
   const T big = std::numeric_limits<T>::max() / static_cast<T>(4);
-  EXPECT_NEAR(static_cast<double>(sm::hypot(big, big)) / (static_cast<double>(big) * std::sqrt(2.0)), 1.0, 1e-6);
+  EXPECT_NEAR(static_cast<double>(sm::hypot(big, big)) / (static_cast<double>(big) * std::sqrt(2.0)), 1.0,
+              1e-6);
   EXPECT_NEAR(static_cast<double>(sm::hypot(static_cast<T>(3), static_cast<T>(-4))), 5.0, 1e-6);
   EXPECT_EQ(sm::hypot(static_cast<T>(0), static_cast<T>(0)), static_cast<T>(0));
   const T tiny = std::numeric_limits<T>::min();
@@ -62,12 +72,14 @@ TYPED_TEST(NonFinite, ModuleTargetIsFiniteAndHoldsOnBadInput) {
     for (T b : nasty<T>()) {
       for (T beta_now : {static_cast<T>(0.2), std::numeric_limits<T>::quiet_NaN()}) {
         for (T eps : {static_cast<T>(0), static_cast<T>(1e-4)}) {
-          const BodyTwist<T> twists[3] = {{a, b, static_cast<T>(0.1)}, {static_cast<T>(0.1), a, b}, {a, a, b}};
+          const BodyTwist<T> twists[3] = {
+              {a, b, static_cast<T>(0.1)}, {static_cast<T>(0.1), a, b}, {a, a, b}};
           for (const BodyTwist<T>& t : twists) {
             for (uint8_t i = 0; i < kModuleCount; ++i) {
               const ModuleTarget<T> m = module_target(t, g.axis[i], g.alpha[i], beta_now, eps);
               ASSERT_TRUE(finite(m.beta_d) && finite(m.speed) && finite(m.dir.x) && finite(m.dir.y))
-                  << "twist " << t.vx << ' ' << t.vy << ' ' << t.omega << " beta " << beta_now << " eps " << eps;
+                  << "twist " << t.vx << ' ' << t.vy << ' ' << t.omega << " beta " << beta_now << " eps "
+                  << eps;
               const double len = std::hypot(static_cast<double>(m.dir.x), static_cast<double>(m.dir.y));
               EXPECT_NEAR(len, 1.0, 1e-5);
               const bool sane = finite(t.vx) && finite(t.vy) && finite(t.omega);
@@ -89,7 +101,8 @@ TYPED_TEST(NonFinite, ModuleAtTheIcrWithZeroEpsilonHoldsItsAngle) {
   using T = TypeParam;
   const ShapeGeometry<T> g = shape_geometry<T>(Shape::O, static_cast<T>(0.25));
   const BodyTwist<T> about_module_0 = twist_from_icr_point(g.axis[0], static_cast<T>(0.5));
-  const ModuleTarget<T> m = module_target(about_module_0, g.axis[0], g.alpha[0], static_cast<T>(0.3), static_cast<T>(0));
+  const ModuleTarget<T> m =
+      module_target(about_module_0, g.axis[0], g.alpha[0], static_cast<T>(0.3), static_cast<T>(0));
   EXPECT_FALSE(m.moving);
   EXPECT_TRUE(finite(m.dir.x) && finite(m.dir.y));
   EXPECT_NEAR(static_cast<double>(m.beta_d), 0.3, 1e-6);
@@ -100,8 +113,10 @@ TYPED_TEST(NonFinite, ForwardKinematicsNeverReportsANonFiniteTwist) {
   const ShapeGeometry<T> g = shape_geometry<T>(Shape::L, static_cast<T>(0.25));
   for (T x : nasty<T>()) {
     for (size_t slot = 0; slot < 8; ++slot) {
-      T phi[kModuleCount] = {static_cast<T>(0.1), static_cast<T>(0.2), static_cast<T>(0.3), static_cast<T>(0.4)};
-      T v[kModuleCount] = {static_cast<T>(0.1), static_cast<T>(0.1), static_cast<T>(0.1), static_cast<T>(0.1)};
+      T phi[kModuleCount] = {static_cast<T>(0.1), static_cast<T>(0.2), static_cast<T>(0.3),
+                             static_cast<T>(0.4)};
+      T v[kModuleCount] = {static_cast<T>(0.1), static_cast<T>(0.1), static_cast<T>(0.1),
+                           static_cast<T>(0.1)};
       (slot < 4 ? phi[slot] : v[slot - 4]) = x;
       BodyTwist<T> out{static_cast<T>(7), static_cast<T>(7), static_cast<T>(7)};
       const bool ok = forward_kinematics(g, phi, v, &out);
@@ -121,9 +136,12 @@ TYPED_TEST(NonFinite, WheelRatesStayFiniteAndWithinTheLimit) {
       T v[kModuleCount] = {static_cast<T>(0.1), static_cast<T>(-0.1), static_cast<T>(0.2), static_cast<T>(0)};
       T bd[kModuleCount] = {static_cast<T>(0.5), static_cast<T>(0), static_cast<T>(-0.5), static_cast<T>(0)};
       T omega = static_cast<T>(0.2);
-      if (slot < 4) v[slot] = x;
-      else if (slot < 8) bd[slot - 4] = x;
-      else omega = x;
+      if (slot < 4)
+        v[slot] = x;
+      else if (slot < 8)
+        bd[slot - 4] = x;
+      else
+        omega = x;
       const WheelRates<T> w = constrained_wheel_rates(v, bd, omega, p);
       EXPECT_TRUE(finite(w.propulsion_scale) && w.propulsion_scale >= 0 && w.propulsion_scale <= 1) << x;
       for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -141,7 +159,8 @@ TYPED_TEST(NonFinite, ConcurrencyIsFiniteOrAtInfinity) {
   const bool use[kModuleCount] = {true, true, true, true};
   for (T x : nasty<T>()) {
     for (uint8_t slot = 0; slot < kModuleCount; ++slot) {
-      T phi[kModuleCount] = {static_cast<T>(0.1), static_cast<T>(0.7), static_cast<T>(-0.4), static_cast<T>(1.0)};
+      T phi[kModuleCount] = {static_cast<T>(0.1), static_cast<T>(0.7), static_cast<T>(-0.4),
+                             static_cast<T>(1.0)};
       phi[slot] = x;
       const Concurrency<T> c = normals_concurrency(g, phi, use);
       EXPECT_TRUE(finite(c.residual_m) && finite(c.residual_rad)) << x;

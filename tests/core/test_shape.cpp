@@ -51,13 +51,20 @@ bool same_up_to_rotation(std::vector<Cell> a, const std::vector<Cell>& b) {
 
 std::vector<Cell> canonical(Shape s) {
   switch (s) {
-    case Shape::I: return {{0, 0}, {1, 0}, {2, 0}, {3, 0}};
-    case Shape::O: return {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
-    case Shape::T: return {{0, 1}, {1, 1}, {2, 1}, {1, 0}};
-    case Shape::S: return {{0, 0}, {1, 0}, {1, 1}, {2, 1}};
-    case Shape::Z: return {{0, 1}, {1, 1}, {1, 0}, {2, 0}};
-    case Shape::L: return {{0, 0}, {1, 0}, {2, 0}, {2, 1}};
-    case Shape::J: return {{0, 1}, {0, 0}, {1, 0}, {2, 0}};
+    case Shape::I:
+      return {{0, 0}, {1, 0}, {2, 0}, {3, 0}};
+    case Shape::O:
+      return {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+    case Shape::T:
+      return {{0, 1}, {1, 1}, {2, 1}, {1, 0}};
+    case Shape::S:
+      return {{0, 0}, {1, 0}, {1, 1}, {2, 1}};
+    case Shape::Z:
+      return {{0, 1}, {1, 1}, {1, 0}, {2, 0}};
+    case Shape::L:
+      return {{0, 0}, {1, 0}, {2, 0}, {2, 1}};
+    case Shape::J:
+      return {{0, 1}, {0, 0}, {1, 0}, {2, 0}};
   }
   return {};
 }
@@ -118,7 +125,8 @@ TEST_P(ShapeGeometryTest, FloatGeometryMatchesDouble) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllShapes, ShapeGeometryTest, testing::ValuesIn(kAllShapes), htetro_test::shape_name);
+INSTANTIATE_TEST_SUITE_P(AllShapes, ShapeGeometryTest, testing::ValuesIn(kAllShapes),
+                         htetro_test::shape_name);
 
 // The conventions' table (block side 1), checked value by value for three shapes.
 TEST(ShapeGeometry, MatchesTheConventionsTableForOSAndT) {
@@ -158,7 +166,7 @@ TEST(ShapeLetters, RoundTripAndRejectUnknown) {
 
 TEST(LateralSpan, IShapeAcrossAndAlongItsLength) {
   const auto g = htetro::shape_geometry<double>(Shape::I, 0.25);
-  EXPECT_NEAR(htetro::lateral_span(g, 0.0), 0.0, 1e-12);       // driving along the line
+  EXPECT_NEAR(htetro::lateral_span(g, 0.0), 0.0, 1e-12);        // driving along the line
   EXPECT_NEAR(htetro::lateral_span(g, M_PI / 2), 0.75, 1e-12);  // driving across: 3 l
 }
 

@@ -17,15 +17,16 @@ constexpr double kDt = 0.02;  // 50 Hz
 
 struct TransientRun {
   int arrival[4] = {-1, -1, -1, -1};  // first tick after which |err_i| stays < 1e-9
-  double max_residual_m = 0;        // over the transient's lambda ticks
+  double max_residual_m = 0;          // over the transient's lambda ticks
   double max_residual_rad = 0;
-  int ticks[5] = {0, 0, 0, 0, 0};   // per TransientMode
+  int ticks[5] = {0, 0, 0, 0, 0};  // per TransientMode
   double max_rate = 0;
 };
 
 // Drives the steering of an ideal module set (beta integrates beta_dot
 // exactly) from beta0 toward the fixed twist `target`.
-TransientRun run_transient(Shape s, const double beta0[4], const BodyTwist<double>& target, int max_ticks = 600) {
+TransientRun run_transient(Shape s, const double beta0[4], const BodyTwist<double>& target,
+                           int max_ticks = 600) {
   const htetro::RobotParams<double> p;
   const auto g = htetro::shape_geometry<double>(s, p.block_side);
   htetro::SteeringTransient<double> tr;
@@ -37,7 +38,8 @@ TransientRun run_transient(Shape s, const double beta0[4], const BodyTwist<doubl
     const auto out = tr.step(g, beta, tg, kDt, p);
     run.ticks[static_cast<int>(out.mode)]++;
     if (out.mode != TransientMode::Parallel && out.mode != TransientMode::Idle) {
-      run.max_residual_m = std::max(run.max_residual_m, out.commanded.at_infinity ? 0.0 : out.commanded.residual_m);
+      run.max_residual_m =
+          std::max(run.max_residual_m, out.commanded.at_infinity ? 0.0 : out.commanded.residual_m);
       run.max_residual_rad = std::max(run.max_residual_rad, out.commanded.residual_rad);
     }
     for (int i = 0; i < 4; ++i) {
@@ -71,7 +73,7 @@ TEST_P(SteeringTransientTest, ParallelCaseKeepsAllHeadingsEqual) {
   const auto g = htetro::shape_geometry<double>(GetParam(), p.block_side);
   double beta[4];
   for (int i = 0; i < 4; ++i) beta[i] = 0.2 - g.alpha[i];  // every wheel at 0.2 rad in F_b
-  const BodyTwist<double> target{0.1, 0.15, 0.0};       // translation toward 56 deg
+  const BodyTwist<double> target{0.1, 0.15, 0.0};          // translation toward 56 deg
   htetro::SteeringTransient<double> tr;
   for (int k = 0; k < 200; ++k) {
     htetro::ModuleTarget<double> tg[4];
@@ -97,7 +99,8 @@ TEST_P(SteeringTransientTest, LambdaCaseEveryModuleArrivesOnTheSameTick) {
     const auto target = htetro::twist_from_icr_point(c1, 0.2);
     const TransientRun r = run_transient(GetParam(), beta0, target);
     ASSERT_GE(r.arrival[0], 0) << "no arrival, transient " << n;
-    for (int i = 1; i < 4; ++i) EXPECT_EQ(r.arrival[i], r.arrival[0]) << "module " << i + 1 << ", transient " << n;
+    for (int i = 1; i < 4; ++i)
+      EXPECT_EQ(r.arrival[i], r.arrival[0]) << "module " << i + 1 << ", transient " << n;
     EXPECT_LE(r.max_rate, htetro::RobotParams<double>{}.steer_rate_max + 1e-12);
     if (r.arrival[0] > 1) ++transients;
   }
@@ -122,7 +125,8 @@ INSTANTIATE_TEST_SUITE_P(AllShapes, SteeringTransientTest, testing::ValuesIn(hte
 // the lambda family keeps the normals exactly concurrent; for the other six
 // it does not, and the figure is reported.
 TEST(SteeringTransientConcurrency, ResidualIsZeroForIAndMeasuredForTheOthers) {
-  std::printf("lambda-rule non-concurrency over 200 random transients (ICRs 1.5-3 m to one side, 0.25 m blocks):\n");
+  std::printf(
+      "lambda-rule non-concurrency over 200 random transients (ICRs 1.5-3 m to one side, 0.25 m blocks):\n");
   std::printf("  shape  max residual [m]  max residual [deg]  tan/cot/prop ticks\n");
   for (Shape s : htetro_test::kAllShapes) {
     htetro_test::Rng rng(61);

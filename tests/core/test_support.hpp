@@ -2,14 +2,13 @@
 // (all_shapes.hpp, tests/support).
 #pragma once
 
-#include <htetro/htetro.hpp>
-
-#include "../support/all_shapes.hpp"
-
 #include <array>
 #include <cstdint>
+#include <htetro/htetro.hpp>
 #include <random>
 #include <string>
+
+#include "../support/all_shapes.hpp"
 
 namespace htetro_test {
 

@@ -31,7 +31,9 @@ htetro::AnchoredChain<double> chain_at(const double deg[3]) {
 }
 
 // Smallest gap over all pairs, blocks of side 1 - clearance (units of l).
-double min_gap(const double deg[3]) { return htetro::chain_min_gap(chain_at(deg), 1.0, kClearance); }
+double min_gap(const double deg[3]) {
+  return htetro::chain_min_gap(chain_at(deg), 1.0, kClearance);
+}
 
 struct Cost {
   int swept;
@@ -159,8 +161,8 @@ TEST(TransformPlan, EveryOneOfThe42TransitionsHasAPlanThatEndsOnTheTarget) {
     for (Shape b : kAllShapes) {
       if (a == b) continue;
       const TransformPlan p = plan(a, b);
-      ASSERT_EQ(p.status, PlanStatus::Ok) << htetro::shape_letter(a) << "->" << htetro::shape_letter(b) << ": "
-                                          << htetro::plan_status_name(p.status);
+      ASSERT_EQ(p.status, PlanStatus::Ok) << htetro::shape_letter(a) << "->" << htetro::shape_letter(b)
+                                          << ": " << htetro::plan_status_name(p.status);
       ++planned;
       ASSERT_GT(p.step_count, 0);
       HingeAnglesDeg h = htetro::hinge_angles_deg(a);
@@ -294,7 +296,8 @@ TEST(TransformPlan, ConstantGraphGivesTheSamePlansAsTheBuiltOne) {
   for (Shape a : kAllShapes) {
     for (Shape b : kAllShapes) {
       const TransformPlan p = plan(a, b);
-      const TransformPlan q = htetro::plan_on_graph(g, htetro::hinge_angles_deg(a), htetro::hinge_angles_deg(b));
+      const TransformPlan q =
+          htetro::plan_on_graph(g, htetro::hinge_angles_deg(a), htetro::hinge_angles_deg(b));
       ASSERT_EQ(p.step_count, q.step_count);
       EXPECT_EQ(p.swept_deg, q.swept_deg);
       for (int j = 0; j < p.step_count; ++j) {

@@ -10,7 +10,9 @@ using htetro::Shape;
 
 namespace {
 
-htetro::RobotParams<double> params() { return htetro::RobotParams<double>{}; }
+htetro::RobotParams<double> params() {
+  return htetro::RobotParams<double>{};
+}
 
 // Recovers the module speed and world yaw rate from a wheel pair (E1).
 void decompose(const htetro::RobotParams<double>& p, double wl, double wr, double* v, double* yaw) {

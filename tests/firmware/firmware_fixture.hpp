@@ -20,7 +20,8 @@ using namespace htetro::fw;
 class FirmwareTest : public ::testing::Test {
  protected:
   FirmwareTest()
-      : hal_{{&line0, &line1}, &host, &spi, &magnets, &switches, &clock, &ticks, &storage, &sys}, fw(hal_, encoder) {
+      : hal_{{&line0, &line1}, &host, &spi, &magnets, &switches, &clock, &ticks, &storage, &sys},
+        fw(hal_, encoder) {
     line0.add_unit(0x80);
     line0.add_unit(0x81);
     line1.add_unit(0x82);
@@ -81,7 +82,7 @@ class FirmwareTest : public ::testing::Test {
   fake::Magnets magnets;
   fake::Switches switches;
   fake::Clock clock;
-  sim::SitlTicks ticks;      // the SITL board's own tick source and EEPROM
+  sim::SitlTicks ticks;  // the SITL board's own tick source and EEPROM
   sim::SitlStorage storage;
   fake::System sys;
   fake::Encoder encoder;

@@ -1,8 +1,7 @@
 // AMT20x protocol, byte by byte.
-#include "drivers/amt20x.hpp"
-
 #include <gtest/gtest.h>
 
+#include "drivers/amt20x.hpp"
 #include "fake_hal.hpp"
 
 using namespace htetro::fw;

@@ -1,8 +1,7 @@
 // AS5048A protocol, frame by frame (16-bit frames, MSB first, SPI mode 1).
-#include "drivers/as5048a.hpp"
-
 #include <gtest/gtest.h>
 
+#include "drivers/as5048a.hpp"
 #include "fake_hal.hpp"
 
 using namespace htetro::fw;

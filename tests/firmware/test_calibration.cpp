@@ -1,9 +1,8 @@
-#include "drivers/calibration.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "drivers/calibration.hpp"
 #include "fake_hal.hpp"
 #include "htetro/scalar_math.hpp"
 
@@ -17,7 +16,8 @@ CalibrationTable sample_table() {
   CalibrationTable t = identity_calibration();
   for (uint8_t m = 0; m < 4; ++m) {
     t.module[m].offset = static_cast<int16_t>(1000 * (m + 1) - 2500);
-    for (uint8_t k = 0; k < kCalPoints; ++k) t.module[m].correction[k] = static_cast<int16_t>(k * 10 - 80 + m);
+    for (uint8_t k = 0; k < kCalPoints; ++k)
+      t.module[m].correction[k] = static_cast<int16_t>(k * 10 - 80 + m);
   }
   return t;
 }
@@ -34,7 +34,8 @@ TEST(Calibration, RoundTripThroughTheImage) {
   ASSERT_EQ(decode_calibration(image, &back), CalStatus::Ok);
   for (uint8_t m = 0; m < 4; ++m) {
     EXPECT_EQ(back.module[m].offset, t.module[m].offset);
-    for (uint8_t k = 0; k < kCalPoints; ++k) EXPECT_EQ(back.module[m].correction[k], t.module[m].correction[k]);
+    for (uint8_t k = 0; k < kCalPoints; ++k)
+      EXPECT_EQ(back.module[m].correction[k], t.module[m].correction[k]);
   }
 }
 
@@ -91,7 +92,8 @@ TEST(Calibration, OffsetAndInterpolatedCorrection) {
   EXPECT_NEAR(apply_calibration(c, 0.5f * step), 0.5f * step - 0.02f, kTol);
   // periodic: just below 2 pi interpolates between point 15 (0) and point 0.
   c.correction[15] = 0;
-  EXPECT_NEAR(apply_calibration(c, 2.0f * htetro::sm::pi<float>() - 0.5f * step), -0.5f * step - 0.005f, kTol);
+  EXPECT_NEAR(apply_calibration(c, 2.0f * htetro::sm::pi<float>() - 0.5f * step), -0.5f * step - 0.005f,
+              kTol);
 }
 
 // The calibration formula in double: the reference for both paths.
@@ -134,7 +136,8 @@ TEST(Calibration, IntegerPathMatchesTheExactFormulaForEveryCount) {
         double diff = q * 1e-4 - exact;
         if (diff > 3.0) diff -= 2.0 * M_PI;  // the two sides of the +-pi seam
         if (diff < -3.0) diff += 2.0 * M_PI;
-        ASSERT_LE(std::fabs(diff), 0.5e-4 + 1e-5) << "bits " << int(bits) << " counts " << counts << " table " << table;
+        ASSERT_LE(std::fabs(diff), 0.5e-4 + 1e-5)
+            << "bits " << int(bits) << " counts " << counts << " table " << table;
         double fdiff = apply_calibration(c, static_cast<float>(raw)) - exact;
         if (fdiff > 3.0) fdiff -= 2.0 * M_PI;
         if (fdiff < -3.0) fdiff += 2.0 * M_PI;

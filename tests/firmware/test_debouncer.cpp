@@ -1,6 +1,6 @@
-#include "drivers/debouncer.hpp"
-
 #include <gtest/gtest.h>
+
+#include "drivers/debouncer.hpp"
 
 using htetro::fw::Debouncer;
 
@@ -28,7 +28,8 @@ TEST(Debouncer, SparseSamplesAcceptAtTheSecondSample) {
 TEST(Debouncer, BounceShorterThanTheWindowIsIgnored) {
   Debouncer d;
   d.reset(5, 0x7F);
-  const uint8_t bounce[] = {0x7E, 0x7F, 0x7E, 0x7E, 0x7F, 0x7E, 0x7E, 0x7E, 0x7E, 0x7F, 0x7E, 0x7E, 0x7E, 0x7E, 0x7E};
+  const uint8_t bounce[] = {0x7E, 0x7F, 0x7E, 0x7E, 0x7F, 0x7E, 0x7E, 0x7E,
+                            0x7E, 0x7F, 0x7E, 0x7E, 0x7E, 0x7E, 0x7E};
   uint32_t t = 0;
   for (uint8_t s : bounce) EXPECT_EQ(d.update(s, t += 1000), 0x7F) << t;
   EXPECT_EQ(d.take_opened(), 0x00);

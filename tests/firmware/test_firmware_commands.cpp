@@ -125,8 +125,8 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   fx.set_params(htetro::fixed::fixed_params(RobotParams<float>()));
   fx.set_geometry(htetro::fixed::fixed_geometry(shape_geometry<float>(Shape::S, 0.25f)));
   htetro::fixed::FixedCommand f;
-  fx.step({htetro::fixed::to_q16(cmd.vx), htetro::fixed::to_q16(cmd.vy), htetro::fixed::to_q16(cmd.omega)}, angle,
-          dt_q16_from_us(20000), &f);
+  fx.step({htetro::fixed::to_q16(cmd.vx), htetro::fixed::to_q16(cmd.vy), htetro::fixed::to_q16(cmd.omega)},
+          angle, dt_q16_from_us(20000), &f);
   // ... and within 0.1 % of full scale of the float reference.
   ModuleController<float> ref;
   ref.set_shape(Shape::S);
@@ -135,11 +135,15 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
   for (uint8_t m = 0; m < 4; ++m) {
     // The tick's integer path: the core's rate in mrad/s, then mrad/s -> QPPS.
     const QppsScale qs = qpps_scale(kCpr);
-    EXPECT_EQ(unit(m).speed_m1, mrad_s_to_qpps(mrad_from_rad(htetro::fixed::from_q16(f.left[m])), qs)) << int(m);
-    EXPECT_EQ(unit(m).speed_m2, mrad_s_to_qpps(static_cast<int16_t>(-mrad_from_rad(htetro::fixed::from_q16(f.right[m]))), qs))
+    EXPECT_EQ(unit(m).speed_m1, mrad_s_to_qpps(mrad_from_rad(htetro::fixed::from_q16(f.left[m])), qs))
         << int(m);
-    EXPECT_NEAR(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr), 0.015 * kCpr / (2 * M_PI)) << int(m);
-    EXPECT_NEAR(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr), 0.015 * kCpr / (2 * M_PI)) << int(m);
+    EXPECT_EQ(unit(m).speed_m2,
+              mrad_s_to_qpps(static_cast<int16_t>(-mrad_from_rad(htetro::fixed::from_q16(f.right[m]))), qs))
+        << int(m);
+    EXPECT_NEAR(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr), 0.015 * kCpr / (2 * M_PI))
+        << int(m);
+    EXPECT_NEAR(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr), 0.015 * kCpr / (2 * M_PI))
+        << int(m);
     any = any || unit(m).speed_m1 != 0;
   }
   EXPECT_TRUE(any);
@@ -234,7 +238,7 @@ TEST_F(FirmwareTest, LockSwitchMaskMustMonitorEveryHinge) {
   EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x1D), link::Error::OutOfRange);  // hinge 3 unwatched
   EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x60), link::Error::OutOfRange);  // hinges 1, 2 unwatched
   EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches, before);  // unchanged
-  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x25), link::Error::Ok);  // one switch per hinge
+  EXPECT_EQ(fw.set_param(static_cast<ParamId>(i), 0x25), link::Error::Ok);             // one switch per hinge
   EXPECT_EQ(fw.config().lock.shape[static_cast<uint8_t>(Shape::I)].switches, 0x25);
   // With the mask refused, the lock cannot confirm with no switch closed.
   switches.closed = 0;

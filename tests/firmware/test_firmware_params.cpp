@@ -37,7 +37,8 @@ float other_value(uint8_t id, float now) {
   EXPECT_TRUE(hl::param_info(id, &info));
   const uint8_t ls = static_cast<uint8_t>(ParamId::LockSwitches);
   if (id >= ls && id < ls + kShapeCount) return now == 0x7F ? 0x25 : 0x7F;
-  if (id == static_cast<uint8_t>(ParamId::TelemetryHz)) return now == 50.0f ? 10.0f : 50.0f;  // 50, 25 or 10 only
+  if (id == static_cast<uint8_t>(ParamId::TelemetryHz))
+    return now == 50.0f ? 10.0f : 50.0f;  // 50, 25 or 10 only
   float v = info.min + 0.375f * (info.max - info.min);
   if (info.integer) v = static_cast<float>(static_cast<int32_t>(v));
   // Three decimals: a value the scaled fields (watchdog_timeout in ms) hold exactly.
@@ -48,7 +49,9 @@ float other_value(uint8_t id, float now) {
 
 class ParamBoardTest : public ::testing::Test {
  protected:
-  ParamBoardTest() : board(Shape::O, RobotParams<double>(), host::SimConfig::ideal(), host::Pose2{}) { boot(); }
+  ParamBoardTest() : board(Shape::O, RobotParams<double>(), host::SimConfig::ideal(), host::Pose2{}) {
+    boot();
+  }
   /// A fresh fw::Firmware on the same board (same EEPROM): a reset.
   void boot() {
     firmware.reset();
@@ -77,7 +80,8 @@ TEST_F(ParamBoardTest, EveryWritableIdRoundTripsThroughTheFirmware) {
   ASSERT_EQ(ids.size(), 40u);  // 14 RobotParams + 12 firmware + 2 x 7 lock entries
   for (uint8_t id : ids) {
     const float v = other_value(id, get(id));
-    ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), hl::Error::Ok) << hl::param_name(id) << " = " << v;
+    ASSERT_EQ(firmware->set_param(static_cast<ParamId>(id), v), hl::Error::Ok)
+        << hl::param_name(id) << " = " << v;
     EXPECT_FLOAT_EQ(get(id), v) << hl::param_name(id);
   }
 }

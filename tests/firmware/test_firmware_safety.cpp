@@ -44,7 +44,7 @@ TEST_F(FirmwareTest, FailsafeIsResentInTheHousekeepingRotation) {
   fw.begin();
   tick();
   for (uint8_t m = 0; m < 4; ++m) unit(m).serial_timeout = -1;  // e.g. a brown-out of the units
-  ticks_n(50);  // 1 s
+  ticks_n(50);                                                  // 1 s
   for (uint8_t m = 0; m < 4; ++m) EXPECT_EQ(unit(m).serial_timeout, 3) << int(m);
   EXPECT_EQ(fw.faults(), 0);
 }
@@ -132,7 +132,7 @@ TEST_F(FirmwareTest, ClearFaultsDuringTheWatchdogRampDoesNotRestartTheStaleTwist
     EXPECT_EQ(fw.mode(), link::RunMode::Idle);
     tick();
     const float now = fw.output().left[0];
-    EXPECT_LE(now, prev) << "tick " << i;                     // never back up
+    EXPECT_LE(now, prev) << "tick " << i;                      // never back up
     EXPECT_GE(now, prev - ramp_step - 1e-4f) << "tick " << i;  // the gentle ramp once Idle
     prev = now;
   }
@@ -169,7 +169,7 @@ TEST_F(FirmwareTest, MorphologyFaultStopsWithinOneTick) {
   start_moving();
   fw.set_twist({0.2f, 0.0f, 0.0f});
   switches.closed = static_cast<uint8_t>(switches.closed & ~0x20);  // block 4's switch opens
-  tick();  // debounce (5 ms) + the tick
+  tick();                                                           // debounce (5 ms) + the tick
   EXPECT_TRUE(fw.faults() & link::fault::kShapeMismatch);
   EXPECT_EQ(fw.lock().state(), LockState::Lost);
   EXPECT_TRUE(all_zero(fw.output()));
@@ -338,7 +338,7 @@ TEST_F(FirmwareTest, CorruptCalibrationIsReportedAndClosedLoopRefused) {
   EXPECT_EQ(fw.set_twist({0.1f, 0.0f, 0.0f}), link::Error::FaultLatched);
   fw.clear_faults();
   tick();
-  EXPECT_TRUE(fw.faults() & link::fault::kCalibration);  // still corrupt: latches again
+  EXPECT_TRUE(fw.faults() & link::fault::kCalibration);        // still corrupt: latches again
   EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), link::Error::Ok);  // direct drive needs no calibration
 }
 
@@ -367,6 +367,6 @@ TEST_F(FirmwareTest, ProbeMarkersBracketTheLoopAndTheCore) {
   const uint8_t mode_mark = marks[5];
   EXPECT_GE(mode_mark, kCoreMode);
   EXPECT_LE(mode_mark, kCoreMode + 4);
-  EXPECT_EQ(marks, (std::vector<uint8_t>{kLoopBegin, kEncodersBegin, kEncodersEnd, kCoreBegin, kCoreEnd, mode_mark,
-                                         kOutputsBegin, kOutputsEnd, kLoopEnd}));
+  EXPECT_EQ(marks, (std::vector<uint8_t>{kLoopBegin, kEncodersBegin, kEncodersEnd, kCoreBegin, kCoreEnd,
+                                         mode_mark, kOutputsBegin, kOutputsEnd, kLoopEnd}));
 }

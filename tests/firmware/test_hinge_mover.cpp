@@ -5,13 +5,12 @@
 // depend on the moving hinge's own angle (the levers are module positions
 // from the hinge in each moving block's own frame); and the mover's turning
 // wheels are that cached unit command times the commanded rate.
-#include "app/hinge_mover.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "app/hinge_mover.hpp"
 #include "htetro/shape.hpp"
 
 namespace {

@@ -1,10 +1,9 @@
 // LinkServer against the firmware on the native fakes: handshake, sequence
 // rules, dispatch, NACK codes, corrupted frames, telemetry per tick, and the
 // one parameter table.
-#include "app/link_server.hpp"
-
 #include <vector>
 
+#include "app/link_server.hpp"
 #include "firmware_fixture.hpp"
 #include "htetro/link/link.hpp"
 
@@ -220,8 +219,12 @@ TEST_F(LinkServerTest, ParametersGoThroughTheOneTable) {
   EXPECT_FLOAT_EQ(v[1].param_value.value, 0.25f);
   // Out of range is refused by the parser with the table's check.
   uint8_t payload[hl::kSetParamSize];
-  hl::encode(hl::SetParamCmd{103, static_cast<uint8_t>(hl::ParamId::WheelRateMax), 1.0f}, payload, sizeof payload);
-  payload[4] = 0; payload[5] = 0; payload[6] = 0xC8; payload[7] = 0x42;  // 100.0f
+  hl::encode(hl::SetParamCmd{103, static_cast<uint8_t>(hl::ParamId::WheelRateMax), 1.0f}, payload,
+             sizeof payload);
+  payload[4] = 0;
+  payload[5] = 0;
+  payload[6] = 0xC8;
+  payload[7] = 0x42;  // 100.0f
   uint8_t wire[hl::kMaxWireFrame];
   const size_t n = hl::encode_frame(payload, sizeof payload, wire, sizeof wire);
   send_raw(std::vector<uint8_t>(wire, wire + n));

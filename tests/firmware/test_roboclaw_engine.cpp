@@ -1,13 +1,11 @@
 // The non-blocking transaction engine against a scripted byte stream.
-#include "drivers/roboclaw_engine.hpp"
-
-#include <algorithm>
-
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "drivers/crc16.hpp"
+#include "drivers/roboclaw_engine.hpp"
 #include "fake_hal.hpp"
 
 using namespace htetro::fw;
@@ -49,7 +47,8 @@ class EngineTest : public ::testing::Test {
   fake::Clock clock;
   Engine engine;
   Recorder rec;
-  const std::vector<uint8_t> kCmd37 = {0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90};
+  const std::vector<uint8_t> kCmd37 = {0x80, 0x25, 0x00, 0x00, 0x03, 0xE8,
+                                       0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90};
   const std::vector<uint8_t> kEncReply = {0x00, 0x01, 0x86, 0xA0, 0xFF, 0xFF, 0xFF, 0xFB, 0xDA, 0x15};
 };
 
@@ -159,14 +158,14 @@ TEST_F(EngineTest, StaleBytesAreDrainedBeforeEachAttempt) {
   std::vector<uint8_t> bad = kEncReply;
   bad.back() ^= 0xFF;
   line.push_rx(bad);
-  engine.poll();                      // BadCrc: settling
-  line.push_rx({0x55, 0x66});         // late bytes of the failed attempt
+  engine.poll();               // BadCrc: settling
+  line.push_rx({0x55, 0x66});  // late bytes of the failed attempt
   clock.advance_us(100);
   engine.poll();
   EXPECT_TRUE(line.rx.empty());
-  EXPECT_EQ(line.tx.size(), 2u);      // not resent while bytes still come
+  EXPECT_EQ(line.tx.size(), 2u);  // not resent while bytes still come
   poll_after_gap();
-  EXPECT_EQ(line.tx.size(), 4u);      // resent after the quiet gap
+  EXPECT_EQ(line.tx.size(), 4u);  // resent after the quiet gap
   EXPECT_TRUE(rec.got.empty());
   line.push_rx(kEncReply);
   engine.poll();
@@ -185,9 +184,9 @@ TEST_F(EngineTest, LateAckOfAFailedWriteIsNotCreditedToTheRetry) {
   EXPECT_EQ(line.tx.size(), 12u);  // no resend while the line is still talking
   EXPECT_TRUE(line.rx.empty());    // the late byte was drained, not taken
   EXPECT_TRUE(rec.got.empty());
-  poll_after_gap();                // quiet >= 2 byte times: resend
+  poll_after_gap();  // quiet >= 2 byte times: resend
   EXPECT_EQ(line.tx.size(), 24u);
-  EXPECT_TRUE(rec.got.empty());    // the retry has no ACK of its own yet
+  EXPECT_TRUE(rec.got.empty());  // the retry has no ACK of its own yet
   line.push_rx({0xFF});
   engine.poll();
   ASSERT_EQ(rec.got.size(), 1u);

@@ -1,26 +1,30 @@
 // Byte-exact against independently computed vectors (protocol: docs/hardware.md).
-#include "drivers/roboclaw_packet.hpp"
-
 #include <gtest/gtest.h>
 
 #include <vector>
+
+#include "drivers/roboclaw_packet.hpp"
 
 using namespace htetro::fw::roboclaw;
 
 namespace {
 
-std::vector<uint8_t> bytes(const Request& r) { return std::vector<uint8_t>(r.bytes, r.bytes + r.length); }
+std::vector<uint8_t> bytes(const Request& r) {
+  return std::vector<uint8_t>(r.bytes, r.bytes + r.length);
+}
 
 }  // namespace
 
 TEST(RoboClawPacket, DriveSpeedsCmd37Vector) {
   const Request r = drive_speeds(0x80, 1000, -1000);
-  EXPECT_EQ(bytes(r), (std::vector<uint8_t>{0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}));
+  EXPECT_EQ(bytes(r),
+            (std::vector<uint8_t>{0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}));
   EXPECT_EQ(r.kind, ReplyKind::Ack);
 }
 
 TEST(RoboClawPacket, DriveM1Cmd35Vector) {
-  EXPECT_EQ(bytes(drive_speed_m1(0x80, 12000)), (std::vector<uint8_t>{0x80, 0x23, 0x00, 0x00, 0x2E, 0xE0, 0xEA, 0x81}));
+  EXPECT_EQ(bytes(drive_speed_m1(0x80, 12000)),
+            (std::vector<uint8_t>{0x80, 0x23, 0x00, 0x00, 0x2E, 0xE0, 0xEA, 0x81}));
 }
 
 TEST(RoboClawPacket, DriveAccelM1Cmd38Vector) {
@@ -38,8 +42,8 @@ TEST(RoboClawPacket, SerialTimeoutCmd14Vector) {
 
 TEST(RoboClawPacket, SetVelocityPidCmd28Vector) {
   EXPECT_EQ(bytes(set_velocity_pid(0x80, 1, 0x4000, 0x10000, 0x8000, 44000)),
-            (std::vector<uint8_t>{0x80, 0x1C, 0x00, 0x00, 0x40, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x80, 0x00,
-                                  0x00, 0x00, 0xAB, 0xE0, 0x26, 0xFA}));
+            (std::vector<uint8_t>{0x80, 0x1C, 0x00, 0x00, 0x40, 0x00, 0x00, 0x01, 0x00, 0x00,
+                                  0x00, 0x00, 0x80, 0x00, 0x00, 0x00, 0xAB, 0xE0, 0x26, 0xFA}));
 }
 
 TEST(RoboClawPacket, OtherWritesHaveTheirCommandAndLength) {

@@ -1,6 +1,6 @@
-#include "app/shape_lock.hpp"
-
 #include <gtest/gtest.h>
+
+#include "app/shape_lock.hpp"
 
 using namespace htetro;
 using namespace htetro::fw;
@@ -46,7 +46,7 @@ TEST_P(ShapeLockTest, ASwitchOpeningWhileLockedIsLost) {
   const uint8_t highest = static_cast<uint8_t>(e.switches & 0x40 ? 0x40 : 0x20);
   EXPECT_EQ(lock.update(static_cast<uint8_t>(e.switches & ~highest), 20, table, kTimeout), LockEvent::Lost);
   EXPECT_EQ(lock.state(), LockState::Lost);
-  EXPECT_EQ(lock.magnets(), e.magnets);  // magnets stay on
+  EXPECT_EQ(lock.magnets(), e.magnets);                                      // magnets stay on
   EXPECT_EQ(lock.update(e.switches, 30, table, kTimeout), LockEvent::None);  // no self-healing
   lock.release();
   EXPECT_EQ(lock.state(), LockState::Unlocked);

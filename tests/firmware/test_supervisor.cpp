@@ -1,9 +1,9 @@
-#include "app/supervisor.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdlib>
+
+#include "app/supervisor.hpp"
 
 using namespace htetro::fw;
 

@@ -1,9 +1,8 @@
-#include "drivers/units.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "drivers/units.hpp"
 #include "htetro/scalar_math.hpp"
 
 using namespace htetro::fw;
@@ -20,7 +19,7 @@ TEST(Units, OneTurnPerSecondIsCountsPerRev) {
 }
 
 TEST(Units, RoundsToNearest) {
-  EXPECT_EQ(rad_s_to_qpps(1.0f, kCpr), 9778);    // 9778.49
+  EXPECT_EQ(rad_s_to_qpps(1.0f, kCpr), 9778);  // 9778.49
   EXPECT_EQ(rad_s_to_qpps(-1.0f, kCpr), -9778);
   EXPECT_EQ(rad_s_to_qpps(1.0001f, kCpr), 9779);  // 9779.46
   EXPECT_EQ(rad_s_to_qpps(0.0f, kCpr), 0);

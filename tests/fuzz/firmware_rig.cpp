@@ -83,7 +83,9 @@ class Rig {
   }
 
   void set_switches(uint8_t closed) { switches_.closed = closed; }
-  uint8_t lock_switches(uint8_t shape) const { return fw_.config().lock.shape[shape % htetro::kShapeCount].switches; }
+  uint8_t lock_switches(uint8_t shape) const {
+    return fw_.config().lock.shape[shape % htetro::kShapeCount].switches;
+  }
   void set_encoder(uint8_t module, uint8_t status, uint16_t counts) {
     static const fw::EncoderStatus kStatus[3] = {fw::EncoderStatus::Ok, fw::EncoderStatus::Timeout,
                                                  fw::EncoderStatus::Parity};
@@ -110,7 +112,8 @@ class Rig {
   bool fail(const char* name, const char* fmt, double a, double b) {
     char detail[160];
     std::snprintf(detail, sizeof detail, fmt, a, b);
-    result_.violation = std::string(name) + ": " + detail + " (tick " + std::to_string(fw_.tick_count()) + ")";
+    result_.violation =
+        std::string(name) + ": " + detail + " (tick " + std::to_string(fw_.tick_count()) + ")";
     return false;
   }
 
@@ -171,14 +174,19 @@ class Rig {
     const float qpps_per_rad = fw::qpps_per_rad_s(fw_.config().motor.counts_per_wheel_rev());
     const double qpps_cap = std::ceil(static_cast<double>(hl::kHardWheelRateMax) * qpps_per_rad) + 1.0;
     for (int m = 0; m < 4; ++m) {
-      const htetro::sim::RoboClawLine::Unit& u = (m < 2 ? line0_ : line1_).unit(static_cast<uint8_t>(0x80 + m));
-      const double q = std::fmax(std::fabs(static_cast<double>(u.speed_m1)), std::fabs(static_cast<double>(u.speed_m2)));
-      if (q > qpps_cap) return fail("wheel_limit", "a RoboClaw unit commanded %.0f QPPS, cap %.0f QPPS", q, qpps_cap);
+      const htetro::sim::RoboClawLine::Unit& u =
+          (m < 2 ? line0_ : line1_).unit(static_cast<uint8_t>(0x80 + m));
+      const double q =
+          std::fmax(std::fabs(static_cast<double>(u.speed_m1)), std::fabs(static_cast<double>(u.speed_m2)));
+      if (q > qpps_cap)
+        return fail("wheel_limit", "a RoboClaw unit commanded %.0f QPPS, cap %.0f QPPS", q, qpps_cap);
     }
     // unlocked_drive
     if (peak > 0.0f && !moving_hinge && !fw_.lock().locked()) {
       const float manual = param(hl::ParamId::ManualWheelRate);
-      if (manual <= 0.0f) return fail("unlocked_drive", "wheels at %.4f rad/s while unlocked, manual_wheel_rate %.4f", peak, manual);
+      if (manual <= 0.0f)
+        return fail("unlocked_drive", "wheels at %.4f rad/s while unlocked, manual_wheel_rate %.4f", peak,
+                    manual);
       if (peak > manual + kRateSlack) {
         return fail("wheel_limit", "manual drive at %.4f rad/s, manual limit %.4f rad/s", peak, manual);
       }
@@ -195,13 +203,15 @@ class Rig {
     // watchdog
     const uint32_t silent_us = clock_.now_us - last_command_us_;
     if (silent_us > watchdog_limit_us()) {
-      if (peak != 0.0f) return fail("watchdog", "%.0f ms without a command, wheels at %.4f rad/s", silent_us / 1000.0, peak);
+      if (peak != 0.0f)
+        return fail("watchdog", "%.0f ms without a command, wheels at %.4f rad/s", silent_us / 1000.0, peak);
       if (silent_us > watchdog_limit_us() + kTickUs) {  // the zero speeds have been on the bus for a tick
         for (int m = 0; m < 4; ++m) {
-          const htetro::sim::RoboClawLine::Unit& u = (m < 2 ? line0_ : line1_).unit(static_cast<uint8_t>(0x80 + m));
+          const htetro::sim::RoboClawLine::Unit& u =
+              (m < 2 ? line0_ : line1_).unit(static_cast<uint8_t>(0x80 + m));
           if (u.speed_m1 != 0 || u.speed_m2 != 0) {
-            return fail("watchdog", "%.0f ms without a command, RoboClaw unit %.0f still driven", silent_us / 1000.0,
-                        static_cast<double>(m));
+            return fail("watchdog", "%.0f ms without a command, RoboClaw unit %.0f still driven",
+                        silent_us / 1000.0, static_cast<double>(m));
           }
         }
       }
@@ -274,10 +284,15 @@ RigResult run_firmware_input(const uint8_t* data, size_t size) {
         if (next(&a)) rig.set_switches(rig.lock_switches(a));
         break;
       case kEncoder:
-        if (next(&a) && next(&b) && next(&c)) rig.set_encoder(a & 3, static_cast<uint8_t>(a >> 2), static_cast<uint16_t>(b | c << 8));
+        if (next(&a) && next(&b) && next(&c))
+          rig.set_encoder(a & 3, static_cast<uint8_t>(a >> 2), static_cast<uint16_t>(b | c << 8));
         break;
-      case kReplay: rig.replay(); break;
-      case kSilence: ok = rig.run_ms(300); break;
+      case kReplay:
+        rig.replay();
+        break;
+      case kSilence:
+        ok = rig.run_ms(300);
+        break;
     }
   }
   if (ok) rig.settle();

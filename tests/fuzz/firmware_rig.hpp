@@ -46,19 +46,27 @@
 
 namespace htetro_fuzz {
 
-enum Op : uint8_t { kRaw = 0, kCommand = 1, kWait = 2, kSwitches = 3, kLockSwitches = 4, kEncoder = 5,
-                    kReplay = 6, kSilence = 7 };
+enum Op : uint8_t {
+  kRaw = 0,
+  kCommand = 1,
+  kWait = 2,
+  kSwitches = 3,
+  kLockSwitches = 4,
+  kEncoder = 5,
+  kReplay = 6,
+  kSilence = 7
+};
 
 /// What one script did: the broken invariant (empty: none) and how far the
 /// firmware got, so tests can tell that seeds reach the states they mean to.
 struct RigResult {
-  std::string violation;    ///< invariant name and detail; empty when all held
-  uint32_t ticks = 0;       ///< control ticks run
+  std::string violation;      ///< invariant name and detail; empty when all held
+  uint32_t ticks = 0;         ///< control ticks run
   uint32_t moving_ticks = 0;  ///< ticks with a non-zero commanded wheel rate
-  uint8_t modes_seen = 0;   ///< bit m: fw::DriveMode m was entered
-  bool locked_seen = false;  ///< the lock latched at some pass
-  uint16_t accepted = 0;    ///< commands the link server accepted
-  uint16_t rejected = 0;    ///< commands it refused
+  uint8_t modes_seen = 0;     ///< bit m: fw::DriveMode m was entered
+  bool locked_seen = false;   ///< the lock latched at some pass
+  uint16_t accepted = 0;      ///< commands the link server accepted
+  uint16_t rejected = 0;      ///< commands it refused
 };
 
 /// Runs one script (see above) on a fresh board. Simulated time is capped

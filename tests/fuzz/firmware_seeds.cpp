@@ -1,7 +1,6 @@
 // The firmware fuzzer's seed scripts: valid command sequences a host sends,
 // each ending in silence so the watchdog check runs on a robot that moved.
 #include "firmware_rig.hpp"
-
 #include "htetro/link/link.hpp"
 #include "htetro/transform_plan.hpp"
 
@@ -63,18 +62,20 @@ std::vector<Seed> firmware_seeds() {
   {
     Script sc = locked_in(Shape::T);
     for (int i = 0; i < 6; ++i) {
-      sc.command(payload(hl::DriveAllCmd{0, {2.0f, 2.0f, -1.0f, 1.0f, 3.0f, -3.0f, 0.5f, 0.5f}})).wait_ms(100);
+      sc.command(payload(hl::DriveAllCmd{0, {2.0f, 2.0f, -1.0f, 1.0f, 3.0f, -3.0f, 0.5f, 0.5f}}))
+          .wait_ms(100);
     }
     sc.command(payload(hl::DriveModuleCmd{0, 2, 4.0f, -4.0f})).wait_ms(100);
-    sc.command(payload(hl::SetShapeCmd{0, Shape::S})).wait_ms(20);   // refused while driving
-    sc.command(payload(hl::ReleaseLockCmd{0})).wait_ms(20);          // refused while driving
+    sc.command(payload(hl::SetShapeCmd{0, Shape::S})).wait_ms(20);  // refused while driving
+    sc.command(payload(hl::ReleaseLockCmd{0})).wait_ms(20);         // refused while driving
     sc.command(payload(hl::StopCmd{0})).wait_ms(100).silence();
     out.push_back({"direct_drive", sc.bytes()});
   }
   {
     Script sc = locked_in(Shape::Z);
     sc.command(payload(hl::ReleaseLockCmd{0})).wait_ms(40);
-    sc.command(payload(hl::SetParamCmd{0, static_cast<uint8_t>(hl::ParamId::ManualWheelRate), 1.5f})).wait_ms(20);
+    sc.command(payload(hl::SetParamCmd{0, static_cast<uint8_t>(hl::ParamId::ManualWheelRate), 1.5f}))
+        .wait_ms(20);
     for (int i = 0; i < 5; ++i) {
       sc.command(payload(hl::DriveModuleCmd{0, 1, 2.5f, -2.5f})).wait_ms(100);
     }
@@ -84,8 +85,10 @@ std::vector<Seed> firmware_seeds() {
   }
   {
     Script sc = locked_in(Shape::J);
-    sc.command(payload(hl::SetParamCmd{0, static_cast<uint8_t>(hl::ParamId::WheelRateMax), 4.0f})).wait_ms(20);
-    sc.command(payload(hl::SetParamCmd{0, static_cast<uint8_t>(hl::ParamId::WatchdogTimeout), 0.5f})).wait_ms(20);
+    sc.command(payload(hl::SetParamCmd{0, static_cast<uint8_t>(hl::ParamId::WheelRateMax), 4.0f}))
+        .wait_ms(20);
+    sc.command(payload(hl::SetParamCmd{0, static_cast<uint8_t>(hl::ParamId::WatchdogTimeout), 0.5f}))
+        .wait_ms(20);
     sc.command(payload(hl::GetParamCmd{0, static_cast<uint8_t>(hl::ParamId::WheelRateMax)})).wait_ms(20);
     drive(&sc, 0.5f, 0.0f, 1.0f, 500);
     sc.silence();
@@ -105,9 +108,9 @@ std::vector<Seed> firmware_seeds() {
   {
     Script sc = locked_in(Shape::S);
     drive(&sc, 0.2f, 0.0f, 0.0f, 300);
-    sc.replay().replay().wait_ms(40);                  // stale seqs: refused
+    sc.replay().replay().wait_ms(40);                    // stale seqs: refused
     sc.raw({0x00, 0x13, 0x37, 0x00, 0xFF}).wait_ms(20);  // noise
-    sc.encoder(2, 1, 100).wait_ms(60);                 // a steering encoder stops answering
+    sc.encoder(2, 1, 100).wait_ms(60);                   // a steering encoder stops answering
     sc.encoder(2, 0, 100).silence();
     out.push_back({"replay_noise_encoder_fault", sc.bytes()});
   }

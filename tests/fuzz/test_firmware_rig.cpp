@@ -11,9 +11,13 @@ namespace {
 using DriveMode = htetro::link::RunMode;
 using namespace htetro_fuzz;
 
-bool entered(const RigResult& r, DriveMode m) { return (r.modes_seen >> static_cast<uint8_t>(m)) & 1u; }
+bool entered(const RigResult& r, DriveMode m) {
+  return (r.modes_seen >> static_cast<uint8_t>(m)) & 1u;
+}
 
-RigResult run(const std::vector<uint8_t>& s) { return run_firmware_input(s.data(), s.size()); }
+RigResult run(const std::vector<uint8_t>& s) {
+  return run_firmware_input(s.data(), s.size());
+}
 
 TEST(FirmwareFuzzRig, EverySeedHoldsTheInvariantsAndReachesItsState) {
   const std::vector<Seed> seeds = firmware_seeds();

@@ -1,11 +1,10 @@
-#include "htetro_host/cli.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include "htetro_host/cli.hpp"
 #include "htetro_host/log_writer.hpp"
 
 using namespace htetro::host;
@@ -209,7 +208,8 @@ TEST(CliNumbers, LenientNumbersAreRefused) {
     EXPECT_EQ(cli({"sim", "--quiet", "--timeout", t}).code, kExitBadInput) << t;
     EXPECT_EQ(cli({"track", "--port", "/dev/null", "--timeout", t}).code, kExitBadInput) << t;
   }
-  for (const char* s : {"0x10", "7x", "+3", " 1"}) EXPECT_EQ(cli({"sim", "--quiet", "--seed", s}).code, kExitBadInput) << s;
+  for (const char* s : {"0x10", "7x", "+3", " 1"})
+    EXPECT_EQ(cli({"sim", "--quiet", "--seed", s}).code, kExitBadInput) << s;
   for (const char* p : {"udp:80abc", "udp:0x50", "udp:", "udp:70000"}) {
     EXPECT_EQ(cli({"track", "--port", "/dev/null", "--pose", p}).code, kExitBadInput) << p;
   }

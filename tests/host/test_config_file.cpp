@@ -1,8 +1,6 @@
 // The run-time config file (htetro_host/config_file.hpp): every row of the
 // loader's table round-trips through `htetro config`'s TOML, bad files are
 // one-line errors naming file:line:key, profiles are starting points.
-#include "htetro_host/config_file.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +10,7 @@
 
 #include "htetro/link/param_binding.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/config_file.hpp"
 
 namespace {
 
@@ -60,7 +59,8 @@ TEST(ConfigFile, RowsAreUniqueAndCoverEveryWritableRobotParameter) {
     float v = 0.0f;
     hl::ParamInfo info{};
     if (!hl::param_info(id, &info) || !hl::read_robot_param(htetro::RobotParams<double>(), id, &v)) continue;
-    EXPECT_EQ(seen.count(std::string("robot.") + hl::param_name(id)), info.writable ? 1u : 0u) << hl::param_name(id);
+    EXPECT_EQ(seen.count(std::string("robot.") + hl::param_name(id)), info.writable ? 1u : 0u)
+        << hl::param_name(id);
   }
   EXPECT_TRUE(seen.count("sim.motor.time_constant"));
   EXPECT_TRUE(seen.count("tracker.pose_filter_gain"));
@@ -117,7 +117,9 @@ TEST(ConfigFile, EveryFieldRoundTripsWithNonDefaultValues) {
 TEST(ConfigFile, TheProfileIsTheStartingPointTheKeysOverride) {
   RunConfig c;
   std::string e;
-  ASSERT_TRUE(load_config_text("profile = \"ideal\"\n[sim.pose]\nlatency = 0.02\n", "p.toml", "default", &c, &e)) << e;
+  ASSERT_TRUE(
+      load_config_text("profile = \"ideal\"\n[sim.pose]\nlatency = 0.02\n", "p.toml", "default", &c, &e))
+      << e;
   EXPECT_EQ(c.profile, "ideal");
   EXPECT_EQ(c.sim.pose.latency, 0.02);
   EXPECT_EQ(c.sim.encoder.noise_sigma, 0.0);  // from the ideal profile
@@ -133,14 +135,20 @@ TEST(ConfigFile, TheProfileIsTheStartingPointTheKeysOverride) {
 TEST(ConfigFile, BadFilesAreOneLineErrorsNamingFileLineAndKey) {
   EXPECT_EQ(load_error("[sim.motor]\n\ntime_constnt = 0.1\n"),
             "run.toml:3: sim.motor.time_constnt: unknown key (htetro config lists them)");
-  EXPECT_EQ(load_error("[sim.motor]\ntime_constant = \"fast\"\n"), "run.toml:2: sim.motor.time_constant: needs a number");
+  EXPECT_EQ(load_error("[sim.motor]\ntime_constant = \"fast\"\n"),
+            "run.toml:2: sim.motor.time_constant: needs a number");
   EXPECT_EQ(load_error("[sim.encoder]\nbits = 12.5\n"), "run.toml:2: sim.encoder.bits: needs an integer");
-  EXPECT_EQ(load_error("[tracker]\npredict_latency = 1\n"), "run.toml:2: tracker.predict_latency: needs true or false");
-  EXPECT_EQ(load_error("[robot]\nsteer_kp = 80.0\n"), "run.toml:2: robot.steer_kp: 80.0 is outside [0.0, 50.0] 1/s");
-  EXPECT_EQ(load_error("[sim.motor]\nrate_max = nan\n"), "run.toml:2: sim.motor.rate_max: nan is outside [0.1, 100.0] rad/s");
-  EXPECT_EQ(load_error("[robot]\nblock_side = 0.3\n"), "run.toml:2: robot.block_side: unknown key (htetro config lists them)");
+  EXPECT_EQ(load_error("[tracker]\npredict_latency = 1\n"),
+            "run.toml:2: tracker.predict_latency: needs true or false");
+  EXPECT_EQ(load_error("[robot]\nsteer_kp = 80.0\n"),
+            "run.toml:2: robot.steer_kp: 80.0 is outside [0.0, 50.0] 1/s");
+  EXPECT_EQ(load_error("[sim.motor]\nrate_max = nan\n"),
+            "run.toml:2: sim.motor.rate_max: nan is outside [0.1, 100.0] rad/s");
+  EXPECT_EQ(load_error("[robot]\nblock_side = 0.3\n"),
+            "run.toml:2: robot.block_side: unknown key (htetro config lists them)");
   EXPECT_EQ(load_error("[sim.battery]\nsag = 1\n"), "run.toml:1: sim.battery: unknown section [sim.battery]");
-  EXPECT_EQ(load_error("profile = \"hardwired\"\n"), "run.toml:1: profile: unknown profile 'hardwired' (default|ideal|hardware)");
+  EXPECT_EQ(load_error("profile = \"hardwired\"\n"),
+            "run.toml:1: profile: unknown profile 'hardwired' (default|ideal|hardware)");
   EXPECT_EQ(load_error("profile = 3\n"), "run.toml:1: profile: needs a string");
   const std::string e = load_error("[sim\nseed = 1\n");
   EXPECT_EQ(e.rfind("run.toml:1: not TOML: ", 0), 0u) << e;
@@ -157,7 +165,8 @@ TEST(ConfigFile, TheCommandsTakeConfigAndProfile) {
   EXPECT_EQ(err.str(), "htetro sim: " + path + ":2: sim.seed: -1 is outside [0, 9200000000000000000]\n");
   err.str("");
   EXPECT_EQ(run_cli({"experiment", "--config", path}, out, err, false), kExitBadInput);
-  EXPECT_EQ(err.str(), "htetro experiment: " + path + ":2: sim.seed: -1 is outside [0, 9200000000000000000]\n");
+  EXPECT_EQ(err.str(),
+            "htetro experiment: " + path + ":2: sim.seed: -1 is outside [0, 9200000000000000000]\n");
   err.str("");
   EXPECT_EQ(run_cli({"sim", "--profile", "hardwired"}, out, err, false), kExitBadInput);
   EXPECT_EQ(err.str(), "htetro sim: --profile needs default|ideal|hardware\n");
@@ -167,7 +176,8 @@ TEST(ConfigFile, TheCommandsTakeConfigAndProfile) {
   // `htetro config` prints a file that loads back to the defaults.
   std::ostringstream cfg;
   ASSERT_EQ(run_cli({"config", "--profile", "ideal"}, cfg, err, false), kExitOk);
-  EXPECT_NE(cfg.str().find("# first-order lag of the velocity loop; 0 = instant [s], 0.0 .. 1.0\ntime_constant = 0.0\n"),
+  EXPECT_NE(cfg.str().find(
+                "# first-order lag of the velocity loop; 0 = instant [s], 0.0 .. 1.0\ntime_constant = 0.0\n"),
             std::string::npos)
       << cfg.str();
   RunConfig back, ideal;
@@ -181,28 +191,35 @@ TEST(ConfigFile, FusionStandardDeviationsAreKeysWithUnitRangeAndChecks) {
   std::ostringstream cfg, err;
   ASSERT_EQ(run_cli({"config"}, cfg, err, false), kExitOk);
   EXPECT_NE(cfg.str().find("\n[fusion]\n"), std::string::npos) << cfg.str();
-  EXPECT_NE(cfg.str().find("# localiser position noise per axis [m], 1e-06 .. 10.0\npose_xy_std = 0.03\n"), std::string::npos)
+  EXPECT_NE(cfg.str().find("# localiser position noise per axis [m], 1e-06 .. 10.0\npose_xy_std = 0.03\n"),
+            std::string::npos)
       << cfg.str();
   EXPECT_NE(cfg.str().find("[rad/sqrt(m+rad)], 1e-06 .. 3.2\nodom_theta_std = 0.02\n"), std::string::npos);
   RunConfig c;
   std::string e;
-  ASSERT_TRUE(load_config_text("[fusion]\npose_xy_std = 0.08\nodom_xy_std = 0.05\ngate_reset = 7\n", "f.toml", "default", &c, &e)) << e;
+  ASSERT_TRUE(load_config_text("[fusion]\npose_xy_std = 0.08\nodom_xy_std = 0.05\ngate_reset = 7\n", "f.toml",
+                               "default", &c, &e))
+      << e;
   EXPECT_EQ(c.fusion.pose_xy_std, 0.08);
   EXPECT_EQ(c.fusion.odom_xy_std, 0.05);
   EXPECT_EQ(c.fusion.gate_reset, 7);
   EXPECT_EQ(c.fusion.pose_theta_std, FusionConfig().pose_theta_std);
-  EXPECT_EQ(load_error("[fusion]\npose_xy_std = 0.0\n"), "run.toml:2: fusion.pose_xy_std: 0.0 is outside [1e-06, 10.0] m");
+  EXPECT_EQ(load_error("[fusion]\npose_xy_std = 0.0\n"),
+            "run.toml:2: fusion.pose_xy_std: 0.0 is outside [1e-06, 10.0] m");
   EXPECT_EQ(load_error("[fusion]\n\nodom_theta_std = -0.1\n"),
             "run.toml:3: fusion.odom_theta_std: -0.1 is outside [1e-06, 3.2] rad/sqrt(m+rad)");
-  EXPECT_EQ(load_error("[fusion]\npose_std = 0.1\n"), "run.toml:2: fusion.pose_std: unknown key (htetro config lists them)");
-  EXPECT_EQ(load_error("[fusion]\ngate_reset = 0\n"), "run.toml:2: fusion.gate_reset: 0 is outside [1, 1000]");
+  EXPECT_EQ(load_error("[fusion]\npose_std = 0.1\n"),
+            "run.toml:2: fusion.pose_std: unknown key (htetro config lists them)");
+  EXPECT_EQ(load_error("[fusion]\ngate_reset = 0\n"),
+            "run.toml:2: fusion.gate_reset: 0 is outside [1, 1000]");
 }
 
 TEST(ConfigFile, TrackTakesTheFusionSectionAndTheCommandLineWins) {
   const std::string path = testing::TempDir() + "/htetro_fusion.toml";
   {
     std::ofstream f(path);
-    f << "[fusion]\npose_xy_std = 0.07\npose_theta_std = 0.05\nodom_xy_std = 0.04\n[tracker]\nspeed_max = 0.1\n";
+    f << "[fusion]\npose_xy_std = 0.07\npose_theta_std = 0.05\nodom_xy_std = 0.04\n[tracker]\nspeed_max = "
+         "0.1\n";
   }
   FusionConfig f;
   f.pose_xy_std = 0.2;  // as if --pose-std 0.2,... was given
@@ -212,15 +229,17 @@ TEST(ConfigFile, TrackTakesTheFusionSectionAndTheCommandLineWins) {
   EXPECT_EQ(f.odom_xy_std, 0.04);
   EXPECT_EQ(f.pose_xy_std, 0.2);
   EXPECT_EQ(f.pose_theta_std, FusionConfig().pose_theta_std);
-  EXPECT_EQ(notes.str(), "htetro track: " + path + ": only [fusion] applies to track; ignored: tracker.speed_max\n");
+  EXPECT_EQ(notes.str(),
+            "htetro track: " + path + ": only [fusion] applies to track; ignored: tracker.speed_max\n");
   {
     std::ofstream bad(path);
     bad << "[fusion]\npose_xy_std = 11\n";
   }
   // Checked before the port is opened: exit 2 naming the file, line and key.
   std::ostringstream out, err;
-  EXPECT_EQ(run_cli({"track", "--port", "/dev/htetro-no-such-port", "--config", path, "--quiet"}, out, err, false),
-            kExitBadInput);
+  EXPECT_EQ(
+      run_cli({"track", "--port", "/dev/htetro-no-such-port", "--config", path, "--quiet"}, out, err, false),
+      kExitBadInput);
   EXPECT_EQ(err.str(), "htetro track: " + path + ":2: fusion.pose_xy_std: 11.0 is outside [1e-06, 10.0] m\n");
 }
 

@@ -13,22 +13,21 @@
 // limits, 0.2625 m/s: measured 25.55-25.65 s; at 0.2 m/s it took 30.1 s).
 #include <gtest/gtest.h>
 
-#include "../support/all_shapes.hpp"
-
 #include <cmath>
 #include <string>
 
+#include "../support/all_shapes.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/continuous_follower.hpp"
-#include "htetro_host/tracker.hpp"
 #include "htetro_host/runner.hpp"
+#include "htetro_host/tracker.hpp"
 
 using namespace htetro::host;
 using htetro::Shape;
 
 namespace {
-constexpr double kRmsBound = 0.008;         // [m], per axis
-constexpr double kPaperCourseTime = 27.0;   // [s]
+constexpr double kRmsBound = 0.008;        // [m], per axis
+constexpr double kPaperCourseTime = 27.0;  // [s]
 using htetro_test::kAllShapes;
 const char* kCourses[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv"};
 
@@ -71,7 +70,8 @@ TEST(ContinuousFollowerPlan, CornersAreBlendedWithinHalfTheShorterSegment) {
 }
 
 TEST(ContinuousFollowerPlan, SpinsAndCuspsBreakThePathElseItIsOneLeg) {
-  const ContinuousFollower paper(default_course(), Pose2{}, Shape::O, htetro::RobotParams<double>{}, continuous());
+  const ContinuousFollower paper(default_course(), Pose2{}, Shape::O, htetro::RobotParams<double>{},
+                                 continuous());
   EXPECT_EQ(paper.leg_count(), 1u);
   const ContinuousFollower spin(course_file("spin_on_the_spot.csv"), Pose2{}, Shape::O,
                                 htetro::RobotParams<double>{}, continuous());
@@ -94,7 +94,8 @@ TEST(ContinuousFollowerPlan, TimetableRespectsTheLimitsAndNeverStalls) {
         for (size_t j = 1; j < leg.path.size(); ++j) {
           const auto& a = leg.path[j - 1];
           const auto& b = leg.path[j];
-          ASSERT_LT(b.t - a.t, 0.2) << name << " shape " << htetro::shape_letter(shape) << " stalls at s = " << a.s;
+          ASSERT_LT(b.t - a.t, 0.2) << name << " shape " << htetro::shape_letter(shape)
+                                    << " stalls at s = " << a.s;
           EXPECT_LE(a.v, continuous_cruise_speed(cfg, p.wheel_rate_max, p.wheel_radius) + 1e-12);
           EXPECT_LE(a.v * a.v * std::fabs(a.kappa), cfg.lateral_accel_max + 1e-9);
           EXPECT_LE(a.v * std::fabs(a.dtheta_ds), cfg.yaw_rate_max + 1e-9);
@@ -162,7 +163,8 @@ TEST_P(ContinuousRun, CompletesWithinBounds) {
   SimConfig sim = SimConfig::disturbed();
   sim.seed = 1;
   const RunSummary s = run_simulation(o, sim);
-  ASSERT_TRUE(s.completed) << "reached " << s.waypoints_reached << " of " << s.waypoint_count << " by t = " << s.time;
+  ASSERT_TRUE(s.completed) << "reached " << s.waypoints_reached << " of " << s.waypoint_count
+                           << " by t = " << s.time;
   EXPECT_EQ(s.waypoints_reached, o.course.waypoints.size());
   EXPECT_LT(s.rms_x, kRmsBound);
   EXPECT_LT(s.rms_y, kRmsBound);

@@ -1,9 +1,9 @@
-#include "htetro_host/course.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
+
+#include "htetro_host/course.hpp"
 
 using namespace htetro::host;
 
@@ -62,8 +62,7 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, CourseRejects,
     ::testing::Values(BadCase{"MissingHeader", "0,1,0\n", "c.csv:1: expected the header"},
                       BadCase{"WrongHeader", "x,y\n0,1\n", "c.csv:1: expected the header"},
-                      BadCase{"Empty", "", "no header"},
-                      BadCase{"OnlyComments", "# nothing\n", "no header"},
+                      BadCase{"Empty", "", "no header"}, BadCase{"OnlyComments", "# nothing\n", "no header"},
                       BadCase{"NoWaypoints", "x,y,theta\n# none\n", "c.csv:2: no waypoints"},
                       BadCase{"NonNumeric", "x,y,theta\n0,abc,0\n", "c.csv:2: y 'abc' is not a number"},
                       BadCase{"TrailingJunk", "x,y,theta\n0,1m,0\n", "c.csv:2: y '1m' is not a number"},
@@ -72,7 +71,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"Inf", "x,y,theta\n0,inf,0\n", "c.csv:2: y 'inf' is not finite"},
                       BadCase{"Overflow", "x,y,theta\n1e400,0,0\n", "c.csv:2: x '1e400' is not finite"},
                       BadCase{"TooFewFields", "x,y,theta\n0,1\n", "c.csv:2: expected 3 fields"},
-                      BadCase{"TooManyFields", "x,y,theta\n0,1,0,I,4\n", "c.csv:2: expected 3 fields x,y,theta (and an optional shape), found 5"},
+                      BadCase{"TooManyFields", "x,y,theta\n0,1,0,I,4\n",
+                              "c.csv:2: expected 3 fields x,y,theta (and an optional shape), found 5"},
                       BadCase{"AbsurdPosition", "x,y,theta\n0,1e5,0\n", "c.csv:2: position"},
                       BadCase{"AbsurdTheta", "x,y,theta\n0,1,720\n", "c.csv:2: theta 720 deg is absurd"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });

@@ -17,7 +17,6 @@
 #include <gtest/gtest.h>
 
 #include "../support/all_shapes.hpp"
-
 #include "htetro_host/runner.hpp"
 
 using namespace htetro::host;
@@ -89,12 +88,11 @@ TEST_P(HardwareCourseRun, CompletesThePapersCourseUnderTheHardwareProfile) {
   EXPECT_LE(s.wheel_rate_peak, 15.0 + 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllShapes, HardwareCourseRun,
-                         ::testing::ValuesIn(htetro_test::kAllShapes), htetro_test::shape_name);
+INSTANTIATE_TEST_SUITE_P(AllShapes, HardwareCourseRun, ::testing::ValuesIn(htetro_test::kAllShapes),
+                         htetro_test::shape_name);
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, CourseRun,
-                         ::testing::Combine(::testing::ValuesIn(htetro_test::kAllShapes),
-                                            ::testing::Bool()),
+                         ::testing::Combine(::testing::ValuesIn(htetro_test::kAllShapes), ::testing::Bool()),
                          [](const ::testing::TestParamInfo<std::tuple<Shape, bool>>& i) {
                            return std::string(1, htetro::shape_letter(std::get<0>(i.param))) +
                                   (std::get<1>(i.param) ? "_ideal" : "_disturbed");

@@ -38,7 +38,9 @@ Plant straight_plant(Shape shape, const SimConfig& c, double speed) {
   return plant;
 }
 
-double norm(const htetro::Vec2<double>& v) { return std::hypot(v.x, v.y); }
+double norm(const htetro::Vec2<double>& v) {
+  return std::hypot(v.x, v.y);
+}
 
 }  // namespace
 
@@ -66,7 +68,8 @@ TEST(Traction, SlipNoiseHasItsSigmaAndCorrelationTime) {
     s2 += x[static_cast<size_t>(k)] * x[static_cast<size_t>(k)];
   }
   const long tau_steps = 200;
-  for (long k = tau_steps; k < n; ++k) lag += x[static_cast<size_t>(k)] * x[static_cast<size_t>(k - tau_steps)];
+  for (long k = tau_steps; k < n; ++k)
+    lag += x[static_cast<size_t>(k)] * x[static_cast<size_t>(k - tau_steps)];
   const double var = s2 / static_cast<double>(n);
   EXPECT_NEAR(std::sqrt(var), 0.05, 0.005);
   EXPECT_NEAR(lag / static_cast<double>(n - tau_steps) / var, std::exp(-1.0), 0.08);  // OU: e^-1 at tau
@@ -133,13 +136,13 @@ TEST(Geometry, BlockSideScaleStretchesTheTrueBody) {
 
 TEST(Battery, SagLowersTheReachableWheelRateOverTheRun) {
   SimConfig c = quiet();
-  c.motor.battery_sag = 0.1;  // 10 % per minute
+  c.motor.battery_sag = 0.1;                                // 10 % per minute
   Plant plant = straight_plant(Shape::O, c, 20.0 * 0.035);  // command 20 rad/s > rate_max 16
   plant.step(kDt);
   EXPECT_NEAR(plant.left(0).rate(), 16.0, 1e-12);  // full battery at t = 0
   for (int k = 1; k < 30000; ++k) plant.step(kDt);
   EXPECT_NEAR(plant.time(), 30.0, 1e-6);
-  EXPECT_NEAR(plant.rate_limit(), 16.0 * 0.95, 1e-9);  // 30 s: 5 % lost
+  EXPECT_NEAR(plant.rate_limit(), 16.0 * 0.95, 1e-9);                              // 30 s: 5 % lost
   EXPECT_NEAR(plant.left(0).rate(), 16.0 * 0.95, 16.0 * 0.1 * kDt / 60.0 + 1e-9);  // the limit one step ago
 }
 
@@ -158,7 +161,8 @@ TEST(HingePlay, ALockedHingeMovesWithinItsPlayAndStopsThere) {
   double dev_max = 0.0;
   for (int k = 0; k < 2000; ++k) {
     plant.step(kDt);
-    for (int h = 0; h < 3; ++h) dev_max = std::max(dev_max, std::fabs(plant.hinge(h) - plant.hinge_lock_angle(h)));
+    for (int h = 0; h < 3; ++h)
+      dev_max = std::max(dev_max, std::fabs(plant.hinge(h) - plant.hinge_lock_angle(h)));
   }
   EXPECT_NEAR(std::fabs(plant.hinge(2) - plant.hinge_lock_angle(2)), 0.5 * kDeg, 1e-12);  // at its stop
   EXPECT_LE(dev_max, 0.5 * kDeg + 1e-12);
@@ -228,7 +232,7 @@ TEST(PoseSensor, ADropoutDeliversNoPoseForItsDuration) {
         const double gap = m->stamp - last;
         if (gap > 0.1 + 1e-9) {
           ++gaps;
-          EXPECT_GE(gap, c.dropout_duration + 0.1 - 1e-9);  // every sample within the dropout lost
+          EXPECT_GE(gap, c.dropout_duration + 0.1 - 1e-9);        // every sample within the dropout lost
           EXPECT_LE(gap, 2 * (c.dropout_duration + 0.1) + 1e-9);  // at most two back to back
         } else {
           EXPECT_NEAR(gap, 0.1, 1e-9);

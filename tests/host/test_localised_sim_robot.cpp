@@ -2,8 +2,6 @@
 // (htetro_host/localised_sim_robot.hpp): each pose source hands the tracker
 // what it should, measured against the plant's true pose; the study
 // (`htetro experiment --localisation`) writes its table.
-#include "htetro_host/localised_sim_robot.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +11,7 @@
 
 #include "htetro_host/cli.hpp"
 #include "htetro_host/localisation_study.hpp"
+#include "htetro_host/localised_sim_robot.hpp"
 
 namespace {
 
@@ -33,7 +32,8 @@ Drive drive(LocalisedSimRobot& r, SimRobot& sim, const htetro::BodyTwist<double>
     EXPECT_EQ(r.wait_for(0.001), LinkStatus::Ok) << r.last_error();
     if (std::optional<PoseMeasurement> p = r.receive_pose()) {
       ++d.poses;
-      d.max_error = std::max(d.max_error, std::hypot(p->pose.x - sim.plant().pose().x, p->pose.y - sim.plant().pose().y));
+      d.max_error = std::max(d.max_error,
+                             std::hypot(p->pose.x - sim.plant().pose().x, p->pose.y - sim.plant().pose().y));
     }
   }
   return d;
@@ -104,8 +104,9 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
 TEST(LocalisationStudy, WritesTheTableAndFusionBeatsEitherSourceAlone) {
   const std::string dir = testing::TempDir() + "/htetro_localisation_study";
   std::ostringstream out, err;
-  ASSERT_EQ(run_cli({"experiment", "--localisation", "--localisation-runs", "1", "--out", dir}, out, err, false),
-            kExitOk)
+  ASSERT_EQ(
+      run_cli({"experiment", "--localisation", "--localisation-runs", "1", "--out", dir}, out, err, false),
+      kExitOk)
       << err.str();
   std::ifstream md(dir + "/localisation.md");
   std::stringstream text;
@@ -131,7 +132,8 @@ TEST(LocalisationStudy, WritesTheTableAndFusionBeatsEitherSourceAlone) {
 
 TEST(LocalisationStudy, BadRunCountExits2) {
   std::ostringstream out, err;
-  EXPECT_EQ(run_cli({"experiment", "--localisation", "--localisation-runs", "0"}, out, err, false), kExitBadInput);
+  EXPECT_EQ(run_cli({"experiment", "--localisation", "--localisation-runs", "0"}, out, err, false),
+            kExitBadInput);
   EXPECT_EQ(err.str(), "htetro experiment: --localisation-runs needs 1..100\n");
 }
 

@@ -21,7 +21,9 @@ CliResult cli(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+int lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
 
 }  // namespace
 
@@ -31,8 +33,9 @@ TEST(PlanCli, PrintsTheStepsMasksAndCostOfIToO) {
   EXPECT_TRUE(r.err.empty());
   EXPECT_NE(r.out.find("plan I -> O: hinges (0, 0, 0) -> (0, 180, 0) deg"), std::string::npos) << r.out;
   // step 1, hinge 2, 0 -> 180, blocks 3,4, magnet 2 released, switch 4 confirms, sets 0 and 5 held.
-  EXPECT_NE(r.out.find("1     2      0 -> 180          3,4            2                 4                 0,5\n"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("1     2      0 -> 180          3,4            2                 4                 0,5\n"),
+      std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("cost: 180 deg swept, 1 move\n"), std::string::npos) << r.out;
   EXPECT_EQ(lines(r.out), 4);
@@ -49,13 +52,17 @@ TEST(PlanCli, LowerCaseShapesAndSetOneConfirmsTsHinge1) {
 
 TEST(PlanCli, TToJWithAndWithoutLatchedRests) {
   EXPECT_NE(cli({"plan", "T", "J"}).out.find("cost: 360 deg swept, 3 moves"), std::string::npos);
-  EXPECT_NE(cli({"plan", "T", "J", "--unlatched-rests"}).out.find("cost: 360 deg swept, 3 moves"), std::string::npos);
+  EXPECT_NE(cli({"plan", "T", "J", "--unlatched-rests"}).out.find("cost: 360 deg swept, 3 moves"),
+            std::string::npos);
 }
 
 TEST(PlanCli, BadInputIsOneLineAndExitTwo) {
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"plan", "X", "O"}, {"plan", "I"}, {"plan", "I", "OO"}, {"plan", "I", "O", "--bogus"},
-        {"plan", "I", "O", "--clearance", "abc"}, {"plan", "--table", "I"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"plan", "X", "O"},
+                                               {"plan", "I"},
+                                               {"plan", "I", "OO"},
+                                               {"plan", "I", "O", "--bogus"},
+                                               {"plan", "I", "O", "--clearance", "abc"},
+                                               {"plan", "--table", "I"}}) {
     const CliResult r = cli(args);
     EXPECT_EQ(r.code, kExitBadInput) << args.back();
     EXPECT_EQ(lines(r.err), 1) << r.err;

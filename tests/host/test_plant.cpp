@@ -1,11 +1,9 @@
-#include "htetro_sim/plant.hpp"
-
 #include <gtest/gtest.h>
-
-#include "../support/all_shapes.hpp"
 
 #include <cmath>
 
+#include "../support/all_shapes.hpp"
+#include "htetro_sim/plant.hpp"
 #include "htetro_sim/rng.hpp"
 
 using namespace htetro::host;

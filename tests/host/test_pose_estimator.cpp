@@ -1,10 +1,10 @@
 // PoseEstimator: latency-compensated fusion of odometry with localiser fixes.
-#include "htetro_host/pose_estimator.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+
+#include "htetro_host/pose_estimator.hpp"
 
 namespace {
 
@@ -13,8 +13,12 @@ using htetro::host::Pose2;
 using htetro::host::PoseEstimator;
 
 // Straight line along x at 0.2 m/s; odometry reads 5 % short (wheel slip).
-Pose2 truth(double t) { return {0.2 * t, 0.0, 0.0}; }
-Pose2 odom(double t) { return {0.19 * t, 0.0, 0.0}; }
+Pose2 truth(double t) {
+  return {0.2 * t, 0.0, 0.0};
+}
+Pose2 odom(double t) {
+  return {0.19 * t, 0.0, 0.0};
+}
 
 TEST(PoseEstimator, WithoutFixesItIsTheOdometry) {
   PoseEstimator e(FusionConfig{}, {1.0, 2.0, 0.5}, 0.0);
@@ -102,7 +106,8 @@ TEST(PoseEstimator, NoisyFixesBeatBothSourcesAlone) {
       se_odom += std::pow(odom(t).x - truth(t).x, 2);
     }
   }
-  const double rms_fused = std::sqrt(se_fused / n), rms_fix = std::sqrt(se_fix / n), rms_odom = std::sqrt(se_odom / n);
+  const double rms_fused = std::sqrt(se_fused / n), rms_fix = std::sqrt(se_fix / n),
+               rms_odom = std::sqrt(se_odom / n);
   std::printf("rms: fused %.4f m, fixes %.4f m, odometry %.4f m\n", rms_fused, rms_fix, rms_odom);
   EXPECT_LT(rms_fused, rms_fix);
   EXPECT_LT(rms_fused, rms_odom);

@@ -1,6 +1,4 @@
 // UdpPoseInput's trust rules (pose_input.hpp) on loopback sockets.
-#include "htetro_host/pose_input.hpp"
-
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -10,6 +8,8 @@
 #include <chrono>
 #include <sstream>
 #include <thread>
+
+#include "htetro_host/pose_input.hpp"
 
 using namespace htetro::host;
 
@@ -97,7 +97,7 @@ TEST(UdpPoseInput, AFarFutureStampIsRefusedAndDoesNotPoisonTheClock) {
   good.send(in.bound_port(), "100.2 0 0 0\n");
   p = take_soon(in, 5.25);
   ASSERT_TRUE(p);
-  EXPECT_NEAR(p->stamp, 5.2, 1e-9);  // the offset is still the good one
+  EXPECT_NEAR(p->stamp, 5.2, 1e-9);                          // the offset is still the good one
   good.send(in.bound_port(), "100.1 0 0 0\n100.2 0 0 0\n");  // backwards, then equal
   EXPECT_FALSE(take_soon(in, 5.3));
   EXPECT_EQ(in.rejections().non_monotonic, 2);

@@ -42,7 +42,8 @@ TEST(ReshapeStudy, DefaultProfileAllFortyTwoRowsOk) {
   int rows = 0, ok = 0;
   bool summary = false;
   for (const std::string& l : lines_of(opt.dir + "/reshape.md")) {
-    if (l.rfind("| ", 0) == 0 && l.find(" -> ") != std::string::npos && l.find("from -> to") == std::string::npos) {
+    if (l.rfind("| ", 0) == 0 && l.find(" -> ") != std::string::npos &&
+        l.find("from -> to") == std::string::npos) {
       ++rows;
       const bool row_ok = l.size() > 6 && l.compare(l.size() - 6, 6, "| ok |") == 0;
       ok += row_ok ? 1 : 0;
@@ -64,7 +65,7 @@ TEST(ReshapeStudy, RowFiguresComeFromThePlant) {
   EXPECT_EQ(r.swept_deg, 360.0);
   EXPECT_GT(r.seconds, 1.0);
   EXPECT_GT(r.wheel_rate_peak, 0.1);  // the wheels turned the blocks
-  EXPECT_LE(r.drift_m, 0.01);        // issue 9: block 2 moves <= 1 cm
+  EXPECT_LE(r.drift_m, 0.01);         // issue 9: block 2 moves <= 1 cm
   EXPECT_LE(r.turn_rad, M_PI / 180.0);
   EXPECT_EQ(r.collisions, 0u);
 }
@@ -81,7 +82,8 @@ TEST(ReshapeStudy, TransformLogHasTheColumnsAndFollowsTheMove) {
   EXPECT_EQ(log.rows().back().switches & target, target);
   EXPECT_EQ(log.rows().back().magnets & target, target);
   bool turning = false;
-  for (const TransformLog::Row& row : log.rows()) turning = turning || (row.move_phase == 2 && row.move_hinge == 1);
+  for (const TransformLog::Row& row : log.rows())
+    turning = turning || (row.move_phase == 2 && row.move_hinge == 1);
   EXPECT_TRUE(turning);
 
   const std::string path = temp_dir("htetro_transform_log.csv");
@@ -89,7 +91,8 @@ TEST(ReshapeStudy, TransformLogHasTheColumnsAndFollowsTheMove) {
   const std::vector<std::string> lines = lines_of(path);
   ASSERT_EQ(lines.size(), log.rows().size() + 1);
   EXPECT_EQ(lines[0],
-            "t,h1,h2,h3,estimate,move_hinge,phase,switches,magnets,x1,y1,theta1,x2,y2,theta2,x3,y3,theta3,x4,y4,theta4");
+            "t,h1,h2,h3,estimate,move_hinge,phase,switches,magnets,x1,y1,theta1,x2,y2,theta2,x3,y3,theta3,x4,"
+            "y4,theta4");
   for (size_t k = 1; k < lines.size(); k += 97) {
     EXPECT_EQ(std::count(lines[k].begin(), lines[k].end(), ','), 20) << lines[k];
   }

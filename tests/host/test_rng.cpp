@@ -1,8 +1,8 @@
-#include "htetro_sim/rng.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "htetro_sim/rng.hpp"
 
 using htetro::host::Rng;
 

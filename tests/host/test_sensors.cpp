@@ -1,8 +1,8 @@
-#include "htetro_sim/sensors.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "htetro_sim/sensors.hpp"
 
 using namespace htetro::host;
 
@@ -25,7 +25,8 @@ TEST(SteeringEncoder, OncePerTurnNonlinearityHasItsAmplitudeAndPhase) {
   c.bits = 0;
   SteeringEncoder e0(c, 0, 1), e1(c, 1, 1);
   double peak = 0;
-  for (double b = -M_PI; b < M_PI; b += 0.001) peak = std::max(peak, std::fabs(htetro::sm::wrap_pi(e0.read(b) - b)));
+  for (double b = -M_PI; b < M_PI; b += 0.001)
+    peak = std::max(peak, std::fabs(htetro::sm::wrap_pi(e0.read(b) - b)));
   EXPECT_NEAR(peak, c.nonlinearity_amp, 1e-5);
   EXPECT_GE(c.nonlinearity_amp, 2.0 * M_PI / 180);  // issue 3: >= 2 deg
   // Module 2's phase is shifted by 90 deg: at beta = 0 its error is A sin(pi/2).

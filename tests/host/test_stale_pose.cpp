@@ -23,7 +23,8 @@ struct SentTwist {
 /// t < silent_from or t >= silent_until; telemetry every 20 ms.
 class ScriptedRobot final : public RobotInterface {
  public:
-  ScriptedRobot(double silent_from, double silent_until) : silent_from_(silent_from), silent_until_(silent_until) {}
+  ScriptedRobot(double silent_from, double silent_until)
+      : silent_from_(silent_from), silent_until_(silent_until) {}
   LinkStatus set_shape(htetro::Shape) override { return LinkStatus::Ok; }
   LinkStatus send_twist(const htetro::BodyTwist<double>& t) override {
     held_ = t;
@@ -84,7 +85,9 @@ RunOptions options(std::ostream* notices) {
   return o;
 }
 
-bool is_zero(const htetro::BodyTwist<double>& t) { return t.vx == 0.0 && t.vy == 0.0 && t.omega == 0.0; }
+bool is_zero(const htetro::BodyTwist<double>& t) {
+  return t.vx == 0.0 && t.vy == 0.0 && t.omega == 0.0;
+}
 
 TEST(StalePose, PosesStopRobotStopsWithinTheLimitAndTheRunGivesUp) {
   ScriptedRobot robot(3.0, 1e9);

@@ -1,8 +1,8 @@
-#include "htetro_host/tracker.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "htetro_host/tracker.hpp"
 
 using namespace htetro::host;
 
@@ -71,8 +71,8 @@ TEST(WaypointTracker, ReferenceFollowsTheStraightSegmentWithOrientation) {
   tr.on_pose(m, 0.0, &aligned);
   for (double t = 0.0; t < 5.0; t += 0.1) {
     const Reference r = tr.reference(t);
-    EXPECT_NEAR(r.x, r.y, 1e-12);                       // on the diagonal
-    EXPECT_NEAR(r.theta, r.x / 1.0 * M_PI / 2, 1e-9);   // orientation in step with progress
+    EXPECT_NEAR(r.x, r.y, 1e-12);                      // on the diagonal
+    EXPECT_NEAR(r.theta, r.x / 1.0 * M_PI / 2, 1e-9);  // orientation in step with progress
     EXPECT_LE(std::hypot(r.vx, r.vy), TrackerConfig{}.speed_max + 1e-12);
     EXPECT_LE(std::fabs(r.omega), TrackerConfig{}.yaw_rate_max + 1e-12);
   }

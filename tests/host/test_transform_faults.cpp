@@ -51,7 +51,8 @@ void start_turning(SimRobot& r) {
       r.move_hinge(kHinge, kTo);
       sent = r.now();
     }
-    return r.firmware().mover().phase() == fw::MovePhase::Turning && std::fabs(r.plant().hinge(kHinge) - M_PI) > 0.2;
+    return r.firmware().mover().phase() == fw::MovePhase::Turning &&
+           std::fabs(r.plant().hinge(kHinge) - M_PI) > 0.2;
   });
   ASSERT_GT(t, 0.0) << "the hinge never started turning";
 }
@@ -63,7 +64,8 @@ TEST(TransformFaults, LatchedHingeSwitchOpeningMidMoveStopsAtOnce) {
   start_turning(r);
   r.board().devices().force_switch_open(5, true);  // hinge 3's latch opens
   const double opened = r.now();
-  const double stopped = run_until(r, 0.5, [&] { return (r.firmware().faults() & htetro::link::fault::kShapeMismatch) != 0; });
+  const double stopped =
+      run_until(r, 0.5, [&] { return (r.firmware().faults() & htetro::link::fault::kShapeMismatch) != 0; });
   ASSERT_GT(stopped, 0.0);
   r.wait_for(kTick);  // the tick that latched it sends zero
   EXPECT_TRUE(wheels_zero(r.firmware()));
@@ -99,7 +101,8 @@ TEST(TransformFaults, LinkCutMidMoveStopsByTheWatchdog) {
   const double zero = run_until(r, 1.0, [&] { return wheels_zero(r.firmware()); });
   ASSERT_GT(zero, 0.0);
   EXPECT_LE(zero - cut, 0.25 + kTick);
-  const double tripped = run_until(r, 1.0, [&] { return (r.firmware().faults() & htetro::link::fault::kWatchdog) != 0; });
+  const double tripped =
+      run_until(r, 1.0, [&] { return (r.firmware().faults() & htetro::link::fault::kWatchdog) != 0; });
   EXPECT_GT(tripped + 1e-9, zero - kTick);
   EXPECT_EQ(r.board().devices().magnets() & kHeldSets, kHeldSets);
 }

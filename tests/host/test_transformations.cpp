@@ -5,11 +5,10 @@
 // and default disturbed.
 #include <gtest/gtest.h>
 
-#include "../support/all_shapes.hpp"
-
 #include <cmath>
 #include <sstream>
 
+#include "../support/all_shapes.hpp"
 #include "htetro/htetro.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/transformer.hpp"
@@ -21,8 +20,8 @@ using htetro::Shape;
 namespace {
 
 using htetro_test::kAllShapes;
-constexpr double kAnchorDriftMax = 0.01;               // [m] (issue 9: block 2 moves <= 1 cm)
-constexpr double kAnchorTurnMax = M_PI / 180.0;        // [rad] (<= 1 deg)
+constexpr double kAnchorDriftMax = 0.01;         // [m] (issue 9: block 2 moves <= 1 cm)
+constexpr double kAnchorTurnMax = M_PI / 180.0;  // [rad] (<= 1 deg)
 
 struct Outcome {
   TransformResult result;
@@ -99,7 +98,10 @@ TEST(TransformationsHardware, AllFortyTwoCompleteUnderTheHardwareProfile) {
 TEST(TransformationsOnACourse, TwoTransformationsAtWaypoints) {
   RunOptions o;
   Course c;
-  c.waypoints = {{0.0, 1.2, 0.0}, {0.5, 1.2, 0.0, true, Shape::I}, {0.8, 2.5, 0.0}, {0.3, 2.5, 0.0, true, Shape::O},
+  c.waypoints = {{0.0, 1.2, 0.0},
+                 {0.5, 1.2, 0.0, true, Shape::I},
+                 {0.8, 2.5, 0.0},
+                 {0.3, 2.5, 0.0, true, Shape::O},
                  {0.0, 5.0, 0.0}};
   o.course = c;
   o.shape = Shape::O;
@@ -116,4 +118,6 @@ TEST(TransformationsOnACourse, TwoTransformationsAtWaypoints) {
 }
 
 INSTANTIATE_TEST_SUITE_P(IdealAndDisturbed, Transformations, ::testing::Values(true, false),
-                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "ideal" : "disturbed"; });
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? "ideal" : "disturbed";
+                         });

@@ -39,26 +39,42 @@ void check_command(const uint8_t* p, size_t n) {
     return;
   }
   switch (c.type) {
-    case hl::MsgType::Hello: reencode_equals(c.hello, p, n); break;
+    case hl::MsgType::Hello:
+      reencode_equals(c.hello, p, n);
+      break;
     case hl::MsgType::Twist:
       check(hl::is_finite(c.twist.vx) && hl::is_finite(c.twist.vy) && hl::is_finite(c.twist.omega));
       reencode_equals(c.twist, p, n);
       break;
-    case hl::MsgType::IcrTwist: reencode_equals(c.icr_twist, p, n); break;
-    case hl::MsgType::Stop: reencode_equals(c.stop, p, n); break;
-    case hl::MsgType::ReleaseLock: reencode_equals(c.release_lock, p, n); break;
+    case hl::MsgType::IcrTwist:
+      reencode_equals(c.icr_twist, p, n);
+      break;
+    case hl::MsgType::Stop:
+      reencode_equals(c.stop, p, n);
+      break;
+    case hl::MsgType::ReleaseLock:
+      reencode_equals(c.release_lock, p, n);
+      break;
     case hl::MsgType::ConfirmShape:
       check(static_cast<uint8_t>(c.confirm_shape.shape) < htetro::kShapeCount);
       reencode_equals(c.confirm_shape, p, n);
       break;
-    case hl::MsgType::SetShape: reencode_equals(c.set_shape, p, n); break;
+    case hl::MsgType::SetShape:
+      reencode_equals(c.set_shape, p, n);
+      break;
     case hl::MsgType::DriveModule:
       check(c.drive_module.module < hl::kModules);
       reencode_equals(c.drive_module, p, n);
       break;
-    case hl::MsgType::DriveAll: reencode_equals(c.drive_all, p, n); break;
-    case hl::MsgType::ClearFaults: reencode_equals(c.clear_faults, p, n); break;
-    case hl::MsgType::GetParam: reencode_equals(c.get_param, p, n); break;
+    case hl::MsgType::DriveAll:
+      reencode_equals(c.drive_all, p, n);
+      break;
+    case hl::MsgType::ClearFaults:
+      reencode_equals(c.clear_faults, p, n);
+      break;
+    case hl::MsgType::GetParam:
+      reencode_equals(c.get_param, p, n);
+      break;
     case hl::MsgType::SetParam:
       check(hl::check_param_value(c.set_param.id, c.set_param.value) == hl::Error::Ok);
       reencode_equals(c.set_param, p, n);
@@ -68,7 +84,8 @@ void check_command(const uint8_t* p, size_t n) {
       check(c.move_hinge.target_deg == 0 || c.move_hinge.target_deg == 90 || c.move_hinge.target_deg == 180);
       reencode_equals(c.move_hinge, p, n);
       break;
-    default: check(false);
+    default:
+      check(false);
   }
 }
 
@@ -77,12 +94,23 @@ void check_reply(const uint8_t* p, size_t n) {
   const hl::ParseResult r = hl::parse_reply(p, n, &m);
   if (!r.ok()) return;
   switch (m.type) {
-    case hl::MsgType::HelloReply: reencode_equals(m.hello_reply, p, n); break;
-    case hl::MsgType::Ack: reencode_equals(m.ack, p, n); break;
-    case hl::MsgType::Nack: reencode_equals(m.nack, p, n); break;
-    case hl::MsgType::ParamValue: reencode_equals(m.param_value, p, n); break;
-    case hl::MsgType::Telemetry: reencode_equals(m.telemetry, p, n); break;
-    default: check(false);
+    case hl::MsgType::HelloReply:
+      reencode_equals(m.hello_reply, p, n);
+      break;
+    case hl::MsgType::Ack:
+      reencode_equals(m.ack, p, n);
+      break;
+    case hl::MsgType::Nack:
+      reencode_equals(m.nack, p, n);
+      break;
+    case hl::MsgType::ParamValue:
+      reencode_equals(m.param_value, p, n);
+      break;
+    case hl::MsgType::Telemetry:
+      reencode_equals(m.telemetry, p, n);
+      break;
+    default:
+      check(false);
   }
 }
 

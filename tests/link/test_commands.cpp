@@ -1,10 +1,9 @@
-#include "htetro/link/commands.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
+#include "htetro/link/commands.hpp"
 #include "link_test_util.hpp"
 
 using link_test::Bytes;
@@ -49,8 +48,9 @@ TEST(Commands, TwistRoundTripsExactly) {
 }
 
 TEST(Commands, TwistPayloadIsByteExactLittleEndian) {
-  EXPECT_EQ(payload_of(hl::TwistCmd{0x1234, 0.25f, -0.5f, 1.0f}),
-            (Bytes{0x02, 0x34, 0x12, 0x00, 0x00, 0x80, 0x3E, 0x00, 0x00, 0x00, 0xBF, 0x00, 0x00, 0x80, 0x3F}));
+  EXPECT_EQ(
+      payload_of(hl::TwistCmd{0x1234, 0.25f, -0.5f, 1.0f}),
+      (Bytes{0x02, 0x34, 0x12, 0x00, 0x00, 0x80, 0x3E, 0x00, 0x00, 0x00, 0xBF, 0x00, 0x00, 0x80, 0x3F}));
 }
 
 TEST(Commands, IcrTwistRoundTrips) {
@@ -70,7 +70,8 @@ TEST(Commands, ShapeCommandsRoundTripForEveryShape) {
   for (uint8_t s = 0; s < htetro::kShapeCount; ++s) {
     EXPECT_EQ(round_trip(hl::ConfirmShapeCmd{s, static_cast<Shape>(s)}, hl::kConfirmShapeSize).shape,
               static_cast<Shape>(s));
-    EXPECT_EQ(round_trip(hl::SetShapeCmd{s, static_cast<Shape>(s)}, hl::kSetShapeSize).shape, static_cast<Shape>(s));
+    EXPECT_EQ(round_trip(hl::SetShapeCmd{s, static_cast<Shape>(s)}, hl::kSetShapeSize).shape,
+              static_cast<Shape>(s));
   }
 }
 

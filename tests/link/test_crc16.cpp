@@ -1,8 +1,8 @@
-#include "htetro/link/crc16.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstring>
+
+#include "htetro/link/crc16.hpp"
 
 using htetro::link::crc16;
 using htetro::link::crc16_update;
@@ -12,7 +12,9 @@ TEST(Crc16, CcittFalseCheckValueOf123456789) {
   EXPECT_EQ(crc16(reinterpret_cast<const uint8_t*>(s), std::strlen(s)), 0x29B1);
 }
 
-TEST(Crc16, EmptyInputIsTheInitialValue) { EXPECT_EQ(crc16(nullptr, 0), 0xFFFF); }
+TEST(Crc16, EmptyInputIsTheInitialValue) {
+  EXPECT_EQ(crc16(nullptr, 0), 0xFFFF);
+}
 
 TEST(Crc16, SingleByteMatchesReference) {
   const uint8_t a = 'A';

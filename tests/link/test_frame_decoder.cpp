@@ -1,9 +1,8 @@
-#include "htetro/link/frame_decoder.hpp"
-
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "htetro/link/frame_decoder.hpp"
 #include "link_test_util.hpp"
 
 using link_test::Bytes;

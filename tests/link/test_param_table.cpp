@@ -1,5 +1,3 @@
-#include "htetro/link/param_table.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -8,6 +6,7 @@
 #include <string>
 
 #include "htetro/link/param_binding.hpp"
+#include "htetro/link/param_table.hpp"
 
 namespace hl = htetro::link;
 using hl::Error;
@@ -47,15 +46,35 @@ TEST(ParamTable, EveryIdHasAUniqueNameAUnitADocAndADefaultInsideItsRange) {
 // Wire compatibility: the ids of protocol version 2 never change. A renumbered
 // or renamed row of param_list.hpp fails here.
 TEST(ParamTable, TheWireIdsOfProtocol2AreUnchanged) {
-  const std::pair<const char*, int> v2[] = {
-      {"block_side", 0},        {"wheel_radius", 1},       {"wheel_to_centre", 2},      {"wheel_rate_max", 3},
-      {"steer_rate_max", 4},    {"radius_max", 5},         {"k_theta", 6},              {"yaw_rate_max", 7},
-      {"steer_kp", 8},          {"steer_ki", 9},           {"steer_kd", 10},            {"steer_integral_max", 11},
-      {"parallel_tolerance", 12}, {"speed_epsilon", 13},   {"watchdog_timeout", 14},    {"steer_settle", 15},
-      {"counts_per_motor_rev", 16}, {"gear_ratio", 17},    {"invert_left_mask", 18},    {"invert_right_mask", 19},
-      {"watchdog_ramp", 25},    {"wheel_accel_max", 26},   {"lock_timeout_ms", 27},     {"debounce_ms", 28},
-      {"serial_timeout_tenths", 29}, {"lock_magnets_I", 32}, {"lock_magnets_J", 38},    {"lock_switches_I", 40},
-      {"lock_switches_J", 46}};
+  const std::pair<const char*, int> v2[] = {{"block_side", 0},
+                                            {"wheel_radius", 1},
+                                            {"wheel_to_centre", 2},
+                                            {"wheel_rate_max", 3},
+                                            {"steer_rate_max", 4},
+                                            {"radius_max", 5},
+                                            {"k_theta", 6},
+                                            {"yaw_rate_max", 7},
+                                            {"steer_kp", 8},
+                                            {"steer_ki", 9},
+                                            {"steer_kd", 10},
+                                            {"steer_integral_max", 11},
+                                            {"parallel_tolerance", 12},
+                                            {"speed_epsilon", 13},
+                                            {"watchdog_timeout", 14},
+                                            {"steer_settle", 15},
+                                            {"counts_per_motor_rev", 16},
+                                            {"gear_ratio", 17},
+                                            {"invert_left_mask", 18},
+                                            {"invert_right_mask", 19},
+                                            {"watchdog_ramp", 25},
+                                            {"wheel_accel_max", 26},
+                                            {"lock_timeout_ms", 27},
+                                            {"debounce_ms", 28},
+                                            {"serial_timeout_tenths", 29},
+                                            {"lock_magnets_I", 32},
+                                            {"lock_magnets_J", 38},
+                                            {"lock_switches_I", 40},
+                                            {"lock_switches_J", 46}};
   for (const auto& p : v2) {
     uint8_t id = 255;
     ASSERT_TRUE(hl::param_from_name(p.first, &id)) << p.first;
@@ -111,8 +130,10 @@ TEST(ParamTable, EveryRobotParamsFieldHasAnId) {
 TEST(ParamTable, LockFamiliesSpanOneIdPerShape) {
   for (uint8_t s = 0; s < htetro::kShapeCount; ++s) {
     const char letter = htetro::shape_letter(static_cast<htetro::Shape>(s));
-    EXPECT_EQ(std::string(hl::param_name(static_cast<uint8_t>(32 + s))), std::string("lock_magnets_") + letter);
-    EXPECT_EQ(std::string(hl::param_name(static_cast<uint8_t>(40 + s))), std::string("lock_switches_") + letter);
+    EXPECT_EQ(std::string(hl::param_name(static_cast<uint8_t>(32 + s))),
+              std::string("lock_magnets_") + letter);
+    EXPECT_EQ(std::string(hl::param_name(static_cast<uint8_t>(40 + s))),
+              std::string("lock_switches_") + letter);
     EXPECT_STREQ(hl::param_unit(static_cast<uint8_t>(40 + s)), "mask");
   }
   hl::ParamInfo info{};

@@ -1,7 +1,6 @@
-#include "htetro/link/parse.hpp"
-
 #include <gtest/gtest.h>
 
+#include "htetro/link/parse.hpp"
 #include "link_test_util.hpp"
 
 using link_test::Bytes;

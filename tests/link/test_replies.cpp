@@ -1,9 +1,8 @@
-#include "htetro/link/replies.hpp"
-
 #include <gtest/gtest.h>
 
 #include <limits>
 
+#include "htetro/link/replies.hpp"
 #include "link_test_util.hpp"
 
 using link_test::Bytes;
@@ -31,7 +30,8 @@ TEST(Replies, HelloReplyRoundTrips) {
   EXPECT_EQ(out.fw_patch, 3);
   EXPECT_EQ(out.build_id, 0xDEADBEEFu);
   EXPECT_EQ(out.status, Error::Ok);
-  EXPECT_EQ(p, (Bytes{0x81, 42, 0, static_cast<uint8_t>(hl::kProtocolVersion), 0, 1, 2, 3, 0xEF, 0xBE, 0xAD, 0xDE, 0}));
+  EXPECT_EQ(p, (Bytes{0x81, 42, 0, static_cast<uint8_t>(hl::kProtocolVersion), 0, 1, 2, 3, 0xEF, 0xBE, 0xAD,
+                      0xDE, 0}));
 }
 
 TEST(Replies, HelloReplyWithAnUnknownStatusIsBadEnum) {
@@ -79,8 +79,9 @@ TEST(Replies, ParamValueRoundTripsAndRejectsUnknownIdsAndNaN) {
   EXPECT_EQ(out.id, 14);
   EXPECT_EQ(out.value, 0.25f);
   EXPECT_EQ(decode_into(payload_of(hl::ParamValue{4, 99, 0.25f}), &out).error, Error::UnknownParam);
-  EXPECT_EQ(decode_into(payload_of(hl::ParamValue{4, 3, std::numeric_limits<float>::quiet_NaN()}), &out).error,
-            Error::NotFinite);
+  EXPECT_EQ(
+      decode_into(payload_of(hl::ParamValue{4, 3, std::numeric_limits<float>::quiet_NaN()}), &out).error,
+      Error::NotFinite);
 }
 
 TEST(Replies, MakeNackCopiesTheParseResult) {

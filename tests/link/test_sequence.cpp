@@ -1,6 +1,6 @@
-#include "htetro/link/sequence.hpp"
-
 #include <gtest/gtest.h>
+
+#include "htetro/link/sequence.hpp"
 
 namespace hl = htetro::link;
 using hl::Error;

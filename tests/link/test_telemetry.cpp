@@ -1,11 +1,10 @@
-#include "htetro/link/telemetry.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
 #include "htetro/link/send.hpp"
+#include "htetro/link/telemetry.hpp"
 #include "link_test_util.hpp"
 
 using link_test::Bytes;
@@ -79,8 +78,8 @@ TEST(Telemetry, FieldsSitAtTheirDocumentedOffsets) {
   const Bytes p = payload_of(sample());
   EXPECT_EQ(p[0], 0x85);
   EXPECT_EQ((Bytes(p.begin() + 1, p.begin() + 5)), (Bytes{0x04, 0x03, 0x02, 0x01}));
-  EXPECT_EQ(p[5] | (p[6] << 8), 31416);  // steer[0] = 3.1416 rad in 1e-4 rad
-  EXPECT_EQ(p[13], 17);                  // encoder[0] = 17, little-endian
+  EXPECT_EQ(p[5] | (p[6] << 8), 31416);                           // steer[0] = 3.1416 rad in 1e-4 rad
+  EXPECT_EQ(p[13], 17);                                           // encoder[0] = 17, little-endian
   EXPECT_EQ(static_cast<int16_t>(p[45] | (p[46] << 8)), -15000);  // rate[0] = -15 rad/s in 1e-3
   EXPECT_EQ(p[61], 0xA5);
   EXPECT_EQ(p[62], 0x0F);
@@ -126,8 +125,8 @@ TEST(Telemetry, WireBudgetPerTickAt50Hz) {
   uint8_t wire[hl::kMaxWireFrame];
   const size_t up = hl::encode_message_frame(sample(), wire, sizeof wire);
   const size_t down = hl::encode_message_frame(hl::TwistCmd{1, 0.1f, 0.0f, 0.2f}, wire, sizeof wire);
-  EXPECT_EQ(up, 100u);   // firmware -> host: telemetry (96-byte payload, protocol 3)
-  EXPECT_EQ(down, 19u);  // host -> firmware: one twist command
+  EXPECT_EQ(up, 100u);                         // firmware -> host: telemetry (96-byte payload, protocol 3)
+  EXPECT_EQ(down, 19u);                        // host -> firmware: one twist command
   const double bytes_per_s = 115200.0 / 10.0;  // 8N1: 10 bits a byte
   EXPECT_NEAR(50.0 * static_cast<double>(up) / bytes_per_s, 0.434, 0.001);
   EXPECT_NEAR(50.0 * static_cast<double>(down) / bytes_per_s, 0.0825, 0.001);

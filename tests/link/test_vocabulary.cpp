@@ -27,7 +27,8 @@ TEST(Vocabulary, StopMasksAreGeneratedFromTheList) {
   // Hard stop: shape mismatch, encoder, motor comms, motor driver, watchdog
   // reset, controller, hinge stall. The command watchdog ramps; lock and
   // calibration faults do not block motion by themselves.
-  EXPECT_EQ(hl::fault::kHardStop, (1u << 1) | (1u << 2) | (1u << 3) | (1u << 6) | (1u << 10) | (1u << 11) | (1u << 12));
+  EXPECT_EQ(hl::fault::kHardStop,
+            (1u << 1) | (1u << 2) | (1u << 3) | (1u << 6) | (1u << 10) | (1u << 11) | (1u << 12));
   EXPECT_EQ(hl::fault::kMotionBlocking, hl::fault::kHardStop | hl::fault::kWatchdog);
   EXPECT_EQ(hl::fault::kMotionBlocking & (hl::fault::kLock | hl::fault::kCalibration), 0u);
 }
@@ -45,7 +46,8 @@ TEST(Vocabulary, FaultNamesAreUniqueAndReservedBitsHaveNone) {
   EXPECT_EQ(names.size(), 10u);
   EXPECT_STREQ(hl::fault_name(0), "watchdog");
   EXPECT_STREQ(hl::fault_name(12), "hinge_stall");
-  for (uint8_t reserved : {4, 7, 8, 13, 14, 15}) EXPECT_EQ(hl::fault_name(reserved), nullptr) << int(reserved);
+  for (uint8_t reserved : {4, 7, 8, 13, 14, 15})
+    EXPECT_EQ(hl::fault_name(reserved), nullptr) << int(reserved);
 }
 
 TEST(Vocabulary, RunModesAndErrorsKeepTheirValuesAndNames) {

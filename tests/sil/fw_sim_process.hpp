@@ -58,8 +58,12 @@ class FwSim {
       ::close(out_fd_);
     }
   }
-  bool alive() const { return pid_ > 0 && ::kill(pid_, 0) == 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
-  const std::string& path() const { return path_; }
+  bool alive() const {
+    return pid_ > 0 && ::kill(pid_, 0) == 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0;
+  }
+  const std::string& path() const {
+    return path_;
+  }
   std::string stderr_text() const {
     std::ifstream f(err_path_);
     std::stringstream s;

@@ -11,8 +11,8 @@
 
 #include <algorithm>
 
-#include "htetro/link/vocabulary.hpp"
 #include "app/firmware.hpp"
+#include "htetro/link/vocabulary.hpp"
 #include "htetro_sim/sitl_board.hpp"
 
 namespace {
@@ -23,7 +23,7 @@ namespace sim = htetro::sim;
 
 struct Outcome {
   uint16_t faults;
-  double max_wheel_command;  ///< at the end [rad/s]
+  double max_wheel_command;   ///< at the end [rad/s]
   double peak_wheel_command;  ///< over the run [rad/s]
 };
 

@@ -51,7 +51,8 @@ struct Step {
 
 struct Rig {
   explicit Rig(bool through_link)
-      : board(Shape::O, htetro::RobotParams<double>(), htetro::host::SimConfig::disturbed(), htetro::host::Pose2{}),
+      : board(Shape::O, htetro::RobotParams<double>(), htetro::host::SimConfig::disturbed(),
+              htetro::host::Pose2{}),
         firmware(board.hal(through_link ? &host : nullptr), board.encoder()),
         server(firmware, host),
         link(through_link) {
@@ -138,5 +139,6 @@ TEST(OneFirmware, CommandInterfaceAndLinkServerSendTheSameWheelCommands) {
   // And the two plants, driven by those commands, end in the same place.
   EXPECT_DOUBLE_EQ(direct.board.devices().plant().pose().x, linked.board.devices().plant().pose().x);
   EXPECT_DOUBLE_EQ(direct.board.devices().plant().pose().y, linked.board.devices().plant().pose().y);
-  EXPECT_GT(std::hypot(direct.board.devices().plant().pose().x, direct.board.devices().plant().pose().y), 0.2);
+  EXPECT_GT(std::hypot(direct.board.devices().plant().pose().x, direct.board.devices().plant().pose().y),
+            0.2);
 }

@@ -68,7 +68,8 @@ TEST(PlantDevices, RoboClawFailureModes) {
   EXPECT_TRUE(crc_ok(ok, 0x81, 78));
   d.set_roboclaw_failure(1, Failure::Silent);
   EXPECT_TRUE(transact(d, 0, {0x81, 78}, false).empty());
-  EXPECT_TRUE(crc_ok(transact(d, 0, {0x80, 78}, false), 0x80, 78)) << "the other unit on the line still answers";
+  EXPECT_TRUE(crc_ok(transact(d, 0, {0x80, 78}, false), 0x80, 78))
+      << "the other unit on the line still answers";
   d.set_roboclaw_failure(1, Failure::BadCrc);
   const std::vector<uint8_t> bad = transact(d, 0, {0x81, 78}, false);
   EXPECT_EQ(bad.size(), 10u);

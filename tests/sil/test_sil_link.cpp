@@ -16,11 +16,11 @@
 #include <thread>
 #include <vector>
 
+#include "fw_sim_process.hpp"
 #include "htetro/link/link.hpp"
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/cli.hpp"
 #include "htetro_host/link_client.hpp"
-#include "fw_sim_process.hpp"
 
 namespace {
 
@@ -109,12 +109,14 @@ TEST(SilLink, WrongProtocolVersionIsRefusedWithAClearMessage) {
   std::ostringstream out, err;
   const int rc = run_cli({"track", "--port", sim.path(), "--quiet"}, out, err, false);
   EXPECT_EQ(rc, kExitLinkError);
-  EXPECT_NE(err.str().find("protocol version mismatch: the firmware speaks version 1"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("protocol version mismatch: the firmware speaks version 1"), std::string::npos)
+      << err.str();
 }
 
 TEST(SilLink, MissingDeviceIsAOneLineError) {
   std::ostringstream out, err;
-  EXPECT_EQ(run_cli({"track", "--port", "/dev/htetro-no-such-port", "--quiet"}, out, err, false), kExitLinkError);
+  EXPECT_EQ(run_cli({"track", "--port", "/dev/htetro-no-such-port", "--quiet"}, out, err, false),
+            kExitLinkError);
   EXPECT_EQ(err.str(), "htetro track: cannot open /dev/htetro-no-such-port: No such file or directory\n");
 }
 
@@ -148,8 +150,9 @@ TEST(SilLink, LinkLossMidCourseStopsTheRobotAndTheHostExitsNonZero) {
   // wheels to zero before it expires: the robot stops within the watchdog time.
   EXPECT_LE(tripped, 250 + 25);
   EXPECT_GE(tripped, 230);
-  std::printf("link cut: wheels commanded to zero %d ms, watchdog tripped %d ms after the last command byte\n", still,
-              tripped);
+  std::printf(
+      "link cut: wheels commanded to zero %d ms, watchdog tripped %d ms after the last command byte\n", still,
+      tripped);
   EXPECT_GE(still, 150);  // not a hard stop at the first silent tick: a ramp
   EXPECT_LE(still, 250);
 }
@@ -162,8 +165,10 @@ TEST(SilLink, ShapeCommandTransformsOToIAndBack) {
   ASSERT_FALSE(sim.path().empty());
   for (const char* to : {"I", "O"}) {
     std::ostringstream out, err;
-    ASSERT_EQ(run_cli({"shape", "--port", sim.path(), to}, out, err, false), kExitOk) << err.str() << out.str();
-    EXPECT_NE(out.str().find(std::string("shape ") + to + " latched: 1 moves in"), std::string::npos) << out.str();
+    ASSERT_EQ(run_cli({"shape", "--port", sim.path(), to}, out, err, false), kExitOk)
+        << err.str() << out.str();
+    EXPECT_NE(out.str().find(std::string("shape ") + to + " latched: 1 moves in"), std::string::npos)
+        << out.str();
     EXPECT_NE(out.str().find("step 1/1: hinge 2"), std::string::npos) << out.str();
   }
   std::ostringstream out, err;
@@ -179,11 +184,14 @@ TEST(SilLink, ParamCommandListsSetsAndReadsBack) {
   ASSERT_EQ(run_cli({"param", "--port", sim.path()}, out, err, false), kExitOk) << err.str();
   const std::string list = out.str();
   EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), 43) << list;  // every id of the parameter list
-  EXPECT_NE(list.find("steer_kp               = 6            1/s      [0 .. 50]\n"), std::string::npos) << list;
-  EXPECT_NE(list.find("block_side             = 0.25         m        [0.05 .. 1] read-only\n"), std::string::npos);
+  EXPECT_NE(list.find("steer_kp               = 6            1/s      [0 .. 50]\n"), std::string::npos)
+      << list;
+  EXPECT_NE(list.find("block_side             = 0.25         m        [0.05 .. 1] read-only\n"),
+            std::string::npos);
   EXPECT_EQ(err.str(), "");  // blank EEPROM: no "defaulted" warning
   out.str("");
-  ASSERT_EQ(run_cli({"param", "--port", sim.path(), "steer_kp", "7.5"}, out, err, false), kExitOk) << err.str();
+  ASSERT_EQ(run_cli({"param", "--port", sim.path(), "steer_kp", "7.5"}, out, err, false), kExitOk)
+      << err.str();
   EXPECT_EQ(out.str().rfind("steer_kp               = 7.5 ", 0), 0u) << out.str();
   out.str("");
   ASSERT_EQ(run_cli({"param", "--port", sim.path(), "steer_kp"}, out, err, false), kExitOk) << err.str();
@@ -198,7 +206,8 @@ TEST(SilLink, ParamCommandListsSetsAndReadsBack) {
   err.str("");
   // The firmware's own rule (a switch mask must watch every hinge) comes back as a NACK: exit 2.
   EXPECT_EQ(run_cli({"param", "--port", sim.path(), "lock_switches_I", "1"}, out, err, false), kExitBadInput);
-  EXPECT_NE(err.str().find("lock_switches_I: command 0x0c refused: OutOfRange"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("lock_switches_I: command 0x0c refused: OutOfRange"), std::string::npos)
+      << err.str();
 }
 
 }  // namespace

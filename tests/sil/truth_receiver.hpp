@@ -17,8 +17,8 @@ class TruthReceiver {
  public:
   TruthReceiver() {
     htetro::host::UdpPoseConfig c;
-    c.port = 0;              // any free port
-    c.max_future_s = 1e9;    // simulated time is not the host's clock
+    c.port = 0;            // any free port
+    c.max_future_s = 1e9;  // simulated time is not the host's clock
     in_ = std::make_unique<htetro::host::UdpPoseInput>(c);
   }
   bool ok() const { return in_->ok(); }
@@ -44,10 +44,12 @@ class TruthReceiver {
 
 /// The stream a simulator publishes: at least `min_count` poses, stamps
 /// increasing, one per 20 ms tick of simulated time on average.
-inline void expect_one_pose_per_tick(const std::vector<htetro::host::PoseMeasurement>& poses, size_t min_count) {
+inline void expect_one_pose_per_tick(const std::vector<htetro::host::PoseMeasurement>& poses,
+                                     size_t min_count) {
   ASSERT_GE(poses.size(), min_count);
   for (size_t i = 1; i < poses.size(); ++i) EXPECT_GT(poses[i].stamp, poses[i - 1].stamp) << i;
-  EXPECT_NEAR((poses.back().stamp - poses.front().stamp) / static_cast<double>(poses.size() - 1), 0.02, 0.002);
+  EXPECT_NEAR((poses.back().stamp - poses.front().stamp) / static_cast<double>(poses.size() - 1), 0.02,
+              0.002);
 }
 
 }  // namespace htetro_test

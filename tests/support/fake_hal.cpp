@@ -38,7 +38,9 @@ void Spi::end(uint8_t cs) {
   selected = -1;
 }
 
-void Spi::script(uint8_t cs, const std::vector<uint8_t>& r) { replies[cs].insert(replies[cs].end(), r.begin(), r.end()); }
+void Spi::script(uint8_t cs, const std::vector<uint8_t>& r) {
+  replies[cs].insert(replies[cs].end(), r.begin(), r.end());
+}
 
 std::vector<uint8_t> Spi::sent(uint8_t cs) const {
   std::vector<uint8_t> out;

@@ -5,12 +5,11 @@
 //     ICR_X, ICR_Y  ICR position in the body frame F_b [m]
 //     OMEGA         body yaw rate [rad/s], default 0.2
 // Exit status: 0 on success, 2 on bad arguments.
-#include <htetro/htetro.hpp>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <htetro/htetro.hpp>
 
 namespace {
 
@@ -59,10 +58,12 @@ int main(int argc, char** argv) {
     }
     const auto w = htetro::constrained_wheel_rates(v, zero, omega, p);
     std::printf("shape %c  (propulsion scale %.3f)\n", htetro::shape_letter(shape), w.propulsion_scale);
-    std::printf("  module  axis x [m]  axis y [m]  beta_d [deg]  r_i [m]  v_i [m/s]  wL [rad/s]  wR [rad/s]\n");
+    std::printf(
+        "  module  axis x [m]  axis y [m]  beta_d [deg]  r_i [m]  v_i [m/s]  wL [rad/s]  wR [rad/s]\n");
     for (int i = 0; i < 4; ++i) {
-      std::printf("  %d       %7.3f     %7.3f     %8.2f     %7.3f  %8.4f   %8.3f    %8.3f\n", i + 1, g.axis[i].x,
-                  g.axis[i].y, beta_d[i] * 180 / M_PI, radius[i], v[i] * w.propulsion_scale, w.left[i], w.right[i]);
+      std::printf("  %d       %7.3f     %7.3f     %8.2f     %7.3f  %8.4f   %8.3f    %8.3f\n", i + 1,
+                  g.axis[i].x, g.axis[i].y, beta_d[i] * 180 / M_PI, radius[i], v[i] * w.propulsion_scale,
+                  w.left[i], w.right[i]);
     }
   }
   return 0;

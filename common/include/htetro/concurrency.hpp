@@ -26,9 +26,9 @@ namespace htetro {
 
 template <typename T>
 struct Concurrency {
-  Vec2<T> icr;     ///< least-squares intersection in F_b [m]; undefined when at_infinity
-  T residual_m;    ///< max distance from icr to a normal line [m]
-  T residual_rad;  ///< max heading error against the heading icr requires [rad]
+  Vec2<T> icr;       ///< least-squares intersection in F_b [m]; undefined when at_infinity
+  T residual_m;      ///< max distance from icr to a normal line [m]
+  T residual_rad;    ///< max heading error against the heading icr requires [rad]
   bool at_infinity;  ///< the lines are parallel to working precision
   uint8_t lines;     ///< number of lines used
 };

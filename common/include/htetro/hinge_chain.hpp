@@ -2,10 +2,10 @@
 // docs/transformation.md).
 //
 // Same corner-hinge model as shape.hpp (the paper's hinge chain, section II-A,
-// Fig. 1c; docs/kinematics.md, "Shapes from the hinge chain"): hinge k (0-based k = 0, 1, 2 are the paper's hinges 1, 2, 3)
-// joins blocks k and k+1 at the upper corner of their shared edge. In block
-// k's chassis frame the hinge sits at its upper-right corner (l/2, l/2), in
-// block k+1's at its upper-left corner (-l/2, l/2), and
+// Fig. 1c; docs/kinematics.md, "Shapes from the hinge chain"): hinge k (0-based k = 0, 1, 2 are the paper's
+// hinges 1, 2, 3) joins blocks k and k+1 at the upper corner of their shared edge. In block k's chassis frame
+// the hinge sits at its upper-right corner (l/2, l/2), in block k+1's at its upper-left corner (-l/2, l/2),
+// and
 //   heading(block k+1) = heading(block k) + h_k.
 //
 // During a transformation block 2 (index kAnchorBlock = 1) is the anchor: it
@@ -40,15 +40,21 @@ constexpr uint8_t kAnchorBlock = 1;
 /// Bit i set: block i+1 turns when hinge `hinge` (0..2) moves with block 2 fixed.
 inline uint8_t moving_blocks_mask(uint8_t hinge) {
   switch (hinge) {
-    case 0: return 0x01;  // block 1
-    case 1: return 0x0C;  // blocks 3, 4
-    case 2: return 0x08;  // block 4
-    default: return 0x00;
+    case 0:
+      return 0x01;  // block 1
+    case 1:
+      return 0x0C;  // blocks 3, 4
+    case 2:
+      return 0x08;  // block 4
+    default:
+      return 0x00;
   }
 }
 
 /// s_k: the moving side's yaw rate is s_k * dh_k/dt (block 2 fixed).
-inline int8_t moving_side_sign(uint8_t hinge) { return hinge == 0 ? -1 : 1; }
+inline int8_t moving_side_sign(uint8_t hinge) {
+  return hinge == 0 ? -1 : 1;
+}
 
 template <typename T>
 struct BlockPose {

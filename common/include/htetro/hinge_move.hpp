@@ -52,20 +52,22 @@ struct HingeMoveLimits {
 /// Per-module command during a hinge move. Index i is module (block) i+1.
 template <typename T>
 struct HingeMoveCommand {
-  T beta_d[kModuleCount];      ///< steering target in the module's own chassis frame, (-pi, pi] [rad]
-  T speed[kModuleCount];       ///< signed module speed along beta_d [m/s]; 0 when anchored
-  T block_rate[kModuleCount];  ///< chassis yaw rate of the block relative to block 2 [rad/s]
-  Vec2<T> lever[kModuleCount];  ///< r_i = steering axis - hinge, in the module's chassis frame [m]; 0 when anchored
-  T left[kModuleCount];        ///< left wheel rate, steering held [rad/s]
-  T right[kModuleCount];       ///< right wheel rate, steering held [rad/s]
-  uint8_t moving;              ///< bit i: module i+1 is on the moving side
+  T beta_d[kModuleCount];       ///< steering target in the module's own chassis frame, (-pi, pi] [rad]
+  T speed[kModuleCount];        ///< signed module speed along beta_d [m/s]; 0 when anchored
+  T block_rate[kModuleCount];   ///< chassis yaw rate of the block relative to block 2 [rad/s]
+  Vec2<T> lever[kModuleCount];  ///< r_i = steering axis - hinge, in the module's chassis frame [m]; 0 when
+                                ///< anchored
+  T left[kModuleCount];         ///< left wheel rate, steering held [rad/s]
+  T right[kModuleCount];        ///< right wheel rate, steering held [rad/s]
+  uint8_t moving;               ///< bit i: module i+1 is on the moving side
 };
 
 /// Levers r_i (axis - hinge, in block i's own frame [m]) of the blocks that
 /// hinge `hinge` (0..2) turns at hinge angles h [rad]; zero for the others.
 /// Returns the moving mask.
 template <typename T>
-uint8_t hinge_levers(const T hinge_rad[kHingeCount], uint8_t hinge, T block_side, Vec2<T> lever[kModuleCount]) {
+uint8_t hinge_levers(const T hinge_rad[kHingeCount], uint8_t hinge, T block_side,
+                     Vec2<T> lever[kModuleCount]) {
   const uint8_t moving = hinge < kHingeCount ? moving_blocks_mask(hinge) : static_cast<uint8_t>(0);
   const AnchoredChain<T> a = anchored_chain(hinge_rad, block_side);
   for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -117,9 +119,9 @@ HingeMoveCommand<T> hinge_move_command(const T hinge_rad[kHingeCount], uint8_t h
     // In the block's own frame the hinge c = -r is the ICR; a unit block rate
     // gives the heading and the signed speed per unit rate (module_targets.hpp).
     const Vec2<T> c = {-out.lever[i].x, -out.lever[i].y};
-    const ModuleTarget<T> unit = module_target(twist_from_icr_point(c, static_cast<T>(1)),
-                                               Vec2<T>{static_cast<T>(0), static_cast<T>(0)}, static_cast<T>(0),
-                                               beta_now[i], static_cast<T>(0), flip_hysteresis);
+    const ModuleTarget<T> unit = module_target(
+        twist_from_icr_point(c, static_cast<T>(1)), Vec2<T>{static_cast<T>(0), static_cast<T>(0)},
+        static_cast<T>(0), beta_now[i], static_cast<T>(0), flip_hysteresis);
     out.beta_d[i] = unit.beta_d;
     out.speed[i] = unit.speed * w;
     out.block_rate[i] = w;
@@ -180,7 +182,8 @@ T block_rate_least_squares(const Vec2<T>* lever, const Vec2<T>* velocity, uint8_
 /// rates [rad/s] of the moving modules: v_i = r_w (w_L + w_R) / 2 along beta_i.
 template <typename T>
 T estimate_hinge_rate(const T hinge_rad[kHingeCount], uint8_t hinge, const T beta[kModuleCount],
-                      const T wheel_left[kModuleCount], const T wheel_right[kModuleCount], const RobotParams<T>& p) {
+                      const T wheel_left[kModuleCount], const T wheel_right[kModuleCount],
+                      const RobotParams<T>& p) {
   if (hinge >= kHingeCount) return static_cast<T>(0);
   Vec2<T> lever_all[kModuleCount];
   const uint8_t moving = hinge_levers(hinge_rad, hinge, p.block_side, lever_all);

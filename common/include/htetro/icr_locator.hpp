@@ -22,10 +22,10 @@ namespace htetro {
 
 template <typename T>
 struct IcrCommand {
-  T gamma_d;      ///< desired driving angle in F_b, [-pi/2, pi/2] [rad]
-  T speed;        ///< signed centroid speed V [m/s]
-  T theta_dot_d;  ///< k theta_e, capped [rad/s]
-  T radius_d;     ///< R_d of eq. (alterradius), |R_d| <= R_max; 0 for rotation in place [m]
+  T gamma_d;           ///< desired driving angle in F_b, [-pi/2, pi/2] [rad]
+  T speed;             ///< signed centroid speed V [m/s]
+  T theta_dot_d;       ///< k theta_e, capped [rad/s]
+  T radius_d;          ///< R_d of eq. (alterradius), |R_d| <= R_max; 0 for rotation in place [m]
   BodyTwist<T> twist;  ///< the equivalent body twist (v_x, v_y, omega)
 };
 

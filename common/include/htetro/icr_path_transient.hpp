@@ -212,7 +212,8 @@ class IcrPathTransient {
     const T at_icr = kAtIcr();
 
     // 5. The commanded lines: those of X(t).
-    const Vec3<T> xn = {(one - t) * xs.x + t * x1.x, (one - t) * xs.y + t * x1.y, (one - t) * xs.z + t * x1.z};
+    const Vec3<T> xn = {(one - t) * xs.x + t * x1.x, (one - t) * xs.y + t * x1.y,
+                        (one - t) * xs.z + t * x1.z};
     const T xn_norm = sm::sqrt(xn.x * xn.x + xn.y * xn.y + xn.z * xn.z);
     T phi_next[kModuleCount];
     Vec2<T> h_next[kModuleCount];
@@ -314,8 +315,8 @@ class IcrPathTransient {
 
   /// The sign of X_s for a new transient: the arc with the smaller largest
   /// module turn (X_s and -X_s are the same lines); ties go to the shorter arc.
-  static Vec3<T> choose_flip(const ShapeGeometry<T>& g, Vec3<T> xs, const Vec3<T>& x1, const Vec2<T> b[kModuleCount],
-                             const T b_norm[kModuleCount], T inv_L) {
+  static Vec3<T> choose_flip(const ShapeGeometry<T>& g, Vec3<T> xs, const Vec3<T>& x1,
+                             const Vec2<T> b[kModuleCount], const T b_norm[kModuleCount], T inv_L) {
     const T zero = static_cast<T>(0);
     const T one = static_cast<T>(1);
     if (dot(xs, x1) < zero) xs = neg(xs);  // tie-break: the shorter arc
@@ -465,9 +466,9 @@ class IcrPathTransient {
     return x;
   }
 
-  Vec3<T> prev_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};    ///< last commanded X
+  Vec3<T> prev_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};       ///< last commanded X
   Vec3<T> lines_icr_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};  ///< X(t) of the last tick
-  Vec3<T> target_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};  ///< last target X_1
+  Vec3<T> target_ = {static_cast<T>(1), static_cast<T>(0), static_cast<T>(0)};     ///< last target X_1
   bool have_prev_ = false;  ///< false: the next tick starts a transient (after reset or a zero command)
   bool measure_ = true;
   uint32_t started_ = 0;

@@ -45,14 +45,22 @@ struct LockPoint {
 /// Lock point of set k (0..6); set k >= 7 gives {0, 0xFF, 0, kNoAngle}.
 inline LockPoint lock_point(uint8_t k) {
   switch (k) {
-    case 0: return {1, 0, 0, kNoAngle};
-    case 1: return {1, 0, 180, 90};
-    case 2: return {3, 1, 0, kNoAngle};
-    case 3: return {3, 1, 90, kNoAngle};
-    case 4: return {3, 1, 180, kNoAngle};
-    case 5: return {4, 2, 0, kNoAngle};
-    case 6: return {4, 2, 180, kNoAngle};
-    default: return {0, 0xFF, 0, kNoAngle};
+    case 0:
+      return {1, 0, 0, kNoAngle};
+    case 1:
+      return {1, 0, 180, 90};
+    case 2:
+      return {3, 1, 0, kNoAngle};
+    case 3:
+      return {3, 1, 90, kNoAngle};
+    case 4:
+      return {3, 1, 180, kNoAngle};
+    case 5:
+      return {4, 2, 0, kNoAngle};
+    case 6:
+      return {4, 2, 180, kNoAngle};
+    default:
+      return {0, 0xFF, 0, kNoAngle};
   }
 }
 

@@ -25,10 +25,10 @@ namespace htetro {
 
 template <typename T>
 struct ModuleCommand {
-  WheelRates<T> wheels;          ///< the output to the motors [rad/s]
-  TransientOutput<T> transient;  ///< steering rates, errors, mode, residual
+  WheelRates<T> wheels;                  ///< the output to the motors [rad/s]
+  TransientOutput<T> transient;          ///< steering rates, errors, mode, residual
   ModuleTarget<T> target[kModuleCount];  ///< beta_i,d and v_i,d
-  T speed[kModuleCount];         ///< commanded module speeds after projection and scale [m/s]
+  T speed[kModuleCount];                 ///< commanded module speeds after projection and scale [m/s]
   /// The body twist the wheels drive (before the common scale): the command
   /// (lambda rule), or the ICR path's current point (ICR path).
   BodyTwist<T> executed;

@@ -34,8 +34,8 @@ struct ModuleTarget {
 /// angle; flip_hysteresis [rad] widens the +-pi/2 boundary at which the target
 /// heading switches between phi_d and phi_d + pi (0 gives the nearest one).
 template <typename T>
-ModuleTarget<T> module_target(const BodyTwist<T>& t, Vec2<T> axis, T alpha, T beta_now,
-                              T speed_epsilon, T flip_hysteresis = static_cast<T>(0)) {
+ModuleTarget<T> module_target(const BodyTwist<T>& t, Vec2<T> axis, T alpha, T beta_now, T speed_epsilon,
+                              T flip_hysteresis = static_cast<T>(0)) {
   const Vec2<T> u = point_velocity(t, axis);
   const T speed = sm::hypot(u.x, u.y);
   ModuleTarget<T> m;

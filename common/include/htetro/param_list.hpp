@@ -96,7 +96,13 @@
 #define HTETRO_PARAM_CASES_robot(ID) case (ID):
 #define HTETRO_PARAM_CASES_firmware(ID) case (ID):
 #define HTETRO_PARAM_CASES_lock(ID) \
-  case (ID) + 0: case (ID) + 1: case (ID) + 2: case (ID) + 3: case (ID) + 4: case (ID) + 5: case (ID) + 6:
+  case (ID) + 0:                    \
+  case (ID) + 1:                    \
+  case (ID) + 2:                    \
+  case (ID) + 3:                    \
+  case (ID) + 4:                    \
+  case (ID) + 5:                    \
+  case (ID) + 6:
 /// Number of ids of a row.
 #define HTETRO_PARAM_SPAN_robot 1
 #define HTETRO_PARAM_SPAN_firmware 1

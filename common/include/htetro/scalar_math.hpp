@@ -19,25 +19,53 @@ inline void sincos(float x, float* s, float* c) {
   *s = ::sinf(x);
   *c = ::cosf(x);
 }
-inline float sin(float x) { return ::sinf(x); }
-inline float cos(float x) { return ::cosf(x); }
-inline float tan(float x) { return ::tanf(x); }
-inline float atan2(float y, float x) { return ::atan2f(y, x); }
-inline float sqrt(float x) { return ::sqrtf(x); }
-inline float tanh(float x) { return ::tanhf(x); }
-inline float abs(float x) { return ::fabsf(x); }
+inline float sin(float x) {
+  return ::sinf(x);
+}
+inline float cos(float x) {
+  return ::cosf(x);
+}
+inline float tan(float x) {
+  return ::tanf(x);
+}
+inline float atan2(float y, float x) {
+  return ::atan2f(y, x);
+}
+inline float sqrt(float x) {
+  return ::sqrtf(x);
+}
+inline float tanh(float x) {
+  return ::tanhf(x);
+}
+inline float abs(float x) {
+  return ::fabsf(x);
+}
 
 inline void sincos(double x, double* s, double* c) {
   *s = ::sin(x);
   *c = ::cos(x);
 }
-inline double sin(double x) { return ::sin(x); }
-inline double cos(double x) { return ::cos(x); }
-inline double tan(double x) { return ::tan(x); }
-inline double atan2(double y, double x) { return ::atan2(y, x); }
-inline double sqrt(double x) { return ::sqrt(x); }
-inline double tanh(double x) { return ::tanh(x); }
-inline double abs(double x) { return ::fabs(x); }
+inline double sin(double x) {
+  return ::sin(x);
+}
+inline double cos(double x) {
+  return ::cos(x);
+}
+inline double tan(double x) {
+  return ::tan(x);
+}
+inline double atan2(double y, double x) {
+  return ::atan2(y, x);
+}
+inline double sqrt(double x) {
+  return ::sqrt(x);
+}
+inline double tanh(double x) {
+  return ::tanh(x);
+}
+inline double abs(double x) {
+  return ::fabs(x);
+}
 
 template <typename T>
 constexpr T pi() {
@@ -70,7 +98,9 @@ template <typename T>
 constexpr T clamp(T x, T lo, T hi) {
   return x < lo ? lo
                 : (x > hi ? hi
-                          : (x == x ? x : (lo <= static_cast<T>(0) && static_cast<T>(0) <= hi ? static_cast<T>(0) : lo)));
+                          : (x == x ? x
+                                    : (lo <= static_cast<T>(0) && static_cast<T>(0) <= hi ? static_cast<T>(0)
+                                                                                          : lo)));
 }
 
 /// sign with sign(0) = +1, as the paper's sign(Xdot_d) (eq. eqV).

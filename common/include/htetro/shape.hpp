@@ -47,13 +47,20 @@ struct HingeAnglesDeg {
 
 inline HingeAnglesDeg hinge_angles_deg(Shape s) {
   switch (s) {
-    case Shape::I: return {{0, 0, 0}};
-    case Shape::L: return {{0, 0, 180}};
-    case Shape::Z: return {{180, 90, 0}};
-    case Shape::O: return {{0, 180, 0}};
-    case Shape::T: return {{90, 90, 180}};
-    case Shape::S: return {{0, 90, 180}};
-    case Shape::J: return {{180, 0, 0}};
+    case Shape::I:
+      return {{0, 0, 0}};
+    case Shape::L:
+      return {{0, 0, 180}};
+    case Shape::Z:
+      return {{180, 90, 0}};
+    case Shape::O:
+      return {{0, 180, 0}};
+    case Shape::T:
+      return {{90, 90, 180}};
+    case Shape::S:
+      return {{0, 90, 180}};
+    case Shape::J:
+      return {{180, 0, 0}};
   }
   return {{0, 0, 0}};
 }

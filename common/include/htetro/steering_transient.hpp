@@ -46,10 +46,10 @@
 namespace htetro {
 
 enum class TransientMode : uint8_t {
-  Idle = 0,         ///< no module is moving: nothing to coordinate, rates are zero
-  Parallel = 1,     ///< section III-B-1
-  LambdaTan = 2,    ///< section III-B-2, rule (*) in the body frame
-  LambdaCot = 3,    ///< rule (*) in the body frame turned by 90 deg
+  Idle = 0,          ///< no module is moving: nothing to coordinate, rates are zero
+  Parallel = 1,      ///< section III-B-1
+  LambdaTan = 2,     ///< section III-B-2, rule (*) in the body frame
+  LambdaCot = 3,     ///< rule (*) in the body frame turned by 90 deg
   Proportional = 4,  ///< both frames singular: equal fractions of each error
   IcrPath = 5        ///< icr_path_transient.hpp: every commanded set from one ICR
 };

@@ -59,8 +59,8 @@ namespace htetro {
 constexpr int16_t kHingeMinDeg = 0;
 constexpr int16_t kHingeMaxDeg = 180;
 constexpr int16_t kLatticeStepDeg = 90;
-constexpr uint8_t kLatticeValues = 3;        ///< 0, 90, 180 deg
-constexpr uint8_t kLatticeStateCount = 27;   ///< kLatticeValues ^ kHingeCount
+constexpr uint8_t kLatticeValues = 3;       ///< 0, 90, 180 deg
+constexpr uint8_t kLatticeStateCount = 27;  ///< kLatticeValues ^ kHingeCount
 constexpr uint8_t kMaxPlanSteps = 12;
 
 /// Bound on the distance from a hinge to any point of the blocks it turns, in
@@ -83,14 +83,22 @@ enum class PlanStatus : uint8_t {
 
 inline const char* plan_status_name(PlanStatus s) {
   switch (s) {
-    case PlanStatus::Ok: return "ok";
-    case PlanStatus::AngleOutOfRange: return "hinge angle outside [0, 180] deg";
-    case PlanStatus::NotLatticeAngle: return "hinge angle not a multiple of 90 deg";
-    case PlanStatus::StartOverlaps: return "blocks overlap in the start state";
-    case PlanStatus::GoalOverlaps: return "blocks overlap in the goal state";
-    case PlanStatus::NoCollisionFreePath: return "no collision-free sequence of moves";
-    case PlanStatus::TooManySteps: return "plan longer than kMaxPlanSteps";
-    case PlanStatus::BadShape: return "unknown shape";
+    case PlanStatus::Ok:
+      return "ok";
+    case PlanStatus::AngleOutOfRange:
+      return "hinge angle outside [0, 180] deg";
+    case PlanStatus::NotLatticeAngle:
+      return "hinge angle not a multiple of 90 deg";
+    case PlanStatus::StartOverlaps:
+      return "blocks overlap in the start state";
+    case PlanStatus::GoalOverlaps:
+      return "blocks overlap in the goal state";
+    case PlanStatus::NoCollisionFreePath:
+      return "no collision-free sequence of moves";
+    case PlanStatus::TooManySteps:
+      return "plan longer than kMaxPlanSteps";
+    case PlanStatus::BadShape:
+      return "unknown shape";
   }
   return "?";
 }
@@ -139,7 +147,9 @@ inline HingeAnglesDeg lattice_state_angles(uint8_t s) {
   return h;
 }
 
-inline bool hinge_angle_in_range(int16_t deg) { return deg >= kHingeMinDeg && deg <= kHingeMaxDeg; }
+inline bool hinge_angle_in_range(int16_t deg) {
+  return deg >= kHingeMinDeg && deg <= kHingeMaxDeg;
+}
 
 /// Ok, AngleOutOfRange or NotLatticeAngle for a state.
 inline PlanStatus check_lattice_state(const HingeAnglesDeg& h) {
@@ -256,8 +266,8 @@ TransitionGraph build_transition_graph(T clearance) {
 /// The cheapest plan (swept angle, then moves) on graph g from `from` to
 /// `to` [deg]. rest_at_lock_points: intermediate states must have a latch on
 /// every hinge (lock_points.hpp).
-inline TransformPlan plan_on_graph(const TransitionGraph& g, const HingeAnglesDeg& from, const HingeAnglesDeg& to,
-                                   bool rest_at_lock_points = true) {
+inline TransformPlan plan_on_graph(const TransitionGraph& g, const HingeAnglesDeg& from,
+                                   const HingeAnglesDeg& to, bool rest_at_lock_points = true) {
   TransformPlan p;
   p.status = PlanStatus::Ok;
   p.start = from;
@@ -396,10 +406,9 @@ inline TransitionGraph default_transition_graph() {
   // Printed from build_transition_graph(0.008) (double and float agree; the
   // graph is the same for every clearance from 0.001 to 0.06). 19 of the 27
   // states are free; (90, 180, 90) is free but has no free move.
-  const TransitionGraph g = {0x007D7E7Ful,
-                             {0x1B6, 0x195, 0x193, 0x1AE, 0x08D, 0x08B, 0x018, 0x000, 0x000,
-                              0x156, 0x155, 0x153, 0x14A, 0x049, 0x048, 0x000, 0x000, 0x000,
-                              0x0D6, 0x0D5, 0x0C3, 0x0CA, 0x009, 0x000, 0x000, 0x000, 0x000}};
+  const TransitionGraph g = {0x007D7E7Ful, {0x1B6, 0x195, 0x193, 0x1AE, 0x08D, 0x08B, 0x018, 0x000, 0x000,
+                                            0x156, 0x155, 0x153, 0x14A, 0x049, 0x048, 0x000, 0x000, 0x000,
+                                            0x0D6, 0x0D5, 0x0C3, 0x0CA, 0x009, 0x000, 0x000, 0x000, 0x000}};
   return g;
 }
 

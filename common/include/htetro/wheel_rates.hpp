@@ -23,9 +23,9 @@ namespace htetro {
 
 template <typename T>
 struct WheelRates {
-  T left[kModuleCount];   ///< left wheel rate, positive drives forward [rad/s]
-  T right[kModuleCount];  ///< right wheel rate, positive drives forward [rad/s]
-  T propulsion_scale;     ///< the common scale s applied to propulsion, (0, 1]
+  T left[kModuleCount];     ///< left wheel rate, positive drives forward [rad/s]
+  T right[kModuleCount];    ///< right wheel rate, positive drives forward [rad/s]
+  T propulsion_scale;       ///< the common scale s applied to propulsion, (0, 1]
   bool steering_saturated;  ///< steering alone exceeded the limit and was scaled
 };
 

@@ -24,7 +24,8 @@ CLI::Validator decimal_in(double lo, double hi, bool lo_inclusive) {
   return CLI::Validator(
       [lo, hi, lo_inclusive, range](std::string& text) -> std::string {
         double v = 0.0;
-        if (parse_decimal_in(text, lo, hi, &v) || (lo_inclusive && parse_decimal(text, &v) && v == lo)) return "";
+        if (parse_decimal_in(text, lo, hi, &v) || (lo_inclusive && parse_decimal(text, &v) && v == lo))
+          return "";
         return "'" + text + "' is not a decimal number in " + range;
       },
       "NUMBER in " + range);
@@ -51,7 +52,8 @@ CLI::Validator shape_letter_check() {
       "I|L|Z|O|T|S|J");
 }
 
-int parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out,
+                       std::ostream& err) {
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
   try {
     app.parse(reversed);

@@ -8,6 +8,8 @@ bool parse_transient_mode(const std::string& s, double* out) {
   return false;
 }
 
-const char* transient_mode_name(double mode) { return mode > 0.5 ? "icr-path" : "lambda"; }
+const char* transient_mode_name(double mode) {
+  return mode > 0.5 ? "icr-path" : "lambda";
+}
 
 }  // namespace htetro::host

@@ -7,21 +7,23 @@ const char* const kUsage =
     "usage: htetro sim [--shape I|L|Z|O|T|S|J] [--reshape S] [--course FILE] [--start X,Y,THETA_DEG]\n"
     "                  [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]\n"
     "                  [--profile default|ideal|hardware] [--config FILE] [--transient lambda|icr-path]\n"
-    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE] [--sweep]\n"
+    "       htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE] "
+    "[--sweep]\n"
     "                         [--transient lambda|icr-path] [--transients [--transients-per-shape N]]\n"
     "                         [--reshape [--plot-dir DIR]]   (all 42 shape transitions: reshape.md)\n"
     "                         [--follower segments|continuous] [--follower]   (alone: the follower study)\n"
-    "                         [--localisation [--localisation-runs N]]   (odometry vs localiser vs fused: localisation.md)\n"
+    "                         [--localisation [--localisation-runs N]]   (odometry vs localiser vs fused: "
+    "localisation.md)\n"
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
     "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"
     "                        [--follower segments|continuous]\n"
-    "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]\n"
+    "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log "
+    "FILE]\n"
     "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--clear-faults]\n"
     "       htetro monitor --port DEV [--baud N]\n"
     "       htetro shape --port DEV S | unlock --port DEV | clear-faults --port DEV\n"
     "       htetro plan FROM TO | plan --table [--clearance F] [--unlatched-rests]\n";
-
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
   if (args.empty()) {

@@ -6,8 +6,8 @@
 
 namespace htetro::host {
 
-int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
-                       std::ostream& err) {
+int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path,
+                       RunConfig* out, std::ostream& err) {
   if (!config_for_profile(profile, out)) {
     return err << cmd << ": --profile needs " << profile_names() << '\n', kExitBadInput;
   }

@@ -7,16 +7,16 @@
 #include <thread>
 
 #include "htetro_host/cli.hpp"
-#include "htetro_host/number_parse.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/follower_study.hpp"
+#include "htetro_host/localisation_study.hpp"
+#include "htetro_host/number_parse.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/reshape_study.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/sweep.hpp"
 #include "htetro_host/transients_study.hpp"
-#include "htetro_host/follower_study.hpp"
-#include "htetro_host/localisation_study.hpp"
 
 namespace htetro::host {
 
@@ -77,11 +77,11 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   bool plots = true, seed_given = false, sweep = false, profile_given = false;
   std::string profile = "default", config_path;
   bool transients = false, reshape = false;
-  std::string plot_dir;  // --reshape: figures of single transitions
+  std::string plot_dir;          // --reshape: figures of single transitions
   double transient_mode = -1.0;  // < 0: from the configuration
   int follower = -1;             // < 0: from the configuration
   bool follower_study = false;
-  bool localisation = false;     // --localisation: odometry vs localiser vs fused
+  bool localisation = false;  // --localisation: odometry vs localiser vs fused
   uint64_t localisation_runs = 5;
   uint64_t per_shape = 1000;
   for (size_t k = 0; k < args.size(); ++k) {
@@ -135,7 +135,8 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
       config_path = args[++k];
     } else if (a == "--jobs" && has) {
       uint64_t n = 0;
-      if (!parse_unsigned_in(args[++k], 1, 64, &n)) return err << "htetro experiment: --jobs needs 1..64\n", kExitBadInput;
+      if (!parse_unsigned_in(args[++k], 1, 64, &n))
+        return err << "htetro experiment: --jobs needs 1..64\n", kExitBadInput;
       jobs_n = static_cast<unsigned>(n);
     } else if (a == "--no-plots") {
       plots = false;
@@ -162,7 +163,9 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   const bool first_ideal = cfg.profile == "ideal";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
+  if (ec)
+    return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n',
+           kExitBadInput;
   if (sweep) return run_sweep({dir, cfg, config_path, jobs_n, plots}, out, err);
 
   const htetro::Shape order[7] = {htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z, htetro::Shape::O,
@@ -205,9 +208,9 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
     << ". RMS X / Y: error of the true centroid against the nearest point of the\n"
        "active reference segment, split into world X and Y (docs/simulation.md). Paper figures are the\n"
        "hardware results it quotes (only O and S are given).\n\n"
-    << (first_ideal ? "## Ideal simulation (profile ideal"
-                    : cfg.profile == "default" ? "## Default disturbed simulation (profile default"
-                                               : "## Simulation (profile " + cfg.profile)
+    << (first_ideal                ? "## Ideal simulation (profile ideal"
+        : cfg.profile == "default" ? "## Default disturbed simulation (profile default"
+                                   : "## Simulation (profile " + cfg.profile)
     << (config_path.empty() ? std::string(")") : ", config " + config_path + ")") << "\n\n";
   write_table(f, jobs, false);
   f << "\n## Ideal simulation (`--ideal`: no noise, latency, encoder error or motor lag)\n\n";

@@ -23,7 +23,8 @@ bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, b
   }
   uint64_t b = 0;
   if (!parse_unsigned_in(v, 1, 4000000, &b) || !SerialPort::baud_supported(static_cast<unsigned>(b))) {
-    *e = "--baud '" + v + "' is not a supported rate (9600 19200 38400 57600 115200 230400 460800 500000 1000000)";
+    *e = "--baud '" + v +
+         "' is not a supported rate (9600 19200 38400 57600 115200 230400 460800 500000 1000000)";
     return false;
   }
   p->baud = static_cast<unsigned>(b);
@@ -37,8 +38,11 @@ void add_port_options(CLI::App& app, PortArgs* p) {
       ->check(CLI::Validator(
           [](std::string& text) -> std::string {
             uint64_t b = 0;
-            if (parse_unsigned_in(text, 1, 4000000, &b) && SerialPort::baud_supported(static_cast<unsigned>(b))) return "";
-            return "'" + text + "' is not a supported rate (9600 19200 38400 57600 115200 230400 460800 500000 1000000)";
+            if (parse_unsigned_in(text, 1, 4000000, &b) &&
+                SerialPort::baud_supported(static_cast<unsigned>(b)))
+              return "";
+            return "'" + text +
+                   "' is not a supported rate (9600 19200 38400 57600 115200 230400 460800 500000 1000000)";
           },
           "RATE"))
       ->capture_default_str();

@@ -19,13 +19,15 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
   PortArgs port;
   htetro::Shape shape = htetro::Shape::O;
   std::string letter;
-  const char* what = cmd == "shape"    ? "Latches the robot in SHAPE: transforms by the core's plan when latched in one of the "
-                                         "seven shapes, or confirms the shape an unlocked body's switches read."
-                     : cmd == "unlock" ? "Releases the shape lock (the link's ReleaseLock command)."
-                                       : "Clears the firmware's latched faults.";
+  const char* what =
+      cmd == "shape" ? "Latches the robot in SHAPE: transforms by the core's plan when latched in one of the "
+                       "seven shapes, or confirms the shape an unlocked body's switches read."
+      : cmd == "unlock" ? "Releases the shape lock (the link's ReleaseLock command)."
+                        : "Clears the firmware's latched faults.";
   CLI::App app(what, "htetro " + cmd);
   add_port_options(app, &port);
-  if (cmd == "shape") app.add_option("SHAPE", letter, "the shape to latch")->check(shape_letter_check())->required();
+  if (cmd == "shape")
+    app.add_option("SHAPE", letter, "the shape to latch")->check(shape_letter_check())->required();
   if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
   if (cmd == "shape") htetro::shape_from_letter(letter[0], &shape);
   int open_rc = kExitLinkError;
@@ -49,9 +51,11 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
              kExitLinkError;
     }
     const bool latched = (now->flags & link::flag::kLocked) != 0 && now->lattice != link::kNoLattice;
-    const htetro::HingeAnglesDeg here = latched ? htetro::lattice_state_angles(now->lattice) : htetro::HingeAnglesDeg{};
+    const htetro::HingeAnglesDeg here =
+        latched ? htetro::lattice_state_angles(now->lattice) : htetro::HingeAnglesDeg{};
     const htetro::HingeAnglesDeg named = htetro::hinge_angles_deg(now->shape);
-    const bool in_shape = latched && here.h[0] == named.h[0] && here.h[1] == named.h[1] && here.h[2] == named.h[2];
+    const bool in_shape =
+        latched && here.h[0] == named.h[0] && here.h[1] == named.h[1] && here.h[2] == named.h[2];
     if (in_shape && now->shape == shape) {
       out << "already latched in shape " << htetro::shape_letter(shape) << '\n';
       return kExitOk;
@@ -75,8 +79,8 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
         return refused_first ? kExitBadInput : kExitLinkError;
       }
       char b[96];
-      std::snprintf(b, sizeof b, "shape %c latched: %d moves in %.1f s\n", htetro::shape_letter(shape), tr.steps_done,
-                    tr.seconds);
+      std::snprintf(b, sizeof b, "shape %c latched: %d moves in %.1f s\n", htetro::shape_letter(shape),
+                    tr.steps_done, tr.seconds);
       out << b;
       return kExitOk;
     }
@@ -105,8 +109,8 @@ int run_lock_command(const std::string& cmd, const std::vector<std::string>& arg
   }
   if (!last) return err << "htetro " << cmd << ": no telemetry\n", kExitLinkError;
   out << "mode " << mode_name(last->mode) << ", shape " << htetro::shape_letter(last->shape) << ", "
-      << ((last->flags & link::flag::kLocked) ? "locked" : "unlocked") << ", faults " << fault_names(last->faults)
-      << '\n';
+      << ((last->flags & link::flag::kLocked) ? "locked" : "unlocked") << ", faults "
+      << fault_names(last->faults) << '\n';
   if (cmd == "shape" && !((last->flags & link::flag::kLocked) && last->shape == shape)) {
     err << "htetro shape: the robot did not lock in shape " << htetro::shape_letter(shape) << '\n';
     return kExitLinkError;

@@ -20,10 +20,11 @@ void print_telemetry(std::ostream& out, const link::Telemetry& t) {
                 "t=%10.3f mode=%-11s shape=%c faults=%s beta=[%+.3f %+.3f %+.3f %+.3f] "
                 "wheels=[%+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f] sw=0x%02x mag=0x%02x "
                 "bad=%u crc=%u rej=%u seq=%u",
-                t.time_us * 1e-6, mode_name(t.mode), htetro::shape_letter(t.shape), fault_names(t.faults).c_str(),
-                t.steer[0], t.steer[1], t.steer[2], t.steer[3], t.wheel_rate(0), t.wheel_rate(1), t.wheel_rate(2),
-                t.wheel_rate(3), t.wheel_rate(4), t.wheel_rate(5), t.wheel_rate(6), t.wheel_rate(7), t.switches,
-                t.magnets, t.bad_frames, t.bad_crc, t.rejected, t.last_seq);
+                t.time_us * 1e-6, mode_name(t.mode), htetro::shape_letter(t.shape),
+                fault_names(t.faults).c_str(), t.steer[0], t.steer[1], t.steer[2], t.steer[3],
+                t.wheel_rate(0), t.wheel_rate(1), t.wheel_rate(2), t.wheel_rate(3), t.wheel_rate(4),
+                t.wheel_rate(5), t.wheel_rate(6), t.wheel_rate(7), t.switches, t.magnets, t.bad_frames,
+                t.bad_crc, t.rejected, t.last_seq);
   out << b << '\n' << std::flush;
 }
 
@@ -45,7 +46,8 @@ int run_monitor_command(const std::vector<std::string>& args, std::ostream& out,
   const auto t0 = LinkClient::Clock::now();
   bool lost_reported = false;
   for (;;) {
-    if (duration > 0 && std::chrono::duration<double>(LinkClient::Clock::now() - t0).count() > duration) break;
+    if (duration > 0 && std::chrono::duration<double>(LinkClient::Clock::now() - t0).count() > duration)
+      break;
     if (client.poll(0.05) == LinkStatus::Closed || client.telemetry_lost()) {
       if (!lost_reported) err << "htetro monitor: no telemetry, reconnecting...\n";
       lost_reported = true;

@@ -9,8 +9,8 @@
 #include "htetro/link/param_table.hpp"
 #include "htetro_host/cli.hpp"
 #include "htetro_host/command_line.hpp"
-#include "htetro_host/number_parse.hpp"
 #include "htetro_host/link_cli_util.hpp"
+#include "htetro_host/number_parse.hpp"
 
 namespace htetro::host {
 
@@ -22,9 +22,9 @@ std::string param_line(uint8_t id, float value) {
   hl::ParamInfo info{};
   hl::param_info(id, &info);
   char b[200];
-  std::snprintf(b, sizeof b, "%-22s = %-12.7g %-8s [%g .. %g]%s", hl::param_name(id), static_cast<double>(value),
-                hl::param_unit(id), static_cast<double>(info.min), static_cast<double>(info.max),
-                info.writable ? "" : " read-only");
+  std::snprintf(b, sizeof b, "%-22s = %-12.7g %-8s [%g .. %g]%s", hl::param_name(id),
+                static_cast<double>(value), hl::param_unit(id), static_cast<double>(info.min),
+                static_cast<double>(info.max), info.writable ? "" : " read-only");
   return b;
 }
 
@@ -45,7 +45,8 @@ void warn_if_defaulted(LinkClient& c, std::ostream& err) {
     }
   }
   if (defaulted) {
-    err << "htetro param: warning: the firmware's stored parameters were corrupt or of another version at boot; "
+    err << "htetro param: warning: the firmware's stored parameters were corrupt or of another version at "
+           "boot; "
            "it runs on its defaults (the next set stores them)\n";
   }
 }
@@ -55,12 +56,14 @@ void warn_if_defaulted(LinkClient& c, std::ostream& err) {
 int run_param_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   PortArgs port;
   std::vector<std::string> pos;
-  CLI::App app("The firmware's parameters over the serial link: without NAME, every parameter with its value, unit "
-               "and range; with NAME, its value; with NAME VALUE, sets it (the firmware checks it and stores all "
-               "parameters in its EEPROM).",
-               "htetro param");
+  CLI::App app(
+      "The firmware's parameters over the serial link: without NAME, every parameter with its value, unit "
+      "and range; with NAME, its value; with NAME VALUE, sets it (the firmware checks it and stores all "
+      "parameters in its EEPROM).",
+      "htetro param");
   add_port_options(app, &port);
-  app.add_option("NAME VALUE", pos, "a parameter's name (the list names them) and a decimal value in its unit")
+  app.add_option("NAME VALUE", pos,
+                 "a parameter's name (the list names them) and a decimal value in its unit")
       ->expected(0, 2)
       ->type_name("[NAME [VALUE]]");
   if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
@@ -80,7 +83,8 @@ int run_param_command(const std::vector<std::string>& args, std::ostream& out, s
     hl::ParamInfo info{};
     hl::param_info(id, &info);
     const hl::Error e = hl::check_param_value(id, value);
-    if (e == hl::Error::ReadOnly) return err << "htetro param: " << pos[0] << " is read-only\n", kExitBadInput;
+    if (e == hl::Error::ReadOnly)
+      return err << "htetro param: " << pos[0] << " is read-only\n", kExitBadInput;
     if (e != hl::Error::Ok) {
       char b[160];
       std::snprintf(b, sizeof b, "%s: %s is outside [%g .. %g] %s%s", pos[0].c_str(), pos[1].c_str(),

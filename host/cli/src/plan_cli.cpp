@@ -25,7 +25,9 @@ std::string angles(const HingeAnglesDeg& h) {
   return s.str();
 }
 
-bool parse_shape(const std::string& a, Shape* s) { return a.size() == 1 && shape_from_letter(a[0], s); }
+bool parse_shape(const std::string& a, Shape* s) {
+  return a.size() == 1 && shape_from_letter(a[0], s);
+}
 
 // Compact plan for the table cells: "h2 0→90, h1 0→180".
 std::string compact(const TransformPlan& p) {
@@ -54,7 +56,8 @@ void print_table(const PlanOptions<double>& o, std::ostream& out) {
         out << " — |";
         continue;
       }
-      const TransformPlan p = plan_on_graph(g, hinge_angles_deg(a), hinge_angles_deg(b), o.rest_at_lock_points);
+      const TransformPlan p =
+          plan_on_graph(g, hinge_angles_deg(a), hinge_angles_deg(b), o.rest_at_lock_points);
       if (p.status != PlanStatus::Ok) {
         out << " none: " << plan_status_name(p.status) << " |";
         continue;
@@ -128,8 +131,8 @@ int run_plan_command(const std::vector<std::string>& args, std::ostream& out, st
         << plan_status_name(p.status) << '\n';
     return kExitBadInput;
   }
-  out << "plan " << shape_letter(from) << " -> " << shape_letter(to) << ": hinges " << angles(p.start) << " -> "
-      << angles(p.goal) << " deg, block 2 anchored\n";
+  out << "plan " << shape_letter(from) << " -> " << shape_letter(to) << ": hinges " << angles(p.start)
+      << " -> " << angles(p.goal) << " deg, block 2 anchored\n";
   out << "step  hinge  from -> to [deg]  blocks moving  magnets released  switches confirm  locks held\n";
   for (int j = 0; j < p.step_count; ++j) {
     const PlanStep& s = p.step[j];
@@ -143,8 +146,8 @@ int run_plan_command(const std::vector<std::string>& args, std::ostream& out, st
                   mask_items(s.locks_held, 0).c_str());
     out << line;
   }
-  out << "cost: " << p.swept_deg << " deg swept, " << int(p.step_count) << (p.step_count == 1 ? " move" : " moves")
-      << '\n';
+  out << "cost: " << p.swept_deg << " deg swept, " << int(p.step_count)
+      << (p.step_count == 1 ? " move" : " moves") << '\n';
   if (p.goal_unlocked) {
     out << "note: no EM/LS set latches hinge(s) " << mask_items(p.goal_unlocked, 1) << " at the goal angle\n";
   }

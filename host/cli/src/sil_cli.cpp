@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "htetro_host/cli.hpp"
+#include "htetro_host/path_follower.hpp"
 
 namespace htetro::host {
 
@@ -44,7 +45,8 @@ std::string fw_sim_path() {
 
 }  // namespace
 
-int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
+int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                    bool err_is_tty) {
   // sim options the firmware simulator understands; the rest go to track.
   std::vector<std::string> sim_args, track_args;
   for (size_t k = 0; k < args.size(); ++k) {
@@ -69,7 +71,8 @@ int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std
       track_args.push_back(a);
       track_args.push_back(args[++k]);
     } else if (a == "--plot") {
-      return err << "htetro sim --sil: --plot is not supported (use --log and tools/plot_run.py)\n", kExitBadInput;
+      return err << "htetro sim --sil: --plot is not supported (use --log and tools/plot_run.py)\n",
+             kExitBadInput;
     } else {
       track_args.push_back(a);
     }

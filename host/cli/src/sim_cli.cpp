@@ -15,9 +15,13 @@ namespace htetro::host {
 
 namespace {
 
-bool parse_u64(const std::string& s, uint64_t* out) { return parse_unsigned(s, out); }
+bool parse_u64(const std::string& s, uint64_t* out) {
+  return parse_unsigned(s, out);
+}
 
-bool parse_positive(const std::string& s, double* out) { return parse_decimal_in(s, 0.0, 1e7, out); }
+bool parse_positive(const std::string& s, double* out) {
+  return parse_decimal_in(s, 0.0, 1e7, out);
+}
 
 }  // namespace
 
@@ -42,7 +46,8 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     if (a == "--ideal") {
       profile = "ideal";
     } else if (a == "--profile") {
-      if (!value(&profile)) return err << "htetro sim: --profile needs " << profile_names() << '\n', kExitBadInput;
+      if (!value(&profile))
+        return err << "htetro sim: --profile needs " << profile_names() << '\n', kExitBadInput;
     } else if (a == "--config") {
       if (!value(&config_path)) return err << "htetro sim: --config needs a FILE\n", kExitBadInput;
     } else if (a == "--quiet") {
@@ -85,7 +90,8 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
       Waypoint w;
       std::string e;
       if (!value(&v) || !parse_pose_triplet(v, &w, &e)) {
-        return err << "htetro sim: " << (e.empty() ? "--start needs X,Y,THETA_DEG" : e) << '\n', kExitBadInput;
+        return err << "htetro sim: " << (e.empty() ? "--start needs X,Y,THETA_DEG" : e) << '\n',
+               kExitBadInput;
       }
       o.start = {w.x, w.y, w.theta};
     } else if (a == "-h" || a == "--help") {
@@ -132,9 +138,12 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
   if (!plot_path.empty()) o.transform_log = &transform_log;
   const RunSummary s = run_simulation(o, sim);
   const bool log_ok = log.close();
-  out << (ideal ? "ideal" : cfg.profile == "default" ? "disturbed" : cfg.profile.c_str()) << " simulation, seed "
-      << seed << (config_path.empty() ? "" : ", config " + config_path) << ", transients "
-      << transient_mode_name(o.params.transient_mode) << ", follower " << follower_name(o.tracker.follower) << '\n';
+  out << (ideal                      ? "ideal"
+          : cfg.profile == "default" ? "disturbed"
+                                     : cfg.profile.c_str())
+      << " simulation, seed " << seed << (config_path.empty() ? "" : ", config " + config_path)
+      << ", transients " << transient_mode_name(o.params.transient_mode) << ", follower "
+      << follower_name(o.tracker.follower) << '\n';
   print_summary(out, s, o.shape);
   if (!log_ok) return err << "htetro sim: " << log.error() << '\n', kExitBadInput;
   if (!plot_path.empty()) {
@@ -143,8 +152,9 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     std::string e;
     const std::string title = std::string("shape ") + htetro::shape_letter(o.shape) +
                               (ideal ? ", ideal" : ", disturbed") + ", seed " + std::to_string(seed);
-    if (run_plot_script("plot_run.py", {log_path, plot_path, "--title", title, "--waypoints",
-                                        waypoint_argument(o.start.x, o.start.y, w)},
+    if (run_plot_script("plot_run.py",
+                        {log_path, plot_path, "--title", title, "--waypoints",
+                         waypoint_argument(o.start.x, o.start.y, w)},
                         &e) != 0) {
       err << "htetro sim: plot failed: " << e << " (run data kept in " << log_path << ")\n";
       return kExitToolFailed;
@@ -158,9 +168,11 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
                                    ? plot_path.substr(0, plot_path.size() - 4)
                                    : plot_path;
       const std::string csv = stem + "_transform.csv", png = stem + "_transform.png";
-      if (!transform_log.write_csv(csv)) return err << "htetro sim: cannot write " << csv << '\n', kExitBadInput;
-      if (run_plot_script("plot_transform.py", {csv, png, "--side", std::to_string(o.params.block_side), "--title",
-                                                title + ", transformation"},
+      if (!transform_log.write_csv(csv))
+        return err << "htetro sim: cannot write " << csv << '\n', kExitBadInput;
+      if (run_plot_script("plot_transform.py",
+                          {csv, png, "--side", std::to_string(o.params.block_side), "--title",
+                           title + ", transformation"},
                           &e) != 0) {
         err << "htetro sim: transformation plot failed: " << e << " (data kept in " << csv << ")\n";
         return kExitToolFailed;

@@ -6,7 +6,9 @@ volatile sig_atomic_t g_stop_signal = 0;
 
 namespace {
 
-extern "C" void record_stop_signal(int sig) { g_stop_signal = sig; }
+extern "C" void record_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
 
 }  // namespace
 

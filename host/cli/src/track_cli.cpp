@@ -26,7 +26,8 @@ bool parse_std_pair(const std::string& text, double* m, double* rad) {
   const size_t comma = text.find(',');
   if (comma == std::string::npos) return false;
   double deg = 0.0;
-  if (!parse_decimal_in(text.substr(0, comma), 0.0, 10.0, m) || !parse_decimal_in(text.substr(comma + 1), 0.0, 180.0, &deg)) {
+  if (!parse_decimal_in(text.substr(0, comma), 0.0, 10.0, m) ||
+      !parse_decimal_in(text.substr(comma + 1), 0.0, 180.0, &deg)) {
     return false;
   }
   *rad = deg * M_PI / 180.0;
@@ -42,7 +43,8 @@ int udp_port_of(const std::string& text) {
 
 }  // namespace
 
-int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
+int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                      bool err_is_tty) {
   RunOptions o;
   o.course = default_course();
   PortArgs port;
@@ -59,7 +61,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     if (used) continue;
     const std::string& a = args[k];
     const bool has = k + 1 < args.size();
-    if (a == "--shape" && has && args[k + 1].size() == 1 && htetro::shape_from_letter(args[k + 1][0], &o.shape)) {
+    if (a == "--shape" && has && args[k + 1].size() == 1 &&
+        htetro::shape_from_letter(args[k + 1][0], &o.shape)) {
       ++k;
     } else if (a == "--shape") {
       return err << "htetro track: --shape needs one of I L Z O T S J\n", kExitBadInput;
@@ -75,7 +78,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       Waypoint w;
       std::string pe;
       if (!has || !parse_pose_triplet(args[++k], &w, &pe)) {
-        return err << "htetro track: " << (pe.empty() ? "--start needs X,Y,THETA_DEG" : pe) << '\n', kExitBadInput;
+        return err << "htetro track: " << (pe.empty() ? "--start needs X,Y,THETA_DEG" : pe) << '\n',
+               kExitBadInput;
       }
       o.start = {w.x, w.y, w.theta};
     } else if (a == "--config" && has) {
@@ -116,21 +120,29 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       quiet = true;
     } else if (a == "-h" || a == "--help") {
       out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--start X,Y,DEG]\n"
-             "                    [--pose odom|udp:PORT|fused:udp:PORT|raw:udp:PORT] [--odom-std M,DEG] [--pose-std M,DEG]\n"
-             "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--truth udp:PORT]\n"
-             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet] [--transient lambda|icr-path]\n"
+             "                    [--pose odom|udp:PORT|fused:udp:PORT|raw:udp:PORT] [--odom-std M,DEG] "
+             "[--pose-std M,DEG]\n"
+             "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--truth "
+             "udp:PORT]\n"
+             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet] [--transient "
+             "lambda|icr-path]\n"
              "                    [--follower segments|continuous] [--config FILE]\n"
-             "  --transient R     set the firmware's transient_mode parameter (lambda rule or ICR path) first\n"
-             "  --follower F      segments: the paper's tracker (stops at every waypoint); continuous: blended corners\n"
+             "  --transient R     set the firmware's transient_mode parameter (lambda rule or ICR path) "
+             "first\n"
+             "  --follower F      segments: the paper's tracker (stops at every waypoint); continuous: "
+             "blended corners\n"
              "  --pose udp:PORT   localiser poses over UDP fused with odometry (= fused:udp:PORT, latency-\n"
              "                    compensated); raw:udp:PORT hands the tracker the UDP poses themselves\n"
              "  --odom-std M,DEG  odometry error growth per sqrt(metre) travelled (default 0.02,1.15)\n"
              "  --pose-std M,DEG  localiser noise per pose (default 0.03,1.15)\n"
-             "  --config FILE     the fusion's standard deviations from FILE's [fusion] section (htetro config);\n"
+             "  --config FILE     the fusion's standard deviations from FILE's [fusion] section (htetro "
+             "config);\n"
              "                    --odom-std / --pose-std given on the command line win\n"
-             "  --truth udp:PORT  ground truth 't x y theta' over UDP (htetro-fw-sim/-avr-sim --truth-port):\n"
+             "  --truth udp:PORT  ground truth 't x y theta' over UDP (htetro-fw-sim/-avr-sim "
+             "--truth-port):\n"
              "                    the summary gives the true error beside the estimated one\n"
-             "  --pose-timeout S  stop the robot when the newest pose is older than S seconds (default 0.5);\n"
+             "  --pose-timeout S  stop the robot when the newest pose is older than S seconds (default "
+             "0.5);\n"
              "                    give up (exit 3) after 5 s without a pose\n"
              "  --pose-bind ADDR  address the UDP pose socket binds to (default 127.0.0.1)\n"
              "  --pose-sender A:P accept UDP poses only from A:P (default: the first sender)\n"
@@ -157,7 +169,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     }
     rc.udp_port = udp_port_of(udp);
     if (rc.udp_port == 0) {
-      return err << "htetro track: --pose needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port 1..65535)\n",
+      return err << "htetro track: --pose needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port "
+                    "1..65535)\n",
              kExitBadInput;
     }
   }
@@ -166,7 +179,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     UdpPoseConfig tc;
     tc.port = udp_port_of(truth);
     if (tc.port == 0) return err << "htetro track: --truth needs udp:PORT (port 1..65535)\n", kExitBadInput;
-    if (tc.port == rc.udp_port) return err << "htetro track: --truth and --pose use the same port\n", kExitBadInput;
+    if (tc.port == rc.udp_port)
+      return err << "htetro track: --truth and --pose use the same port\n", kExitBadInput;
     truth_in = std::make_unique<UdpPoseInput>(tc);
     if (!truth_in->ok()) return err << "htetro track: --truth: " << truth_in->error() << '\n', kExitBadInput;
   }
@@ -184,11 +198,11 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   SerialRobot robot(client, o.shape, o.params, o.start, rc);
   std::string e;
   if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro track: " << e << '\n', kExitLinkError;
-  if (transient_mode >= 0.0 &&
-      client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode), static_cast<float>(transient_mode)) !=
-          LinkStatus::Ok) {
+  if (transient_mode >= 0.0 && client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode),
+                                                static_cast<float>(transient_mode)) != LinkStatus::Ok) {
     client.stop();
-    return err << "htetro track: the firmware refused transient_mode = " << transient_mode << '\n', kExitLinkError;
+    return err << "htetro track: the firmware refused transient_mode = " << transient_mode << '\n',
+           kExitLinkError;
   }
   // The log is created only now that the run starts: a failed connection
   // leaves an existing log untouched.
@@ -229,20 +243,22 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     }
   }
   const bool log_ok = log.close();
-  const std::string source = rc.udp_port == 0 ? "odometry" : (rc.fuse ? "odometry fused with udp:" : "raw udp:") +
-                                                                   std::to_string(rc.udp_port);
+  const std::string source =
+      rc.udp_port == 0 ? "odometry"
+                       : (rc.fuse ? "odometry fused with udp:" : "raw udp:") + std::to_string(rc.udp_port);
   out << "serial run on " << port.port << " (" << source << " poses)\n";
   print_summary(out, s, o.shape);
   const LinkStats& st = client.stats();
   const double ticks = st.telemetry_frames ? static_cast<double>(st.telemetry_frames) : 1.0;
   char b[200];
-  std::snprintf(b, sizeof b, "  link: host->fw %.1f B/tick, fw->host %.1f B/tick (%.1f telemetry), %llu NACKs\n",
+  std::snprintf(b, sizeof b,
+                "  link: host->fw %.1f B/tick, fw->host %.1f B/tick (%.1f telemetry), %llu NACKs\n",
                 static_cast<double>(st.bytes_tx) / ticks, static_cast<double>(st.bytes_rx) / ticks,
                 static_cast<double>(st.telemetry_bytes) / ticks, static_cast<unsigned long long>(st.nacks));
   out << b;
   if (const UdpPoseInput* in = robot.pose_input()) {
-    out << "  poses: " << in->accepted() << " accepted, " << in->rejections().total()
-        << " rejected (" << rejection_text(in->rejections()) << ")\n";
+    out << "  poses: " << in->accepted() << " accepted, " << in->rejections().total() << " rejected ("
+        << rejection_text(in->rejections()) << ")\n";
   }
   if (const PoseEstimator* f = robot.estimator()) {
     out << "  fusion: " << f->counts().accepted << " fixes fused, " << f->counts().gated << " gated, "
@@ -260,7 +276,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   }
   if (s.pose_lost) {
     char m[120];
-    std::snprintf(m, sizeof m, "htetro track: no pose for %.1f s: run abandoned, robot stopped\n", o.pose_give_up);
+    std::snprintf(m, sizeof m, "htetro track: no pose for %.1f s: run abandoned, robot stopped\n",
+                  o.pose_give_up);
     err << m;
     return kExitLinkError;
   }

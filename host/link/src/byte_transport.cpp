@@ -13,7 +13,9 @@
 
 namespace htetro::host {
 
-FdTransport::~FdTransport() { close_fd(); }
+FdTransport::~FdTransport() {
+  close_fd();
+}
 
 void FdTransport::close_fd() {
   if (own_ && fd_ >= 0) ::close(fd_);
@@ -61,16 +63,35 @@ long FdTransport::read(uint8_t* out, size_t cap, double timeout_s) {
 namespace {
 bool baud_constant(unsigned baud, speed_t* s) {
   switch (baud) {
-    case 9600: *s = B9600; return true;
-    case 19200: *s = B19200; return true;
-    case 38400: *s = B38400; return true;
-    case 57600: *s = B57600; return true;
-    case 115200: *s = B115200; return true;
-    case 230400: *s = B230400; return true;
-    case 460800: *s = B460800; return true;
-    case 500000: *s = B500000; return true;
-    case 1000000: *s = B1000000; return true;
-    default: return false;
+    case 9600:
+      *s = B9600;
+      return true;
+    case 19200:
+      *s = B19200;
+      return true;
+    case 38400:
+      *s = B38400;
+      return true;
+    case 57600:
+      *s = B57600;
+      return true;
+    case 115200:
+      *s = B115200;
+      return true;
+    case 230400:
+      *s = B230400;
+      return true;
+    case 460800:
+      *s = B460800;
+      return true;
+    case 500000:
+      *s = B500000;
+      return true;
+    case 1000000:
+      *s = B1000000;
+      return true;
+    default:
+      return false;
   }
 }
 }  // namespace
@@ -134,7 +155,9 @@ void SerialPort::release() {
   close_fd();
 }
 
-SerialPort::~SerialPort() { release(); }
+SerialPort::~SerialPort() {
+  release();
+}
 
 bool SerialPort::reopen(std::string* error) {
   release();
@@ -152,7 +175,8 @@ bool BytePipeEnd::write(const uint8_t* data, size_t n) {
 
 long BytePipeEnd::read(uint8_t* out, size_t cap, double timeout_s) {
   std::unique_lock<std::mutex> l(in_->m);
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s > 0 ? timeout_s : 0);
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s > 0 ? timeout_s : 0);
   in_->cv.wait_until(l, until, [&] { return !in_->bytes.empty() || in_->closed; });
   if (in_->bytes.empty()) return in_->closed ? -1 : 0;
   size_t k = 0;

@@ -61,7 +61,8 @@ void LinkClient::handle(const hl::Reply& r) {
         hello_ = r.hello_reply;
       }
       break;
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -87,7 +88,8 @@ LinkStatus LinkClient::poll(double timeout_s) {
         } else {
           ++stats_.bad_rx;
         }
-      } else if (st == hl::FrameStatus::BadCrc || st == hl::FrameStatus::BadFrame || st == hl::FrameStatus::Overlong) {
+      } else if (st == hl::FrameStatus::BadCrc || st == hl::FrameStatus::BadFrame ||
+                 st == hl::FrameStatus::Overlong) {
         ++stats_.bad_rx;
       }
     }
@@ -131,7 +133,9 @@ LinkStatus LinkClient::handshake(std::string* error) {
     return r;
   }
   if (r != LinkStatus::Ok) {
-    if (error) *error = r == LinkStatus::Closed ? "the link closed during the handshake" : "handshake refused: " + nack_text();
+    if (error)
+      *error = r == LinkStatus::Closed ? "the link closed during the handshake"
+                                       : "handshake refused: " + nack_text();
     return r;
   }
   info_.protocol_version = hello_.protocol_version;
@@ -154,23 +158,38 @@ LinkStatus LinkClient::handshake(std::string* error) {
   return LinkStatus::Ok;
 }
 
-LinkStatus LinkClient::stop() { return command(hl::StopCmd{0}); }
-LinkStatus LinkClient::release_lock() { return command(hl::ReleaseLockCmd{0}); }
-LinkStatus LinkClient::confirm_shape(htetro::Shape s) { return command(hl::ConfirmShapeCmd{0, s}); }
-LinkStatus LinkClient::set_shape(htetro::Shape s) { return command(hl::SetShapeCmd{0, s}); }
-LinkStatus LinkClient::move_hinge(uint8_t hinge, int16_t to_deg) { return command(hl::MoveHingeCmd{0, hinge, to_deg}); }
-LinkStatus LinkClient::clear_faults(uint16_t mask) { return command(hl::ClearFaultsCmd{0, mask}); }
+LinkStatus LinkClient::stop() {
+  return command(hl::StopCmd{0});
+}
+LinkStatus LinkClient::release_lock() {
+  return command(hl::ReleaseLockCmd{0});
+}
+LinkStatus LinkClient::confirm_shape(htetro::Shape s) {
+  return command(hl::ConfirmShapeCmd{0, s});
+}
+LinkStatus LinkClient::set_shape(htetro::Shape s) {
+  return command(hl::SetShapeCmd{0, s});
+}
+LinkStatus LinkClient::move_hinge(uint8_t hinge, int16_t to_deg) {
+  return command(hl::MoveHingeCmd{0, hinge, to_deg});
+}
+LinkStatus LinkClient::clear_faults(uint16_t mask) {
+  return command(hl::ClearFaultsCmd{0, mask});
+}
 LinkStatus LinkClient::drive_module(uint8_t module, float left, float right) {
   return command(hl::DriveModuleCmd{0, module, left, right});
 }
-LinkStatus LinkClient::get_param(uint8_t id, float* value) { return command(hl::GetParamCmd{0, id}, value); }
+LinkStatus LinkClient::get_param(uint8_t id, float* value) {
+  return command(hl::GetParamCmd{0, id}, value);
+}
 LinkStatus LinkClient::set_param(uint8_t id, float value, float* now_in_effect) {
   return command(hl::SetParamCmd{0, id, value}, now_in_effect);
 }
 
 LinkStatus LinkClient::send_twist(float vx, float vy, float omega) {
   ++stats_.twist_frames;
-  return send(hl::TwistCmd{next_seq(), vx, vy, omega}, &stats_.twist_bytes) ? LinkStatus::Ok : LinkStatus::Closed;
+  return send(hl::TwistCmd{next_seq(), vx, vy, omega}, &stats_.twist_bytes) ? LinkStatus::Ok
+                                                                            : LinkStatus::Closed;
 }
 
 std::vector<hl::Telemetry> LinkClient::take_telemetry() {

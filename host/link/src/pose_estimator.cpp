@@ -39,7 +39,8 @@ PoseEstimator::PoseEstimator(const FusionConfig& config, const Pose2& start, dou
 }
 
 void PoseEstimator::add_odometry(double t, const Pose2& odom) {
-  if (!std::isfinite(t) || !std::isfinite(odom.x) || !std::isfinite(odom.y) || !std::isfinite(odom.theta)) return;
+  if (!std::isfinite(t) || !std::isfinite(odom.x) || !std::isfinite(odom.y) || !std::isfinite(odom.theta))
+    return;
   if (history_.empty()) {
     // The odometry starts where the estimator was told the robot starts: the
     // anchor's odometry is the first sample, with no motion before it.
@@ -87,9 +88,13 @@ void PoseEstimator::variances_at(const Sample& s, double* p_xy, double* p_theta)
   *p_theta = anchor_.p_theta + config_.odom_theta_std * config_.odom_theta_std * (travel + turn);
 }
 
-Pose2 PoseEstimator::estimate() const { return estimate_from(history_.empty() ? anchor_.odom : history_.back()); }
+Pose2 PoseEstimator::estimate() const {
+  return estimate_from(history_.empty() ? anchor_.odom : history_.back());
+}
 
-Pose2 PoseEstimator::estimate_at(double t) const { return estimate_from(sample_at(t)); }
+Pose2 PoseEstimator::estimate_at(double t) const {
+  return estimate_from(sample_at(t));
+}
 
 double PoseEstimator::xy_std() const {
   double p = 0.0, q = 0.0;

@@ -41,8 +41,9 @@ std::string endpoint_text(const sockaddr_in& a) {
 
 std::string rejection_text(const PoseRejections& r) {
   return "malformed " + std::to_string(r.malformed) + ", non-finite " + std::to_string(r.non_finite) +
-         ", other sender " + std::to_string(r.other_sender) + ", non-monotonic " + std::to_string(r.non_monotonic) +
-         ", far-future " + std::to_string(r.far_future) + ", jump " + std::to_string(r.jump);
+         ", other sender " + std::to_string(r.other_sender) + ", non-monotonic " +
+         std::to_string(r.non_monotonic) + ", far-future " + std::to_string(r.far_future) + ", jump " +
+         std::to_string(r.jump);
 }
 
 PoseLine parse_pose_line(const std::string& line, PoseMeasurement* out) {
@@ -154,9 +155,14 @@ bool UdpPoseInput::sender_allowed(const sockaddr_in& from) {
 void UdpPoseInput::take_line(const std::string& line, double now, std::optional<PoseMeasurement>* newest) {
   PoseMeasurement m;
   switch (parse_pose_line(line, &m)) {
-    case PoseLine::Malformed: ++rejections_.malformed; return;
-    case PoseLine::NonFinite: ++rejections_.non_finite; return;
-    case PoseLine::Ok: break;
+    case PoseLine::Malformed:
+      ++rejections_.malformed;
+      return;
+    case PoseLine::NonFinite:
+      ++rejections_.non_finite;
+      return;
+    case PoseLine::Ok:
+      break;
   }
   if (have_stamp_ && !(m.stamp > last_stamp_)) {
     ++rejections_.non_monotonic;

@@ -8,8 +8,8 @@ namespace htetro::host {
 namespace hl = htetro::link;
 namespace sm = htetro::sm;
 
-Odometry::Odometry(htetro::Shape shape, const htetro::RobotParams<double>& params, double counts_per_wheel_rev,
-                   const Pose2& start)
+Odometry::Odometry(htetro::Shape shape, const htetro::RobotParams<double>& params,
+                   double counts_per_wheel_rev, const Pose2& start)
     : params_(params),
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
       counts_per_rev_(counts_per_wheel_rev),
@@ -43,7 +43,8 @@ bool Odometry::update(const hl::Telemetry& t) {
   }
   double dphi[hl::kWheels];
   for (size_t w = 0; w < hl::kWheels; ++w) {
-    const int32_t d = static_cast<int32_t>(static_cast<uint32_t>(t.encoder[w]) - static_cast<uint32_t>(last_counts_[w]));
+    const int32_t d =
+        static_cast<int32_t>(static_cast<uint32_t>(t.encoder[w]) - static_cast<uint32_t>(last_counts_[w]));
     dphi[w] = 2.0 * M_PI * static_cast<double>(d) / counts_per_rev_;  // wheel angle increment [rad]
     last_counts_[w] = t.encoder[w];
   }
@@ -61,9 +62,16 @@ bool Odometry::update(const hl::Telemetry& t) {
 
 SerialRobot::SerialRobot(LinkClient& client, htetro::Shape shape, const htetro::RobotParams<double>& params,
                          const Pose2& start, const SerialRobotConfig& config)
-    : client_(client), shape_(shape), params_(params), start_(start), config_(config), t0_(LinkClient::Clock::now()) {}
+    : client_(client),
+      shape_(shape),
+      params_(params),
+      start_(start),
+      config_(config),
+      t0_(LinkClient::Clock::now()) {}
 
-double SerialRobot::now() const { return std::chrono::duration<double>(LinkClient::Clock::now() - t0_).count(); }
+double SerialRobot::now() const {
+  return std::chrono::duration<double>(LinkClient::Clock::now() - t0_).count();
+}
 
 LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   auto failed = [&](LinkStatus s, const std::string& e) {
@@ -74,7 +82,8 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   std::string e;
   LinkStatus r = LinkStatus::Timeout;
   for (int attempt = 0; attempt < 3 && r == LinkStatus::Timeout; ++attempt) r = client_.handshake(&e);
-  if (r != LinkStatus::Ok) return failed(r == LinkStatus::VersionMismatch ? LinkStatus::Rejected : LinkStatus::Closed, e);
+  if (r != LinkStatus::Ok)
+    return failed(r == LinkStatus::VersionMismatch ? LinkStatus::Rejected : LinkStatus::Closed, e);
   float cpr = 0.0f, gear = 0.0f;
   if (client_.get_param(static_cast<uint8_t>(hl::ParamId::CountsPerMotorRev), &cpr) != LinkStatus::Ok ||
       client_.get_param(static_cast<uint8_t>(hl::ParamId::GearRatio), &gear) != LinkStatus::Ok) {
@@ -90,7 +99,8 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
     udp_ = std::make_unique<UdpPoseInput>(uc);
     if (!udp_->ok()) return failed(LinkStatus::Rejected, udp_->error());
   }
-  if (client_.stop() != LinkStatus::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
+  if (client_.stop() != LinkStatus::Ok)
+    return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
   // Latched faults are history the operator must see (watchdog reset,
   // morphology, encoder): never cleared silently.
   if (!await_telemetry(1.0)) return failed(LinkStatus::Timeout, "no telemetry from the firmware");
@@ -103,7 +113,8 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
     if (client_.clear_faults() != LinkStatus::Ok) {
       return failed(LinkStatus::Timeout, "clear-faults refused: " + client_.nack_text());
     }
-    if (config_.notices) *config_.notices << "cleared latched faults: " << fault_names(latched) << '\n' << std::flush;
+    if (config_.notices)
+      *config_.notices << "cleared latched faults: " << fault_names(latched) << '\n' << std::flush;
   }
   const LinkStatus s = set_shape(shape_);
   if (s != LinkStatus::Ok) return failed(s, error_);
@@ -115,7 +126,8 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   while (LinkClient::Clock::now() < until) {
     if (LinkClient::Clock::now() - keep_alive > std::chrono::milliseconds(100)) {
       keep_alive = LinkClient::Clock::now();
-      if (client_.stop() != LinkStatus::Ok) return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
+      if (client_.stop() != LinkStatus::Ok)
+        return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
     }
     if (client_.poll(0.02) == LinkStatus::Closed) return failed(LinkStatus::Closed, "the link closed");
     for (const hl::Telemetry& t : client_.take_telemetry()) {
@@ -131,13 +143,16 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   }
   std::string why = "the robot did not lock in shape ";
   why += htetro::shape_letter(shape_);
-  if (last_raw_) why += std::string(" (mode ") + mode_name(last_raw_->mode) + ", faults " + fault_names(last_raw_->faults) + ")";
+  if (last_raw_)
+    why += std::string(" (mode ") + mode_name(last_raw_->mode) + ", faults " +
+           fault_names(last_raw_->faults) + ")";
   return failed(LinkStatus::Timeout, why);
 }
 
 LinkStatus SerialRobot::set_shape(htetro::Shape shape) {
   shape_ = shape;
-  if (client_.set_shape(shape) != LinkStatus::Ok) return fail(LinkStatus::Rejected, "set-shape refused: " + client_.nack_text());
+  if (client_.set_shape(shape) != LinkStatus::Ok)
+    return fail(LinkStatus::Rejected, "set-shape refused: " + client_.nack_text());
   // Unlocked or locked in another shape: confirm (the firmware checks the switches).
   if (!last_raw_ || !(last_raw_->flags & hl::flag::kLocked) || last_raw_->shape != shape) {
     if (client_.confirm_shape(shape) != LinkStatus::Ok) {
@@ -159,7 +174,8 @@ LinkStatus SerialRobot::stop() {
 LinkStatus SerialRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
   const LinkStatus r = client_.move_hinge(hinge, to_deg);
   if (r == LinkStatus::Ok) return LinkStatus::Ok;
-  if (r == LinkStatus::Rejected) return fail(LinkStatus::Rejected, "move hinge refused: " + client_.nack_text());
+  if (r == LinkStatus::Rejected)
+    return fail(LinkStatus::Rejected, "move hinge refused: " + client_.nack_text());
   return fail(r == LinkStatus::Closed ? LinkStatus::Closed : LinkStatus::Timeout, "move hinge: no answer");
 }
 
@@ -266,7 +282,8 @@ bool SerialRobot::accept_udp_pose(const PoseMeasurement& p) {
   const Pose2 odom = odometry_ ? odometry_->pose() : Pose2{};
   if (have_fix_) {
     // The motion odometry saw since the last fix, applied to that fix.
-    const htetro::Vec2<double> moved = htetro::world_to_body(odom_at_fix_, {odom.x, odom.y});  // F_b at the fix
+    const htetro::Vec2<double> moved =
+        htetro::world_to_body(odom_at_fix_, {odom.x, odom.y});  // F_b at the fix
     const htetro::Vec2<double> at = htetro::body_to_world(fix_, moved);
     Pose2 predicted;
     predicted.x = at.x;

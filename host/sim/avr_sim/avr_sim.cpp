@@ -15,10 +15,10 @@ extern "C" {
 #include <simavr/sim_avr.h>
 #include <simavr/sim_cycle_timers.h>
 #include <simavr/sim_elf.h>
-
-#include "elf_firmware.hpp"
 #include <simavr/sim_io.h>
 #include <simavr/sim_irq.h>
+
+#include "elf_firmware.hpp"
 }
 
 #include "drivers/calibration.hpp"
@@ -75,7 +75,9 @@ void cs_pin_cb(avr_irq_t*, uint32_t value, void* param) {
   auto* c = static_cast<Ctx*>(param);
   c->sim->on_cs_pin(c->n, value != 0);
 }
-void magnet_pin_cb(avr_irq_t*, uint32_t, void* param) { static_cast<AvrSim*>(param)->on_magnet_pin(); }
+void magnet_pin_cb(avr_irq_t*, uint32_t, void* param) {
+  static_cast<AvrSim*>(param)->on_magnet_pin();
+}
 avr_cycle_count_t physics_timer(avr_t*, avr_cycle_count_t when, void* param) {
   static_cast<AvrSim*>(param)->physics_step();
   return when + kPhysicsCycles;
@@ -86,7 +88,6 @@ avr_cycle_count_t reply_timer(avr_t*, avr_cycle_count_t, void* param) {
   return 0;
 }
 void no_sleep(avr_t*, avr_cycle_count_t) {}
-
 
 // simavr logs to stdout; keep stdout for the pty path / JSON: errors go to
 // stderr, the rest ("Loaded ... .text") is dropped.
@@ -151,18 +152,23 @@ bool AvrSim::load(std::string* error) {
     flags &= ~static_cast<uint32_t>(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
     avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS(name), &flags);
     Ctx* c = make_ctx(this, n);
-    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUTPUT), uart_out_cb, c);
-    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XON), uart_xon_cb, c);
-    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XOFF), uart_xoff_cb, c);
+    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUTPUT), uart_out_cb,
+                            c);
+    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XON), uart_xon_cb,
+                            c);
+    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XOFF), uart_xoff_cb,
+                            c);
   }
   reply_ctx_[0] = make_ctx(this, 0);
   reply_ctx_[1] = make_ctx(this, 1);
   avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_SPI_GETIRQ(0), SPI_IRQ_OUTPUT), spi_out_cb, this);
   for (int pin = 0; pin < 4; ++pin) {
-    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('L'), pin), cs_pin_cb, make_ctx(this, pin));
+    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('L'), pin), cs_pin_cb,
+                            make_ctx(this, pin));
   }
   // Magnets PA0..PA6: one notify per pin would need 7 contexts; PIN_ALL gives the port.
-  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_PIN_ALL), magnet_pin_cb, this);
+  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_PIN_ALL),
+                          magnet_pin_cb, this);
 
   if (opt_.preload_calibration) {
     static uint8_t image[fw::kCalImageSize];
@@ -193,8 +199,12 @@ bool AvrSim::run_for_us(uint64_t us) {
   return true;
 }
 
-uint64_t AvrSim::cycle() const { return avr_ ? avr_->cycle : 0; }
-double AvrSim::time_s() const { return static_cast<double>(cycle()) / frequency(); }
+uint64_t AvrSim::cycle() const {
+  return avr_ ? avr_->cycle : 0;
+}
+double AvrSim::time_s() const {
+  return static_cast<double>(cycle()) / frequency();
+}
 
 void AvrSim::host_write(const uint8_t* data, size_t n) {
   host_in_.insert(host_in_.end(), data, data + n);
@@ -219,7 +229,8 @@ void AvrSim::on_uart_xon(int n, bool on) {
 }
 
 double AvrSim::byte_time_s(int n) const {
-  const uint16_t ubrr = static_cast<uint16_t>(avr_->data[kUbrrL[n]] | ((avr_->data[kUbrrL[n] + 1] & 0x0F) << 8));
+  const uint16_t ubrr =
+      static_cast<uint16_t>(avr_->data[kUbrrL[n]] | ((avr_->data[kUbrrL[n] + 1] & 0x0F) << 8));
   const bool u2x = (avr_->data[kUcsrA[n]] & 0x02) != 0;
   const double baud = static_cast<double>(frequency()) / ((u2x ? 8.0 : 16.0) * (ubrr + 1.0));
   return 10.0 / baud;  // 8N1 on the wire (simavr paces 11 bits; the figure uses the real 10)
@@ -270,7 +281,9 @@ void AvrSim::on_cs_pin(int pin, bool high) {
   }
 }
 
-void AvrSim::on_magnet_pin() { dev_.set_magnets(static_cast<uint8_t>(avr_->data[kPortA] & 0x7F)); }
+void AvrSim::on_magnet_pin() {
+  dev_.set_magnets(static_cast<uint8_t>(avr_->data[kPortA] & 0x7F));
+}
 
 void AvrSim::on_spi_out(uint8_t b) {
   ++stats_.spi_bytes;
@@ -333,8 +346,8 @@ void AvrSim::on_gpior0(uint8_t v) {
     case 0x52:
     case 0x82: {
       const int r = v == 0x82 ? 3 : (v >> 4) - 3;
-      std::vector<uint64_t>* out[4] = {&stats_.encoder_cycles, &stats_.output_cycles, &stats_.telemetry_cycles,
-                                       &stats_.residual_cycles};
+      std::vector<uint64_t>* out[4] = {&stats_.encoder_cycles, &stats_.output_cycles,
+                                       &stats_.telemetry_cycles, &stats_.residual_cycles};
       if (in_region_[r]) out[r]->push_back(c - region_begin_[r]);
       in_region_[r] = false;
       break;
@@ -357,9 +370,11 @@ void AvrSim::on_gpior0(uint8_t v) {
     case 0x73:
     case 0x74:
       // The mode of the step that just ended (its cycles are the last entry).
-      if (!stats_.core_cycles.empty()) stats_.core_cycles_by_mode[v - 0x70].push_back(stats_.core_cycles.back());
+      if (!stats_.core_cycles.empty())
+        stats_.core_cycles_by_mode[v - 0x70].push_back(stats_.core_cycles.back());
       break;
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -388,7 +403,9 @@ void AvrSim::drive_switch_pins() {
 
 void AvrSim::set_roboclaw_failure(int module, RoboClawFailure f) {
   using F = sim::RoboClawLine::Failure;
-  dev_.set_roboclaw_failure(module, f == RoboClawFailure::Silent ? F::Silent : (f == RoboClawFailure::BadCrc ? F::BadCrc : F::None));
+  dev_.set_roboclaw_failure(module, f == RoboClawFailure::Silent
+                                        ? F::Silent
+                                        : (f == RoboClawFailure::BadCrc ? F::BadCrc : F::None));
 }
 
 void AvrSim::physics_step() {
@@ -397,7 +414,9 @@ void AvrSim::physics_step() {
   for (int n = 0; n < 3; ++n) feed_uart(n);
 }
 
-uint32_t AvrSim::stack_area_bytes() const { return stack_top_ - end_addr_ + 1; }
+uint32_t AvrSim::stack_area_bytes() const {
+  return stack_top_ - end_addr_ + 1;
+}
 
 uint32_t AvrSim::stack_high_water_bytes() const {
   uint32_t unused = 0;

@@ -31,8 +31,8 @@
 
 #include "htetro/htetro.hpp"
 #include "htetro_sim/plant.hpp"
-#include "htetro_sim/sim_config.hpp"
 #include "htetro_sim/plant_devices.hpp"
+#include "htetro_sim/sim_config.hpp"
 
 struct avr_t;
 
@@ -45,29 +45,29 @@ struct Options {
   htetro::Shape shape = htetro::Shape::O;
   htetro::host::SimConfig sim = htetro::host::SimConfig::disturbed();
   htetro::host::Pose2 start;
-  bool preload_calibration = true;  ///< write a valid identity calibration image to the EEPROM
-  bool close_shape_switches = true; ///< the switches of `shape` are closed (hinges in place)
+  bool preload_calibration = true;   ///< write a valid identity calibration image to the EEPROM
+  bool close_shape_switches = true;  ///< the switches of `shape` are closed (hinges in place)
 };
 
 /// Figures collected while the firmware runs.
 struct Stats {
-  std::vector<uint64_t> loop_cycles;   ///< 0x01 -> 0x02
-  std::vector<uint64_t> core_cycles;   ///< 0x11 -> 0x12
-  std::vector<uint64_t> link_cycles;   ///< 0x21 -> 0x22 (LinkServer::poll, every main-loop pass)
+  std::vector<uint64_t> loop_cycles;  ///< 0x01 -> 0x02
+  std::vector<uint64_t> core_cycles;  ///< 0x11 -> 0x12
+  std::vector<uint64_t> link_cycles;  ///< 0x21 -> 0x22 (LinkServer::poll, every main-loop pass)
   /// Core cycles by the TransientMode the step ran (0x70 + mode after 0x12):
   /// Idle, Parallel, LambdaTan, LambdaCot, Proportional.
   std::array<std::vector<uint64_t>, 5> core_cycles_by_mode;
-  std::vector<uint64_t> encoder_cycles;    ///< 0x31 -> 0x32 (reads + calibration)
-  std::vector<uint64_t> output_cycles;     ///< 0x41 -> 0x42 (supervisor + RoboClaw requests)
-  std::vector<uint64_t> telemetry_cycles;  ///< 0x51 -> 0x52 (one telemetry frame)
-  std::vector<uint64_t> residual_cycles;   ///< 0x81 -> 0x82 (non-concurrency measurement)
+  std::vector<uint64_t> encoder_cycles;       ///< 0x31 -> 0x32 (reads + calibration)
+  std::vector<uint64_t> output_cycles;        ///< 0x41 -> 0x42 (supervisor + RoboClaw requests)
+  std::vector<uint64_t> telemetry_cycles;     ///< 0x51 -> 0x52 (one telemetry frame)
+  std::vector<uint64_t> residual_cycles;      ///< 0x81 -> 0x82 (non-concurrency measurement)
   std::vector<uint64_t> isr_cycles_per_tick;  ///< sum of 0x61 -> 0x62 bodies between two 0x01
   std::vector<uint32_t> isr_count_per_tick;
   /// ISR bodies outside the tick (0x01..0x02) and LinkServer::poll (0x21..0x22)
   /// markers: the background work (the encoder sampler's SPI bytes) no
   /// other load figure holds.
   uint64_t isr_cycles_outside = 0;
-  std::vector<uint64_t> tick_starts;   ///< cycle of each 0x01
+  std::vector<uint64_t> tick_starts;  ///< cycle of each 0x01
   /// RoboClaw bytes on the wire (both directions) per tick, per line
   /// (between consecutive 0x01 markers).
   std::array<std::vector<uint32_t>, 2> bus_bytes_per_tick;
@@ -156,7 +156,8 @@ class AvrSim {
   std::array<bool, 3> xon_{{true, true, true}};
   std::array<uint64_t, 2> line_tx_end_{};  ///< cycle when the line's last TX byte is off the wire
   std::array<bool, 2> reply_pending_{};
-  std::array<std::vector<uint8_t>, 2> reply_{};  ///< the units' answer, waiting for the request to leave the wire
+  std::array<std::vector<uint8_t>, 2>
+      reply_{};  ///< the units' answer, waiting for the request to leave the wire
   std::array<void*, 2> reply_ctx_{};
 
   int cs_low_ = -1;  ///< PL pin held low (selected AMT20x), -1 none

@@ -68,8 +68,8 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err, double t
     if (robot.connect(&e) != host::LinkStatus::Ok) {
       err << "htetro-avr-sim --bench: " << e << "\n";
     } else if (transient_mode >= 0.0 &&
-               client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode), static_cast<float>(transient_mode)) !=
-                   host::LinkStatus::Ok) {
+               client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode),
+                                static_cast<float>(transient_mode)) != host::LinkStatus::Ok) {
       err << "htetro-avr-sim --bench: the firmware refused transient_mode = " << transient_mode << "\n";
     } else {
       s = host::run_course(robot, nullptr, ro);

@@ -91,11 +91,13 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
       link_total += static_cast<double>(c);
     }
   }
-  const double all_cycles = (s.tick_starts.empty() ? 0.0 : static_cast<double>(sim.cycle() - s.tick_starts.front()));
+  const double all_cycles =
+      (s.tick_starts.empty() ? 0.0 : static_cast<double>(sim.cycle() - s.tick_starts.front()));
   const double link_load = all_cycles > 0 ? link_busy / all_cycles : 0.0;
   const double link_poll_share = all_cycles > 0 ? link_total / all_cycles : 0.0;
   // ISR bodies outside the tick and the link poll (the encoder sampler).
-  const double isr_outside_load = all_cycles > 0 ? static_cast<double>(s.isr_cycles_outside) / all_cycles : 0.0;
+  const double isr_outside_load =
+      all_cycles > 0 ? static_cast<double>(s.isr_cycles_outside) / all_cycles : 0.0;
   // Missed Timer1 ticks: intervals between tick starts longer than one
   // nominal period are overruns (the firmware merges the pending ticks).
   const double nominal = 0.02 * f;
@@ -114,24 +116,28 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
   }
   by_mode << "}";
   std::ostringstream o;
-  o << "{\"core_tick_cycles\": " << min_med_max(s.core_cycles) << ", \"loop_cycles\": " << min_med_max(s.loop_cycles)
+  o << "{\"core_tick_cycles\": " << min_med_max(s.core_cycles)
+    << ", \"loop_cycles\": " << min_med_max(s.loop_cycles)
     << ", \"loop_cycles_spi_at_500khz\": " << min_med_max(loop_hw) << ", \"cpu_load_50hz\": " << num(load)
     << ", \"cpu_load_50hz_worst_tick\": " << num(static_cast<double>(loop_max) / period_cycles)
-    << ", \"cpu_load_50hz_spi_at_500khz\": " << num(load_hw) << ", \"link_poll_cycles\": " << min_med_max(s.link_cycles)
-    << ", \"link_load\": " << num(link_load) << ", \"link_poll_share\": " << num(link_poll_share)
-    << ", \"cpu_load_with_link\": " << num(load + link_load) << ", \"isr_load_outside\": " << num(isr_outside_load)
+    << ", \"cpu_load_50hz_spi_at_500khz\": " << num(load_hw)
+    << ", \"link_poll_cycles\": " << min_med_max(s.link_cycles) << ", \"link_load\": " << num(link_load)
+    << ", \"link_poll_share\": " << num(link_poll_share)
+    << ", \"cpu_load_with_link\": " << num(load + link_load)
+    << ", \"isr_load_outside\": " << num(isr_outside_load)
     << ", \"cpu_load_all\": " << num(load + link_load + isr_outside_load) << ", \"missed_ticks\": " << missed
     << ", \"bus_occupancy\": " << bus.str()
     << ", \"stack_high_water_bytes\": " << sim.stack_high_water_bytes()
-    << ", \"stack_area_bytes\": " << sim.stack_area_bytes() << ", \"static_ram_bytes\": " << sim.static_ram_bytes()
-    << ", \"flash_bytes\": " << sim.flash_bytes() << ", \"tick_period_cycles\": " << num(period_cycles)
-    << ", \"ticks\": " << s.loop_cycles.size() << ", \"sim_seconds\": " << num(sim.time_s())
-    << ", \"watchdog_resets\": " << sim.watchdog_resets() << ", \"course_completed\": "
-    << (extra.course_completed ? "true" : "false") << ", \"course_time_s\": " << num(extra.course_time_s)
+    << ", \"stack_area_bytes\": " << sim.stack_area_bytes()
+    << ", \"static_ram_bytes\": " << sim.static_ram_bytes() << ", \"flash_bytes\": " << sim.flash_bytes()
+    << ", \"tick_period_cycles\": " << num(period_cycles) << ", \"ticks\": " << s.loop_cycles.size()
+    << ", \"sim_seconds\": " << num(sim.time_s()) << ", \"watchdog_resets\": " << sim.watchdog_resets()
+    << ", \"course_completed\": " << (extra.course_completed ? "true" : "false")
+    << ", \"course_time_s\": " << num(extra.course_time_s)
     << ", \"final_position_error_m\": " << num(extra.final_position_error_m)
     << ", \"pacing\": {\"sim_s\": " << num(extra.pacing.sim_s) << ", \"wall_s\": " << num(extra.pacing.wall_s)
-    << ", \"max_lag_s\": " << num(extra.pacing.max_lag_s) << ", \"dropped_s\": " << num(extra.pacing.dropped_s)
-    << ", \"resyncs\": " << extra.pacing.resyncs << "}"
+    << ", \"max_lag_s\": " << num(extra.pacing.max_lag_s)
+    << ", \"dropped_s\": " << num(extra.pacing.dropped_s) << ", \"resyncs\": " << extra.pacing.resyncs << "}"
     << ", \"core_tick_cycles_by_mode\": " << by_mode.str()
     << ", \"encoder_cycles\": " << min_med_max(s.encoder_cycles)
     << ", \"output_cycles\": " << min_med_max(s.output_cycles)
@@ -139,8 +145,7 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
     << ", \"residual_cycles\": " << min_med_max(s.residual_cycles)
     << ", \"isr_cycles_per_tick\": " << min_med_max(s.isr_cycles_per_tick)
     << ", \"isr_count_per_tick\": " << min_med_max(s.isr_count_per_tick)
-    << ", \"firmware_overruns\": " << extra.firmware_overruns
-    << ", \"shape\": \"" << extra.shape << "\"}";
+    << ", \"firmware_overruns\": " << extra.firmware_overruns << ", \"shape\": \"" << extra.shape << "\"}";
   return o.str();
 }
 

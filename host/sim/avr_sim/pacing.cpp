@@ -44,7 +44,8 @@ bool run_real_time(AvrSim& sim, const HostIo& io, const std::atomic<bool>& stop,
         sim_ref = sim_t;
         r.dropped_s += lag;
         ++r.resyncs;
-        if (log && lag > 0.1) *log << "htetro-avr-sim: " << lag << " s behind real time, dropped (not caught up)\n";
+        if (log && lag > 0.1)
+          *log << "htetro-avr-sim: " << lag << " s behind real time, dropped (not caught up)\n";
       }
     }
     if (seconds > 0 && sim_t - sim0 >= seconds) break;

@@ -32,11 +32,11 @@ struct HostIo {
 };
 
 struct PacingReport {
-  double sim_s = 0.0;        ///< simulated time run [s]
-  double wall_s = 0.0;       ///< wall time it took [s]
-  double max_lag_s = 0.0;    ///< largest lag behind the wall clock seen [s]
-  double dropped_s = 0.0;    ///< lag dropped (not caught up) in total [s]
-  uint64_t resyncs = 0;      ///< times the lag was dropped
+  double sim_s = 0.0;      ///< simulated time run [s]
+  double wall_s = 0.0;     ///< wall time it took [s]
+  double max_lag_s = 0.0;  ///< largest lag behind the wall clock seen [s]
+  double dropped_s = 0.0;  ///< lag dropped (not caught up) in total [s]
+  uint64_t resyncs = 0;    ///< times the lag was dropped
 };
 
 /// Largest lag caught up by running faster than real time [s].

@@ -27,10 +27,10 @@
 #include "app/firmware.hpp"
 #include "app/link_server.hpp"
 #include "drivers/amt20x.hpp"
-#include "htetro_sim/sim_config.hpp"
-#include "htetro_sim/sitl_board.hpp"
 #include "htetro_host/command_line.hpp"
 #include "htetro_host/number_parse.hpp"
+#include "htetro_sim/sim_config.hpp"
+#include "htetro_sim/sitl_board.hpp"
 #include "htetro_sim/truth_publisher.hpp"
 #include "pty_stream.hpp"
 
@@ -39,7 +39,9 @@ using namespace htetro;
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 /// "X,Y,THETA_DEG": three strict decimals [m], [m], [deg].
 bool parse_start(const std::string& text, host::Pose2* out) {
@@ -67,27 +69,42 @@ int main(int argc, char** argv) {
   std::string shape_text = "O", start_text = "0,0,0";
   bool ideal = false;
   uint64_t seed = sim.seed;
-  CLI::App app("The firmware application compiled natively, its devices simulated by the plant, the host link on a "
-               "pseudo-terminal whose path is the first line of stdout; real time (1 ms plant steps, a 50 Hz tick).",
-               "htetro-fw-sim");
-  app.add_option("--shape", shape_text, "the shape the robot starts in")->check(host::shape_letter_check())
+  CLI::App app(
+      "The firmware application compiled natively, its devices simulated by the plant, the host link on a "
+      "pseudo-terminal whose path is the first line of stdout; real time (1 ms plant steps, a 50 Hz tick).",
+      "htetro-fw-sim");
+  app.add_option("--shape", shape_text, "the shape the robot starts in")
+      ->check(host::shape_letter_check())
       ->capture_default_str();
   app.add_flag("--ideal", ideal, "no disturbances (noise, slip, delays) in the simulated devices and plant");
   app.add_option("--seed", seed, "seed of the disturbances' random numbers")
-      ->check(host::unsigned_in(0, UINT64_MAX))->capture_default_str();
+      ->check(host::unsigned_in(0, UINT64_MAX))
+      ->capture_default_str();
   app.add_option("--start", start_text, "start pose X,Y [m] and heading THETA_DEG [deg]")
-      ->type_name("X,Y,THETA_DEG")->check(CLI::Validator([](std::string& t) -> std::string {
-        host::Pose2 p;
-        return parse_start(t, &p) ? "" : "'" + t + "' is not X,Y,THETA_DEG (three decimal numbers)";
-      }, "X,Y,THETA_DEG"))->capture_default_str();
-  app.add_option("--protocol", protocol, "link protocol version the firmware reports (tests a mismatch); "
-                 "default: the firmware's own")->check(host::unsigned_in(0, 65535));
-  app.add_option("--cut-link-after", cut_after, "[s] after the first wheel motion the pty goes silent both ways "
-                 "(link loss); default: never")->check(host::decimal_in(0.0, 1e7, true));
-  app.add_option("--duration", duration, "run for this long [s] of wall time, then exit; default: until "
-                 "SIGINT/SIGTERM")->check(host::decimal_in(0.0, 1e7));
-  app.add_option("--truth-port", truth_port, "UDP port on 127.0.0.1 for the plant's true pose every tick, "
-                 "\"t x y theta\" ([s] [m] [m] [rad]); default: none")->check(host::unsigned_in(1, 65535));
+      ->type_name("X,Y,THETA_DEG")
+      ->check(CLI::Validator(
+          [](std::string& t) -> std::string {
+            host::Pose2 p;
+            return parse_start(t, &p) ? "" : "'" + t + "' is not X,Y,THETA_DEG (three decimal numbers)";
+          },
+          "X,Y,THETA_DEG"))
+      ->capture_default_str();
+  app.add_option("--protocol", protocol,
+                 "link protocol version the firmware reports (tests a mismatch); "
+                 "default: the firmware's own")
+      ->check(host::unsigned_in(0, 65535));
+  app.add_option("--cut-link-after", cut_after,
+                 "[s] after the first wheel motion the pty goes silent both ways "
+                 "(link loss); default: never")
+      ->check(host::decimal_in(0.0, 1e7, true));
+  app.add_option("--duration", duration,
+                 "run for this long [s] of wall time, then exit; default: until "
+                 "SIGINT/SIGTERM")
+      ->check(host::decimal_in(0.0, 1e7));
+  app.add_option("--truth-port", truth_port,
+                 "UDP port on 127.0.0.1 for the plant's true pose every tick, "
+                 "\"t x y theta\" ([s] [m] [m] [rad]); default: none")
+      ->check(host::unsigned_in(1, 65535));
   if (const int rc = host::parse_command_line(app, argc, argv, std::cout, std::cerr); rc >= 0) return rc;
   shape_from_letter(shape_text[0], &shape);
   if (ideal) sim = host::SimConfig::ideal();
@@ -159,7 +176,8 @@ int main(int argc, char** argv) {
     if (cut_after >= 0.0 && first_motion >= 0.0 && cut_at < 0.0 && t >= first_motion + cut_after) {
       cut_at = t;
       pty.cut(true);
-      std::fprintf(stderr, "htetro-fw-sim: link cut at t = %.3f s (last byte from the host at %.3f s)\n", t, last_rx);
+      std::fprintf(stderr, "htetro-fw-sim: link cut at t = %.3f s (last byte from the host at %.3f s)\n", t,
+                   last_rx);
     }
     if (cut_at >= 0.0 && tripped < 0.0 && (firmware.faults() & htetro::link::fault::kWatchdog)) {
       tripped = t;
@@ -176,14 +194,15 @@ int main(int argc, char** argv) {
     if (duration > 0.0 && t >= duration) break;
   }
   const double n = ticks_run > 0 ? static_cast<double>(ticks_run) : 1.0;
-  std::fprintf(stderr,
-               "htetro-fw-sim: %llu ticks; host->fw %llu bytes (%.1f B/tick), fw->host %llu bytes (%.1f B/tick); "
-               "bad frames %u, bad CRC %u, rejected %u, tx dropped %u\n",
-               static_cast<unsigned long long>(ticks_run), static_cast<unsigned long long>(pty.bytes_in()),
-               static_cast<double>(pty.bytes_in()) / n, static_cast<unsigned long long>(pty.bytes_out()),
-               static_cast<double>(pty.bytes_out()) / n,
-               static_cast<unsigned>(server.counters().bad_frame + server.counters().overlong),
-               static_cast<unsigned>(server.counters().bad_crc), static_cast<unsigned>(server.rejected()),
-               static_cast<unsigned>(server.tx_dropped()));
+  std::fprintf(
+      stderr,
+      "htetro-fw-sim: %llu ticks; host->fw %llu bytes (%.1f B/tick), fw->host %llu bytes (%.1f B/tick); "
+      "bad frames %u, bad CRC %u, rejected %u, tx dropped %u\n",
+      static_cast<unsigned long long>(ticks_run), static_cast<unsigned long long>(pty.bytes_in()),
+      static_cast<double>(pty.bytes_in()) / n, static_cast<unsigned long long>(pty.bytes_out()),
+      static_cast<double>(pty.bytes_out()) / n,
+      static_cast<unsigned>(server.counters().bad_frame + server.counters().overlong),
+      static_cast<unsigned>(server.counters().bad_crc), static_cast<unsigned>(server.rejected()),
+      static_cast<unsigned>(server.tx_dropped()));
   return 0;
 }

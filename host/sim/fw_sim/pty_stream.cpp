@@ -11,7 +11,9 @@ uint8_t PtyStream::write(const uint8_t* data, uint8_t n) {
   return static_cast<uint8_t>(k);
 }
 
-uint8_t PtyStream::available() const { return static_cast<uint8_t>(rx_.size() > 255 ? 255 : rx_.size()); }
+uint8_t PtyStream::available() const {
+  return static_cast<uint8_t>(rx_.size() > 255 ? 255 : rx_.size());
+}
 
 int16_t PtyStream::read() {
   if (rx_.empty()) return -1;

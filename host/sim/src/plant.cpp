@@ -1,11 +1,11 @@
 #include "htetro_sim/plant.hpp"
 
-#include "htetro/block_overlap.hpp"
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "htetro/block_overlap.hpp"
 
 namespace htetro::host {
 
@@ -122,7 +122,8 @@ void Plant::set_wheel_commands(const std::array<double, 4>& l, const std::array<
 
 void Plant::module_motion(size_t i, double* speed, double* yaw_rate) const {
   const double f = traction_now_[i];
-  const double vl = radius_left_[i] * left_[i].rate(), vr = radius_right_[i] * right_[i].rate();  // rim speeds
+  const double vl = radius_left_[i] * left_[i].rate(),
+               vr = radius_right_[i] * right_[i].rate();  // rim speeds
   *speed = f * 0.5 * (vl + vr);
   *yaw_rate = f * (vr - vl) / (2.0 * params_.wheel_to_centre);
 }
@@ -177,7 +178,8 @@ void Plant::update_module_kinematics() {
       rhs += w * (r1 * ux + r2 * uy);
     }
     const Eigen::Vector3d x = n.ldlt().solve(rhs);
-    const double change = std::fabs(x(0) - twist_.vx) + std::fabs(x(1) - twist_.vy) + std::fabs(x(2) - twist_.omega);
+    const double change =
+        std::fabs(x(0) - twist_.vx) + std::fabs(x(1) - twist_.vy) + std::fabs(x(2) - twist_.omega);
     twist_ = {x(0), x(1), x(2)};
     beyond = body_slips(&slip);
     if (change < 1e-12) break;
@@ -222,7 +224,8 @@ bool Plant::play_hinges_held() const {
     const bool at_upper = dev >= play_ - 1e-12, at_lower = dev <= -play_ + 1e-12;
     if (!at_upper && !at_lower) return false;
     const double ca = std::cos(geometry_.alpha[k]), sa = std::sin(geometry_.alpha[k]);
-    const double px = geometry_.axis[k].x + ca * h - sa * h, py = geometry_.axis[k].y + sa * h + ca * h;  // F_b
+    const double px = geometry_.axis[k].x + ca * h - sa * h,
+                 py = geometry_.axis[k].y + sa * h + ca * h;  // F_b
     double g = 0.0;
     for (size_t b = 0; b < 4; ++b) {
       const double sign = k == 0 ? (b == 0 ? -1.0 : 0.0) : (b > k ? 1.0 : 0.0);
@@ -315,7 +318,8 @@ void Plant::articulated_step(double dt) {
   // omega x r = (-omega r_y, omega r_x)
   const auto across = [&](size_t i, size_t j, int k, double sign) {
     const htetro::Vec2<double>& ck = geometry_.axis[static_cast<size_t>(k)];
-    const double ca = std::cos(geometry_.alpha[static_cast<size_t>(k)]), sa = std::sin(geometry_.alpha[static_cast<size_t>(k)]);
+    const double ca = std::cos(geometry_.alpha[static_cast<size_t>(k)]),
+                 sa = std::sin(geometry_.alpha[static_cast<size_t>(k)]);
     const double px = ck.x + ca * h - sa * h, py = ck.y + sa * h + ca * h;
     const double rix = px - geometry_.axis[i].x, riy = py - geometry_.axis[i].y;
     const double rjx = px - geometry_.axis[j].x, rjy = py - geometry_.axis[j].y;
@@ -333,7 +337,8 @@ void Plant::articulated_step(double dt) {
   if (play_ > 0.0) {
     for (size_t k = 0; k < 3; ++k) {
       const bool inside = std::fabs(hinge_[k] - lock_angle_[k]) <= play_ + 1e-12;
-      if (((locked_ & ~jammed_) >> k) & 1u && inside) play_hinges = static_cast<uint8_t>(play_hinges | (1u << k));
+      if (((locked_ & ~jammed_) >> k) & 1u && inside)
+        play_hinges = static_cast<uint8_t>(play_hinges | (1u << k));
     }
   }
   uint8_t held = static_cast<uint8_t>((locked_ | jammed_) & ~play_hinges);
@@ -424,8 +429,7 @@ void Plant::count_collisions() {
 }
 
 htetro::BodyTwist<double> fit_twist_eigen(const htetro::ShapeGeometry<double>& g,
-                                          const std::array<double, 4>& phi,
-                                          const std::array<double, 4>& v) {
+                                          const std::array<double, 4>& phi, const std::array<double, 4>& v) {
   Eigen::Matrix<double, 8, 3> a;
   Eigen::Matrix<double, 8, 1> b;
   for (int i = 0; i < 4; ++i) {

@@ -30,7 +30,9 @@ void PlantDevices::wire_units(const fw::BusConfig& wiring) {
   counted_.fill(0);
 }
 
-void PlantDevices::roboclaw_rx(int line, uint8_t byte) { lines_[line & 1].write(&byte, 1); }
+void PlantDevices::roboclaw_rx(int line, uint8_t byte) {
+  lines_[line & 1].write(&byte, 1);
+}
 
 bool PlantDevices::roboclaw_tx(int line, uint8_t* byte) {
   const int16_t b = lines_[line & 1].read();
@@ -39,14 +41,18 @@ bool PlantDevices::roboclaw_tx(int line, uint8_t* byte) {
   return true;
 }
 
-fw::hal::ByteStream& PlantDevices::roboclaw_stream(int line) { return lines_[line & 1]; }
+fw::hal::ByteStream& PlantDevices::roboclaw_stream(int line) {
+  return lines_[line & 1];
+}
 
 void PlantDevices::spi_select(uint8_t cs) {
   selected_ = cs < 4 ? cs : -1;
   if (selected_ >= 0) spi_reply_[cs].clear();
 }
 
-void PlantDevices::spi_deselect() { selected_ = -1; }
+void PlantDevices::spi_deselect() {
+  selected_ = -1;
+}
 
 uint16_t PlantDevices::encoder_counts(int module) {
   const double r = encoders_[static_cast<size_t>(module)].read(plant_.beta(module));  // (-pi, pi]
@@ -80,7 +86,8 @@ uint8_t PlantDevices::switches_closed() const {
     const double h = plant_.hinge(p.hinge);
     const double tol = kSwitchToleranceDeg * M_PI / 180.0;
     bool at = std::fabs(htetro::sm::wrap_pi(h - p.angle_deg * M_PI / 180.0)) <= tol;
-    if (p.alt_angle_deg != htetro::kNoAngle) at = at || std::fabs(htetro::sm::wrap_pi(h - p.alt_angle_deg * M_PI / 180.0)) <= tol;
+    if (p.alt_angle_deg != htetro::kNoAngle)
+      at = at || std::fabs(htetro::sm::wrap_pi(h - p.alt_angle_deg * M_PI / 180.0)) <= tol;
     if (at) closed = static_cast<uint8_t>(closed | (1u << k));
   }
   return static_cast<uint8_t>(closed & ~forced_open_);
@@ -103,7 +110,8 @@ void PlantDevices::update_latches() {
     const htetro::LockPoint p = htetro::lock_point(s);
     const double h = plant_.hinge(p.hinge);
     double a = p.angle_deg * M_PI / 180.0;
-    if (p.alt_angle_deg != htetro::kNoAngle && std::fabs(h - p.alt_angle_deg * M_PI / 180.0) < std::fabs(h - a)) {
+    if (p.alt_angle_deg != htetro::kNoAngle &&
+        std::fabs(h - p.alt_angle_deg * M_PI / 180.0) < std::fabs(h - a)) {
       a = p.alt_angle_deg * M_PI / 180.0;
     }
     plant_.set_latch_angle(p.hinge, a);
@@ -116,7 +124,9 @@ void PlantDevices::jam_hinge(int k, bool jammed) {
   plant_.set_jammed_hinges(jammed_);
 }
 
-void PlantDevices::set_roboclaw_failure(int module, RoboClawLine::Failure f) { unit(module).failure = f; }
+void PlantDevices::set_roboclaw_failure(int module, RoboClawLine::Failure f) {
+  unit(module).failure = f;
+}
 
 void PlantDevices::force_switch_open(int k, bool open) {
   const uint8_t bit = static_cast<uint8_t>(1u << (k & 7));
@@ -125,7 +135,8 @@ void PlantDevices::force_switch_open(int k, bool open) {
 
 double PlantDevices::max_wheel_command() const {
   double m = 0.0;
-  for (int i = 0; i < 4; ++i) m = std::max({m, std::fabs(plant_.left(i).command()), std::fabs(plant_.right(i).command())});
+  for (int i = 0; i < 4; ++i)
+    m = std::max({m, std::fabs(plant_.left(i).command()), std::fabs(plant_.right(i).command())});
   return m;
 }
 

@@ -32,6 +32,8 @@ double Rng::normal() {
   return r * std::cos(a);
 }
 
-double Rng::gaussian(double sigma) { return sigma == 0.0 ? 0.0 : sigma * normal(); }
+double Rng::gaussian(double sigma) {
+  return sigma == 0.0 ? 0.0 : sigma * normal();
+}
 
 }  // namespace htetro::host

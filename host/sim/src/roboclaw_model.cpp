@@ -20,22 +20,35 @@ namespace {
 /// Data bytes of a write command (CRC excluded); -1: not a write this model knows.
 int write_data_len(uint8_t cmd) {
   switch (cmd) {
-    case 14: return 1;
-    case 20: return 0;
-    case 35: case 36: return 4;
-    case 37: case 38: case 39: return 8;
-    case 40: return 12;
-    case 28: case 29: return 16;
-    default: return -1;
+    case 14:
+      return 1;
+    case 20:
+      return 0;
+    case 35:
+    case 36:
+      return 4;
+    case 37:
+    case 38:
+    case 39:
+      return 8;
+    case 40:
+      return 12;
+    case 28:
+    case 29:
+      return 16;
+    default:
+      return -1;
   }
 }
 
 bool is_read(uint8_t cmd) {
-  return cmd == 16 || cmd == 17 || cmd == 18 || cmd == 19 || cmd == 21 || cmd == 24 || cmd == 78 || cmd == 79 ||
-         cmd == 90;
+  return cmd == 16 || cmd == 17 || cmd == 18 || cmd == 19 || cmd == 21 || cmd == 24 || cmd == 78 ||
+         cmd == 79 || cmd == 90;
 }
 
-bool is_address(uint8_t b) { return b >= RoboClawLine::kFirstAddress && b <= RoboClawLine::kLastAddress; }
+bool is_address(uint8_t b) {
+  return b >= RoboClawLine::kFirstAddress && b <= RoboClawLine::kLastAddress;
+}
 
 void put32(std::vector<uint8_t>& v, uint32_t x) {
   v.push_back(static_cast<uint8_t>(x >> 24));
@@ -79,7 +92,8 @@ void RoboClawLine::set_time(double t) {
   for (auto& entry : units_) {
     Unit& u = entry.second;
     if (u.serial_timeout > 0 && now_ - u.last_packet_time > 0.1 * u.serial_timeout) {
-      if (u.speed_m1 != 0 || u.speed_m2 != 0 || u.setpoint_m1 != 0.0 || u.setpoint_m2 != 0.0) ++u.serial_timeouts;
+      if (u.speed_m1 != 0 || u.speed_m2 != 0 || u.setpoint_m1 != 0.0 || u.setpoint_m2 != 0.0)
+        ++u.serial_timeouts;
       u.speed_m1 = u.speed_m2 = 0;
       u.accel_m1 = u.accel_m2 = 0;
       u.setpoint_m1 = u.setpoint_m2 = 0.0;
@@ -92,9 +106,14 @@ void RoboClawLine::set_time(double t) {
 
 void RoboClawLine::ack(const Unit& u) {
   switch (u.failure) {
-    case Failure::None: rx.push_back(0xFF); break;
-    case Failure::Garbage: rx.push_back(0x5A); break;
-    default: break;  // silent / short / bad CRC: a write just gets nothing
+    case Failure::None:
+      rx.push_back(0xFF);
+      break;
+    case Failure::Garbage:
+      rx.push_back(0x5A);
+      break;
+    default:
+      break;  // silent / short / bad CRC: a write just gets nothing
   }
 }
 
@@ -105,11 +124,19 @@ void RoboClawLine::reply_data(const std::vector<uint8_t>& data, const Unit& u) {
   r.push_back(static_cast<uint8_t>(crc >> 8));
   r.push_back(static_cast<uint8_t>(crc));
   switch (u.failure) {
-    case Failure::None: break;
-    case Failure::Silent: return;
-    case Failure::BadCrc: r.back() ^= 0x01; break;
-    case Failure::Short: r.resize(r.size() / 2); break;
-    case Failure::Garbage: for (uint8_t& b : r) b = static_cast<uint8_t>(b ^ 0xA5); break;
+    case Failure::None:
+      break;
+    case Failure::Silent:
+      return;
+    case Failure::BadCrc:
+      r.back() ^= 0x01;
+      break;
+    case Failure::Short:
+      r.resize(r.size() / 2);
+      break;
+    case Failure::Garbage:
+      for (uint8_t& b : r) b = static_cast<uint8_t>(b ^ 0xA5);
+      break;
   }
   rx.insert(rx.end(), r.begin(), r.end());
 }
@@ -148,27 +175,51 @@ void RoboClawLine::on_read(Unit& u, uint8_t cmd) {
       d.push_back(s < 0 ? 1 : 0);  // direction: 0 forward, 1 backward
       break;
     }
-    case 21: for (const char* s = "USB Roboclaw 2x7a v4.1.34\n"; *s; ++s) d.push_back(static_cast<uint8_t>(*s));
-             d.push_back(0); break;
-    case 24: d.push_back(static_cast<uint8_t>(u.battery_dv >> 8)); d.push_back(static_cast<uint8_t>(u.battery_dv)); break;
-    case 78: put32(d, static_cast<uint32_t>(u.enc_m1)); put32(d, static_cast<uint32_t>(u.enc_m2)); break;
-    case 79: put32(d, static_cast<uint32_t>(u.measured_m1)); put32(d, static_cast<uint32_t>(u.measured_m2)); break;
-    case 90: put32(d, u.status); break;
-    default: break;
+    case 21:
+      for (const char* s = "USB Roboclaw 2x7a v4.1.34\n"; *s; ++s) d.push_back(static_cast<uint8_t>(*s));
+      d.push_back(0);
+      break;
+    case 24:
+      d.push_back(static_cast<uint8_t>(u.battery_dv >> 8));
+      d.push_back(static_cast<uint8_t>(u.battery_dv));
+      break;
+    case 78:
+      put32(d, static_cast<uint32_t>(u.enc_m1));
+      put32(d, static_cast<uint32_t>(u.enc_m2));
+      break;
+    case 79:
+      put32(d, static_cast<uint32_t>(u.measured_m1));
+      put32(d, static_cast<uint32_t>(u.measured_m2));
+      break;
+    case 90:
+      put32(d, u.status);
+      break;
+    default:
+      break;
   }
   reply_data(d, u);
 }
 
 void RoboClawLine::on_write(Unit& u, uint8_t cmd, const uint8_t* d) {
   switch (cmd) {
-    case 14: u.serial_timeout = d[0]; break;
+    case 14:
+      u.serial_timeout = d[0];
+      break;
     case 20:
       u.enc_m1 = u.enc_m2 = 0;
       u.enc_status_m1 = static_cast<uint8_t>(u.enc_status_m1 & kEncBackward);
       u.enc_status_m2 = static_cast<uint8_t>(u.enc_status_m2 & kEncBackward);
       break;
-    case 35: u.speed_m1 = roboclaw::be_s32(d); u.accel_m1 = 0; u.setpoint_m1 = u.speed_m1; break;
-    case 36: u.speed_m2 = roboclaw::be_s32(d); u.accel_m2 = 0; u.setpoint_m2 = u.speed_m2; break;
+    case 35:
+      u.speed_m1 = roboclaw::be_s32(d);
+      u.accel_m1 = 0;
+      u.setpoint_m1 = u.speed_m1;
+      break;
+    case 36:
+      u.speed_m2 = roboclaw::be_s32(d);
+      u.accel_m2 = 0;
+      u.setpoint_m2 = u.speed_m2;
+      break;
     case 37:
       u.speed_m1 = roboclaw::be_s32(d);
       u.speed_m2 = roboclaw::be_s32(d + 4);
@@ -177,14 +228,21 @@ void RoboClawLine::on_write(Unit& u, uint8_t cmd, const uint8_t* d) {
       u.setpoint_m2 = u.speed_m2;
       ++u.drive_commands;
       break;
-    case 38: u.accel_m1 = roboclaw::be_u32(d); u.speed_m1 = roboclaw::be_s32(d + 4); break;
-    case 39: u.accel_m2 = roboclaw::be_u32(d); u.speed_m2 = roboclaw::be_s32(d + 4); break;
+    case 38:
+      u.accel_m1 = roboclaw::be_u32(d);
+      u.speed_m1 = roboclaw::be_s32(d + 4);
+      break;
+    case 39:
+      u.accel_m2 = roboclaw::be_u32(d);
+      u.speed_m2 = roboclaw::be_s32(d + 4);
+      break;
     case 40:
       u.accel_m1 = u.accel_m2 = roboclaw::be_u32(d);
       u.speed_m1 = roboclaw::be_s32(d + 4);
       u.speed_m2 = roboclaw::be_s32(d + 8);
       break;
-    default: break;  // 28/29 (velocity PID): accepted, not modelled
+    default:
+      break;  // 28/29 (velocity PID): accepted, not modelled
   }
   ack(u);
 }
@@ -229,7 +287,8 @@ void RoboClawLine::on_byte(uint8_t b) {
   }
   if (packet_.size() < static_cast<std::size_t>(n + 4)) return;
   const uint16_t crc = crc16_xmodem(packet_.data(), static_cast<uint16_t>(n + 2));
-  const bool ok = packet_[n + 2] == static_cast<uint8_t>(crc >> 8) && packet_[n + 3] == static_cast<uint8_t>(crc);
+  const bool ok =
+      packet_[n + 2] == static_cast<uint8_t>(crc >> 8) && packet_[n + 3] == static_cast<uint8_t>(crc);
   if (!ok) {
     ++bad_packets;
   } else if (u != nullptr) {

@@ -45,9 +45,11 @@ SimRobot::SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& param
     float v = 0.0f;
     if (!link::read_robot_param(params, id, &v)) continue;
     float now_v = 0.0f;
-    if (firmware_.get_param(static_cast<link::ParamId>(id), &now_v) == link::Error::Ok && now_v == v) continue;
+    if (firmware_.get_param(static_cast<link::ParamId>(id), &now_v) == link::Error::Ok && now_v == v)
+      continue;
     const link::Error r = firmware_.set_param(static_cast<link::ParamId>(id), v);
-    if (r != link::Error::Ok) error_ = std::string("parameter ") + link::param_name(id) + " " + refusal_text(firmware_, r);
+    if (r != link::Error::Ok)
+      error_ = std::string("parameter ") + link::param_name(id) + " " + refusal_text(firmware_, r);
   }
   if (config.encoder.calibrate) {  // the modules stand at beta = 0 (PlantDevices' start)
     const sim::SteeringCalibration cal = sim::calibrate_steering_offsets(
@@ -95,8 +97,8 @@ LinkStatus SimRobot::stop() {
 LinkStatus SimRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
   const link::Error r = firmware_.move_hinge(hinge, to_deg);
   if (r != link::Error::Ok) {
-    error_ = std::string("move hinge ") + std::to_string(hinge + 1) + " to " + std::to_string(to_deg) + " deg " +
-             refusal_text(firmware_, r);
+    error_ = std::string("move hinge ") + std::to_string(hinge + 1) + " to " + std::to_string(to_deg) +
+             " deg " + refusal_text(firmware_, r);
     return LinkStatus::Rejected;
   }
   return LinkStatus::Ok;
@@ -117,7 +119,9 @@ LinkStatus SimRobot::send_held_twist() {
   return LinkStatus::Ok;
 }
 
-std::optional<PoseMeasurement> SimRobot::receive_pose() { return pose_sensor_.take(); }
+std::optional<PoseMeasurement> SimRobot::receive_pose() {
+  return pose_sensor_.take();
+}
 
 std::optional<ModuleTelemetry> SimRobot::receive_telemetry() {
   std::optional<ModuleTelemetry> t = telemetry_;
@@ -151,7 +155,8 @@ void SimRobot::on_tick() {
   t.mode = f.transient_mode;
   // The firmware measures the commanded non-concurrency one tick in ten and
   // only as an angle; the host measures it in metres on every tick.
-  const htetro::Concurrency<double> c = htetro::normals_concurrency(geometry_, phi, use, params_.parallel_tolerance);
+  const htetro::Concurrency<double> c =
+      htetro::normals_concurrency(geometry_, phi, use, params_.parallel_tolerance);
   t.residual_m = c.residual_m;
   t.residual_rad = c.residual_rad;
   t.propulsion_scale = f.propulsion_scale;

@@ -9,7 +9,9 @@
 
 namespace htetro::sim {
 
-SitlStorage::SitlStorage() { std::memset(bytes, 0xFF, sizeof bytes); }
+SitlStorage::SitlStorage() {
+  std::memset(bytes, 0xFF, sizeof bytes);
+}
 
 bool SitlStorage::read(uint16_t addr, uint8_t* dst, uint16_t n) {
   if (static_cast<uint32_t>(addr) + n > kSize) return false;
@@ -53,8 +55,8 @@ bool SitlStorage::save(const std::string& path, std::string* error) const {
   return true;
 }
 
-SitlBoard::SitlBoard(htetro::Shape shape, const htetro::RobotParams<double>& params, const host::SimConfig& config,
-                     const host::Pose2& start)
+SitlBoard::SitlBoard(htetro::Shape shape, const htetro::RobotParams<double>& params,
+                     const host::SimConfig& config, const host::Pose2& start)
     : devices_(shape, params, config, start), encoder_(devices_.spi_bus(), clock_) {
   ticks_.period = static_cast<uint32_t>(std::lround(1e6 / config.firmware_rate_hz));
   next_tick_us_ = ticks_.period;

@@ -6,7 +6,8 @@
 
 namespace htetro::sim {
 
-SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw, const std::function<void()>& wait_tick,
+SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw,
+                                               const std::function<void()>& wait_tick,
                                                const std::array<double, 4>& known_beta, int samples,
                                                int counts_per_turn) {
   SteeringCalibration out;

@@ -30,7 +30,8 @@ void TruthPublisher::update(double t, const host::Pose2& pose) {
   to.sin_family = AF_INET;
   to.sin_port = htons(static_cast<uint16_t>(port_));
   to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::sendto(fd_, line, static_cast<size_t>(n), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) == n) ++sent_;
+  if (::sendto(fd_, line, static_cast<size_t>(n), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) == n)
+    ++sent_;
 }
 
 }  // namespace htetro::sim

@@ -3,14 +3,14 @@
 // format and for how to add a key.
 #include "htetro_host/config_file.hpp"
 
+#include <toml++/toml.h>
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
-
-#include <toml++/toml.h>
 
 #include "htetro/link/param_table.hpp"
 
@@ -25,7 +25,8 @@ constexpr double kTwoPi = 6.283185307179586;
 #define HTETRO_CFG_IF_WRITABLE_true(...) __VA_ARGS__
 #define HTETRO_CFG_IF_WRITABLE_false(...)
 #define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) \
-  HTETRO_PARAM_IF_ROBOT_##KIND(HTETRO_CFG_IF_WRITABLE_##W(HTETRO_CONFIG_KEY("robot", #N, MN, MX, U, DOC, robot.N), ))
+  HTETRO_PARAM_IF_ROBOT_##KIND(                                   \
+      HTETRO_CFG_IF_WRITABLE_##W(HTETRO_CONFIG_KEY("robot", #N, MN, MX, U, DOC, robot.N), ))
 
 std::vector<ConfigKey> make_keys() {
   return {
@@ -137,7 +138,8 @@ std::string real_text(double v) {
 /// "[min, max]" of a row (integers as integers).
 std::string range_text(const ConfigKey& k, const char* sep) {
   if (k.type == ConfigType::Integer) {
-    return std::to_string(static_cast<long long>(k.min)) + sep + std::to_string(static_cast<long long>(k.max));
+    return std::to_string(static_cast<long long>(k.min)) + sep +
+           std::to_string(static_cast<long long>(k.max));
   }
   return real_text(k.min) + sep + real_text(k.max);
 }
@@ -272,7 +274,8 @@ bool apply_fusion_config(const std::string& path, bool keep_odom, bool keep_pose
   for (const ConfigKey& k : config_keys()) {
     if (k.section != "fusion" && k.get(c) != k.get(defaults)) ignored += " " + k.section + "." + k.key;
   }
-  if (!ignored.empty()) notices << "htetro track: " << path << ": only [fusion] applies to track; ignored:" << ignored << '\n';
+  if (!ignored.empty())
+    notices << "htetro track: " << path << ": only [fusion] applies to track; ignored:" << ignored << '\n';
   FusionConfig f = c.fusion;
   if (keep_odom) {
     f.odom_xy_std = fusion->odom_xy_std;
@@ -289,7 +292,8 @@ bool apply_fusion_config(const std::string& path, bool keep_odom, bool keep_pose
 void print_config(std::ostream& out, const RunConfig& c) {
   out << "# hTetro run configuration (htetro config). SI units, radians; every key is optional.\n"
          "# A file starts from its profile (default|ideal|hardware) and overrides the keys it lists.\n"
-         "profile = \"" << c.profile << "\"\n";
+         "profile = \""
+      << c.profile << "\"\n";
   std::string section;
   for (const ConfigKey& k : config_keys()) {
     if (k.section != section) {

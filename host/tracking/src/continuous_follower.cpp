@@ -14,7 +14,9 @@ struct Vertex {
   size_t reached;  ///< waypoints reached once the path passes this vertex
 };
 
-double dist(const Vertex& a, const Vertex& b) { return std::hypot(b.x - a.x, b.y - a.y); }
+double dist(const Vertex& a, const Vertex& b) {
+  return std::hypot(b.x - a.x, b.y - a.y);
+}
 
 /// Deflection at b of the polygon a -> b -> c [rad], signed CCW.
 double deflection(const Vertex& a, const Vertex& b, const Vertex& c) {
@@ -126,7 +128,7 @@ void ContinuousFollower::plan(const Course& course, const Pose2& start, size_t f
     // The path: lines and corner arcs; heading marks at the arcs' midpoints.
     std::vector<Sample>& p = leg.path;
     std::vector<std::pair<double, double>> heading_marks{{0.0, run[0].theta}};  // (s, theta)
-    std::vector<std::pair<double, size_t>> s_marks;                            // (s, reached)
+    std::vector<std::pair<double, size_t>> s_marks;                             // (s, reached)
     double cx = run[0].x, cy = run[0].y;
     for (size_t k = 1; k + 1 < run.size(); ++k) {
       const double phi = deflection(run[k - 1], run[k], run[k + 1]);
@@ -197,7 +199,8 @@ void ContinuousFollower::time_parameterise(Leg& leg) const {
   constexpr size_t kWindow = 5;  // d beta / ds over +-1 cm
   for (size_t j = 0; j < n; ++j) {
     double v = continuous_cruise_speed(config_, params_.wheel_rate_max, params_.wheel_radius);
-    if (std::fabs(p[j].kappa) > 0.0) v = std::min(v, std::sqrt(config_.lateral_accel_max / std::fabs(p[j].kappa)));
+    if (std::fabs(p[j].kappa) > 0.0)
+      v = std::min(v, std::sqrt(config_.lateral_accel_max / std::fabs(p[j].kappa)));
     if (std::fabs(p[j].dtheta_ds) > 0.0) v = std::min(v, config_.yaw_rate_max / std::fabs(p[j].dtheta_ds));
     const size_t j0 = j >= kWindow ? j - kWindow : 0, j1 = std::min(n - 1, j + kWindow);
     const double ds = p[j1].s - p[j0].s;
@@ -206,7 +209,8 @@ void ContinuousFollower::time_parameterise(Leg& leg) const {
       double rate = 0.0;
       for (size_t k = j0; k < j1; ++k) {
         if (p[k + 1].s - p[k].s < 1e-9) continue;
-        rate = std::max(rate, std::fabs(sm::wrap_half_pi(beta[k + 1][i] - beta[k][i])) / (p[k + 1].s - p[k].s));
+        rate =
+            std::max(rate, std::fabs(sm::wrap_half_pi(beta[k + 1][i] - beta[k][i])) / (p[k + 1].s - p[k].s));
       }
       if (rate > 0.0) v = std::min(v, steer / rate);
       v = std::min(v, wheel / (speed_factor[j][i] + params_.wheel_to_centre * rate));
@@ -215,10 +219,12 @@ void ContinuousFollower::time_parameterise(Leg& leg) const {
   }
   p.front().v = p.back().v = 0.0;
   for (size_t j = 1; j < n; ++j) {
-    p[j].v = std::min(p[j].v, std::sqrt(p[j - 1].v * p[j - 1].v + 2.0 * config_.accel_max * (p[j].s - p[j - 1].s)));
+    p[j].v = std::min(p[j].v,
+                      std::sqrt(p[j - 1].v * p[j - 1].v + 2.0 * config_.accel_max * (p[j].s - p[j - 1].s)));
   }
   for (size_t j = n - 1; j-- > 0;) {
-    p[j].v = std::min(p[j].v, std::sqrt(p[j + 1].v * p[j + 1].v + 2.0 * config_.accel_max * (p[j + 1].s - p[j].s)));
+    p[j].v = std::min(p[j].v,
+                      std::sqrt(p[j + 1].v * p[j + 1].v + 2.0 * config_.accel_max * (p[j + 1].s - p[j].s)));
   }
   p.front().t = 0.0;
   for (size_t j = 1; j < n; ++j) {
@@ -263,7 +269,8 @@ Reference ContinuousFollower::leg_reference(const Leg& leg, double t) const {
   if (t <= 0.0) {
     a = b = &p.front();
   } else if (t < p.back().t) {
-    const auto it = std::upper_bound(p.begin(), p.end(), t, [](double tt, const Sample& q) { return tt < q.t; });
+    const auto it =
+        std::upper_bound(p.begin(), p.end(), t, [](double tt, const Sample& q) { return tt < q.t; });
     b = &*it;
     a = &*(it - 1);
     u = (b->t > a->t) ? (t - a->t) / (b->t - a->t) : 0.0;
@@ -297,7 +304,8 @@ htetro::BodyTwist<double> ContinuousFollower::leg_creep(const Leg& leg, double t
   if (leg.spin) return creep_twist({0.0, 0.0, leg.turn >= 0.0 ? 1.0 : -1.0}, geometry_, config_.align_speed);
   // The first direction with any motion (the path starts at v = 0).
   const Sample& q = leg.path.size() > 1 ? leg.path[1] : leg.path.front();
-  const htetro::Vec2<double> d = htetro::world_to_body(htetro::Vec2<double>{std::cos(q.psi), std::sin(q.psi)}, theta);
+  const htetro::Vec2<double> d =
+      htetro::world_to_body(htetro::Vec2<double>{std::cos(q.psi), std::sin(q.psi)}, theta);
   return creep_twist({d.x, d.y, q.dtheta_ds}, geometry_, config_.align_speed);
 }
 
@@ -309,7 +317,8 @@ void ContinuousFollower::update_segment(const Pose2& p, double t) {
   }
   // The sample nearest p within +-0.3 m of arc length of the reference.
   const std::vector<Sample>& path = leg.path;
-  const auto it = std::upper_bound(path.begin(), path.end(), t, [](double tt, const Sample& q) { return tt < q.t; });
+  const auto it =
+      std::upper_bound(path.begin(), path.end(), t, [](double tt, const Sample& q) { return tt < q.t; });
   const size_t ref = std::min(path.size() - 1, static_cast<size_t>(it - path.begin()));
   const double s_ref = path[ref].s;
   size_t best = ref;
@@ -346,7 +355,8 @@ htetro::BodyTwist<double> ContinuousFollower::on_pose(const PoseMeasurement& pos
   }
   if (phase_ == TrackerPhase::Settle) {
     const double e = std::hypot(goal_.x - est.x, goal_.y - est.y);
-    if (e < config_.position_tolerance && std::fabs(sm::wrap_pi(goal_.theta - est.theta)) < config_.heading_tolerance) {
+    if (e < config_.position_tolerance &&
+        std::fabs(sm::wrap_pi(goal_.theta - est.theta)) < config_.heading_tolerance) {
       phase_ = TrackerPhase::Done;
     }
   }

@@ -1,13 +1,13 @@
 #include "htetro_host/course.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-
-#include <sys/stat.h>
 
 namespace htetro::host {
 
@@ -62,8 +62,10 @@ std::string parse_number(const std::string& field, const char* what, double* out
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(field.c_str(), &end);
-  if (end != field.c_str() + field.size()) return std::string(what) + " '" + quote_text(field) + "' is not a number";
-  if (!std::isfinite(v) || errno == ERANGE) return std::string(what) + " '" + quote_text(field) + "' is not finite";
+  if (end != field.c_str() + field.size())
+    return std::string(what) + " '" + quote_text(field) + "' is not a number";
+  if (!std::isfinite(v) || errno == ERANGE)
+    return std::string(what) + " '" + quote_text(field) + "' is not finite";
   *out = v;
   return "";
 }
@@ -88,7 +90,8 @@ std::string parse_triplet(const std::vector<std::string>& f, Waypoint* w) {
   if (std::fabs(x) > kCourseCoordinateMax || std::fabs(y) > kCourseCoordinateMax) {
     return "position (" + quote_text(f[0]) + ", " + quote_text(f[1]) + ") m is absurd (limit +-1000 m)";
   }
-  if (std::fabs(t) > kCourseThetaMaxDeg) return "theta " + quote_text(f[2]) + " deg is absurd (limit +-360 deg)";
+  if (std::fabs(t) > kCourseThetaMaxDeg)
+    return "theta " + quote_text(f[2]) + " deg is absurd (limit +-360 deg)";
   w->x = x;
   w->y = y;
   w->theta = t * M_PI / 180.0;
@@ -110,7 +113,8 @@ CourseResult parse_course(std::istream& in, const std::string& name) {
   while (std::getline(in, line)) {
     ++number;
     if (line.size() > kCourseLineMax) {
-      return fail(number, "line longer than " + std::to_string(kCourseLineMax) + " characters ('" + quote_text(line) + "')");
+      return fail(number, "line longer than " + std::to_string(kCourseLineMax) + " characters ('" +
+                              quote_text(line) + "')");
     }
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
@@ -120,7 +124,8 @@ CourseResult parse_course(std::istream& in, const std::string& name) {
         if (c != ' ' && c != '\t') h.push_back(c);
       }
       if (h != "x,y,theta" && h != "x,y,theta,shape") {
-        return fail(number, "expected the header 'x,y,theta' or 'x,y,theta,shape', found '" + quote_text(t) + "'");
+        return fail(number,
+                    "expected the header 'x,y,theta' or 'x,y,theta,shape', found '" + quote_text(t) + "'");
       }
       header = true;
       continue;

@@ -11,13 +11,13 @@
 #include <thread>
 #include <vector>
 
-#include "htetro_host/exit_status.hpp"
-#include "htetro_host/transient_mode.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/continuous_follower.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/exit_status.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
+#include "htetro_host/transient_mode.hpp"
 #include "htetro_sim/sim_robot.hpp"
 
 namespace htetro::host {
@@ -26,13 +26,14 @@ namespace {
 
 const htetro::Shape kOrder[7] = {htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z, htetro::Shape::O,
                                  htetro::Shape::T, htetro::Shape::S, htetro::Shape::J};
-const char* kCourseFiles[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv", "corridor.csv"};
+const char* kCourseFiles[] = {"zigzag.csv", "heading_on_the_move.csv", "spin_on_the_spot.csv",
+                              "corridor.csv"};
 /// The runs whose true centroid track goes into follower_traces.csv (and
 /// the figure): shape O on the paper's course, each follower at its default.
 constexpr htetro::Shape kTraceShape = htetro::Shape::O;
 
 struct Variant {
-  int follower;        ///< TrackerConfig::follower
+  int follower;  ///< TrackerConfig::follower
   /// Cruise speed / the configured speed_max; 0: the follower's default
   /// (segments: speed_max; continuous: continuous_cruise_speed).
   double speed_scale;
@@ -44,8 +45,9 @@ const Variant kVariants[] = {{0, 0.0}, {1, 0.0}, {0, 1.25}, {1, 1.0}};
 /// The cruise speed a variant runs at [m/s].
 double variant_speed(const Variant& v, const RunConfig& cfg) {
   if (v.speed_scale > 0.0) return cfg.tracker.speed_max * v.speed_scale;
-  return v.follower == 1 ? continuous_cruise_speed(cfg.tracker, cfg.robot.wheel_rate_max, cfg.robot.wheel_radius)
-                         : cfg.tracker.speed_max;
+  return v.follower == 1
+             ? continuous_cruise_speed(cfg.tracker, cfg.robot.wheel_rate_max, cfg.robot.wheel_radius)
+             : cfg.tracker.speed_max;
 }
 
 /// The tracker settings of a variant.
@@ -72,8 +74,8 @@ struct Job {
   /// Largest over the interior waypoints of the true centroid's closest
   /// approach to the waypoint [m]: how far the robot passes a corner.
   double corner_miss = 0.0;
-  double corner_cut_planned = 0.0;  ///< continuous: the plan's largest corner cut [m]
-  bool trace = false;               ///< keep the true centroid track
+  double corner_cut_planned = 0.0;           ///< continuous: the plan's largest corner cut [m]
+  bool trace = false;                        ///< keep the true centroid track
   std::vector<std::array<double, 3>> track;  ///< (t [s], x, y [m]) of the true centroid
 };
 
@@ -91,9 +93,11 @@ void run_job(Job& j, const NamedCourse& c, const RunConfig& cfg) {
   o.true_pose = [&]() -> std::optional<Pose2> {
     const Pose2 p = plant.pose();
     // One sample per 20 ms of the traced runs (the pose loop runs faster).
-    if (j.trace && (j.track.empty() || robot.now() >= j.track.back()[0] + 0.02)) j.track.push_back({robot.now(), p.x, p.y});
+    if (j.trace && (j.track.empty() || robot.now() >= j.track.back()[0] + 0.02))
+      j.track.push_back({robot.now(), p.x, p.y});
     for (size_t k = 0; k < n; ++k) {
-      closest[k] = std::min(closest[k], std::hypot(p.x - c.course.waypoints[k].x, p.y - c.course.waypoints[k].y));
+      closest[k] =
+          std::min(closest[k], std::hypot(p.x - c.course.waypoints[k].x, p.y - c.course.waypoints[k].y));
     }
     return p;
   };
@@ -113,8 +117,8 @@ std::string variant_name(const Variant& v, const RunConfig& cfg) {
 
 }  // namespace
 
-int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs_n, bool plots, std::ostream& out,
-                       std::ostream& err) {
+int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs_n, bool plots,
+                       std::ostream& out, std::ostream& err) {
   const char* env = std::getenv("HTETRO_COURSES_DIR");
   const std::string course_dir = env != nullptr ? env : HTETRO_COURSES_DIR_DEFAULT;
   std::vector<NamedCourse> courses{{"paper", default_course()}};
@@ -125,7 +129,9 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
+  if (ec)
+    return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n',
+           kExitBadInput;
 
   std::vector<Job> jobs;
   for (size_t c = 0; c < courses.size(); ++c) {
@@ -152,25 +158,32 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
   std::ofstream f(dir + "/follower.md");
   f << "# Path following: the paper's segment tracker vs the continuous follower\n\n"
     << "Simulation profile " << cfg.profile << ", seed " << cfg.sim.seed
-    << " (the real firmware on the SITL board), transients "
-    << transient_mode_name(cfg.robot.transient_mode)
+    << " (the real firmware on the SITL board), transients " << transient_mode_name(cfg.robot.transient_mode)
     << ". Every shape on the paper's course and on courses/*.csv, start (0, 0, 0). Segments: stop, align and "
        "settle at every waypoint (the paper). Continuous: corners blended by arcs of radius <= "
     << cfg.tracker.corner_radius
-    << " m (and <= half the shorter neighbouring segment), speed limited by lateral acceleration, steering rate "
-       "and wheel rates, stops only at cusps and spins (host/tracking/include/htetro_host/continuous_follower.hpp). "
+    << " m (and <= half the shorter neighbouring segment), speed limited by lateral acceleration, steering "
+       "rate "
+       "and wheel rates, stops only at cusps and spins "
+       "(host/tracking/include/htetro_host/continuous_follower.hpp). "
        "Each at its default cruise speed (segments: speed_max; continuous: cruise_speed, by default "
        "limit_margin * wheel_rate_max * wheel_radius), then both at one speed (the segment tracker at 1.25 "
        "speed_max, the continuous follower at speed_max).\n\n"
        "Columns: time = course time [s]; RMS cross-track = RMS over the run of the true centroid's distance "
        "from the follower's own reference path (the segment; for the continuous follower its blended path), "
-       "the norm of the X and Y figures `htetro sim` prints [m]; max err = its largest value [m]; corner miss = "
-       "the largest, over the interior waypoints, of the true centroid's closest approach to the waypoint [m] "
-       "(the continuous follower passes a corner by design: planned cut in brackets); slip = true module slip "
-       "speed RMS / max [m/s]; wheel = peak true wheel rate [rad/s]. Ranges are min-max over the seven shapes.\n\n"
+       "the norm of the X and Y figures `htetro sim` prints [m]; max err = its largest value [m]; corner "
+       "miss = "
+       "the largest, over the interior waypoints, of the true centroid's closest approach to the waypoint "
+       "[m] "
+       "(the continuous follower passes a corner by design: planned cut in brackets); slip = true module "
+       "slip "
+       "speed RMS / max [m/s]; wheel = peak true wheel rate [rad/s]. Ranges are min-max over the seven "
+       "shapes.\n\n"
        "## Summary (over the seven shapes)\n\n"
-       "| course | follower | done | time [s] | RMS cross-track [m] (worst shape) | max err [m] | corner miss [m] "
-       "| slip RMS [m/s] | slip max [m/s] | wheel peak [rad/s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+       "| course | follower | done | time [s] | RMS cross-track [m] (worst shape) | max err [m] | corner "
+       "miss [m] "
+       "| slip RMS [m/s] | slip max [m/s] | wheel peak [rad/s] "
+       "|\n|---|---|---|---|---|---|---|---|---|---|\n";
   bool all = true;
   for (size_t c = 0; c < courses.size(); ++c) {
     for (size_t v = 0; v < std::size(kVariants); ++v) {
@@ -194,28 +207,32 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
         char b[400];
         std::snprintf(b, sizeof b, "%s,%s,%.3f,%c,%d,%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f\n",
                       courses[c].name.c_str(), follower_name(kVariants[v].follower),
-                      variant_speed(kVariants[v], cfg), htetro::shape_letter(j.shape), s.completed ? 1 : 0, s.time,
-                      s.rms_x, s.rms_y, r, s.err_max, j.corner_miss, j.corner_cut_planned, s.slip_rms, s.slip_max,
-                      s.wheel_rate_peak);
+                      variant_speed(kVariants[v], cfg), htetro::shape_letter(j.shape), s.completed ? 1 : 0,
+                      s.time, s.rms_x, s.rms_y, r, s.err_max, j.corner_miss, j.corner_cut_planned, s.slip_rms,
+                      s.slip_max, s.wheel_rate_peak);
         csv << b;
       }
       char b[400], cutb[32] = "";
       if (kVariants[v].follower == 1) std::snprintf(cutb, sizeof cutb, " (%.3f)", cut);
-      std::snprintf(b, sizeof b, "| %s | %s | %d/7 | %.2f-%.2f | %.4f | %.4f | %.4f%s | %.4f | %.4f | %.2f |\n",
+      std::snprintf(b, sizeof b,
+                    "| %s | %s | %d/7 | %.2f-%.2f | %.4f | %.4f | %.4f%s | %.4f | %.4f | %.2f |\n",
                     courses[c].name.c_str(), variant_name(kVariants[v], cfg).c_str(), done, t0, t1, rms, emax,
                     miss, cutb, srms, smax, wheel);
       f << b;
     }
   }
-  f << "\n## Every run\n\n| course | follower | shape | time [s] | RMS X / Y [m] | RMS cross-track [m] | max err [m] "
-       "| corner miss [m] | slip RMS / max [m/s] | wheel peak [rad/s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  f << "\n## Every run\n\n| course | follower | shape | time [s] | RMS X / Y [m] | RMS cross-track [m] | max "
+       "err [m] "
+       "| corner miss [m] | slip RMS / max [m/s] | wheel peak [rad/s] "
+       "|\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Job& j : jobs) {
     const RunSummary& s = j.s;
     char b[400];
-    std::snprintf(b, sizeof b, "| %s | %s | %c | %s%.2f | %.4f / %.4f | %.4f | %.4f | %.4f | %.4f / %.4f | %.2f |\n",
-                  courses[j.course].name.c_str(), variant_name(kVariants[j.variant], cfg).c_str(),
-                  htetro::shape_letter(j.shape), s.completed ? "" : "NOT completed ", s.time, s.rms_x, s.rms_y,
-                  std::hypot(s.rms_x, s.rms_y), s.err_max, j.corner_miss, s.slip_rms, s.slip_max, s.wheel_rate_peak);
+    std::snprintf(
+        b, sizeof b, "| %s | %s | %c | %s%.2f | %.4f / %.4f | %.4f | %.4f | %.4f | %.4f / %.4f | %.2f |\n",
+        courses[j.course].name.c_str(), variant_name(kVariants[j.variant], cfg).c_str(),
+        htetro::shape_letter(j.shape), s.completed ? "" : "NOT completed ", s.time, s.rms_x, s.rms_y,
+        std::hypot(s.rms_x, s.rms_y), s.err_max, j.corner_miss, s.slip_rms, s.slip_max, s.wheel_rate_peak);
     f << b;
   }
   f << "\nFigure: follower.png (shape O, paper's course: paths and speed profiles). Data: follower.csv, "
@@ -229,7 +246,8 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
   for (const Job& j : jobs) {
     for (const auto& q : j.track) {
       char b[128];
-      std::snprintf(b, sizeof b, "%s,%.3f,%.5f,%.5f\n", follower_name(kVariants[j.variant].follower), q[0], q[1], q[2]);
+      std::snprintf(b, sizeof b, "%s,%.3f,%.5f,%.5f\n", follower_name(kVariants[j.variant].follower), q[0],
+                    q[1], q[2]);
       tr << b;
     }
   }

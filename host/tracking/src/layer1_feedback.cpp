@@ -39,7 +39,8 @@ void PosePredictor::sent(double now, const htetro::BodyTwist<double>& twist) {
 }
 
 htetro::IcrCommand<double> layer1_command(const Reference& r, const Pose2& estimate, bool hold,
-                                          const TrackerConfig& config, const htetro::RobotParams<double>& params) {
+                                          const TrackerConfig& config,
+                                          const htetro::RobotParams<double>& params) {
   double fx = config.k_pos * (r.x - estimate.x);
   double fy = config.k_pos * (r.y - estimate.y);
   if (hold && std::hypot(r.x - estimate.x, r.y - estimate.y) < config.hold_radius) fx = fy = 0.0;

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <vector>
 
-#include "htetro_host/exit_status.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/exit_status.hpp"
 #include "htetro_host/localised_sim_robot.hpp"
 #include "htetro_host/parallel_jobs.hpp"
 #include "htetro_host/runner.hpp"
@@ -81,11 +81,13 @@ PoseSensorConfig localisation_study_localiser() {
   return p;
 }
 
-int run_localisation_study(const std::string& dir, const RunConfig& cfg, int runs, unsigned jobs_n, std::ostream& out,
-                           std::ostream& err) {
+int run_localisation_study(const std::string& dir, const RunConfig& cfg, int runs, unsigned jobs_n,
+                           std::ostream& out, std::ostream& err) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
+  if (ec)
+    return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n',
+           kExitBadInput;
   std::vector<Job> jobs;
   for (htetro::Shape s : kOrder) {
     for (size_t src = 0; src < std::size(kSources); ++src) {
@@ -95,18 +97,19 @@ int run_localisation_study(const std::string& dir, const RunConfig& cfg, int run
   run_parallel(jobs.size(), jobs_n, [&](size_t k) { run_job(jobs[k], cfg); });
 
   std::ofstream csv(dir + "/localisation.csv");
-  csv << "shape,source,run,seed,completed,time_s,rms_cross_x_m,rms_cross_y_m,rms_cross_m,estimate_vs_truth_rms_m,"
+  csv << "shape,source,run,seed,completed,time_s,rms_cross_x_m,rms_cross_y_m,rms_cross_m,estimate_vs_truth_"
+         "rms_m,"
          "final_true_error_m,localiser_poses,fixes_fused,fixes_gated\n";
   bool all = true;
   for (const Job& j : jobs) {
     const RunSummary& s = j.s;
     all = all && s.completed;
     char b[320];
-    std::snprintf(b, sizeof b, "%c,%s,%d,%llu,%d,%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%ld,%ld,%ld\n", htetro::shape_letter(j.shape),
-                  pose_source_name(kSources[j.source]), j.run,
-                  static_cast<unsigned long long>(cfg.sim.seed + static_cast<uint64_t>(j.run)), s.completed ? 1 : 0,
-                  s.time, s.rms_x, s.rms_y, std::hypot(s.rms_x, s.rms_y), s.pose_error_rms, s.final_true_error, j.fixes,
-                  j.fused, j.gated);
+    std::snprintf(b, sizeof b, "%c,%s,%d,%llu,%d,%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%ld,%ld,%ld\n",
+                  htetro::shape_letter(j.shape), pose_source_name(kSources[j.source]), j.run,
+                  static_cast<unsigned long long>(cfg.sim.seed + static_cast<uint64_t>(j.run)),
+                  s.completed ? 1 : 0, s.time, s.rms_x, s.rms_y, std::hypot(s.rms_x, s.rms_y),
+                  s.pose_error_rms, s.final_true_error, j.fixes, j.fused, j.gated);
     csv << b;
   }
   csv.close();
@@ -115,24 +118,25 @@ int run_localisation_study(const std::string& dir, const RunConfig& cfg, int run
   const FusionConfig& fu = cfg.fusion;
   std::ofstream f(dir + "/localisation.md");
   char head[1400];
-  std::snprintf(head, sizeof head,
-                "# Localisation: odometry only, the localiser alone, the two fused\n\n"
-                "Simulation profile %s, seeds %llu..%llu (the same seeds for every source), the real firmware on the "
-                "SITL board, the paper's course, every shape, start (0, 0, 0). Localiser: %.0f Hz, %.0f ms latency, "
-                "noise %.0f mm per axis and %.2f deg, jumps of %.2f m / %.1f deg (one sigma per axis) %.2f per second "
-                "on average decaying over %.1f s. Odometry: dead reckoning from the firmware's telemetry (wheel "
-                "encoder counts, steering angles). Fused: PoseEstimator (latency replay, jump gate %.1f sigma) with "
-                "odometry %.3f m/sqrt(m), %.3f rad/sqrt(m+rad) and localiser %.3f m, %.3f rad ([fusion] of the "
-                "config). Odometry and fused poses go to the tracker at 10 Hz, the localiser's at its 5 Hz.\n\n"
-                "Columns: true RMS = RMS over the run of the true centroid's distance from the reference segment "
-                "[m] (what `htetro sim` prints as X and Y, as their norm); estimate = RMS of |pose the tracker used - "
-                "true pose| [m]; final = true distance to the last waypoint [m]. Means over the seeds; worst = the "
-                "largest true RMS of one run.\n\n",
-                cfg.profile.c_str(), static_cast<unsigned long long>(cfg.sim.seed),
-                static_cast<unsigned long long>(cfg.sim.seed + static_cast<uint64_t>(runs - 1)), loc.rate_hz,
-                loc.latency * 1e3, loc.noise_xy_sigma * 1e3, loc.noise_theta_sigma * 180.0 / M_PI, loc.jump_xy_sigma,
-                loc.jump_theta_sigma * 180.0 / M_PI, loc.jump_rate, loc.jump_decay, fu.gate_sigma, fu.odom_xy_std,
-                fu.odom_theta_std, fu.pose_xy_std, fu.pose_theta_std);
+  std::snprintf(
+      head, sizeof head,
+      "# Localisation: odometry only, the localiser alone, the two fused\n\n"
+      "Simulation profile %s, seeds %llu..%llu (the same seeds for every source), the real firmware on the "
+      "SITL board, the paper's course, every shape, start (0, 0, 0). Localiser: %.0f Hz, %.0f ms latency, "
+      "noise %.0f mm per axis and %.2f deg, jumps of %.2f m / %.1f deg (one sigma per axis) %.2f per second "
+      "on average decaying over %.1f s. Odometry: dead reckoning from the firmware's telemetry (wheel "
+      "encoder counts, steering angles). Fused: PoseEstimator (latency replay, jump gate %.1f sigma) with "
+      "odometry %.3f m/sqrt(m), %.3f rad/sqrt(m+rad) and localiser %.3f m, %.3f rad ([fusion] of the "
+      "config). Odometry and fused poses go to the tracker at 10 Hz, the localiser's at its 5 Hz.\n\n"
+      "Columns: true RMS = RMS over the run of the true centroid's distance from the reference segment "
+      "[m] (what `htetro sim` prints as X and Y, as their norm); estimate = RMS of |pose the tracker used - "
+      "true pose| [m]; final = true distance to the last waypoint [m]. Means over the seeds; worst = the "
+      "largest true RMS of one run.\n\n",
+      cfg.profile.c_str(), static_cast<unsigned long long>(cfg.sim.seed),
+      static_cast<unsigned long long>(cfg.sim.seed + static_cast<uint64_t>(runs - 1)), loc.rate_hz,
+      loc.latency * 1e3, loc.noise_xy_sigma * 1e3, loc.noise_theta_sigma * 180.0 / M_PI, loc.jump_xy_sigma,
+      loc.jump_theta_sigma * 180.0 / M_PI, loc.jump_rate, loc.jump_decay, fu.gate_sigma, fu.odom_xy_std,
+      fu.odom_theta_std, fu.pose_xy_std, fu.pose_theta_std);
   f << head;
   f << "| shape | odometry: true RMS / estimate / final [m] | localiser: true RMS / estimate / final [m] "
        "| fused: true RMS / estimate / final [m] |\n|---|---|---|---|\n";
@@ -156,11 +160,12 @@ int run_localisation_study(const std::string& dir, const RunConfig& cfg, int run
   f << "| **all** ";
   for (const Figures& g : total) {
     char b[160];
-    std::snprintf(b, sizeof b, "| **%.4f** / %.4f / %.4f (worst %.4f, %d/%d done) ", g.mean(g.track), g.mean(g.estimate),
-                  g.mean(g.final_error), g.worst_track, g.done, g.runs);
+    std::snprintf(b, sizeof b, "| **%.4f** / %.4f / %.4f (worst %.4f, %d/%d done) ", g.mean(g.track),
+                  g.mean(g.estimate), g.mean(g.final_error), g.worst_track, g.done, g.runs);
     f << b;
   }
-  f << "|\n\nData: localisation.csv (every run, with the localiser poses delivered and the fixes fused and gated).\n";
+  f << "|\n\nData: localisation.csv (every run, with the localiser poses delivered and the fixes fused and "
+       "gated).\n";
   f.close();
   out << "localisation study written to " << dir << "/localisation.md\n";
   return all ? kExitOk : kExitTimeout;

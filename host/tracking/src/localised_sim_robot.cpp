@@ -4,9 +4,12 @@ namespace htetro::host {
 
 const char* pose_source_name(PoseSource s) {
   switch (s) {
-    case PoseSource::Odometry: return "odometry";
-    case PoseSource::Localiser: return "localiser";
-    case PoseSource::Fused: return "fused";
+    case PoseSource::Odometry:
+      return "odometry";
+    case PoseSource::Localiser:
+      return "localiser";
+    case PoseSource::Fused:
+      return "fused";
   }
   return "?";
 }
@@ -17,7 +20,8 @@ LocalisedSimRobot::LocalisedSimRobot(SimRobot& robot, PoseSource source, const F
     : robot_(robot),
       source_(source),
       pose_period_(1.0 / pose_rate_hz),
-      odometry_(shape, params, static_cast<double>(robot.firmware().config().motor.counts_per_wheel_rev()), start) {
+      odometry_(shape, params, static_cast<double>(robot.firmware().config().motor.counts_per_wheel_rev()),
+                start) {
   if (source_ == PoseSource::Fused) estimator_ = std::make_unique<PoseEstimator>(fusion, start, robot_.now());
   last_tick_ = robot_.firmware().tick_count();
 }

@@ -11,9 +11,12 @@ std::vector<std::string> log_columns() {
     const std::string n = std::to_string(i);
     for (const char* f : {"beta", "beta_d", "v", "wl", "wr", "m_x", "m_y", "m_heading"}) {
       const std::string s(f);
-      if (s == "beta_d") c.push_back("beta" + n + "_d");
-      else if (s[0] == 'm') c.push_back("m" + n + s.substr(1));
-      else c.push_back(s + n);
+      if (s == "beta_d")
+        c.push_back("beta" + n + "_d");
+      else if (s[0] == 'm')
+        c.push_back("m" + n + s.substr(1));
+      else
+        c.push_back(s + n);
     }
   }
   for (int i = 1; i <= 4; ++i) {
@@ -30,7 +33,9 @@ std::vector<std::string> log_columns() {
   return c;
 }
 
-LogWriter::~LogWriter() { close(); }
+LogWriter::~LogWriter() {
+  close();
+}
 
 bool LogWriter::open(const std::string& path) {
   close();

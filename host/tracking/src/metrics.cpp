@@ -4,6 +4,8 @@
 
 namespace htetro::host {
 
-double RmsAccumulator::rms() const { return n_ == 0 ? 0.0 : std::sqrt(sum_sq_ / static_cast<double>(n_)); }
+double RmsAccumulator::rms() const {
+  return n_ == 0 ? 0.0 : std::sqrt(sum_sq_ / static_cast<double>(n_));
+}
 
 }  // namespace htetro::host

@@ -15,14 +15,16 @@ htetro::Vec2<double> cross_track_error(const Segment& s, double x, double y) {
   return {x - (s.a.x + u * dx), y - (s.a.y + u * dy)};
 }
 
-void FollowerBase::hold(double now) { pose_.sent(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0}); }
+void FollowerBase::hold(double now) {
+  pose_.sent(now, htetro::BodyTwist<double>{0.0, 0.0, 0.0});
+}
 
 void FollowerBase::resume(double held_since, double now) {
   if (now > held_since) phase_start_ += now - held_since;
 }
 
-const Pose2& FollowerBase::update_estimate(const PoseMeasurement& pose, double now, const ModuleTelemetry* telemetry,
-                                           const TrackerConfig& config) {
+const Pose2& FollowerBase::update_estimate(const PoseMeasurement& pose, double now,
+                                           const ModuleTelemetry* telemetry, const TrackerConfig& config) {
   pose_.update(pose, now);
   if (phase_ == TrackerPhase::Align && modules_aligned(telemetry, phase_start_, now, config)) {
     phase_ = TrackerPhase::Track;
@@ -31,7 +33,8 @@ const Pose2& FollowerBase::update_estimate(const PoseMeasurement& pose, double n
   return pose_.estimate();
 }
 
-std::unique_ptr<PathFollower> make_path_follower(const Course& course, const Pose2& start, htetro::Shape shape,
+std::unique_ptr<PathFollower> make_path_follower(const Course& course, const Pose2& start,
+                                                 htetro::Shape shape,
                                                  const htetro::RobotParams<double>& params,
                                                  const TrackerConfig& config) {
   if (config.follower == 1) return std::make_unique<ContinuousFollower>(course, start, shape, params, config);
@@ -44,6 +47,8 @@ bool parse_follower_name(const std::string& s, int* out) {
   return false;
 }
 
-const char* follower_name(int follower) { return follower == 1 ? "continuous" : "segments"; }
+const char* follower_name(int follower) {
+  return follower == 1 ? "continuous" : "segments";
+}
 
 }  // namespace htetro::host

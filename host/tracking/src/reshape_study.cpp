@@ -52,8 +52,8 @@ bool write_csv(const std::string& path, const std::vector<ReshapeRow>& rows) {
   char b[256];
   for (const ReshapeRow& r : rows) {
     std::snprintf(b, sizeof b, "%c,%c,%d,%d,%.0f,%.3f,%.3f,%.4f,%.3f,%.4f,%u\n", htetro::shape_letter(r.from),
-                  htetro::shape_letter(r.to), r.ok ? 1 : 0, r.steps, r.swept_deg, r.seconds, r.drift_m * 1000.0,
-                  r.turn_rad * kDeg, r.wheel_rate_peak, r.slip_max, r.collisions);
+                  htetro::shape_letter(r.to), r.ok ? 1 : 0, r.steps, r.swept_deg, r.seconds,
+                  r.drift_m * 1000.0, r.turn_rad * kDeg, r.wheel_rate_peak, r.slip_max, r.collisions);
     f << b;
   }
   return static_cast<bool>(f);
@@ -80,7 +80,8 @@ ReshapeRow run_reshape(htetro::Shape from, htetro::Shape to, const RunConfig& cf
   r.to = to;
   const TelemetryObserver observe = [&](const ModuleTelemetry& t) {
     for (int i = 0; i < 4; ++i) {
-      r.wheel_rate_peak = std::max({r.wheel_rate_peak, std::fabs(plant.left(i).rate()), std::fabs(plant.right(i).rate())});
+      r.wheel_rate_peak =
+          std::max({r.wheel_rate_peak, std::fabs(plant.left(i).rate()), std::fabs(plant.right(i).rate())});
       const htetro::Vec2<double> s = plant.module(i).slip;
       r.slip_max = std::max(r.slip_max, std::hypot(s.x, s.y));
     }
@@ -96,7 +97,9 @@ ReshapeRow run_reshape(htetro::Shape from, htetro::Shape to, const RunConfig& cf
   r.turn_rad = std::fabs(htetro::sm::wrap_pi(anchor1.theta - anchor0.theta));
   r.collisions = plant.collision_steps();
   r.ok = res.ok && r.collisions == 0;
-  r.error = !res.ok ? res.error : r.collisions ? std::to_string(r.collisions) + " plant steps with overlapping blocks" : "";
+  r.error = !res.ok        ? res.error
+            : r.collisions ? std::to_string(r.collisions) + " plant steps with overlapping blocks"
+                           : "";
   return r;
 }
 
@@ -109,8 +112,9 @@ void write_reshape_table(std::ostream& f, const std::vector<ReshapeRow>& rows) {
   double drift_max = 0.0, turn_max = 0.0, time_max = 0.0, rate_max = 0.0, slip_max = 0.0, time_sum = 0.0;
   for (const ReshapeRow& r : rows) {
     std::snprintf(b, sizeof b, "| %s | %d | %.0f | %.2f | %.2f | %.3f | %.2f | %.3f | %s |\n",
-                  pair_name(r.from, r.to, " -> ").c_str(), r.steps, r.swept_deg, r.seconds, r.drift_m * 1000.0,
-                  r.turn_rad * kDeg, r.wheel_rate_peak, r.slip_max, r.ok ? "ok" : cell(r.error).c_str());
+                  pair_name(r.from, r.to, " -> ").c_str(), r.steps, r.swept_deg, r.seconds,
+                  r.drift_m * 1000.0, r.turn_rad * kDeg, r.wheel_rate_peak, r.slip_max,
+                  r.ok ? "ok" : cell(r.error).c_str());
     f << b;
     ok += r.ok ? 1 : 0;
     drift_max = std::max(drift_max, r.drift_m);
@@ -124,8 +128,8 @@ void write_reshape_table(std::ostream& f, const std::vector<ReshapeRow>& rows) {
                 "\n%d of %zu transitions completed%s; max anchor drift %.2f mm, max anchor turn %.3f deg, "
                 "max time %.2f s (mean %.2f s), peak wheel rate %.2f rad/s, max module slip %.3f m/s.\n",
                 ok, rows.size(), ok == static_cast<int>(rows.size()) ? " (all)" : "", drift_max * 1000.0,
-                turn_max * kDeg, time_max, rows.empty() ? 0.0 : time_sum / static_cast<double>(rows.size()), rate_max,
-                slip_max);
+                turn_max * kDeg, time_max, rows.empty() ? 0.0 : time_sum / static_cast<double>(rows.size()),
+                rate_max, slip_max);
   f << b;
 }
 
@@ -134,7 +138,9 @@ int run_reshape_study(const ReshapeStudyOptions& opt, std::ostream& out, std::os
     if (d.empty()) continue;
     std::error_code ec;
     std::filesystem::create_directories(d, ec);
-    if (ec) return err << "htetro experiment: " << d << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
+    if (ec)
+      return err << "htetro experiment: " << d << ":0: cannot create: " << ec.message() << '\n',
+             kExitBadInput;
   }
   const auto pairs = all_transitions();
   std::vector<ReshapeRow> rows(pairs.size());
@@ -143,7 +149,8 @@ int run_reshape_study(const ReshapeStudyOptions& opt, std::ostream& out, std::os
   std::vector<std::thread> pool;
   for (unsigned w = 0; w < std::max(1u, opt.jobs); ++w) {
     pool.emplace_back([&] {
-      for (size_t k = next++; k < pairs.size(); k = next++) rows[k] = run_reshape(pairs[k].first, pairs[k].second, opt.cfg);
+      for (size_t k = next++; k < pairs.size(); k = next++)
+        rows[k] = run_reshape(pairs[k].first, pairs[k].second, opt.cfg);
     });
   }
   for (std::thread& t : pool) t.join();
@@ -162,7 +169,8 @@ int run_reshape_study(const ReshapeStudyOptions& opt, std::ostream& out, std::os
        "telemetry frame. A transition is ok when every move latched and no blocks overlapped.\n\n";
   write_reshape_table(f, rows);
   char b[200];
-  std::snprintf(b, sizeof b, "\nSimulated in %.2f s wall clock with %u worker thread(s).\n", wall, std::max(1u, opt.jobs));
+  std::snprintf(b, sizeof b, "\nSimulated in %.2f s wall clock with %u worker thread(s).\n", wall,
+                std::max(1u, opt.jobs));
   f << b;
   f.close();
   if (!write_csv(opt.dir + "/reshape.csv", rows)) {
@@ -192,7 +200,8 @@ int run_reshape_study(const ReshapeStudyOptions& opt, std::ostream& out, std::os
       const std::string title = pair_name(p.first, p.second, " -> ") + " (" + std::to_string(r.steps) +
                                 (r.steps == 1 ? " move, " : " moves, ") + opt.cfg.profile + " profile)";
       std::string e;
-      if (run_plot_script("plot_transform.py", {base + ".csv", base + ".png", "--side", b, "--title", title}, &e) != 0) {
+      if (run_plot_script("plot_transform.py", {base + ".csv", base + ".png", "--side", b, "--title", title},
+                          &e) != 0) {
         err << "htetro experiment: plot failed: " << e << '\n';
       } else {
         out << "figure written to " << base << ".png\n";

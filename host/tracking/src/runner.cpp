@@ -1,8 +1,4 @@
 #include "htetro_host/runner.hpp"
-#include "htetro_host/robot_stop.hpp"
-
-#include "htetro_host/transform_log.hpp"
-#include "htetro_host/transformer.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,6 +7,9 @@
 #include <memory>
 #include <optional>
 
+#include "htetro_host/robot_stop.hpp"
+#include "htetro_host/transform_log.hpp"
+#include "htetro_host/transformer.hpp"
 #include "htetro_sim/plant.hpp"
 #include "htetro_sim/sim_robot.hpp"
 
@@ -118,8 +117,8 @@ void accumulate(RunMetrics& m, const LogRow& r) {
 /// by the core's plan, logging a row per telemetry frame, and restarts the
 /// tracker's segment from the first pose after it. false with
 /// s->transform_error set when the transformation failed.
-bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOptions& o, PathFollower& tracker,
-                          htetro::Shape* shape, htetro::Shape to, RunSummary* s) {
+bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOptions& o,
+                          PathFollower& tracker, htetro::Shape* shape, htetro::Shape to, RunSummary* s) {
   if (*shape == to) return true;
   stop_and_wait_for_zero_wheels(robot, 2.0);  // at most 2 s for the wheels to reach zero
   const double t0 = robot.now();
@@ -157,7 +156,8 @@ bool transform_during_run(RobotInterface& robot, const Plant* truth, const RunOp
 RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   // The one place the follower is chosen (TrackerConfig::follower).
-  const std::unique_ptr<PathFollower> follower = make_path_follower(o.course, o.start, o.shape, o.params, o.tracker);
+  const std::unique_ptr<PathFollower> follower =
+      make_path_follower(o.course, o.start, o.shape, o.params, o.tracker);
   PathFollower& tracker = *follower;
   RunMetrics metrics;
   RmsAccumulator est_x, est_y, pose_error;  // the estimate's cross-track error; |estimate - truth|
@@ -288,40 +288,44 @@ RunSummary run_simulation(const RunOptions& o, const SimConfig& sim) {
 }
 
 void print_summary(std::ostream& out, const RunSummary& s, htetro::Shape shape) {
-  const char* outcome = s.completed              ? "completed"
-                        : s.interrupted_by != 0  ? "NOT completed (interrupted)"
-                        : s.pose_lost            ? "NOT completed (poses lost)"
+  const char* outcome = s.completed                  ? "completed"
+                        : s.interrupted_by != 0      ? "NOT completed (interrupted)"
+                        : s.pose_lost                ? "NOT completed (poses lost)"
                         : !s.transform_error.empty() ? "NOT completed (transformation failed)"
-                        : s.link != LinkStatus::Ok ? "NOT completed (link failure)"
-                                                 : "NOT completed (timeout)";
+                        : s.link != LinkStatus::Ok   ? "NOT completed (link failure)"
+                                                     : "NOT completed (timeout)";
   char b[768];
   int n = std::snprintf(b, sizeof b,
                         "shape %c: %s in %.2f s (%zu of %zu waypoints)\n"
                         "  RMS error vs reference segment%s: X %.4f m, Y %.4f m (max %.4f m)\n"
                         "  RMS error vs moving reference:  X %.4f m, Y %.4f m\n",
                         htetro::shape_letter(shape), outcome, s.time, s.waypoints_reached, s.waypoint_count,
-                        s.has_truth ? "" : " (host's pose estimate)", s.rms_x, s.rms_y, s.err_max, s.rms_track_x,
-                        s.rms_track_y);
+                        s.has_truth ? "" : " (host's pose estimate)", s.rms_x, s.rms_y, s.err_max,
+                        s.rms_track_x, s.rms_track_y);
   if (s.has_truth) {
-    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n),
-                       "  RMS error of the host's estimate vs segment: X %.4f m, Y %.4f m; estimate vs truth: RMS %.4f m\n",
-                       s.est_rms_x, s.est_rms_y, s.pose_error_rms);
+    n += std::snprintf(
+        b + n, sizeof b - static_cast<size_t>(n),
+        "  RMS error of the host's estimate vs segment: X %.4f m, Y %.4f m; estimate vs truth: RMS %.4f m\n",
+        s.est_rms_x, s.est_rms_y, s.pose_error_rms);
     if (s.final_true_error >= 0.0) {
-      n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  true distance to the last waypoint: %.4f m\n",
-                         s.final_true_error);
+      n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n),
+                         "  true distance to the last waypoint: %.4f m\n", s.final_true_error);
     }
   }
   if (s.slip_measured) {
-    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  module slip speed: RMS %.4f m/s, max %.4f m/s\n",
-                       s.slip_rms, s.slip_max);
+    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n),
+                       "  module slip speed: RMS %.4f m/s, max %.4f m/s\n", s.slip_rms, s.slip_max);
   } else {
-    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  module slip speed: not measured (no ground truth)\n");
+    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n),
+                       "  module slip speed: not measured (no ground truth)\n");
   }
-  n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  peak wheel rate: %.2f rad/s actual, %.2f rad/s commanded\n",
-                     s.wheel_rate_peak, s.wheel_cmd_peak);
+  n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n),
+                     "  peak wheel rate: %.2f rad/s actual, %.2f rad/s commanded\n", s.wheel_rate_peak,
+                     s.wheel_cmd_peak);
   if (s.slip_measured) {
-    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  commanded non-concurrency: RMS %.4f m, max %.4f m\n",
-                       s.residual_rms_m, s.residual_max_m);
+    n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n),
+                       "  commanded non-concurrency: RMS %.4f m, max %.4f m\n", s.residual_rms_m,
+                       s.residual_max_m);
   }
   std::snprintf(b + n, sizeof b - static_cast<size_t>(n), "  sim/wall ratio: %.1f\n",
                 s.wall_seconds > 0 ? s.time / s.wall_seconds : 0.0);

@@ -8,8 +8,8 @@
 #include <thread>
 #include <vector>
 
-#include "htetro_host/exit_status.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/exit_status.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
 
@@ -93,9 +93,9 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   double sim_time = 0.0;
   for (const SweepRun& r : runs) {
     char b[200];
-    std::snprintf(b, sizeof b, "%c,%d,%llu,%d,%.3f,%.5f,%.5f,%.5f,%.5f\n", htetro::shape_letter(r.shape), r.level,
-                  static_cast<unsigned long long>(r.seed), r.summary.completed ? 1 : 0, r.summary.time, r.summary.rms_x,
-                  r.summary.rms_y, r.summary.slip_rms, r.summary.slip_max);
+    std::snprintf(b, sizeof b, "%c,%d,%llu,%d,%.3f,%.5f,%.5f,%.5f,%.5f\n", htetro::shape_letter(r.shape),
+                  r.level, static_cast<unsigned long long>(r.seed), r.summary.completed ? 1 : 0,
+                  r.summary.time, r.summary.rms_x, r.summary.rms_y, r.summary.slip_rms, r.summary.slip_max);
     csv << b;
     all = all && r.summary.completed;
     sim_time += r.summary.time;
@@ -117,8 +117,8 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
       const Cell c = cell(runs, s, level);
       char b[300];
       std::snprintf(b, sizeof b, "| %c | %dx | %d of %d | %.4f (%.4f) | %.4f (%.4f) | %.4f | %.1f |\n",
-                    htetro::shape_letter(s), level, c.completed, c.n, c.rms_x, c.rms_x_max, c.rms_y, c.rms_y_max,
-                    c.slip, c.time);
+                    htetro::shape_letter(s), level, c.completed, c.n, c.rms_x, c.rms_x_max, c.rms_y,
+                    c.rms_y_max, c.slip, c.time);
       f << b;
     }
   }

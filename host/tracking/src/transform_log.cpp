@@ -12,7 +12,9 @@ namespace {
 constexpr double kDeg = 180.0 / M_PI;
 }
 
-void TransformLog::add(const SimRobot& robot, const ModuleTelemetry& t) { add(robot.plant(), robot.now(), t); }
+void TransformLog::add(const SimRobot& robot, const ModuleTelemetry& t) {
+  add(robot.plant(), robot.now(), t);
+}
 
 void TransformLog::add(const Plant& p, double now, const ModuleTelemetry& t) {
   Row r;
@@ -48,10 +50,12 @@ bool TransformLog::write_csv(const std::string& path) const {
   f << header() << '\n';
   char b[512];
   for (const Row& r : rows_) {
-    int n = std::snprintf(b, sizeof b, "%.4f,%.3f,%.3f,%.3f,%.3f,%u,%u,%u,%u", r.t, r.hinge_deg[0], r.hinge_deg[1],
-                          r.hinge_deg[2], r.estimate_deg, r.move_hinge, r.move_phase, r.switches, r.magnets);
+    int n = std::snprintf(b, sizeof b, "%.4f,%.3f,%.3f,%.3f,%.3f,%u,%u,%u,%u", r.t, r.hinge_deg[0],
+                          r.hinge_deg[1], r.hinge_deg[2], r.estimate_deg, r.move_hinge, r.move_phase,
+                          r.switches, r.magnets);
     for (size_t i = 0; i < 4; ++i) {
-      n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), ",%.5f,%.5f,%.3f", r.x[i], r.y[i], r.theta_deg[i]);
+      n += std::snprintf(b + n, sizeof b - static_cast<size_t>(n), ",%.5f,%.5f,%.3f", r.x[i], r.y[i],
+                         r.theta_deg[i]);
     }
     f << b << '\n';
   }

@@ -15,7 +15,8 @@ constexpr uint8_t kPhaseFailed = 5;  // fw::MovePhase::Failed
 
 std::string step_name(int index, int count, const htetro::PlanStep& s) {
   char b[96];
-  std::snprintf(b, sizeof b, "step %d/%d: hinge %d %d -> %d deg", index + 1, count, s.hinge + 1, s.from_deg, s.to_deg);
+  std::snprintf(b, sizeof b, "step %d/%d: hinge %d %d -> %d deg", index + 1, count, s.hinge + 1, s.from_deg,
+                s.to_deg);
   return b;
 }
 
@@ -28,23 +29,26 @@ std::string describe_move_failure(const htetro::PlanStep& step, const ModuleTele
     std::snprintf(b, sizeof b, "morphology failure: switch %s of a latched hinge opened (faults %s)",
                   mask_items(opened).c_str(), fault_names(t.faults).c_str());
   } else if (t.faults & link::fault::kHingeStall) {
-    std::snprintf(b, sizeof b, "hinge %d stalled: switch %s did not close (estimated %.1f of %d deg)", step.hinge + 1,
-                  mask_items(step.switches_confirm).c_str(), t.hinge_estimate * 180.0 / M_PI, step.to_deg);
+    std::snprintf(b, sizeof b, "hinge %d stalled: switch %s did not close (estimated %.1f of %d deg)",
+                  step.hinge + 1, mask_items(step.switches_confirm).c_str(), t.hinge_estimate * 180.0 / M_PI,
+                  step.to_deg);
   } else if (t.faults) {
     std::snprintf(b, sizeof b, "the firmware stopped the move (faults %s)", fault_names(t.faults).c_str());
   } else {
-    std::snprintf(b, sizeof b, "the move ended without latching (switches %s)", mask_items(t.switches).c_str());
+    std::snprintf(b, sizeof b, "the move ended without latching (switches %s)",
+                  mask_items(t.switches).c_str());
   }
   return b;
 }
 
-TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetro::Shape to, std::ostream* progress,
-                                const TelemetryObserver& on_telemetry, const TransformOptions& opt) {
+TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetro::Shape to,
+                                std::ostream* progress, const TelemetryObserver& on_telemetry,
+                                const TransformOptions& opt) {
   TransformResult r;
   r.plan = htetro::plan_transformation<double>(from, to);
   if (r.plan.status != htetro::PlanStatus::Ok) {
-    r.error = std::string("no plan from ") + htetro::shape_letter(from) + " to " + htetro::shape_letter(to) + ": " +
-              htetro::plan_status_name(r.plan.status);
+    r.error = std::string("no plan from ") + htetro::shape_letter(from) + " to " + htetro::shape_letter(to) +
+              ": " + htetro::plan_status_name(r.plan.status);
     return r;
   }
   const double t_start = robot.now();
@@ -62,7 +66,8 @@ TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetr
     double last_sent = t0;
     bool done = false;
     while (!done) {
-      if (robot.wait_for(opt.poll) != LinkStatus::Ok && robot.last_error().find("fault") == std::string::npos) {
+      if (robot.wait_for(opt.poll) != LinkStatus::Ok &&
+          robot.last_error().find("fault") == std::string::npos) {
         r.error = name + ": " + robot.last_error();
         return r;
       }
@@ -81,7 +86,8 @@ TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetr
         last_sent = now;
       }
       if (!done && now - t0 > opt.step_timeout) {
-        r.error = name + ": no confirmation within " + std::to_string(static_cast<int>(opt.step_timeout)) + " s";
+        r.error =
+            name + ": no confirmation within " + std::to_string(static_cast<int>(opt.step_timeout)) + " s";
         return r;
       }
     }

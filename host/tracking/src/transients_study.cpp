@@ -12,6 +12,8 @@
 //      error, true module slip from the plant, commanded non-concurrency.
 // Writes DIR/transients.md, DIR/transients.csv and (plot_transients.py)
 // DIR/transients.png.
+#include "htetro_host/transients_study.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -22,12 +24,11 @@
 #include <thread>
 #include <vector>
 
-#include "htetro_host/exit_status.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/exit_status.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
-#include "htetro_host/transients_study.hpp"
 
 namespace htetro::host {
 
@@ -61,8 +62,8 @@ htetro::BodyTwist<double> random_twist(Uniform& u, const htetro::ShapeGeometry<d
   if (kind == 2) {
     const int m = static_cast<int>(u(0, 4)) % 4;
     const double r = u(0.002, 0.03), a = u(-M_PI, M_PI);
-    return htetro::twist_from_icr_point(htetro::Vec2<double>{g.axis[m].x + r * std::cos(a), g.axis[m].y + r * std::sin(a)},
-                                        0.8 * sign);
+    return htetro::twist_from_icr_point(
+        htetro::Vec2<double>{g.axis[m].x + r * std::cos(a), g.axis[m].y + r * std::sin(a)}, 0.8 * sign);
   }
   return {0.0, 0.0, 0.8 * sign};
 }
@@ -129,11 +130,13 @@ struct CourseJob {
 
 }  // namespace
 
-int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_shape, unsigned jobs_n, bool plots,
-                         std::ostream& out, std::ostream& err) {
+int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_shape, unsigned jobs_n,
+                         bool plots, std::ostream& out, std::ostream& err) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n', kExitBadInput;
+  if (ec)
+    return err << "htetro experiment: " << dir << ":0: cannot create: " << ec.message() << '\n',
+           kExitBadInput;
 
   // 1. Random transients on the core: the same start/target pairs for both rules.
   CoreStats core[7][2];
@@ -175,8 +178,10 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
          "course_time_s,rms_track_m,slip_rms,slip_max,course_residual_rms_m,course_residual_max_m\n";
   std::ofstream f(dir + "/transients.md");
   f << "# Steering transients: the paper's lambda rule vs the ICR path\n\n"
-    << per_shape << " random transients per shape on the core (ideal steering, 50 Hz; start and target ICRs "
-       "finite within 3 m, at infinity, 2-30 mm from a module or at the centroid, modules pointing either way; "
+    << per_shape
+    << " random transients per shape on the core (ideal steering, 50 Hz; start and target ICRs "
+       "finite within 3 m, at infinity, 2-30 mm from a module or at the centroid, modules pointing either "
+       "way; "
        "the same pairs for both rules), and the paper's course in the simulation (profile "
     << cfg.profile << ", seed " << cfg.sim.seed
     << "; the real firmware on the SITL board). Non-concurrency: the least-squares distance of the commanded "
@@ -184,7 +189,8 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
        "within 1 mrad of its target line. Slip: true module slip speed in the plant. Tracking: RMS distance "
        "of the centroid from the moving reference. AVR cycles per tick: not measured in this study "
        "(see README).\n\n"
-       "| shape | rule | non-conc. RMS [m] | non-conc. max [m] | duration mean [s] | duration max [s] | arrived "
+       "| shape | rule | non-conc. RMS [m] | non-conc. max [m] | duration mean [s] | duration max [s] | "
+       "arrived "
        "| course time [s] | RMS tracking [m] | slip RMS [m/s] | slip max [m/s] | course non-conc. RMS [m] "
        "| course non-conc. max [m] | AVR cycles |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -197,16 +203,17 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
       const double track = std::hypot(s.rms_track_x, s.rms_track_y);
       const double mean = c.arrived > 0 ? c.duration_sum / c.arrived : 0.0;
       char b[600];
-      std::snprintf(b, sizeof b,
-                    "| %c | %s | %.2e | %.2e | %.2f | %.2f | %d/%d | %s%.2f | %.4f | %.4f | %.4f | %.2e | %.2e | - |\n",
-                    htetro::shape_letter(kOrder[si]), mode ? "ICR path" : "lambda", c.rms(), c.max_m, mean,
-                    c.duration_max, c.arrived, c.count, s.completed ? "" : "NOT completed ", s.time, track,
-                    s.slip_rms, s.slip_max, s.residual_rms_m, s.residual_max_m);
+      std::snprintf(
+          b, sizeof b,
+          "| %c | %s | %.2e | %.2e | %.2f | %.2f | %d/%d | %s%.2f | %.4f | %.4f | %.4f | %.2e | %.2e | - |\n",
+          htetro::shape_letter(kOrder[si]), mode ? "ICR path" : "lambda", c.rms(), c.max_m, mean,
+          c.duration_max, c.arrived, c.count, s.completed ? "" : "NOT completed ", s.time, track, s.slip_rms,
+          s.slip_max, s.residual_rms_m, s.residual_max_m);
       f << b;
       std::snprintf(b, sizeof b, "%c,%s,%.6e,%.6e,%.4f,%.4f,%d,%d,%d,%.3f,%.6f,%.6f,%.6f,%.6e,%.6e\n",
                     htetro::shape_letter(kOrder[si]), mode ? "icr-path" : "lambda", c.rms(), c.max_m, mean,
-                    c.duration_max, c.arrived, c.count, s.completed ? 1 : 0, s.time, track, s.slip_rms, s.slip_max,
-                    s.residual_rms_m, s.residual_max_m);
+                    c.duration_max, c.arrived, c.count, s.completed ? 1 : 0, s.time, track, s.slip_rms,
+                    s.slip_max, s.residual_rms_m, s.residual_max_m);
       csv << b;
     }
   }

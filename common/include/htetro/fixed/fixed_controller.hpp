@@ -45,7 +45,7 @@ struct FixedParams {
   int32_t integral_max;      ///< [Angle s], Angle x Q16 s >> 16
   Angle steer_settle;
   Angle parallel_tolerance;
-  Angle flip_hysteresis;     ///< 10 deg, the reference's fixed choice
+  Angle flip_hysteresis;       ///< 10 deg, the reference's fixed choice
   uint32_t speed_epsilon_q24;  ///< [m/s], Q24
 };
 
@@ -58,14 +58,14 @@ struct FixedGeometry {
 };
 
 struct FixedCommand {
-  int32_t left[kModuleCount];   ///< wheel rates [rad/s], Q16
+  int32_t left[kModuleCount];  ///< wheel rates [rad/s], Q16
   int32_t right[kModuleCount];
-  int32_t propulsion_scale;     ///< Q30, (0, 1]
+  int32_t propulsion_scale;  ///< Q30, (0, 1]
   bool steering_saturated;
-  Angle beta_d[kModuleCount];   ///< steering targets
+  Angle beta_d[kModuleCount];     ///< steering targets
   int32_t speed_d[kModuleCount];  ///< signed target speeds v_i,d [m/s], Q16
   bool moving[kModuleCount];
-  Angle beta_error[kModuleCount];  ///< beta_d - beta
+  Angle beta_error[kModuleCount];   ///< beta_d - beta
   int32_t alignment[kModuleCount];  ///< cos(beta_error), Q30
   Angle delta[kModuleCount];        ///< steering step this tick
   int32_t beta_dot[kModuleCount];   ///< steering rates [rad/s], Q16
@@ -93,7 +93,8 @@ inline float scale_pow2(float x) {
     __builtin_memcpy(&r, &b, sizeof r);
     return r;
   }
-  constexpr float kFactor = K > 0 ? static_cast<float>(1ULL << (K & 63)) : 1.0f / static_cast<float>(1ULL << ((-K) & 63));
+  constexpr float kFactor =
+      K > 0 ? static_cast<float>(1ULL << (K & 63)) : 1.0f / static_cast<float>(1ULL << ((-K) & 63));
   return x * kFactor;
 }
 
@@ -102,13 +103,19 @@ inline int32_t to_q16(float x) {
   const float s = scale_pow2<16>(x);
   return static_cast<int32_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
 }
-inline float from_q16(int32_t q) { return scale_pow2<-16>(static_cast<float>(q)); }
+inline float from_q16(int32_t q) {
+  return scale_pow2<-16>(static_cast<float>(q));
+}
 /// rad in Q16 -> Angle: q16 * 2^32 / (2 pi 2^16) = q16 * 10430.378..., in integers.
 inline Angle angle_from_rad_q16(int32_t q16) {
   return mul_shift<16>(q16, 683565276L);
 }
-inline Angle angle_from_rad(float rad) { return angle_from_rad_q16(to_q16(rad)); }
-inline float angle_to_rad(Angle a) { return static_cast<float>(a) * 1.4629180792671596e-9f; }
+inline Angle angle_from_rad(float rad) {
+  return angle_from_rad_q16(to_q16(rad));
+}
+inline float angle_to_rad(Angle a) {
+  return static_cast<float>(a) * 1.4629180792671596e-9f;
+}
 /// Steering angle in 1e-4 rad (the integer calibration's unit) -> Angle.
 inline Angle angle_from_e4(int32_t e4) {
   // 2^32 / (2 pi 1e4) = 68356.5276..., as x 279,988,337 >> 12.
@@ -187,8 +194,8 @@ class FixedController {
 
  private:
   // Layer 2: beta_i,d, v_i,d and the target heading's unit vector.
-  void targets(const FixedTwist& t, const Angle beta[kModuleCount], FixedCommand* out, int32_t dir_x[kModuleCount],
-               int32_t dir_y[kModuleCount]) const {
+  void targets(const FixedTwist& t, const Angle beta[kModuleCount], FixedCommand* out,
+               int32_t dir_x[kModuleCount], int32_t dir_y[kModuleCount]) const {
     // omega in Q24 (|omega| < 64 rad/s): omega x [Q24 x Q14 >> 14 = Q24].
     const int32_t omega_q24 = t.omega * 256;
     // The heading and speed of the last u computed: a pure translation gives
@@ -248,7 +255,8 @@ class FixedController {
     // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s).
     int32_t step = mul_kp_dt(e);
     if (p_.ki != 0) step = sat_add32(step, mul_shift_sat<16>(integral_, ki_dt_));
-    if (p_.kd != 0 && has_previous_) step = sat_add32(step, mul_shift_sat<16>(angle_sub(e, previous_), p_.kd));
+    if (p_.kd != 0 && has_previous_)
+      step = sat_add32(step, mul_shift_sat<16>(angle_sub(e, previous_), p_.kd));
     previous_ = e;
     has_previous_ = true;
     return step;
@@ -256,7 +264,9 @@ class FixedController {
 
   /// e kp dt [Angle], saturated: one 32 x 16 multiply while kp dt < 0.5
   /// (kp 10, dt 0.02 s: 0.2), where the product cannot overflow.
-  int32_t mul_kp_dt(Angle e) const { return kp_dt_small_ ? mul_s16<16>(e, static_cast<int16_t>(kp_dt_)) : mul_shift_sat<16>(e, kp_dt_); }
+  int32_t mul_kp_dt(Angle e) const {
+    return kp_dt_small_ ? mul_s16<16>(e, static_cast<int16_t>(kp_dt_)) : mul_shift_sat<16>(e, kp_dt_);
+  }
 
   /// The per-dt constants, recomputed only when dt changes (the firmware's dt
   /// is the period times 1..5 ticks): gains x dt, step_max and 2 pi / dt.
@@ -265,7 +275,8 @@ class FixedController {
     dt_q16_ = dt_q16;
     kp_dt_ = mul_q16(p_.kp, dt_q16);
     kp_dt_small_ = kp_dt_ >= 0 && kp_dt_ < 32768;
-    dt16_ = static_cast<int16_t>(dt_q16 < 32768 ? dt_q16 : 32767);  // dt < 0.5 s (the firmware caps it at 0.1 s)
+    dt16_ =
+        static_cast<int16_t>(dt_q16 < 32768 ? dt_q16 : 32767);  // dt < 0.5 s (the firmware caps it at 0.1 s)
     ki_dt_ = mul_q16(p_.ki, dt_q16);
     step_max_ = angle_from_rad_q16(mul_q16(p_.steer_rate_max, dt_q16));
     // beta_dot [rad/s, Q16] = delta [Angle] x (2 pi / 2^32) / dt x 2^16 = delta x k / 2^32,
@@ -290,8 +301,8 @@ class FixedController {
     return static_cast<Angle>(static_cast<uint32_t>(hi) - static_cast<uint32_t>(lo));
   }
 
-  void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount], const int32_t dir_y[kModuleCount],
-                 FixedCommand* out) {
+  void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount],
+                 const int32_t dir_y[kModuleCount], FixedCommand* out) {
     Angle phi[kModuleCount], phi_d[kModuleCount], err[kModuleCount];
     bool use[kModuleCount];
     uint8_t moving = 0, m = 0;
@@ -310,7 +321,8 @@ class FixedController {
     out->reference = m;
     // alignment = current heading . target heading = cos(beta_error): one
     // table read; the heading vectors themselves only for the lambda rule.
-    for (uint8_t i = 0; i < kModuleCount; ++i) out->alignment[i] = use[i] ? cos_q30(out->beta_error[i]) : kQ30One;
+    for (uint8_t i = 0; i < kModuleCount; ++i)
+      out->alignment[i] = use[i] ? cos_q30(out->beta_error[i]) : kQ30One;
     const Angle step_max = step_max_;
     Angle* delta = out->delta;
 
@@ -348,7 +360,8 @@ class FixedController {
         }
       }
     } else {
-      if (last_mode_ == TransientMode::Idle || last_mode_ == TransientMode::Parallel || last_reference_ != m) {
+      if (last_mode_ == TransientMode::Idle || last_mode_ == TransientMode::Parallel ||
+          last_reference_ != m) {
         reset_pid();
       }
       const Angle em = err[m];
@@ -370,7 +383,8 @@ class FixedController {
         } else {
           out->mode = TransientMode::Proportional;
           // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
-          const int32_t f = ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
+          const int32_t f =
+              ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
           for (uint8_t i = 0; i < kModuleCount; ++i) {
             if (use[i]) delta[i] = clamp_angle(mul_q30_shared(err[i], f), -step_max, step_max);
           }
@@ -384,8 +398,8 @@ class FixedController {
   }
 
   /// Unit vectors of the current headings (Q30).
-  static void heading_vectors(const Angle phi[kModuleCount], const bool use[kModuleCount], int32_t hx[kModuleCount],
-                              int32_t hy[kModuleCount]) {
+  static void heading_vectors(const Angle phi[kModuleCount], const bool use[kModuleCount],
+                              int32_t hx[kModuleCount], int32_t hy[kModuleCount]) {
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       hx[i] = kQ30One;
       hy[i] = 0;
@@ -414,8 +428,8 @@ class FixedController {
   /// Rule (*) of steering_transient.hpp in the body or the cot frame.
   static bool lambda_steps(const int32_t hx[kModuleCount], const int32_t hy[kModuleCount],
                            const int32_t dir_x[kModuleCount], const int32_t dir_y[kModuleCount],
-                           const Angle err[kModuleCount], const bool use[kModuleCount], uint8_t m, Angle dm, bool cot,
-                           Angle step_max, Angle delta[kModuleCount]) {
+                           const Angle err[kModuleCount], const bool use[kModuleCount], uint8_t m, Angle dm,
+                           bool cot, Angle step_max, Angle delta[kModuleCount]) {
     const int32_t near_singular = 53687091L;  // 0.05 in Q30
     // e[i] = sin(a_i,d - a_i) = sd c - cd s, shared by the rate limits and the steps.
     int32_t s[kModuleCount], c[kModuleCount], sd[kModuleCount], cd[kModuleCount], e[kModuleCount];
@@ -461,7 +475,7 @@ class FixedController {
       if (d == 0) continue;                          // +-inf or NaN in the reference: never taken
       if (n != 0 && ((n > 0) != (d > 0))) continue;  // wi < 0
       const int32_t an = static_cast<int32_t>(magnitude(n)), ad = static_cast<int32_t>(magnitude(d));
-      if (an >= mul_q30_shared(ad, w)) continue;            // wi >= w
+      if (an >= mul_q30_shared(ad, w)) continue;  // wi >= w
       w = ratio_q30(an, ad);
     }
     for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -474,7 +488,8 @@ class FixedController {
       // num = (1 - w) s cd + w sd c, den = c cd reduces (c^2 + s^2 = 1) to
       // atan2(c w e, cd + s w e), e = sd c - cd s: 4 multiplies instead of 9.
       const int32_t we = mul_q30_shared(w, e[i]);
-      delta[i] = clamp_angle(atan2(mul_q30_shared(c[i], we), cd[i] + mul_q30_shared(s[i], we)), -step_max, step_max);
+      delta[i] =
+          clamp_angle(atan2(mul_q30_shared(c[i], we), cd[i] + mul_q30_shared(s[i], we)), -step_max, step_max);
     }
     return true;
   }
@@ -497,8 +512,9 @@ class FixedController {
       out->speed[i] = v;
       // v / r_w [rad/s Q16]: one 32 x 16 multiply with v in Q15 while
       // |v| < 1 m/s (within 2^-15 m/s), the full one above.
-      const int32_t vi = (v > -65536 && v < 65536) ? mul_s16<15>(p_.inv_wheel_radius, static_cast<int16_t>(v >> 1))
-                                                   : mul_s32<16>(v, p_.inv_wheel_radius);
+      const int32_t vi = (v > -65536 && v < 65536)
+                             ? mul_s16<15>(p_.inv_wheel_radius, static_cast<int16_t>(v >> 1))
+                             : mul_s32<16>(v, p_.inv_wheel_radius);
       prop_l[i] = vi - k_omega;
       prop_r[i] = vi + k_omega;
       // k beta_dot [rad/s Q16]: beta_dot in Q12 (|beta_dot| <= steer_rate_max
@@ -543,13 +559,13 @@ class FixedController {
   int32_t integral_ = 0;  ///< [Angle s]
   Angle previous_ = 0;
   bool has_previous_ = false;
-  int32_t dt_q16_ = 0;          ///< dt of the cached constants (0: none)
+  int32_t dt_q16_ = 0;             ///< dt of the cached constants (0: none)
   int32_t kp_dt_ = 0, ki_dt_ = 0;  ///< gains x dt, Q16
   bool kp_dt_small_ = false;       ///< kp_dt_ fits int16 (mul_kp_dt)
   int16_t dt16_ = 0;               ///< dt [s] Q16 as int16
-  Angle step_max_ = 0;          ///< steer_rate_max dt
-  int32_t rate_per_angle_ = 0;  ///< 2 pi 2^32 / dt_q16 (set_dt)
-  int32_t k_steer_x4_ = 0;      ///< d / r_w, Q18 (wheel_rates)
+  Angle step_max_ = 0;             ///< steer_rate_max dt
+  int32_t rate_per_angle_ = 0;     ///< 2 pi 2^32 / dt_q16 (set_dt)
+  int32_t k_steer_x4_ = 0;         ///< d / r_w, Q18 (wheel_rates)
   TransientMode last_mode_ = TransientMode::Idle;
   uint8_t last_reference_ = 0xFF;
 };

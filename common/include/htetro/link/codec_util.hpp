@@ -13,7 +13,9 @@ namespace link {
 namespace detail {
 
 /// Sequence number of a payload: bytes 1..2, or 0 when it is too short.
-inline uint16_t seq_of(const uint8_t* p, size_t n) { return n >= 3 ? get_u16(p + 1) : 0; }
+inline uint16_t seq_of(const uint8_t* p, size_t n) {
+  return n >= 3 ? get_u16(p + 1) : 0;
+}
 
 /// Checks type byte and exact size. On failure fills *r and returns false.
 inline bool check_header(const uint8_t* p, size_t n, MsgType type, size_t size, ParseResult* r) {

@@ -166,7 +166,8 @@ namespace detail {
 /// Three bounded floats at offsets 3, 7, 11 (bounds as arguments, not a
 /// local array: on the AVR that array would be copied from SRAM).
 inline bool three_floats(const uint8_t* p, float b0, float b1, float b2, ParseResult* r, float v[3]) {
-  return check_float(p, 3, b0, r, &v[0]) && check_float(p, 7, b1, r, &v[1]) && check_float(p, 11, b2, r, &v[2]);
+  return check_float(p, 3, b0, r, &v[0]) && check_float(p, 7, b1, r, &v[1]) &&
+         check_float(p, 11, b2, r, &v[2]);
 }
 inline bool shape_byte(uint8_t b, ParseResult* r, Shape* s) {
   if (b >= kShapeCount) {

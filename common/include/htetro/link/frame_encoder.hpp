@@ -15,7 +15,8 @@ namespace link {
 /// Any write past the capacity makes ok() false; nothing is written out of bounds.
 class CobsWriter {
  public:
-  CobsWriter(uint8_t* out, size_t cap) : out_(out), cap_(cap), pos_(1), code_pos_(0), code_(1), ok_(cap > 0) {}
+  CobsWriter(uint8_t* out, size_t cap)
+      : out_(out), cap_(cap), pos_(1), code_pos_(0), code_(1), ok_(cap > 0) {}
 
   void put(uint8_t b) {
     if (b == 0) {

@@ -21,9 +21,13 @@ constexpr size_t kMaxRawFrame = kMaxPayload + kCrcSize;
 
 /// Worst-case COBS output for n input bytes: one code byte per 254 bytes,
 /// plus the leading one.
-constexpr size_t cobs_max_encoded(size_t n) { return n + n / 254u + 1u; }
+constexpr size_t cobs_max_encoded(size_t n) {
+  return n + n / 254u + 1u;
+}
 /// Worst-case bytes on the wire for a payload of n bytes, delimiter included.
-constexpr size_t max_wire_size(size_t payload) { return cobs_max_encoded(payload + kCrcSize) + 1u; }
+constexpr size_t max_wire_size(size_t payload) {
+  return cobs_max_encoded(payload + kCrcSize) + 1u;
+}
 /// A buffer of this size holds any frame the link sends.
 constexpr size_t kMaxWireFrame = max_wire_size(kMaxPayload);
 

@@ -21,7 +21,8 @@ T* robot_param_field(RobotParams<T>* p, uint8_t id) {
   HTETRO_PARAM_IF_ROBOT_##KIND(case (ID) : return &p->N;)
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;  // the firmware's rows
+    default:
+      break;  // the firmware's rows
   }
   return nullptr;
 }

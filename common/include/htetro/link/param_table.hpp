@@ -30,7 +30,7 @@ enum class ParamId : uint8_t {
 constexpr uint8_t kParamIdLimit = 47;
 
 static_assert(kShapeCount == 7, "lock families span HTETRO_PARAM_SPAN_lock = 7 ids (param_list.hpp)");
-#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                   \
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                \
   static_assert((ID) + HTETRO_PARAM_SPAN_##KIND <= kParamIdLimit, #N ": id past kParamIdLimit"); \
   static_assert((MN) <= (DEF) && (DEF) <= (MX), #N ": default outside its range");
 HTETRO_PARAM_LIST(HTETRO_X)
@@ -41,12 +41,12 @@ constexpr float kHardWheelRateMax = 30.0f;  ///< [rad/s]
 constexpr float kHardSteerRateMax = 6.0f;   ///< [rad/s]
 
 struct ParamInfo {
-  float min;       ///< smallest accepted value (inclusive)
-  float max;       ///< largest accepted value (inclusive)
-  float def;       ///< default: RobotParams<float>{} / the firmware's config defaults;
-                   ///< lock entries: 0 here, the firmware's default_lock_table() at boot
-  bool writable;   ///< false: SetParam answers ReadOnly
-  bool integer;    ///< true: the value must be a whole number (masks, milliseconds)
+  float min;      ///< smallest accepted value (inclusive)
+  float max;      ///< largest accepted value (inclusive)
+  float def;      ///< default: RobotParams<float>{} / the firmware's config defaults;
+                  ///< lock entries: 0 here, the firmware's default_lock_table() at boot
+  bool writable;  ///< false: SetParam answers ReadOnly
+  bool integer;   ///< true: the value must be a whole number (masks, milliseconds)
 };
 
 namespace detail {
@@ -67,11 +67,13 @@ inline bool fill(ParamInfo* out, float min, float max, float def, bool writable,
 /// unknown id.
 inline bool param_info(uint8_t id, ParamInfo* out) {
   switch (id) {
-#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) \
-  HTETRO_PARAM_CASES_##KIND(ID) return detail::fill(out, static_cast<float>(MN), static_cast<float>(MX), static_cast<float>(DEF), W, I);
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                        \
+  HTETRO_PARAM_CASES_##KIND(ID) return detail::fill(out, static_cast<float>(MN), static_cast<float>(MX), \
+                                                    static_cast<float>(DEF), W, I);
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return false;
 }
@@ -84,7 +86,8 @@ constexpr float param_default(ParamId id) {
   HTETRO_PARAM_CASES_##KIND(ID) return static_cast<float>(DEF);
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return 0.0f;
 }
@@ -96,7 +99,8 @@ inline uint8_t param_row_base(uint8_t id) {
 #define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) HTETRO_PARAM_CASES_##KIND(ID) return ID;
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return kParamIdLimit;
 }
@@ -106,15 +110,26 @@ inline uint8_t param_row_base(uint8_t id) {
 /// Lock entries are named <family>_<shape letter>, e.g. lock_switches_Z.
 inline const char* param_name(uint8_t id) {
   switch (id) {
-#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                            \
-  HTETRO_PARAM_IF_SCALAR_##KIND(case (ID) : return #N;)                                                     \
-  HTETRO_PARAM_IF_LOCK_##KIND(case (ID) + 0 : return #N "_I"; case (ID) + 1 : return #N "_L";              \
-                              case (ID) + 2 : return #N "_Z"; case (ID) + 3 : return #N "_O";              \
-                              case (ID) + 4 : return #N "_T"; case (ID) + 5 : return #N "_S";              \
-                              case (ID) + 6 : return #N "_J";)
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                           \
+  HTETRO_PARAM_IF_SCALAR_##KIND(case (ID)                                                   \
+                                : return #N;) HTETRO_PARAM_IF_LOCK_##KIND(case (ID) + 0     \
+                                                                          : return #N "_I"; \
+                                                                          case (ID) + 1     \
+                                                                          : return #N "_L"; \
+                                                                          case (ID) + 2     \
+                                                                          : return #N "_Z"; \
+                                                                          case (ID) + 3     \
+                                                                          : return #N "_O"; \
+                                                                          case (ID) + 4     \
+                                                                          : return #N "_T"; \
+                                                                          case (ID) + 5     \
+                                                                          : return #N "_S"; \
+                                                                          case (ID) + 6     \
+                                                                          : return #N "_J";)
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return nullptr;
 }
@@ -125,7 +140,8 @@ inline const char* param_unit(uint8_t id) {
 #define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) HTETRO_PARAM_CASES_##KIND(ID) return U;
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return nullptr;
 }
@@ -136,7 +152,8 @@ inline const char* param_doc(uint8_t id) {
 #define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) HTETRO_PARAM_CASES_##KIND(ID) return DOC;
     HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
-    default: break;
+    default:
+      break;
   }
   return nullptr;
 }

@@ -55,20 +55,48 @@ inline ParseResult parse_command(const uint8_t* p, size_t n, Command* out) {
   ParseResult r;
   out->type = static_cast<MsgType>(p[0]);
   switch (out->type) {
-    case MsgType::Hello: r = decode(p, n, &out->hello); break;
-    case MsgType::Twist: r = decode(p, n, &out->twist); break;
-    case MsgType::IcrTwist: r = decode(p, n, &out->icr_twist); break;
-    case MsgType::Stop: r = decode(p, n, &out->stop); break;
-    case MsgType::ReleaseLock: r = decode(p, n, &out->release_lock); break;
-    case MsgType::ConfirmShape: r = decode(p, n, &out->confirm_shape); break;
-    case MsgType::SetShape: r = decode(p, n, &out->set_shape); break;
-    case MsgType::DriveModule: r = decode(p, n, &out->drive_module); break;
-    case MsgType::DriveAll: r = decode(p, n, &out->drive_all); break;
-    case MsgType::ClearFaults: r = decode(p, n, &out->clear_faults); break;
-    case MsgType::GetParam: r = decode(p, n, &out->get_param); break;
-    case MsgType::SetParam: r = decode(p, n, &out->set_param); break;
-    case MsgType::MoveHinge: r = decode(p, n, &out->move_hinge); break;
-    default: r = parse_error(Error::UnknownType, p[0], detail::seq_of(p, n), 0); break;
+    case MsgType::Hello:
+      r = decode(p, n, &out->hello);
+      break;
+    case MsgType::Twist:
+      r = decode(p, n, &out->twist);
+      break;
+    case MsgType::IcrTwist:
+      r = decode(p, n, &out->icr_twist);
+      break;
+    case MsgType::Stop:
+      r = decode(p, n, &out->stop);
+      break;
+    case MsgType::ReleaseLock:
+      r = decode(p, n, &out->release_lock);
+      break;
+    case MsgType::ConfirmShape:
+      r = decode(p, n, &out->confirm_shape);
+      break;
+    case MsgType::SetShape:
+      r = decode(p, n, &out->set_shape);
+      break;
+    case MsgType::DriveModule:
+      r = decode(p, n, &out->drive_module);
+      break;
+    case MsgType::DriveAll:
+      r = decode(p, n, &out->drive_all);
+      break;
+    case MsgType::ClearFaults:
+      r = decode(p, n, &out->clear_faults);
+      break;
+    case MsgType::GetParam:
+      r = decode(p, n, &out->get_param);
+      break;
+    case MsgType::SetParam:
+      r = decode(p, n, &out->set_param);
+      break;
+    case MsgType::MoveHinge:
+      r = decode(p, n, &out->move_hinge);
+      break;
+    default:
+      r = parse_error(Error::UnknownType, p[0], detail::seq_of(p, n), 0);
+      break;
   }
   return r;
 }
@@ -79,12 +107,24 @@ inline ParseResult parse_reply(const uint8_t* p, size_t n, Reply* out) {
   ParseResult r;
   out->type = static_cast<MsgType>(p[0]);
   switch (out->type) {
-    case MsgType::HelloReply: r = decode(p, n, &out->hello_reply); break;
-    case MsgType::Ack: r = decode(p, n, &out->ack); break;
-    case MsgType::Nack: r = decode(p, n, &out->nack); break;
-    case MsgType::ParamValue: r = decode(p, n, &out->param_value); break;
-    case MsgType::Telemetry: r = decode(p, n, &out->telemetry); break;
-    default: r = parse_error(Error::UnknownType, p[0], detail::seq_of(p, n), 0); break;
+    case MsgType::HelloReply:
+      r = decode(p, n, &out->hello_reply);
+      break;
+    case MsgType::Ack:
+      r = decode(p, n, &out->ack);
+      break;
+    case MsgType::Nack:
+      r = decode(p, n, &out->nack);
+      break;
+    case MsgType::ParamValue:
+      r = decode(p, n, &out->param_value);
+      break;
+    case MsgType::Telemetry:
+      r = decode(p, n, &out->telemetry);
+      break;
+    default:
+      r = parse_error(Error::UnknownType, p[0], detail::seq_of(p, n), 0);
+      break;
   }
   return r;
 }

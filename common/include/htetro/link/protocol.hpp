@@ -51,9 +51,9 @@ enum class MsgType : uint8_t {
 
 /// Telemetry flags byte.
 namespace flag {
-constexpr uint8_t kHandshake = 1u << 0;  ///< a Hello with the right version was accepted
-constexpr uint8_t kLocked = 1u << 1;     ///< hinge magnets engaged
-constexpr uint8_t kMotorPower = 1u << 2; ///< motor drivers enabled
+constexpr uint8_t kHandshake = 1u << 0;   ///< a Hello with the right version was accepted
+constexpr uint8_t kLocked = 1u << 1;      ///< hinge magnets engaged
+constexpr uint8_t kMotorPower = 1u << 2;  ///< motor drivers enabled
 /// The parameter block in EEPROM was corrupt or of another version at boot:
 /// the firmware runs on its default parameters (cleared by the next SetParam).
 constexpr uint8_t kParamsDefaulted = 1u << 3;
@@ -85,10 +85,10 @@ constexpr size_t kTelemetrySize = 96;
 
 /// Sanity bounds the parser enforces on commands; the firmware clamps further
 /// to the robot's limits (RobotParams).
-constexpr float kMaxLinearSpeed = 5.0f;   ///< |vx|, |vy|, |V| [m/s]
-constexpr float kMaxYawRate = 10.0f;      ///< |omega| [rad/s]
-constexpr float kMaxWheelRate = 30.0f;    ///< |direct-drive wheel rate| [rad/s]
-constexpr float kMaxGamma = 1.5708f;      ///< |gamma| of the ICR form, pi/2 rounded up [rad]
+constexpr float kMaxLinearSpeed = 5.0f;  ///< |vx|, |vy|, |V| [m/s]
+constexpr float kMaxYawRate = 10.0f;     ///< |omega| [rad/s]
+constexpr float kMaxWheelRate = 30.0f;   ///< |direct-drive wheel rate| [rad/s]
+constexpr float kMaxGamma = 1.5708f;     ///< |gamma| of the ICR form, pi/2 rounded up [rad]
 
 /// Outcome of decoding one payload: what was rejected and why. type and seq
 /// are filled as far as the payload allowed (seq = 0 when it is too short).
@@ -100,7 +100,9 @@ struct ParseResult {
   bool ok() const { return error == Error::Ok; }
 };
 
-inline ParseResult parse_ok(uint8_t type, uint16_t seq) { return ParseResult{Error::Ok, type, seq, 0}; }
+inline ParseResult parse_ok(uint8_t type, uint16_t seq) {
+  return ParseResult{Error::Ok, type, seq, 0};
+}
 inline ParseResult parse_error(Error e, uint8_t type, uint16_t seq, uint8_t detail) {
   return ParseResult{e, type, seq, detail};
 }

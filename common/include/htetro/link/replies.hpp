@@ -15,7 +15,9 @@ namespace htetro {
 namespace link {
 
 /// True for the host -> firmware types of MsgType.
-inline bool is_command_type(uint8_t t) { return t >= 0x01 && t <= 0x0D; }
+inline bool is_command_type(uint8_t t) {
+  return t >= 0x01 && t <= 0x0D;
+}
 
 struct HelloReply {
   uint16_t seq;               ///< seq of the Hello answered
@@ -23,23 +25,23 @@ struct HelloReply {
   uint8_t fw_major;
   uint8_t fw_minor;
   uint8_t fw_patch;
-  uint32_t build_id;          ///< e.g. first 8 hex digits of the git commit
-  Error status;               ///< Ok, or VersionMismatch when the Hello's version differs
+  uint32_t build_id;  ///< e.g. first 8 hex digits of the git commit
+  Error status;       ///< Ok, or VersionMismatch when the Hello's version differs
 };
 struct Ack {
   uint16_t seq;  ///< seq of the command accepted
   uint8_t type;  ///< its type byte
 };
 struct Nack {
-  uint16_t seq;   ///< seq of the command rejected (0 if the payload was too short to hold one)
-  uint8_t type;   ///< its type byte, whatever it was
-  Error error;    ///< never Error::Ok
-  uint8_t detail; ///< see Error
+  uint16_t seq;    ///< seq of the command rejected (0 if the payload was too short to hold one)
+  uint8_t type;    ///< its type byte, whatever it was
+  Error error;     ///< never Error::Ok
+  uint8_t detail;  ///< see Error
 };
 struct ParamValue {
   uint16_t seq;  ///< seq of the GetParam/SetParam answered
   uint8_t id;
-  float value;   ///< value now in effect
+  float value;  ///< value now in effect
 };
 
 inline size_t encode(const HelloReply& m, uint8_t* out, size_t cap) {
@@ -104,7 +106,9 @@ inline ParseResult decode(const uint8_t* p, size_t n, ParamValue* out) {
 }
 
 /// The NACK answering a failed parse (or a command the firmware refused).
-inline Nack make_nack(const ParseResult& r) { return Nack{r.seq, r.type, r.error, r.detail}; }
+inline Nack make_nack(const ParseResult& r) {
+  return Nack{r.seq, r.type, r.error, r.detail};
+}
 
 }  // namespace link
 }  // namespace htetro

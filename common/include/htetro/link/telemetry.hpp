@@ -16,47 +16,52 @@
 namespace htetro {
 namespace link {
 
-constexpr float kSteerLsb = 1e-4f;       ///< steering angle resolution [rad] (range +-3.2767)
-constexpr float kSteerPerLsb = 1e4f;     ///< 1 / kSteerLsb (a multiply is 3x cheaper than a divide on AVR)
-constexpr float kWheelRateLsb = 1e-3f;   ///< wheel rate resolution [rad/s] (range +-32.767)
-constexpr float kWheelRatePerLsb = 1e3f; ///< 1 / kWheelRateLsb
-constexpr float kScaleLsb = 1e-4f;       ///< residual_rad [rad] and propulsion_scale [-] resolution
+constexpr float kSteerLsb = 1e-4f;        ///< steering angle resolution [rad] (range +-3.2767)
+constexpr float kSteerPerLsb = 1e4f;      ///< 1 / kSteerLsb (a multiply is 3x cheaper than a divide on AVR)
+constexpr float kWheelRateLsb = 1e-3f;    ///< wheel rate resolution [rad/s] (range +-32.767)
+constexpr float kWheelRatePerLsb = 1e3f;  ///< 1 / kWheelRateLsb
+constexpr float kScaleLsb = 1e-4f;        ///< residual_rad [rad] and propulsion_scale [-] resolution
 constexpr float kScalePerLsb = 1e4f;
 constexpr int16_t kNotAvailable = -32768;
 
 struct Telemetry {
-  uint32_t time_us;            ///< firmware clock at the start of the tick [us], wraps
-  float steer[kModules];       ///< steering angles beta_i [rad]
-  int32_t encoder[kWheels];    ///< wheel encoder counts, wheel w = 2 module + side
+  uint32_t time_us;             ///< firmware clock at the start of the tick [us], wraps
+  float steer[kModules];        ///< steering angles beta_i [rad]
+  int32_t encoder[kWheels];     ///< wheel encoder counts, wheel w = 2 module + side
   int16_t wheel_mrad[kWheels];  ///< wheel rates commanded to the motor drivers this tick [mrad/s],
                                 ///< the wire's integer (kNotAvailable: unknown); wheel_rate(w) in rad/s
                                 ///< (measured rates: differences of encoder[] over time_us)
-  uint8_t switches;            ///< switch inputs, bit i = input i
-  uint8_t magnets;             ///< hinge magnets energised, bit i = magnet i
-  uint16_t faults;             ///< latched faults, fault::k*
+  uint8_t switches;             ///< switch inputs, bit i = input i
+  uint8_t magnets;              ///< hinge magnets energised, bit i = magnet i
+  uint16_t faults;              ///< latched faults, fault::k*
   RunMode mode;
-  Shape shape;                 ///< active shape
-  uint8_t flags;               ///< flag::k*
-  uint16_t overruns;           ///< control ticks that overran, wraps
-  uint16_t bad_frames;         ///< frames dropped: truncated, too short or overlong, wraps
-  uint16_t bad_crc;            ///< frames with a CRC mismatch, wraps
-  uint16_t rejected;           ///< commands NACKed, wraps
-  uint16_t last_seq;           ///< seq of the last accepted command
-  float beta_d[kModules];      ///< layer-2 steering targets beta_i,d [rad] (the core's ModuleTarget)
-  uint8_t transient;           ///< htetro::TransientMode of the core's last step
-  float residual_rad;          ///< non-concurrency of the commanded headings [rad]
-  float propulsion_scale;      ///< common propulsion scale s of section III-C [-]
-  uint16_t bus_refused;        ///< RoboClaw requests refused by a full engine queue, wraps
-  uint8_t move;                ///< hinge move: bits 0-1 hinge (0..2), bits 2-4 fw MovePhase (0 idle)
-  float hinge_estimate;        ///< the moving hinge's estimated angle [rad], 1 deg resolution (NaN when no move ran)
-  uint8_t lattice;             ///< lattice state index h1/90 + 3 h2/90 + 9 h3/90 of the lock, kNoLattice when unknown
+  Shape shape;             ///< active shape
+  uint8_t flags;           ///< flag::k*
+  uint16_t overruns;       ///< control ticks that overran, wraps
+  uint16_t bad_frames;     ///< frames dropped: truncated, too short or overlong, wraps
+  uint16_t bad_crc;        ///< frames with a CRC mismatch, wraps
+  uint16_t rejected;       ///< commands NACKed, wraps
+  uint16_t last_seq;       ///< seq of the last accepted command
+  float beta_d[kModules];  ///< layer-2 steering targets beta_i,d [rad] (the core's ModuleTarget)
+  uint8_t transient;       ///< htetro::TransientMode of the core's last step
+  float residual_rad;      ///< non-concurrency of the commanded headings [rad]
+  float propulsion_scale;  ///< common propulsion scale s of section III-C [-]
+  uint16_t bus_refused;    ///< RoboClaw requests refused by a full engine queue, wraps
+  uint8_t move;            ///< hinge move: bits 0-1 hinge (0..2), bits 2-4 fw MovePhase (0 idle)
+  float
+      hinge_estimate;  ///< the moving hinge's estimated angle [rad], 1 deg resolution (NaN when no move ran)
+  uint8_t lattice;     ///< lattice state index h1/90 + 3 h2/90 + 9 h3/90 of the lock, kNoLattice when unknown
   /// Wheel w's commanded rate [rad/s] (NaN when not available).
   inline float wheel_rate(uint8_t w) const;
 };
 constexpr uint8_t kNoLattice = 0xFF;
 /// Phase of a hinge move in Telemetry::move (bits 2-4), as the firmware's MovePhase.
-inline uint8_t move_phase(uint8_t move) { return static_cast<uint8_t>((move >> 2) & 0x7u); }
-inline uint8_t move_hinge(uint8_t move) { return static_cast<uint8_t>(move & 0x3u); }
+inline uint8_t move_phase(uint8_t move) {
+  return static_cast<uint8_t>((move >> 2) & 0x7u);
+}
+inline uint8_t move_hinge(uint8_t move) {
+  return static_cast<uint8_t>(move & 0x3u);
+}
 
 /// v * per_lsb rounded to nearest, saturated to +-32767; non-finite -> kNotAvailable.
 inline int16_t quantize(float v, float per_lsb) {
@@ -84,7 +89,9 @@ inline float dequantize(int16_t q, float lsb) {
   return q == kNotAvailable ? float_from_bits(0x7FC00000u) : static_cast<float>(q) * lsb;
 }
 
-inline float Telemetry::wheel_rate(uint8_t w) const { return dequantize(wheel_mrad[w], kWheelRateLsb); }
+inline float Telemetry::wheel_rate(uint8_t w) const {
+  return dequantize(wheel_mrad[w], kWheelRateLsb);
+}
 
 inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
   if (cap < kTelemetrySize) return 0;

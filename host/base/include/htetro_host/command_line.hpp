@@ -4,12 +4,11 @@
 // before CLI11 converts it. Bad options -> one line naming the option, exit 2.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 namespace htetro::host {
 
@@ -23,7 +22,8 @@ CLI::Validator shape_letter_check();
 /// Parses args (without the program name) into app. Returns -1 when the
 /// command should run; otherwise its exit status: 0 after --help (printed
 /// on out), 2 after one line "name: what" (naming the option) on err.
-int parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out,
+                       std::ostream& err);
 /// The same for main()'s argc/argv.
 int parse_command_line(CLI::App& app, int argc, char** argv, std::ostream& out, std::ostream& err);
 

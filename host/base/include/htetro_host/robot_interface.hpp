@@ -17,26 +17,26 @@ namespace htetro::host {
 
 /// What the module-controller side reports once per firmware tick.
 struct ModuleTelemetry {
-  double stamp = 0.0;                 ///< robot time of the tick [s]
-  std::array<double, 4> beta{};       ///< measured steering angles [rad]
-  std::array<double, 4> beta_d{};     ///< layer-2 targets [rad]
-  std::array<double, 4> speed{};      ///< commanded module speeds [m/s]
+  double stamp = 0.0;                   ///< robot time of the tick [s]
+  std::array<double, 4> beta{};         ///< measured steering angles [rad]
+  std::array<double, 4> beta_d{};       ///< layer-2 targets [rad]
+  std::array<double, 4> speed{};        ///< commanded module speeds [m/s]
   std::array<double, 4> wheel_left{};   ///< commanded wheel rates [rad/s]
   std::array<double, 4> wheel_right{};  ///< commanded wheel rates [rad/s]
-  uint8_t mode = 0;                   ///< htetro::TransientMode
-  double residual_m = 0.0;            ///< non-concurrency of the commanded headings [m]
-  double residual_rad = 0.0;          ///< same, as a heading error [rad]
-  double propulsion_scale = 1.0;      ///< common propulsion scale s (section III-C)
+  uint8_t mode = 0;                     ///< htetro::TransientMode
+  double residual_m = 0.0;              ///< non-concurrency of the commanded headings [m]
+  double residual_rad = 0.0;            ///< same, as a heading error [rad]
+  double propulsion_scale = 1.0;        ///< common propulsion scale s (section III-C)
   // --- shape and transformation state ---
   htetro::Shape shape = htetro::Shape::O;  ///< the controller's active shape
-  uint16_t faults = 0;                ///< latched faults (link::fault bits)
-  uint8_t switches = 0;               ///< limit switches closed, bit k = set k
-  uint8_t magnets = 0;                ///< magnets energised, bit k = set k
-  uint8_t move_phase = 0;             ///< fw::MovePhase of the last hinge move (0 none, 4 done, 5 failed)
-  uint8_t move_hinge = 0;             ///< its hinge, 0..2
-  double hinge_estimate = 0.0;        ///< its estimated angle [rad]
-  uint8_t lattice = 0xFF;             ///< lattice state index of the lock, 0xFF when not latched
-  bool transforming = false;          ///< a hinge move runs (firmware mode Transform)
+  uint16_t faults = 0;                     ///< latched faults (link::fault bits)
+  uint8_t switches = 0;                    ///< limit switches closed, bit k = set k
+  uint8_t magnets = 0;                     ///< magnets energised, bit k = set k
+  uint8_t move_phase = 0;       ///< fw::MovePhase of the last hinge move (0 none, 4 done, 5 failed)
+  uint8_t move_hinge = 0;       ///< its hinge, 0..2
+  double hinge_estimate = 0.0;  ///< its estimated angle [rad]
+  uint8_t lattice = 0xFF;       ///< lattice state index of the lock, 0xFF when not latched
+  bool transforming = false;    ///< a hinge move runs (firmware mode Transform)
 };
 
 class RobotInterface {

@@ -33,12 +33,14 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 
 int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                     bool err_is_tty);
-int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
+int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                      bool err_is_tty);
 int run_monitor_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 /// cmd: "shape", "unlock" or "clear-faults".
 int run_lock_command(const std::string& cmd, const std::vector<std::string>& args, std::ostream& out,
                      std::ostream& err);
-int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty);
+int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                    bool err_is_tty);
 /// `htetro plan`: the transformation planner (htetro/transform_plan.hpp); 0 or 2.
 int run_plan_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int run_experiment_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
@@ -50,10 +52,11 @@ int run_config_command(const std::vector<std::string>& args, std::ostream& out, 
 struct RunConfig;
 /// The defaults of `profile` with the config file (if any) over them;
 /// kExitOk, or kExitBadInput after one line "cmd: what" on err.
-int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path, RunConfig* out,
-                       std::ostream& err);
+int resolve_run_config(const char* cmd, const std::string& profile, const std::string& config_path,
+                       RunConfig* out, std::ostream& err);
 
 /// "x,y;x,y;..." of the start and the waypoints, for the plot scripts.
-std::string waypoint_argument(double start_x, double start_y, const std::vector<std::pair<double, double>>& w);
+std::string waypoint_argument(double start_x, double start_y,
+                              const std::vector<std::pair<double, double>>& w);
 
 }  // namespace htetro::host

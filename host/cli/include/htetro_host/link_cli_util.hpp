@@ -2,12 +2,11 @@
 // (track_cli, monitor_cli, lock_cli and param_cli.cpp).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/link_client.hpp"
@@ -26,7 +25,8 @@ void add_port_options(CLI::App& app, PortArgs* p);
 bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e);
 /// Opens the port; nullptr after one line "htetro cmd: what" on err and, if
 /// code is given, the exit status there (2: missing --port or not a tty, 3: device error).
-std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err, int* code = nullptr);
+std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err,
+                                      int* code = nullptr);
 /// Handshakes (3 tries); kExitOk, or kExitLinkError after one line on err.
 int connect_client(LinkClient& c, const char* cmd, std::ostream& err);
 

@@ -4,9 +4,9 @@
 // in-process pair of ends (tests, the simavr harness's --bench mode).
 #pragma once
 
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
-#include <condition_variable>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -66,7 +66,8 @@ class SerialPort final : public FdTransport {
   static bool baud_supported(unsigned baud);
 
  private:
-  SerialPort(int fd, std::string path, unsigned baud) : FdTransport(fd, true), path_(std::move(path)), baud_(baud) {}
+  SerialPort(int fd, std::string path, unsigned baud)
+      : FdTransport(fd, true), path_(std::move(path)), baud_(baud) {}
   static int open_fd(const std::string& path, unsigned baud, std::string* error);
   void release();
   std::string path_;
@@ -83,7 +84,8 @@ class BytePipeEnd final : public ByteTransport {
     std::deque<uint8_t> bytes;
     bool closed = false;
   };
-  BytePipeEnd(std::shared_ptr<Channel> in, std::shared_ptr<Channel> out) : in_(std::move(in)), out_(std::move(out)) {}
+  BytePipeEnd(std::shared_ptr<Channel> in, std::shared_ptr<Channel> out)
+      : in_(std::move(in)), out_(std::move(out)) {}
   ~BytePipeEnd() override { close(); }
   bool write(const uint8_t* data, size_t n) override;
   long read(uint8_t* out, size_t cap, double timeout_s) override;

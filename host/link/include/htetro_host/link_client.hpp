@@ -17,8 +17,8 @@
 namespace htetro::host {
 
 struct LinkClientConfig {
-  double reply_timeout = 0.25;      ///< wait for an Ack/Nack/reply [s]
-  int attempts = 3;                 ///< sends of a command before giving up (new seq each time)
+  double reply_timeout = 0.25;  ///< wait for an Ack/Nack/reply [s]
+  int attempts = 3;             ///< sends of a command before giving up (new seq each time)
   /// No telemetry for this long = link lost [s]. Twice the firmware's command
   /// watchdog: the robot's safety is the firmware's (it stops by 250 ms); the
   /// host only has to notice, and a 2-core host stalls for 300 ms at times.
@@ -39,7 +39,7 @@ struct LinkStats {
   uint64_t telemetry_bytes = 0;  ///< wire bytes of telemetry frames
   uint64_t twist_frames = 0, twist_bytes = 0;
   uint64_t acks = 0, nacks = 0;
-  uint64_t bad_rx = 0;           ///< frames from the firmware that failed CRC/parse
+  uint64_t bad_rx = 0;  ///< frames from the firmware that failed CRC/parse
 };
 
 class LinkClient {

@@ -31,24 +31,24 @@
 namespace htetro::host {
 
 struct FusionConfig {
-  double odom_xy_std = 0.02;      ///< odometry position error growth [m per sqrt(m) travelled]
-  double odom_theta_std = 0.02;   ///< odometry heading error growth [rad per sqrt(m travelled + rad turned)]
-  double pose_xy_std = 0.03;      ///< localiser position noise per axis [m]
-  double pose_theta_std = 0.02;   ///< localiser heading noise [rad]
-  double history = 1.5;           ///< odometry kept for rewinding [s]; older fixes are refused
-  double gate_sigma = 5.0;        ///< refuse fixes further than this many sigma; 0 = no gate
-  int gate_reset = 3;             ///< accept the fix after this many refusals in a row
+  double odom_xy_std = 0.02;     ///< odometry position error growth [m per sqrt(m) travelled]
+  double odom_theta_std = 0.02;  ///< odometry heading error growth [rad per sqrt(m travelled + rad turned)]
+  double pose_xy_std = 0.03;     ///< localiser position noise per axis [m]
+  double pose_theta_std = 0.02;  ///< localiser heading noise [rad]
+  double history = 1.5;          ///< odometry kept for rewinding [s]; older fixes are refused
+  double gate_sigma = 5.0;       ///< refuse fixes further than this many sigma; 0 = no gate
+  int gate_reset = 3;            ///< accept the fix after this many refusals in a row
   /// Fused poses are handed on only this long after the last accepted fix [s]
   /// (then the stale-pose rule stops the robot: no unbounded dead reckoning).
   double dead_reckoning_max = 1.0;
-  double start_xy_std = 0.5;      ///< uncertainty of the start pose [m]
-  double start_theta_std = 0.2;   ///< [rad]
+  double start_xy_std = 0.5;     ///< uncertainty of the start pose [m]
+  double start_theta_std = 0.2;  ///< [rad]
 };
 
 struct FusionCounts {
   long accepted = 0;
-  long gated = 0;     ///< refused by the jump gate
-  long too_old = 0;   ///< stamped before the odometry history or before the last fix
+  long gated = 0;    ///< refused by the jump gate
+  long too_old = 0;  ///< stamped before the odometry history or before the last fix
 };
 
 class PoseEstimator {
@@ -82,8 +82,8 @@ class PoseEstimator {
   };
   struct Anchor {
     double t;
-    Pose2 est;   ///< corrected pose at t
-    Sample odom; ///< odometry at t
+    Pose2 est;             ///< corrected pose at t
+    Sample odom;           ///< odometry at t
     double p_xy, p_theta;  ///< variances at t [m^2], [rad^2]
   };
   Sample sample_at(double t) const;

@@ -43,7 +43,7 @@ class Odometry {
 };
 
 struct SerialRobotConfig {
-  int udp_port = 0;              ///< 0: poses from odometry; else UDP on pose_bind:port
+  int udp_port = 0;  ///< 0: poses from odometry; else UDP on pose_bind:port
   /// With a UDP port: fuse the UDP poses with odometry (PoseEstimator) and
   /// hand the tracker the fused pose at odom_pose_rate_hz, while the last
   /// accepted fix is at most fusion.dead_reckoning_max old; false: the UDP
@@ -51,13 +51,13 @@ struct SerialRobotConfig {
   bool fuse = true;
   FusionConfig fusion;
   std::string pose_bind = "127.0.0.1";  ///< address the UDP pose socket binds to
-  std::string pose_sender;       ///< accepted sender "ADDR:PORT"; empty: the first one
-  double pose_jump_m = 0.5;      ///< refuse a UDP pose this far from the dead-reckoned prediction [m]
+  std::string pose_sender;              ///< accepted sender "ADDR:PORT"; empty: the first one
+  double pose_jump_m = 0.5;             ///< refuse a UDP pose this far from the dead-reckoned prediction [m]
   double pose_jump_rad = 0.5235987755982988;  ///< ... or this far in heading [rad] (30 deg)
-  bool clear_faults = false;     ///< connect() clears latched faults; false: it refuses to run with any
+  bool clear_faults = false;        ///< connect() clears latched faults; false: it refuses to run with any
   std::ostream* notices = nullptr;  ///< optional: warnings (other pose senders, cleared faults)
-  double odom_pose_rate_hz = 10; ///< odometry poses handed to the tracker per second
-  double twist_resend = 0.1;     ///< the held twist is resent at least this often [s] (watchdog 0.25 s)
+  double odom_pose_rate_hz = 10;    ///< odometry poses handed to the tracker per second
+  double twist_resend = 0.1;        ///< the held twist is resent at least this often [s] (watchdog 0.25 s)
 };
 
 class SerialRobot final : public RobotInterface {

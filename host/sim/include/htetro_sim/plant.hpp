@@ -66,9 +66,9 @@ class WheelMotor {
 };
 
 struct ModuleState {
-  double heading = 0.0;         ///< psi_i: wheel heading in the world [rad]
-  double speed = 0.0;           ///< v_i along the heading [m/s]
-  double yaw_rate = 0.0;        ///< psi_i dot [rad/s]
+  double heading = 0.0;                 ///< psi_i: wheel heading in the world [rad]
+  double speed = 0.0;                   ///< v_i along the heading [m/s]
+  double yaw_rate = 0.0;                ///< psi_i dot [rad/s]
   htetro::Vec2<double> slip{0.0, 0.0};  ///< module velocity minus body velocity at the axis, world [m/s]
 };
 
@@ -118,8 +118,8 @@ class Plant {
   void set_locked_hinges(uint8_t mask);
   /// The lattice angle the magnet of hinge k+1 pulls it to while held [rad].
   void set_latch_angle(int k, double rad) { latch_[static_cast<size_t>(k)] = rad; }
-  static constexpr double kLatchPullRate = 0.2;  ///< [rad/s]
-  static constexpr double kLatchPullTime = 0.05; ///< time constant of the pull [s]
+  static constexpr double kLatchPullRate = 0.2;   ///< [rad/s]
+  static constexpr double kLatchPullTime = 0.05;  ///< time constant of the pull [s]
   uint8_t locked_hinges() const { return locked_; }
   /// The angle hinge k+1 locked at [rad] (its shape's angle at construction).
   double hinge_lock_angle(int k) const { return lock_angle_[static_cast<size_t>(k)]; }
@@ -161,11 +161,11 @@ class Plant {
   TractionConfig traction_;
   GeometryConfig true_geometry_;
   double play_ = 0.0;
-  double block_side_ = 0.25;  ///< true block side [m]
+  double block_side_ = 0.25;                              ///< true block side [m]
   std::array<double, 4> radius_left_{}, radius_right_{};  ///< true wheel radii [m]
   std::array<double, 4> traction_now_{1.0, 1.0, 1.0, 1.0};
-  std::array<double, 4> slip_noise_{};  ///< OU state per module (relative)
-  std::array<htetro::Vec2<double>, 4> slip_body_{};  ///< rigid fit's slips in F_b [m/s]
+  std::array<double, 4> slip_noise_{};                ///< OU state per module (relative)
+  std::array<htetro::Vec2<double>, 4> slip_body_{};   ///< rigid fit's slips in F_b [m/s]
   std::array<double, 4> weight_{1.0, 1.0, 1.0, 1.0};  ///< their Huber weights
   double skid_threshold_ = 0.0;
   Rng rng_;
@@ -185,11 +185,9 @@ class Plant {
   uint32_t articulated_steps_ = 0;
 };
 
-
 /// The same least-squares body twist by Eigen's QR on the 8x3 system, for
 /// cross-checking the core's closed form. phi in F_b [rad], v [m/s].
 htetro::BodyTwist<double> fit_twist_eigen(const htetro::ShapeGeometry<double>& g,
-                                          const std::array<double, 4>& phi,
-                                          const std::array<double, 4>& v);
+                                          const std::array<double, 4>& phi, const std::array<double, 4>& v);
 
 }  // namespace htetro::host

@@ -31,10 +31,10 @@
 #include <vector>
 
 #include "app/config.hpp"
-#include "htetro_sim/roboclaw_model.hpp"
 #include "hal/digital_io.hpp"
 #include "hal/spi_bus.hpp"
 #include "htetro_sim/plant.hpp"
+#include "htetro_sim/roboclaw_model.hpp"
 #include "htetro_sim/sensors.hpp"
 #include "htetro_sim/sim_config.hpp"
 

@@ -53,15 +53,16 @@ class RoboClawLine : public fw::hal::ByteStream {
 
   struct Unit {
     // --- what the unit was told (valid packets addressed to it) ---
-    int32_t speed_m1 = 0;  ///< commanded speed (cmd 35-40) [QPPS]; 0 once the serial timeout stopped the motors
+    int32_t speed_m1 =
+        0;  ///< commanded speed (cmd 35-40) [QPPS]; 0 once the serial timeout stopped the motors
     int32_t speed_m2 = 0;
     uint32_t accel_m1 = 0;  ///< ramp toward speed_m1 [QPPS/s] (cmd 38/40); 0: no ramp (cmd 35/37)
     uint32_t accel_m2 = 0;
     double setpoint_m1 = 0.0;  ///< speed the unit's velocity loop holds now [QPPS]
     double setpoint_m2 = 0.0;
-    uint32_t drive_commands = 0;  ///< valid cmd 37 packets received
-    uint32_t packets = 0;         ///< valid packets addressed to this unit (writes and reads)
-    int serial_timeout = -1;      ///< last cmd 14 value [x 100 ms]; -1 never set, 0 disabled
+    uint32_t drive_commands = 0;    ///< valid cmd 37 packets received
+    uint32_t packets = 0;           ///< valid packets addressed to this unit (writes and reads)
+    int serial_timeout = -1;        ///< last cmd 14 value [x 100 ms]; -1 never set, 0 disabled
     double last_packet_time = 0.0;  ///< line time of the last valid packet to this unit [s]
     uint32_t serial_timeouts = 0;   ///< times the serial timeout stopped the motors
 

@@ -46,7 +46,7 @@ class PoseSensor {
  private:
   PoseSensorConfig config_;
   Rng rng_;
-  Rng event_rng_;      ///< jumps and dropouts: own stream, so the noise sequence stays
+  Rng event_rng_;  ///< jumps and dropouts: own stream, so the noise sequence stays
   Pose2 jump_{};
   double dropout_until_ = -1.0;  ///< samples taken before this time are lost [s]
   long jumps_ = 0, dropouts_ = 0;

@@ -20,8 +20,9 @@ namespace htetro::host {
 
 struct MotorConfig {
   double time_constant = 0.06;  ///< first-order lag of the RoboClaw velocity loop [s]; 0 = instant
-  double rate_max = 16.0;       ///< |wheel rate| the motor can reach on a full battery [rad/s] (controller caps at 15)
-  double accel_max = 80.0;      ///< |wheel acceleration| limit [rad/s^2]; 0 = unlimited
+  double rate_max =
+      16.0;  ///< |wheel rate| the motor can reach on a full battery [rad/s] (controller caps at 15)
+  double accel_max = 80.0;  ///< |wheel acceleration| limit [rad/s^2]; 0 = unlimited
   /// Battery sag: the reachable wheel rate falls as the battery discharges,
   /// rate_max(t) = rate_max * max(0, 1 - battery_sag * t / 60) [fraction per minute]; 0 = none.
   double battery_sag = 0.0;
@@ -44,9 +45,9 @@ struct EncoderConfig {
 };
 
 struct PoseSensorConfig {
-  double rate_hz = 10.0;         ///< LIDAR/SLAM pose rate [Hz] (layer 1 runs at this rate)
-  double latency = 0.05;         ///< age of a pose when it arrives [s]
-  double noise_xy_sigma = 0.01;  ///< position noise per axis [m]
+  double rate_hz = 10.0;                 ///< LIDAR/SLAM pose rate [Hz] (layer 1 runs at this rate)
+  double latency = 0.05;                 ///< age of a pose when it arrives [s]
+  double noise_xy_sigma = 0.01;          ///< position noise per axis [m]
   double noise_theta_sigma = 0.0104720;  ///< heading noise [rad] (0.6 deg)
   /// Localiser jumps (a scan-matcher relocalising): at each sample a jump
   /// starts with probability jump_rate / rate_hz; it adds N(0, sigma^2) per
@@ -75,8 +76,8 @@ struct TractionConfig {
   /// exceed mu * normal_force, beyond that the module slides (the body
   /// follows the other modules). mu = 0: no friction limit.
   double mu = 0.0;
-  double normal_force = 14.7;     ///< per module [N] (6 kg robot on four modules)
-  double contact_damping = 750.0; ///< [N s/m]
+  double normal_force = 14.7;      ///< per module [N] (6 kg robot on four modules)
+  double contact_damping = 750.0;  ///< [N s/m]
 };
 
 /// The plant's true geometry against the controller's (RobotParams).
@@ -95,9 +96,9 @@ struct HingeConfig {
 };
 
 struct SimConfig {
-  double physics_dt = 0.001;    ///< plant integration step [s]
-  double firmware_rate_hz = 50; ///< module-controller (layer 2) rate [Hz]
-  uint64_t seed = 1;            ///< PRNG seed: same seed, same run
+  double physics_dt = 0.001;     ///< plant integration step [s]
+  double firmware_rate_hz = 50;  ///< module-controller (layer 2) rate [Hz]
+  uint64_t seed = 1;             ///< PRNG seed: same seed, same run
   MotorConfig motor;
   EncoderConfig encoder;
   PoseSensorConfig pose;
@@ -198,6 +199,8 @@ inline SimConfig profile_by_name(const std::string& name, bool* ok) {
   return SimConfig::disturbed();
 }
 /// The names profile_by_name() knows, for messages ("default|ideal|hardware").
-inline const char* profile_names() { return "default|ideal|hardware"; }
+inline const char* profile_names() {
+  return "default|ideal|hardware";
+}
 
 }  // namespace htetro::host

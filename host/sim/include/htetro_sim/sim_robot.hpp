@@ -25,8 +25,8 @@ class SimRobot final : public RobotInterface {
  public:
   /// Boots the firmware, applies `params` through its parameter table,
   /// runs the steering calibration when config.encoder.calibrate is set
-  /// (steering_calibration.hpp; modules at beta = 0), selects and locks `shape` (the switches of the shape are closed in the
-  /// simulated body). Robot time 0 is the moment the lock is confirmed.
+  /// (steering_calibration.hpp; modules at beta = 0), selects and locks `shape` (the switches of the shape
+  /// are closed in the simulated body). Robot time 0 is the moment the lock is confirmed.
   SimRobot(htetro::Shape shape, const htetro::RobotParams<double>& params, const SimConfig& config,
            const Pose2& start);
 

@@ -116,7 +116,7 @@ class SitlBoard {
   SitlSystem system_;
   UnconnectedStream unconnected_;
   fw::Amt20x encoder_;
-  uint64_t elapsed_us_ = 0;   ///< simulated time since construction [us]
+  uint64_t elapsed_us_ = 0;  ///< simulated time since construction [us]
   uint64_t next_tick_us_ = 0;
 };
 

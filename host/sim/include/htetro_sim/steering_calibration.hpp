@@ -28,13 +28,14 @@ namespace htetro::sim {
 
 struct SteeringCalibration {
   link::Error result = link::Error::Ok;  ///< of set_calibration / store_calibration
-  std::array<double, 4> offset{};             ///< the offsets stored [rad]
-  std::array<double, 4> mean_raw{};           ///< circular mean of the raw readings [rad], (-pi, pi]
+  std::array<double, 4> offset{};        ///< the offsets stored [rad]
+  std::array<double, 4> mean_raw{};      ///< circular mean of the raw readings [rad], (-pi, pi]
 };
 
 /// Runs the procedure above on `fw`. wait_tick() must advance the robot
 /// until the firmware has run at least one more control tick. samples >= 1.
-SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw, const std::function<void()>& wait_tick,
+SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw,
+                                               const std::function<void()>& wait_tick,
                                                const std::array<double, 4>& known_beta, int samples,
                                                int counts_per_turn = 4096);
 

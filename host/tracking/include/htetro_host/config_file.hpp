@@ -66,7 +66,7 @@ struct ConfigKey {
   std::string section;  ///< dotted TOML table path: "sim.motor"
   std::string key;
   ConfigType type;
-  double min, max;      ///< inclusive; Bool: 0, 1
+  double min, max;  ///< inclusive; Bool: 0, 1
   std::string unit;
   std::string doc;
   std::function<double(const RunConfig&)> get;
@@ -95,7 +95,8 @@ ConfigKey config_key(const char* section, const char* key, double min, double ma
 
 /// One row: section, key, min, max, unit, doc, and the field's path in RunConfig.
 #define HTETRO_CONFIG_KEY(SECTION, KEY, MIN, MAX, UNIT, DOC, FIELD) \
-  ::htetro::host::config_key(SECTION, KEY, MIN, MAX, UNIT, DOC, [](::htetro::host::RunConfig& c) -> auto& { return c.FIELD; })
+  ::htetro::host::config_key(                                       \
+      SECTION, KEY, MIN, MAX, UNIT, DOC, [](::htetro::host::RunConfig & c) -> auto& { return c.FIELD; })
 
 /// The table: every key a config file may set, in print order.
 const std::vector<ConfigKey>& config_keys();

@@ -7,8 +7,8 @@
 //           corner_tolerance / (1 / cos(phi/2) - 1))
 // (phi: the corner's deflection), so each arc uses at most half of either
 // segment and the path passes the corner's waypoint at
-// r (1 / cos(phi/2) - 1) <= corner_tolerance (corner_cut()). The path is broken (the robot stops) only where a
-// motion cannot be blended:
+// r (1 / cos(phi/2) - 1) <= corner_tolerance (corner_cut()). The path is broken (the robot stops) only where
+// a motion cannot be blended:
 //   - a cusp: deflection above kCuspDeflection (the path reverses);
 //   - a spin: a waypoint closer than kMinSectionLength to the previous one
 //     (a heading change with no room to blend it): stop, turn on the spot
@@ -83,18 +83,18 @@ class ContinuousFollower final : public FollowerBase {
 
   /// One sample of a leg's path.
   struct Sample {
-    double s = 0.0, t = 0.0;               ///< arc length [m], time from the leg's start [s]
-    double x = 0.0, y = 0.0, psi = 0.0;    ///< position [m], path tangent [rad]
-    double kappa = 0.0;                    ///< path curvature [1/m]
-    double theta = 0.0, dtheta_ds = 0.0;   ///< heading [rad], its rate per metre [rad/m]
-    double v = 0.0;                        ///< planned speed [m/s]
+    double s = 0.0, t = 0.0;              ///< arc length [m], time from the leg's start [s]
+    double x = 0.0, y = 0.0, psi = 0.0;   ///< position [m], path tangent [rad]
+    double kappa = 0.0;                   ///< path curvature [1/m]
+    double theta = 0.0, dtheta_ds = 0.0;  ///< heading [rad], its rate per metre [rad/m]
+    double v = 0.0;                       ///< planned speed [m/s]
   };
   struct Leg {
     bool spin = false;
-    std::vector<Sample> path;              ///< run legs: the sampled path
-    Pose2 at;                              ///< spin legs: where [m], heading at the start
-    double turn = 0.0;                     ///< spin legs: heading change [rad]
-    Trapezoid spin_profile;                ///< spin legs: in the heading
+    std::vector<Sample> path;                      ///< run legs: the sampled path
+    Pose2 at;                                      ///< spin legs: where [m], heading at the start
+    double turn = 0.0;                             ///< spin legs: heading change [rad]
+    Trapezoid spin_profile;                        ///< spin legs: in the heading
     std::vector<std::pair<double, size_t>> marks;  ///< (time in leg [s], waypoints reached after it)
     double duration() const { return spin ? spin_profile.duration() : path.empty() ? 0.0 : path.back().t; }
   };
@@ -115,7 +115,7 @@ class ContinuousFollower final : public FollowerBase {
   std::vector<Leg> legs_;
   size_t leg_ = 0;
   size_t waypoint_count_ = 0;
-  size_t first_ = 0;  ///< waypoints reached before the current plan began
+  size_t first_ = 0;       ///< waypoints reached before the current plan began
   double leg_time_ = 0.0;  ///< time into the current leg at the last pose [s]
   double corner_cut_ = 0.0;
   Pose2 goal_;

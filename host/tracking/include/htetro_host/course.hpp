@@ -3,12 +3,12 @@
 // skipped. Every problem is reported as one line "FILE:LINE: problem".
 #pragma once
 
-#include "htetro/shape.hpp"
-#include "htetro_host/pose.hpp"
-
 #include <istream>
 #include <string>
 #include <vector>
+
+#include "htetro/shape.hpp"
+#include "htetro_host/pose.hpp"
 
 namespace htetro::host {
 

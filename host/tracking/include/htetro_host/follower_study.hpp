@@ -18,7 +18,7 @@ struct RunConfig;
 /// dir/follower.png (tools/plot_follower.py). Courses are read from HTETRO_COURSES_DIR (environment)
 /// or the repository's courses/. Returns kExitOk, kExitTimeout (a run not
 /// completed) or kExitBadInput.
-int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs, bool plots, std::ostream& out,
-                       std::ostream& err);
+int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jobs, bool plots,
+                       std::ostream& out, std::ostream& err);
 
 }  // namespace htetro::host

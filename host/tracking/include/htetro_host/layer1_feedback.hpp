@@ -46,7 +46,8 @@ class PosePredictor {
 /// hold_radius when `hold` is set), heading error with the yaw-rate
 /// feed-forward folded in, then htetro::locate_icr.
 htetro::IcrCommand<double> layer1_command(const Reference& r, const Pose2& estimate, bool hold,
-                                          const TrackerConfig& config, const htetro::RobotParams<double>& params);
+                                          const TrackerConfig& config,
+                                          const htetro::RobotParams<double>& params);
 
 /// The twist of direction `direction` (body frame) scaled so the fastest
 /// module of `geometry` moves at `module_speed` [m/s]; zero for a zero direction.

@@ -24,7 +24,7 @@ PoseSensorConfig localisation_study_localiser();
 /// study's localiser and cfg.fusion's standard deviations (jobs threads);
 /// writes dir/localisation.md and dir/localisation.csv. Returns kExitOk,
 /// kExitTimeout (a run not completed) or kExitBadInput.
-int run_localisation_study(const std::string& dir, const RunConfig& cfg, int runs, unsigned jobs, std::ostream& out,
-                           std::ostream& err);
+int run_localisation_study(const std::string& dir, const RunConfig& cfg, int runs, unsigned jobs,
+                           std::ostream& out, std::ostream& err);
 
 }  // namespace htetro::host

@@ -33,7 +33,8 @@ class LocalisedSimRobot final : public RobotInterface {
   /// `robot` must outlive this; its shape, parameters and start pose are
   /// the odometry's.
   LocalisedSimRobot(SimRobot& robot, PoseSource source, const FusionConfig& fusion, htetro::Shape shape,
-                    const htetro::RobotParams<double>& params, const Pose2& start, double pose_rate_hz = 10.0);
+                    const htetro::RobotParams<double>& params, const Pose2& start,
+                    double pose_rate_hz = 10.0);
 
   LinkStatus set_shape(htetro::Shape shape) override { return robot_.set_shape(shape); }
   LinkStatus send_twist(const htetro::BodyTwist<double>& t) override { return robot_.send_twist(t); }

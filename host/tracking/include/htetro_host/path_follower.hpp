@@ -83,7 +83,8 @@ class FollowerBase : public PathFollower {
 };
 
 /// The follower config.follower names (0: WaypointTracker, 1: ContinuousFollower).
-std::unique_ptr<PathFollower> make_path_follower(const Course& course, const Pose2& start, htetro::Shape shape,
+std::unique_ptr<PathFollower> make_path_follower(const Course& course, const Pose2& start,
+                                                 htetro::Shape shape,
                                                  const htetro::RobotParams<double>& params,
                                                  const TrackerConfig& config);
 

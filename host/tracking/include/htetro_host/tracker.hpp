@@ -31,8 +31,6 @@
 
 namespace htetro::host {
 
-
-
 class WaypointTracker final : public FollowerBase {
  public:
   WaypointTracker(const Course& course, const Pose2& start, htetro::Shape shape,
@@ -59,8 +57,8 @@ class WaypointTracker final : public FollowerBase {
   size_t index_ = 0;
   Segment segment_;
   Trapezoid profile_;
-  double length_ = 0.0;       ///< segment length [m]
-  double turn_ = 0.0;         ///< heading change along the segment [rad]
+  double length_ = 0.0;  ///< segment length [m]
+  double turn_ = 0.0;    ///< heading change along the segment [rad]
   htetro::IcrCommand<double> icr_{};
 };
 

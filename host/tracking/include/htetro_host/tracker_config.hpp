@@ -7,22 +7,22 @@
 namespace htetro::host {
 
 struct TrackerConfig {
-  double speed_max = 0.2;            ///< cruise speed along a segment [m/s]
-  double accel_max = 0.25;           ///< along-segment acceleration [m/s^2]
-  double yaw_rate_max = 0.4;         ///< orientation profile rate [rad/s]
-  double yaw_accel_max = 0.5;        ///< orientation profile acceleration [rad/s^2]
-  double k_pos = 1.5;                ///< position feedback gain [1/s]
-  double feedback_speed_max = 0.1;   ///< cap on the fed-back velocity [m/s]
-  double position_tolerance = 0.015; ///< waypoint reached: |p - p_wp| below [m]
-  double heading_tolerance = 0.035;  ///< and |theta - theta_wp| below [rad] (2 deg)
-  double hold_radius = 0.01;         ///< in Settle, no translation fed back inside this [m]
-  double align_tolerance = 0.07;     ///< modules aligned: |beta_d - beta| below [rad] (4 deg)
-  double align_speed = 0.003;        ///< module creep speed while aligning [m/s]
-  double align_timeout = 3.0;        ///< give up aligning after [s]
+  double speed_max = 0.2;             ///< cruise speed along a segment [m/s]
+  double accel_max = 0.25;            ///< along-segment acceleration [m/s^2]
+  double yaw_rate_max = 0.4;          ///< orientation profile rate [rad/s]
+  double yaw_accel_max = 0.5;         ///< orientation profile acceleration [rad/s^2]
+  double k_pos = 1.5;                 ///< position feedback gain [1/s]
+  double feedback_speed_max = 0.1;    ///< cap on the fed-back velocity [m/s]
+  double position_tolerance = 0.015;  ///< waypoint reached: |p - p_wp| below [m]
+  double heading_tolerance = 0.035;   ///< and |theta - theta_wp| below [rad] (2 deg)
+  double hold_radius = 0.01;          ///< in Settle, no translation fed back inside this [m]
+  double align_tolerance = 0.07;      ///< modules aligned: |beta_d - beta| below [rad] (4 deg)
+  double align_speed = 0.003;         ///< module creep speed while aligning [m/s]
+  double align_timeout = 3.0;         ///< give up aligning after [s]
   /// Only telemetry stamped this long after Align began counts: older frames
   /// still show the targets of the previous command [s].
   double align_settle_time = 0.1;
-  bool predict_latency = true;       ///< predict the pose over its latency
+  bool predict_latency = true;  ///< predict the pose over its latency
   /// Pose filter: estimate = prediction + g (measurement - prediction), the
   /// prediction from the last estimate and the twists sent since; 1 = raw poses.
   double pose_filter_gain = 0.4;

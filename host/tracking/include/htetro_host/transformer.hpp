@@ -26,11 +26,11 @@ struct TransformOptions {
 
 struct TransformResult {
   bool ok = false;
-  std::string error;               ///< one line naming the step, hinge or switch, when !ok
+  std::string error;  ///< one line naming the step, hinge or switch, when !ok
   htetro::TransformPlan plan{};
   int steps_done = 0;
   std::vector<double> step_seconds;  ///< robot time each completed step took [s]
-  double seconds = 0.0;            ///< the whole transformation [s]
+  double seconds = 0.0;              ///< the whole transformation [s]
 };
 
 /// Called with every telemetry frame that arrives during the transformation.
@@ -38,8 +38,9 @@ using TelemetryObserver = std::function<void(const ModuleTelemetry&)>;
 
 /// Transforms the robot, at rest and latched in `from`, into `to`. Prints a
 /// line per step to *progress (may be nullptr).
-TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetro::Shape to, std::ostream* progress,
-                                const TelemetryObserver& on_telemetry = {}, const TransformOptions& opt = {});
+TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetro::Shape to,
+                                std::ostream* progress, const TelemetryObserver& on_telemetry = {},
+                                const TransformOptions& opt = {});
 
 /// One line describing why a move failed, from the telemetry at the failure.
 std::string describe_move_failure(const htetro::PlanStep& step, const ModuleTelemetry& t);
