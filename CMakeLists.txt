@@ -28,7 +28,11 @@ add_library(htetro::warnings ALIAS htetro_warnings)
 target_compile_options(htetro_warnings INTERFACE -Wall -Wextra -Wshadow -Werror)
 add_library(htetro_conversion_warnings INTERFACE)
 add_library(htetro::conversion_warnings ALIAS htetro_conversion_warnings)
-if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+# The sanitizer build (preset asan) turns them off: UBSan's shift and overflow
+# instrumentation hides value ranges from gcc, which then reports expressions
+# it accepts in the normal build (e.g. (w >> i) & 1u on a uint16_t).
+option(HTETRO_CONVERSION_WARNINGS "-Wconversion -Wsign-conversion -Wdouble-promotion on htetro::conversion_warnings" ON)
+if(HTETRO_CONVERSION_WARNINGS AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   target_compile_options(htetro_conversion_warnings INTERFACE -Wconversion -Wsign-conversion -Wdouble-promotion)
 endif()
 

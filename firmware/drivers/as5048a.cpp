@@ -5,7 +5,7 @@ namespace fw {
 
 bool As5048a::parity_even(uint16_t w) {
   uint8_t ones = 0;
-  for (uint8_t i = 0; i < 16; ++i) ones = static_cast<uint8_t>(ones + ((w >> i) & 1u));
+  for (uint8_t i = 0; i < 16; ++i) ones = static_cast<uint8_t>(ones + ((static_cast<unsigned>(w) >> i) & 1u));
   return (ones & 1u) == 0;
 }
 

@@ -116,7 +116,7 @@ int16_t apply_calibration_counts(const ModuleCalibration& c, uint16_t counts, ui
   const int32_t d = static_cast<int32_t>(c.correction[j]) - c.correction[i];
   // d * frac / 2^idx_shift in fine units = d * frac / 2^(idx_shift - 4), rounded; idx_shift >= 4.
   const uint8_t s = static_cast<uint8_t>(idx_shift - 4);
-  const int32_t half = s ? (1L << (s - 1)) : 0;
+  const int32_t half = s ? static_cast<int32_t>(static_cast<int32_t>(1) << (s - 1)) : 0;
   const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d * frac + half) >> s);
   int32_t b = raw - static_cast<int32_t>(c.offset) * kFine - corr;
   // raw in [0, 2 pi), offset and correction within +-3.28 rad: at most two turns.

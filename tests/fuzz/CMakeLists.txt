@@ -30,7 +30,7 @@ if(HTETRO_LINK_CLANGXX)
       ${PROJECT_SOURCE_DIR}/tests/support/fake_hal.cpp ${PROJECT_SOURCE_DIR}/tests/support/fake_encoders.cpp
       ${PROJECT_SOURCE_DIR}/host/sim/src/roboclaw_model.cpp)
   set(_fuzz_includes ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common/include ${PROJECT_SOURCE_DIR}/firmware
-      ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/host/sim/include)
+      ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/host/sim/include ${PROJECT_SOURCE_DIR}/host/base/include)
   string(REPLACE ";" "|" _fuzz_sources "${_fuzz_sources}")
   string(REPLACE ";" "|" _fuzz_includes "${_fuzz_includes}")
   add_test(NAME fw_fuzz

@@ -74,7 +74,8 @@ inline uint16_t crc16_update(uint16_t crc, uint8_t byte) {
 inline uint16_t crc16_update_bitwise(uint16_t crc, uint8_t byte) {
   crc = static_cast<uint16_t>(crc ^ (static_cast<uint16_t>(byte) << 8));
   for (uint8_t i = 0; i < 8; ++i) {
-    crc = (crc & 0x8000u) ? static_cast<uint16_t>((crc << 1) ^ 0x1021u) : static_cast<uint16_t>(crc << 1);
+    crc = (crc & 0x8000u) ? static_cast<uint16_t>((static_cast<unsigned>(crc) << 1) ^ 0x1021u)
+                          : static_cast<uint16_t>(crc << 1);
   }
   return crc;
 }
