@@ -83,8 +83,8 @@ link::Error Firmware::direct_drive(uint8_t module, float left, float right) {
   // Steering-rate limit: on the spot, beta_dot = r_w (w_R - w_L) / (2 d).
   limit_differential(&left, &right, 2.0f * p.wheel_to_centre * p.steer_rate_max / p.wheel_radius);
   if (mode_ != link::RunMode::DirectDrive) direct_ = zero_rates();
-  direct_.left[module] = mrad_from_rad(left);
-  direct_.right[module] = mrad_from_rad(right);
+  direct_.left[module] = mrad_toward_zero(left);  // toward zero: the caps above hold
+  direct_.right[module] = mrad_toward_zero(right);
   mode_ = link::RunMode::DirectDrive;
   note_command();
   return link::Error::Ok;

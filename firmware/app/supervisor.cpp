@@ -25,6 +25,14 @@ int16_t mrad_from_rad(float rad_s) {
   return static_cast<int16_t>(m >= 0.0f ? m + 0.5f : m - 0.5f);
 }
 
+int16_t mrad_toward_zero(float rad_s) {
+  const float m = rad_s * 1000.0f;
+  if (!(m == m)) return 0;  // NaN
+  if (m >= static_cast<float>(kMradMax)) return kMradMax;
+  if (m <= -static_cast<float>(kMradMax)) return -kMradMax;
+  return static_cast<int16_t>(m);  // truncation: toward zero
+}
+
 WheelRates rates_from(const WheelSet& w) {
   WheelRates r;
   for (uint8_t i = 0; i < 4; ++i) {

@@ -48,6 +48,8 @@ inline WheelRates zero_rates() {
 /// rad/s -> mrad/s, rounded to nearest, saturated to +-kMradMax; NaN -> 0.
 /// The float boundary (the core's output, direct-drive commands), not per wheel in the supervisor.
 int16_t mrad_from_rad(float rad_s);
+/// rad/s -> mrad/s rounded toward zero, so a rate clamped to a limit stays within it.
+int16_t mrad_toward_zero(float rad_s);
 WheelRates rates_from(const WheelSet& w);
 /// mrad/s -> rad/s (commands, tests; not the tick).
 WheelSet wheels_from(const WheelRates& r);

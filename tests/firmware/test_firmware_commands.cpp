@@ -205,6 +205,20 @@ TEST_F(FirmwareTest, DirectDriveWhileUnlockedNeedsManualModeAndIsCapped) {
   EXPECT_EQ(fw.direct_drive(0, 1.0f, 1.0f), link::Error::WrongState);
 }
 
+// Regression (found by fw_fuzz): wheel rates are sent in mrad/s, and rounding
+// to the nearest mrad/s took a capped wheel past its cap (1.5156 rad/s gave
+// 1.516). A cap stays a cap: the capped rates round toward zero.
+TEST_F(FirmwareTest, ManualCapIsNotExceededByTheMradRounding) {
+  fw.begin();
+  ASSERT_EQ(fw.set_param(ParamId::ManualWheelRate, 1.5156f), link::Error::Ok);
+  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), link::Error::Ok);
+  ASSERT_EQ(fw.direct_drive(0, 5.0f, 5.0f), link::Error::Ok);
+  ticks_n(5);
+  EXPECT_LE(fw.output().left[0], 1.5156f);
+  EXPECT_LE(fw.output().right[0], 1.5156f);
+  EXPECT_GE(fw.output().left[0], 1.5150f);
+}
+
 TEST_F(FirmwareTest, ParametersAreRangeCheckedAndOnlyChangedAtRest) {
   fw.begin();
   float v = 0;
