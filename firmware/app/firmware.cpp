@@ -185,10 +185,15 @@ void Firmware::run_tick(uint8_t ticks) {
   // the timeout), then the latched fault.
   const uint32_t timeout_us = static_cast<uint32_t>(cfg_.safety.command_timeout_ms) * 1000u;
   const uint32_t window_us = static_cast<uint32_t>(cfg_.safety.command_stop_window_ms) * 1000u;
+  // The deadline holds whatever the mode: Idle with the wheels still turning
+  // (a ClearFaults while driving ends the motion but leaves the gentle ramp)
+  // is watched too, so the wheels are at zero by the timeout after the last
+  // motion command. Only a commanded motion latches the fault.
   const uint32_t silent_us = t0 - last_command_us_;
   if (mode_ != link::RunMode::Idle && silent_us > timeout_us) latch(link::fault::kWatchdog);
-  const bool stop_by = mode_ != link::RunMode::Idle && (faults_ & link::fault::kWatchdog) == 0 &&
-                       silent_us + window_us >= timeout_us;
+  const bool watched = mode_ != link::RunMode::Idle || !all_zero(output_);
+  const bool stop_by =
+      watched && (faults_ & link::fault::kWatchdog) == 0 && silent_us + window_us >= timeout_us;
   if (mode_ == link::RunMode::Twist && !lock_.locked_in(active_shape_)) {
     stop_now_ = true;  // lock released or lost under closed loop
     mode_ = link::RunMode::Idle;

@@ -120,20 +120,28 @@ TEST_F(FirmwareTest, ACommandInTheStopWindowResumesWithoutAFault) {
 
 TEST_F(FirmwareTest, ClearFaultsDuringTheWatchdogRampDoesNotRestartTheStaleTwist) {
   start_moving();
+  fw.set_twist({0.2f, 0.0f, 0.0f});  // the last motion command
+  const uint32_t t_cmd = clock.now_us;
+  const uint32_t timeout_us = fw.config().safety.command_timeout_ms * 1000u;
   // Stop the wheels part of the way with the watchdog's stop window, then
   // clear faults every tick (never a motion command): the clears must not
-  // restart the stale twist, and the wheels keep slowing to zero.
+  // restart the stale twist, and the wheels keep slowing, on the same stop
+  // window ramp, to zero by the timeout after the last motion command.
   ticks_n(9);
   float prev = fw.output().left[0];
   ASSERT_GT(prev, 0.0f);
-  const float ramp_step = fw.config().safety.watchdog_ramp * 0.02f;
   for (int i = 0; i < 100; ++i) {
     EXPECT_EQ(fw.clear_faults(), link::Error::Ok);
     EXPECT_EQ(fw.mode(), link::RunMode::Idle);
     tick();
     const float now = fw.output().left[0];
-    EXPECT_LE(now, prev) << "tick " << i;                      // never back up
-    EXPECT_GE(now, prev - ramp_step - 1e-4f) << "tick " << i;  // the gentle ramp once Idle
+    EXPECT_LE(now, prev) << "tick " << i;  // never back up
+    if (clock.now_us - t_cmd + 40000u < timeout_us) {
+      EXPECT_GT(now, 0.0f) << "tick " << i;  // a ramp, not a step
+    }
+    if (clock.now_us - t_cmd >= timeout_us) {
+      EXPECT_EQ(now, 0.0f) << "tick " << i;  // zero by the timeout
+    }
     prev = now;
   }
   EXPECT_TRUE(all_zero(fw.output()));
@@ -142,6 +150,38 @@ TEST_F(FirmwareTest, ClearFaultsDuringTheWatchdogRampDoesNotRestartTheStaleTwist
   // A real motion command still works afterwards.
   fw.clear_faults();
   EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), link::Error::Ok);
+}
+
+// Regression (found by fw_fuzz): a ClearFaults while driving, before the
+// stop window, ended the twist and left the wheels on the gentle Idle ramp
+// (watchdog_ramp), outside the watchdog: they still turned 390 ms after the
+// last motion command. The wheels must be at zero by the command timeout
+// after the last motion command whatever the mode.
+TEST_F(FirmwareTest, ClearFaultsWhileDrivingStillStopsTheWheelsByTheCommandTimeout) {
+  start_moving();
+  for (int i = 0; i < 10; ++i) {  // fast: the gentle ramp (30 rad/s^2) needs longer than the timeout
+    fw.set_twist({0.6f, 0.0f, 0.0f});
+    tick();
+  }
+  fw.set_twist({0.6f, 0.0f, 0.0f});  // the last motion command
+  const uint32_t t_cmd = clock.now_us;
+  const uint32_t timeout_us = fw.config().safety.command_timeout_ms * 1000u;
+  ticks_n(3);  // 60 ms later, before the stop window
+  ASSERT_GT(fw.output().left[0], 0.25f * fw.config().safety.watchdog_ramp);  // > 250 ms of gentle ramp
+  EXPECT_EQ(fw.clear_faults(), link::Error::Ok);
+  EXPECT_EQ(fw.mode(), link::RunMode::Idle);
+  float prev = fw.output().left[0];
+  while (clock.now_us - t_cmd < timeout_us + 40000u) {
+    tick();
+    const float now = fw.output().left[0];
+    EXPECT_LE(now, prev);  // never back up
+    prev = now;
+    if (clock.now_us - t_cmd >= timeout_us) {
+      EXPECT_TRUE(all_zero(fw.output())) << (clock.now_us - t_cmd) / 1000u << " ms after the last twist";
+    }
+  }
+  EXPECT_TRUE(all_units_stopped());
+  EXPECT_EQ(fw.faults(), 0);  // Idle: the expiry latches nothing (no motion was commanded)
 }
 
 TEST_F(FirmwareTest, ClearFaultsDoesNotFeedTheCommandWatchdog) {

@@ -10,6 +10,7 @@ target_link_libraries(htetro_fw_fuzz_rig PUBLIC htetro_test_doubles htetro_sim)
 target_link_libraries(htetro_fw_fuzz_rig PRIVATE htetro::warnings)
 
 htetro_test(fw_fuzz_rig_test SOURCES test_firmware_rig.cpp LIBS htetro_fw_fuzz_rig)
+target_compile_definitions(fw_fuzz_rig_test PRIVATE HTETRO_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/regressions")
 
 add_executable(fw_fuzz_seeds write_firmware_seeds.cpp)
 target_link_libraries(fw_fuzz_seeds PRIVATE htetro::warnings)
@@ -47,12 +48,6 @@ if(HTETRO_LINK_CLANGXX)
                    -P ${PROJECT_SOURCE_DIR}/tests/link/run_fuzz.cmake)
   math(EXPR _fw_fuzz_timeout "${HTETRO_FW_FUZZ_SECONDS} + 300")
   set_tests_properties(fw_fuzz PROPERTIES LABELS fuzz TIMEOUT ${_fw_fuzz_timeout})
-  # OPEN DEFECT, not fixed: from a fresh corpus the fuzzer finds within seconds an input
-  # (tests/fuzz/open/watchdog_291ms_wheels_turning.bin) after which the wheels still turn at
-  # 1.34 rad/s 291 ms after the last well-formed command (the invariant allows the 250 ms
-  # command timeout + 2 ticks). Replay: build/tests/fuzz/fuzz/firmware_fuzzer FILE.
-  # Disabled in the test command until the firmware (or the rig's notion of a command) is fixed.
-  set_tests_properties(fw_fuzz PROPERTIES DISABLED TRUE)
 else()
   message(WARNING "clang++ not found: the firmware fuzz test is skipped")
 endif()

@@ -33,6 +33,25 @@ float max_abs(const fw::WheelSet& w) {
   return m;
 }
 
+/// The commands that may feed the firmware's command watchdog (the motion
+/// commands, Stop, a hinge move's keep-alive: docs/protocol.md). Hello,
+/// ClearFaults, parameters and the lock commands never do, so a stream of
+/// them must not keep a wheel turning; whether the firmware accepts a
+/// command is not looked at (a refused one counts: the check stays sound).
+bool feeds_watchdog(hl::MsgType t) {
+  switch (t) {
+    case hl::MsgType::Twist:
+    case hl::MsgType::IcrTwist:
+    case hl::MsgType::Stop:
+    case hl::MsgType::DriveModule:
+    case hl::MsgType::DriveAll:
+    case hl::MsgType::MoveHinge:
+      return true;
+    default:
+      return false;
+  }
+}
+
 /// The board: the firmware fixture's wiring (tests/firmware/firmware_fixture.hpp)
 /// with the host link fed by the script.
 class Rig {
@@ -57,7 +76,8 @@ class Rig {
       // The rig's own decoder: does a well-formed command reach the firmware?
       if (shadow_.feed(b[i]) != hl::FrameStatus::Frame) continue;
       hl::Command c;
-      if (hl::parse_command(shadow_.payload(), shadow_.payload_size(), &c).ok()) command_in_flight_ = true;
+      if (hl::parse_command(shadow_.payload(), shadow_.payload_size(), &c).ok() && feeds_watchdog(c.type))
+        command_in_flight_ = true;
     }
   }
   void send_command(const uint8_t* payload, size_t n) {
@@ -148,8 +168,10 @@ class Rig {
     line0_.tx.clear();
     line1_.tx.clear();
     spi_.log.clear();
-    if (command_in_flight_ || !host_.rx.empty()) {
-      last_command_us_ = clock_.now_us;  // a command may have been handled in this pass
+    if (command_in_flight_) {
+      // A motion command may have been handled in this pass (the server
+      // takes one frame a pass; the others wait in the queue).
+      last_command_us_ = clock_.now_us;
       if (host_.rx.empty()) command_in_flight_ = false;
     }
 

@@ -3,6 +3,10 @@
 // from inputs that move the robot.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
 #include "app/command_interface.hpp"
 #include "firmware_rig.hpp"
 
@@ -50,6 +54,21 @@ TEST(FirmwareFuzzRig, ATruncatedOrEmptyScriptIsHandled) {
     std::vector<uint8_t> s(seeds[0].script.begin(), seeds[0].script.begin() + static_cast<long>(cut));
     EXPECT_EQ(run(s).violation, "") << "cut at " << cut;
   }
+}
+
+// Every input the fuzzer once found breaking an invariant
+// (tests/fuzz/regressions/, one file each, named after what broke) holds
+// them all now.
+TEST(FirmwareFuzzRig, EveryInputTheFuzzerFoundHoldsTheInvariantsNow) {
+  size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(HTETRO_FUZZ_REGRESSIONS_DIR)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::vector<uint8_t> script((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_FALSE(script.empty()) << e.path();
+    EXPECT_EQ(run(script).violation, "") << e.path().filename();
+    ++n;
+  }
+  EXPECT_GE(n, 1u);
 }
 
 }  // namespace
