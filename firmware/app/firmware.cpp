@@ -92,7 +92,8 @@ void Firmware::refresh_output_scales() {
   qpps_scale_ = qpps_scale(cfg_.motor.counts_per_wheel_rev());
   // mrad/s per period, rounded; the ranges of the table keep them far below 2^31.
   const float mrad_per_period = static_cast<float>(hal_.ticks->period_us()) * 1e-3f;
-  limits_one_tick_.rate_max = mrad_from_rad(controller_.params().wheel_rate_max);
+  // Toward zero: a limit rounded up would let a wheel out above wheel_rate_max.
+  limits_one_tick_.rate_max = mrad_toward_zero(controller_.params().wheel_rate_max);
   limits_one_tick_.track_step = rounded_product(cfg_.safety.wheel_accel_max, mrad_per_period);
   limits_one_tick_.ramp_step = rounded_product(cfg_.safety.watchdog_ramp, mrad_per_period);
 }

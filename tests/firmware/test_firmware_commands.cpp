@@ -219,6 +219,28 @@ TEST_F(FirmwareTest, ManualCapIsNotExceededByTheMradRounding) {
   EXPECT_GE(fw.output().left[0], 1.5150f);
 }
 
+// Regression (found by fw_fuzz): the wheel-rate limit in mrad/s was rounded
+// to nearest, so with wheel_rate_max = 4.00574 rad/s the supervisor let the
+// core's saturated wheels out at 4.006 rad/s. The limit rounds toward zero.
+TEST_F(FirmwareTest, WheelRateMaxIsNotExceededByTheMradRounding) {
+  fw.begin();
+  const float limit = 4.00574f;  // 4005.74 mrad/s: nearest rounds up
+  ASSERT_EQ(fw.set_param(ParamId::WheelRateMax, limit), link::Error::Ok);
+  ASSERT_EQ(fw.set_param(ParamId::WheelAccelMax, 10000.0f), link::Error::Ok);
+  lock(Shape::I);
+  float peak = 0.0f;
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_EQ(fw.set_twist({1.0f, 0.0f, 0.0f}), link::Error::Ok);  // far past the limit: saturated
+    tick();
+    for (int m = 0; m < 4; ++m) {
+      EXPECT_LE(std::fabs(fw.output().left[m]), limit) << "tick " << i << " module " << m;
+      EXPECT_LE(std::fabs(fw.output().right[m]), limit) << "tick " << i << " module " << m;
+      peak = std::fmax(peak, std::fmax(std::fabs(fw.output().left[m]), std::fabs(fw.output().right[m])));
+    }
+  }
+  EXPECT_GE(peak, limit - 0.002f);  // saturated at the limit, not short of it
+}
+
 TEST_F(FirmwareTest, ParametersAreRangeCheckedAndOnlyChangedAtRest) {
   fw.begin();
   float v = 0;
