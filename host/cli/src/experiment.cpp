@@ -1,10 +1,8 @@
 // `htetro experiment`: the paper's section IV for all seven shapes.
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 #include "htetro_host/cli.hpp"
 #include "htetro_host/config_file.hpp"
@@ -12,6 +10,7 @@
 #include "htetro_host/follower_study.hpp"
 #include "htetro_host/localisation_study.hpp"
 #include "htetro_host/number_parse.hpp"
+#include "htetro_host/parallel_jobs.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/reshape_study.hpp"
 #include "htetro_host/runner.hpp"
@@ -178,14 +177,7 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
     }
   }
   const auto wall0 = std::chrono::steady_clock::now();
-  std::atomic<size_t> next{0};
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < jobs_n; ++w) {
-    pool.emplace_back([&] {
-      for (size_t k = next++; k < jobs.size(); k = next++) run_job(jobs[k], cfg);
-    });
-  }
-  for (std::thread& t : pool) t.join();
+  run_parallel(jobs.size(), jobs_n, [&](size_t k) { run_job(jobs[k], cfg); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   double sim_time = 0.0, cpu = 0.0;
   bool all = true;

@@ -11,15 +11,14 @@
 #include "htetro_host/reshape_study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 #include "htetro_host/exit_status.hpp"
+#include "htetro_host/parallel_jobs.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/transform_log.hpp"
 #include "htetro_host/transformer.hpp"
@@ -145,15 +144,8 @@ int run_reshape_study(const ReshapeStudyOptions& opt, std::ostream& out, std::os
   const auto pairs = all_transitions();
   std::vector<ReshapeRow> rows(pairs.size());
   const auto wall0 = std::chrono::steady_clock::now();
-  std::atomic<size_t> next{0};
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < std::max(1u, opt.jobs); ++w) {
-    pool.emplace_back([&] {
-      for (size_t k = next++; k < pairs.size(); k = next++)
-        rows[k] = run_reshape(pairs[k].first, pairs[k].second, opt.cfg);
-    });
-  }
-  for (std::thread& t : pool) t.join();
+  run_parallel(pairs.size(), opt.jobs,
+               [&](size_t k) { rows[k] = run_reshape(pairs[k].first, pairs[k].second, opt.cfg); });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   const std::string md = opt.dir + "/reshape.md";

@@ -1,15 +1,14 @@
 #include "htetro_host/sweep.hpp"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <thread>
 #include <vector>
 
 #include "htetro_host/course.hpp"
 #include "htetro_host/exit_status.hpp"
+#include "htetro_host/parallel_jobs.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
 
@@ -67,24 +66,17 @@ int run_sweep(const SweepOptions& o, std::ostream& out, std::ostream& err) {
     }
   }
   const auto wall0 = std::chrono::steady_clock::now();
-  std::atomic<size_t> next{0};
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < o.jobs; ++w) {
-    pool.emplace_back([&] {
-      for (size_t k = next++; k < runs.size(); k = next++) {
-        SweepRun& r = runs[k];
-        RunOptions ro;
-        ro.course = default_course();
-        ro.shape = r.shape;
-        ro.params = o.config.robot;
-        ro.tracker = o.config.tracker;
-        SimConfig sim = scaled_disturbances(o.config.sim, static_cast<double>(r.level));
-        sim.seed = r.seed;
-        r.summary = run_simulation(ro, sim);
-      }
-    });
-  }
-  for (std::thread& t : pool) t.join();
+  run_parallel(runs.size(), o.jobs, [&](size_t k) {
+    SweepRun& r = runs[k];
+    RunOptions ro;
+    ro.course = default_course();
+    ro.shape = r.shape;
+    ro.params = o.config.robot;
+    ro.tracker = o.config.tracker;
+    SimConfig sim = scaled_disturbances(o.config.sim, static_cast<double>(r.level));
+    sim.seed = r.seed;
+    r.summary = run_simulation(ro, sim);
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   std::ofstream csv(o.dir + "/sweep.csv");
