@@ -22,7 +22,7 @@ if(TARGET htetro-avr-sim)
                    --numeric --seconds)
 endif()
 
-# `htetro` commands parsed by CLI11 so far (the others keep their hand parsers).
+# `htetro` commands by CLI11.
 add_test(NAME cli_htetro_config_help
          COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg config
                  --help-has --profile==default --help-has --profile=hardware --help-has --ideal=ideal
@@ -51,3 +51,10 @@ endforeach()
 add_test(NAME cli_htetro_param_missing_port_exits_2
          COMMAND sh -c "\"$0\" param 2>&1 | grep -q 'htetro param: --port DEV is required' && \"$0\" param; test $? -eq 2"
                  $<TARGET_FILE:htetro>)
+add_test(NAME cli_htetro_plan_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg plan --arg I --arg O
+                 --help-has "FROM=I L Z O T S J" --help-has TO=SHAPE --help-has --table=42
+                 --help-has "--clearance==0.008" --help-has "--clearance=[fraction of the block side l]"
+                 --help-has --unlatched-rests=latched --numeric --clearance)
+add_test(NAME cli_htetro_plan_missing_shapes_exits_2
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg plan --arg I --missing TO)

@@ -52,6 +52,12 @@ CLI::Validator shape_letter_check() {
       "I|L|Z|O|T|S|J");
 }
 
+CLI::Validator text_check(std::function<bool(const std::string&)> accepts, const std::string& refusal,
+                          const std::string& shown) {
+  return CLI::Validator(
+      [accepts, refusal](std::string& text) -> std::string { return accepts(text) ? "" : refusal; }, shown);
+}
+
 int parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out,
                        std::ostream& err) {
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
@@ -62,6 +68,10 @@ int parse_command_line(CLI::App& app, const std::vector<std::string>& args, std:
     return kExitOk;
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();
+    // CLI11 writes a validator's failure "NAME: message"; the message reads on from the name.
+    const size_t colon = what.find(": ");
+    if (dynamic_cast<const CLI::ValidationError*>(&e) != nullptr && colon != std::string::npos)
+      what.erase(colon, 1);
     std::replace(what.begin(), what.end(), '\n', ' ');
     err << app.get_name() << ": " << what << '\n';
     return kExitBadInput;

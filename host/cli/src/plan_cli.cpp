@@ -2,22 +2,17 @@
 // planner (htetro/transform_plan.hpp) on the command line.
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <string>
 
 #include "htetro/transform_plan.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/command_line.hpp"
 #include "htetro_host/mask_text.hpp"
 
 namespace htetro::host {
 
 namespace {
-
-const char* kPlanUsage =
-    "usage: htetro plan FROM TO [--clearance F] [--unlatched-rests]\n"
-    "       htetro plan --table [--clearance F] [--unlatched-rests]\n"
-    "  FROM, TO: one of I L Z O T S J; F: footprint clearance as a fraction of the block side\n";
 
 std::string angles(const HingeAnglesDeg& h) {
   std::ostringstream s;
@@ -79,33 +74,31 @@ void print_table(const PlanOptions<double>& o, std::ostream& out) {
 
 int run_plan_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   PlanOptions<double> o;
-  bool table = false;
+  bool table = false, unlatched = false;
+  std::string from_text, to_text;
+  CLI::App app(
+      "The core's transformation planner: the hinge moves from shape FROM to shape TO with the magnets each "
+      "releases, the switches that confirm it and the locks held; or, with --table, the plans of all 42 "
+      "transitions.",
+      "htetro plan");
+  app.add_option("FROM", from_text, "the shape the robot is in: one of I L Z O T S J (either case)")
+      ->type_name("SHAPE");
+  app.add_option("TO", to_text, "the shape to transform into: one of I L Z O T S J (either case)")
+      ->type_name("SHAPE");
+  app.add_flag("--table", table, "the plans of all 42 transitions as one Markdown table (takes no shapes)");
+  app.add_option(
+         "--clearance", o.clearance,
+         "footprint clearance [fraction of the block side l]: how far two blocks' footprints stay apart")
+      ->check(decimal_in(0.0, 0.2))
+      ->capture_default_str();
+  app.add_flag("--unlatched-rests", unlatched,
+               "let a plan rest between moves at angles no magnet and switch set latches (default: only at "
+               "latched angles)");
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
+  if (unlatched) o.rest_at_lock_points = false;
   std::vector<std::string> shapes;
-  for (size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    if (a == "--table") {
-      table = true;
-    } else if (a == "--unlatched-rests") {
-      o.rest_at_lock_points = false;
-    } else if (a == "--clearance") {
-      char* end = nullptr;
-      const std::string v = k + 1 < args.size() ? args[++k] : "";
-      const double c = std::strtod(v.c_str(), &end);
-      if (v.empty() || end != v.c_str() + v.size() || !(c > 0.0) || !(c < 0.2)) {
-        err << "htetro plan: --clearance needs a fraction in (0, 0.2), got '" << v << "'\n";
-        return kExitBadInput;
-      }
-      o.clearance = c;
-    } else if (a == "-h" || a == "--help") {
-      out << kPlanUsage;
-      return kExitOk;
-    } else if (!a.empty() && a[0] == '-') {
-      err << "htetro plan: unknown option '" << a << "'\n";
-      return kExitBadInput;
-    } else {
-      shapes.push_back(a);
-    }
-  }
+  for (const std::string* s : {&from_text, &to_text})
+    if (!s->empty()) shapes.push_back(*s);
   if (table) {
     if (!shapes.empty()) {
       err << "htetro plan: --table takes no shapes\n";
