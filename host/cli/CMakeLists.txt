@@ -4,6 +4,7 @@
 add_library(htetro_host_cli STATIC
   src/cli.cpp
   src/command_helpers.cpp
+  src/course_run_options.cpp
   src/link_cli_util.cpp
   src/stop_signal.cpp
   src/sim_cli.cpp

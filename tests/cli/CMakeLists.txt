@@ -58,3 +58,21 @@ add_test(NAME cli_htetro_plan_help_and_numbers
                  --help-has --unlatched-rests=latched --numeric --clearance)
 add_test(NAME cli_htetro_plan_missing_shapes_exits_2
          COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg plan --arg I --missing TO)
+add_test(NAME cli_htetro_experiment_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg experiment
+                 --help-has --out==experiment --help-has --seed=sim.seed --help-has --jobs==2
+                 --help-has "--jobs=INTEGER in [1 .. 64]" --help-has --profile==default --help-has --config=FILE
+                 --help-has --transient=lambda|icr-path --help-has --transients-per-shape==1000
+                 --help-has --follower=[segments|continuous] --help-has --follower=study
+                 --help-has --localisation-runs==5 --help-has --plot-dir=DIR --help-has --sweep=hardware
+                 --numeric --seed --numeric --jobs --numeric --transients-per-shape --numeric --localisation-runs)
+add_test(NAME cli_htetro_sim_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg sim --arg --quiet
+                 --help-has --shape==O --help-has --shape=I|L|Z|O|T|S|J --help-has --reshape=I|L|Z|O|T|S|J
+                 --help-has --course=[m] --help-has --start==0,0,0 --help-has --start=[deg]
+                 --help-has --log=FILE --help-has --plot=PNG --help-has --seed=sim.seed
+                 --help-has --timeout==300 --help-has --timeout=[s] --help-has --quiet=progress
+                 --help-has --profile==default --help-has --ideal=noise --help-has --config=wins
+                 --help-has --transient=robot.transient_mode --help-has --follower=tracker.follower
+                 --help-has --sil=--help
+                 --numeric --seed --numeric --timeout --numeric --start)

@@ -32,10 +32,11 @@ def run(cmd):
 
 
 def help_entry(text, opt):
-    """The help lines from the one naming opt up to the next option's line."""
+    """The help lines from the one that opt begins (its entry, not the usage
+    line or another entry's text) up to the next option's line."""
     lines = text.splitlines()
     for i, line in enumerate(lines):
-        if re.search(r"(^|[\s,])" + re.escape(opt) + r"([\s:=\[]|$)", line):
+        if re.match(r"\s*(-\w,)?" + re.escape(opt) + r"([\s:=\[]|$)", line):
             entry = [line]
             for nxt in lines[i + 1:]:
                 if re.match(r"^\s*-", nxt):

@@ -70,7 +70,7 @@ int parse_command_line(CLI::App& app, const std::vector<std::string>& args, std:
     std::string what = e.what();
     // CLI11 writes a validator's failure "NAME: message"; the message reads on from the name.
     const size_t colon = what.find(": ");
-    if (dynamic_cast<const CLI::ValidationError*>(&e) != nullptr && colon != std::string::npos)
+    if (dynamic_cast<const CLI::ValidationError*>(&e) != nullptr && colon != std::string::npos && colon > 0)
       what.erase(colon, 1);
     std::replace(what.begin(), what.end(), '\n', ' ');
     err << app.get_name() << ": " << what << '\n';

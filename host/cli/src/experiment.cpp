@@ -7,8 +7,10 @@
 #include <thread>
 
 #include "htetro_host/cli.hpp"
+#include "htetro_host/command_line.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/course_run_options.hpp"
 #include "htetro_host/follower_study.hpp"
 #include "htetro_host/localisation_study.hpp"
 #include "htetro_host/number_parse.hpp"
@@ -74,77 +76,83 @@ int run_experiment_command(const std::vector<std::string>& args, std::ostream& o
   std::string dir = "experiment";
   uint64_t seed = 1;
   unsigned jobs_n = 2;
-  bool plots = true, seed_given = false, sweep = false, profile_given = false;
+  bool no_plots = false, sweep = false, ideal_flag = false;
   std::string profile = "default", config_path;
   bool transients = false, reshape = false;
-  std::string plot_dir;          // --reshape: figures of single transitions
-  double transient_mode = -1.0;  // < 0: from the configuration
-  int follower = -1;             // < 0: from the configuration
-  bool follower_study = false;
+  std::string plot_dir;       // --reshape: figures of single transitions
+  std::string transient;      // empty: from the configuration
+  std::string follower_arg;   // --follower NAME; --follower alone: the follower study
   bool localisation = false;  // --localisation: odometry vs localiser vs fused
   uint64_t localisation_runs = 5;
   uint64_t per_shape = 1000;
-  for (size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    const bool has = k + 1 < args.size();
-    if (a == "--transients") {
-      transients = true;
-    } else if (a == "--reshape" || (a == "--plot-dir" && has)) {
-      reshape = true;
-      if (a == "--plot-dir") plot_dir = args[++k];
-    } else if (a == "--transients-per-shape" && has) {
-      if (!parse_unsigned_in(args[++k], 1, 100000, &per_shape)) {
-        return err << "htetro experiment: --transients-per-shape needs 1..100000\n", kExitBadInput;
-      }
-    } else if (a == "--transient") {
-      if (!has || !parse_transient_mode(args[++k], &transient_mode)) {
-        return err << "htetro experiment: --transient needs lambda or icr-path\n", kExitBadInput;
-      }
-    } else if (a == "--follower") {
-      // Alone: the segments-vs-continuous study; with a name: that follower for the other runs.
-      if (has && parse_follower_name(args[k + 1], &follower)) {
-        ++k;
-      } else if (has && args[k + 1].rfind("--", 0) != 0) {
-        return err << "htetro experiment: --follower needs segments or continuous (or nothing: the study)\n",
-               kExitBadInput;
-      } else {
-        follower_study = true;
-      }
-    } else if (a == "--localisation") {
-      localisation = true;
-    } else if (a == "--localisation-runs" && has) {
-      if (!parse_unsigned_in(args[++k], 1, 100, &localisation_runs)) {
-        return err << "htetro experiment: --localisation-runs needs 1..100\n", kExitBadInput;
-      }
-    } else if (a == "--out" && has) {
-      dir = args[++k];
-    } else if (a == "--seed" && has) {
-      if (!parse_unsigned(args[++k], &seed)) {
-        return err << "htetro experiment: --seed needs a non-negative integer\n", kExitBadInput;
-      }
-      seed_given = true;
-    } else if (a == "--profile" && has) {
-      profile = args[++k];
-      profile_given = true;
-    } else if (a == "--ideal") {
-      profile = "ideal";
-      profile_given = true;
-    } else if (a == "--sweep") {
-      sweep = true;
-    } else if (a == "--config" && has) {
-      config_path = args[++k];
-    } else if (a == "--jobs" && has) {
-      uint64_t n = 0;
-      if (!parse_unsigned_in(args[++k], 1, 64, &n))
-        return err << "htetro experiment: --jobs needs 1..64\n", kExitBadInput;
-      jobs_n = static_cast<unsigned>(n);
-    } else if (a == "--no-plots") {
-      plots = false;
-    } else {
-      err << "htetro experiment: unknown or incomplete option '" << a << "'\n";
-      return kExitBadInput;
-    }
-  }
+  CLI::App app(
+      "The paper's section IV in simulation for all seven shapes (results.md, logs and figures in DIR), or "
+      "one of the studies below.",
+      "htetro experiment");
+  app.add_option("--out", dir, "the directory the results, logs and figures are written to")
+      ->type_name("DIR")
+      ->capture_default_str();
+  CLI::Option* seed_opt = app.add_option("--seed", seed,
+                                         "seed of the disturbances' random numbers; default: the "
+                                         "configuration's sim.seed (1)")
+                              ->check(unsigned_in(0, UINT64_MAX));
+  app.add_option("--jobs", jobs_n, "worker threads running the simulations")
+      ->check(unsigned_in(1, 64))
+      ->capture_default_str();
+  app.add_flag("--no-plots", no_plots, "write no figures (default: figures by the tools/ scripts)");
+  CLI::Option* profile_opt = app.add_option("--profile", profile,
+                                            std::string("the configuration's defaults: ") + profile_names() +
+                                                " (hardware with --sweep)")
+                                 ->capture_default_str();
+  app.add_flag("--ideal", ideal_flag, "the same as --profile ideal");
+  app.add_option("--config", config_path,
+                 "a TOML configuration file over the profile's defaults (htetro config)")
+      ->type_name("FILE");
+  app.add_flag("--sweep", sweep,
+               "the disturbance sweep: the hardware profile's disturbances scaled (sweep.md)");
+  app.add_option("--transient", transient,
+                 "the steering transients: the lambda rule or the ICR path; default: the configuration's "
+                 "robot.transient_mode")
+      ->check(transient_check());
+  app.add_flag("--transients", transients, "the transients study: random steering transients of every shape");
+  app.add_option("--transients-per-shape", per_shape, "transients a shape in the --transients study")
+      ->check(unsigned_in(1, 100000))
+      ->capture_default_str();
+  app.add_flag("--reshape", reshape, "the reshape study: all 42 shape transitions (reshape.md)");
+  app.add_option("--plot-dir", plot_dir,
+                 "with --reshape: figures of single transitions in DIR (implies --reshape)")
+      ->type_name("DIR");
+  app.add_option("--follower", follower_arg,
+                 "with a name: that follower for the runs (default: the configuration's tracker.follower); "
+                 "alone: the segments-vs-continuous follower study")
+      ->expected(0, 1)
+      ->type_name("[segments|continuous]")
+      ->check(text_check(
+          [](const std::string& f) {
+            int n = 0;
+            return f.empty() || parse_follower_name(f, &n);
+          },
+          "needs segments or continuous (or nothing: the study)", ""));
+  app.add_flag("--localisation", localisation,
+               "the localisation study: odometry vs localiser vs fused poses (localisation.md)");
+  app.add_option("--localisation-runs", localisation_runs, "runs a shape and pose source in --localisation")
+      ->check(text_check(
+          [](const std::string& t) {
+            uint64_t n = 0;
+            return parse_unsigned_in(t, 1, 100, &n);
+          },
+          "needs 1..100", "INTEGER in [1 .. 100]"))
+      ->capture_default_str();
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
+  const bool plots = !no_plots, seed_given = seed_opt->count() > 0;
+  const bool profile_given = profile_opt->count() > 0 || ideal_flag;
+  if (ideal_flag) profile = "ideal";
+  if (!plot_dir.empty()) reshape = true;
+  double transient_mode = -1.0;  // < 0: from the configuration
+  if (!transient.empty()) parse_transient_mode(transient, &transient_mode);
+  int follower = -1;  // < 0: from the configuration
+  const bool follower_study = app.count("--follower") > 0 && follower_arg.empty();
+  if (!follower_arg.empty()) parse_follower_name(follower_arg, &follower);
   if (sweep && !profile_given) profile = "hardware";  // the sweep scales the hardware profile unless told
   RunConfig cfg;
   if (const int rc = resolve_run_config("htetro experiment", profile, config_path, &cfg, err)) return rc;

@@ -1,124 +1,73 @@
 // `htetro sim`: one course in the in-process simulator (cli.hpp).
-#include <cerrno>
-#include <cstdlib>
+#include <cstdio>
 
 #include "htetro_host/cli.hpp"
+#include "htetro_host/command_line.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
+#include "htetro_host/course_run_options.hpp"
 #include "htetro_host/log_writer.hpp"
-#include "htetro_host/number_parse.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/transform_log.hpp"
 
 namespace htetro::host {
 
-namespace {
-
-bool parse_u64(const std::string& s, uint64_t* out) {
-  return parse_unsigned(s, out);
-}
-
-bool parse_positive(const std::string& s, double* out) {
-  return parse_decimal_in(s, 0.0, 1e7, out);
-}
-
-}  // namespace
-
 int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                     bool err_is_tty) {
   RunOptions o;
   o.course = default_course();
-  std::string course_path, log_path, plot_path;
+  CourseRunArgs run;
+  std::string plot_path, reshape;
   uint64_t seed = 1;
-  bool seed_given = false, quiet = false;
+  bool ideal = false, sil = false;
   std::string profile = "default", config_path;
-  double transient_mode = -1.0;  // < 0: from the configuration
-  int follower = -1;             // < 0: from the configuration
-  for (size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    auto value = [&](std::string* v) {
-      if (k + 1 >= args.size()) return false;
-      *v = args[++k];
-      return true;
-    };
-    std::string v;
-    if (a == "--ideal") {
-      profile = "ideal";
-    } else if (a == "--profile") {
-      if (!value(&profile))
-        return err << "htetro sim: --profile needs " << profile_names() << '\n', kExitBadInput;
-    } else if (a == "--config") {
-      if (!value(&config_path)) return err << "htetro sim: --config needs a FILE\n", kExitBadInput;
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if (a == "--transient") {
-      if (!value(&v) || !parse_transient_mode(v, &transient_mode)) {
-        return err << "htetro sim: --transient needs lambda or icr-path\n", kExitBadInput;
-      }
-    } else if (a == "--follower") {
-      if (!value(&v) || !parse_follower_name(v, &follower)) {
-        return err << "htetro sim: --follower needs segments or continuous\n", kExitBadInput;
-      }
-    } else if (a == "--shape") {
-      if (!value(&v) || v.size() != 1 || !htetro::shape_from_letter(v[0], &o.shape)) {
-        err << "htetro sim: --shape needs one of I L Z O T S J\n";
-        return kExitBadInput;
-      }
-    } else if (a == "--reshape") {
-      if (!value(&v) || v.size() != 1 || !htetro::shape_from_letter(v[0], &o.reshape_to)) {
-        err << "htetro sim: --reshape needs one of I L Z O T S J\n";
-        return kExitBadInput;
-      }
-      o.reshape = true;
-    } else if (a == "--course") {
-      if (!value(&course_path)) return err << "htetro sim: --course needs a FILE\n", kExitBadInput;
-    } else if (a == "--log") {
-      if (!value(&log_path)) return err << "htetro sim: --log needs a FILE\n", kExitBadInput;
-    } else if (a == "--plot") {
-      if (!value(&plot_path)) return err << "htetro sim: --plot needs a FILE\n", kExitBadInput;
-    } else if (a == "--seed") {
-      if (!value(&v) || !parse_u64(v, &seed)) {
-        return err << "htetro sim: --seed needs a non-negative integer\n", kExitBadInput;
-      }
-      seed_given = true;
-    } else if (a == "--timeout") {
-      if (!value(&v) || !parse_positive(v, &o.timeout)) {
-        return err << "htetro sim: --timeout needs a positive number of seconds\n", kExitBadInput;
-      }
-    } else if (a == "--start") {
-      Waypoint w;
-      std::string e;
-      if (!value(&v) || !parse_pose_triplet(v, &w, &e)) {
-        return err << "htetro sim: " << (e.empty() ? "--start needs X,Y,THETA_DEG" : e) << '\n',
-               kExitBadInput;
-      }
-      o.start = {w.x, w.y, w.theta};
-    } else if (a == "-h" || a == "--help") {
-      out << kUsage;
-      return kExitOk;
-    } else {
-      err << "htetro sim: unknown option '" << a << "'\n" << kUsage;
-      return kExitBadInput;
-    }
+  CLI::App app(
+      "One course in the in-process simulator: the real firmware on the simulated board, the tracker on the "
+      "host side, disturbances by the profile and the configuration file.",
+      "htetro sim");
+  add_course_run_options(app, &run, "the configuration's robot.transient_mode",
+                         "the configuration's tracker.follower");
+  app.add_option("--reshape", reshape, "transform into shape S (the core's plan) before the course")
+      ->check(shape_letter_check())
+      ->type_name("S");
+  app.add_option("--plot", plot_path,
+                 "a PNG of the run (tools/plot_run.py); with a transformation also FILE_transform.png")
+      ->type_name("FILE");
+  CLI::Option* seed_opt =
+      app.add_option("--seed", seed,
+                     "seed of the disturbances' random numbers; default: the configuration's sim.seed (1)")
+          ->check(unsigned_in(0, UINT64_MAX));
+  app.add_option("--profile", profile, std::string("the configuration's defaults: ") + profile_names())
+      ->capture_default_str();
+  app.add_flag("--ideal", ideal,
+               "the same as --profile ideal: no noise, latency, encoder error or motor lag");
+  app.add_option("--config", config_path,
+                 "a TOML configuration file over the profile's defaults (htetro config); the command line "
+                 "wins over it")
+      ->type_name("FILE");
+  app.add_flag(
+      "--sil", sil,
+      "run through htetro-fw-sim on a pseudo-terminal instead (htetro sim --sil --help: its options)");
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
+  if (ideal) profile = "ideal";
+  if (!reshape.empty()) {
+    o.reshape = true;
+    htetro::shape_from_letter(reshape[0], &o.reshape_to);
   }
+  std::string& log_path = run.log_path;
   RunConfig cfg;
   if (const int rc = resolve_run_config("htetro sim", profile, config_path, &cfg, err)) return rc;
-  if (seed_given) cfg.sim.seed = seed;
+  if (seed_opt->count() > 0) cfg.sim.seed = seed;
   seed = cfg.sim.seed;
+  double transient_mode = -1.0;  // < 0: from the configuration
+  int follower = -1;             // < 0: from the configuration
+  if (const int rc = apply_course_run_args(run, "htetro sim", &o, &transient_mode, &follower, err)) return rc;
   if (transient_mode >= 0.0) cfg.robot.transient_mode = transient_mode;
   o.params = cfg.robot;
   o.tracker = cfg.tracker;
   if (follower >= 0) o.tracker.follower = follower;
-  const bool ideal = cfg.profile == "ideal";
-  if (!course_path.empty()) {
-    const CourseResult c = load_course(course_path);
-    if (!c.ok) {
-      err << "htetro sim: " << c.error << '\n';
-      return kExitBadInput;
-    }
-    o.course = c.course;
-  }
+  ideal = cfg.profile == "ideal";
   LogWriter log;
   std::string tmp_log;
   if (log_path.empty() && !plot_path.empty()) log_path = tmp_log = plot_path + ".csv";
@@ -130,7 +79,7 @@ int run_sim_command(const std::vector<std::string>& args, std::ostream& out, std
     o.log = &log;
   }
   const SimConfig& sim = cfg.sim;
-  if (!quiet) {
+  if (!run.quiet) {
     o.progress = &err;
     o.progress_tty = err_is_tty;
   }
