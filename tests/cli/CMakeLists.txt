@@ -76,3 +76,24 @@ add_test(NAME cli_htetro_sim_help_and_numbers
                  --help-has --transient=robot.transient_mode --help-has --follower=tracker.follower
                  --help-has --sil=--help
                  --numeric --seed --numeric --timeout --numeric --start)
+add_test(NAME cli_htetro_track_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg track
+                 --help-has --port=DEV --help-has --baud==115200 --help-has --baud=[baud]
+                 --help-has --shape==O --help-has --course=FILE --help-has --start=[m] --help-has --log=FILE
+                 --help-has --timeout==300 --help-has --timeout=[s] --help-has --pose==odom
+                 --help-has --pose=raw:udp:PORT --help-has --odom-std=0.02,1.15 --help-has --odom-std=[deg]
+                 --help-has --pose-std=0.03,1.15 --help-has --config=[fusion] --help-has --truth=udp:PORT
+                 --help-has --pose-timeout==0.5 --help-has --pose-timeout=[s] --help-has --pose-bind==127.0.0.1
+                 --help-has --pose-sender=ADDR:PORT --help-has --clear-faults=faults
+                 --help-has --transient=transient_mode --help-has "--follower=default: segments"
+                 --numeric --baud --numeric --timeout --numeric --pose-timeout --numeric --start
+                 --numeric --odom-std --numeric --pose-std --numeric --pose --numeric --truth
+                 --missing --port)
+# `htetro sim --sil`: every check is done before htetro-fw-sim is started.
+add_test(NAME cli_htetro_sim_sil_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg sim --arg --sil
+                 --help-has --sil=htetro-fw-sim --help-has --ideal=disturbances --help-has "--seed=(1)"
+                 --help-has --shape==O --help-has --timeout==300 --help-has --timeout=[s] --help-has --course=FILE
+                 --help-has --log=FILE --help-has --pose==odom --help-has "--follower=default: segments"
+                 --help-has --pose-timeout=[s] --help-has --clear-faults=faults
+                 --numeric --seed --numeric --timeout --numeric --pose-timeout --numeric --start --numeric --pose)

@@ -7,30 +7,6 @@
 
 namespace htetro::host {
 
-bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e) {
-  const std::string& a = args[*k];
-  *used = false;
-  if (a != "--port" && a != "--baud") return true;
-  *used = true;
-  if (*k + 1 >= args.size()) {
-    *e = a + " needs a value";
-    return false;
-  }
-  const std::string v = args[++*k];
-  if (a == "--port") {
-    p->port = v;
-    return true;
-  }
-  uint64_t b = 0;
-  if (!parse_unsigned_in(v, 1, 4000000, &b) || !SerialPort::baud_supported(static_cast<unsigned>(b))) {
-    *e = "--baud '" + v +
-         "' is not a supported rate (9600 19200 38400 57600 115200 230400 460800 500000 1000000)";
-    return false;
-  }
-  p->baud = static_cast<unsigned>(b);
-  return true;
-}
-
 void add_port_options(CLI::App& app, PortArgs* p) {
   app.add_option("--port", p->port, "the firmware's serial device (e.g. /dev/ttyACM0, or a simulator's pty)")
       ->type_name("DEV");

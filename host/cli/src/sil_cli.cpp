@@ -11,7 +11,8 @@
 #include <cstring>
 
 #include "htetro_host/cli.hpp"
-#include "htetro_host/path_follower.hpp"
+#include "htetro_host/command_line.hpp"
+#include "htetro_host/track_command.hpp"
 
 namespace htetro::host {
 
@@ -47,35 +48,31 @@ std::string fw_sim_path() {
 
 int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                     bool err_is_tty) {
-  // sim options the firmware simulator understands; the rest go to track.
-  std::vector<std::string> sim_args, track_args;
-  for (size_t k = 0; k < args.size(); ++k) {
-    const std::string& a = args[k];
-    if (a == "--sil") continue;
-    if (a == "--ideal") {
-      sim_args.push_back(a);
-    } else if ((a == "--seed") && k + 1 < args.size()) {
-      sim_args.push_back(a);
-      sim_args.push_back(args[++k]);
-    } else if (a == "--shape" && k + 1 < args.size()) {
-      sim_args.push_back(a);
-      sim_args.push_back(args[k + 1]);
-      track_args.push_back(a);
-      track_args.push_back(args[++k]);
-    } else if (a == "--follower") {
-      // Checked here so the message names the command the user typed.
-      int f = 0;
-      if (k + 1 >= args.size() || !parse_follower_name(args[k + 1], &f)) {
-        return err << "htetro sim --sil: --follower needs segments or continuous\n", kExitBadInput;
-      }
-      track_args.push_back(a);
-      track_args.push_back(args[++k]);
-    } else if (a == "--plot") {
-      return err << "htetro sim --sil: --plot is not supported (use --log and tools/plot_run.py)\n",
-             kExitBadInput;
-    } else {
-      track_args.push_back(a);
-    }
+  TrackArgs track;
+  bool sil = false, ideal = false;
+  uint64_t seed = 1;
+  std::string plot;
+  CLI::App app(
+      "The whole stack through a pseudo-terminal: starts htetro-fw-sim (next to htetro, or $HTETRO_FW_SIM), "
+      "runs htetro track on its pty, and ends the simulator however the run ends. --ideal, --seed and "
+      "--shape go to the simulator; the rest are htetro track's.",
+      "htetro sim --sil");
+  app.add_flag("--sil", sil, "through htetro-fw-sim (this command)")->required();
+  app.add_flag("--ideal", ideal, "no disturbances (noise, slip, delays) in the simulator");
+  CLI::Option* seed_opt =
+      app.add_option("--seed", seed, "seed of the simulator's disturbances; default: htetro-fw-sim's (1)")
+          ->check(unsigned_in(0, UINT64_MAX));
+  add_track_options(app, &track);
+  app.add_option("--plot", plot, "refused: use --log and tools/plot_run.py")
+      ->check(text_check([](const std::string&) { return false; },
+                         "is not supported (use --log and tools/plot_run.py)", ""))
+      ->type_name("FILE");
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
+  std::vector<std::string> sim_args = {"--shape", track.run.shape};
+  if (ideal) sim_args.push_back("--ideal");
+  if (seed_opt->count() > 0) {
+    sim_args.push_back("--seed");
+    sim_args.push_back(std::to_string(seed));
   }
   int pipefd[2];
   if (::pipe(pipefd) != 0) return err << "htetro sim --sil: pipe failed\n", kExitLinkError;
@@ -108,9 +105,8 @@ int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std
     err << "htetro sim --sil: " << exe << " did not print its device path\n";
     rc = kExitLinkError;
   } else {
-    track_args.push_back("--port");
-    track_args.push_back(line);
-    rc = run_track_command(track_args, out, err, err_is_tty);
+    track.port.port = line;
+    rc = run_track(track, "sim --sil", out, err, err_is_tty);
   }
   stop_child(pid);
   ::close(pipefd[0]);

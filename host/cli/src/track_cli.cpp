@@ -5,6 +5,7 @@
 
 #include "htetro_host/byte_transport.hpp"
 #include "htetro_host/cli.hpp"
+#include "htetro_host/command_line.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/link_cli_util.hpp"
@@ -16,6 +17,7 @@
 #include "htetro_host/runner.hpp"
 #include "htetro_host/serial_robot.hpp"
 #include "htetro_host/stop_signal.hpp"
+#include "htetro_host/track_command.hpp"
 
 namespace htetro::host {
 
@@ -43,119 +45,100 @@ int udp_port_of(const std::string& text) {
 
 }  // namespace
 
+void add_track_options(CLI::App& app, TrackArgs* a) {
+  add_course_run_options(app, &a->run, "the firmware's transient_mode parameter as it is", "segments");
+  app.add_option(
+         "--pose", a->pose,
+         "the tracker's poses: odom (odometry alone); udp:PORT = fused:udp:PORT (localiser poses over "
+         "UDP fused with odometry, latency-compensated); raw:udp:PORT (the UDP poses themselves)")
+      ->check(text_check(
+          [](const std::string& t) {
+            if (t == "odom") return true;
+            const std::string udp = t.rfind("fused:", 0) == 0 ? t.substr(6)
+                                    : t.rfind("raw:", 0) == 0 ? t.substr(4)
+                                                              : t;
+            return udp_port_of(udp) != 0;
+          },
+          "needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port 1..65535)", ""))
+      ->type_name("odom|udp:PORT|fused:udp:PORT|raw:udp:PORT")
+      ->capture_default_str();
+  const CLI::Validator std_pair = text_check(
+      [](const std::string& t) {
+        double m = 0.0, rad = 0.0;
+        return parse_std_pair(t, &m, &rad);
+      },
+      "needs M,DEG (0 < M < 10, 0 < DEG < 180)", "");
+  app.add_option("--odom-std", a->odom_std,
+                 "odometry error growth per sqrt(metre) travelled: M [m], DEG [deg]; default: --config's "
+                 "[fusion] or 0.02,1.15")
+      ->check(std_pair)
+      ->type_name("M,DEG");
+  app.add_option("--pose-std", a->pose_std,
+                 "localiser noise per pose: M [m], DEG [deg]; default: --config's [fusion] or 0.03,1.15")
+      ->check(std_pair)
+      ->type_name("M,DEG");
+  app.add_option("--config", a->config_path,
+                 "the fusion's standard deviations from FILE's [fusion] section (htetro config); --odom-std "
+                 "and --pose-std on the command line win")
+      ->type_name("FILE");
+  app.add_option(
+         "--truth", a->truth,
+         "ground truth 't x y theta' over UDP (htetro-fw-sim/-avr-sim --truth-port): the summary gives "
+         "the true error beside the estimated one")
+      ->check(text_check([](const std::string& t) { return udp_port_of(t) != 0; },
+                         "needs udp:PORT (port 1..65535)", ""))
+      ->type_name("udp:PORT");
+  app.add_option("--pose-timeout", a->pose_timeout,
+                 "stop the robot when the newest pose is older than this [s]; give up (exit 3) after 5 s "
+                 "without a pose")
+      ->check(decimal_in(0.0, 60.0))
+      ->capture_default_str();
+  app.add_option("--pose-bind", a->pose_bind, "the address the UDP pose socket binds to")
+      ->type_name("ADDR")
+      ->capture_default_str();
+  app.add_option("--pose-sender", a->pose_sender,
+                 "accept UDP poses only from ADDR:PORT; default: the first sender")
+      ->type_name("ADDR:PORT");
+  app.add_flag("--clear-faults", a->clear_faults,
+               "clear latched firmware faults first (default: report them and refuse to move)");
+}
+
 int run_track_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                       bool err_is_tty) {
+  TrackArgs a;
+  CLI::App app(
+      "Follows a course on a firmware over a serial port (the robot, htetro-fw-sim or htetro-avr-sim).",
+      "htetro track");
+  add_port_options(app, &a.port);
+  add_track_options(app, &a);
+  if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
+  return run_track(a, "track", out, err, err_is_tty);
+}
+
+int run_track(const TrackArgs& a, const char* cmd, std::ostream& out, std::ostream& err, bool err_is_tty) {
+  const std::string name = std::string("htetro ") + cmd;
   RunOptions o;
   o.course = default_course();
-  PortArgs port;
-  std::string course_path, log_path, pose = "odom", truth;
-  bool quiet = false;
+  const PortArgs& port = a.port;
   double transient_mode = -1.0;  // < 0: leave the firmware's parameter as it is
+  int follower = -1;
   SerialRobotConfig rc;
-  std::string config_path;
-  bool odom_std_given = false, pose_std_given = false;
-  for (size_t k = 0; k < args.size(); ++k) {
-    bool used = false;
-    std::string e;
-    if (!port_option(args, &k, &port, &used, &e)) return err << "htetro track: " << e << '\n', kExitBadInput;
-    if (used) continue;
-    const std::string& a = args[k];
-    const bool has = k + 1 < args.size();
-    if (a == "--shape" && has && args[k + 1].size() == 1 &&
-        htetro::shape_from_letter(args[k + 1][0], &o.shape)) {
-      ++k;
-    } else if (a == "--shape") {
-      return err << "htetro track: --shape needs one of I L Z O T S J\n", kExitBadInput;
-    } else if (a == "--course" && has) {
-      course_path = args[++k];
-    } else if (a == "--log" && has) {
-      log_path = args[++k];
-    } else if (a == "--pose" && has) {
-      pose = args[++k];
-    } else if (a == "--truth" && has) {
-      truth = args[++k];
-    } else if (a == "--start") {
-      Waypoint w;
-      std::string pe;
-      if (!has || !parse_pose_triplet(args[++k], &w, &pe)) {
-        return err << "htetro track: " << (pe.empty() ? "--start needs X,Y,THETA_DEG" : pe) << '\n',
-               kExitBadInput;
-      }
-      o.start = {w.x, w.y, w.theta};
-    } else if (a == "--config" && has) {
-      config_path = args[++k];
-    } else if (a == "--odom-std") {
-      odom_std_given = true;
-      if (!has || !parse_std_pair(args[++k], &rc.fusion.odom_xy_std, &rc.fusion.odom_theta_std)) {
-        return err << "htetro track: --odom-std needs M,DEG (0 < M < 10, 0 < DEG < 180)\n", kExitBadInput;
-      }
-    } else if (a == "--pose-std") {
-      pose_std_given = true;
-      if (!has || !parse_std_pair(args[++k], &rc.fusion.pose_xy_std, &rc.fusion.pose_theta_std)) {
-        return err << "htetro track: --pose-std needs M,DEG (0 < M < 10, 0 < DEG < 180)\n", kExitBadInput;
-      }
-    } else if (a == "--pose-bind" && has) {
-      rc.pose_bind = args[++k];
-    } else if (a == "--pose-sender" && has) {
-      rc.pose_sender = args[++k];
-    } else if (a == "--pose-timeout") {
-      if (!has || !parse_decimal_in(args[++k], 0.0, 60.0, &o.pose_timeout)) {
-        return err << "htetro track: --pose-timeout needs seconds, 0 < S < 60\n", kExitBadInput;
-      }
-    } else if (a == "--timeout") {
-      if (!has || !parse_decimal_in(args[++k], 0.0, 1e7, &o.timeout)) {
-        return err << "htetro track: --timeout needs a positive number of seconds\n", kExitBadInput;
-      }
-    } else if (a == "--transient") {
-      if (!has || !parse_transient_mode(args[++k], &transient_mode)) {
-        return err << "htetro track: --transient needs lambda or icr-path\n", kExitBadInput;
-      }
-    } else if (a == "--follower") {
-      if (!has || !parse_follower_name(args[++k], &o.tracker.follower)) {
-        return err << "htetro track: --follower needs segments or continuous\n", kExitBadInput;
-      }
-    } else if (a == "--clear-faults") {
-      rc.clear_faults = true;
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if (a == "-h" || a == "--help") {
-      out << "usage: htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--start X,Y,DEG]\n"
-             "                    [--pose odom|udp:PORT|fused:udp:PORT|raw:udp:PORT] [--odom-std M,DEG] "
-             "[--pose-std M,DEG]\n"
-             "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--truth "
-             "udp:PORT]\n"
-             "                    [--clear-faults] [--log FILE] [--timeout S] [--quiet] [--transient "
-             "lambda|icr-path]\n"
-             "                    [--follower segments|continuous] [--config FILE]\n"
-             "  --transient R     set the firmware's transient_mode parameter (lambda rule or ICR path) "
-             "first\n"
-             "  --follower F      segments: the paper's tracker (stops at every waypoint); continuous: "
-             "blended corners\n"
-             "  --pose udp:PORT   localiser poses over UDP fused with odometry (= fused:udp:PORT, latency-\n"
-             "                    compensated); raw:udp:PORT hands the tracker the UDP poses themselves\n"
-             "  --odom-std M,DEG  odometry error growth per sqrt(metre) travelled (default 0.02,1.15)\n"
-             "  --pose-std M,DEG  localiser noise per pose (default 0.03,1.15)\n"
-             "  --config FILE     the fusion's standard deviations from FILE's [fusion] section (htetro "
-             "config);\n"
-             "                    --odom-std / --pose-std given on the command line win\n"
-             "  --truth udp:PORT  ground truth 't x y theta' over UDP (htetro-fw-sim/-avr-sim "
-             "--truth-port):\n"
-             "                    the summary gives the true error beside the estimated one\n"
-             "  --pose-timeout S  stop the robot when the newest pose is older than S seconds (default "
-             "0.5);\n"
-             "                    give up (exit 3) after 5 s without a pose\n"
-             "  --pose-bind ADDR  address the UDP pose socket binds to (default 127.0.0.1)\n"
-             "  --pose-sender A:P accept UDP poses only from A:P (default: the first sender)\n"
-             "  --clear-faults    clear latched firmware faults (default: report them and refuse to move)\n";
-      return kExitOk;
-    } else {
-      return err << "htetro track: unknown option '" << a << "'\n", kExitBadInput;
-    }
-  }
+  rc.pose_bind = a.pose_bind;
+  rc.pose_sender = a.pose_sender;
+  rc.clear_faults = a.clear_faults;
+  o.pose_timeout = a.pose_timeout;
+  const bool odom_std_given = !a.odom_std.empty(), pose_std_given = !a.pose_std.empty();
+  if (odom_std_given) parse_std_pair(a.odom_std, &rc.fusion.odom_xy_std, &rc.fusion.odom_theta_std);
+  if (pose_std_given) parse_std_pair(a.pose_std, &rc.fusion.pose_xy_std, &rc.fusion.pose_theta_std);
+  const std::string& config_path = a.config_path;
+  const std::string& pose = a.pose;
+  const std::string& truth = a.truth;
+  const bool quiet = a.run.quiet;
+  const std::string& log_path = a.run.log_path;
   if (!config_path.empty()) {
     std::string e;
     if (!apply_fusion_config(config_path, odom_std_given, pose_std_given, &rc.fusion, err, &e)) {
-      return err << "htetro track: " << e << '\n', kExitBadInput;
+      return err << name << ": " << e << '\n', kExitBadInput;
     }
   }
   if (pose != "odom") {
@@ -169,7 +152,8 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
     }
     rc.udp_port = udp_port_of(udp);
     if (rc.udp_port == 0) {
-      return err << "htetro track: --pose needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port "
+      return err << name
+                 << ": --pose needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port "
                     "1..65535)\n",
              kExitBadInput;
     }
@@ -178,30 +162,27 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   if (!truth.empty()) {
     UdpPoseConfig tc;
     tc.port = udp_port_of(truth);
-    if (tc.port == 0) return err << "htetro track: --truth needs udp:PORT (port 1..65535)\n", kExitBadInput;
+    if (tc.port == 0) return err << name << ": --truth needs udp:PORT (port 1..65535)\n", kExitBadInput;
     if (tc.port == rc.udp_port)
-      return err << "htetro track: --truth and --pose use the same port\n", kExitBadInput;
+      return err << name << ": --truth and --pose use the same port\n", kExitBadInput;
     truth_in = std::make_unique<UdpPoseInput>(tc);
-    if (!truth_in->ok()) return err << "htetro track: --truth: " << truth_in->error() << '\n', kExitBadInput;
+    if (!truth_in->ok()) return err << name << ": --truth: " << truth_in->error() << '\n', kExitBadInput;
   }
-  if (!course_path.empty()) {
-    const CourseResult c = load_course(course_path);
-    if (!c.ok) return err << "htetro track: " << c.error << '\n', kExitBadInput;
-    o.course = c.course;
-  }
+  if (const int r = apply_course_run_args(a.run, name.c_str(), &o, &transient_mode, &follower, err)) return r;
+  if (follower >= 0) o.tracker.follower = follower;
   StopSignalScope signals;
   int open_rc = kExitLinkError;
-  std::unique_ptr<SerialPort> sp = open_port(port, "track", err, &open_rc);
+  std::unique_ptr<SerialPort> sp = open_port(port, cmd, err, &open_rc);
   if (!sp) return open_rc;
   LinkClient client(*sp);
   rc.notices = &err;
   SerialRobot robot(client, o.shape, o.params, o.start, rc);
   std::string e;
-  if (robot.connect(&e) != LinkStatus::Ok) return err << "htetro track: " << e << '\n', kExitLinkError;
+  if (robot.connect(&e) != LinkStatus::Ok) return err << name << ": " << e << '\n', kExitLinkError;
   if (transient_mode >= 0.0 && client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode),
                                                 static_cast<float>(transient_mode)) != LinkStatus::Ok) {
     client.stop();
-    return err << "htetro track: the firmware refused transient_mode = " << transient_mode << '\n',
+    return err << name << ": the firmware refused transient_mode = " << transient_mode << '\n',
            kExitLinkError;
   }
   // The log is created only now that the run starts: a failed connection
@@ -210,7 +191,7 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   if (!log_path.empty()) {
     if (!log.open(log_path)) {
       client.stop();
-      return err << "htetro track: " << log_path << ":0: cannot write the log\n", kExitBadInput;
+      return err << name << ": " << log_path << ":0: cannot write the log\n", kExitBadInput;
     }
     o.log = &log;
   }
@@ -239,7 +220,7 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
       std::snprintf(b, sizeof b, "robot stopped: wheels reported at zero %.0f ms after Stop", t * 1e3);
       err << b << '\n';
     } else {
-      err << "htetro track: warning: the firmware did not report zero wheels within 1 s of Stop\n";
+      err << name << ": warning: the firmware did not report zero wheels within 1 s of Stop\n";
     }
   }
   const bool log_ok = log.close();
@@ -266,17 +247,17 @@ int run_track_command(const std::vector<std::string>& args, std::ostream& out, s
   }
   if (s.pose_stale_stops > 0) out << "  stale-pose stops: " << s.pose_stale_stops << '\n';
   if (s.interrupted_by != 0) {
-    err << "htetro track: stopped by signal " << s.interrupted_by << '\n';
+    err << name << ": stopped by signal " << s.interrupted_by << '\n';
     return 128 + s.interrupted_by;
   }
-  if (!log_ok) return err << "htetro track: " << log.error() << '\n', kExitBadInput;
+  if (!log_ok) return err << name << ": " << log.error() << '\n', kExitBadInput;
   if (s.link != LinkStatus::Ok) {
-    err << "htetro track: " << robot.error() << '\n';
+    err << name << ": " << robot.error() << '\n';
     return kExitLinkError;
   }
   if (s.pose_lost) {
     char m[120];
-    std::snprintf(m, sizeof m, "htetro track: no pose for %.1f s: run abandoned, robot stopped\n",
+    std::snprintf(m, sizeof m, "%s: no pose for %.1f s: run abandoned, robot stopped\n", name.c_str(),
                   o.pose_give_up);
     err << m;
     return kExitLinkError;

@@ -21,8 +21,6 @@ struct PortArgs {
 /// --port DEV and --baud N on a CLI11 command line (the baud rate strict
 /// and one of SerialPort's supported rates).
 void add_port_options(CLI::App& app, PortArgs* p);
-/// Consumes --port/--baud at args[*k] (*used = true); false with *e on a bad value.
-bool port_option(const std::vector<std::string>& args, size_t* k, PortArgs* p, bool* used, std::string* e);
 /// Opens the port; nullptr after one line "htetro cmd: what" on err and, if
 /// code is given, the exit status there (2: missing --port or not a tty, 3: device error).
 std::unique_ptr<SerialPort> open_port(const PortArgs& p, const char* cmd, std::ostream& err,
