@@ -22,7 +22,7 @@ if(TARGET htetro-avr-sim)
                    --numeric --seconds)
 endif()
 
-# `htetro` commands parsed by CLI11 so far (the others keep their hand parsers).
+# `htetro` commands by CLI11.
 add_test(NAME cli_htetro_config_help
          COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg config
                  --help-has --profile==default --help-has --profile=hardware --help-has --ideal=ideal
@@ -51,3 +51,49 @@ endforeach()
 add_test(NAME cli_htetro_param_missing_port_exits_2
          COMMAND sh -c "\"$0\" param 2>&1 | grep -q 'htetro param: --port DEV is required' && \"$0\" param; test $? -eq 2"
                  $<TARGET_FILE:htetro>)
+add_test(NAME cli_htetro_plan_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg plan --arg I --arg O
+                 --help-has "FROM=I L Z O T S J" --help-has TO=SHAPE --help-has --table=42
+                 --help-has "--clearance==0.008" --help-has "--clearance=[fraction of the block side l]"
+                 --help-has --unlatched-rests=latched --numeric --clearance)
+add_test(NAME cli_htetro_plan_missing_shapes_exits_2
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg plan --arg I --missing TO)
+add_test(NAME cli_htetro_experiment_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg experiment
+                 --help-has --out==experiment --help-has --seed=sim.seed --help-has --jobs==2
+                 --help-has "--jobs=INTEGER in [1 .. 64]" --help-has --profile==default --help-has --config=FILE
+                 --help-has --transient=lambda|icr-path --help-has --transients-per-shape==1000
+                 --help-has --follower=[segments|continuous] --help-has --follower=study
+                 --help-has --localisation-runs==5 --help-has --plot-dir=DIR --help-has --sweep=hardware
+                 --numeric --seed --numeric --jobs --numeric --transients-per-shape --numeric --localisation-runs)
+add_test(NAME cli_htetro_sim_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg sim --arg --quiet
+                 --help-has --shape==O --help-has --shape=I|L|Z|O|T|S|J --help-has --reshape=I|L|Z|O|T|S|J
+                 --help-has --course=[m] --help-has --start==0,0,0 --help-has --start=[deg]
+                 --help-has --log=FILE --help-has --plot=PNG --help-has --seed=sim.seed
+                 --help-has --timeout==300 --help-has --timeout=[s] --help-has --quiet=progress
+                 --help-has --profile==default --help-has --ideal=noise --help-has --config=wins
+                 --help-has --transient=robot.transient_mode --help-has --follower=tracker.follower
+                 --help-has --sil=--help
+                 --numeric --seed --numeric --timeout --numeric --start)
+add_test(NAME cli_htetro_track_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg track
+                 --help-has --port=DEV --help-has --baud==115200 --help-has --baud=[baud]
+                 --help-has --shape==O --help-has --course=FILE --help-has --start=[m] --help-has --log=FILE
+                 --help-has --timeout==300 --help-has --timeout=[s] --help-has --pose==odom
+                 --help-has --pose=raw:udp:PORT --help-has --odom-std=0.02,1.15 --help-has --odom-std=[deg]
+                 --help-has --pose-std=0.03,1.15 --help-has --config=[fusion] --help-has --truth=udp:PORT
+                 --help-has --pose-timeout==0.5 --help-has --pose-timeout=[s] --help-has --pose-bind==127.0.0.1
+                 --help-has --pose-sender=ADDR:PORT --help-has --clear-faults=faults
+                 --help-has --transient=transient_mode --help-has "--follower=default: segments"
+                 --numeric --baud --numeric --timeout --numeric --pose-timeout --numeric --start
+                 --numeric --odom-std --numeric --pose-std --numeric --pose --numeric --truth
+                 --missing --port)
+# `htetro sim --sil`: every check is done before htetro-fw-sim is started.
+add_test(NAME cli_htetro_sim_sil_help_and_numbers
+         COMMAND Python3::Interpreter ${CHECK_CLI} $<TARGET_FILE:htetro> --arg sim --arg --sil
+                 --help-has --sil=htetro-fw-sim --help-has --ideal=disturbances --help-has "--seed=(1)"
+                 --help-has --shape==O --help-has --timeout==300 --help-has --timeout=[s] --help-has --course=FILE
+                 --help-has --log=FILE --help-has --pose==odom --help-has "--follower=default: segments"
+                 --help-has --pose-timeout=[s] --help-has --clear-faults=faults
+                 --numeric --seed --numeric --timeout --numeric --pose-timeout --numeric --start --numeric --pose)
