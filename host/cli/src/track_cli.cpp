@@ -43,6 +43,23 @@ int udp_port_of(const std::string& text) {
   return static_cast<int>(p);
 }
 
+/// --pose: "odom" -> port 0; "udp:P" or "fused:udp:P" -> P, fused with
+/// odometry; "raw:udp:P" -> P, not fused. False when malformed.
+bool parse_pose_source(const std::string& text, int* port, bool* fuse) {
+  *port = 0;
+  *fuse = true;
+  if (text == "odom") return true;
+  std::string udp = text;
+  if (text.rfind("fused:", 0) == 0) {
+    udp = text.substr(6);
+  } else if (text.rfind("raw:", 0) == 0) {
+    udp = text.substr(4);
+    *fuse = false;
+  }
+  *port = udp_port_of(udp);
+  return *port != 0;
+}
+
 }  // namespace
 
 void add_track_options(CLI::App& app, TrackArgs* a) {
@@ -53,11 +70,9 @@ void add_track_options(CLI::App& app, TrackArgs* a) {
          "UDP fused with odometry, latency-compensated); raw:udp:PORT (the UDP poses themselves)")
       ->check(text_check(
           [](const std::string& t) {
-            if (t == "odom") return true;
-            const std::string udp = t.rfind("fused:", 0) == 0 ? t.substr(6)
-                                    : t.rfind("raw:", 0) == 0 ? t.substr(4)
-                                                              : t;
-            return udp_port_of(udp) != 0;
+            int port = 0;
+            bool fuse = true;
+            return parse_pose_source(t, &port, &fuse);
           },
           "needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port 1..65535)", ""))
       ->type_name("odom|udp:PORT|fused:udp:PORT|raw:udp:PORT")
@@ -131,7 +146,6 @@ int run_track(const TrackArgs& a, const char* cmd, std::ostream& out, std::ostre
   if (odom_std_given) parse_std_pair(a.odom_std, &rc.fusion.odom_xy_std, &rc.fusion.odom_theta_std);
   if (pose_std_given) parse_std_pair(a.pose_std, &rc.fusion.pose_xy_std, &rc.fusion.pose_theta_std);
   const std::string& config_path = a.config_path;
-  const std::string& pose = a.pose;
   const std::string& truth = a.truth;
   const bool quiet = a.run.quiet;
   const std::string& log_path = a.run.log_path;
@@ -141,23 +155,7 @@ int run_track(const TrackArgs& a, const char* cmd, std::ostream& out, std::ostre
       return err << name << ": " << e << '\n', kExitBadInput;
     }
   }
-  if (pose != "odom") {
-    std::string udp = pose;
-    rc.fuse = true;  // the default with a UDP port
-    if (pose.rfind("fused:", 0) == 0) {
-      udp = pose.substr(6);
-    } else if (pose.rfind("raw:", 0) == 0) {
-      udp = pose.substr(4);
-      rc.fuse = false;
-    }
-    rc.udp_port = udp_port_of(udp);
-    if (rc.udp_port == 0) {
-      return err << name
-                 << ": --pose needs odom, udp:PORT, fused:udp:PORT or raw:udp:PORT (port "
-                    "1..65535)\n",
-             kExitBadInput;
-    }
-  }
+  parse_pose_source(a.pose, &rc.udp_port, &rc.fuse);  // checked by its validator
   std::unique_ptr<UdpPoseInput> truth_in;
   if (!truth.empty()) {
     UdpPoseConfig tc;
