@@ -97,3 +97,13 @@ add_test(NAME cli_htetro_sim_sil_help_and_numbers
                  --help-has --log=FILE --help-has --pose==odom --help-has "--follower=default: segments"
                  --help-has --pose-timeout=[s] --help-has --clear-faults=faults
                  --numeric --seed --numeric --timeout --numeric --pose-timeout --numeric --start --numeric --pose)
+# The command line wins over --config: the file's seed, follower and transients
+# apply only where the options are not given.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/precedence.toml "[sim]\nseed = 5\n[tracker]\nfollower = 1\n[robot]\ntransient_mode = 1\n")
+add_test(NAME cli_htetro_sim_command_line_wins_over_config
+         COMMAND sh -c "
+           a=$(\"$0\" sim --quiet --timeout 0.1 --config \"$1\" | head -n 1)
+           b=$(\"$0\" sim --quiet --timeout 0.1 --config \"$1\" --seed 7 --follower segments --transient lambda | head -n 1)
+           test \"$a\" = \"disturbed simulation, seed 5, config $1, transients icr-path, follower continuous\" &&
+           test \"$b\" = \"disturbed simulation, seed 7, config $1, transients lambda, follower segments\""
+                 $<TARGET_FILE:htetro> ${CMAKE_CURRENT_BINARY_DIR}/precedence.toml)

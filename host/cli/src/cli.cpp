@@ -16,14 +16,14 @@ const char* const kUsage =
     "localisation.md)\n"
     "       htetro config [--profile P] [--config FILE]   (prints the configuration as TOML)\n"
     "       htetro param --port DEV [NAME [VALUE]]\n"
-    "       htetro sim --sil [--shape S] [--course FILE] [--log FILE] [--seed N] [--ideal] [--timeout S]\n"
-    "                        [--follower segments|continuous]\n"
+    "       htetro sim --sil [--shape S] [--seed N] [--ideal] [every track option but --port and --baud]\n"
     "       htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log "
     "FILE]\n"
     "                    [--pose-bind ADDR] [--pose-sender ADDR:PORT] [--pose-timeout S] [--clear-faults]\n"
     "       htetro monitor --port DEV [--baud N]\n"
     "       htetro shape --port DEV S | unlock --port DEV | clear-faults --port DEV\n"
-    "       htetro plan FROM TO | plan --table [--clearance F] [--unlatched-rests]\n";
+    "       htetro plan FROM TO | plan --table [--clearance F] [--unlatched-rests]\n"
+    "htetro COMMAND --help (and htetro sim --sil --help): every option with its unit and default\n";
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, bool err_is_tty) {
   if (args.empty()) {

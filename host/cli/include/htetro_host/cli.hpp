@@ -1,11 +1,14 @@
 // The `htetro` command line, callable in-process (tests) and from main().
+// Every command parses by CLI11 (command_line.hpp): `htetro COMMAND --help`
+// lists its options with units and defaults; numbers are strict.
 //   htetro sim [--shape I|L|Z|O|T|S|J] [--course FILE] [--start X,Y,THETA_DEG]
 //              [--log FILE] [--plot FILE] [--seed N] [--ideal] [--timeout S] [--quiet]
 //              [--profile default|ideal|hardware] [--config FILE]   (--ideal = --profile ideal)
 //   htetro experiment [--out DIR] [--seed N] [--jobs N] [--no-plots] [--profile P] [--config FILE]
 //   htetro config [--profile P] [--config FILE]   (config_file.hpp)
 //   htetro param --port DEV [--baud N] [NAME [VALUE]]   (param_cli.cpp)
-//   htetro sim --sil [sim and track options]   (spawns htetro-fw-sim, tracks through its pty)
+//   htetro sim --sil [--shape S] [--seed N] [--ideal] [track options]   (spawns htetro-fw-sim, tracks
+//              through its pty; sil_cli.cpp)
 //   htetro track --port DEV [--baud N] [--shape S] [--course FILE] [--pose odom|udp:PORT] [--log FILE]
 //   htetro monitor --port DEV [--baud N] [--duration S]
 //   htetro shape --port DEV S | htetro unlock --port DEV | htetro clear-faults --port DEV
