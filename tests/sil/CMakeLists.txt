@@ -42,3 +42,4 @@ htetro_test(test_sil_truth SOURCES test_sil_truth.cpp LIBS htetro::host htetro_s
 target_compile_features(test_sil_truth PRIVATE cxx_std_17)
 target_compile_definitions(test_sil_truth PRIVATE HTETRO_FW_SIM_EXE="$<TARGET_FILE:htetro-fw-sim>")
 add_dependencies(test_sil_truth htetro-fw-sim)
+target_compile_features(test_sil_truth PRIVATE cxx_std_17)

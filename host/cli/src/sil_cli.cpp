@@ -1,7 +1,10 @@
 // `htetro sim --sil`: starts htetro-fw-sim, tracks through its pty with
 // `htetro track`, and ends the simulator however the run ends (cli.hpp).
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,6 +35,23 @@ void stop_child(pid_t pid) {
   }
 }
 
+/// A UDP port on loopback that nothing holds now (0: none found). The
+/// simulator sends its truth there and track binds it a moment later.
+int free_loopback_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return 0;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t n = sizeof a;
+  int port = 0;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) == 0)
+    port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
+
 std::string fw_sim_path() {
   if (const char* e = std::getenv("HTETRO_FW_SIM")) return e;
   char buf[4096];
@@ -54,8 +74,10 @@ int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std
   std::string plot;
   CLI::App app(
       "The whole stack through a pseudo-terminal: starts htetro-fw-sim (next to htetro, or $HTETRO_FW_SIM), "
-      "runs htetro track on its pty, and ends the simulator however the run ends. --ideal, --seed and "
-      "--shape go to the simulator; the rest are htetro track's.",
+      "runs htetro track on its pty, and ends the simulator however the run ends. --ideal, --seed, "
+      "--shape and --start go to the simulator too; the plant's true pose comes back to track over UDP "
+      "(--truth, default: a free loopback port), so the summary gives the true error; the rest are "
+      "htetro track's.",
       "htetro sim --sil");
   app.add_flag("--sil", sil, "through htetro-fw-sim (this command)")->required();
   app.add_flag("--ideal", ideal, "no disturbances (noise, slip, delays) in the simulator");
@@ -68,7 +90,17 @@ int run_sil_command(const std::vector<std::string>& args, std::ostream& out, std
                          "is not supported (use --log and tools/plot_run.py)", ""))
       ->type_name("FILE");
   if (const int rc = parse_command_line(app, args, out, err); rc >= 0) return rc;
-  std::vector<std::string> sim_args = {"--shape", track.run.shape};
+  // The simulator starts where track believes the robot starts, and always
+  // publishes its plant's true pose for track's summary (--truth udp:PORT
+  // given: that port; else a free one).
+  std::vector<std::string> sim_args = {"--shape", track.run.shape, "--start", track.run.start};
+  if (track.truth.empty()) {
+    if (const int port = free_loopback_udp_port(); port > 0) track.truth = "udp:" + std::to_string(port);
+  }
+  if (!track.truth.empty()) {
+    sim_args.push_back("--truth-port");
+    sim_args.push_back(track.truth.substr(track.truth.find(':') + 1));
+  }
   if (ideal) sim_args.push_back("--ideal");
   if (seed_opt->count() > 0) {
     sim_args.push_back("--seed");
