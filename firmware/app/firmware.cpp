@@ -46,11 +46,15 @@ void Firmware::begin() {
 void Firmware::poll() {
   hal_.system->kick_watchdog();
   sample_switches(hal_.clock->micros());
+  probe(kBusPollBegin);
   bus_.poll();
+  probe(kBusPollEnd);
   const uint8_t n = hal_.ticks->take_ticks();
   if (n > 0) {
     run_tick(n);
+    probe(kBusPollBegin);
     bus_.poll();
+    probe(kBusPollEnd);
   }
 }
 

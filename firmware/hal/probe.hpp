@@ -10,7 +10,9 @@
 // kOutputsBegin/End the supervisor limits and the RoboClaw requests;
 // kTelemetryBegin/End one telemetry frame (LinkServer); kIsrBegin/End the
 // body of every interrupt handler (avr/main.cpp, avr/avr_board.cpp);
-// kResidualBegin/End the non-concurrency measurement.
+// kResidualBegin/End the non-concurrency measurement; kBusPollBegin/End the
+// main loop's MotorBus::poll outside the tick (RoboClaw replies taken and
+// the queue advanced between ticks).
 #pragma once
 
 #include <stdint.h>
@@ -37,6 +39,8 @@ enum ProbeMarker : uint8_t {
   kIsrEnd = 0x62,
   kResidualBegin = 0x81,  ///< the non-concurrency measurement (one tick in ten)
   kResidualEnd = 0x82,
+  kBusPollBegin = 0x91,  ///< Firmware::poll's bus_.poll() outside the tick
+  kBusPollEnd = 0x92,
   kCoreMode = 0x70,  ///< 0x70 + TransientMode (0..4), right after kCoreEnd
 };
 

@@ -86,6 +86,13 @@ get(load_link cpu_load_with_link)
 get(load_all cpu_load_all)
 check("0 <= ISR load outside the markers < 1" NOT isr_out LESS 0 AND isr_out LESS 1)
 check("cpu_load_all >= cpu_load_with_link" NOT load_all LESS load_link)
+# The main loop's MotorBus::poll between ticks (0x91/0x92): measured every
+# pass, its load in cpu_load_all.
+get(bus_polls bus_poll_cycles count)
+get(bus_poll_load bus_poll_load)
+check("the bus poll between ticks is measured" bus_polls GREATER 0)
+check("0 <= bus poll load < 1" NOT bus_poll_load LESS 0 AND bus_poll_load LESS 1)
+check("cpu_load_all holds the bus poll" NOT load_all LESS bus_poll_load)
 message(STATUS "course completed: ${done}, missed ticks: ${missed}, link load: ${link_load}")
 if(REQUIRE_COURSE)
   check("the bench completed the course" done STREQUAL "ON" OR done STREQUAL "true")

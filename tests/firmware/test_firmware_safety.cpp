@@ -362,6 +362,23 @@ TEST_F(FirmwareTest, ProbeMarkersBracketTheLoopAndTheCore) {
   fw.set_twist({0.2f, 0.0f, 0.0f});
   tick();
   g_probe_hook = nullptr;
+  // The main loop's bus polls (kBusPollBegin/End) come in pairs, all outside the tick.
+  std::vector<uint8_t> bus_polls, tick_marks;
+  bool in_tick = false;
+  for (uint8_t m : marks) {
+    if (m == kLoopBegin) in_tick = true;
+    if (m == kLoopEnd) in_tick = false;
+    if (m == kBusPollBegin || m == kBusPollEnd) {
+      EXPECT_FALSE(in_tick) << "a bus-poll marker inside the tick";
+      EXPECT_EQ(m, bus_polls.size() % 2 == 0 ? kBusPollBegin : kBusPollEnd);
+      bus_polls.push_back(m);
+    } else {
+      tick_marks.push_back(m);
+    }
+  }
+  EXPECT_GE(bus_polls.size(), 4u);  // before and after the tick at least
+  EXPECT_EQ(bus_polls.size() % 2, 0u);
+  marks = tick_marks;
   EXPECT_EQ(marks.size(), 9u);
   ASSERT_GE(marks.size(), 6u);
   const uint8_t mode_mark = marks[5];

@@ -105,7 +105,24 @@ AvrSim::AvrSim(Options options)
 }
 
 AvrSim::~AvrSim() {
+  if (!profile_path_.empty()) write_profile();
   if (avr_) avr_terminate(avr_);
+}
+
+void AvrSim::write_profile() const {
+  FILE* f = std::fopen(profile_path_.c_str(), "w");
+  if (!f) {
+    std::fprintf(stderr, "htetro-avr-sim: cannot write the profile %s\n", profile_path_.c_str());
+    return;
+  }
+  const char* names[4] = {"tick", "link", "bus", "other"};
+  for (size_t r = 0; r < profile_.size(); ++r) {
+    for (size_t a = 0; a < profile_[r].size(); ++a) {
+      if (profile_[r][a])
+        std::fprintf(f, "%s %zx %llu\n", names[r], a * 2, static_cast<unsigned long long>(profile_[r][a]));
+    }
+  }
+  std::fclose(f);
 }
 
 bool AvrSim::load(std::string* error) {
@@ -186,8 +203,17 @@ bool AvrSim::load(std::string* error) {
 
 bool AvrSim::run_for_us(uint64_t us) {
   const uint64_t target = avr_->cycle + us * (frequency() / 1000000u);
+  const bool profile = !profile_path_.empty();
+  if (profile && profile_[0].empty()) {
+    for (auto& v : profile_) v.assign(0x20000, 0);  // 256 KB of flash in words
+  }
   do {
+    const uint32_t pc = avr_->pc;
+    const uint64_t c0 = avr_->cycle;
+    // The region before the instruction (a marker write counts to the region it leaves).
+    const size_t region = in_loop_ ? 0 : (in_link_ ? 1 : (in_bus_poll_ ? 2 : 3));
     const int st = avr_run(avr_);
+    if (profile && pc / 2 < profile_[region].size()) profile_[region][pc / 2] += avr_->cycle - c0;
     if (st == cpu_Done || st == cpu_Crashed) return false;
     if (avr_->pc == 0) {
       ++resets_;  // watchdog (or other) reset: the core restarts at 0
@@ -332,6 +358,14 @@ void AvrSim::on_gpior0(uint8_t v) {
       if (in_link_) stats_.link_cycles.push_back(c - link_begin_);
       in_link_ = false;
       break;
+    case 0x91:
+      bus_poll_begin_ = c;
+      in_bus_poll_ = true;
+      break;
+    case 0x92:
+      if (in_bus_poll_) stats_.bus_poll_cycles.push_back(c - bus_poll_begin_);
+      in_bus_poll_ = false;
+      break;
     case 0x31:
     case 0x41:
     case 0x51:
@@ -360,7 +394,8 @@ void AvrSim::on_gpior0(uint8_t v) {
       if (in_isr_) {
         isr_cycles_cur_ += c - isr_begin_;
         ++isr_count_cur_;
-        if (!in_loop_ && !in_link_ && first_tick_seen_) stats_.isr_cycles_outside += c - isr_begin_;
+        if (!in_loop_ && !in_link_ && !in_bus_poll_ && first_tick_seen_)
+          stats_.isr_cycles_outside += c - isr_begin_;
       }
       in_isr_ = false;
       break;

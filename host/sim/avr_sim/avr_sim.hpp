@@ -57,14 +57,17 @@ struct Stats {
   /// Core cycles by the TransientMode the step ran (0x70 + mode after 0x12):
   /// Idle, Parallel, LambdaTan, LambdaCot, Proportional.
   std::array<std::vector<uint64_t>, 5> core_cycles_by_mode;
-  std::vector<uint64_t> encoder_cycles;       ///< 0x31 -> 0x32 (reads + calibration)
-  std::vector<uint64_t> output_cycles;        ///< 0x41 -> 0x42 (supervisor + RoboClaw requests)
-  std::vector<uint64_t> telemetry_cycles;     ///< 0x51 -> 0x52 (one telemetry frame)
-  std::vector<uint64_t> residual_cycles;      ///< 0x81 -> 0x82 (non-concurrency measurement)
+  std::vector<uint64_t> encoder_cycles;    ///< 0x31 -> 0x32 (reads + calibration)
+  std::vector<uint64_t> output_cycles;     ///< 0x41 -> 0x42 (supervisor + RoboClaw requests)
+  std::vector<uint64_t> telemetry_cycles;  ///< 0x51 -> 0x52 (one telemetry frame)
+  std::vector<uint64_t> residual_cycles;   ///< 0x81 -> 0x82 (non-concurrency measurement)
+  /// 0x91 -> 0x92: Firmware::poll's MotorBus::poll outside the tick, every
+  /// main-loop pass (RoboClaw replies and the request queue between ticks).
+  std::vector<uint64_t> bus_poll_cycles;
   std::vector<uint64_t> isr_cycles_per_tick;  ///< sum of 0x61 -> 0x62 bodies between two 0x01
   std::vector<uint32_t> isr_count_per_tick;
-  /// ISR bodies outside the tick (0x01..0x02) and LinkServer::poll (0x21..0x22)
-  /// markers: the background work (the encoder sampler's SPI bytes) no
+  /// ISR bodies outside the tick (0x01..0x02), LinkServer::poll (0x21..0x22)
+  /// and the bus poll (0x91..0x92) markers: the background work (the encoder sampler's SPI bytes) no
   /// other load figure holds.
   uint64_t isr_cycles_outside = 0;
   std::vector<uint64_t> tick_starts;  ///< cycle of each 0x01
@@ -122,6 +125,13 @@ class AvrSim {
   /// Called after every 0x02 marker (end of a control tick).
   std::function<void()> on_tick_end;
   uint32_t watchdog_resets() const { return resets_; }
+  /// Cycle profile: when `path` is set (htetro-avr-sim reads HTETRO_AVR_PROFILE),
+  /// the cycles of every instruction are summed per program address and
+  /// region (tick 0x01..0x02, link poll 0x21..0x22, bus poll 0x91..0x92,
+  /// other) and written to
+  /// `path` when the simulator is destroyed: lines "region byte_address cycles"
+  /// (tools/avr_profile.py groups them by the ELF's symbols).
+  void set_profile_path(std::string path) { profile_path_ = std::move(path); }
 
   // --- memory figures ---
   uint32_t static_ram_bytes() const { return data_size_ + bss_size_; }
@@ -165,7 +175,8 @@ class AvrSim {
 
   // probes
   uint64_t loop_begin_ = 0, core_begin_ = 0, link_begin_ = 0;
-  bool in_loop_ = false, in_core_ = false, in_link_ = false;
+  uint64_t bus_poll_begin_ = 0;
+  bool in_loop_ = false, in_core_ = false, in_link_ = false, in_bus_poll_ = false;
   uint64_t region_begin_[4] = {0, 0, 0, 0};  ///< encoders, outputs, telemetry, residual
   bool in_region_[4] = {false, false, false, false};
   uint64_t isr_begin_ = 0;
@@ -181,6 +192,11 @@ class AvrSim {
   uint32_t data_size_ = 0, bss_size_ = 0, flash_size_ = 0;
   uint32_t end_addr_ = 0, stack_top_ = 0;
   uint32_t resets_ = 0;
+
+  // profile (set_profile_path)
+  std::string profile_path_;
+  std::array<std::vector<uint64_t>, 4> profile_;  ///< cycles per word address: tick, link, bus, other
+  void write_profile() const;
 };
 
 }  // namespace htetro::avrsim

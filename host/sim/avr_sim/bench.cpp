@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <thread>
 
 #include "budget.hpp"
@@ -31,6 +32,7 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err, double t
   Options o = opt;
   o.start = ro.start;
   AvrSim sim(o);
+  if (const char* profile = std::getenv("HTETRO_AVR_PROFILE")) sim.set_profile_path(profile);
   std::string e;
   if (!sim.load(&e)) {
     err << "htetro-avr-sim: " << e << "\n";
