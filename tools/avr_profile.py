@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Groups an htetro-avr-sim cycle profile by the ELF's functions.
 
-Usage: tools/avr_profile.py PROFILE FIRMWARE.elf [--region tick|link|bus|other|all] [--top N] [--per-tick TICKS]
+Usage: tools/avr_profile.py PROFILE FIRMWARE.elf [--region tick|core|link|bus|other|all] [--top N] [--per-tick TICKS]
 
 PROFILE is what `HTETRO_AVR_PROFILE=PROFILE htetro-avr-sim --bench FIRMWARE.elf`
 writes (lines "region byte_address cycles"). Prints the functions with the

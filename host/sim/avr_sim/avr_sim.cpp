@@ -115,7 +115,7 @@ void AvrSim::write_profile() const {
     std::fprintf(stderr, "htetro-avr-sim: cannot write the profile %s\n", profile_path_.c_str());
     return;
   }
-  const char* names[4] = {"tick", "link", "bus", "other"};
+  const char* names[5] = {"tick", "link", "bus", "other", "core"};
   for (size_t r = 0; r < profile_.size(); ++r) {
     for (size_t a = 0; a < profile_[r].size(); ++a) {
       if (profile_[r][a])
@@ -211,7 +211,7 @@ bool AvrSim::run_for_us(uint64_t us) {
     const uint32_t pc = avr_->pc;
     const uint64_t c0 = avr_->cycle;
     // The region before the instruction (a marker write counts to the region it leaves).
-    const size_t region = in_loop_ ? 0 : (in_link_ ? 1 : (in_bus_poll_ ? 2 : 3));
+    const size_t region = in_core_ ? 4 : (in_loop_ ? 0 : (in_link_ ? 1 : (in_bus_poll_ ? 2 : 3)));
     const int st = avr_run(avr_);
     if (profile && pc / 2 < profile_[region].size()) profile_[region][pc / 2] += avr_->cycle - c0;
     if (st == cpu_Done || st == cpu_Crashed) return false;

@@ -127,8 +127,8 @@ class AvrSim {
   uint32_t watchdog_resets() const { return resets_; }
   /// Cycle profile: when `path` is set (htetro-avr-sim reads HTETRO_AVR_PROFILE),
   /// the cycles of every instruction are summed per program address and
-  /// region (tick 0x01..0x02, link poll 0x21..0x22, bus poll 0x91..0x92,
-  /// other) and written to
+  /// region (tick 0x01..0x02 outside the core, core 0x11..0x12, link poll
+  /// 0x21..0x22, bus poll 0x91..0x92, other) and written to
   /// `path` when the simulator is destroyed: lines "region byte_address cycles"
   /// (tools/avr_profile.py groups them by the ELF's symbols).
   void set_profile_path(std::string path) { profile_path_ = std::move(path); }
@@ -195,7 +195,8 @@ class AvrSim {
 
   // profile (set_profile_path)
   std::string profile_path_;
-  std::array<std::vector<uint64_t>, 4> profile_;  ///< cycles per word address: tick, link, bus, other
+  /// Cycles per word address: tick (outside the core), link, bus, other, core.
+  std::array<std::vector<uint64_t>, 5> profile_;
   void write_profile() const;
 };
 
