@@ -62,14 +62,13 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
 float CoreController::measure_residual() const {
   if (last_was_float_)
     return normals_concurrency(geometry_, last_phi_, last_moving_, params_.parallel_tolerance).residual_rad;
-  float phi_next[kModuleCount];
-  bool use[kModuleCount];
+  fixed::Angle phi_next[kModuleCount];
+  const fixed::FixedGeometry& g = fixed_.geometry();
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    phi_next[i] = fixed::angle_to_rad(
-        fixed::angle_add(fixed::angle_add(last_beta_[i], fixed_.geometry().alpha[i]), last_.delta[i]));
-    use[i] = last_.moving[i];
+    phi_next[i] = fixed::angle_add(fixed::angle_add(last_beta_[i], g.alpha[i]), last_.delta[i]);
   }
-  return normals_concurrency(geometry_, phi_next, use, params_.parallel_tolerance).residual_rad;
+  return fixed::angle_to_rad(
+      fixed::residual_angle(g.x, g.y, phi_next, last_.moving, fixed_.params().parallel_tolerance));
 }
 
 }  // namespace fw

@@ -14,14 +14,16 @@
 // tick runs there (the fixed tick implements the paper's modes).
 //
 // The non-concurrency of the commanded headings (telemetry's residual_rad)
-// is not part of the fixed tick: measure_residual() computes it with the
-// float reference (normals_concurrency) from the last step, on the ticks the
-// firmware chooses (one in ten; ~35-49k cycles on the ATmega2560).
+// is not part of the fixed tick: measure_residual() computes it from the
+// last step, on the ticks the firmware chooses (one in ten), in fixed point
+// (htetro/fixed/fixed_concurrency.hpp) after a fixed tick and with the float
+// reference (normals_concurrency) after the ICR-path mode's float tick.
 #pragma once
 
 #include <stdint.h>
 
 #include "htetro/concurrency.hpp"
+#include "htetro/fixed/fixed_concurrency.hpp"
 #include "htetro/fixed/fixed_controller.hpp"
 #include "htetro/module_controller.hpp"
 #include "htetro/params.hpp"

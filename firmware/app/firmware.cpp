@@ -212,9 +212,9 @@ void Firmware::run_tick(uint8_t ticks) {
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
-    // The non-concurrency figure (telemetry only) is the float reference's
-    // normals_concurrency, ~35-49k cycles on the ATmega2560: measured on one
-    // tick in kResidualEveryTicks, outside the core's markers, under its own.
+    // The non-concurrency figure (telemetry only; fixed point after a fixed
+    // tick, CoreController::measure_residual): measured on one tick in
+    // kResidualEveryTicks, outside the core's markers, under its own.
     if (residual_phase_ == 0) {
       probe(kResidualBegin);
       residual_rad_ = controller_.measure_residual();

@@ -7,6 +7,7 @@
 
 #include <stdint.h>
 
+#include "htetro/fixed/fixed_concurrency.hpp"
 #include "htetro/fixed/fixed_controller.hpp"
 
 namespace htetro {
@@ -52,7 +53,9 @@ struct Hash {
 constexpr uint16_t kTicksPerCase = 4;
 
 /// Runs `cases` random cases of kTicksPerCase ticks; around every step calls
-/// before() and after(mode) (the AVR program's probe markers). Returns the hash.
+/// before() and after(mode) (the AVR program's probe markers), and around the
+/// non-concurrency of each step's commanded headings (residual_angle)
+/// residual(true) and residual(false). Returns the hash.
 /// The fast multiplies on operands of every size and sign, the extremes
 /// included (the AVR's inline asm against the host's 64-bit arithmetic).
 inline void hash_multiplies(Hash* hash, uint16_t count) {
@@ -87,8 +90,8 @@ inline void hash_multiplies(Hash* hash, uint16_t count) {
   }
 }
 
-template <typename Before, typename After>
-uint32_t run(uint16_t cases, Before before, After after) {
+template <typename Before, typename After, typename Residual>
+uint32_t run(uint16_t cases, Before before, After after, Residual residual) {
   Rng32 rng = {0x1234567u};
   Hash hash;
   hash_multiplies(&hash, 2000);
@@ -117,7 +120,16 @@ uint32_t run(uint16_t cases, Before before, After after) {
       c.step(t, beta, 1311, &out);
       after(static_cast<uint8_t>(out.mode));
       hash.add(out);
-      for (uint8_t i = 0; i < kModuleCount; ++i) beta[i] = fixed::angle_add(beta[i], out.delta[i]);
+      fixed::Angle phi[kModuleCount];
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        beta[i] = fixed::angle_add(beta[i], out.delta[i]);
+        phi[i] = fixed::angle_add(beta[i], c.geometry().alpha[i]);
+      }
+      residual(true);
+      const fixed::Angle r =
+          fixed::residual_angle(c.geometry().x, c.geometry().y, phi, out.moving, params.parallel_tolerance);
+      residual(false);
+      hash.add(static_cast<uint32_t>(r));
     }
   }
   return hash.h;

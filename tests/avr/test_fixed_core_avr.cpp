@@ -24,6 +24,8 @@ struct VectorRun {
   uint64_t begin = 0;
   std::vector<uint64_t> cycles[5];
   std::vector<uint64_t> last;
+  uint64_t residual_begin = 0;
+  std::vector<uint64_t> residual;  ///< cycles of each residual_angle (0x81 -> 0x82)
   uint32_t hash = 0;
   int hash_bytes = 0;
   bool done = false;
@@ -35,6 +37,8 @@ void gpior0(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
   if (v == 0x11) r->begin = avr->cycle;
   if (v == 0x12) r->last.push_back(avr->cycle - r->begin);
   if (v >= 0x70 && v <= 0x74 && !r->last.empty()) r->cycles[v - 0x70].push_back(r->last.back());
+  if (v == 0x81) r->residual_begin = avr->cycle;
+  if (v == 0x82) r->residual.push_back(avr->cycle - r->residual_begin);
   if (v == 0xEE) r->done = true;
 }
 
@@ -87,7 +91,7 @@ TEST(FixedCoreOnAvr, BitIdenticalToTheHostBuildAndPerModeCycles) {
   ASSERT_EQ(run.hash_bytes, 4);
 
   const uint32_t host = htetro::fixed_vectors::run(
-      HTETRO_FIXED_VECTOR_CASES, [] {}, [](uint8_t) {});
+      HTETRO_FIXED_VECTOR_CASES, [] {}, [](uint8_t) {}, [](bool) {});
   EXPECT_EQ(run.hash, host) << "the AVR build's outputs differ from the host build's";
 
   const char* names[5] = {"idle", "parallel", "lambda_tan", "lambda_cot", "proportional"};
@@ -105,6 +109,14 @@ TEST(FixedCoreOnAvr, BitIdenticalToTheHostBuildAndPerModeCycles) {
                 static_cast<unsigned long long>(v[v.size() / 2]), static_cast<unsigned long long>(v.back()));
   }
   EXPECT_EQ(total, static_cast<size_t>(HTETRO_FIXED_VECTOR_CASES) * htetro::fixed_vectors::kTicksPerCase);
+  // The fixed-point non-concurrency measurement, once a step (its bits are in the hash).
+  std::vector<uint64_t> res = run.residual;
+  ASSERT_EQ(res.size(), total);
+  std::sort(res.begin(), res.end());
+  std::printf("AVR fixed non-concurrency   : %5zu calls, cycles min %llu median %llu max %llu\n", res.size(),
+              static_cast<unsigned long long>(res.front()),
+              static_cast<unsigned long long>(res[res.size() / 2]),
+              static_cast<unsigned long long>(res.back()));
   avr_terminate(avr);
 }
 

@@ -20,6 +20,7 @@
 
 #include <stdint.h>
 
+#include "htetro/fixed/fixed_concurrency.hpp"  // heading_spread
 #include "htetro/fixed/fixed_math.hpp"
 #include "htetro/params.hpp"
 #include "htetro/shape.hpp"
@@ -284,23 +285,6 @@ class FixedController {
     rate_per_angle_ = static_cast<int32_t>(26986075409LL / dt_q16);
   }
 
-  /// Spread of headings as lines over the used modules (heading_spread).
-  static Angle spread(const Angle phi[kModuleCount], const bool use[kModuleCount]) {
-    Angle lo = 0, hi = 0, base = 0;
-    bool first = true;
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (!use[i]) continue;
-      if (first) {
-        base = phi[i];
-        first = false;
-      }
-      const Angle d = angle_half_wrap(angle_sub(phi[i], base));
-      lo = d < lo ? d : lo;
-      hi = d > hi ? d : hi;
-    }
-    return static_cast<Angle>(static_cast<uint32_t>(hi) - static_cast<uint32_t>(lo));
-  }
-
   void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount],
                  const int32_t dir_y[kModuleCount], FixedCommand* out) {
     Angle phi[kModuleCount], phi_d[kModuleCount], err[kModuleCount];
@@ -330,7 +314,8 @@ class FixedController {
       out->mode = TransientMode::Idle;
       integral_ = 0;
       has_previous_ = false;
-    } else if (spread(phi, use) <= p_.parallel_tolerance && spread(phi_d, use) <= p_.parallel_tolerance) {
+    } else if (heading_spread(phi, use) <= p_.parallel_tolerance &&
+               heading_spread(phi_d, use) <= p_.parallel_tolerance) {
       out->mode = TransientMode::Parallel;
       if (last_mode_ != TransientMode::Parallel) reset_pid();
       // gamma_e = mean of the used errors: the sum of quarters (|err| <=
