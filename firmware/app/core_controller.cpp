@@ -1,5 +1,7 @@
 #include "app/core_controller.hpp"
 
+#include "app/supervisor.hpp"  // mrad_from_rad
+
 namespace htetro {
 namespace fw {
 
@@ -34,9 +36,11 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
     for (uint8_t i = 0; i < kModuleCount; ++i) b[i] = fixed::angle_to_rad(beta[i]);
     const float dt = static_cast<float>(dt_us) * 1e-6f;
     const ModuleCommand<float> c = float_.step(cmd, b, dt);
+    out->finite = true;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->left[i] = c.wheels.left[i];
-      out->right[i] = c.wheels.right[i];
+      out->finite = out->finite && sm::is_finite(c.wheels.left[i]) && sm::is_finite(c.wheels.right[i]);
+      out->left_mrad[i] = mrad_from_rad(c.wheels.left[i]);
+      out->right_mrad[i] = mrad_from_rad(c.wheels.right[i]);
       out->beta_d[i] = c.target[i].beta_d;
       out->beta_dot[i] = c.transient.beta_dot[i];
       last_phi_[i] = geometry_.alpha[i] + b[i] + c.transient.beta_dot[i] * dt;
@@ -44,17 +48,21 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
     }
     out->propulsion_scale = c.wheels.propulsion_scale;
     out->transient_mode = static_cast<uint8_t>(c.transient.mode);
+    if (!out->finite) {
+      for (uint8_t i = 0; i < kModuleCount; ++i) out->left_mrad[i] = out->right_mrad[i] = 0;
+    }
     return;
   }
   const fixed::FixedTwist t = {fixed::to_q16(cmd.vx), fixed::to_q16(cmd.vy), fixed::to_q16(cmd.omega)};
   fixed_.step(t, beta, dt_q16_from_us(dt_us), &last_);
   for (uint8_t i = 0; i < kModuleCount; ++i) {
     last_beta_[i] = beta[i];
-    out->left[i] = fixed::from_q16(last_.left[i]);
-    out->right[i] = fixed::from_q16(last_.right[i]);
+    out->left_mrad[i] = mrad_from_q16(last_.left[i]);
+    out->right_mrad[i] = mrad_from_q16(last_.right[i]);
     out->beta_d[i] = fixed::angle_to_rad(last_.beta_d[i]);
     out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
   }
+  out->finite = true;  // integers
   out->propulsion_scale = fixed::scale_pow2<-30>(static_cast<float>(last_.propulsion_scale));
   out->transient_mode = static_cast<uint8_t>(last_.mode);
 }

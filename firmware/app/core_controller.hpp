@@ -4,10 +4,10 @@
 // The same code runs on the AVR and natively (SITL, tests), so the
 // simulated firmware computes what the board computes.
 //
-// Conversions at the boundary: the twist [m/s, rad/s] and dt in, wheel
-// rates, targets and steering rates out, as floats for the supervisor and
-// telemetry. The steering angles come in as binary angles (the integer
-// calibration's 1e-4 rad steps converted without float).
+// Conversions at the boundary: the twist [m/s, rad/s] and dt in; wheel
+// rates out in integer mrad/s for the supervisor (from Q16 without float),
+// targets and steering rates as floats for telemetry and the hinge mover. The steering angles come in as
+// binary angles (the integer calibration's 1e-4 rad steps converted without float).
 //
 // The ICR-path transients (transient_mode 1, icr_path_transient.hpp) exist
 // only in the core's float ModuleController: with that mode selected the
@@ -34,8 +34,9 @@ namespace htetro {
 namespace fw {
 
 struct CoreOutput {
-  float left[kModuleCount];  ///< wheel rates [rad/s]
-  float right[kModuleCount];
+  int16_t left_mrad[kModuleCount];  ///< wheel rates [mrad/s], rounded half away from zero
+  int16_t right_mrad[kModuleCount];
+  bool finite;  ///< false: the float tick produced a non-finite wheel rate (the rates are 0 then)
   float beta_d[kModuleCount];    ///< steering targets [rad]
   float beta_dot[kModuleCount];  ///< steering rates [rad/s]
   float propulsion_scale;
@@ -74,6 +75,17 @@ class CoreController {
   float last_phi_[kModuleCount] = {0, 0, 0, 0};  ///< float tick: commanded headings in F_b [rad]
   bool last_moving_[kModuleCount] = {false, false, false, false};
 };
+
+/// Q16 rad/s -> mrad/s rounded half away from zero (mrad_from_rad's
+/// rounding, exact: q16 x 1000 / 2^16 = q16 x 125 / 2^13), saturated to
+/// +-kMradMax. No float: two 32 x 16 multiplies' worth.
+inline int16_t mrad_from_q16(int32_t q16) {
+  const int32_t m = q16 < 0 ? -q16 : q16;  // |q16| < 2^31 (the core clamps to +-wheel_rate_max)
+  // floor(2 x) by one 32 x 16 multiply (x = m x 1000 / 2^16), then floor(x + 1/2).
+  const int32_t r = (fixed::mul_s16<15>(m, 1000) + 1) >> 1;
+  const int32_t c = r > 32767 ? 32767 : r;
+  return static_cast<int16_t>(q16 < 0 ? -c : c);
+}
 
 /// dt [us] -> Q16 s, rounded (no division).
 inline int32_t dt_q16_from_us(uint32_t dt_us) {

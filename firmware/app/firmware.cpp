@@ -220,12 +220,10 @@ void Firmware::run_tick(uint8_t ticks) {
       residual_rad_ = controller_.measure_residual();
       probe(kResidualEnd);
     }
-    // The core's float output, converted once to mrad/s (the core's boundary).
-    bool finite = true;
+    // The core's wheel rates in mrad/s (converted at its boundary).
     for (uint8_t i = 0; i < 4; ++i) {
-      target.left[i] = mrad_from_rad(out.left[i]);
-      target.right[i] = mrad_from_rad(out.right[i]);
-      finite = finite && sm::is_finite(out.left[i]) && sm::is_finite(out.right[i]);
+      target.left[i] = out.left_mrad[i];
+      target.right[i] = out.right_mrad[i];
     }
     transient_mode_ = out.transient_mode;
     for (uint8_t i = 0; i < 4; ++i) {
@@ -233,7 +231,7 @@ void Firmware::run_tick(uint8_t ticks) {
       beta_dot_[i] = out.beta_dot[i];
     }
     propulsion_scale_ = out.propulsion_scale;
-    if (!finite) {
+    if (!out.finite) {
       latch(link::fault::kController);
       target = zero_rates();
     }

@@ -1,0 +1,50 @@
+// The core's integer boundary (app/core_controller.hpp): Q16 wheel rates to
+// mrad/s without float, exactly rounded, and the same as the float
+// conversion the supervisor offers (mrad_from_rad) wherever float itself
+// rounds exactly.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+
+#include "app/core_controller.hpp"
+#include "app/supervisor.hpp"
+
+namespace {
+
+using namespace htetro::fw;
+
+/// q16 x 1000 / 2^16 rounded half away from zero, saturated (64-bit reference).
+int64_t exact_mrad(int32_t q16) {
+  const int64_t m = std::llabs(static_cast<int64_t>(q16)) * 1000;
+  int64_t r = (m + 32768) >> 16;
+  if (r > 32767) r = 32767;
+  return q16 < 0 ? -r : r;
+}
+
+TEST(CoreBoundary, MradFromQ16IsExactlyRoundedAndAgreesWithTheFloatConversion) {
+  long checked = 0, float_differs = 0;
+  for (int64_t q = -(1LL << 22); q <= (1LL << 22); q += 3) {
+    const int32_t q16 = static_cast<int32_t>(q);
+    ASSERT_EQ(mrad_from_q16(q16), exact_mrad(q16)) << "q16 " << q16;
+    // Float: q16 / 2^16 is exact, x 1000 rounds to 24 bits: at most one
+    // mrad/s apart, and only next to a tie.
+    const int diff = mrad_from_q16(q16) - mrad_from_rad(static_cast<float>(q16) / 65536.0f);
+    ASSERT_LE(std::abs(diff), 1) << "q16 " << q16;
+    float_differs += diff != 0 ? 1 : 0;
+    ++checked;
+  }
+  EXPECT_LE(float_differs * 1000, checked);
+  // Ties round away from zero: 0.5 mrad/s is q16 = 32.768, so 4096 / 125.
+  EXPECT_EQ(mrad_from_q16(0), 0);
+  EXPECT_EQ(mrad_from_q16(65536), 1000);
+  EXPECT_EQ(mrad_from_q16(-65536), -1000);
+  EXPECT_EQ(mrad_from_q16(33), 1);    // 0.5035 mrad/s
+  EXPECT_EQ(mrad_from_q16(32), 0);    // 0.4883 mrad/s
+  EXPECT_EQ(mrad_from_q16(-33), -1);  // symmetric
+  // Saturation: 40 rad/s is beyond the int16 mrad range.
+  EXPECT_EQ(mrad_from_q16(40 * 65536), kMradMax);
+  EXPECT_EQ(mrad_from_q16(-40 * 65536), -kMradMax);
+}
+
+}  // namespace
