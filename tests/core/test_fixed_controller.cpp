@@ -354,6 +354,19 @@ TEST(FixedConversions, ScalePow2EqualsTheFloatMultiply) {
   EXPECT_EQ(fixed::from_q16(0), 0.0f);
 }
 
+TEST(FixedConversions, AngleFromE4IsTheCalibrationUnitRoundedDown) {
+  // Every calibrated angle: e4 2^32 / (2 pi 1e4) rounded down, within the
+  // constant's rounding (+3e-5 units per e4, +0.95 at pi), modulo 2^32
+  // (+-31416 is just past +-pi and wraps, as angles do): within two units.
+  for (int32_t e4 = -31416; e4 <= 31416; ++e4) {
+    const double exact = static_cast<double>(e4) * 4294967296.0 / (2.0 * kPi * 1e4);
+    const double got = static_cast<double>(fixed::angle_from_e4(static_cast<int16_t>(e4)));
+    const double diff = std::remainder(got - exact, 4294967296.0);
+    ASSERT_LT(diff, 1.0) << e4;
+    ASSERT_GT(diff, -2.0) << e4;
+  }
+}
+
 TEST(FixedMath, AnglesWrapAndFoldToLines) {
   EXPECT_EQ(fixed::angle_add(fixed::kInt32Max, 1), fixed::kInt32Min);
   EXPECT_EQ(fixed::angle_half_wrap(fixed::kAngleQuarter + 5), -fixed::kAngleQuarter + 5);

@@ -117,10 +117,13 @@ inline Angle angle_from_rad(float rad) {
 inline float angle_to_rad(Angle a) {
   return static_cast<float>(a) * 1.4629180792671596e-9f;
 }
-/// Steering angle in 1e-4 rad (the integer calibration's unit) -> Angle.
-inline Angle angle_from_e4(int32_t e4) {
-  // 2^32 / (2 pi 1e4) = 68356.5276..., as x 279,988,337 >> 12.
-  return mul_shift<12>(e4, 279988337L);
+/// Steering angle in 1e-4 rad (the integer calibration's unit, an int16:
+/// |e4| <= 31416) -> Angle, rounded down (within two Angle units, 3e-9 rad).
+/// One inline 32 x 16 multiply (~60 cycles on the AVR; mul_shift's call
+/// ~420, four a tick).
+inline Angle angle_from_e4(int16_t e4) {
+  // 2^32 / (2 pi 1e4) = 68356.5276..., as x 1,119,953,348 >> 14.
+  return mul_s16<14>(1119953348L, e4);
 }
 
 template <typename T>
