@@ -88,10 +88,15 @@ float apply_calibration(const ModuleCalibration& c, float raw_rad) {
 }
 
 uint8_t calibration_counts_bits(uint32_t counts_per_turn) {
-  for (uint8_t b = 8; b <= 16; ++b) {
-    if (counts_per_turn == (1UL << b)) return b;
+  // A power of two in [2^8, 2^16]: one bit set, found by single-bit shifts
+  // from 2^8 (a variable 32-bit shift is a loop on the AVR; this runs every tick).
+  if (counts_per_turn < (1UL << 8) || counts_per_turn > (1UL << 16) ||
+      (counts_per_turn & (counts_per_turn - 1u)) != 0) {
+    return 0;
   }
-  return 0;
+  uint8_t b = 8;
+  for (uint32_t c = counts_per_turn >> 8; c > 1u; c >>= 1) ++b;
+  return b;
 }
 
 namespace {
@@ -99,31 +104,58 @@ namespace {
 constexpr int32_t kFine = 16;
 constexpr int32_t kTwoPiFine = 1005310;  // 2 pi [fine units], rounded
 constexpr int32_t kPiFine = 502655;      // pi [fine units], rounded
-}  // namespace
 
-int16_t apply_calibration_counts(const ModuleCalibration& c, uint16_t counts, uint8_t counts_bits) {
+/// apply_calibration_counts for a compile-time counts_bits: every shift by a
+/// constant (the AVR has no barrel shifter; variable shifts are loops).
+template <uint8_t kBits>
+int16_t apply_counts(const ModuleCalibration& c, uint16_t counts) {
+  static_assert(kBits >= 8 && kBits <= 16, "counts bits 8..16");
   // Raw angle: counts scaled to 16 bits (c16 < 2^16) x 2 pi / 2^16 in fine
   // units, i.e. c16 x 15.3398079, as c16 x 15 + c16 x 22270 / 2^16 (error
   // < 0.9 fine unit; a single per-count factor rounded to an integer would
   // be off by up to 2.4e-6 relative, 2.5 units over a turn).
-  const uint8_t idx_shift = static_cast<uint8_t>(counts_bits - 4);  // kCalPoints = 16 = 2^4
-  const uint32_t c16 = static_cast<uint32_t>(counts) << (16 - counts_bits);
+  constexpr uint8_t kIdxShift = kBits - 4;  // kCalPoints = 16 = 2^4
+  const uint32_t c16 = static_cast<uint32_t>(counts) << (16 - kBits);
   const int32_t raw = static_cast<int32_t>(c16 * 15u + ((c16 * 22270u + 32768u) >> 16));
   // Correction: linear between the two neighbouring points (periodic).
-  const uint8_t i = static_cast<uint8_t>(counts >> idx_shift);
+  const uint8_t i = static_cast<uint8_t>(counts >> kIdxShift);
   const uint8_t j = static_cast<uint8_t>((i + 1) & (kCalPoints - 1));
-  const int32_t frac = static_cast<int32_t>(counts & ((1u << idx_shift) - 1u));  // of 2^idx_shift
+  const int32_t frac = static_cast<int32_t>(counts & ((1u << kIdxShift) - 1u));  // of 2^kIdxShift
   const int32_t d = static_cast<int32_t>(c.correction[j]) - c.correction[i];
-  // d * frac / 2^idx_shift in fine units = d * frac / 2^(idx_shift - 4), rounded; idx_shift >= 4.
-  const uint8_t s = static_cast<uint8_t>(idx_shift - 4);
-  const int32_t half = s ? static_cast<int32_t>(static_cast<int32_t>(1) << (s - 1)) : 0;
-  const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d * frac + half) >> s);
+  // d * frac / 2^kIdxShift in fine units = d * frac / 2^(kIdxShift - 4), rounded.
+  constexpr uint8_t kS = kIdxShift - 4;
+  constexpr int32_t kHalf = kS ? static_cast<int32_t>(static_cast<int32_t>(1) << ((kS - 1) & 31)) : 0;
+  const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d * frac + kHalf) >> kS);
   int32_t b = raw - static_cast<int32_t>(c.offset) * kFine - corr;
   // raw in [0, 2 pi), offset and correction within +-3.28 rad: at most two turns.
   while (b > kPiFine) b -= kTwoPiFine;
   while (b <= -kPiFine) b += kTwoPiFine;
   // To 1e-4 rad, rounded (half up: the shift floors).
   return static_cast<int16_t>((b + kFine / 2) >> 4);
+}
+}  // namespace
+
+int16_t apply_calibration_counts(const ModuleCalibration& c, uint16_t counts, uint8_t counts_bits) {
+  switch (counts_bits) {
+    case 8:
+      return apply_counts<8>(c, counts);
+    case 9:
+      return apply_counts<9>(c, counts);
+    case 10:
+      return apply_counts<10>(c, counts);
+    case 11:
+      return apply_counts<11>(c, counts);
+    case 12:
+      return apply_counts<12>(c, counts);  // AMT20x
+    case 13:
+      return apply_counts<13>(c, counts);
+    case 14:
+      return apply_counts<14>(c, counts);  // AS5048A
+    case 15:
+      return apply_counts<15>(c, counts);
+    default:
+      return apply_counts<16>(c, counts);
+  }
 }
 
 }  // namespace fw
