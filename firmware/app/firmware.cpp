@@ -46,11 +46,15 @@ void Firmware::begin() {
 void Firmware::poll() {
   hal_.system->kick_watchdog();
   sample_switches(hal_.clock->micros());
+  probe(kBusPollBegin);
   bus_.poll();
+  probe(kBusPollEnd);
   const uint8_t n = hal_.ticks->take_ticks();
   if (n > 0) {
     run_tick(n);
+    probe(kBusPollBegin);
     bus_.poll();
+    probe(kBusPollEnd);
   }
 }
 
@@ -214,20 +218,18 @@ void Firmware::run_tick(uint8_t ticks) {
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
-    // The non-concurrency figure (telemetry only) is the float reference's
-    // normals_concurrency, ~35-49k cycles on the ATmega2560: measured on one
-    // tick in kResidualEveryTicks, outside the core's markers, under its own.
+    // The non-concurrency figure (telemetry only; fixed point after a fixed
+    // tick, CoreController::measure_residual): measured on one tick in
+    // kResidualEveryTicks, outside the core's markers, under its own.
     if (residual_phase_ == 0) {
       probe(kResidualBegin);
       residual_rad_ = controller_.measure_residual();
       probe(kResidualEnd);
     }
-    // The core's float output, converted once to mrad/s (the core's boundary).
-    bool finite = true;
+    // The core's wheel rates in mrad/s (converted at its boundary).
     for (uint8_t i = 0; i < 4; ++i) {
-      target.left[i] = mrad_from_rad(out.left[i]);
-      target.right[i] = mrad_from_rad(out.right[i]);
-      finite = finite && sm::is_finite(out.left[i]) && sm::is_finite(out.right[i]);
+      target.left[i] = out.left_mrad[i];
+      target.right[i] = out.right_mrad[i];
     }
     transient_mode_ = out.transient_mode;
     for (uint8_t i = 0; i < 4; ++i) {
@@ -235,7 +237,7 @@ void Firmware::run_tick(uint8_t ticks) {
       beta_dot_[i] = out.beta_dot[i];
     }
     propulsion_scale_ = out.propulsion_scale;
-    if (!finite) {
+    if (!out.finite) {
       latch(link::fault::kController);
       target = zero_rates();
     }

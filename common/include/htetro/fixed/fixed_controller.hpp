@@ -20,6 +20,7 @@
 
 #include <stdint.h>
 
+#include "htetro/fixed/fixed_concurrency.hpp"  // heading_spread
 #include "htetro/fixed/fixed_math.hpp"
 #include "htetro/params.hpp"
 #include "htetro/shape.hpp"
@@ -116,10 +117,13 @@ inline Angle angle_from_rad(float rad) {
 inline float angle_to_rad(Angle a) {
   return static_cast<float>(a) * 1.4629180792671596e-9f;
 }
-/// Steering angle in 1e-4 rad (the integer calibration's unit) -> Angle.
-inline Angle angle_from_e4(int32_t e4) {
-  // 2^32 / (2 pi 1e4) = 68356.5276..., as x 279,988,337 >> 12.
-  return mul_shift<12>(e4, 279988337L);
+/// Steering angle in 1e-4 rad (the integer calibration's unit, an int16:
+/// |e4| <= 31416) -> Angle, rounded down (within two Angle units, 3e-9 rad).
+/// One inline 32 x 16 multiply (~60 cycles on the AVR; mul_shift's call
+/// ~420, four a tick).
+inline Angle angle_from_e4(int16_t e4) {
+  // 2^32 / (2 pi 1e4) = 68356.5276..., as x 1,119,953,348 >> 14.
+  return mul_s16<14>(1119953348L, e4);
 }
 
 template <typename T>
@@ -284,23 +288,6 @@ class FixedController {
     rate_per_angle_ = static_cast<int32_t>(26986075409LL / dt_q16);
   }
 
-  /// Spread of headings as lines over the used modules (heading_spread).
-  static Angle spread(const Angle phi[kModuleCount], const bool use[kModuleCount]) {
-    Angle lo = 0, hi = 0, base = 0;
-    bool first = true;
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (!use[i]) continue;
-      if (first) {
-        base = phi[i];
-        first = false;
-      }
-      const Angle d = angle_half_wrap(angle_sub(phi[i], base));
-      lo = d < lo ? d : lo;
-      hi = d > hi ? d : hi;
-    }
-    return static_cast<Angle>(static_cast<uint32_t>(hi) - static_cast<uint32_t>(lo));
-  }
-
   void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount],
                  const int32_t dir_y[kModuleCount], FixedCommand* out) {
     Angle phi[kModuleCount], phi_d[kModuleCount], err[kModuleCount];
@@ -330,7 +317,8 @@ class FixedController {
       out->mode = TransientMode::Idle;
       integral_ = 0;
       has_previous_ = false;
-    } else if (spread(phi, use) <= p_.parallel_tolerance && spread(phi_d, use) <= p_.parallel_tolerance) {
+    } else if (heading_spread(phi, use) <= p_.parallel_tolerance &&
+               heading_spread(phi_d, use) <= p_.parallel_tolerance) {
       out->mode = TransientMode::Parallel;
       if (last_mode_ != TransientMode::Parallel) reset_pid();
       // gamma_e = mean of the used errors: the sum of quarters (|err| <=
