@@ -27,13 +27,23 @@ void CoreController::set_shape(Shape s) {
 }
 
 void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
-                          CoreOutput* out) {
+                          CoreOutput* out, const WheelRates* applied, int32_t step_mrad) {
   last_was_float_ = transient_mode_is_icr_path(params_);
   if (last_was_float_) {
     float b[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) b[i] = fixed::angle_to_rad(beta[i]);
     const float dt = static_cast<float>(dt_us) * 1e-6f;
-    const ModuleCommand<float> c = float_.step(cmd, b, dt);
+    // The supervisor's slew as the core sees it: one mrad/s less than its
+    // step, for the rounding of the float rates to mrad/s.
+    WheelSlew<float> slew;
+    if (applied != nullptr) {
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        slew.left[i] = static_cast<float>(applied->left[i]) * 1e-3f;
+        slew.right[i] = static_cast<float>(applied->right[i]) * 1e-3f;
+      }
+      slew.step = static_cast<float>(step_mrad > 1 ? step_mrad - 1 : 0) * 1e-3f;
+    }
+    const ModuleCommand<float> c = float_.step(cmd, b, dt, applied != nullptr ? &slew : nullptr);
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       out->left[i] = c.wheels.left[i];
       out->right[i] = c.wheels.right[i];

@@ -21,6 +21,7 @@
 
 #include <stdint.h>
 
+#include "app/supervisor.hpp"
 #include "htetro/concurrency.hpp"
 #include "htetro/fixed/fixed_controller.hpp"
 #include "htetro/module_controller.hpp"
@@ -56,8 +57,12 @@ class CoreController {
   const ShapeGeometry<float>& geometry() const { return geometry_; }
 
   /// One tick: twist [m/s, rad/s], measured angles, dt = period_us x ticks [us].
+  /// applied: the wheel rates the supervisor sent on the last tick and
+  /// step_mrad its track step this tick (nullptr: unknown); the ICR-path
+  /// mode then commands only what the supervisor passes unchanged
+  /// (ModuleController::step), the fixed tick ignores them.
   void step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
-            CoreOutput* out);
+            CoreOutput* out, const WheelRates* applied = nullptr, int32_t step_mrad = 0);
   /// Non-concurrency [rad] of the headings the last step commands (float).
   float measure_residual() const;
 

@@ -204,7 +204,10 @@ void Firmware::run_tick(uint8_t ticks) {
     probe(kCoreBegin);
     const uint32_t c0 = hal_.clock->micros();
     CoreOutput out;
-    controller_.step(cmd, beta_angle_, dt_us, &out);
+    // The supervisor's track step this tick (the core keeps the ICR path's
+    // wheel rates within it, so the steering set that reaches the wheels is
+    // the commanded one).
+    controller_.step(cmd, beta_angle_, dt_us, &out, &output_, limits_one_tick_.track_step * merged);
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
@@ -233,6 +236,7 @@ void Firmware::run_tick(uint8_t ticks) {
       latch(link::fault::kController);
       target = zero_rates();
     }
+    core_target_ = target;
   } else if (mode_ == link::RunMode::DirectDrive) {
     target = direct_;
   } else if (mode_ == link::RunMode::Transform) {

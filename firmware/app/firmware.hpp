@@ -95,6 +95,9 @@ class Firmware : public CommandInterface {
   /// The wheel rates sent last [rad/s] (converted: tests, not the tick).
   WheelSet output() const { return wheels_from(output_); }
   const WheelRates& output_rates() const { return output_; }
+  /// The wheel rates the core asked for on the last closed-loop tick, before
+  /// the supervisor (tests, the simulator's measure of what reaches the wheels).
+  const WheelRates& core_target() const { return core_target_; }
   const HingeMover& mover() const { return mover_; }
 
  private:
@@ -152,6 +155,7 @@ class Firmware : public CommandInterface {
   BodyTwist<float> twist_ = {0.0f, 0.0f, 0.0f};
   WheelRates direct_;
   WheelRates output_;
+  WheelRates core_target_ = zero_rates();
   QppsScale qpps_scale_ = {0, 0, 32768};
   RateLimits limits_one_tick_ = {0, 0, 0};  ///< for one period
   bool stop_now_ = false;

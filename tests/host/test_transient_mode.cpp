@@ -64,5 +64,36 @@ TEST(TransientMode, TheIcrPathCompletesThePapersCourse) {
   EXPECT_LT(s.rms_y, 0.01);
 }
 
+/// The ICR path on the paper's course, default disturbances: the steering
+/// set that reaches the wheels (the supervisor's output: measured angle plus
+/// the rate its wheels carry, SimRobot::on_tick) is concurrent within 1 mm on
+/// every tick a module drives, every shape. Before the core planned within
+/// the supervisor's slew limit the supervisor spread the core's steering
+/// changes over several ticks and carried propulsion into ticks the core had
+/// stopped it: 0.049 to 0.25 m on every shape.
+class IcrPathCourse : public testing::TestWithParam<htetro::Shape> {};
+
+TEST_P(IcrPathCourse, TheSetThatReachesTheWheelsIsConcurrent) {
+  RunConfig cfg;
+  ASSERT_TRUE(config_for_profile("default", &cfg));
+  RunOptions o;
+  o.course = default_course();
+  o.shape = GetParam();
+  o.params = cfg.robot;
+  o.params.transient_mode = 1.0;
+  o.tracker = cfg.tracker;
+  const RunSummary s = run_simulation(o, cfg.sim);
+  ASSERT_TRUE(s.completed);
+  EXPECT_LE(s.residual_max_m, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllShapes, IcrPathCourse,
+                         testing::Values(htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z,
+                                         htetro::Shape::O, htetro::Shape::T, htetro::Shape::S,
+                                         htetro::Shape::J),
+                         [](const testing::TestParamInfo<htetro::Shape>& i) {
+                           return std::string(1, htetro::shape_letter(i.param));
+                         });
+
 }  // namespace
 }  // namespace htetro::host

@@ -62,6 +62,28 @@
 // not drive either. So every set of lines commanded WITH propulsion is
 // exactly concurrent.
 //
+// The supervisor's slew limit. The firmware's supervisor moves every wheel
+// toward its target by one common fraction of the change so that no wheel
+// changes by more than wheel_accel_max dt (firmware/app/supervisor.hpp). A
+// command beyond that reaches the wheels as a blend of the last tick's
+// wheel rates and this one's: steering rates the core did not command, and
+// propulsion on ticks the core had stopped it, so the set that reaches the
+// wheels is not concurrent. Given the slew (WheelSlew: the wheel rates the
+// supervisor applied last and its step), the tick commands only what it
+// passes unchanged:
+//   - each module's step is also bounded by braking: the rate from which it
+//     still stops on its target line with kPlanShare of the slew step as
+//     steering deceleration (a look-ahead, so the path slows down in time);
+//   - the body speed is chosen as a share of the command's, along the path
+//     point's twist, nearest the cos-of-the-arc share, within the slew and
+//     wheel_rate_max for every wheel;
+//   - if no share fits at X(t), the largest t in [0, t] that fits (bisection;
+//     t = 0 first); if none, the body waits: every wheel pair's propulsion to
+//     zero, each module's steering part toward the start's lines by what the
+//     slew leaves (counted in slew_waits(); a propulsion larger than one
+//     step cannot be removed in one tick and is reduced by the step).
+// Without a slew (nullptr) the tick is the ideal-steering one above.
+//
 // C++14, no standard library, no heap: compiles for the ATmega2560.
 #pragma once
 
@@ -72,6 +94,7 @@
 #include "htetro/shape.hpp"
 #include "htetro/steering_transient.hpp"
 #include "htetro/twist.hpp"
+#include "htetro/wheel_rates.hpp"
 
 namespace htetro {
 
@@ -104,34 +127,49 @@ class IcrPathTransient {
   /// within 1 mrad of the commanded ones).
   Vec3<T> executed_icr() const { return prev_; }
 
-  /// One tick. command: the body twist asked for; beta[i]: measured steering
-  /// angles [rad]; dt [s] > 0. Writes the steering rates etc. into *out, the
-  /// targets (end headings of this transient, beta_d and signed speed at the
-  /// command) into target[], the twist the wheels are to drive into
-  /// *executed and each module's speed along its measured heading [m/s]
-  /// into speed[].
+  /// One tick without the supervisor's slew (ideal steering: host studies,
+  /// tests); see the overload below.
   void step(const BodyTwist<T>& command, const ShapeGeometry<T>& g, const T beta[kModuleCount], T dt,
             const RobotParams<T>& p, TransientOutput<T>* out, ModuleTarget<T> target[kModuleCount],
             BodyTwist<T>* executed, T speed[kModuleCount]) {
+    WheelRates<T> wheels;
+    step(command, g, beta, dt, p, nullptr, out, target, executed, speed, &wheels);
+  }
+
+  /// One tick. command: the body twist asked for; beta[i]: measured steering
+  /// angles [rad]; dt [s] > 0; slew: the supervisor's wheel slew limit
+  /// (nullptr: none). Writes the steering rates etc. into *out, the targets
+  /// (end headings of this transient, beta_d and signed speed at the
+  /// command) into target[], the twist the wheels are to drive (before the
+  /// common scale) into *executed, each module's speed along its measured
+  /// heading [m/s] (before the common scale) into speed[] and the wheel rates
+  /// into *wheels. With a slew, the wheel rates are within slew->step of
+  /// slew->left/right, so the supervisor passes them unchanged: the steering
+  /// set that reaches the wheels is the commanded one (see "The
+  /// supervisor's slew limit" in the header comment).
+  void step(const BodyTwist<T>& command, const ShapeGeometry<T>& g, const T beta[kModuleCount], T dt,
+            const RobotParams<T>& p, const WheelSlew<T>* slew, TransientOutput<T>* out,
+            ModuleTarget<T> target[kModuleCount], BodyTwist<T>* executed, T speed[kModuleCount],
+            WheelRates<T>* wheels) {
     const T zero = static_cast<T>(0);
     const T one = static_cast<T>(1);
     const T L = p.block_side;
     const T inv_L = one / L;
+    Plan pl;
+    pl.dt = dt;
+    pl.inv_L = inv_L;
+    pl.step_max = p.steer_rate_max * dt;
     // Measured headings and the idle outputs.
-    Vec2<T> h[kModuleCount];
-    T phi[kModuleCount];
-    bool use[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      phi[i] = beta[i] + g.alpha[i];
-      sm::sincos(phi[i], &h[i].y, &h[i].x);
+      pl.phi[i] = beta[i] + g.alpha[i];
+      sm::sincos(pl.phi[i], &pl.h[i].y, &pl.h[i].x);
       out->beta_dot[i] = zero;
       out->beta_error[i] = zero;
       out->alignment[i] = one;
       speed[i] = zero;
-      use[i] = false;
       target[i].beta_d = sm::is_finite(beta[i]) ? sm::wrap_pi(beta[i]) : zero;
       target[i].speed = zero;
-      target[i].dir = h[i];
+      target[i].dir = pl.h[i];
       target[i].moving = false;
     }
     out->mode = TransientMode::Idle;
@@ -139,14 +177,15 @@ class IcrPathTransient {
     out->progress = zero;
     out->commanded = Concurrency<T>{{zero, zero}, zero, zero, true, 0};
     *executed = BodyTwist<T>{zero, zero, zero};
+    *wheels = constrained_wheel_rates(speed, out->beta_dot, zero, p);
 
     const Vec3<T> raw = {command.vx, command.vy, command.omega * L};
-    const T norm = sm::sqrt(raw.x * raw.x + raw.y * raw.y + raw.z * raw.z);
-    if (!(norm >= p.speed_epsilon && sm::is_finite(norm))) {
+    pl.norm = sm::sqrt(raw.x * raw.x + raw.y * raw.y + raw.z * raw.z);
+    if (!(pl.norm >= p.speed_epsilon && sm::is_finite(pl.norm))) {
       reset();
       return;
     }
-    const Vec3<T> x1 = {raw.x / norm, raw.y / norm, raw.z / norm};
+    pl.x1 = {raw.x / pl.norm, raw.y / pl.norm, raw.z / pl.norm};
 
     // 1. Where the path starts: the commanded ICR of the last tick (the
     // modules were sent to its lines; a lagging module is waited for by the
@@ -155,23 +194,38 @@ class IcrPathTransient {
     // family of twists (shape I's collinear modules driving sideways: every
     // ICR on their axis), the member nearest the target, so the path is the
     // shortest; its sign is settled below.
-    Vec3<T> xs = fit_start(g, h, inv_L, x1);
+    Vec3<T> xs = fit_start(g, pl.h, inv_L, pl.x1);
 
     // Module velocities at the target, per unit X.
-    Vec2<T> a[kModuleCount], b[kModuleCount];
-    T b_norm[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      b[i] = axis_velocity(x1, g.axis[i], inv_L);
-      b_norm[i] = sm::hypot(b[i].x, b[i].y);
+      pl.b[i] = axis_velocity(pl.x1, g.axis[i], inv_L);
+      pl.b_norm[i] = sm::hypot(pl.b[i].x, pl.b[i].y);
     }
 
     // 2. The flip: a new transient picks the sign of X_s, else continuity.
-    const bool jumped = have_prev_ && dot(x1, target_) < kRestartCos();
+    const bool jumped = have_prev_ && dot(pl.x1, target_) < kRestartCos();
     const bool fresh = !have_prev_ || jumped;
     if (!fresh && dot(xs, prev_) < zero) xs = neg(xs);
     if (fresh) {
-      xs = choose_flip(g, xs, x1, b, b_norm, inv_L);
+      xs = choose_flip(g, xs, pl.x1, pl.b, pl.b_norm, inv_L);
       ++started_;
+    }
+
+    // The per-module step limit: steer_rate_max dt, and with the slew the
+    // braking bound, the rate from which the module can still stop on its
+    // target line with the steering deceleration the slew leaves
+    // (kPlanShare of slew->step on the steering part of its wheels).
+    const T k_steer = p.wheel_to_centre / p.wheel_radius;  // wheel rate per steering rate [-]
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      pl.step_i[i] = pl.step_max;
+      if (slew == nullptr || !(k_steer > zero) || pl.b_norm[i] < kAtIcr()) continue;
+      const T decel = kPlanShare() * slew->step / (k_steer * dt * dt);  // [rad/s^2]
+      const T cr = sm::abs(cross(pl.h[i], pl.b[i]));
+      const T dp = sm::abs(pl.h[i].x * pl.b[i].x + pl.h[i].y * pl.b[i].y);
+      const T e = sm::atan2(cr, dp);  // the remaining turn to the target line [rad]
+      // Largest r with r dt + r^2 / (2 decel) <= e: stops within e.
+      const T r = decel * (sm::sqrt(dt * dt + static_cast<T>(2) * e / decel) - dt);
+      pl.step_i[i] = sm::min(pl.step_max, sm::max(r * dt, kMinStep() * pl.step_max));
     }
 
     // 3./4. Time scaling from the measured lines. t is limited so that the
@@ -181,23 +235,23 @@ class IcrPathTransient {
     // start's lines, the path restarts from the measured lines' own ICR if
     // every module is within a step of that; otherwise the body waits
     // (no propulsion) while every module steers toward that ICR's lines.
-    const T step_max = p.steer_rate_max * dt;
-    const T s_max = sm::sin(step_max);
     const T sin_settle = sm::sin(p.steer_settle);
     bool settled = true;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (b_norm[i] < kAtIcr()) continue;
-      if (sm::abs(cross(h[i], b[i])) > sin_settle * b_norm[i]) settled = false;
+      if (pl.b_norm[i] < kAtIcr()) continue;
+      if (sm::abs(cross(pl.h[i], pl.b[i])) > sin_settle * pl.b_norm[i]) settled = false;
     }
     T t_cap = one;
     if (!settled && p.steer_kp > zero) t_cap = sm::min(one, p.steer_kp * dt);
+    T s_i[kModuleCount];
+    for (uint8_t i = 0; i < kModuleCount; ++i) s_i[i] = sm::sin(pl.step_i[i]);
     uint8_t limiting = 0;
-    T t = path_step(g, h, xs, b, inv_L, s_max, t_cap, &limiting);
+    T t = path_step(g, pl.h, xs, pl.b, inv_L, s_i, t_cap, &limiting);
     bool wait = false;
     if (t < zero && have_prev_) {
       Vec3<T> xm = lines_icr_;
       if (dot(xm, xs) < zero) xm = neg(xm);
-      const T tm = path_step(g, h, xm, b, inv_L, s_max, t_cap, &limiting);
+      const T tm = path_step(g, pl.h, xm, pl.b, inv_L, s_i, t_cap, &limiting);
       if (tm >= zero) {
         xs = xm;
         t = tm;
@@ -206,104 +260,306 @@ class IcrPathTransient {
     if (t < zero) {
       wait = true;
       t = zero;
-      ++infeasible_;
     }
-    for (uint8_t i = 0; i < kModuleCount; ++i) a[i] = axis_velocity(xs, g.axis[i], inv_L);
-    const T at_icr = kAtIcr();
+    pl.xs = xs;
+    for (uint8_t i = 0; i < kModuleCount; ++i) pl.a[i] = axis_velocity(xs, g.axis[i], inv_L);
 
-    // 5. The commanded lines: those of X(t).
-    const Vec3<T> xn = {(one - t) * xs.x + t * x1.x, (one - t) * xs.y + t * x1.y,
-                        (one - t) * xs.z + t * x1.z};
+    // 5./6. The commanded lines of X(t) and the twist driven.
+    Emit e;
+    emit(g, pl, t, wait, &e);
+    *wheels = constrained_wheel_rates(e.speed, e.beta_dot, e.executed.omega, p);
+    if (slew != nullptr && !within_slew(*wheels, *slew)) {
+      // The supervisor would spread this change over several ticks (one
+      // common fraction of every wheel's change), and the lines that reach
+      // the wheels would not be those commanded. The largest part of the
+      // path step, and of the body speed at it, that the slew passes:
+      // the largest feasible t by bisection (feasibility at t = 0 first);
+      // if none, the body waits, every propulsion going to zero.
+      bool ok = !wait && fit_speed_to_slew(&e, *slew, p, wheels);
+      if (!ok && !wait && t > zero) {
+        Emit e0;
+        emit(g, pl, zero, false, &e0);
+        WheelRates<T> w0;
+        if (fit_speed_to_slew(&e0, *slew, p, &w0)) {
+          T lo = zero, hi = t;
+          e = e0;
+          *wheels = w0;
+          for (uint8_t k = 0; k < kBisections; ++k) {
+            const T mid = static_cast<T>(0.5) * (lo + hi);
+            Emit em;
+            emit(g, pl, mid, false, &em);
+            WheelRates<T> wm;
+            if (fit_speed_to_slew(&em, *slew, p, &wm)) {
+              lo = mid;
+              e = em;
+              *wheels = wm;
+            } else {
+              hi = mid;
+            }
+          }
+          t = lo;
+          ok = true;
+        }
+      }
+      if (!ok) {
+        // Waiting: propulsion to zero, each module steering toward the
+        // start's lines by what the slew leaves its wheels after that.
+        if (!wait) {
+          wait = true;
+          t = zero;
+          emit(g, pl, zero, true, &e);
+        }
+        wait_within_slew(*slew, p, dt, &e, wheels);
+        ++slew_waits_;
+      }
+    }
+    if (wait) ++infeasible_;
+
+    // State for the next tick.
+    if (e.valid) {
+      lines_icr_ = e.lines;
+      prev_ = e.xh;
+      have_prev_ = true;
+    }
+    target_ = pl.x1;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      out->beta_dot[i] = e.beta_dot[i];
+      speed[i] = e.speed[i];
+    }
+    *executed = e.executed;
+
+    // Targets: the end lines, pointing the way continuity along the arc leads.
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (pl.b_norm[i] < kAtIcr()) continue;
+      const T sgn = (pl.a[i].x * pl.h[i].x + pl.a[i].y * pl.h[i].y) < zero ? -one : one;
+      const Vec2<T> dir = {sgn * pl.b[i].x / pl.b_norm[i], sgn * pl.b[i].y / pl.b_norm[i]};
+      target[i].dir = dir;
+      target[i].beta_d = sm::wrap_pi(sm::atan2(dir.y, dir.x) - g.alpha[i]);
+      target[i].speed = sgn * pl.b_norm[i] * pl.norm;
+      target[i].moving = true;
+      out->beta_error[i] = sm::wrap_pi(target[i].beta_d - beta[i]);
+      out->alignment[i] = pl.h[i].x * dir.x + pl.h[i].y * dir.y;
+    }
+    out->mode = TransientMode::IcrPath;
+    out->reference = limiting;
+    out->progress = t;
+    if (measure_) out->commanded = normals_concurrency(g, e.phi_next, e.use, p.parallel_tolerance);
+  }
+
+  /// Ticks on which the slew limit left no concurrent step with propulsion
+  /// and the body waited (included in infeasible_ticks()).
+  uint32_t slew_waits() const { return slew_waits_; }
+
+ private:
+  /// What one tick's plan fixes before the path point is chosen.
+  struct Plan {
+    Vec2<T> h[kModuleCount];  ///< measured headings (unit, F_b)
+    T phi[kModuleCount];      ///< measured headings [rad]
+    Vec2<T> a[kModuleCount];  ///< u_i(X_s)
+    Vec2<T> b[kModuleCount];  ///< u_i(X_1)
+    T b_norm[kModuleCount];
+    T step_i[kModuleCount];  ///< each module's largest turn this tick [rad]
+    Vec3<T> xs, x1;
+    T norm;  ///< |(v_x, v_y, omega L)| of the command
+    T dt, inv_L, step_max;
+  };
+
+  /// The command of the path point X(t).
+  struct Emit {
+    T beta_dot[kModuleCount];    ///< [rad/s]
+    T speed[kModuleCount];       ///< along the measured heading [m/s]
+    T speed_full[kModuleCount];  ///< the same at the command's speed (kappa = 1) [m/s]
+    BodyTwist<T> executed_full;  ///< the twist at the command's speed
+    T kappa;                     ///< the speed share driven: cos of the remaining arc, 0 waiting
+    T phi_next[kModuleCount];    ///< commanded headings at the end of the tick [rad]
+    bool use[kModuleCount];      ///< driving
+    BodyTwist<T> executed;
+    Vec3<T> lines;  ///< X(t), unit
+    Vec3<T> xh;     ///< the twist's direction
+    bool valid;     ///< X(t) is finite and not zero
+  };
+
+  /// Steps 5 and 6 for the path point t (t = 0 and wait: the body waits).
+  void emit(const ShapeGeometry<T>& g, const Plan& pl, T t, bool wait, Emit* e) const {
+    const T zero = static_cast<T>(0);
+    const T one = static_cast<T>(1);
+    const T at_icr = kAtIcr();
+    const Vec3<T> xn = {(one - t) * pl.xs.x + t * pl.x1.x, (one - t) * pl.xs.y + t * pl.x1.y,
+                        (one - t) * pl.xs.z + t * pl.x1.z};
     const T xn_norm = sm::sqrt(xn.x * xn.x + xn.y * xn.y + xn.z * xn.z);
-    T phi_next[kModuleCount];
     Vec2<T> h_next[kModuleCount];
     bool held[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      phi_next[i] = phi[i];
-      h_next[i] = h[i];
-      Vec2<T> u = {(one - t) * a[i].x + t * b[i].x, (one - t) * a[i].y + t * b[i].y};
+      e->beta_dot[i] = zero;
+      e->speed[i] = zero;
+      e->speed_full[i] = zero;
+      e->use[i] = false;
+      e->phi_next[i] = pl.phi[i];
+      h_next[i] = pl.h[i];
+      Vec2<T> u = {(one - t) * pl.a[i].x + t * pl.b[i].x, (one - t) * pl.a[i].y + t * pl.b[i].y};
       T un = sm::hypot(u.x, u.y);
       held[i] = !(un >= at_icr * xn_norm) || !sm::is_finite(un);
       if (held[i]) {
         // At the ICR its line is free and it does not drive: it turns
         // toward the line it leaves the ICR along (b - a), or holds.
-        u = {b[i].x - a[i].x, b[i].y - a[i].y};
+        u = {pl.b[i].x - pl.a[i].x, pl.b[i].y - pl.a[i].y};
         un = sm::hypot(u.x, u.y);
         if (!(un >= at_icr) || !sm::is_finite(un)) continue;
       } else {
-        use[i] = !wait;
+        e->use[i] = !wait;
       }
-      T cr = cross(h[i], u);
-      T dt_ = h[i].x * u.x + h[i].y * u.y;
+      T cr = cross(pl.h[i], u);
+      T dt_ = pl.h[i].x * u.x + pl.h[i].y * u.y;
       if (dt_ < zero) {  // the line, not the direction
         cr = -cr;
         dt_ = -dt_;
       }
       T delta = sm::atan2(cr, dt_);
-      // Driving modules are within step_max by construction (the clamp only
-      // removes rounding at the boundary); while the body waits, or for a
-      // module at the ICR, a module is turned at the limit.
-      delta = sm::clamp(delta, -step_max, step_max);
-      out->beta_dot[i] = delta / dt;
-      phi_next[i] = phi[i] + delta;
+      // Driving modules are within their step by construction (the clamp
+      // only removes rounding at the boundary); while the body waits, or
+      // for a module at the ICR, a module is turned at its limit.
+      delta = sm::clamp(delta, -pl.step_i[i], pl.step_i[i]);
+      e->beta_dot[i] = delta / pl.dt;
+      e->phi_next[i] = pl.phi[i] + delta;
       if (!held[i]) h_next[i] = {u.x / un, u.y / un};
     }
-
-    // 6. The twist driven: the path point, at the command's speed times the
-    // agreement with the target; none while the body waits.
-    if (xn_norm > zero && sm::is_finite(xn_norm)) {
-      // The twist of the commanded lines nearest the target: X(t) itself
-      // when the lines fix the ICR; when they do not (collinear modules on
-      // their common normal, e.g. shape I driving sideways), the member of
-      // the family nearest X_1, so noise in the measured lines never turns
-      // into motion the command did not ask for.
-      Vec3<T> xh = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
-      Vec3<T> xf = fit_start(g, h_next, inv_L, x1);
-      if (dot(xf, xn) < zero) xf = neg(xf);
-      // xf replaces X(t) only where the lines do not tell them apart (1 mrad).
-      const T tol = static_cast<T>(1e-3);
-      bool same_lines = true;
-      for (uint8_t i = 0; i < kModuleCount && same_lines; ++i) {
-        if (held[i]) continue;
-        const Vec2<T> uf = axis_velocity(xf, g.axis[i], inv_L);
-        same_lines = sm::abs(cross(h_next[i], uf)) <= tol * sm::hypot(uf.x, uf.y);
-      }
-      if (same_lines) xh = xf;
-      lines_icr_ = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
-      const T kappa = wait ? zero : sm::max(zero, dot(xh, x1));
-      const T scale = norm * kappa;
-      *executed = BodyTwist<T>{scale * xh.x, scale * xh.y, scale * xh.z * inv_L};
-      for (uint8_t i = 0; i < kModuleCount; ++i) {
-        if (held[i] || wait) continue;  // exactly 0: a module at the ICR, or waiting, does not drive
-        const Vec2<T> v = point_velocity(*executed, g.axis[i]);
-        speed[i] = v.x * h[i].x + v.y * h[i].y;
-      }
-      prev_ = xh;
-      have_prev_ = true;
+    e->executed = BodyTwist<T>{zero, zero, zero};
+    e->executed_full = e->executed;
+    e->kappa = zero;
+    e->valid = xn_norm > zero && sm::is_finite(xn_norm);
+    if (!e->valid) return;
+    // The twist of the commanded lines nearest the target: X(t) itself
+    // when the lines fix the ICR; when they do not (collinear modules on
+    // their common normal, e.g. shape I driving sideways), the member of
+    // the family nearest X_1, so noise in the measured lines never turns
+    // into motion the command did not ask for.
+    Vec3<T> xh = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
+    Vec3<T> xf = fit_start(g, h_next, pl.inv_L, pl.x1);
+    if (dot(xf, xn) < zero) xf = neg(xf);
+    // xf replaces X(t) only where the lines do not tell them apart (1 mrad).
+    const T tol = static_cast<T>(1e-3);
+    bool same_lines = true;
+    for (uint8_t i = 0; i < kModuleCount && same_lines; ++i) {
+      if (held[i]) continue;
+      const Vec2<T> uf = axis_velocity(xf, g.axis[i], pl.inv_L);
+      same_lines = sm::abs(cross(h_next[i], uf)) <= tol * sm::hypot(uf.x, uf.y);
     }
-    target_ = x1;
-
-    // Targets: the end lines, pointing the way continuity along the arc leads.
+    if (same_lines) xh = xf;
+    e->lines = {xn.x / xn_norm, xn.y / xn_norm, xn.z / xn_norm};
+    e->xh = xh;
+    e->kappa = wait ? zero : sm::max(zero, dot(xh, pl.x1));
+    const T scale = pl.norm * e->kappa;
+    e->executed = BodyTwist<T>{scale * xh.x, scale * xh.y, scale * xh.z * pl.inv_L};
+    e->executed_full = BodyTwist<T>{pl.norm * xh.x, pl.norm * xh.y, pl.norm * xh.z * pl.inv_L};
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      if (b_norm[i] < at_icr) continue;
-      const T sgn = (a[i].x * h[i].x + a[i].y * h[i].y) < zero ? -one : one;
-      const Vec2<T> dir = {sgn * b[i].x / b_norm[i], sgn * b[i].y / b_norm[i]};
-      target[i].dir = dir;
-      target[i].beta_d = sm::wrap_pi(sm::atan2(dir.y, dir.x) - g.alpha[i]);
-      target[i].speed = sgn * b_norm[i] * norm;
-      target[i].moving = true;
-      out->beta_error[i] = sm::wrap_pi(target[i].beta_d - beta[i]);
-      out->alignment[i] = h[i].x * dir.x + h[i].y * dir.y;
+      if (held[i] || wait) continue;  // exactly 0: a module at the ICR, or waiting, does not drive
+      const Vec2<T> v = point_velocity(e->executed_full, g.axis[i]);
+      e->speed_full[i] = v.x * pl.h[i].x + v.y * pl.h[i].y;
+      e->speed[i] = e->kappa * e->speed_full[i];
     }
-    out->mode = TransientMode::IcrPath;
-    out->reference = limiting;
-    out->progress = t;
-    if (measure_) out->commanded = normals_concurrency(g, phi_next, use, p.parallel_tolerance);
   }
 
- private:
+  /// Wheel rates w that change by at most slew.step.
+  static bool within_slew(const WheelRates<T>& w, const WheelSlew<T>& slew) {
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      if (!(sm::abs(w.left[i] - slew.left[i]) <= slew.step)) return false;
+      if (!(sm::abs(w.right[i] - slew.right[i]) <= slew.step)) return false;
+    }
+    return true;
+  }
+
+  /// With the slew: the body speed along the path point's twist, as a
+  /// share sigma in [0, 1] of the command's (sigma = kappa without the
+  /// slew), that keeps every wheel within the slew and within
+  /// wheel_rate_max; the one nearest kappa. Writes the wheel rates, speeds
+  /// and twist of that share into *w and *e; false when no share is
+  /// feasible (e and w unchanged).
+  static bool fit_speed_to_slew(Emit* e, const WheelSlew<T>& slew, const RobotParams<T>& p,
+                                WheelRates<T>* w) {
+    const T zero = static_cast<T>(0);
+    const T one = static_cast<T>(1);
+    const T none[kModuleCount] = {zero, zero, zero, zero};
+    const WheelRates<T> s = constrained_wheel_rates(none, e->beta_dot, zero, p);
+    const WheelRates<T> f = constrained_wheel_rates(e->speed_full, e->beta_dot, e->executed_full.omega, p);
+    if (f.steering_saturated) return false;
+    T lo = zero, hi = one;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      for (uint8_t side = 0; side < 2; ++side) {
+        const T st = side ? s.right[i] : s.left[i];
+        const T pr = (side ? f.right[i] : f.left[i]) - st;  // propulsion per unit share
+        const T prev = side ? slew.right[i] : slew.left[i];
+        // |sigma pr + st - prev| <= step and |sigma pr + st| <= wheel_rate_max.
+        const T bounds[2][2] = {{prev - slew.step, prev + slew.step}, {-p.wheel_rate_max, p.wheel_rate_max}};
+        for (uint8_t b = 0; b < 2; ++b) {
+          const T l = bounds[b][0] - st, u = bounds[b][1] - st;  // l <= sigma pr <= u
+          if (pr > zero) {
+            lo = sm::max(lo, l / pr);
+            hi = sm::min(hi, u / pr);
+          } else if (pr < zero) {
+            lo = sm::max(lo, u / pr);
+            hi = sm::min(hi, l / pr);
+          } else if (!(l <= zero && zero <= u)) {
+            return false;
+          }
+        }
+      }
+    }
+    if (!(lo <= hi)) return false;
+    const T sigma = sm::clamp(e->kappa, lo, hi);
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      w->left[i] = s.left[i] + sigma * (f.left[i] - s.left[i]);
+      w->right[i] = s.right[i] + sigma * (f.right[i] - s.right[i]);
+      e->speed[i] = e->speed_full[i];
+    }
+    // The twist and speeds at the command's scale; the common scale carries
+    // sigma (a share of f's propulsion parts, which carry f's own scale).
+    e->executed = e->executed_full;
+    w->propulsion_scale = sigma * f.propulsion_scale;
+    w->steering_saturated = false;
+    return true;
+  }
+
+  /// Waiting within the slew: every wheel's propulsion part (the mean of its
+  /// pair) goes to zero, and each module's steering part moves toward the
+  /// waiting command's by what the slew leaves after that; a module whose
+  /// propulsion exceeds the slew keeps what the slew cannot remove.
+  static void wait_within_slew(const WheelSlew<T>& slew, const RobotParams<T>& p, T dt, Emit* e,
+                               WheelRates<T>* w) {
+    const T zero = static_cast<T>(0);
+    const T half = static_cast<T>(0.5);
+    const T k_steer = p.wheel_to_centre / p.wheel_radius;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const T p0 = half * (slew.left[i] + slew.right[i]);
+      const T s0 = half * (slew.right[i] - slew.left[i]);
+      const T budget = slew.step - sm::abs(p0);
+      T pn = zero, sn = s0;
+      if (budget >= zero) {
+        sn = s0 + sm::clamp(k_steer * e->beta_dot[i] - s0, -budget, budget);
+      } else {
+        pn = p0 - (p0 > zero ? slew.step : -slew.step);
+      }
+      w->left[i] = pn - sn;
+      w->right[i] = pn + sn;
+      const T rate = k_steer > zero ? sn / k_steer : zero;
+      e->phi_next[i] += (rate - e->beta_dot[i]) * dt;
+      e->beta_dot[i] = rate;
+      e->speed[i] = zero;
+      e->use[i] = pn != zero;
+    }
+    e->executed = BodyTwist<T>{zero, zero, zero};
+    w->propulsion_scale = zero;
+    w->steering_saturated = false;
+  }
   /// cos of the target jump that starts a new transient (0.1 rad).
   static T kRestartCos() { return static_cast<T>(0.995); }
+  /// The share of the slew step the braking bound plans the steering
+  /// deceleration with (the rest is left for catching up a lag).
+  static T kPlanShare() { return static_cast<T>(0.5); }
+  /// The braking bound never limits a module's step below this share of
+  /// steer_rate_max dt (the slew check catches what it then allows).
+  static T kMinStep() { return static_cast<T>(0.2); }
+  /// Bisection steps for the largest path step the slew passes.
+  static constexpr uint8_t kBisections = 8;
 
   static T dot(const Vec3<T>& u, const Vec3<T>& v) { return u.x * v.x + u.y * v.y + u.z * v.z; }
   static Vec3<T> neg(const Vec3<T>& u) { return {-u.x, -u.y, -u.z}; }
@@ -342,7 +598,8 @@ class IcrPathTransient {
   /// does not drive until it leaves the ICR within a step of its line).
   /// -1 when some module is farther than asin(s) from its line at X_s.
   static T path_step(const ShapeGeometry<T>& g, const Vec2<T> h[kModuleCount], const Vec3<T>& xs,
-                     const Vec2<T> b[kModuleCount], T inv_L, T s, T t_cap, uint8_t* limiting) {
+                     const Vec2<T> b[kModuleCount], T inv_L, const T s_i[kModuleCount], T t_cap,
+                     uint8_t* limiting) {
     T t = t_cap;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const Vec2<T> a = axis_velocity(xs, g.axis[i], inv_L);
@@ -351,13 +608,13 @@ class IcrPathTransient {
         // Leaving the ICR: its line tends to that of d; until it is within a
         // step of it, the path waits at the start (t = 0).
         const T dn = sm::hypot(d.x, d.y);
-        if (dn >= kAtIcr() && sm::abs(cross(h[i], d)) > s * dn && t > static_cast<T>(0)) {
+        if (dn >= kAtIcr() && sm::abs(cross(h[i], d)) > s_i[i] * dn && t > static_cast<T>(0)) {
           t = static_cast<T>(0);
           *limiting = i;
         }
         continue;
       }
-      const T ti = largest_step(h[i], a, d, s);
+      const T ti = largest_step(h[i], a, d, s_i[i]);
       if (ti < static_cast<T>(0)) return static_cast<T>(-1);
       if (ti < t) {
         t = ti;
@@ -473,6 +730,7 @@ class IcrPathTransient {
   bool measure_ = true;
   uint32_t started_ = 0;
   uint32_t infeasible_ = 0;
+  uint32_t slew_waits_ = 0;
 };
 
 }  // namespace htetro

@@ -68,13 +68,17 @@ class ModuleController {
   const ShapeGeometry<T>& geometry() const { return geometry_; }
 
   /// One tick toward the commanded twist from the measured steering angles
-  /// beta[i] [rad]; dt [s] > 0.
-  ModuleCommand<T> step(const BodyTwist<T>& command, const T beta[kModuleCount], T dt) {
+  /// beta[i] [rad]; dt [s] > 0. slew: the supervisor's wheel slew limit
+  /// after this tick (nullptr: none, ideal steering); the ICR path then
+  /// commands only wheel rates the supervisor passes unchanged (the lambda
+  /// rule does not use it).
+  ModuleCommand<T> step(const BodyTwist<T>& command, const T beta[kModuleCount], T dt,
+                        const WheelSlew<T>* slew = nullptr) {
     ModuleCommand<T> out;
     if (transient_mode_is_icr_path(params_)) {
       T v[kModuleCount];
-      icr_path_.step(command, geometry_, beta, dt, params_, &out.transient, out.target, &out.executed, v);
-      out.wheels = constrained_wheel_rates(v, out.transient.beta_dot, out.executed.omega, params_);
+      icr_path_.step(command, geometry_, beta, dt, params_, slew, &out.transient, out.target, &out.executed,
+                     v, &out.wheels);
       for (uint8_t i = 0; i < kModuleCount; ++i) out.speed[i] = v[i] * out.wheels.propulsion_scale;
       return out;
     }

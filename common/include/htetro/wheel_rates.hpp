@@ -29,6 +29,18 @@ struct WheelRates {
   bool steering_saturated;  ///< steering alone exceeded the limit and was scaled
 };
 
+/// The firmware supervisor's wheel slew limit (firmware/app/supervisor.hpp,
+/// limit_outputs) as the core sees it: the wheel rates the supervisor
+/// applied on the last tick [rad/s] and the largest change of any wheel it
+/// passes this tick (wheel_accel_max dt) [rad/s]. A set of wheel rates
+/// within step of the last one reaches the wheels unchanged.
+template <typename T>
+struct WheelSlew {
+  T left[kModuleCount];
+  T right[kModuleCount];
+  T step;
+};
+
 /// Wheel rates from module speeds v[i] [m/s], steering rates beta_dot[i]
 /// [rad/s] and the body yaw rate omega [rad/s], within p.wheel_rate_max.
 template <typename T>

@@ -147,9 +147,18 @@ void SimRobot::on_tick() {
     t.wheel_left[i] = f.wheel_left_mrad[i] * 1e-3;  // [mrad/s] -> [rad/s]
     t.wheel_right[i] = f.wheel_right_mrad[i] * 1e-3;
     t.speed[i] = params_.wheel_radius * 0.5 * (t.wheel_left[i] + t.wheel_right[i]);
-    // The heading the core commanded for the end of this tick (as the core's
-    // own residual measures it): measured angle plus one tick of steering rate.
-    phi[i] = geometry_.alpha[i] + t.beta[i] + static_cast<double>(f.beta_dot[i]) / config_.firmware_rate_hz;
+    // The heading that reaches the wheels for the end of this tick: measured
+    // angle plus one tick of the steering rate the supervisor's output
+    // carries, the core's rate plus what the supervisor changed in the
+    // wheels' difference (r_w (dR - dL) / (2 d); the body yaw rate is the
+    // same in both and cancels).
+    const fw::WheelRates& asked = firmware_.core_target();
+    const double changed =
+        ((f.wheel_right_mrad[i] - f.wheel_left_mrad[i]) - (asked.right[i] - asked.left[i])) * 1e-3 *
+        params_.wheel_radius / (2.0 * params_.wheel_to_centre);
+    const double rate =
+        static_cast<double>(f.beta_dot[i]) + (firmware_.mode() == link::RunMode::Twist ? changed : 0.0);
+    phi[i] = geometry_.alpha[i] + t.beta[i] + rate / config_.firmware_rate_hz;
     use[i] = std::fabs(t.speed[i]) > 1e-6;
   }
   t.mode = f.transient_mode;
