@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Plots `htetro experiment --transients --out DIR`: DIR/transients.png, the
 lambda rule against the ICR path per shape (commanded non-concurrency of the
-random core transients, true module slip and course time on the paper's
-course), from DIR/transients.csv.
+random core transients; on the paper's course the non-concurrency of the set
+that reaches the wheels, true module slip and course time), from
+DIR/transients.csv.
 
 usage: plot_transients.py DIR
 """
@@ -29,10 +30,11 @@ def main():
             shapes.append(r["shape"])
     rules = [("lambda", "lambda rule", "tab:orange"), ("icr-path", "ICR path", "tab:blue")]
     panels = [("core_max_m", "max commanded non-concurrency [m]\n(random transients)", True),
+              ("course_residual_max_m", "max non-concurrency reaching\nthe wheels [m] (paper's course)", True),
               ("slip_rms", "RMS module slip [m/s]\n(paper's course)", False),
               ("slip_max", "max module slip [m/s]\n(paper's course)", False),
               ("course_time_s", "course time [s]", False)]
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 4))
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.8 * len(panels), 4))
     width = 0.38
     for ax, (col, label, log) in zip(axes, panels):
         for k, (rule, name, color) in enumerate(rules):

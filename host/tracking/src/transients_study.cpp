@@ -9,7 +9,8 @@
 //      duration (until every module is within 1 mrad of its target line);
 //   2. the paper's course in the simulation (the real firmware on the SITL
 //      board, the configured disturbance profile): course time, RMS tracking
-//      error, true module slip from the plant, commanded non-concurrency.
+//      error, true module slip from the plant, non-concurrency of the set
+//      that reaches the wheels (SimRobot::on_tick).
 // Writes DIR/transients.md, DIR/transients.csv and (plot_transients.py)
 // DIR/transients.png.
 #include "htetro_host/transients_study.hpp"
@@ -185,10 +186,12 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
        "the same pairs for both rules), and the paper's course in the simulation (profile "
     << cfg.profile << ", seed " << cfg.sim.seed
     << "; the real firmware on the SITL board). Non-concurrency: the least-squares distance of the commanded "
-       "normals from their common point (concurrency.hpp; 0 when parallel). Duration: until every module is "
+       "normals from their common point (concurrency.hpp; 0 when parallel); on the course, of the set that "
+       "reaches the wheels (the supervisor's output: measured angle plus the steering rate its wheel rates "
+       "carry, over the modules it drives). Duration: until every module is "
        "within 1 mrad of its target line. Slip: true module slip speed in the plant. Tracking: RMS distance "
-       "of the centroid from the moving reference. AVR cycles per tick: not measured in this study "
-       "(see README).\n\n"
+       "of the centroid from the moving reference. AVR cycles per tick: not measured in this study; "
+       "`htetro-avr-sim --bench --transient lambda|icr-path` measures them (README).\n\n"
        "| shape | rule | non-conc. RMS [m] | non-conc. max [m] | duration mean [s] | duration max [s] | "
        "arrived "
        "| course time [s] | RMS tracking [m] | slip RMS [m/s] | slip max [m/s] | course non-conc. RMS [m] "
