@@ -13,6 +13,7 @@
 
 #include "drivers/calibration.hpp"
 #include "htetro/link/param_table.hpp"
+#include "htetro/link/telemetry.hpp"
 #include "htetro/shape.hpp"
 #include "htetro/twist.hpp"
 
@@ -24,45 +25,27 @@ namespace fw {
 /// are floats (masks and integers are exact in float).
 using ParamId = link::ParamId;
 
-struct Telemetry {
+/// What the firmware knows beyond the telemetry frame (link::Telemetry, the
+/// one definition of what goes on the wire): timing, bus health and the
+/// raw and intermediate values tests and the simulator look at. None of
+/// these facts is on the wire.
+struct Diagnostics {
   uint32_t tick_count;
-  uint32_t tick_start_us;  ///< Clock::micros() at the start of the last tick
-  uint16_t overruns;       ///< missed ticks + ticks longer than the period
-  uint16_t tick_us_last;   ///< execution time of the last tick [us]
+  uint16_t tick_us_last;  ///< execution time of the last tick [us]
   uint16_t tick_us_max;
-  uint16_t core_us_last;  ///< ModuleController::step() time [us]
-  uint16_t faults;        ///< FaultBit mask
-  bool params_defaulted;  ///< Firmware::params_defaulted(): the EEPROM parameter block was bad at boot
+  uint16_t core_us_last;          ///< ModuleController::step() time [us]
   uint8_t encoder_fault_modules;  ///< bit i: module i's encoder faulted
   uint8_t bus_fault_modules;      ///< bit i: module i's RoboClaw faulted
-  link::RunMode mode;
-  uint8_t lock_state;  ///< LockState
+  uint8_t lock_state;             ///< LockState
   Shape lock_shape;
-  Shape active_shape;
-  uint8_t switches;            ///< debounced, bit k = switch k closed
-  uint8_t magnets;             ///< bit k = magnet k energised
-  float beta[4];               ///< calibrated steering angles [rad]
-  float beta_d[4];             ///< the core's steering targets of the last closed-loop step [rad]
-  float beta_dot[4];           ///< the core's commanded steering rates of that step [rad/s]
-  uint8_t transient_mode;      ///< htetro::TransientMode of the last closed-loop step
-  uint16_t beta_raw[4];        ///< raw encoder counts
-  int16_t wheel_left_mrad[4];  ///< wheel rates sent [mrad/s] (the supervisor's WheelRates)
-  int16_t wheel_right_mrad[4];
-  int32_t wheel_count_left[4];  ///< wheel-encoder counts (cmd 78), positive forward (MotorBus)
-  int32_t wheel_count_right[4];
-  float residual_rad;  ///< core's non-concurrency of the commanded headings
-  float propulsion_scale;
+  float beta_dot[4];          ///< the core's commanded steering rates of the last closed-loop step [rad/s]
+  uint16_t beta_raw[4];       ///< raw encoder counts
   uint16_t battery_dv[4];     ///< [0.1 V]
   uint32_t driver_status[4];  ///< cmd 90 flags
   uint16_t bus_retries;
   uint16_t bus_failures;
   uint16_t bus_late;      ///< ticks that began with requests still pending
-  uint16_t bus_refused;   ///< RoboClaw requests refused by a full queue, wraps
   uint16_t stack_unused;  ///< [bytes]
-  uint8_t move_phase;     ///< MovePhase of the last hinge move (app/hinge_mover.hpp)
-  uint8_t move_hinge;     ///< its hinge, 0..2
-  float hinge_estimate;   ///< its estimated hinge angle [rad]
-  uint8_t lattice;        ///< lattice state index of the lock (link::kNoLattice: not locked)
 };
 
 class CommandInterface {
@@ -92,8 +75,12 @@ class CommandInterface {
   virtual link::Error move_hinge(uint8_t hinge, int16_t to_deg) = 0;
   /// Clears all latched faults; conditions still present latch again.
   virtual link::Error clear_faults() = 0;
-  virtual void telemetry(Telemetry* out) const = 0;
-  /// Control ticks run since boot (Telemetry::tick_count, without the copy).
+  /// Fills the fields of the telemetry frame the firmware owns (filled_by fw
+  /// in telemetry_fields.hpp), in their wire units, as after a handshake
+  /// (mode: the link's run mode, flags without kHandshake); the link
+  /// counters are left as they were.
+  virtual void telemetry(link::Telemetry* out) const = 0;
+  /// Control ticks run since boot.
   virtual uint32_t tick_count() const = 0;
   /// Control ticks between two telemetry frames (1 = every tick).
   virtual uint8_t telemetry_every_ticks() const { return 1; }

@@ -108,48 +108,67 @@ link::Error Firmware::clear_faults() {
   return link::Error::Ok;
 }
 
-void Firmware::telemetry(Telemetry* t) const {
-  t->tick_count = tick_count_;
-  t->tick_start_us = tick_start_us_;
-  t->transient_mode = transient_mode_;
-  t->overruns = overruns_;
-  t->tick_us_last = tick_us_last_;
-  t->tick_us_max = tick_us_max_;
-  t->core_us_last = core_us_last_;
-  t->faults = faults_;
-  t->params_defaulted = params_defaulted_;
-  t->encoder_fault_modules = encoder_fault_modules_;
-  t->bus_fault_modules = bus_fault_modules_;
-  t->mode = mode_;
-  t->lock_state = static_cast<uint8_t>(lock_.state());
-  t->lock_shape = lock_.shape();
-  t->active_shape = active_shape_;
+link::RunMode Firmware::link_mode() const {
+  if (faults_ & link::fault::kMotionBlocking) return link::RunMode::Faulted;
+  if (mode_ == link::RunMode::DirectDrive || mode_ == link::RunMode::Transform) return mode_;
+  if (lock_.state() != LockState::Locked || lock_.shape() != active_shape_) return link::RunMode::Unlocked;
+  return mode_;  // Idle or Twist
+}
+
+// Integers the firmware already holds in the wire's units: stores, no
+// conversion (docs/protocol.md, "Telemetry").
+void Firmware::telemetry(link::Telemetry* t) const {
+  t->time_us = tick_start_us_;
+  for (uint8_t i = 0; i < 4; ++i) {
+    t->beta_e4[i] = beta_e4_[i];
+    t->beta_d_e4[i] = beta_d_e4_[i];
+    t->encoder[2 * i] = bus_.encoder(i, 0);  // positive forward: MotorBus undid the inversion
+    t->encoder[2 * i + 1] = bus_.encoder(i, 1);
+    t->wheel_mrad[2 * i] = output_.left[i];
+    t->wheel_mrad[2 * i + 1] = output_.right[i];
+  }
   t->switches = debouncer_.stable();
   t->magnets = lock_.magnets();
-  for (uint8_t i = 0; i < 4; ++i) {
-    t->beta[i] = beta_[i];
-    t->beta_d[i] = beta_d_[i];
-    t->beta_dot[i] = beta_dot_[i];
-    t->beta_raw[i] = beta_raw_[i];
-    t->wheel_left_mrad[i] = output_.left[i];
-    t->wheel_right_mrad[i] = output_.right[i];
-    t->wheel_count_left[i] = bus_.encoder(i, 0);
-    t->wheel_count_right[i] = bus_.encoder(i, 1);
-    t->battery_dv[i] = bus_.battery_decivolts(i);
-    t->driver_status[i] = bus_.status(i);
-  }
-  t->residual_rad = residual_rad_;
-  t->propulsion_scale = propulsion_scale_;
-  t->bus_retries = bus_.retries();
-  t->bus_failures = bus_.failures();
-  t->bus_late = bus_late_;
+  t->faults = faults_;
+  t->mode = link_mode();
+  t->shape = active_shape_;
+  uint8_t flags = 0;
+  if (lock_.state() == LockState::Locked) flags |= link::flag::kLocked;
+  if (bus_fault_modules_ == 0) flags |= link::flag::kMotorPower;
+  if (params_defaulted_) flags |= link::flag::kParamsDefaulted;
+  t->flags = flags;
+  t->overruns = overruns_;
+  t->transient = transient_mode_;
+  t->residual_e4 = residual_e4_;
+  t->scale_e4 = scale_e4_;
   t->bus_refused = bus_.refused();
-  t->stack_unused = hal_.system->stack_unused_bytes();
-  t->move_phase = static_cast<uint8_t>(mover_.phase());
-  t->move_hinge = mover_.hinge();
-  t->hinge_estimate =
-      mover_.phase() == MovePhase::Idle ? link::float_from_bits(0x7FC00000u) : mover_.estimate_rad();
+  t->move =
+      static_cast<uint8_t>((mover_.hinge() & 0x3u) | ((static_cast<uint8_t>(mover_.phase()) & 0x7u) << 2));
+  // The mover's estimate is a float: quantised here, on frames after a hinge move only.
+  t->hinge_deg =
+      mover_.phase() == MovePhase::Idle ? link::kNoHinge : link::quantize_hinge(mover_.estimate_rad());
   t->lattice = lock_.locked() ? lattice_state_index(lock_.lattice()) : link::kNoLattice;
+}
+
+void Firmware::diagnostics(Diagnostics* d) const {
+  d->tick_count = tick_count_;
+  d->tick_us_last = tick_us_last_;
+  d->tick_us_max = tick_us_max_;
+  d->core_us_last = core_us_last_;
+  d->encoder_fault_modules = encoder_fault_modules_;
+  d->bus_fault_modules = bus_fault_modules_;
+  d->lock_state = static_cast<uint8_t>(lock_.state());
+  d->lock_shape = lock_.shape();
+  for (uint8_t i = 0; i < 4; ++i) {
+    d->beta_dot[i] = beta_dot_[i];
+    d->beta_raw[i] = beta_raw_[i];
+    d->battery_dv[i] = bus_.battery_decivolts(i);
+    d->driver_status[i] = bus_.status(i);
+  }
+  d->bus_retries = bus_.retries();
+  d->bus_failures = bus_.failures();
+  d->bus_late = bus_late_;
+  d->stack_unused = hal_.system->stack_unused_bytes();
 }
 
 bool Firmware::set_telemetry_hz(uint8_t hz) {

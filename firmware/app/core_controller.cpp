@@ -1,5 +1,7 @@
 #include "app/core_controller.hpp"
 
+#include "htetro/link/telemetry.hpp"
+
 namespace htetro {
 namespace fw {
 
@@ -37,12 +39,12 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       out->left[i] = c.wheels.left[i];
       out->right[i] = c.wheels.right[i];
-      out->beta_d[i] = c.target[i].beta_d;
+      out->beta_d_e4[i] = link::quantize(c.target[i].beta_d, link::kSteerPerLsb);
       out->beta_dot[i] = c.transient.beta_dot[i];
       last_phi_[i] = geometry_.alpha[i] + b[i] + c.transient.beta_dot[i] * dt;
       last_moving_[i] = c.speed[i] != 0.0f || c.transient.beta_dot[i] != 0.0f;
     }
-    out->propulsion_scale = c.wheels.propulsion_scale;
+    out->scale_e4 = link::quantize(c.wheels.propulsion_scale, link::kScalePerLsb);
     out->transient_mode = static_cast<uint8_t>(c.transient.mode);
     return;
   }
@@ -52,10 +54,10 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
     last_beta_[i] = beta[i];
     out->left[i] = fixed::from_q16(last_.left[i]);
     out->right[i] = fixed::from_q16(last_.right[i]);
-    out->beta_d[i] = fixed::angle_to_rad(last_.beta_d[i]);
+    out->beta_d_e4[i] = e4_from_angle(last_.beta_d[i]);
     out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
   }
-  out->propulsion_scale = fixed::scale_pow2<-30>(static_cast<float>(last_.propulsion_scale));
+  out->scale_e4 = e4_from_scale_q30(last_.propulsion_scale);
   out->transient_mode = static_cast<uint8_t>(last_.mode);
 }
 

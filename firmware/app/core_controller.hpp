@@ -5,9 +5,9 @@
 // simulated firmware computes what the board computes.
 //
 // Conversions at the boundary: the twist [m/s, rad/s] and dt in, wheel
-// rates, targets and steering rates out, as floats for the supervisor and
-// telemetry. The steering angles come in as binary angles (the integer
-// calibration's 1e-4 rad steps converted without float).
+// and steering rates out, as floats for the supervisor; the targets and the
+// propulsion scale out in telemetry's integer units (no float on the way). The steering angles come in as
+// binary angles (the integer calibration's 1e-4 rad steps converted without float).
 //
 // The ICR-path transients (transient_mode 1, icr_path_transient.hpp) exist
 // only in the core's float ModuleController: with that mode selected the
@@ -34,10 +34,10 @@ namespace fw {
 struct CoreOutput {
   float left[kModuleCount];  ///< wheel rates [rad/s]
   float right[kModuleCount];
-  float beta_d[kModuleCount];    ///< steering targets [rad]
-  float beta_dot[kModuleCount];  ///< steering rates [rad/s]
-  float propulsion_scale;
-  uint8_t transient_mode;  ///< htetro::TransientMode
+  int16_t beta_d_e4[kModuleCount];  ///< steering targets [1e-4 rad] (telemetry's unit)
+  float beta_dot[kModuleCount];     ///< steering rates [rad/s]
+  int16_t scale_e4;                 ///< propulsion scale [1e-4] (telemetry's unit)
+  uint8_t transient_mode;           ///< htetro::TransientMode
 };
 
 class CoreController {
@@ -72,6 +72,20 @@ class CoreController {
   float last_phi_[kModuleCount] = {0, 0, 0, 0};  ///< float tick: commanded headings in F_b [rad]
   bool last_moving_[kModuleCount] = {false, false, false, false};
 };
+
+/// Binary angle (2^32 a turn) -> 1e-4 rad, rounded to nearest, in integers:
+/// a x 2 pi 1e4 / 2^32 with a = hi 2^16 + lo, 2 pi 1e4 = 62832 - 9629 / 2^16.
+inline int16_t e4_from_angle(fixed::Angle a) {
+  const int32_t hi = a >> 16;  // arithmetic shift: -32768 .. 32767
+  const uint32_t lo = static_cast<uint32_t>(a) & 0xFFFFu;
+  const int32_t scaled =
+      hi * int32_t{62832} + static_cast<int32_t>((lo * uint32_t{62832}) >> 16) - ((hi * int32_t{9629}) >> 16);
+  return static_cast<int16_t>((scaled + int32_t{0x8000}) >> 16);
+}
+/// Q30 propulsion scale in [0, 1] -> 1e-4, rounded: s x 1e4 / 2^30 = (s / 2^10) x 625 / 2^16.
+inline int16_t e4_from_scale_q30(int32_t s) {
+  return static_cast<int16_t>(((s >> 10) * int32_t{625} + int32_t{0x8000}) >> 16);
+}
 
 /// dt [us] -> Q16 s, rounded (no division).
 inline int32_t dt_q16_from_us(uint32_t dt_us) {

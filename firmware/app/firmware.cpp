@@ -1,6 +1,7 @@
 #include "app/firmware.hpp"
 
 #include "hal/probe.hpp"
+#include "htetro/link/telemetry.hpp"
 
 namespace htetro {
 namespace fw {
@@ -73,6 +74,7 @@ void Firmware::read_encoders() {
       beta_raw_[i] = c;
       const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
       beta_[i] = static_cast<float>(e4) * 1e-4f;
+      beta_e4_[i] = e4;
       beta_angle_[i] = fixed::angle_from_e4(e4);
     } else {
       encoder_fault_modules_ |= static_cast<uint8_t>(1u << i);
@@ -213,7 +215,7 @@ void Firmware::run_tick(uint8_t ticks) {
     // tick in kResidualEveryTicks, outside the core's markers, under its own.
     if (residual_phase_ == 0) {
       probe(kResidualBegin);
-      residual_rad_ = controller_.measure_residual();
+      residual_e4_ = link::quantize(controller_.measure_residual(), link::kScalePerLsb);  // one tick in ten
       probe(kResidualEnd);
     }
     // The core's float output, converted once to mrad/s (the core's boundary).
@@ -225,10 +227,10 @@ void Firmware::run_tick(uint8_t ticks) {
     }
     transient_mode_ = out.transient_mode;
     for (uint8_t i = 0; i < 4; ++i) {
-      beta_d_[i] = out.beta_d[i];
+      beta_d_e4_[i] = out.beta_d_e4[i];
       beta_dot_[i] = out.beta_dot[i];
     }
-    propulsion_scale_ = out.propulsion_scale;
+    scale_e4_ = out.scale_e4;
     if (!finite) {
       latch(link::fault::kController);
       target = zero_rates();

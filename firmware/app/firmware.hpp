@@ -73,7 +73,13 @@ class Firmware : public CommandInterface {
   link::Error direct_drive(uint8_t module, float left, float right) override;
   link::Error clear_faults() override;
   link::Error move_hinge(uint8_t hinge, int16_t to_deg) override;
-  void telemetry(Telemetry* out) const override;
+  void telemetry(link::Telemetry* out) const override;
+  /// What the firmware knows beyond the telemetry frame (tests, simulator).
+  void diagnostics(Diagnostics* out) const;
+  /// The run mode the link reports after a handshake: Faulted over a
+  /// motion-blocking fault, Unlocked when not latched in the active shape
+  /// (unless driving directly or transforming), else the drive mode.
+  link::RunMode link_mode() const;
   uint32_t tick_count() const override { return tick_count_; }
   uint8_t telemetry_every_ticks() const override { return fw::telemetry_every_ticks(cfg_.link.telemetry_hz); }
   /// Sets the telemetry rate [Hz]: 50, 25 or 10; false (unchanged) otherwise.
@@ -163,13 +169,14 @@ class Firmware : public CommandInterface {
 
   float beta_[4] = {0, 0, 0, 0};
   fixed::Angle beta_angle_[4] = {0, 0, 0, 0};  ///< the same angles for the core
-  float beta_d_[4] = {0, 0, 0, 0};
+  int16_t beta_e4_[4] = {0, 0, 0, 0};          ///< the same angles in telemetry's 1e-4 rad
+  int16_t beta_d_e4_[4] = {0, 0, 0, 0};        ///< the core's last steering targets [1e-4 rad]
   float beta_dot_[4] = {0, 0, 0, 0};
   uint8_t transient_mode_ = 0;
   uint32_t tick_start_us_ = 0;
   uint16_t beta_raw_[4] = {0, 0, 0, 0};
-  float residual_rad_ = 0.0f;
-  float propulsion_scale_ = 1.0f;
+  int16_t residual_e4_ = 0;   ///< last measured non-concurrency [1e-4 rad]
+  int16_t scale_e4_ = 10000;  ///< the core's last propulsion scale [1e-4]
   uint32_t tick_count_ = 0;
   uint8_t failsafe_phase_ = 0;      ///< tick_count_ % kFailsafeEveryTicks
   uint8_t failsafe_slot_ = 0;       ///< (tick_count_ / kFailsafeEveryTicks) % 4

@@ -13,47 +13,6 @@ namespace {
 constexpr uint8_t kOutOfRangeDetail = 3;
 }  // namespace
 
-link::RunMode link_mode(const Telemetry& t, bool handshake) {
-  if (!handshake) return link::RunMode::Inactive;
-  if (t.faults & link::fault::kMotionBlocking) return link::RunMode::Faulted;
-  if (t.mode == link::RunMode::DirectDrive || t.mode == link::RunMode::Transform) return t.mode;
-  const bool locked =
-      t.lock_state == static_cast<uint8_t>(LockState::Locked) && t.lock_shape == t.active_shape;
-  if (!locked) return link::RunMode::Unlocked;
-  return t.mode;  // Idle or Twist
-}
-
-void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out) {
-  out->time_us = in.tick_start_us;
-  for (uint8_t i = 0; i < 4; ++i) {
-    out->steer[i] = in.beta[i];
-    out->beta_d[i] = in.beta_d[i];
-    out->encoder[2 * i] = in.wheel_count_left[i];  // positive forward: MotorBus undid the inversion
-    out->encoder[2 * i + 1] = in.wheel_count_right[i];
-    out->wheel_mrad[2 * i] = in.wheel_left_mrad[i];
-    out->wheel_mrad[2 * i + 1] = in.wheel_right_mrad[i];
-  }
-  out->switches = in.switches;
-  out->magnets = in.magnets;
-  out->faults = in.faults;
-  out->mode = link_mode(in, handshake);
-  out->shape = in.active_shape;
-  uint8_t flags = 0;
-  if (handshake) flags |= link::flag::kHandshake;
-  if (in.lock_state == static_cast<uint8_t>(LockState::Locked)) flags |= link::flag::kLocked;
-  if (in.bus_fault_modules == 0) flags |= link::flag::kMotorPower;
-  if (in.params_defaulted) flags |= link::flag::kParamsDefaulted;
-  out->flags = flags;
-  out->overruns = in.overruns;
-  out->transient = in.transient_mode;
-  out->residual_rad = in.residual_rad;
-  out->propulsion_scale = in.propulsion_scale;
-  out->bus_refused = in.bus_refused;
-  out->move = static_cast<uint8_t>((in.move_hinge & 0x3u) | ((in.move_phase & 0x7u) << 2));
-  out->hinge_estimate = in.hinge_estimate;
-  out->lattice = in.lattice;
-}
-
 LinkServer::LinkServer(CommandInterface& commands, hal::ByteStream& host)
     : commands_(commands), host_(host) {}
 
@@ -88,7 +47,7 @@ void LinkServer::drain() {
 
 link::ParseResult LinkServer::refuse(const link::ParseResult& r, link::Error res) const {
   // The NACK detail of each refusal the firmware makes (docs/protocol.md, "Error codes").
-  Telemetry t;
+  link::Telemetry t;
   commands_.telemetry(&t);
   uint8_t detail = 0;
   switch (res) {
@@ -98,7 +57,7 @@ link::ParseResult LinkServer::refuse(const link::ParseResult& r, link::Error res
       detail = static_cast<uint8_t>(t.faults & 0xFFu);
       break;
     case link::Error::WrongState:
-      detail = static_cast<uint8_t>(link_mode(t, handshake_));
+      detail = static_cast<uint8_t>(handshake_ ? t.mode : link::RunMode::Inactive);
       break;
     case link::Error::OutOfRange:
       detail = kOutOfRangeDetail;
@@ -221,14 +180,18 @@ void LinkServer::handle_frame(const uint8_t* p, size_t n) {
 }
 
 void LinkServer::send_telemetry() {
-  Telemetry t;
-  commands_.telemetry(&t);
-  if (sent_any_telemetry_ && t.tick_count - last_tick_ < commands_.telemetry_every_ticks()) return;
   probe(kTelemetryBegin);
   sent_any_telemetry_ = true;
-  last_tick_ = t.tick_count;
+  last_tick_ = commands_.tick_count();
+  // One frame, filled in place in its wire units: the firmware's fields,
+  // then the link's own (the handshake, the counters); encoding copies bytes.
   link::Telemetry m;
-  to_link_telemetry(t, handshake_, &m);
+  commands_.telemetry(&m);
+  if (handshake_) {
+    m.flags = static_cast<uint8_t>(m.flags | link::flag::kHandshake);
+  } else {
+    m.mode = link::RunMode::Inactive;
+  }
   const link::FrameCounters& k = decoder_.counters();
   m.bad_frames = static_cast<uint16_t>(k.bad_frame + k.overlong);
   m.bad_crc = k.bad_crc;

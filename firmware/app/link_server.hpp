@@ -44,12 +44,6 @@
 namespace htetro {
 namespace fw {
 
-/// The protocol's run mode for a firmware state.
-link::RunMode link_mode(const Telemetry& t, bool handshake);
-/// Firmware telemetry -> protocol telemetry: wheel encoder counts positive
-/// forward (the motor inversion undone); the link counters are the caller's.
-void to_link_telemetry(const Telemetry& in, bool handshake, link::Telemetry* out);
-
 class LinkServer {
  public:
   static constexpr uint16_t kTxRing = 256;  ///< transmit ring [bytes]; uint8_t indices wrap at it

@@ -79,11 +79,11 @@ TEST_F(FirmwareTest, InvertMaskFlipsSpeedsSentAndCountsReadTogether) {
   tick();
   EXPECT_EQ(unit(2).speed_m1, -9778);
   EXPECT_EQ(unit(2).speed_m2, 9778);
-  Telemetry t;
+  link::Telemetry t;
   fw.telemetry(&t);
-  EXPECT_EQ(t.wheel_count_left[2], 500);
-  EXPECT_EQ(t.wheel_count_right[2], 300);
-  EXPECT_EQ(t.wheel_left_mrad[2], 1000);  // the commanded rate, forward [mrad/s]
+  EXPECT_EQ(t.encoder[4], 500);  // wheel w = 2 module + side
+  EXPECT_EQ(t.encoder[5], 300);
+  EXPECT_EQ(t.wheel_mrad[4], 1000);  // the commanded rate, forward [mrad/s]
 }
 
 TEST_F(FirmwareTest, DirectDriveIsRateAndSteeringLimited) {
@@ -147,12 +147,17 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
     any = any || unit(m).speed_m1 != 0;
   }
   EXPECT_TRUE(any);
-  Telemetry t;
+  link::Telemetry t;
   fw.telemetry(&t);
   EXPECT_EQ(t.mode, link::RunMode::Twist);
-  EXPECT_EQ(t.beta[2], beta[2]);
-  EXPECT_NEAR(t.beta[2], sm::wrap_pi(encoder.counts[2] * 2.0f * sm::pi<float>() / 4096.0f), 0.5e-4f);
-  EXPECT_EQ(t.beta_raw[1], 4000);
+  EXPECT_EQ(t.beta_e4[2], apply_calibration_counts(identity, encoder.counts[2], 12));
+  EXPECT_NEAR(t.beta(2), sm::wrap_pi(encoder.counts[2] * 2.0 * M_PI / 4096.0), 0.5e-4);
+  for (uint8_t m = 0; m < 4; ++m) {  // the fixed core's targets, in 1e-4 rad
+    EXPECT_NEAR(t.beta_d(m), htetro::fixed::angle_to_rad(f.beta_d[m]), 0.5e-4 + 1e-7) << int(m);
+  }
+  Diagnostics d;
+  fw.diagnostics(&d);
+  EXPECT_EQ(d.beta_raw[1], 4000);
 }
 
 TEST_F(FirmwareTest, IcrCommandIsTheTwistOfToTwist) {
@@ -288,9 +293,9 @@ TEST_F(FirmwareTest, CalibrationCommandsStoreAValidTable) {
   EXPECT_FALSE(fw.faults() & link::fault::kCalibration);
   encoder.counts[1] = 1024;  // pi/2
   tick();
-  Telemetry tel;
+  link::Telemetry tel;
   fw.telemetry(&tel);
-  EXPECT_NEAR(tel.beta[1], 1.5707963f - 0.5f, 1e-5f);
+  EXPECT_NEAR(tel.beta(1), 1.5707963 - 0.5, 1e-4);
 }
 
 TEST_F(FirmwareTest, TelemetryReportsTimingAndBus) {
@@ -300,16 +305,19 @@ TEST_F(FirmwareTest, TelemetryReportsTimingAndBus) {
   unit(2).enc_m2 = -77;
   unit(2).battery_dv = 118;
   ticks_n(40);
-  Telemetry t;
+  link::Telemetry t;
   fw.telemetry(&t);
-  EXPECT_GT(t.tick_count, 40u);
+  Diagnostics d;
+  fw.diagnostics(&d);
+  EXPECT_GT(d.tick_count, 40u);
   // Counts positive forward: the right motors are mirrored by default
   // (invert_right_mask 15), so M2's -77 is 77 forward.
-  EXPECT_EQ(t.wheel_count_left[2], 1234);
-  EXPECT_EQ(t.wheel_count_right[2], 77);
-  EXPECT_EQ(t.battery_dv[2], 118);
-  EXPECT_EQ(t.lock_state, static_cast<uint8_t>(LockState::Locked));
-  EXPECT_EQ(t.active_shape, Shape::I);
+  EXPECT_EQ(t.encoder[4], 1234);
+  EXPECT_EQ(t.encoder[5], 77);
+  EXPECT_EQ(d.battery_dv[2], 118);
+  EXPECT_EQ(d.lock_state, static_cast<uint8_t>(LockState::Locked));
+  EXPECT_EQ(t.shape, Shape::I);
+  EXPECT_TRUE(t.flags & link::flag::kLocked);
   EXPECT_EQ(t.overruns, 0);
-  EXPECT_EQ(t.bus_failures, 0);
+  EXPECT_EQ(d.bus_failures, 0);
 }

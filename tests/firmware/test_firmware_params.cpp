@@ -64,10 +64,8 @@ class ParamBoardTest : public ::testing::Test {
     return v;
   }
   bool flag_in_telemetry() {
-    fw::Telemetry t;
-    firmware->telemetry(&t);
     hl::Telemetry lt;
-    fw::to_link_telemetry(t, true, &lt);
+    firmware->telemetry(&lt);
     return (lt.flags & hl::flag::kParamsDefaulted) != 0;
   }
 

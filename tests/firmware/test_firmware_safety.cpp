@@ -174,7 +174,7 @@ TEST_F(FirmwareTest, MorphologyFaultStopsWithinOneTick) {
   EXPECT_EQ(fw.lock().state(), LockState::Lost);
   EXPECT_TRUE(all_zero(fw.output()));
   EXPECT_TRUE(all_units_stopped());
-  Telemetry t;
+  link::Telemetry t;
   fw.telemetry(&t);
   EXPECT_TRUE(t.faults & link::fault::kShapeMismatch);
   EXPECT_EQ(fw.set_twist({0.2f, 0.0f, 0.0f}), link::Error::FaultLatched);
@@ -196,7 +196,7 @@ TEST_F(FirmwareTest, SwitchOpeningShorterThanATickBetweenTicksIsAMorphologyFault
   ASSERT_EQ(switches.closed, closed);
   ticks.pending = 1;
   fw.poll();
-  Telemetry t;
+  link::Telemetry t;
   fw.telemetry(&t);
   EXPECT_EQ(t.switches & sw, sw);  // closed again at the tick
   EXPECT_TRUE(fw.faults() & link::fault::kShapeMismatch);
@@ -234,8 +234,8 @@ TEST_F(FirmwareTest, EncoderFaultStopsAndReportsTheModule) {
   tick();
   EXPECT_TRUE(fw.faults() & link::fault::kEncoder);
   EXPECT_TRUE(all_units_stopped());
-  Telemetry t;
-  fw.telemetry(&t);
+  Diagnostics t;
+  fw.diagnostics(&t);
   EXPECT_EQ(t.encoder_fault_modules, 0x04);
 }
 
@@ -247,8 +247,8 @@ TEST_F(FirmwareTest, EncoderWhoseCountsPerTurnIsNotAPowerOfTwoIsAnEncoderFault) 
   fw.begin();
   tick();
   EXPECT_TRUE(fw.faults() & link::fault::kEncoder);
-  Telemetry t;
-  fw.telemetry(&t);
+  Diagnostics t;
+  fw.diagnostics(&t);
   EXPECT_EQ(t.encoder_fault_modules, 0x0F);
 }
 
@@ -267,8 +267,8 @@ TEST_F(FirmwareTest, SilentRoboClawIsABusFaultAndTheOthersAreStopped) {
     EXPECT_EQ(unit(m).speed_m1, 0) << int(m);
     EXPECT_EQ(unit(m).speed_m2, 0) << int(m);
   }
-  Telemetry t;
-  fw.telemetry(&t);
+  Diagnostics t;
+  fw.diagnostics(&t);
   EXPECT_TRUE(t.bus_fault_modules & 0x02);
   EXPECT_GE(t.bus_retries, 2);
 }
@@ -280,14 +280,14 @@ TEST_F(FirmwareTest, OfflineUnitGetsOneZeroSpeedPacketPerTickAndNoReads) {
   ASSERT_TRUE(fw.faults() & link::fault::kMotorComms);
   const uint32_t drives = unit(1).drive_commands;
   const size_t tx = line0.tx.size();
-  Telemetry t0;
-  fw.telemetry(&t0);
+  Diagnostics t0;
+  fw.diagnostics(&t0);
   ticks_n(5);
   EXPECT_EQ(unit(1).drive_commands - drives, 5u);  // one try a tick, not three
   EXPECT_EQ(unit(1).speed_m1, 0);
   EXPECT_EQ(unit(1).speed_m2, 0);
-  Telemetry t1;
-  fw.telemetry(&t1);
+  Diagnostics t1;
+  fw.diagnostics(&t1);
   EXPECT_EQ(t1.bus_retries, t0.bus_retries);  // no retries to the offline unit
   // Line 0 per tick: unit 0's cmd 37 (12 B) + cmd 78 (2 B), unit 1's cmd 37
   // (12 B) only, plus 2-byte housekeeping reads and the failsafe rotation.
@@ -325,8 +325,8 @@ TEST_F(FirmwareTest, RoboClawErrorFlagsStop) {
   }
   EXPECT_TRUE(fw.faults() & link::fault::kMotorDriver);
   EXPECT_TRUE(all_units_stopped());
-  Telemetry t;
-  fw.telemetry(&t);
+  Diagnostics t;
+  fw.diagnostics(&t);
   EXPECT_EQ(t.driver_status[0], 2u);
 }
 
@@ -347,10 +347,10 @@ TEST_F(FirmwareTest, MissedTicksAndLongTicksCountAsOverruns) {
   tick();
   ticks.pending = 3;
   fw.poll();
-  Telemetry t;
+  link::Telemetry t;
   fw.telemetry(&t);
   EXPECT_EQ(t.overruns, 2);
-  EXPECT_EQ(t.tick_count, 2u);
+  EXPECT_EQ(fw.tick_count(), 2u);
 }
 
 TEST_F(FirmwareTest, ProbeMarkersBracketTheLoopAndTheCore) {

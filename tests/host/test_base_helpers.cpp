@@ -3,6 +3,7 @@
 // wheels at zero" of the runner and `htetro track`.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <deque>
 
 #include "htetro_host/mask_text.hpp"
@@ -47,7 +48,7 @@ class ScriptedRobot : public RobotInterface {
 
 ModuleTelemetry wheels(double left0) {
   ModuleTelemetry m;
-  m.wheel_left[0] = left0;
+  m.frame.wheel_mrad[0] = static_cast<int16_t>(std::lround(left0 * 1e3));  // wheel 0: module 1's left
   return m;
 }
 
@@ -63,7 +64,7 @@ TEST(StopAndWaitForZeroWheels, StopsAndReturnsTheTimeToTheFirstFrameAtRest) {
 TEST(StopAndWaitForZeroWheels, ARightWheelStillTurningIsNotAtRest) {
   ScriptedRobot r;
   ModuleTelemetry right;
-  right.wheel_right[3] = 0.1;
+  right.frame.wheel_mrad[7] = 100;  // module 4's right wheel, 0.1 rad/s
   r.frames = {right, wheels(0.0)};
   EXPECT_NEAR(stop_and_wait_for_zero_wheels(r, 1.0), 0.02, 1e-12);
 }

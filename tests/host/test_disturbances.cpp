@@ -260,9 +260,8 @@ TEST(Calibration, RemovesTheMountingOffsetToWithinOneCount) {
     const int ticks = 50;
     for (int n = 0; n < ticks; ++n) {
       ASSERT_EQ(robot.wait_for(0.02), LinkStatus::Ok);
-      htetro::fw::Telemetry t{};
-      robot.firmware().telemetry(&t);
-      for (int i = 0; i < 4; ++i) sum[i] += htetro::sm::wrap_pi(t.beta[i] - robot.plant().beta(i));
+      const htetro::link::Telemetry t = robot.link_telemetry();
+      for (uint8_t i = 0; i < 4; ++i) sum[i] += htetro::sm::wrap_pi(t.beta(i) - robot.plant().beta(i));
     }
     for (size_t i = 0; i < 4; ++i) {
       const double error = sum[i] / ticks;  // calibrated reading minus truth [rad]

@@ -20,7 +20,7 @@ uint8_t mode_after_a_few_ticks(const RunConfig& cfg) {
   for (int k = 0; k < 20; ++k) {
     robot.send_twist({0.1, 0.05, 0.2});
     robot.wait_for(0.02);
-    if (const auto t = robot.receive_telemetry()) mode = t->mode;
+    if (const auto t = robot.receive_telemetry()) mode = t->frame.transient;
   }
   return mode;
 }

@@ -31,7 +31,7 @@ int main() {
       }
       if (r.ok()) {
         send(hl::encode_message_frame(hl::Ack{r.seq, r.type}, g_tx, sizeof g_tx));
-        if (c.type == hl::MsgType::Twist) t.steer[0] = c.twist.vx;
+        t.last_seq = r.seq;
       } else {
         send(hl::encode_message_frame(hl::make_nack(r), g_tx, sizeof g_tx));
       }

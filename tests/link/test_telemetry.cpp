@@ -16,8 +16,8 @@ namespace {
 hl::Telemetry sample() {
   hl::Telemetry t{};
   t.time_us = 0x01020304u;
-  const float steer[4] = {3.1416f, -3.1416f, 0.00005f, -1.2345f};
-  for (int i = 0; i < 4; ++i) t.steer[i] = steer[i];
+  const int16_t beta[4] = {31416, -31416, 1, -12345};  // [1e-4 rad]
+  for (int i = 0; i < 4; ++i) t.beta_e4[i] = beta[i];
   for (int w = 0; w < 8; ++w) {
     t.encoder[w] = (w % 2 ? -1 : 1) * (100000 * w + 17);
     t.wheel_mrad[w] = static_cast<int16_t>(-15000 + 4286 * w);
@@ -33,33 +33,43 @@ hl::Telemetry sample() {
   t.bad_crc = 3;
   t.rejected = 4;
   t.last_seq = 0xFFFE;
-  const float bd[4] = {0.5f, -0.25f, 3.0f, -3.1f};
-  for (int i = 0; i < 4; ++i) t.beta_d[i] = bd[i];
+  const int16_t bd[4] = {5000, -2500, 30000, -31000};
+  for (int i = 0; i < 4; ++i) t.beta_d_e4[i] = bd[i];
   t.transient = 2;
-  t.residual_rad = 0.0123f;
-  t.propulsion_scale = 0.75f;
+  t.residual_e4 = 123;
+  t.scale_e4 = 7500;
   t.bus_refused = 0xBEEF;
+  t.move = 0x0D;      // hinge 1, phase 3
+  t.hinge_deg = 122;  // 90 deg
+  t.lattice = 13;
   return t;
 }
 }  // namespace
 
-TEST(Telemetry, RoundTripsWithinHalfAnLsb) {
+TEST(Telemetry, RoundTripsExactly) {
   const hl::Telemetry in = sample();
   const Bytes p = payload_of(in);
   ASSERT_EQ(p.size(), hl::kTelemetrySize);
   hl::Telemetry out{};
   ASSERT_TRUE(hl::decode(p.data(), p.size(), &out).ok());
   EXPECT_EQ(out.time_us, in.time_us);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.steer[i], in.steer[i], 0.5e-4 + 1e-7) << i;
-  for (int w = 0; w < 8; ++w) {
+  for (uint8_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(out.beta_e4[i], in.beta_e4[i]) << int(i);  // integers: exact
+    EXPECT_NEAR(out.beta(i), in.beta_e4[i] * 1e-4, 1e-12) << int(i);
+  }
+  for (uint8_t w = 0; w < 8; ++w) {
     EXPECT_EQ(out.encoder[w], in.encoder[w]);
     EXPECT_EQ(out.wheel_mrad[w], in.wheel_mrad[w]) << w;  // integers: exact
-    EXPECT_NEAR(out.wheel_rate(w), in.wheel_mrad[w] * 1e-3, 1e-6) << w;
+    EXPECT_NEAR(out.wheel_rate(w), in.wheel_mrad[w] * 1e-3, 1e-12) << int(w);
   }
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.beta_d[i], in.beta_d[i], 0.5e-4 + 1e-7) << i;
+  for (uint8_t i = 0; i < 4; ++i) EXPECT_NEAR(out.beta_d(i), in.beta_d_e4[i] * 1e-4, 1e-12) << int(i);
   EXPECT_EQ(out.transient, 2);
-  EXPECT_NEAR(out.residual_rad, 0.0123f, 0.5e-4 + 1e-7);
-  EXPECT_NEAR(out.propulsion_scale, 0.75f, 0.5e-4 + 1e-7);
+  EXPECT_NEAR(out.residual_rad(), 0.0123, 1e-12);
+  EXPECT_NEAR(out.propulsion_scale(), 0.75, 1e-12);
+  EXPECT_EQ(out.move_hinge(), 1);
+  EXPECT_EQ(out.move_phase(), 3);
+  EXPECT_NEAR(out.hinge_estimate(), M_PI / 2, 1e-12);
+  EXPECT_EQ(out.lattice, 13);
   EXPECT_EQ(out.bus_refused, 0xBEEF);
   EXPECT_EQ(out.switches, 0xA5);
   EXPECT_EQ(out.magnets, 0x0F);
@@ -97,11 +107,13 @@ TEST(Telemetry, QuantiseSaturatesAndMapsNonFiniteToNotAvailable) {
   EXPECT_EQ(hl::quantize(-0.00015f, hl::kSteerPerLsb), -2);  // rounds half away from zero
   EXPECT_TRUE(std::isnan(hl::dequantize(hl::kNotAvailable, hl::kSteerLsb)));
   hl::Telemetry t = sample();
-  t.steer[2] = std::numeric_limits<float>::quiet_NaN();
+  t.beta_e4[2] = hl::quantize(std::numeric_limits<float>::quiet_NaN(), hl::kSteerPerLsb);
+  t.hinge_deg = hl::quantize_hinge(std::numeric_limits<float>::infinity());
   const Bytes p = payload_of(t);
   hl::Telemetry out{};
   ASSERT_TRUE(hl::decode(p.data(), p.size(), &out).ok());
-  EXPECT_TRUE(std::isnan(out.steer[2]));
+  EXPECT_TRUE(std::isnan(out.beta(2)));
+  EXPECT_TRUE(std::isnan(out.hinge_estimate()));
 }
 
 TEST(Telemetry, BadModeOrShapeIsBadEnum) {

@@ -9,8 +9,8 @@ namespace {
 constexpr double kStep = 0.01;  // [s] between telemetry checks
 
 bool wheels_at_zero(const ModuleTelemetry& t) {
-  for (size_t i = 0; i < t.wheel_left.size(); ++i) {
-    if (t.wheel_left[i] != 0.0 || t.wheel_right[i] != 0.0) return false;
+  for (size_t i = 0; i < 4; ++i) {
+    if (t.wheel_left(i) != 0.0 || t.wheel_right(i) != 0.0) return false;
   }
   return true;
 }

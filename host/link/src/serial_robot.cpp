@@ -51,7 +51,7 @@ bool Odometry::update(const hl::Telemetry& t) {
   if (!(dt > 0.0) || dt > 1.0) return false;
   double phi[4], v[4];
   for (size_t i = 0; i < 4; ++i) {
-    const double beta = std::isfinite(t.steer[i]) ? t.steer[i] : 0.0;
+    const double beta = t.beta_e4[i] != hl::kNotAvailable ? t.beta(static_cast<uint8_t>(i)) : 0.0;
     phi[i] = geometry_.alpha[i] + beta;  // wheel heading in F_b
     v[i] = htetro::module_speed_from_wheels(dphi[2 * i] / dt, dphi[2 * i + 1] / dt, params_.wheel_radius);
   }
@@ -207,28 +207,7 @@ void SerialRobot::on_telemetry(const hl::Telemetry& t) {
       pose_ = PoseMeasurement{stamp, estimator_->estimate()};
     }
   }
-  ModuleTelemetry m;
-  m.stamp = stamp;
-  for (size_t i = 0; i < 4; ++i) {
-    m.beta[i] = t.steer[i];
-    m.beta_d[i] = t.beta_d[i];
-    m.wheel_left[i] = t.wheel_rate(static_cast<uint8_t>(2 * i));
-    m.wheel_right[i] = t.wheel_rate(static_cast<uint8_t>(2 * i + 1));
-    m.speed[i] = htetro::module_speed_from_wheels(m.wheel_left[i], m.wheel_right[i], params_.wheel_radius);
-  }
-  m.mode = t.transient;
-  m.residual_rad = t.residual_rad;
-  m.propulsion_scale = t.propulsion_scale;
-  m.shape = t.shape;
-  m.faults = t.faults;
-  m.switches = t.switches;
-  m.magnets = t.magnets;
-  m.move_phase = hl::move_phase(t.move);
-  m.move_hinge = hl::move_hinge(t.move);
-  m.hinge_estimate = t.hinge_estimate;
-  m.lattice = t.lattice;
-  m.transforming = t.mode == hl::RunMode::Transform;
-  telemetry_ = m;
+  telemetry_ = module_telemetry_from(t, stamp, params_.wheel_radius);
 }
 
 LinkStatus SerialRobot::wait_for(double seconds) {

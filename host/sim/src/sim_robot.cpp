@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "app/link_server.hpp"
 #include "htetro/link/param_binding.hpp"
 #include "htetro_sim/steering_calibration.hpp"
 
@@ -20,9 +19,7 @@ constexpr int kCalibrationTicks = 50;  ///< ticks averaged by the boot calibrati
 std::string refusal_text(const fw::Firmware& firmware, link::Error r) {
   std::string s = std::string("refused: ") + link::error_name(r);
   if (r == link::Error::WrongState) {
-    fw::Telemetry t;
-    firmware.telemetry(&t);
-    s += std::string(" (mode ") + link::mode_name(fw::link_mode(t, true)) + ")";
+    s += std::string(" (mode ") + link::mode_name(firmware.link_mode()) + ")";
   } else if (r == link::Error::NoFreeMove) {
     s += " (the blocks would collide)";
   }
@@ -135,43 +132,27 @@ void SimRobot::physics_step() {
 }
 
 void SimRobot::on_tick() {
-  fw::Telemetry f{};
-  firmware_.telemetry(&f);
-  ModuleTelemetry t;
-  t.stamp = now();
+  const link::Telemetry frame = link_telemetry();
+  fw::Diagnostics d{};
+  firmware_.diagnostics(&d);
+  ModuleTelemetry t = module_telemetry_from(frame, now(), params_.wheel_radius);
+  // The firmware measures the commanded non-concurrency one tick in ten and
+  // only as an angle; the host measures it in metres on every tick, from the
+  // heading the core commanded for the end of this tick (as the core's own
+  // residual measures it): measured angle plus one tick of steering rate.
   double phi[4];
   bool use[4];
   for (size_t i = 0; i < 4; ++i) {
-    t.beta[i] = f.beta[i];
-    t.beta_d[i] = f.beta_d[i];
-    t.wheel_left[i] = f.wheel_left_mrad[i] * 1e-3;  // [mrad/s] -> [rad/s]
-    t.wheel_right[i] = f.wheel_right_mrad[i] * 1e-3;
-    t.speed[i] = params_.wheel_radius * 0.5 * (t.wheel_left[i] + t.wheel_right[i]);
-    // The heading the core commanded for the end of this tick (as the core's
-    // own residual measures it): measured angle plus one tick of steering rate.
-    phi[i] = geometry_.alpha[i] + t.beta[i] + static_cast<double>(f.beta_dot[i]) / config_.firmware_rate_hz;
+    phi[i] = geometry_.alpha[i] + t.beta(i) + static_cast<double>(d.beta_dot[i]) / config_.firmware_rate_hz;
     use[i] = std::fabs(t.speed[i]) > 1e-6;
   }
-  t.mode = f.transient_mode;
-  // The firmware measures the commanded non-concurrency one tick in ten and
-  // only as an angle; the host measures it in metres on every tick.
   const htetro::Concurrency<double> c =
       htetro::normals_concurrency(geometry_, phi, use, params_.parallel_tolerance);
   t.residual_m = c.residual_m;
   t.residual_rad = c.residual_rad;
-  t.propulsion_scale = f.propulsion_scale;
-  t.shape = f.active_shape;
-  t.faults = f.faults;
-  t.switches = f.switches;
-  t.magnets = f.magnets;
-  t.move_phase = f.move_phase;
-  t.move_hinge = f.move_hinge;
-  t.hinge_estimate = f.hinge_estimate;
-  t.lattice = f.lattice;
-  t.transforming = f.mode == link::RunMode::Transform;
-  if (f.active_shape != geometry_shape_) {  // a transformation ended in another shape
-    geometry_shape_ = f.active_shape;
-    geometry_ = htetro::shape_geometry<double>(f.active_shape, params_.block_side);
+  if (frame.shape != geometry_shape_) {  // a transformation ended in another shape
+    geometry_shape_ = frame.shape;
+    geometry_ = htetro::shape_geometry<double>(frame.shape, params_.block_side);
   }
   telemetry_ = t;
 }
@@ -197,11 +178,10 @@ LinkStatus SimRobot::wait_for(double seconds) {
 }
 
 link::Telemetry SimRobot::link_telemetry() const {
-  fw::Telemetry ft;
-  firmware_.telemetry(&ft);
-  link::Telemetry lt;
-  fw::to_link_telemetry(ft, true, &lt);
-  return lt;
+  link::Telemetry t{};
+  firmware_.telemetry(&t);
+  t.flags = static_cast<uint8_t>(t.flags | link::flag::kHandshake);  // the in-process link is always up
+  return t;
 }
 
 }  // namespace htetro::host

@@ -6,8 +6,7 @@
 
 namespace htetro::sim {
 
-SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw,
-                                               const std::function<void()>& wait_tick,
+SteeringCalibration calibrate_steering_offsets(fw::Firmware& fw, const std::function<void()>& wait_tick,
                                                const std::array<double, 4>& known_beta, int samples,
                                                int counts_per_turn) {
   SteeringCalibration out;
@@ -16,8 +15,8 @@ SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw,
   for (int n = 0; n < samples; ++n) {
     const uint32_t before = fw.tick_count();
     while (fw.tick_count() == before) wait_tick();
-    fw::Telemetry t{};
-    fw.telemetry(&t);
+    fw::Diagnostics t{};
+    fw.diagnostics(&t);
     for (size_t i = 0; i < 4; ++i) {
       const double raw = static_cast<double>(t.beta_raw[i]) * to_rad;
       sum_c[i] += std::cos(raw);

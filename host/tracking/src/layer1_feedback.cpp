@@ -72,7 +72,7 @@ bool modules_aligned(const ModuleTelemetry* t, double since, double now, const T
   if (now - since >= config.align_timeout) return true;
   if (t == nullptr || t->stamp < since + config.align_settle_time) return false;
   for (size_t i = 0; i < 4; ++i) {
-    if (std::fabs(sm::wrap_half_pi(t->beta_d[i] - t->beta[i])) > config.align_tolerance) return false;
+    if (std::fabs(sm::wrap_half_pi(t->beta_d(i) - t->beta(i))) > config.align_tolerance) return false;
   }
   return true;
 }

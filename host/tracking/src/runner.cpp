@@ -68,10 +68,10 @@ LogRow make_row(double t, const Plant* truth, const std::optional<Pose2>& true_p
   r.ey = e.y;
   for (size_t i = 0; i < 4; ++i) {
     const int m = static_cast<int>(i);
-    r.beta_d[i] = tel.beta_d[i];
-    r.beta_meas[i] = tel.beta[i];
-    r.wl_cmd[i] = tel.wheel_left[i];
-    r.wr_cmd[i] = tel.wheel_right[i];
+    r.beta_d[i] = tel.beta_d(i);
+    r.beta_meas[i] = tel.beta(i);
+    r.wl_cmd[i] = tel.wheel_left(i);
+    r.wr_cmd[i] = tel.wheel_right(i);
     if (truth != nullptr) {
       r.beta[i] = truth->beta(m);
       r.v[i] = truth->module(m).speed;
@@ -83,16 +83,16 @@ LogRow make_row(double t, const Plant* truth, const std::optional<Pose2>& true_p
       r.m_heading[i] = truth->module(m).heading;
       r.slip[i] = std::hypot(truth->module(m).slip.x, truth->module(m).slip.y);
     } else {
-      r.beta[i] = tel.beta[i];
+      r.beta[i] = tel.beta(i);
       r.v[i] = tel.speed[i];
-      r.wl[i] = tel.wheel_left[i];
-      r.wr[i] = tel.wheel_right[i];
+      r.wl[i] = tel.wheel_left(i);
+      r.wr[i] = tel.wheel_right(i);
     }
   }
-  r.mode = tel.mode;
+  r.mode = tel.frame.transient;
   r.residual_m = tel.residual_m;
   r.residual_rad = tel.residual_rad;
-  r.scale = tel.propulsion_scale;
+  r.scale = tel.propulsion_scale();
   r.phase = static_cast<int>(tr.phase());
   return r;
 }
@@ -224,7 +224,7 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
     }
     if (tel) {
       const LogRow row = make_row(now, truth, true_now, tracker, *tel);
-      if (!tracker.done() && !tel->transforming) {
+      if (!tracker.done() && !tel->transforming()) {
         accumulate(metrics, row);
         const htetro::Vec2<double> ee = cross_track_error(tracker.segment(), row.pose_x, row.pose_y);
         est_x.add(ee.x);

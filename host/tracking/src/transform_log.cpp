@@ -20,11 +20,11 @@ void TransformLog::add(const Plant& p, double now, const ModuleTelemetry& t) {
   Row r;
   r.t = now;
   for (int k = 0; k < 3; ++k) r.hinge_deg[static_cast<size_t>(k)] = p.hinge(k) * kDeg;
-  r.estimate_deg = t.hinge_estimate * kDeg;
-  r.move_hinge = t.move_hinge;
-  r.move_phase = t.move_phase;
-  r.switches = t.switches;
-  r.magnets = t.magnets;
+  r.estimate_deg = t.hinge_estimate() * kDeg;
+  r.move_hinge = t.frame.move_hinge();
+  r.move_phase = t.frame.move_phase();
+  r.switches = t.frame.switches;
+  r.magnets = t.frame.magnets;
   for (int i = 0; i < 4; ++i) {
     const Pose2 b = p.block_pose(i);
     const size_t u = static_cast<size_t>(i);

@@ -23,20 +23,21 @@ std::string step_name(int index, int count, const htetro::PlanStep& s) {
 }  // namespace
 
 std::string describe_move_failure(const htetro::PlanStep& step, const ModuleTelemetry& t) {
-  const uint8_t opened = static_cast<uint8_t>(step.locks_held & ~t.switches);
+  const uint8_t opened = static_cast<uint8_t>(step.locks_held & ~t.frame.switches);
   char b[256];
-  if ((t.faults & link::fault::kShapeMismatch) && opened) {
+  if ((t.frame.faults & link::fault::kShapeMismatch) && opened) {
     std::snprintf(b, sizeof b, "morphology failure: switch %s of a latched hinge opened (faults %s)",
-                  mask_items(opened).c_str(), fault_names(t.faults).c_str());
-  } else if (t.faults & link::fault::kHingeStall) {
+                  mask_items(opened).c_str(), fault_names(t.frame.faults).c_str());
+  } else if (t.frame.faults & link::fault::kHingeStall) {
     std::snprintf(b, sizeof b, "hinge %d stalled: switch %s did not close (estimated %.1f of %d deg)",
-                  step.hinge + 1, mask_items(step.switches_confirm).c_str(), t.hinge_estimate * 180.0 / M_PI,
-                  step.to_deg);
-  } else if (t.faults) {
-    std::snprintf(b, sizeof b, "the firmware stopped the move (faults %s)", fault_names(t.faults).c_str());
+                  step.hinge + 1, mask_items(step.switches_confirm).c_str(),
+                  t.hinge_estimate() * 180.0 / M_PI, step.to_deg);
+  } else if (t.frame.faults) {
+    std::snprintf(b, sizeof b, "the firmware stopped the move (faults %s)",
+                  fault_names(t.frame.faults).c_str());
   } else {
     std::snprintf(b, sizeof b, "the move ended without latching (switches %s)",
-                  mask_items(t.switches).c_str());
+                  mask_items(t.frame.switches).c_str());
   }
   return b;
 }
@@ -74,11 +75,11 @@ TransformResult transform_robot(RobotInterface& robot, htetro::Shape from, htetr
       const std::optional<ModuleTelemetry> t = robot.receive_telemetry();
       if (t) {
         if (on_telemetry) on_telemetry(*t);
-        if (t->faults != 0 || t->move_phase == kPhaseFailed) {
+        if (t->frame.faults != 0 || t->frame.move_phase() == kPhaseFailed) {
           r.error = name + ": " + describe_move_failure(s, *t);
           return r;
         }
-        done = t->move_phase == kPhaseDone && t->lattice == expected && !t->transforming;
+        done = t->frame.move_phase() == kPhaseDone && t->frame.lattice == expected && !t->transforming();
       }
       const double now = robot.now();
       if (!done && now - last_sent >= opt.keep_alive) {

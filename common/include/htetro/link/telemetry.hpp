@@ -1,8 +1,10 @@
-// Telemetry, firmware -> host once per control tick (50 Hz). 96-byte payload;
-// angles and rates are sent as scaled int16 to keep it compact (layout in
-// docs/protocol.md); the wheel rates are kept as the wire's integers (mrad/s, no quantising
-// per frame). The wire value -32768 means "not available" and decodes
-// to NaN; encoding a NaN or inf sends it.
+// Telemetry, firmware -> host once every telemetry_every_ticks() control
+// ticks. 96-byte payload: the type byte, then the fields of
+// HTETRO_TELEMETRY_FIELDS (telemetry_fields.hpp) in order, little-endian.
+// The struct holds the wire's integers themselves (angles in 1e-4 rad, wheel
+// rates in mrad/s, ...): the firmware fills it in those units, encoding is a
+// byte copy and decoding loses nothing. The value kNotAvailable (-32768) of
+// an int16 field means "not available"; the SI accessors return NaN for it.
 #pragma once
 
 #include <stdint.h>
@@ -11,57 +13,189 @@
 #include "htetro/link/bytes.hpp"
 #include "htetro/link/codec_util.hpp"
 #include "htetro/link/protocol.hpp"
+#include "htetro/link/telemetry_fields.hpp"
 #include "htetro/shape.hpp"
 
 namespace htetro {
 namespace link {
 
-constexpr float kSteerLsb = 1e-4f;        ///< steering angle resolution [rad] (range +-3.2767)
+constexpr float kSteerLsb = 1e-4f;        ///< beta_e4, beta_d_e4 resolution [rad] (range +-3.2767)
 constexpr float kSteerPerLsb = 1e4f;      ///< 1 / kSteerLsb (a multiply is 3x cheaper than a divide on AVR)
-constexpr float kWheelRateLsb = 1e-3f;    ///< wheel rate resolution [rad/s] (range +-32.767)
+constexpr float kWheelRateLsb = 1e-3f;    ///< wheel_mrad resolution [rad/s] (range +-32.767)
 constexpr float kWheelRatePerLsb = 1e3f;  ///< 1 / kWheelRateLsb
-constexpr float kScaleLsb = 1e-4f;        ///< residual_rad [rad] and propulsion_scale [-] resolution
+constexpr float kScaleLsb = 1e-4f;        ///< residual_e4 [rad] and scale_e4 [-] resolution
 constexpr float kScalePerLsb = 1e4f;
 constexpr int16_t kNotAvailable = -32768;
+constexpr uint8_t kNoLattice = 0xFF;
+/// hinge_deg: whole degrees offset by kHingeByteOffsetDeg (-32 .. 222 deg);
+/// kNoHinge = not available.
+constexpr int16_t kHingeByteOffsetDeg = 32;
+constexpr uint8_t kNoHinge = 0xFF;
+
+// Wire value -> SI value, NaN when not available. double: full precision on
+// the host (on the AVR double is float; the firmware never calls these).
+inline double dequantize(int16_t q, double lsb) {
+  return q == kNotAvailable ? static_cast<double>(float_from_bits(0x7FC00000u))
+                            : static_cast<double>(q) * lsb;
+}
+inline double dequantize_hinge(uint8_t b) {
+  if (b == kNoHinge) return static_cast<double>(float_from_bits(0x7FC00000u));
+  return static_cast<double>(static_cast<int16_t>(b) - kHingeByteOffsetDeg) * 0.017453292519943295;
+}
 
 struct Telemetry {
-  uint32_t time_us;             ///< firmware clock at the start of the tick [us], wraps
-  float steer[kModules];        ///< steering angles beta_i [rad]
-  int32_t encoder[kWheels];     ///< wheel encoder counts, wheel w = 2 module + side
-  int16_t wheel_mrad[kWheels];  ///< wheel rates commanded to the motor drivers this tick [mrad/s],
-                                ///< the wire's integer (kNotAvailable: unknown); wheel_rate(w) in rad/s
-                                ///< (measured rates: differences of encoder[] over time_us)
-  uint8_t switches;             ///< switch inputs, bit i = input i
-  uint8_t magnets;              ///< hinge magnets energised, bit i = magnet i
-  uint16_t faults;              ///< latched faults, fault::k*
-  RunMode mode;
-  Shape shape;             ///< active shape
-  uint8_t flags;           ///< flag::k*
-  uint16_t overruns;       ///< control ticks that overran, wraps
-  uint16_t bad_frames;     ///< frames dropped: truncated, too short or overlong, wraps
-  uint16_t bad_crc;        ///< frames with a CRC mismatch, wraps
-  uint16_t rejected;       ///< commands NACKed, wraps
-  uint16_t last_seq;       ///< seq of the last accepted command
-  float beta_d[kModules];  ///< layer-2 steering targets beta_i,d [rad] (the core's ModuleTarget)
-  uint8_t transient;       ///< htetro::TransientMode of the core's last step
-  float residual_rad;      ///< non-concurrency of the commanded headings [rad]
-  float propulsion_scale;  ///< common propulsion scale s of section III-C [-]
-  uint16_t bus_refused;    ///< RoboClaw requests refused by a full engine queue, wraps
-  uint8_t move;            ///< hinge move: bits 0-1 hinge (0..2), bits 2-4 fw MovePhase (0 idle)
-  float
-      hinge_estimate;  ///< the moving hinge's estimated angle [rad], 1 deg resolution (NaN when no move ran)
-  uint8_t lattice;     ///< lattice state index h1/90 + 3 h2/90 + 9 h3/90 of the lock, kNoLattice when unknown
-  /// Wheel w's commanded rate [rad/s] (NaN when not available).
-  inline float wheel_rate(uint8_t w) const;
+#define HTETRO_TELEMETRY_MEMBER(T, name, unit, by, doc) T name;
+#define HTETRO_TELEMETRY_MEMBERS(T, name, n, unit, by, doc) T name[n];
+  HTETRO_TELEMETRY_FIELDS(HTETRO_TELEMETRY_MEMBER, HTETRO_TELEMETRY_MEMBERS)
+#undef HTETRO_TELEMETRY_MEMBER
+#undef HTETRO_TELEMETRY_MEMBERS
+
+  // The same facts in SI units (host side; NaN when not available).
+  double beta(uint8_t i) const {
+    return dequantize(beta_e4[i], 1e-4);
+  }  ///< [rad]
+  double beta_d(uint8_t i) const {
+    return dequantize(beta_d_e4[i], 1e-4);
+  }  ///< [rad]
+  double wheel_rate(uint8_t w) const {
+    return dequantize(wheel_mrad[w], 1e-3);
+  }  ///< [rad/s]
+  double residual_rad() const {
+    return dequantize(residual_e4, 1e-4);
+  }  ///< [rad]
+  double propulsion_scale() const {
+    return dequantize(scale_e4, 1e-4);
+  }  ///< [-]
+  double hinge_estimate() const {
+    return dequantize_hinge(hinge_deg);
+  }  ///< [rad]
+  uint8_t move_phase() const {
+    return static_cast<uint8_t>((move >> 2) & 0x7u);
+  }  ///< fw MovePhase
+  uint8_t move_hinge() const {
+    return static_cast<uint8_t>(move & 0x3u);
+  }  ///< 0..2
 };
-constexpr uint8_t kNoLattice = 0xFF;
-/// Phase of a hinge move in Telemetry::move (bits 2-4), as the firmware's MovePhase.
-inline uint8_t move_phase(uint8_t move) {
-  return static_cast<uint8_t>((move >> 2) & 0x7u);
+
+/// Payload byte offset of each field (the type byte is at 0).
+namespace telemetry_at {
+enum : uint8_t {
+  kTypeByte = 0,
+#define HTETRO_TELEMETRY_AT(T, name, unit, by, doc) name, name##_last_ = name + sizeof(T) - 1,
+#define HTETRO_TELEMETRY_AT_N(T, name, n, unit, by, doc) name, name##_last_ = name + (n) * sizeof(T) - 1,
+  HTETRO_TELEMETRY_FIELDS(HTETRO_TELEMETRY_AT, HTETRO_TELEMETRY_AT_N)
+#undef HTETRO_TELEMETRY_AT
+#undef HTETRO_TELEMETRY_AT_N
+      kEnd
+};
+}  // namespace telemetry_at
+static_assert(telemetry_at::kEnd == kTelemetrySize, "telemetry fields and kTelemetrySize disagree");
+
+#define HTETRO_TELEMETRY_COUNT(...) +1
+/// Rows of HTETRO_TELEMETRY_FIELDS.
+constexpr uint8_t kTelemetryFieldCount =
+    0 HTETRO_TELEMETRY_FIELDS(HTETRO_TELEMETRY_COUNT, HTETRO_TELEMETRY_COUNT);
+#undef HTETRO_TELEMETRY_COUNT
+
+/// Name of telemetry field k (wire order, 0 .. kTelemetryFieldCount - 1):
+/// "beta_e4"; nullptr past the last. Host only (the firmware never calls it).
+inline const char* telemetry_field_name(uint8_t k) {
+  static const char* const kNames[] = {
+#define HTETRO_TELEMETRY_NAME(T, name, ...) #name,
+      HTETRO_TELEMETRY_FIELDS(HTETRO_TELEMETRY_NAME, HTETRO_TELEMETRY_NAME)
+#undef HTETRO_TELEMETRY_NAME
+  };
+  return k < kTelemetryFieldCount ? kNames[k] : nullptr;
 }
-inline uint8_t move_hinge(uint8_t move) {
-  return static_cast<uint8_t>(move & 0x3u);
+
+// One wire value of each field type, little-endian.
+inline void put_field(uint8_t* p, uint8_t v) {
+  p[0] = v;
 }
+inline void put_field(uint8_t* p, uint16_t v) {
+  put_u16(p, v);
+}
+inline void put_field(uint8_t* p, uint32_t v) {
+  put_u32(p, v);
+}
+inline void put_field(uint8_t* p, int16_t v) {
+  put_i16(p, v);
+}
+inline void put_field(uint8_t* p, int32_t v) {
+  put_i32(p, v);
+}
+inline void put_field(uint8_t* p, RunMode v) {
+  p[0] = static_cast<uint8_t>(v);
+}
+inline void put_field(uint8_t* p, Shape v) {
+  p[0] = static_cast<uint8_t>(v);
+}
+/// Reads one wire value; false for an enum byte out of range.
+inline bool get_field(const uint8_t* p, uint8_t* v) {
+  *v = p[0];
+  return true;
+}
+inline bool get_field(const uint8_t* p, uint16_t* v) {
+  *v = get_u16(p);
+  return true;
+}
+inline bool get_field(const uint8_t* p, uint32_t* v) {
+  *v = get_u32(p);
+  return true;
+}
+inline bool get_field(const uint8_t* p, int16_t* v) {
+  *v = get_i16(p);
+  return true;
+}
+inline bool get_field(const uint8_t* p, int32_t* v) {
+  *v = get_i32(p);
+  return true;
+}
+inline bool get_field(const uint8_t* p, RunMode* v) {
+  *v = static_cast<RunMode>(p[0]);
+  return p[0] < kRunModeCount;
+}
+inline bool get_field(const uint8_t* p, Shape* v) {
+  *v = static_cast<Shape>(p[0]);
+  return p[0] < kShapeCount;
+}
+
+inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
+  if (cap < kTelemetrySize) return 0;
+  out[0] = static_cast<uint8_t>(MsgType::Telemetry);
+#define HTETRO_TELEMETRY_PUT(T, name, unit, by, doc) put_field(out + telemetry_at::name, m.name);
+#define HTETRO_TELEMETRY_PUT_N(T, name, n, unit, by, doc) \
+  for (uint8_t k = 0; k < (n); ++k) put_field(out + telemetry_at::name + k * sizeof(T), m.name[k]);
+  HTETRO_TELEMETRY_FIELDS(HTETRO_TELEMETRY_PUT, HTETRO_TELEMETRY_PUT_N)
+#undef HTETRO_TELEMETRY_PUT
+#undef HTETRO_TELEMETRY_PUT_N
+  return kTelemetrySize;
+}
+
+/// Telemetry has no seq; ParseResult::seq is 0. BadEnum's detail is the
+/// offset of the byte out of range (mode 65, shape 66).
+inline ParseResult decode(const uint8_t* p, size_t n, Telemetry* out) {
+  const uint8_t t = static_cast<uint8_t>(MsgType::Telemetry);
+  if (n < 1 || p[0] != t) return parse_error(Error::UnknownType, n >= 1 ? p[0] : 0, 0, 0);
+  if (n != kTelemetrySize) return parse_error(Error::BadLength, t, 0, static_cast<uint8_t>(kTelemetrySize));
+  Telemetry m;
+#define HTETRO_TELEMETRY_GET(T, name, unit, by, doc) \
+  if (!get_field(p + telemetry_at::name, &m.name))   \
+    return parse_error(Error::BadEnum, t, 0, telemetry_at::name);
+#define HTETRO_TELEMETRY_GET_N(T, name, n, unit, by, doc)                             \
+  for (uint8_t k = 0; k < (n); ++k) {                                                 \
+    const uint8_t at = static_cast<uint8_t>(telemetry_at::name + k * sizeof(T));      \
+    if (!get_field(p + at, &m.name[k])) return parse_error(Error::BadEnum, t, 0, at); \
+  }
+  HTETRO_TELEMETRY_FIELDS(HTETRO_TELEMETRY_GET, HTETRO_TELEMETRY_GET_N)
+#undef HTETRO_TELEMETRY_GET
+#undef HTETRO_TELEMETRY_GET_N
+  *out = m;
+  return parse_ok(t, 0);
+}
+
+// --- wire units from SI values (configuration time and the float fallbacks;
+// the firmware's tick fills integers it already has) ---
 
 /// v * per_lsb rounded to nearest, saturated to +-32767; non-finite -> kNotAvailable.
 inline int16_t quantize(float v, float per_lsb) {
@@ -71,90 +205,13 @@ inline int16_t quantize(float v, float per_lsb) {
   if (s <= -32767.0f) return -32767;
   return static_cast<int16_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
 }
-/// Hinge angle in one byte: whole degrees offset by kHingeByteOffsetDeg
-/// (-32 .. 222 deg), 0xFF = not available.
-constexpr int16_t kHingeByteOffsetDeg = 32;
+/// Hinge angle [rad] -> hinge_deg (saturated to 0 .. 254; non-finite -> kNoHinge).
 inline uint8_t quantize_hinge(float rad) {
-  if (!is_finite(rad)) return 0xFF;
+  if (!is_finite(rad)) return kNoHinge;
   const float d = rad * 57.29577951308232f + static_cast<float>(kHingeByteOffsetDeg);
   if (d <= 0.0f) return 0;
   if (d >= 254.0f) return 254;
   return static_cast<uint8_t>(d + 0.5f);
-}
-inline float dequantize_hinge(uint8_t b) {
-  if (b == 0xFF) return float_from_bits(0x7FC00000u);
-  return static_cast<float>(static_cast<int16_t>(b) - kHingeByteOffsetDeg) * 0.017453292519943295f;
-}
-inline float dequantize(int16_t q, float lsb) {
-  return q == kNotAvailable ? float_from_bits(0x7FC00000u) : static_cast<float>(q) * lsb;
-}
-
-inline float Telemetry::wheel_rate(uint8_t w) const {
-  return dequantize(wheel_mrad[w], kWheelRateLsb);
-}
-
-inline size_t encode(const Telemetry& m, uint8_t* out, size_t cap) {
-  if (cap < kTelemetrySize) return 0;
-  out[0] = static_cast<uint8_t>(MsgType::Telemetry);
-  put_u32(out + 1, m.time_us);
-  for (uint8_t i = 0; i < kModules; ++i) put_i16(out + 5 + 2 * i, quantize(m.steer[i], kSteerPerLsb));
-  for (uint8_t w = 0; w < kWheels; ++w) put_i32(out + 13 + 4 * w, m.encoder[w]);
-  for (uint8_t w = 0; w < kWheels; ++w) put_i16(out + 45 + 2 * w, m.wheel_mrad[w]);  // integer: no quantising
-  out[61] = m.switches;
-  out[62] = m.magnets;
-  put_u16(out + 63, m.faults);
-  out[65] = static_cast<uint8_t>(m.mode);
-  out[66] = static_cast<uint8_t>(m.shape);
-  out[67] = m.flags;
-  put_u16(out + 68, m.overruns);
-  put_u16(out + 70, m.bad_frames);
-  put_u16(out + 72, m.bad_crc);
-  put_u16(out + 74, m.rejected);
-  put_u16(out + 76, m.last_seq);
-  for (uint8_t i = 0; i < kModules; ++i) put_i16(out + 78 + 2 * i, quantize(m.beta_d[i], kSteerPerLsb));
-  out[86] = m.transient;
-  put_i16(out + 87, quantize(m.residual_rad, kScalePerLsb));
-  put_i16(out + 89, quantize(m.propulsion_scale, kScalePerLsb));
-  put_u16(out + 91, m.bus_refused);
-  out[93] = m.move;
-  out[94] = quantize_hinge(m.hinge_estimate);
-  out[95] = m.lattice;
-  return kTelemetrySize;
-}
-
-/// Telemetry has no seq; ParseResult::seq is 0.
-inline ParseResult decode(const uint8_t* p, size_t n, Telemetry* out) {
-  const uint8_t t = static_cast<uint8_t>(MsgType::Telemetry);
-  if (n < 1 || p[0] != t) return parse_error(Error::UnknownType, n >= 1 ? p[0] : 0, 0, 0);
-  if (n != kTelemetrySize) return parse_error(Error::BadLength, t, 0, static_cast<uint8_t>(kTelemetrySize));
-  if (p[65] >= kRunModeCount) return parse_error(Error::BadEnum, t, 0, 65);
-  if (p[66] >= kShapeCount) return parse_error(Error::BadEnum, t, 0, 66);
-  Telemetry m;
-  m.time_us = get_u32(p + 1);
-  for (uint8_t i = 0; i < kModules; ++i) m.steer[i] = dequantize(get_i16(p + 5 + 2 * i), kSteerLsb);
-  for (uint8_t w = 0; w < kWheels; ++w) m.encoder[w] = get_i32(p + 13 + 4 * w);
-  for (uint8_t w = 0; w < kWheels; ++w) m.wheel_mrad[w] = get_i16(p + 45 + 2 * w);
-  m.switches = p[61];
-  m.magnets = p[62];
-  m.faults = get_u16(p + 63);
-  m.mode = static_cast<RunMode>(p[65]);
-  m.shape = static_cast<Shape>(p[66]);
-  m.flags = p[67];
-  m.overruns = get_u16(p + 68);
-  m.bad_frames = get_u16(p + 70);
-  m.bad_crc = get_u16(p + 72);
-  m.rejected = get_u16(p + 74);
-  m.last_seq = get_u16(p + 76);
-  for (uint8_t i = 0; i < kModules; ++i) m.beta_d[i] = dequantize(get_i16(p + 78 + 2 * i), kSteerLsb);
-  m.transient = p[86];
-  m.residual_rad = dequantize(get_i16(p + 87), kScaleLsb);
-  m.propulsion_scale = dequantize(get_i16(p + 89), kScaleLsb);
-  m.bus_refused = get_u16(p + 91);
-  m.move = p[93];
-  m.hinge_estimate = dequantize_hinge(p[94]);
-  m.lattice = p[95];
-  *out = m;
-  return parse_ok(t, 0);
 }
 
 }  // namespace link

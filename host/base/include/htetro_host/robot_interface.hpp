@@ -10,34 +10,50 @@
 #include <string>
 
 #include "htetro/htetro.hpp"
+#include "htetro/link/telemetry.hpp"
 #include "htetro_host/link_status.hpp"
 #include "htetro_host/pose.hpp"
 
 namespace htetro::host {
 
-/// What the module-controller side reports once per firmware tick.
+/// What the module-controller side reports once per firmware tick: the
+/// firmware's telemetry frame itself (link::Telemetry, the one definition,
+/// in its wire units and names) with a thin SI view of it, and the few
+/// facts a robot adds on the host.
 struct ModuleTelemetry {
-  double stamp = 0.0;                   ///< robot time of the tick [s]
-  std::array<double, 4> beta{};         ///< measured steering angles [rad]
-  std::array<double, 4> beta_d{};       ///< layer-2 targets [rad]
-  std::array<double, 4> speed{};        ///< commanded module speeds [m/s]
-  std::array<double, 4> wheel_left{};   ///< commanded wheel rates [rad/s]
-  std::array<double, 4> wheel_right{};  ///< commanded wheel rates [rad/s]
-  uint8_t mode = 0;                     ///< htetro::TransientMode
-  double residual_m = 0.0;              ///< non-concurrency of the commanded headings [m]
-  double residual_rad = 0.0;            ///< same, as a heading error [rad]
-  double propulsion_scale = 1.0;        ///< common propulsion scale s (section III-C)
-  // --- shape and transformation state ---
-  htetro::Shape shape = htetro::Shape::O;  ///< the controller's active shape
-  uint16_t faults = 0;                     ///< latched faults (link::fault bits)
-  uint8_t switches = 0;                    ///< limit switches closed, bit k = set k
-  uint8_t magnets = 0;                     ///< magnets energised, bit k = set k
-  uint8_t move_phase = 0;       ///< fw::MovePhase of the last hinge move (0 none, 4 done, 5 failed)
-  uint8_t move_hinge = 0;       ///< its hinge, 0..2
-  double hinge_estimate = 0.0;  ///< its estimated angle [rad]
-  uint8_t lattice = 0xFF;       ///< lattice state index of the lock, 0xFF when not latched
-  bool transforming = false;    ///< a hinge move runs (firmware mode Transform)
+  double stamp = 0.0;               ///< robot time of the frame [s]
+  htetro::link::Telemetry frame{};  ///< the frame as the firmware filled it
+  std::array<double, 4> speed{};  ///< module speeds of the commanded wheel rates [m/s] (r_w (w_L + w_R) / 2)
+  double residual_m = 0.0;        ///< non-concurrency of the commanded headings [m] (0: not measured)
+  double residual_rad = 0.0;      ///< same, as a heading error [rad]: the frame's, or the robot's own measure
+
+  // --- the frame in SI units ---
+  double beta(size_t i) const { return frame.beta(static_cast<uint8_t>(i)); }      ///< measured [rad]
+  double beta_d(size_t i) const { return frame.beta_d(static_cast<uint8_t>(i)); }  ///< layer-2 target [rad]
+  double wheel_left(size_t i) const { return frame.wheel_rate(static_cast<uint8_t>(2 * i)); }  ///< [rad/s]
+  double wheel_right(size_t i) const {
+    return frame.wheel_rate(static_cast<uint8_t>(2 * i + 1));
+  }                                                                     ///< [rad/s]
+  double propulsion_scale() const { return frame.propulsion_scale(); }  ///< s (section III-C)
+  double hinge_estimate() const { return frame.hinge_estimate(); }      ///< the moving hinge [rad]
+  /// A hinge move runs (run mode Transform).
+  bool transforming() const { return frame.mode == htetro::link::RunMode::Transform; }
 };
+
+/// The host's view of one telemetry frame received at `stamp` [s]; the
+/// module speeds from the commanded wheel rates and r_w [m]. The one
+/// mapping of every robot (serial link and simulator).
+inline ModuleTelemetry module_telemetry_from(const htetro::link::Telemetry& frame, double stamp,
+                                             double wheel_radius) {
+  ModuleTelemetry m;
+  m.stamp = stamp;
+  m.frame = frame;
+  for (size_t i = 0; i < 4; ++i) {
+    m.speed[i] = htetro::module_speed_from_wheels(m.wheel_left(i), m.wheel_right(i), wheel_radius);
+  }
+  m.residual_rad = frame.residual_rad();
+  return m;
+}
 
 class RobotInterface {
  public:

@@ -6,7 +6,7 @@
 // robot stands still with every module held at a known steering angle
 // known_beta[i] (the jig: each module's wheels parallel to its block's x
 // axis, beta = 0). The routine reads the raw encoder counts the firmware
-// reports (Telemetry::beta_raw) over `samples` control ticks, takes their
+// reports (Diagnostics::beta_raw) over `samples` control ticks, takes their
 // circular mean per module, and sets each module's offset so that the
 // calibrated reading of that mean is known_beta[i]:
 //   offset_i = wrap_pi(mean_raw_i - known_beta_i - correction_i(mean_raw_i)),
@@ -22,7 +22,7 @@
 #include <array>
 #include <functional>
 
-#include "app/command_interface.hpp"
+#include "app/firmware.hpp"
 
 namespace htetro::sim {
 
@@ -34,8 +34,7 @@ struct SteeringCalibration {
 
 /// Runs the procedure above on `fw`. wait_tick() must advance the robot
 /// until the firmware has run at least one more control tick. samples >= 1.
-SteeringCalibration calibrate_steering_offsets(fw::CommandInterface& fw,
-                                               const std::function<void()>& wait_tick,
+SteeringCalibration calibrate_steering_offsets(fw::Firmware& fw, const std::function<void()>& wait_tick,
                                                const std::array<double, 4>& known_beta, int samples,
                                                int counts_per_turn = 4096);
 
