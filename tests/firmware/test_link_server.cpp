@@ -1,11 +1,15 @@
 // LinkServer against the firmware on the native fakes: handshake, sequence
 // rules, dispatch, NACK codes, corrupted frames, telemetry per tick, and the
 // one parameter table.
+#include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "app/link_server.hpp"
 #include "firmware_fixture.hpp"
 #include "htetro/link/link.hpp"
+#include "htetro/transform_plan.hpp"
+#include "htetro_host/robot_interface.hpp"
 
 namespace fwtest {
 namespace {
@@ -36,7 +40,8 @@ class LinkServerTest : public FirmwareTest {
     server.poll();
   }
 
-  /// Everything the server sent since the last call, decoded.
+  /// Everything the server sent since the last call, decoded; the payload
+  /// of the last Telemetry frame is kept in last_telemetry_payload.
   std::vector<hl::Reply> replies() {
     std::vector<hl::Reply> out;
     for (uint8_t b : host.tx) {
@@ -44,6 +49,8 @@ class LinkServerTest : public FirmwareTest {
         hl::Reply r;
         EXPECT_TRUE(hl::parse_reply(decoder.payload(), decoder.payload_size(), &r).ok());
         out.push_back(r);
+        if (r.type == hl::MsgType::Telemetry)
+          last_telemetry_payload.assign(decoder.payload(), decoder.payload() + decoder.payload_size());
       }
     }
     host.tx.clear();
@@ -72,6 +79,7 @@ class LinkServerTest : public FirmwareTest {
 
   LinkServer server;
   hl::FrameDecoder decoder;
+  std::vector<uint8_t> last_telemetry_payload;
 };
 
 TEST_F(LinkServerTest, CommandsBeforeHelloAreNackedNoHandshake) {
@@ -303,6 +311,127 @@ TEST_F(LinkServerTest, TelemetryRateIsTheParameterTelemetryHz) {
   replies();
   for (int i = 0; i < 20; ++i) link_tick();
   EXPECT_EQ(of_type(hl::MsgType::Telemetry).size(), 4u);
+}
+
+// --- Firmware-filled telemetry -> wire -> host, every field ---
+
+/// Shape T locked and driven through the link, the steering encoders at
+/// distinct angles, the wheel counters at distinct counts, and the link's
+/// counters raised (a garbage frame, a bad CRC, a stale command); then one
+/// more tick's frame is taken apart.
+class TelemetryRoundTripTest : public LinkServerTest {
+ protected:
+  void SetUp() override {
+    fw.begin();
+    ASSERT_TRUE(fw.set_telemetry_hz(50));
+    handshake();
+    switches.closed = fw.config().lock.shape[static_cast<uint8_t>(Shape::T)].switches;
+    send(hl::ConfirmShapeCmd{101, Shape::T});
+    for (int i = 0; i < 3; ++i) link_tick();
+    ASSERT_TRUE(fw.lock().locked_in(Shape::T));
+    const uint16_t counts[4] = {100, 3900, 2048, 1500};
+    for (uint8_t m = 0; m < 4; ++m) {
+      encoder.counts[m] = counts[m];
+      unit(m).enc_m1 = 1000 * (m + 1) + 11;
+      unit(m).enc_m2 = -(1000 * (m + 1) + 22);  // mirrored: forward on the wire
+    }
+    for (uint16_t seq = 102; seq < 110; ++seq) {
+      send(hl::TwistCmd{seq, 0.15f, 0.05f, 0.3f});
+      link_tick();
+    }
+    send_raw({0x01, 0x00});  // too short: a bad frame
+    {                        // a Stop whose CRC is wrong
+      uint8_t wire[hl::kMaxWireFrame];
+      std::vector<uint8_t> f(wire, wire + hl::encode_message_frame(hl::StopCmd{111}, wire, sizeof wire));
+      ASSERT_GE(f.size(), 4u);
+      uint8_t& crc_byte = f[f.size() - 3];
+      crc_byte = static_cast<uint8_t>(crc_byte == 0x01 ? 0x02 : 0x01);  // never 0: COBS stays valid
+      send_raw(f);
+    }
+    send(hl::TwistCmd{105, 0.15f, 0.05f, 0.3f});  // stale: rejected
+    for (int i = 0; i < 3; ++i) link_tick();
+    replies();
+    send(hl::TwistCmd{110, 0.15f, 0.05f, 0.3f});
+    link_tick();
+    const std::vector<hl::Reply> t = of_type(hl::MsgType::Telemetry);
+    ASSERT_FALSE(t.empty());
+    received = t.back().telemetry;
+    ASSERT_EQ(last_telemetry_payload.size(), hl::kTelemetrySize);
+    // What the firmware fills, into a poisoned frame (a field it forgot
+    // keeps 0xA5 bytes), then the link's own part.
+    std::memset(&filled, 0xA5, sizeof filled);
+    fw.telemetry(&filled);
+    filled.flags = static_cast<uint8_t>(filled.flags | hl::flag::kHandshake);
+    filled.bad_frames = static_cast<uint16_t>(server.counters().bad_frame + server.counters().overlong);
+    filled.bad_crc = server.counters().bad_crc;
+    filled.rejected = server.rejected();
+    filled.last_seq = server.last_seq();
+    host_view = htetro::host::module_telemetry_from(received, 1.5, 0.05);
+  }
+
+  /// The field's value went out at its offset, little-endian, and came back.
+  template <typename T>
+  void check(const T& sent, const T& got, const T& host_got, uint8_t at, const char* name) {
+    uint64_t v = 0;
+    std::memcpy(&v, &sent, sizeof sent);  // little-endian host
+    for (size_t k = 0; k < sizeof(T); ++k) {
+      EXPECT_EQ(last_telemetry_payload[at + k], static_cast<uint8_t>(v >> (8 * k))) << name << " byte " << k;
+    }
+    EXPECT_EQ(std::memcmp(&got, &sent, sizeof sent), 0) << name << ": the host decoded another value";
+    EXPECT_EQ(std::memcmp(&host_got, &sent, sizeof sent), 0)
+        << name << ": the host's view holds another value";
+  }
+  template <typename T, size_t N>
+  void check(const T (&sent)[N], const T (&got)[N], const T (&host_got)[N], uint8_t at, const char* name) {
+    for (size_t i = 0; i < N; ++i)
+      check(sent[i], got[i], host_got[i], static_cast<uint8_t>(at + i * sizeof(T)), name);
+  }
+
+  hl::Telemetry received{};
+  hl::Telemetry filled{};
+  htetro::host::ModuleTelemetry host_view;
+};
+
+// One test a field of HTETRO_TELEMETRY_FIELDS.
+#define HTETRO_ROUND_TRIP_TEST(T, name, ...)                                                \
+  TEST_F(TelemetryRoundTripTest, name) {                                                    \
+    check(filled.name, received.name, host_view.frame.name, hl::telemetry_at::name, #name); \
+  }
+HTETRO_TELEMETRY_FIELDS(HTETRO_ROUND_TRIP_TEST, HTETRO_ROUND_TRIP_TEST)
+#undef HTETRO_ROUND_TRIP_TEST
+
+// The values themselves, against their sources: the fakes, the firmware's
+// state and the core.
+TEST_F(TelemetryRoundTripTest, CarriesTheFirmwaresValuesInSiUnits) {
+  for (uint8_t m = 0; m < 4; ++m) {
+    const double beta = sm::wrap_pi(encoder.counts[m] * 2.0 * M_PI / 4096.0);  // identity calibration
+    EXPECT_NEAR(host_view.beta(m), beta, 0.5e-4 + 1e-9) << int(m);
+    EXPECT_EQ(received.encoder[2 * m], 1000 * (m + 1) + 11) << int(m);
+    EXPECT_EQ(received.encoder[2 * m + 1], 1000 * (m + 1) + 22) << int(m);
+    EXPECT_NEAR(host_view.wheel_left(m), fw.output().left[m], 1e-6) << int(m);
+    EXPECT_NEAR(host_view.wheel_right(m), fw.output().right[m], 1e-6) << int(m);
+    EXPECT_NE(received.wheel_mrad[2 * m], 0) << int(m);
+    EXPECT_NEAR(host_view.speed[m], 0.05 * 0.5 * (fw.output().left[m] + fw.output().right[m]), 1e-6);
+    EXPECT_TRUE(std::isfinite(host_view.beta_d(m))) << int(m);
+  }
+  EXPECT_EQ(received.switches, fw.config().lock.shape[static_cast<uint8_t>(Shape::T)].switches);
+  EXPECT_EQ(received.magnets, fw.lock().magnets());
+  EXPECT_NE(received.magnets, 0);
+  EXPECT_EQ(received.faults, 0);
+  EXPECT_EQ(received.mode, hl::RunMode::Twist);
+  EXPECT_EQ(received.shape, Shape::T);
+  EXPECT_EQ(received.flags, hl::flag::kHandshake | hl::flag::kLocked | hl::flag::kMotorPower);
+  EXPECT_EQ(received.bad_frames, 1);
+  EXPECT_EQ(received.bad_crc, 1);
+  EXPECT_EQ(received.rejected, 1);
+  EXPECT_EQ(received.last_seq, 110);
+  EXPECT_GT(host_view.propulsion_scale(), 0.0);
+  EXPECT_LE(host_view.propulsion_scale(), 1.0);
+  EXPECT_EQ(received.lattice, htetro::lattice_state_index(fw.lock().lattice()));
+  EXPECT_EQ(received.move, 0);  // no hinge move ran
+  EXPECT_TRUE(std::isnan(host_view.hinge_estimate()));
+  EXPECT_FALSE(host_view.transforming());
+  EXPECT_NEAR(host_view.stamp, 1.5, 0.0);
 }
 
 }  // namespace
