@@ -1,5 +1,6 @@
 // Frame encoder: payload -> COBS(payload || CRC-16 little-endian) 0x00, into a
-// caller buffer. Streams the CRC through the COBS stage, so no temporary copy.
+// caller buffer. Streams the CRC through the COBS stage in one pass, so no
+// temporary copy; no bounds check a byte (the buffer's size is checked once).
 #pragma once
 
 #include <stdint.h>
@@ -11,68 +12,54 @@
 namespace htetro {
 namespace link {
 
-/// COBS encoder writing into a bounded buffer. Feed bytes, then finish().
-/// Any write past the capacity makes ok() false; nothing is written out of bounds.
+/// COBS into a buffer known to hold the worst case, cobs_max_encoded(n)
+/// bytes for n bytes put (the caller checks; no bounds checks a byte).
 class CobsWriter {
  public:
-  CobsWriter(uint8_t* out, size_t cap)
-      : out_(out), cap_(cap), pos_(1), code_pos_(0), code_(1), ok_(cap > 0) {}
-
-  void put(uint8_t b) {
-    if (b == 0) {
-      close_block();
-      return;
+  explicit CobsWriter(uint8_t* out) : code_at_(out), w_(out + 1) {}
+  // Always inlined: a call a byte would cost more than the byte's work (-Os on the AVR).
+  __attribute__((always_inline)) inline void put(uint8_t b) {
+    if (b != 0) {
+      *w_++ = b;
+      if (++code_ != 0xFF) return;
     }
-    write(b);
-    if (++code_ == 0xFF) close_block();
-  }
-
-  /// Closes the last block; returns the encoded length (0 if the buffer was too small).
-  size_t finish() {
-    if (ok_) out_[code_pos_] = code_;
-    return ok_ ? pos_ : 0;
-  }
-
-  bool ok() const { return ok_; }
-
- private:
-  void write(uint8_t b) {
-    if (pos_ < cap_) {
-      out_[pos_] = b;
-    } else {
-      ok_ = false;
-    }
-    ++pos_;
-  }
-  void close_block() {
-    if (ok_) out_[code_pos_] = code_;
-    code_pos_ = pos_;
-    write(0);  // placeholder for the next code byte
+    *code_at_ = code_;  // a zero byte, or a full block of 254
+    code_at_ = w_++;
     code_ = 1;
   }
+  /// Closes the last block; the end of the encoded bytes.
+  uint8_t* finish() {
+    *code_at_ = code_;
+    return w_;
+  }
 
-  uint8_t* out_;
-  size_t cap_;
-  size_t pos_;
-  size_t code_pos_;
-  uint8_t code_;
-  bool ok_;
+ private:
+  uint8_t* code_at_;
+  uint8_t* w_;
+  uint8_t code_ = 1;
 };
 
+static_assert(kMaxPayload + kCrcSize < 254, "a frame is one COBS block: its size is max_wire_size(n)");
+
 /// Encodes one frame: COBS(payload || crc_lo crc_hi) followed by the 0x00
-/// delimiter. Returns the bytes written, or 0 when n is 0, n > kMaxPayload or
-/// cap is too small (max_wire_size(n) always suffices).
+/// delimiter, the CRC and the COBS stage in one pass. Returns the bytes
+/// written, or 0 (nothing written) when n is 0, n > kMaxPayload or cap <
+/// max_wire_size(n): payloads are at most kMaxPayload (< 252) bytes, so every
+/// frame takes exactly max_wire_size(n) bytes and no smaller buffer holds one.
 inline size_t encode_frame(const uint8_t* payload, size_t n, uint8_t* out, size_t cap) {
-  if (n == 0 || n > kMaxPayload || cap < 2) return 0;
-  CobsWriter w(out, cap - 1);  // keep one byte for the delimiter
-  const uint16_t crc = crc16(payload, n);
-  for (size_t i = 0; i < n; ++i) w.put(payload[i]);
+  if (n == 0 || n > kMaxPayload || cap < max_wire_size(n)) return 0;
+  CobsWriter w(out);
+  uint16_t crc = kCrcInit;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t b = payload[i];
+    crc = crc16_update(crc, b);
+    w.put(b);
+  }
   w.put(static_cast<uint8_t>(crc & 0xFFu));
   w.put(static_cast<uint8_t>(crc >> 8));
-  const size_t len = w.finish();
-  if (len == 0) return 0;
-  out[len] = kDelimiter;
-  return len + 1;
+  uint8_t* end = w.finish();
+  *end = kDelimiter;
+  return static_cast<size_t>(end - out) + 1;
 }
 
 }  // namespace link
