@@ -1,6 +1,7 @@
 #include "app/core_controller.hpp"
 
 #include "app/supervisor.hpp"  // mrad_from_rad
+#include "htetro/link/telemetry.hpp"
 
 namespace htetro {
 namespace fw {
@@ -51,12 +52,12 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
       out->finite = out->finite && sm::is_finite(c.wheels.left[i]) && sm::is_finite(c.wheels.right[i]);
       out->left_mrad[i] = mrad_from_rad(c.wheels.left[i]);
       out->right_mrad[i] = mrad_from_rad(c.wheels.right[i]);
-      out->beta_d[i] = c.target[i].beta_d;
+      out->beta_d_e4[i] = link::quantize(c.target[i].beta_d, link::kSteerPerLsb);
       out->beta_dot[i] = c.transient.beta_dot[i];
       last_phi_[i] = geometry_.alpha[i] + b[i] + c.transient.beta_dot[i] * dt;
       last_moving_[i] = c.speed[i] != 0.0f || c.transient.beta_dot[i] != 0.0f;
     }
-    out->propulsion_scale = c.wheels.propulsion_scale;
+    out->scale_e4 = link::quantize(c.wheels.propulsion_scale, link::kScalePerLsb);
     out->transient_mode = static_cast<uint8_t>(c.transient.mode);
     if (!out->finite) {
       for (uint8_t i = 0; i < kModuleCount; ++i) out->left_mrad[i] = out->right_mrad[i] = 0;
@@ -69,11 +70,11 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
     last_beta_[i] = beta[i];
     out->left_mrad[i] = mrad_from_q16(last_.left[i]);
     out->right_mrad[i] = mrad_from_q16(last_.right[i]);
-    out->beta_d[i] = fixed::angle_to_rad(last_.beta_d[i]);
+    out->beta_d_e4[i] = e4_from_angle(last_.beta_d[i]);
     out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
   }
   out->finite = true;  // integers
-  out->propulsion_scale = fixed::scale_pow2<-30>(static_cast<float>(last_.propulsion_scale));
+  out->scale_e4 = e4_from_scale_q30(last_.propulsion_scale);
   out->transient_mode = static_cast<uint8_t>(last_.mode);
 }
 

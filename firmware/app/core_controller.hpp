@@ -6,7 +6,8 @@
 //
 // Conversions at the boundary: the twist [m/s, rad/s] and dt in; wheel
 // rates out in integer mrad/s for the supervisor (from Q16 without float),
-// targets and steering rates as floats for telemetry and the hinge mover. The steering angles come in as
+// steering rates as floats for the hinge mover, the targets and the
+// propulsion scale in telemetry's integer units (no float on the way). The steering angles come in as
 // binary angles (the integer calibration's 1e-4 rad steps converted without float).
 //
 // The ICR-path transients (transient_mode 1, icr_path_transient.hpp) exist
@@ -38,10 +39,10 @@ struct CoreOutput {
   int16_t left_mrad[kModuleCount];  ///< wheel rates [mrad/s], rounded half away from zero
   int16_t right_mrad[kModuleCount];
   bool finite;  ///< false: the float tick produced a non-finite wheel rate (the rates are 0 then)
-  float beta_d[kModuleCount];    ///< steering targets [rad]
-  float beta_dot[kModuleCount];  ///< steering rates [rad/s]
-  float propulsion_scale;
-  uint8_t transient_mode;  ///< htetro::TransientMode
+  int16_t beta_d_e4[kModuleCount];  ///< steering targets [1e-4 rad] (telemetry's unit)
+  float beta_dot[kModuleCount];     ///< steering rates [rad/s]
+  int16_t scale_e4;                 ///< propulsion scale [1e-4] (telemetry's unit)
+  uint8_t transient_mode;           ///< htetro::TransientMode
 };
 
 class CoreController {
@@ -90,6 +91,19 @@ inline int16_t mrad_from_q16(int32_t q16) {
   const int32_t r = (fixed::mul_s16<15>(m, 1000) + 1) >> 1;
   const int32_t c = r > 32767 ? 32767 : r;
   return static_cast<int16_t>(q16 < 0 ? -c : c);
+}
+/// Binary angle (2^32 a turn) -> 1e-4 rad, rounded to nearest, in integers:
+/// a x 2 pi 1e4 / 2^32 with a = hi 2^16 + lo, 2 pi 1e4 = 62832 - 9629 / 2^16.
+inline int16_t e4_from_angle(fixed::Angle a) {
+  const int32_t hi = a >> 16;  // arithmetic shift: -32768 .. 32767
+  const uint32_t lo = static_cast<uint32_t>(a) & 0xFFFFu;
+  const int32_t scaled =
+      hi * int32_t{62832} + static_cast<int32_t>((lo * uint32_t{62832}) >> 16) - ((hi * int32_t{9629}) >> 16);
+  return static_cast<int16_t>((scaled + int32_t{0x8000}) >> 16);
+}
+/// Q30 propulsion scale in [0, 1] -> 1e-4, rounded: s x 1e4 / 2^30 = (s / 2^10) x 625 / 2^16.
+inline int16_t e4_from_scale_q30(int32_t s) {
+  return static_cast<int16_t>(((s >> 10) * int32_t{625} + int32_t{0x8000}) >> 16);
 }
 
 /// dt [us] -> Q16 s, rounded (no division).
