@@ -143,3 +143,16 @@ TEST(Telemetry, WireBudgetPerTickAt50Hz) {
   EXPECT_NEAR(50.0 * static_cast<double>(up) / bytes_per_s, 0.434, 0.001);
   EXPECT_NEAR(50.0 * static_cast<double>(down) / bytes_per_s, 0.0825, 0.001);
 }
+
+// The names generated beside the fields, in wire order, with their offsets.
+TEST(Telemetry, FieldNamesAndOffsetsComeFromTheOneList) {
+  ASSERT_EQ(hl::kTelemetryFieldCount, 23);
+  EXPECT_STREQ(hl::telemetry_field_name(0), "time_us");
+  EXPECT_STREQ(hl::telemetry_field_name(1), "beta_e4");
+  EXPECT_STREQ(hl::telemetry_field_name(hl::kTelemetryFieldCount - 1), "lattice");
+  EXPECT_EQ(hl::telemetry_field_name(hl::kTelemetryFieldCount), nullptr);
+  EXPECT_EQ(hl::telemetry_at::beta_e4, 5);
+  EXPECT_EQ(hl::telemetry_at::mode, 65);
+  EXPECT_EQ(hl::telemetry_at::beta_d_e4, 78);
+  EXPECT_EQ(hl::telemetry_at::lattice, 95);
+}
