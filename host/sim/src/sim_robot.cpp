@@ -149,9 +149,9 @@ void SimRobot::on_tick() {
     // wheels' difference (r_w (dR - dL) / (2 d); the body yaw rate is the
     // same in both and cancels).
     const fw::WheelRates& asked = firmware_.core_target();
-    const double changed = ((frame.wheel_mrad[2 * i + 1] - frame.wheel_mrad[2 * i]) -
-                            (asked.right[i] - asked.left[i])) *
-                           1e-3 * params_.wheel_radius / (2.0 * params_.wheel_to_centre);
+    const double changed =
+        ((frame.wheel_mrad[2 * i + 1] - frame.wheel_mrad[2 * i]) - (asked.right[i] - asked.left[i])) * 1e-3 *
+        params_.wheel_radius / (2.0 * params_.wheel_to_centre);
     const double rate =
         static_cast<double>(d.beta_dot[i]) + (firmware_.mode() == link::RunMode::Twist ? changed : 0.0);
     phi[i] = geometry_.alpha[i] + t.beta(i) + rate / config_.firmware_rate_hz;
