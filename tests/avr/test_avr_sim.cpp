@@ -174,7 +174,7 @@ TEST(AvrSimFaults, LinkCutStopsTheWheelsAfterTheWatchdog) {
   d.run(static_cast<uint64_t>((kCommandWatchdog - kStopWindow - 2 * kTick) * 1e6));
   EXPECT_GT(max_wheel_command(d.sim), 0.5 * v0);
   // ... then ramps the wheels to zero (watchdog_ramp at the latest).
-  const double ramp = v0 / htetro::fw::SafetyConfig().watchdog_ramp;
+  const double ramp = v0 / static_cast<double>(htetro::fw::SafetyConfig().watchdog_ramp);
   ASSERT_LT(d.time_to_stop(2.0), 2.0);
   const double t_stop = d.sim.time_s() - t_cut;
   std::printf("link cut: wheels %.2f rad/s -> 0 at %.3f s after the cut (watchdog %.3f s, ramp %.3f s)\n", v0,
@@ -192,7 +192,7 @@ TEST(AvrSimFaults, LinkCutStopsTheWheelsAfterTheWatchdog) {
 double observed_tick(const AvrSim& sim) {
   const auto& t = sim.stats().tick_starts;
   if (t.size() < 2) return kTick;
-  return static_cast<double>(t.back() - t.front()) / (t.size() - 1) / sim.frequency();
+  return static_cast<double>(t.back() - t.front()) / static_cast<double>(t.size() - 1) / sim.frequency();
 }
 
 bool healthy_zero(const AvrSim& sim, int except) {

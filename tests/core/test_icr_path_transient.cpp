@@ -131,7 +131,7 @@ TEST_P(IcrPathTransientTest, EveryCommandedSetIsConcurrentWithinTheRateLimitAndT
   const double rate_max = htetro::RobotParams<double>{}.steer_rate_max;
   for (int a = 0; a < 4; ++a) {
     for (int b = 0; b < 4; ++b) {
-      htetro_test::Rng rng(1000 + 17 * static_cast<int>(GetParam()) + 4 * a + b);
+      htetro_test::Rng rng(static_cast<uint64_t>(1000 + 17 * static_cast<int>(GetParam()) + 4 * a + b));
       Stats st;
       for (int n = 0; n < 25; ++n) run_one(GetParam(), kinds[a], kinds[b], rng, &st);
       SCOPED_TRACE(std::string(names[a]) + " -> " + names[b]);
@@ -241,7 +241,7 @@ TEST_P(IcrPathTransientTest, LaggingMisalignedSteeringNeverDrivesANonConcurrentS
   int waited = 0;
   for (int a = 0; a < 4; ++a) {
     for (int b = 0; b < 4; ++b) {
-      htetro_test::Rng rng(5000 + 17 * static_cast<int>(GetParam()) + 4 * a + b);
+      htetro_test::Rng rng(static_cast<uint64_t>(5000 + 17 * static_cast<int>(GetParam()) + 4 * a + b));
       Stats st;
       for (int n = 0; n < 25; ++n) {
         int w = 0;

@@ -64,7 +64,8 @@ TEST_P(ModuleControllerTest, FloatTickMatchesDouble) {
         BodyTwist<float>{static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)}, bf,
         0.02f);
     for (int i = 0; i < 4; ++i) {
-      EXPECT_NEAR(std::remainder(of.target[i].beta_d - od.target[i].beta_d, 2 * M_PI), 0.0, 1e-4);
+      EXPECT_NEAR(std::remainder(static_cast<double>(of.target[i].beta_d) - od.target[i].beta_d, 2 * M_PI),
+                  0.0, 1e-4);
       EXPECT_NEAR(of.wheels.left[i], od.wheels.left[i], 1e-3 * (1 + std::fabs(od.wheels.left[i])));
       EXPECT_NEAR(of.wheels.right[i], od.wheels.right[i], 1e-3 * (1 + std::fabs(od.wheels.right[i])));
     }

@@ -33,7 +33,7 @@ class ModuleTargetsTest : public testing::TestWithParam<Shape> {
     for (int n = 0; n < 2000; ++n) {
       const Vec2<T> icr{static_cast<T>(rng.uniform(-10, 10)), static_cast<T>(rng.uniform(-10, 10))};
       const T omega = static_cast<T>(rng.uniform(-1, 1));
-      if (std::fabs(omega) < 1e-3) continue;
+      if (static_cast<double>(std::fabs(omega)) < 1e-3) continue;
       const BodyTwist<T> t = htetro::twist_from_icr_point(icr, omega);
       T beta_now[4];
       for (auto& b : beta_now) b = static_cast<T>(rng.uniform(-M_PI, M_PI));
@@ -45,8 +45,9 @@ class ModuleTargetsTest : public testing::TestWithParam<Shape> {
         ASSERT_TRUE(m.moving);
         const T phi = m.beta_d + g.alpha[i];
         // Heading perpendicular to (ICR - p_i): E4.
-        const double dot =
-            (std::cos(static_cast<double>(phi)) * dx + std::sin(static_cast<double>(phi)) * dy) / dist;
+        const double dot = (std::cos(static_cast<double>(phi)) * static_cast<double>(dx) +
+                            std::sin(static_cast<double>(phi)) * static_cast<double>(dy)) /
+                           dist;
         EXPECT_NEAR(dot, 0.0, Tol<T>::angle) << "module " << i + 1;
         // Signed radius: ICR = p_i + r_i n_i and v_i = r_i omega (E10).
         const T r = htetro::signed_radius(g.axis[i], phi, icr);

@@ -83,7 +83,7 @@ TEST_P(ShapeGeometryTest, NoTwoBlocksOverlapAndTheChainIsConnected) {
   const auto cells = cells_of(GetParam());
   EXPECT_EQ(std::set<Cell>(cells.begin(), cells.end()).size(), 4u);
   // Consecutive blocks of the chain share an edge or (S, T, Z's 90 deg hinge) a corner.
-  for (int i = 0; i < 3; ++i) {
+  for (size_t i = 0; i < 3; ++i) {
     const int dx = std::abs(cells[i + 1].first - cells[i].first);
     const int dy = std::abs(cells[i + 1].second - cells[i].second);
     EXPECT_LE(std::max(dx, dy), 1) << "blocks " << i + 1 << " and " << i + 2;
@@ -121,7 +121,7 @@ TEST_P(ShapeGeometryTest, FloatGeometryMatchesDouble) {
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(gf.axis[i].x, gd.axis[i].x, 1e-6);
     EXPECT_NEAR(gf.axis[i].y, gd.axis[i].y, 1e-6);
-    EXPECT_NEAR(std::remainder(gf.alpha[i] - gd.alpha[i], 2 * M_PI), 0.0, 1e-6);
+    EXPECT_NEAR(std::remainder(static_cast<double>(gf.alpha[i]) - gd.alpha[i], 2 * M_PI), 0.0, 1e-6);
   }
 }
 

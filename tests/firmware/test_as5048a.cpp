@@ -34,7 +34,8 @@ class As5048aTest : public ::testing::Test {
 }  // namespace
 
 TEST(As5048aParity, CommandFramesOfTheDatasheet) {
-  for (uint16_t w : {0xFFFF, 0x7FFD, 0x4001, 0xC000}) EXPECT_TRUE(As5048a::parity_even(w)) << std::hex << w;
+  for (uint16_t w : std::initializer_list<uint16_t>{0xFFFF, 0x7FFD, 0x4001, 0xC000})
+    EXPECT_TRUE(As5048a::parity_even(w)) << std::hex << w;
   EXPECT_FALSE(As5048a::parity_even(0x7FFF));
 }
 

@@ -138,7 +138,7 @@ TEST(Calibration, IntegerPathMatchesTheExactFormulaForEveryCount) {
         if (diff < -3.0) diff += 2.0 * M_PI;
         ASSERT_LE(std::fabs(diff), 0.5e-4 + 1e-5)
             << "bits " << int(bits) << " counts " << counts << " table " << table;
-        double fdiff = apply_calibration(c, static_cast<float>(raw)) - exact;
+        double fdiff = static_cast<double>(apply_calibration(c, static_cast<float>(raw))) - exact;
         if (fdiff > 3.0) fdiff -= 2.0 * M_PI;
         if (fdiff < -3.0) fdiff += 2.0 * M_PI;
         ASSERT_LE(std::fabs(fdiff), 1e-5) << "float reference, counts " << counts;

@@ -140,9 +140,11 @@ TEST_F(FirmwareTest, ClosedLoopSendsTheCoresWheelRates) {
     EXPECT_EQ(unit(m).speed_m2,
               mrad_s_to_qpps(static_cast<int16_t>(-mrad_from_rad(htetro::fixed::from_q16(f.right[m]))), qs))
         << int(m);
-    EXPECT_NEAR(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr), 0.015 * kCpr / (2 * M_PI))
+    EXPECT_NEAR(unit(m).speed_m1, rad_s_to_qpps(out.wheels.left[m], kCpr),
+                0.015 * static_cast<double>(kCpr) / (2 * M_PI))
         << int(m);
-    EXPECT_NEAR(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr), 0.015 * kCpr / (2 * M_PI))
+    EXPECT_NEAR(unit(m).speed_m2, rad_s_to_qpps(-out.wheels.right[m], kCpr),
+                0.015 * static_cast<double>(kCpr) / (2 * M_PI))
         << int(m);
     any = any || unit(m).speed_m1 != 0;
   }

@@ -42,7 +42,8 @@ float other_value(uint8_t id, float now) {
   float v = info.min + 0.375f * (info.max - info.min);
   if (info.integer) v = static_cast<float>(static_cast<int32_t>(v));
   // Three decimals: a value the scaled fields (watchdog_timeout in ms) hold exactly.
-  if (!info.integer && info.max - info.min > 0.01f) v = static_cast<float>(std::round(v * 1000.0f) / 1000.0);
+  if (!info.integer && info.max - info.min > 0.01f)
+    v = static_cast<float>(static_cast<double>(std::round(v * 1000.0f)) / 1000.0);
   if (v == now) v = info.integer ? v + 1.0f : info.min + 0.625f * (info.max - info.min);
   return v;
 }

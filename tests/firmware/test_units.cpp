@@ -43,7 +43,7 @@ TEST(Units, SaturatesAndRejectsNan) {
 TEST(Units, IntegerQppsMatchesTheExactProductWithinOneCount) {
   for (const double cpr : {4096.0, 61440.0, 2048.0 * 3.7, 1e6 * 1e4}) {
     const QppsScale s = qpps_scale(static_cast<float>(cpr));
-    const double per_mrad = static_cast<float>(cpr) / (2.0 * M_PI) * 1e-3;
+    const double per_mrad = static_cast<double>(static_cast<float>(cpr)) / (2.0 * M_PI) * 1e-3;
     for (int32_t m = -32767; m <= 32767; m += 7) {
       const double exact = m * per_mrad;
       const int32_t q = mrad_s_to_qpps(static_cast<int16_t>(m), s);

@@ -133,8 +133,8 @@ class Rig {
 
     clock_.advance_us(kPollUs);
     elapsed_us_ += kPollUs;
-    line0_.set_time(elapsed_us_ * 1e-6);
-    line1_.set_time(elapsed_us_ * 1e-6);
+    line0_.set_time(static_cast<double>(elapsed_us_) * 1e-6);
+    line1_.set_time(static_cast<double>(elapsed_us_) * 1e-6);
     since_tick_us_ += kPollUs;
     if (since_tick_us_ >= kTickUs) {
       since_tick_us_ -= kTickUs;
@@ -172,7 +172,8 @@ class Rig {
       return fail("wheel_limit", "commanded %.4f rad/s, limit %.4f rad/s", peak, rate_max);
     }
     const float qpps_per_rad = fw::qpps_per_rad_s(fw_.config().motor.counts_per_wheel_rev());
-    const double qpps_cap = std::ceil(static_cast<double>(hl::kHardWheelRateMax) * qpps_per_rad) + 1.0;
+    const double qpps_cap =
+        std::ceil(static_cast<double>(hl::kHardWheelRateMax) * static_cast<double>(qpps_per_rad)) + 1.0;
     for (int m = 0; m < 4; ++m) {
       const htetro::sim::RoboClawLine::Unit& u =
           (m < 2 ? line0_ : line1_).unit(static_cast<uint8_t>(0x80 + m));

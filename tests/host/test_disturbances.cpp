@@ -262,7 +262,8 @@ TEST(Calibration, RemovesTheMountingOffsetToWithinOneCount) {
       ASSERT_EQ(robot.wait_for(0.02), LinkStatus::Ok);
       htetro::fw::Telemetry t{};
       robot.firmware().telemetry(&t);
-      for (int i = 0; i < 4; ++i) sum[i] += htetro::sm::wrap_pi(t.beta[i] - robot.plant().beta(i));
+      for (int i = 0; i < 4; ++i)
+        sum[i] += htetro::sm::wrap_pi(static_cast<double>(t.beta[i]) - robot.plant().beta(i));
     }
     for (size_t i = 0; i < 4; ++i) {
       const double error = sum[i] / ticks;  // calibrated reading minus truth [rad]

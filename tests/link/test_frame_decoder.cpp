@@ -136,7 +136,7 @@ TEST(FrameDecoder, RandomNoiseBetweenFramesLosesNoFrame) {
     noise.push_back(0x00);  // noise ends at some delimiter (the next frame's leading one)
     link_test::feed(&d, noise, &fed);
     const size_t before = fed.frames.size();
-    Bytes payload(static_cast<size_t>(1 + k % hl::kMaxPayload));
+    Bytes payload(1 + static_cast<size_t>(k) % hl::kMaxPayload);
     for (uint8_t& b : payload) b = static_cast<uint8_t>(byte(rng));
     link_test::feed(&d, frame_of(payload), &fed);
     ASSERT_EQ(fed.frames.size(), before + 1) << k;

@@ -54,7 +54,7 @@ TEST(Telemetry, RoundTripsWithinHalfAnLsb) {
   for (int w = 0; w < 8; ++w) {
     EXPECT_EQ(out.encoder[w], in.encoder[w]);
     EXPECT_EQ(out.wheel_mrad[w], in.wheel_mrad[w]) << w;  // integers: exact
-    EXPECT_NEAR(out.wheel_rate(w), in.wheel_mrad[w] * 1e-3, 1e-6) << w;
+    EXPECT_NEAR(out.wheel_rate(static_cast<uint8_t>(w)), in.wheel_mrad[w] * 1e-3, 1e-6) << w;
   }
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.beta_d[i], in.beta_d[i], 0.5e-4 + 1e-7) << i;
   EXPECT_EQ(out.transient, 2);

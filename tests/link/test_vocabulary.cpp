@@ -46,7 +46,7 @@ TEST(Vocabulary, FaultNamesAreUniqueAndReservedBitsHaveNone) {
   EXPECT_EQ(names.size(), 10u);
   EXPECT_STREQ(hl::fault_name(0), "watchdog");
   EXPECT_STREQ(hl::fault_name(12), "hinge_stall");
-  for (uint8_t reserved : {4, 7, 8, 13, 14, 15})
+  for (uint8_t reserved : std::initializer_list<uint8_t>{4, 7, 8, 13, 14, 15})
     EXPECT_EQ(hl::fault_name(reserved), nullptr) << int(reserved);
 }
 

@@ -21,10 +21,14 @@ void print_telemetry(std::ostream& out, const link::Telemetry& t) {
                 "wheels=[%+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f | %+.2f %+.2f] sw=0x%02x mag=0x%02x "
                 "bad=%u crc=%u rej=%u seq=%u",
                 t.time_us * 1e-6, mode_name(t.mode), htetro::shape_letter(t.shape),
-                fault_names(t.faults).c_str(), t.steer[0], t.steer[1], t.steer[2], t.steer[3],
-                t.wheel_rate(0), t.wheel_rate(1), t.wheel_rate(2), t.wheel_rate(3), t.wheel_rate(4),
-                t.wheel_rate(5), t.wheel_rate(6), t.wheel_rate(7), t.switches, t.magnets, t.bad_frames,
-                t.bad_crc, t.rejected, t.last_seq);
+                fault_names(t.faults).c_str(), static_cast<double>(t.steer[0]),
+                static_cast<double>(t.steer[1]), static_cast<double>(t.steer[2]),
+                static_cast<double>(t.steer[3]), static_cast<double>(t.wheel_rate(0)),
+                static_cast<double>(t.wheel_rate(1)), static_cast<double>(t.wheel_rate(2)),
+                static_cast<double>(t.wheel_rate(3)), static_cast<double>(t.wheel_rate(4)),
+                static_cast<double>(t.wheel_rate(5)), static_cast<double>(t.wheel_rate(6)),
+                static_cast<double>(t.wheel_rate(7)), t.switches, t.magnets, t.bad_frames, t.bad_crc,
+                t.rejected, t.last_seq);
   out << b << '\n' << std::flush;
 }
 

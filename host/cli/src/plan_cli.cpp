@@ -119,7 +119,7 @@ int run_plan_command(const std::vector<std::string>& args, std::ostream& out, st
     return kExitBadInput;
   }
   Shape from, to;
-  for (int i = 0; i < 2; ++i) {
+  for (size_t i = 0; i < 2; ++i) {
     if (!parse_shape(shapes[i], i == 0 ? &from : &to)) {
       err << "htetro plan: unknown shape '" << shapes[i] << "' (one of I L Z O T S J)\n";
       return kExitBadInput;

@@ -51,7 +51,7 @@ bool Odometry::update(const hl::Telemetry& t) {
   if (!(dt > 0.0) || dt > 1.0) return false;
   double phi[4], v[4];
   for (size_t i = 0; i < 4; ++i) {
-    const double beta = std::isfinite(t.steer[i]) ? t.steer[i] : 0.0;
+    const double beta = std::isfinite(t.steer[i]) ? static_cast<double>(t.steer[i]) : 0.0;
     phi[i] = geometry_.alpha[i] + beta;  // wheel heading in F_b
     v[i] = htetro::module_speed_from_wheels(dphi[2 * i] / dt, dphi[2 * i + 1] / dt, params_.wheel_radius);
   }
@@ -89,7 +89,8 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
       client_.get_param(static_cast<uint8_t>(hl::ParamId::GearRatio), &gear) != LinkStatus::Ok) {
     return failed(LinkStatus::Timeout, "cannot read the motor parameters: " + client_.nack_text());
   }
-  odometry_ = std::make_unique<Odometry>(shape_, params_, static_cast<double>(cpr) * gear, start_);
+  odometry_ = std::make_unique<Odometry>(shape_, params_,
+                                         static_cast<double>(cpr) * static_cast<double>(gear), start_);
   if (config_.udp_port > 0) {
     UdpPoseConfig uc;
     uc.port = config_.udp_port;

@@ -95,6 +95,12 @@ void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
   if (level <= LOG_ERROR) std::vfprintf(stderr, format, ap);
 }
 
+// simavr's AVR_IOCTL_* macros pack four chars into an int; avr_ioctl() and
+// avr_io_getirq() take that same 32-bit code as uint32_t (every code is positive).
+constexpr uint32_t ioctl_code(int simavr_ioctl) {
+  return static_cast<uint32_t>(simavr_ioctl);
+}
+
 }  // namespace
 
 AvrSim::AvrSim(Options options)
@@ -148,16 +154,16 @@ bool AvrSim::load(std::string* error) {
   for (int n = 0; n < 3; ++n) {
     const char name = static_cast<char>('0' + n);
     uint32_t flags = 0;
-    avr_ioctl(avr_, AVR_IOCTL_UART_GET_FLAGS(name), &flags);
+    avr_ioctl(avr_, ioctl_code(AVR_IOCTL_UART_GET_FLAGS(name)), &flags);
     flags &= ~static_cast<uint32_t>(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
-    avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS(name), &flags);
+    avr_ioctl(avr_, ioctl_code(AVR_IOCTL_UART_SET_FLAGS(name)), &flags);
     Ctx* c = make_ctx(this, n);
-    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUTPUT), uart_out_cb,
-                            c);
-    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XON), uart_xon_cb,
-                            c);
-    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(name), UART_IRQ_OUT_XOFF), uart_xoff_cb,
-                            c);
+    avr_irq_register_notify(avr_io_getirq(avr_, ioctl_code(AVR_IOCTL_UART_GETIRQ(name)), UART_IRQ_OUTPUT),
+                            uart_out_cb, c);
+    avr_irq_register_notify(avr_io_getirq(avr_, ioctl_code(AVR_IOCTL_UART_GETIRQ(name)), UART_IRQ_OUT_XON),
+                            uart_xon_cb, c);
+    avr_irq_register_notify(avr_io_getirq(avr_, ioctl_code(AVR_IOCTL_UART_GETIRQ(name)), UART_IRQ_OUT_XOFF),
+                            uart_xoff_cb, c);
   }
   reply_ctx_[0] = make_ctx(this, 0);
   reply_ctx_[1] = make_ctx(this, 1);
@@ -213,7 +219,8 @@ void AvrSim::host_write(const uint8_t* data, size_t n) {
 
 void AvrSim::feed_uart(int n) {
   std::deque<uint8_t>& q = (n == 0) ? host_in_ : uart_fifo_[static_cast<size_t>(n)];
-  avr_irq_t* in = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ(static_cast<char>('0' + n)), UART_IRQ_INPUT);
+  avr_irq_t* in =
+      avr_io_getirq(avr_, ioctl_code(AVR_IOCTL_UART_GETIRQ(static_cast<char>('0' + n))), UART_IRQ_INPUT);
   while (xon_[static_cast<size_t>(n)] && !q.empty()) {
     const uint8_t b = q.front();
     q.pop_front();

@@ -193,7 +193,9 @@ void Plant::update_module_kinematics() {
 
 bool Plant::latch_pulling() const {
   for (size_t k = 0; k < 3; ++k) {
-    if (((locked_ & ~jammed_) >> k) & 1u && std::fabs(latch_[k] - hinge_[k]) > play_ + 1e-9) return true;
+    if ((static_cast<unsigned>(locked_ & ~jammed_) >> k) & 1u &&
+        std::fabs(latch_[k] - hinge_[k]) > play_ + 1e-9)
+      return true;
   }
   return false;
 }
@@ -337,7 +339,7 @@ void Plant::articulated_step(double dt) {
   if (play_ > 0.0) {
     for (size_t k = 0; k < 3; ++k) {
       const bool inside = std::fabs(hinge_[k] - lock_angle_[k]) <= play_ + 1e-12;
-      if (((locked_ & ~jammed_) >> k) & 1u && inside)
+      if ((static_cast<unsigned>(locked_ & ~jammed_) >> k) & 1u && inside)
         play_hinges = static_cast<uint8_t>(play_hinges | (1u << k));
     }
   }

@@ -172,7 +172,7 @@ void RoboClawLine::on_read(Unit& u, uint8_t cmd) {
     case 19: {
       const int32_t s = cmd == 18 ? u.measured_m1 : u.measured_m2;
       put32(d, static_cast<uint32_t>(s));
-      d.push_back(s < 0 ? 1 : 0);  // direction: 0 forward, 1 backward
+      d.push_back(static_cast<uint8_t>(s < 0 ? 1 : 0));  // direction: 0 forward, 1 backward
       break;
     }
     case 21:
@@ -287,8 +287,9 @@ void RoboClawLine::on_byte(uint8_t b) {
   }
   if (packet_.size() < static_cast<std::size_t>(n + 4)) return;
   const uint16_t crc = crc16_xmodem(packet_.data(), static_cast<uint16_t>(n + 2));
-  const bool ok =
-      packet_[n + 2] == static_cast<uint8_t>(crc >> 8) && packet_[n + 3] == static_cast<uint8_t>(crc);
+  const std::size_t data_end = static_cast<std::size_t>(n) + 2;  // n >= 0: checked above
+  const bool ok = packet_[data_end] == static_cast<uint8_t>(crc >> 8) &&
+                  packet_[data_end + 1] == static_cast<uint8_t>(crc);
   if (!ok) {
     ++bad_packets;
   } else if (u != nullptr) {
