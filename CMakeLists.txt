@@ -16,18 +16,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Strict warnings on the project's own code: every project target links
-# htetro::warnings (PRIVATE). htetro::conversion_warnings adds -Wconversion
-# -Wsign-conversion -Wdouble-promotion for the native compilers; it is linked
-# by the code that passes it (the firmware application), the rest of the tree
-# is to follow (host printf arguments, sim index arithmetic). avr-gcc 5.4
-# reports every compound assignment to a uint8_t (x |= bit) under
-# -Wconversion, so the AVR build keeps the base set; the same firmware sources
-# get the full set in the native build.
+# htetro::warnings (PRIVATE), and htetro::warnings brings
+# htetro::conversion_warnings with it: -Wconversion -Wsign-conversion
+# -Wdouble-promotion for the native compilers on core, firmware, host
+# libraries, CLIs and tests alike (third-party headers come in as system
+# includes and are not checked). avr-gcc 5.4 reports every compound
+# assignment to a uint8_t (x |= bit) under -Wconversion, so the AVR build
+# keeps the base set; the same firmware sources get the full set in the
+# native build.
 add_library(htetro_warnings INTERFACE)
 add_library(htetro::warnings ALIAS htetro_warnings)
 target_compile_options(htetro_warnings INTERFACE -Wall -Wextra -Wshadow -Werror)
 add_library(htetro_conversion_warnings INTERFACE)
 add_library(htetro::conversion_warnings ALIAS htetro_conversion_warnings)
+target_link_libraries(htetro_warnings INTERFACE htetro::conversion_warnings)
 # The sanitizer build (preset asan) turns them off: UBSan's shift and overflow
 # instrumentation hides value ranges from gcc, which then reports expressions
 # it accepts in the normal build (e.g. (w >> i) & 1u on a uint16_t).
