@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::Shape;
@@ -27,8 +28,8 @@ TEST_P(ConcurrencyTest, HeadingsFromOneIcrAreConcurrentAtThatIcr) {
     ASSERT_FALSE(c.at_infinity);
     EXPECT_NEAR(c.icr.x, icr.x, 1e-7);
     EXPECT_NEAR(c.icr.y, icr.y, 1e-7);
-    EXPECT_NEAR(c.residual_m, 0.0, 1e-9);
-    EXPECT_NEAR(c.residual_rad, 0.0, 1e-9);
+    EXPECT_NEAR(c.residual_m, 0.0, htetro_test::kDoubleAccumulated);
+    EXPECT_NEAR(c.residual_rad, 0.0, htetro_test::kDoubleAccumulated);
   }
 }
 
@@ -37,7 +38,7 @@ TEST_P(ConcurrencyTest, ParallelHeadingsAreConcurrentAtInfinity) {
   const double phi[4] = {0.3, 0.3 + M_PI, 0.3, 0.3 - M_PI};
   const auto c = htetro::normals_concurrency(g, phi, kAll);
   EXPECT_TRUE(c.at_infinity);
-  EXPECT_NEAR(c.residual_rad, 0.0, 1e-12);
+  EXPECT_NEAR(c.residual_rad, 0.0, htetro_test::kDoubleRoundoff);
   EXPECT_DOUBLE_EQ(c.residual_m, 0.0);
 }
 
@@ -65,8 +66,8 @@ TEST(Concurrency, ModulesAtRestDoNotCount) {
   const bool use[4] = {true, true, true, false};
   const auto c = htetro::normals_concurrency(g, phi, use);
   EXPECT_EQ(c.lines, 3);
-  EXPECT_NEAR(c.residual_m, 0.0, 1e-9);
-  EXPECT_NEAR(c.icr.x, 1.0, 1e-9);
+  EXPECT_NEAR(c.residual_m, 0.0, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(c.icr.x, 1.0, htetro_test::kDoubleAccumulated);
 }
 
 }  // namespace

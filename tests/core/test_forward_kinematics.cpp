@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -25,9 +26,9 @@ TEST_P(ForwardKinematicsTest, ForwardOfInverseIsTheTwist) {
     }
     BodyTwist<double> back{};
     ASSERT_TRUE(htetro::forward_kinematics(g, phi, v, &back));
-    EXPECT_NEAR(back.vx, t.vx, 1e-12);
-    EXPECT_NEAR(back.vy, t.vy, 1e-12);
-    EXPECT_NEAR(back.omega, t.omega, 1e-12);
+    EXPECT_NEAR(back.vx, t.vx, htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(back.vy, t.vy, htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(back.omega, t.omega, htetro_test::kDoubleRoundoff);
   }
 }
 
@@ -49,9 +50,9 @@ TEST_P(ForwardKinematicsTest, ClosedFormEqualsEigenLeastSquares) {
     const Eigen::Vector3d ref = a.colPivHouseholderQr().solve(b);
     BodyTwist<double> t{};
     ASSERT_TRUE(htetro::forward_kinematics(g, phi, v, &t));
-    EXPECT_NEAR(t.vx, ref(0), 1e-12);
-    EXPECT_NEAR(t.vy, ref(1), 1e-12);
-    EXPECT_NEAR(t.omega, ref(2), 1e-12);
+    EXPECT_NEAR(t.vx, ref(0), htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(t.vy, ref(1), htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(t.omega, ref(2), htetro_test::kDoubleRoundoff);
   }
 }
 
@@ -72,8 +73,8 @@ TEST_P(ForwardKinematicsTest, FloatMatchesDouble) {
     BodyTwist<float> tf{};
     htetro::forward_kinematics(gd, phi, v, &td);
     htetro::forward_kinematics(gf, phif, vf, &tf);
-    EXPECT_NEAR(tf.vx, td.vx, 1e-6);
-    EXPECT_NEAR(tf.vy, td.vy, 1e-6);
+    EXPECT_NEAR(tf.vx, td.vx, htetro_test::kFloatRoundoff);
+    EXPECT_NEAR(tf.vy, td.vy, htetro_test::kFloatRoundoff);
     EXPECT_NEAR(tf.omega, td.omega, 1e-5);
   }
 }
@@ -83,9 +84,10 @@ INSTANTIATE_TEST_SUITE_P(AllShapes, ForwardKinematicsTest, testing::ValuesIn(hte
 
 TEST(ForwardKinematics, WheelRatesToModuleSpeedAndYawRate) {
   // E1: v = r_w (wL + wR)/2, module yaw rate = r_w (wR - wL)/(2 d).
-  EXPECT_NEAR(htetro::module_speed_from_wheels(10.0, 10.0, 0.035), 0.35, 1e-12);
-  EXPECT_NEAR(htetro::module_yaw_rate_from_wheels(-5.0, 5.0, 0.035, 0.08), 0.035 * 10 / 0.16, 1e-12);
-  EXPECT_NEAR(htetro::module_speed_from_wheels(-5.0, 5.0, 0.035), 0.0, 1e-12);
+  EXPECT_NEAR(htetro::module_speed_from_wheels(10.0, 10.0, 0.035), 0.35, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(htetro::module_yaw_rate_from_wheels(-5.0, 5.0, 0.035, 0.08), 0.035 * 10 / 0.16,
+              htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(htetro::module_speed_from_wheels(-5.0, 5.0, 0.035), 0.0, htetro_test::kDoubleRoundoff);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::HingeAnglesDeg;
@@ -25,9 +26,10 @@ void expect_matches_chain_geometry(const double h[3], double l) {
     my += a.block[i].centre.y / 4;
   }
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(a.block[i].centre.x - mx, g.axis[i].x, 1e-12) << "block " << i + 1;
-    EXPECT_NEAR(a.block[i].centre.y - my, g.axis[i].y, 1e-12) << "block " << i + 1;
-    EXPECT_NEAR(htetro::sm::wrap_pi(a.block[i].heading - g.alpha[i]), 0.0, 1e-12) << "block " << i + 1;
+    EXPECT_NEAR(a.block[i].centre.x - mx, g.axis[i].x, htetro_test::kDoubleRoundoff) << "block " << i + 1;
+    EXPECT_NEAR(a.block[i].centre.y - my, g.axis[i].y, htetro_test::kDoubleRoundoff) << "block " << i + 1;
+    EXPECT_NEAR(htetro::sm::wrap_pi(a.block[i].heading - g.alpha[i]), 0.0, htetro_test::kDoubleRoundoff)
+        << "block " << i + 1;
   }
 }
 
@@ -51,8 +53,8 @@ TEST(AnchoredChain, Block2IsTheOriginAndTheShapesCentresAreOnTheLattice) {
     EXPECT_EQ(a.block[1].centre.y, 0.0);
     EXPECT_EQ(a.block[1].heading, 0.0);
     for (int i = 0; i < 4; ++i) {
-      EXPECT_NEAR(a.block[i].centre.x, std::round(a.block[i].centre.x), 1e-12);
-      EXPECT_NEAR(a.block[i].centre.y, std::round(a.block[i].centre.y), 1e-12);
+      EXPECT_NEAR(a.block[i].centre.x, std::round(a.block[i].centre.x), htetro_test::kDoubleRoundoff);
+      EXPECT_NEAR(a.block[i].centre.y, std::round(a.block[i].centre.y), htetro_test::kDoubleRoundoff);
     }
   }
 }
@@ -65,10 +67,10 @@ TEST(AnchoredChain, HingePointIsACornerOfBothBlocksItJoins) {
     for (int k = 0; k < 3; ++k) {
       const auto lo = htetro::to_block_frame(a.block[k], a.hinge[k]);
       const auto hi = htetro::to_block_frame(a.block[k + 1], a.hinge[k]);
-      EXPECT_NEAR(lo.x, 0.125, 1e-12);  // upper-right corner of block k
-      EXPECT_NEAR(lo.y, 0.125, 1e-12);
-      EXPECT_NEAR(hi.x, -0.125, 1e-12);  // upper-left corner of block k+1
-      EXPECT_NEAR(hi.y, 0.125, 1e-12);
+      EXPECT_NEAR(lo.x, 0.125, htetro_test::kDoubleRoundoff);  // upper-right corner of block k
+      EXPECT_NEAR(lo.y, 0.125, htetro_test::kDoubleRoundoff);
+      EXPECT_NEAR(hi.x, -0.125, htetro_test::kDoubleRoundoff);  // upper-left corner of block k+1
+      EXPECT_NEAR(hi.y, 0.125, htetro_test::kDoubleRoundoff);
     }
   }
 }
@@ -91,9 +93,11 @@ TEST(AnchoredChain, MovingSideTurnsAboutTheHingeAtTheSignedRate) {
       const double dx = a.block[i].centre.x - p.x, dy = a.block[i].centre.y - p.y;
       const double ex = moves ? p.x + c * dx - s * dy : a.block[i].centre.x;
       const double ey = moves ? p.y + s * dx + c * dy : a.block[i].centre.y;
-      EXPECT_NEAR(b.block[i].centre.x, ex, 1e-12) << "hinge " << k + 1 << " block " << i + 1;
-      EXPECT_NEAR(b.block[i].centre.y, ey, 1e-12) << "hinge " << k + 1 << " block " << i + 1;
-      EXPECT_NEAR(b.block[i].heading - a.block[i].heading, moves ? turn : 0.0, 1e-12);
+      EXPECT_NEAR(b.block[i].centre.x, ex, htetro_test::kDoubleRoundoff)
+          << "hinge " << k + 1 << " block " << i + 1;
+      EXPECT_NEAR(b.block[i].centre.y, ey, htetro_test::kDoubleRoundoff)
+          << "hinge " << k + 1 << " block " << i + 1;
+      EXPECT_NEAR(b.block[i].heading - a.block[i].heading, moves ? turn : 0.0, htetro_test::kDoubleRoundoff);
     }
   }
   EXPECT_EQ(htetro::moving_blocks_mask(0), 0x01);
@@ -103,15 +107,16 @@ TEST(AnchoredChain, MovingSideTurnsAboutTheHingeAtTheSignedRate) {
 
 TEST(SquareGap, EqualsTheDistanceForAxisAlignedAndIsNegativeWhenOverlapping) {
   const htetro::BlockPose<double> a{{0, 0}, 0};
-  EXPECT_NEAR(htetro::square_gap(a, {{1.0, 0}, 0}, 0.9), 0.1, 1e-12);
-  EXPECT_NEAR(htetro::square_gap(a, {{0.5, 0}, 0}, 1.0), -0.5, 1e-12);
+  EXPECT_NEAR(htetro::square_gap(a, {{1.0, 0}, 0}, 0.9), 0.1, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(htetro::square_gap(a, {{0.5, 0}, 0}, 1.0), -0.5, htetro_test::kDoubleRoundoff);
   // Diamond beside a square: along x the gap is 1.2 - 0.5 - sqrt(2)/2.
-  EXPECT_NEAR(htetro::square_gap(a, {{1.2, 0}, kPi / 4}, 1.0), 1.2 - 0.5 - std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(htetro::square_gap(a, {{1.2, 0}, kPi / 4}, 1.0), 1.2 - 0.5 - std::sqrt(0.5),
+              htetro_test::kDoubleRoundoff);
   // Corner-to-corner, rotated: disjoint by the diamond's own axis only.
   EXPECT_GT(htetro::square_gap(a, {{0.5 + std::sqrt(0.5) + 0.01, 0.5 + 0.01}, kPi / 4}, 1.0), 0.0);
   EXPECT_LT(htetro::square_gap(a, {{0.7, 0.7}, kPi / 4}, 1.0), 0.0);
   EXPECT_NEAR(htetro::square_gap(a, {{0.9, 0.9}, kPi / 4}, 1.0), 0.9 * std::sqrt(2.0) - std::sqrt(0.5) - 0.5,
-              1e-12);
+              htetro_test::kDoubleRoundoff);
 }
 
 TEST(SquareGap, IsALowerBoundOfTheCornerDistance) {

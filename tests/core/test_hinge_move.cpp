@@ -6,6 +6,7 @@
 #include <cmath>
 #include <initializer_list>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::Vec2;
@@ -73,13 +74,14 @@ TEST(HingeMove, MovingModulesSteerPerpendicularToTheLeverSoTheirLinesMeetAtTheHi
       for (int i = 0; i < 4; ++i) {
         if (!((c.moving >> i) & 1)) continue;
         // Own frame: heading . lever = 0.
-        EXPECT_NEAR(std::cos(c.beta_d[i]) * c.lever[i].x + std::sin(c.beta_d[i]) * c.lever[i].y, 0.0, 1e-12);
+        EXPECT_NEAR(std::cos(c.beta_d[i]) * c.lever[i].x + std::sin(c.beta_d[i]) * c.lever[i].y, 0.0,
+                    htetro_test::kDoubleRoundoff);
         // Block 2's frame: the normal line through the axis contains the hinge.
         const double phi = c.beta_d[i] + a.block[i].heading;
         const double dx = a.hinge[k].x - a.block[i].centre.x, dy = a.hinge[k].y - a.block[i].centre.y;
-        EXPECT_NEAR(dx * std::cos(phi) + dy * std::sin(phi), 0.0, 1e-12);
+        EXPECT_NEAR(dx * std::cos(phi) + dy * std::sin(phi), 0.0, htetro_test::kDoubleRoundoff);
         // The lever is the real hinge-to-axis vector.
-        EXPECT_NEAR(std::hypot(c.lever[i].x, c.lever[i].y), std::hypot(dx, dy), 1e-12);
+        EXPECT_NEAR(std::hypot(c.lever[i].x, c.lever[i].y), std::hypot(dx, dy), htetro_test::kDoubleRoundoff);
         // Of the two headings, the one nearer the current steering angle.
         EXPECT_LE(std::abs(htetro::sm::wrap_pi(c.beta_d[i] - beta_now[i])),
                   kPi / 2 + htetro::sm::deg(10.0) + 1e-12);
@@ -104,7 +106,8 @@ TEST(HingeMove, ModuleVelocityIsTheRigidMotionOfTheMovingSide) {
             << "hinge " << k + 1 << " module " << i + 1;
         EXPECT_NEAR(c.speed[i] * std::sin(c.beta_d[i]), want.y, 1e-8)
             << "hinge " << k + 1 << " module " << i + 1;
-        EXPECT_NEAR(std::abs(c.speed[i]), std::abs(omega_h) * std::hypot(c.lever[i].x, c.lever[i].y), 1e-12);
+        EXPECT_NEAR(std::abs(c.speed[i]), std::abs(omega_h) * std::hypot(c.lever[i].x, c.lever[i].y),
+                    htetro_test::kDoubleRoundoff);
         EXPECT_DOUBLE_EQ(c.block_rate[i], htetro::moving_side_sign(k) * omega_h);
       }
     }
@@ -145,7 +148,7 @@ TEST(HingeMove, SteeringTargetDoesNotDependOnTheRateSoModulesSteerBeforeMoving) 
   }
   // Block 3 about hinge 2: the hinge is its upper-left corner, lever (l/2, -l/2),
   // heading perpendicular: 45 deg (or -135 deg).
-  EXPECT_NEAR(htetro::sm::wrap_half_pi(cp.beta_d[2]), kPi / 4, 1e-12);
+  EXPECT_NEAR(htetro::sm::wrap_half_pi(cp.beta_d[2]), kPi / 4, htetro_test::kDoubleRoundoff);
 }
 
 TEST(HingeMove, WheelsFollowTheDifferentialModelAndStayWithinTheLimitAtTheRateBound) {
@@ -162,8 +165,10 @@ TEST(HingeMove, WheelsFollowTheDifferentialModelAndStayWithinTheLimitAtTheRateBo
         const auto c = htetro::hinge_move_command(h, k, sgn * w_max, beta_now, p);
         for (int i = 0; i < 4; ++i) {
           if (!((c.moving >> i) & 1)) continue;
-          EXPECT_NEAR(c.left[i], (c.speed[i] - p.wheel_to_centre * c.block_rate[i]) / p.wheel_radius, 1e-12);
-          EXPECT_NEAR(c.right[i], (c.speed[i] + p.wheel_to_centre * c.block_rate[i]) / p.wheel_radius, 1e-12);
+          EXPECT_NEAR(c.left[i], (c.speed[i] - p.wheel_to_centre * c.block_rate[i]) / p.wheel_radius,
+                      htetro_test::kDoubleRoundoff);
+          EXPECT_NEAR(c.right[i], (c.speed[i] + p.wheel_to_centre * c.block_rate[i]) / p.wheel_radius,
+                      htetro_test::kDoubleRoundoff);
           peak = std::max({peak, std::abs(c.left[i]), std::abs(c.right[i])});
         }
       }
@@ -188,7 +193,8 @@ TEST(HingeRateProfile, EndsOnTheTargetAtRestWithinTheRateAndAccelerationLimits) 
     for (double distance : {kPi, kPi / 2, -kPi / 2, 0.05, -1e-3, 1e-5}) {
       const ProfileRun r = run_profile(distance, dt, rate_max, accel);
       EXPECT_LT(r.ticks, 100000);
-      EXPECT_NEAR(r.angle, distance, 1e-9) << "dt " << dt << " distance " << distance;
+      EXPECT_NEAR(r.angle, distance, htetro_test::kDoubleAccumulated)
+          << "dt " << dt << " distance " << distance;
       EXPECT_LT(std::abs(r.rate), 1e-9);
       EXPECT_LE(r.peak_rate, rate_max * (1 + 1e-12));
       EXPECT_LE(r.peak_accel, accel * (1 + 1e-9)) << "dt " << dt << " distance " << distance;
@@ -202,7 +208,7 @@ TEST(HingeRateProfile, EndsOnTheTargetAtRestWithinTheRateAndAccelerationLimits) 
     }
   }
   // A long move reaches the cap.
-  EXPECT_NEAR(run_profile(kPi, 0.02, rate_max, accel).peak_rate, rate_max, 1e-12);
+  EXPECT_NEAR(run_profile(kPi, 0.02, rate_max, accel).peak_rate, rate_max, htetro_test::kDoubleRoundoff);
 }
 
 TEST(HingeRateProfile, ClosedLoopOnAMeasuredAngleRecoversFromASlowPlant) {
@@ -241,7 +247,8 @@ TEST(HingeRateEstimate, RecoversTheRateFromTheCommandedWheels) {
     const double omega_h = rng.uniform(-1, 1);
     for (uint8_t k = 0; k < 3; ++k) {
       const auto c = htetro::hinge_move_command(h, k, omega_h, beta_now, p);
-      EXPECT_NEAR(htetro::estimate_hinge_rate(h, k, c.beta_d, c.left, c.right, p), omega_h, 1e-12);
+      EXPECT_NEAR(htetro::estimate_hinge_rate(h, k, c.beta_d, c.left, c.right, p), omega_h,
+                  htetro_test::kDoubleRoundoff);
     }
   }
 }
@@ -251,16 +258,17 @@ TEST(HingeRateEstimate, IsTheLeastSquaresFitOfInconsistentVelocities) {
   // w = (1 * 1 + 2 * 2 * 0.5) / (1 + 4) = 0.6.
   const Vec2<double> lever[2] = {{1, 0}, {0, 2}};
   const Vec2<double> vel[2] = {{0, 1.0}, {-1.0, 0}};
-  EXPECT_NEAR(htetro::block_rate_least_squares(lever, vel, 2), 0.6, 1e-12);
+  EXPECT_NEAR(htetro::block_rate_least_squares(lever, vel, 2), 0.6, htetro_test::kDoubleRoundoff);
   // A velocity along the lever carries no rate.
   const Vec2<double> radial[2] = {{3, 0}, {0, -1}};
-  EXPECT_NEAR(htetro::block_rate_least_squares(lever, radial, 2), 0.0, 1e-12);
+  EXPECT_NEAR(htetro::block_rate_least_squares(lever, radial, 2), 0.0, htetro_test::kDoubleRoundoff);
   EXPECT_EQ(htetro::block_rate_least_squares(lever, vel, 0), 0.0);
   // Hinge 1 (block 1 turns by -h1): wheels of a block-1 rate +0.2 read as omega_h = -0.2.
   const auto p = params();
   const double h[3] = {0.4, 0, 0};
   const double beta[4] = {0, 0, 0, 0};
   const auto c = htetro::hinge_move_command(h, 0, -0.2, beta, p);
-  EXPECT_NEAR(c.block_rate[0], 0.2, 1e-15);
-  EXPECT_NEAR(htetro::estimate_hinge_rate(h, 0, c.beta_d, c.left, c.right, p), -0.2, 1e-12);
+  EXPECT_NEAR(c.block_rate[0], 0.2, htetro_test::kDoubleOneRounding);
+  EXPECT_NEAR(htetro::estimate_hinge_rate(h, 0, c.beta_d, c.left, c.right, p), -0.2,
+              htetro_test::kDoubleRoundoff);
 }

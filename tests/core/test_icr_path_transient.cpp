@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -284,9 +285,9 @@ TEST(IcrPathTransient, DrivesThePathTwistAndReachesTheCommand) {
     for (int i = 0; i < 4; ++i) beta[i] += out.transient.beta_dot[i] * kDt;
   }
   EXPECT_GT(min_speed, 0.1);  // cos(remaining arc) keeps most of the 0.225 m/s
-  EXPECT_NEAR(out.executed.vx, target.vx, 1e-9);
-  EXPECT_NEAR(out.executed.vy, target.vy, 1e-9);
-  EXPECT_NEAR(out.executed.omega, target.omega, 1e-9);
+  EXPECT_NEAR(out.executed.vx, target.vx, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(out.executed.vy, target.vy, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(out.executed.omega, target.omega, htetro_test::kDoubleAccumulated);
   EXPECT_EQ(mc.icr_path().transients_started(), 1u);
 }
 

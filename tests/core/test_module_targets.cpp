@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -79,8 +80,9 @@ TEST_P(ModuleTargetsTest, PureTranslationLimitGivesParallelHeadingsAndEqualSpeed
   const BodyTwist<double> t{0.2, -0.1, 0.0};
   for (int i = 0; i < 4; ++i) {
     const auto m = htetro::module_target(t, g.axis[i], g.alpha[i], 0.0, 1e-6);
-    EXPECT_NEAR(std::remainder(m.beta_d + g.alpha[i] - std::atan2(-0.1, 0.2), M_PI), 0.0, 1e-12);
-    EXPECT_NEAR(std::fabs(m.speed), std::hypot(0.2, 0.1), 1e-12);
+    EXPECT_NEAR(std::remainder(m.beta_d + g.alpha[i] - std::atan2(-0.1, 0.2), M_PI), 0.0,
+                htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(std::fabs(m.speed), std::hypot(0.2, 0.1), htetro_test::kDoubleRoundoff);
   }
 }
 
@@ -92,10 +94,10 @@ TEST_P(ModuleTargetsTest, RotationInPlaceLimitPutsHeadingsTangentToTheCentroidCi
     if (rad < 1e-9) continue;
     const auto m = htetro::module_target(t, g.axis[i], g.alpha[i], 0.0, 1e-6);
     const double phi = m.beta_d + g.alpha[i];
-    EXPECT_NEAR(std::cos(phi) * g.axis[i].x + std::sin(phi) * g.axis[i].y, 0.0, 1e-12);
-    EXPECT_NEAR(std::fabs(m.speed), 0.5 * rad, 1e-12);
+    EXPECT_NEAR(std::cos(phi) * g.axis[i].x + std::sin(phi) * g.axis[i].y, 0.0, htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(std::fabs(m.speed), 0.5 * rad, htetro_test::kDoubleRoundoff);
     // CCW rotation: the module's velocity is omega z x p_i.
-    EXPECT_NEAR(m.speed * std::cos(phi), -0.5 * g.axis[i].y, 1e-12);
+    EXPECT_NEAR(m.speed * std::cos(phi), -0.5 * g.axis[i].y, htetro_test::kDoubleRoundoff);
   }
 }
 
@@ -131,9 +133,9 @@ TEST(ModuleTargets, HysteresisKeepsTheDirectionNearNinetyDegrees) {
   const auto plain = htetro::module_target(t, g.axis[0], g.alpha[0], -5 * M_PI / 180, 1e-6, 0.0);
   const auto hyst = htetro::module_target(t, g.axis[0], g.alpha[0], -5 * M_PI / 180, 1e-6, 10 * M_PI / 180);
   EXPECT_LT(plain.speed, 0.0);
-  EXPECT_NEAR(plain.beta_d, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(plain.beta_d, -M_PI / 2, htetro_test::kDoubleRoundoff);
   EXPECT_GT(hyst.speed, 0.0);
-  EXPECT_NEAR(hyst.beta_d, M_PI / 2, 1e-12);
+  EXPECT_NEAR(hyst.beta_d, M_PI / 2, htetro_test::kDoubleRoundoff);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, ModuleTargetsTest, testing::ValuesIn(htetro_test::kAllShapes),

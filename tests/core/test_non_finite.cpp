@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -57,8 +58,9 @@ TYPED_TEST(NonFinite, HypotDoesNotOverflowAndMatchesTheTrueLength) {
   using T = TypeParam;
   const T big = std::numeric_limits<T>::max() / static_cast<T>(4);
   EXPECT_NEAR(static_cast<double>(sm::hypot(big, big)) / (static_cast<double>(big) * std::sqrt(2.0)), 1.0,
-              1e-6);
-  EXPECT_NEAR(static_cast<double>(sm::hypot(static_cast<T>(3), static_cast<T>(-4))), 5.0, 1e-6);
+              htetro_test::kFloatRoundoff);
+  EXPECT_NEAR(static_cast<double>(sm::hypot(static_cast<T>(3), static_cast<T>(-4))), 5.0,
+              htetro_test::kFloatRoundoff);
   EXPECT_EQ(sm::hypot(static_cast<T>(0), static_cast<T>(0)), static_cast<T>(0));
   const T tiny = std::numeric_limits<T>::min();
   EXPECT_GT(sm::hypot(tiny, tiny), static_cast<T>(0));
@@ -105,7 +107,7 @@ TYPED_TEST(NonFinite, ModuleAtTheIcrWithZeroEpsilonHoldsItsAngle) {
       module_target(about_module_0, g.axis[0], g.alpha[0], static_cast<T>(0.3), static_cast<T>(0));
   EXPECT_FALSE(m.moving);
   EXPECT_TRUE(finite(m.dir.x) && finite(m.dir.y));
-  EXPECT_NEAR(static_cast<double>(m.beta_d), 0.3, 1e-6);
+  EXPECT_NEAR(static_cast<double>(m.beta_d), 0.3, htetro_test::kFloatRoundoff);
 }
 
 TYPED_TEST(NonFinite, ForwardKinematicsNeverReportsANonFiniteTwist) {

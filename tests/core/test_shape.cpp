@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::Shape;
@@ -97,8 +98,8 @@ TEST_P(ShapeGeometryTest, CentroidOfTheAxesIsTheOrigin) {
     sx += a.x;
     sy += a.y;
   }
-  EXPECT_NEAR(sx, 0.0, 1e-12);
-  EXPECT_NEAR(sy, 0.0, 1e-12);
+  EXPECT_NEAR(sx, 0.0, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(sy, 0.0, htetro_test::kDoubleRoundoff);
 }
 
 TEST_P(ShapeGeometryTest, BlockTwoDefinesTheBodyAxes) {
@@ -108,10 +109,11 @@ TEST_P(ShapeGeometryTest, BlockTwoDefinesTheBodyAxes) {
   const auto h = htetro::hinge_angles_deg(GetParam());
   // Blocks 1 and 2 share an edge, or only a corner across a 90 deg hinge.
   const double d12 = (h.h[0] % 180 == 0) ? 0.25 : 0.25 * std::sqrt(2.0);
-  EXPECT_NEAR(std::hypot(g.axis[0].x - g.axis[1].x, g.axis[0].y - g.axis[1].y), d12, 1e-12);
+  EXPECT_NEAR(std::hypot(g.axis[0].x - g.axis[1].x, g.axis[0].y - g.axis[1].y), d12,
+              htetro_test::kDoubleRoundoff);
   if (h.h[1] == 0) {
-    EXPECT_NEAR(g.axis[2].x - g.axis[1].x, 0.25, 1e-12);
-    EXPECT_NEAR(g.axis[2].y, g.axis[1].y, 1e-12);
+    EXPECT_NEAR(g.axis[2].x - g.axis[1].x, 0.25, htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(g.axis[2].y, g.axis[1].y, htetro_test::kDoubleRoundoff);
   }
 }
 
@@ -119,9 +121,10 @@ TEST_P(ShapeGeometryTest, FloatGeometryMatchesDouble) {
   const auto gd = htetro::shape_geometry<double>(GetParam(), 0.25);
   const auto gf = htetro::shape_geometry<float>(GetParam(), 0.25f);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(gf.axis[i].x, gd.axis[i].x, 1e-6);
-    EXPECT_NEAR(gf.axis[i].y, gd.axis[i].y, 1e-6);
-    EXPECT_NEAR(std::remainder(static_cast<double>(gf.alpha[i]) - gd.alpha[i], 2 * M_PI), 0.0, 1e-6);
+    EXPECT_NEAR(gf.axis[i].x, gd.axis[i].x, htetro_test::kFloatRoundoff);
+    EXPECT_NEAR(gf.axis[i].y, gd.axis[i].y, htetro_test::kFloatRoundoff);
+    EXPECT_NEAR(std::remainder(static_cast<double>(gf.alpha[i]) - gd.alpha[i], 2 * M_PI), 0.0,
+                htetro_test::kFloatRoundoff);
   }
 }
 
@@ -144,9 +147,11 @@ TEST(ShapeGeometry, MatchesTheConventionsTableForOSAndT) {
   for (const auto& r : rows) {
     const auto g = htetro::shape_geometry<double>(r.s, 1.0);
     for (int i = 0; i < 4; ++i) {
-      EXPECT_NEAR(g.axis[i].x, r.xy[2 * i], 1e-12) << htetro::shape_letter(r.s) << i;
-      EXPECT_NEAR(g.axis[i].y, r.xy[2 * i + 1], 1e-12) << htetro::shape_letter(r.s) << i;
-      EXPECT_NEAR(std::remainder(g.alpha[i] - r.alpha_deg[i] * M_PI / 180, 2 * M_PI), 0.0, 1e-12);
+      EXPECT_NEAR(g.axis[i].x, r.xy[2 * i], htetro_test::kDoubleRoundoff) << htetro::shape_letter(r.s) << i;
+      EXPECT_NEAR(g.axis[i].y, r.xy[2 * i + 1], htetro_test::kDoubleRoundoff)
+          << htetro::shape_letter(r.s) << i;
+      EXPECT_NEAR(std::remainder(g.alpha[i] - r.alpha_deg[i] * M_PI / 180, 2 * M_PI), 0.0,
+                  htetro_test::kDoubleRoundoff);
     }
   }
 }
@@ -166,14 +171,14 @@ TEST(ShapeLetters, RoundTripAndRejectUnknown) {
 
 TEST(LateralSpan, IShapeAcrossAndAlongItsLength) {
   const auto g = htetro::shape_geometry<double>(Shape::I, 0.25);
-  EXPECT_NEAR(htetro::lateral_span(g, 0.0), 0.0, 1e-12);        // driving along the line
-  EXPECT_NEAR(htetro::lateral_span(g, M_PI / 2), 0.75, 1e-12);  // driving across: 3 l
+  EXPECT_NEAR(htetro::lateral_span(g, 0.0), 0.0, htetro_test::kDoubleRoundoff);  // driving along the line
+  EXPECT_NEAR(htetro::lateral_span(g, M_PI / 2), 0.75, htetro_test::kDoubleRoundoff);  // driving across: 3 l
 }
 
 TEST(LateralSpan, OShapeDiagonalIsTheDiagonalOfTheAxes) {
   const auto g = htetro::shape_geometry<double>(Shape::O, 0.25);
-  EXPECT_NEAR(htetro::lateral_span(g, 0.0), 0.25, 1e-12);
-  EXPECT_NEAR(htetro::lateral_span(g, M_PI / 4), 0.25 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(htetro::lateral_span(g, 0.0), 0.25, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(htetro::lateral_span(g, M_PI / 4), 0.25 * std::sqrt(2.0), htetro_test::kDoubleRoundoff);
 }
 
 }  // namespace

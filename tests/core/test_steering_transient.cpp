@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -82,7 +83,8 @@ TEST_P(SteeringTransientTest, ParallelCaseKeepsAllHeadingsEqual) {
     ASSERT_EQ(out.mode, TransientMode::Parallel) << "tick " << k;
     for (int i = 0; i < 4; ++i) beta[i] += out.beta_dot[i] * kDt;
     for (int i = 1; i < 4; ++i) {
-      EXPECT_NEAR(std::remainder(beta[i] + g.alpha[i] - beta[0] - g.alpha[0], M_PI), 0.0, 1e-12);
+      EXPECT_NEAR(std::remainder(beta[i] + g.alpha[i] - beta[0] - g.alpha[0], M_PI), 0.0,
+                  htetro_test::kDoubleRoundoff);
     }
   }
   EXPECT_NEAR(std::remainder(beta[1] - std::atan2(0.15, 0.1), M_PI), 0.0, 1e-6);
@@ -176,10 +178,12 @@ TEST(SteeringTransientLambda, MatchesTheCorrectedTangentAdditionFormula) {
   const double bplus = out.beta_dot[m] * kDt;
   const double t0 = std::tan(phi_m), tb = std::tan(bplus);
   const double lambda_e7 = (1 + tb / t0) / (1 - t0 * tb);
-  EXPECT_NEAR(lambda_e7, 1 - out.progress, 1e-12);
+  EXPECT_NEAR(lambda_e7, 1 - out.progress, htetro_test::kDoubleRoundoff);
   for (int i = 0; i < 4; ++i) {
     const double phi = beta[i] + g.alpha[i];
-    EXPECT_NEAR(std::tan(phi + out.beta_dot[i] * kDt), lambda_e7 * std::tan(phi), 1e-9) << "module " << i + 1;
+    EXPECT_NEAR(std::tan(phi + out.beta_dot[i] * kDt), lambda_e7 * std::tan(phi),
+                htetro_test::kDoubleAccumulated)
+        << "module " << i + 1;
   }
   // The paper's printed denominator (1 - tan b+) gives a different lambda.
   EXPECT_GT(std::fabs((1 + tb / t0) / (1 - tb) - lambda_e7), 1e-4);

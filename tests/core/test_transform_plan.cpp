@@ -8,6 +8,7 @@
 #include <tuple>
 #include <vector>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::HingeAnglesDeg;
@@ -133,7 +134,7 @@ TEST(TransformRange, AdjacentBlocksStayApartExactlyOnZeroTo180Degrees) {
     // At the ends of the range the gap is the clearance itself.
     double deg[3] = {0, 0, 0};
     EXPECT_NEAR(htetro::square_gap(chain_at(deg).block[k], chain_at(deg).block[k + 1], 1.0 - kClearance),
-                kClearance, 1e-12);
+                kClearance, htetro_test::kDoubleRoundoff);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -33,11 +34,11 @@ TEST(TwistIcrForm, IcrPointRotatesTheCentroidWithTheTwist) {
     const auto c = htetro::to_icr_form(t).icr();
     // The ICR itself does not move.
     const auto v = htetro::point_velocity(t, c);
-    EXPECT_NEAR(v.x, 0.0, 1e-12);
-    EXPECT_NEAR(v.y, 0.0, 1e-12);
+    EXPECT_NEAR(v.x, 0.0, htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(v.y, 0.0, htetro_test::kDoubleRoundoff);
     const auto back = htetro::twist_from_icr_point(c, t.omega);
-    EXPECT_NEAR(back.vx, t.vx, 1e-12);
-    EXPECT_NEAR(back.vy, t.vy, 1e-12);
+    EXPECT_NEAR(back.vx, t.vx, htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(back.vy, t.vy, htetro_test::kDoubleRoundoff);
   }
 }
 

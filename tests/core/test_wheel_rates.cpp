@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -30,8 +31,8 @@ TEST(WheelRates, UnsaturatedCommandPassesThroughExactly) {
   for (int i = 0; i < 4; ++i) {
     double vi, yaw;
     decompose(p, w.left[i], w.right[i], &vi, &yaw);
-    EXPECT_NEAR(vi, v[i], 1e-12);
-    EXPECT_NEAR(yaw, omega + bd[i], 1e-12);  // E2: theta_dot + beta_dot
+    EXPECT_NEAR(vi, v[i], htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(yaw, omega + bd[i], htetro_test::kDoubleRoundoff);  // E2: theta_dot + beta_dot
   }
 }
 
@@ -61,12 +62,12 @@ TEST(WheelRates, SaturationKeepsIcrAndSteeringRatesOverRandomCommands) {
       decompose(p, w.left[i], w.right[i], &vi, &yaw);
       // One common scale on propulsion (E9): module speeds and the body yaw
       // rate shrink together (the ICR stays), the steering rate is untouched.
-      EXPECT_NEAR(vi, s * v[i], 1e-9);
-      EXPECT_NEAR(yaw - s * omega, bd[i], 1e-9);
+      EXPECT_NEAR(vi, s * v[i], htetro_test::kDoubleAccumulated);
+      EXPECT_NEAR(yaw - s * omega, bd[i], htetro_test::kDoubleAccumulated);
     }
     // The scale is the largest that fits: some wheel sits at the limit.
     if (s < 1.0) {
-      EXPECT_NEAR(peak, p.wheel_rate_max, 1e-9);
+      EXPECT_NEAR(peak, p.wheel_rate_max, htetro_test::kDoubleAccumulated);
     }
   }
   EXPECT_GT(saturated, 1000);  // the property was exercised
@@ -106,9 +107,9 @@ TEST(WheelRates, IcrOfScaledModuleSpeedsIsUnchanged) {
   ASSERT_TRUE(htetro::forward_kinematics(g, phi, vs, &back));
   const auto c0 = htetro::to_icr_form(t).icr();
   const auto c1 = htetro::to_icr_form(back).icr();
-  EXPECT_NEAR(c1.x, c0.x, 1e-9);
-  EXPECT_NEAR(c1.y, c0.y, 1e-9);
-  EXPECT_NEAR(back.omega, w.propulsion_scale * t.omega, 1e-9);
+  EXPECT_NEAR(c1.x, c0.x, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(c1.y, c0.y, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(back.omega, w.propulsion_scale * t.omega, htetro_test::kDoubleAccumulated);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <deque>
 
+#include "../support/tolerances.hpp"
 #include "htetro_host/mask_text.hpp"
 #include "htetro_host/robot_stop.hpp"
 
@@ -57,7 +58,7 @@ TEST(StopAndWaitForZeroWheels, StopsAndReturnsTheTimeToTheFirstFrameAtRest) {
   const double took = stop_and_wait_for_zero_wheels(r, 1.0);
   EXPECT_EQ(r.stops, 1);
   EXPECT_EQ(r.waits, 4);  // the 4th frame is the first at rest
-  EXPECT_NEAR(took, 0.04, 1e-12);
+  EXPECT_NEAR(took, 0.04, htetro_test::kDoubleRoundoff);
 }
 
 TEST(StopAndWaitForZeroWheels, ARightWheelStillTurningIsNotAtRest) {
@@ -65,7 +66,7 @@ TEST(StopAndWaitForZeroWheels, ARightWheelStillTurningIsNotAtRest) {
   ModuleTelemetry right;
   right.wheel_right[3] = 0.1;
   r.frames = {right, wheels(0.0)};
-  EXPECT_NEAR(stop_and_wait_for_zero_wheels(r, 1.0), 0.02, 1e-12);
+  EXPECT_NEAR(stop_and_wait_for_zero_wheels(r, 1.0), 0.02, htetro_test::kDoubleRoundoff);
 }
 
 TEST(StopAndWaitForZeroWheels, GivesUpAfterTheBoundWithoutAFrameAtRest) {

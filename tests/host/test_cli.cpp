@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "../support/tolerances.hpp"
 #include "htetro_host/cli.hpp"
 #include "htetro_host/log_writer.hpp"
 
@@ -118,7 +119,7 @@ TEST(Cli, LogHasTheRequiredColumnsAndOneRowPerTick) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), static_cast<long>(cols.size() - 1));
     const double t = std::stod(line.substr(0, line.find(',')));
     if (t_prev >= 0) {
-      EXPECT_NEAR(t - t_prev, 0.02, 1e-9);  // one row per 50 Hz tick
+      EXPECT_NEAR(t - t_prev, 0.02, htetro_test::kDoubleAccumulated);  // one row per 50 Hz tick
     }
     t_prev = t;
   }

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "../support/all_shapes.hpp"
+#include "../support/tolerances.hpp"
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/continuous_follower.hpp"
 #include "htetro_host/runner.hpp"
@@ -50,20 +51,20 @@ TEST(ContinuousFollowerPlan, CornersAreBlendedWithinHalfTheShorterSegment) {
   c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
   ContinuousFollower f(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, continuous());
   ASSERT_EQ(f.leg_count(), 1u);
-  EXPECT_NEAR(f.corner_cut(), 0.25 * (std::sqrt(2.0) - 1.0), 1e-9);
+  EXPECT_NEAR(f.corner_cut(), 0.25 * (std::sqrt(2.0) - 1.0), htetro_test::kDoubleAccumulated);
   double kappa_max = 0.0;
   for (const auto& q : f.legs()[0].path) kappa_max = std::max(kappa_max, std::fabs(q.kappa));
-  EXPECT_NEAR(kappa_max, 4.0, 1e-9);
+  EXPECT_NEAR(kappa_max, 4.0, htetro_test::kDoubleAccumulated);
   // Short legs (0.2 m): the tangent length is 0.1 m, the radius 0.1 m.
   c.waypoints = {{0.2, 0.0, 0.0}, {0.2, 0.2, 0.0}};
   ContinuousFollower g(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, continuous());
-  EXPECT_NEAR(g.corner_cut(), 0.1 * (std::sqrt(2.0) - 1.0), 1e-9);
+  EXPECT_NEAR(g.corner_cut(), 0.1 * (std::sqrt(2.0) - 1.0), htetro_test::kDoubleAccumulated);
   // A corner tolerance of 2 cm cuts the radius of the 1 m corner to 0.02 / (sqrt 2 - 1).
   c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
   TrackerConfig tight = continuous();
   tight.corner_tolerance = 0.02;
   ContinuousFollower h(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, tight);
-  EXPECT_NEAR(h.corner_cut(), 0.02, 1e-9);
+  EXPECT_NEAR(h.corner_cut(), 0.02, htetro_test::kDoubleAccumulated);
   double kappa_tight = 0.0;
   for (const auto& q : h.legs()[0].path) kappa_tight = std::max(kappa_tight, std::fabs(q.kappa));
   EXPECT_NEAR(kappa_tight, (std::sqrt(2.0) - 1.0) / 0.02, 1e-6);
@@ -77,7 +78,7 @@ TEST(ContinuousFollowerPlan, SpinsAndCuspsBreakThePathElseItIsOneLeg) {
                                 htetro::RobotParams<double>{}, continuous());
   ASSERT_EQ(spin.leg_count(), 4u);  // run, spin, run, spin
   EXPECT_TRUE(spin.legs()[1].spin);
-  EXPECT_NEAR(std::fabs(spin.legs()[1].turn), M_PI, 1e-9);
+  EXPECT_NEAR(std::fabs(spin.legs()[1].turn), M_PI, htetro_test::kDoubleAccumulated);
   const ContinuousFollower zig(course_file("zigzag.csv"), Pose2{}, Shape::O, htetro::RobotParams<double>{},
                                continuous());
   EXPECT_EQ(zig.leg_count(), 2u);  // one cusp (the 160 deg corner)
@@ -109,7 +110,7 @@ TEST(ContinuousFollowerPlan, TheDefaultCruiseSpeedComesFromTheWheelLimit) {
   const htetro::RobotParams<double> p{};
   TrackerConfig cfg = continuous();
   EXPECT_NEAR(continuous_cruise_speed(cfg, p.wheel_rate_max, p.wheel_radius),
-              cfg.limit_margin * p.wheel_rate_max * p.wheel_radius, 1e-12);
+              cfg.limit_margin * p.wheel_rate_max * p.wheel_radius, htetro_test::kDoubleRoundoff);
   cfg.cruise_speed = 0.15;
   EXPECT_EQ(continuous_cruise_speed(cfg, p.wheel_rate_max, p.wheel_radius), 0.15);
 }
@@ -125,8 +126,8 @@ TEST(ContinuousFollowerPlan, AWaypointWithAShapeColumnIsAStop) {
   c.waypoints[0].shape = Shape::I;
   const ContinuousFollower f(c, Pose2{}, Shape::O, p, continuous());
   ASSERT_EQ(f.leg_count(), 2u);
-  EXPECT_NEAR(f.legs()[0].path.back().x, 1.0, 1e-9);
-  EXPECT_NEAR(f.legs()[0].path.back().y, 0.0, 1e-9);
+  EXPECT_NEAR(f.legs()[0].path.back().x, 1.0, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(f.legs()[0].path.back().y, 0.0, htetro_test::kDoubleAccumulated);
   EXPECT_EQ(f.legs()[0].path.back().v, 0.0);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "../support/tolerances.hpp"
 #include "htetro_host/course.hpp"
 
 using namespace htetro::host;
@@ -19,7 +20,7 @@ TEST(Course, ParsesCommentsBlankLinesAndDegrees) {
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.course.waypoints.size(), 2u);
   EXPECT_DOUBLE_EQ(r.course.waypoints[1].x, 0.5);
-  EXPECT_NEAR(r.course.waypoints[1].theta, M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.course.waypoints[1].theta, M_PI / 2, htetro_test::kDoubleRoundoff);
 }
 
 TEST(Course, OptionalShapeColumnTransformsAtThatWaypoint) {
@@ -87,7 +88,7 @@ TEST(Course, StartPoseTriplet) {
   Waypoint w;
   std::string e;
   ASSERT_TRUE(parse_pose_triplet("1,2,-90", &w, &e));
-  EXPECT_NEAR(w.theta, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(w.theta, -M_PI / 2, htetro_test::kDoubleRoundoff);
   EXPECT_FALSE(parse_pose_triplet("1,2", &w, &e));
   EXPECT_NE(e.find("expected 3 fields"), std::string::npos);
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "htetro_sim/plant.hpp"
 #include "htetro_sim/sensors.hpp"
 #include "htetro_sim/sim_robot.hpp"
@@ -49,8 +50,8 @@ TEST(Traction, FactorPointNineMakesThatModuleTenPercentSlow) {
   c.traction.factor = {1.0, 0.9, 1.0, 1.0};
   Plant plant = straight_plant(Shape::O, c, 0.2);
   plant.step(kDt);
-  EXPECT_NEAR(plant.module(0).speed, 0.2, 1e-12);
-  EXPECT_NEAR(plant.module(1).speed, 0.18, 1e-12);
+  EXPECT_NEAR(plant.module(0).speed, 0.2, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(plant.module(1).speed, 0.18, htetro_test::kDoubleRoundoff);
   EXPECT_GT(norm(plant.module(1).slip), 0.01);  // the body goes at the others' pace: module 2 slips
 }
 
@@ -96,9 +97,9 @@ TEST(Skid, BelowTheFrictionLimitTheFitIsUnchangedAboveItTheModuleSlides) {
   const double mu_high = 1.2 * slip0 * 750.0 / 14.7;
   const Plant high = crossed(mu_high);
   EXPECT_GT(high.skid_threshold(), slip0);
-  EXPECT_NEAR(high.twist().vx, free.twist().vx, 1e-12);
-  EXPECT_NEAR(high.twist().vy, free.twist().vy, 1e-12);
-  EXPECT_NEAR(high.twist().omega, free.twist().omega, 1e-12);
+  EXPECT_NEAR(high.twist().vx, free.twist().vx, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(high.twist().vy, free.twist().vy, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(high.twist().omega, free.twist().omega, htetro_test::kDoubleRoundoff);
   // Limit below: the module slides, its force capped at mu N; the body
   // follows the three others (vy of the body closer to 0).
   const Plant low = crossed(0.3 * mu_high);
@@ -117,9 +118,10 @@ TEST(Geometry, RightLeftRadiusDifferenceTurnsAStraightDrivingModule) {
   plant.step(kDt);
   const htetro::RobotParams<double> p;
   const double w = 0.2 / p.wheel_radius;
-  EXPECT_NEAR(plant.module(2).yaw_rate, p.wheel_radius * 0.02 * w / (2.0 * p.wheel_to_centre), 1e-12);
-  EXPECT_NEAR(plant.module(0).yaw_rate, 0.0, 1e-15);
-  EXPECT_NEAR(plant.module(3).speed, 0.21, 1e-12);
+  EXPECT_NEAR(plant.module(2).yaw_rate, p.wheel_radius * 0.02 * w / (2.0 * p.wheel_to_centre),
+              htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(plant.module(0).yaw_rate, 0.0, htetro_test::kDoubleOneRounding);
+  EXPECT_NEAR(plant.module(3).speed, 0.21, htetro_test::kDoubleRoundoff);
 }
 
 TEST(Geometry, BlockSideScaleStretchesTheTrueBody) {
@@ -128,8 +130,10 @@ TEST(Geometry, BlockSideScaleStretchesTheTrueBody) {
   const htetro::RobotParams<double> p;
   const Plant scaled(Shape::I, p, c), nominal(Shape::I, p, quiet());
   for (size_t i = 0; i < 4; ++i) {
-    EXPECT_NEAR(scaled.geometry().axis[i].x, 1.02 * nominal.geometry().axis[i].x, 1e-12);
-    EXPECT_NEAR(scaled.geometry().axis[i].y, 1.02 * nominal.geometry().axis[i].y, 1e-12);
+    EXPECT_NEAR(scaled.geometry().axis[i].x, 1.02 * nominal.geometry().axis[i].x,
+                htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(scaled.geometry().axis[i].y, 1.02 * nominal.geometry().axis[i].y,
+                htetro_test::kDoubleRoundoff);
   }
   EXPECT_DOUBLE_EQ(scaled.params().block_side, p.block_side);  // the controller's value
 }
@@ -139,10 +143,10 @@ TEST(Battery, SagLowersTheReachableWheelRateOverTheRun) {
   c.motor.battery_sag = 0.1;                                // 10 % per minute
   Plant plant = straight_plant(Shape::O, c, 20.0 * 0.035);  // command 20 rad/s > rate_max 16
   plant.step(kDt);
-  EXPECT_NEAR(plant.left(0).rate(), 16.0, 1e-12);  // full battery at t = 0
+  EXPECT_NEAR(plant.left(0).rate(), 16.0, htetro_test::kDoubleRoundoff);  // full battery at t = 0
   for (int k = 1; k < 30000; ++k) plant.step(kDt);
   EXPECT_NEAR(plant.time(), 30.0, 1e-6);
-  EXPECT_NEAR(plant.rate_limit(), 16.0 * 0.95, 1e-9);                              // 30 s: 5 % lost
+  EXPECT_NEAR(plant.rate_limit(), 16.0 * 0.95, htetro_test::kDoubleAccumulated);   // 30 s: 5 % lost
   EXPECT_NEAR(plant.left(0).rate(), 16.0 * 0.95, 16.0 * 0.1 * kDt / 60.0 + 1e-9);  // the limit one step ago
 }
 
@@ -164,7 +168,8 @@ TEST(HingePlay, ALockedHingeMovesWithinItsPlayAndStopsThere) {
     for (int h = 0; h < 3; ++h)
       dev_max = std::max(dev_max, std::fabs(plant.hinge(h) - plant.hinge_lock_angle(h)));
   }
-  EXPECT_NEAR(std::fabs(plant.hinge(2) - plant.hinge_lock_angle(2)), 0.5 * kDeg, 1e-12);  // at its stop
+  EXPECT_NEAR(std::fabs(plant.hinge(2) - plant.hinge_lock_angle(2)), 0.5 * kDeg,
+              htetro_test::kDoubleRoundoff);  // at its stop
   EXPECT_LE(dev_max, 0.5 * kDeg + 1e-12);
   // Held at the stop, the rigid fast path takes over (the KKT check).
   EXPECT_LT(plant.articulated_steps(), 1000u);
@@ -184,8 +189,8 @@ TEST(Encoder, MountOffsetShiftsTheReading) {
   c.nonlinearity_amp = 0.0;
   c.mount_offset = {0.0, 0.05, 0.0, 0.0};
   SteeringEncoder e0(c, 0, 1), e1(c, 1, 1);
-  EXPECT_NEAR(e1.read(0.2), 0.25, 1e-12);
-  EXPECT_NEAR(e0.read(0.2), 0.2, 1e-12);
+  EXPECT_NEAR(e1.read(0.2), 0.25, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(e0.read(0.2), 0.2, htetro_test::kDoubleRoundoff);
 }
 
 TEST(PoseSensor, AJumpDecaysWithItsTimeConstant) {
@@ -205,9 +210,10 @@ TEST(PoseSensor, AJumpDecaysWithItsTimeConstant) {
     s.update(k * 0.1, Pose2{});
     const std::optional<PoseMeasurement> m = s.take();
     ASSERT_TRUE(m.has_value());
-    EXPECT_NEAR(m->pose.x, s.jump_offset().x, 1e-15);  // the error is the offset (no noise)
+    EXPECT_NEAR(m->pose.x, s.jump_offset().x,
+                htetro_test::kDoubleOneRounding);  // the error is the offset (no noise)
     if (s.jumps() == jumps && prev != 0.0) {
-      EXPECT_NEAR(m->pose.x / prev, ratio, 1e-9);
+      EXPECT_NEAR(m->pose.x / prev, ratio, htetro_test::kDoubleAccumulated);
       ++checked;
     }
     jumps = s.jumps();
@@ -235,7 +241,7 @@ TEST(PoseSensor, ADropoutDeliversNoPoseForItsDuration) {
           EXPECT_GE(gap, c.dropout_duration + 0.1 - 1e-9);        // every sample within the dropout lost
           EXPECT_LE(gap, 2 * (c.dropout_duration + 0.1) + 1e-9);  // at most two back to back
         } else {
-          EXPECT_NEAR(gap, 0.1, 1e-9);
+          EXPECT_NEAR(gap, 0.1, htetro_test::kDoubleAccumulated);
         }
       }
       last = m->stamp;

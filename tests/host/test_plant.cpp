@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "../support/all_shapes.hpp"
+#include "../support/tolerances.hpp"
 #include "htetro_sim/plant.hpp"
 #include "htetro_sim/rng.hpp"
 
@@ -61,7 +62,8 @@ TEST_P(PlantShapes, ConsistentRotationHasNoSlipAndTurnsTheBody) {
   EXPECT_NEAR(plant.pose().x, 0.0, 1e-6);
   EXPECT_NEAR(plant.pose().y, 0.0, 1e-6);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(std::hypot(plant.module(i).slip.x, plant.module(i).slip.y), 0.0, 1e-9);
+    EXPECT_NEAR(std::hypot(plant.module(i).slip.x, plant.module(i).slip.y), 0.0,
+                htetro_test::kDoubleAccumulated);
     EXPECT_NEAR(htetro::sm::wrap_pi(plant.beta(i) - beta[static_cast<size_t>(i)]), 0.0, 1e-6);
   }
 }
@@ -108,7 +110,7 @@ TEST(WheelMotor, AccelerationAndRateLimits) {
   WheelMotor w;
   w.set_command(100.0);
   w.step(0.01, c);
-  EXPECT_NEAR(w.rate(), 0.8, 1e-12);  // 80 rad/s^2 * 10 ms
+  EXPECT_NEAR(w.rate(), 0.8, htetro_test::kDoubleRoundoff);  // 80 rad/s^2 * 10 ms
   for (int k = 0; k < 100; ++k) w.step(0.01, c);
-  EXPECT_NEAR(w.rate(), 16.0, 1e-12);
+  EXPECT_NEAR(w.rate(), 16.0, htetro_test::kDoubleRoundoff);
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "htetro/htetro.hpp"
 #include "htetro_sim/plant.hpp"
 
@@ -54,9 +55,9 @@ Plant presteered(Shape shape, uint8_t k) {
 
 TEST(PlantHinges, NamedShapesStartAtTheirLatticeAngles) {
   const Plant t(Shape::T, htetro::RobotParams<double>(), MotorConfig{});
-  EXPECT_NEAR(t.hinge(0), M_PI / 2, 1e-12);
-  EXPECT_NEAR(t.hinge(1), M_PI / 2, 1e-12);
-  EXPECT_NEAR(t.hinge(2), M_PI, 1e-12);
+  EXPECT_NEAR(t.hinge(0), M_PI / 2, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(t.hinge(1), M_PI / 2, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(t.hinge(2), M_PI, htetro_test::kDoubleRoundoff);
 }
 
 TEST(PlantHinges, ReleasedHingeTurnsAboutItsPivotWithTheAnchorAtRest) {
@@ -81,7 +82,7 @@ TEST(PlantHinges, ReleasedHingeTurnsAboutItsPivotWithTheAnchorAtRest) {
     // The other hinges stayed locked at their angles.
     for (int j = 0; j < 3; ++j) {
       if (j != k) {
-        EXPECT_NEAR(plant.hinge(j), 0.0, 1e-9);
+        EXPECT_NEAR(plant.hinge(j), 0.0, htetro_test::kDoubleAccumulated);
       }
     }
     EXPECT_EQ(plant.collision_steps(), 0u);
@@ -92,14 +93,14 @@ TEST(PlantHinges, LockedHingesKeepTheBodyRigidWhateverTheWheels) {
   Plant plant = presteered(Shape::O, 1);
   plant.set_locked_hinges(0x7);
   drive_hinge(plant, 1, 0.4, 0.5);
-  EXPECT_NEAR(plant.hinge(1), M_PI, 1e-12);
+  EXPECT_NEAR(plant.hinge(1), M_PI, htetro_test::kDoubleRoundoff);
 }
 
 TEST(PlantHinges, JammedHingeDoesNotTurn) {
   Plant plant = presteered(Shape::I, 1);
   plant.set_jammed_hinges(0x2);
   drive_hinge(plant, 1, 0.4, 0.5);
-  EXPECT_NEAR(plant.hinge(1), 0.0, 1e-9);
+  EXPECT_NEAR(plant.hinge(1), 0.0, htetro_test::kDoubleAccumulated);
   // The wheels now fight the jam: the moving modules slip.
   EXPECT_GT(std::hypot(plant.module(2).slip.x, plant.module(2).slip.y), 0.01);
 }

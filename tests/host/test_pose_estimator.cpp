@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "../support/tolerances.hpp"
 #include "htetro_host/pose_estimator.hpp"
 
 namespace {
@@ -25,9 +26,9 @@ TEST(PoseEstimator, WithoutFixesItIsTheOdometry) {
   e.add_odometry(0.0, {1.0, 2.0, 0.5});
   e.add_odometry(1.0, {1.3, 2.1, 0.6});
   const Pose2 p = e.estimate();
-  EXPECT_NEAR(p.x, 1.3, 1e-12);
-  EXPECT_NEAR(p.y, 2.1, 1e-12);
-  EXPECT_NEAR(p.theta, 0.6, 1e-12);
+  EXPECT_NEAR(p.x, 1.3, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(p.y, 2.1, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(p.theta, 0.6, htetro_test::kDoubleRoundoff);
   EXPECT_GT(e.xy_std(), FusionConfig{}.start_xy_std);  // it grew with the travel
 }
 
@@ -76,9 +77,9 @@ TEST(PoseEstimator, GainsFollowTheStandardDeviations) {
   e.add_odometry(0.0, {0.0, 0.0, 0.0});
   e.add_odometry(1.0, {0.0, 0.0, 0.0});
   ASSERT_TRUE(e.add_fix(0.5, {0.2, -0.1, 0.0}));
-  EXPECT_NEAR(e.estimate().x, 0.1, 1e-9);
-  EXPECT_NEAR(e.estimate().y, -0.05, 1e-9);
-  EXPECT_NEAR(e.xy_std(), 0.1 / std::sqrt(2.0), 1e-9);  // the variance halved
+  EXPECT_NEAR(e.estimate().x, 0.1, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(e.estimate().y, -0.05, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(e.xy_std(), 0.1 / std::sqrt(2.0), htetro_test::kDoubleAccumulated);  // the variance halved
 }
 
 TEST(PoseEstimator, NoisyFixesBeatBothSourcesAlone) {
@@ -124,11 +125,11 @@ TEST(PoseEstimator, JumpIsGatedAndAPersistentOneAccepted) {
   }
   EXPECT_FALSE(e.add_fix(2.0 + 1e-3, {0.6, 0.0, 0.0}));  // one 0.6 m jump: refused
   EXPECT_EQ(e.counts().gated, 1);
-  EXPECT_NEAR(e.estimate().x, 0.0, 1e-9);
+  EXPECT_NEAR(e.estimate().x, 0.0, htetro_test::kDoubleAccumulated);
   // The localiser insists (the estimate was wrong): after gate_reset refusals the next is taken.
   for (int i = 0; i < c.gate_reset - 1; ++i) EXPECT_FALSE(e.add_fix(2.0 + 0.001 * (i + 2), {0.6, 0.0, 0.0}));
   EXPECT_TRUE(e.add_fix(2.01, {0.6, 0.0, 0.0}));
-  EXPECT_NEAR(e.estimate().x, 0.6, 1e-9);
+  EXPECT_NEAR(e.estimate().x, 0.6, htetro_test::kDoubleAccumulated);
 }
 
 TEST(PoseEstimator, FixesOlderThanTheHistoryOrTheLastFixAreRefused) {

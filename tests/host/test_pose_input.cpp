@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/tolerances.hpp"
 #include "htetro_host/pose_input.hpp"
 
 using namespace htetro::host;
@@ -90,15 +91,15 @@ TEST(UdpPoseInput, AFarFutureStampIsRefusedAndDoesNotPoisonTheClock) {
   good.send(in.bound_port(), "100.0 0 0 0\n");
   std::optional<PoseMeasurement> p = take_soon(in, 5.0);
   ASSERT_TRUE(p);
-  EXPECT_NEAR(p->stamp, 5.0, 1e-9);
+  EXPECT_NEAR(p->stamp, 5.0, htetro_test::kDoubleAccumulated);
   good.send(in.bound_port(), "1000.0 0 0 0\n");  // 900 s ahead
   EXPECT_FALSE(take_soon(in, 5.1));
   EXPECT_EQ(in.rejections().far_future, 1);
   good.send(in.bound_port(), "100.2 0 0 0\n");
   p = take_soon(in, 5.25);
   ASSERT_TRUE(p);
-  EXPECT_NEAR(p->stamp, 5.2, 1e-9);                          // the offset is still the good one
-  good.send(in.bound_port(), "100.1 0 0 0\n100.2 0 0 0\n");  // backwards, then equal
+  EXPECT_NEAR(p->stamp, 5.2, htetro_test::kDoubleAccumulated);  // the offset is still the good one
+  good.send(in.bound_port(), "100.1 0 0 0\n100.2 0 0 0\n");     // backwards, then equal
   EXPECT_FALSE(take_soon(in, 5.3));
   EXPECT_EQ(in.rejections().non_monotonic, 2);
   good.send(in.bound_port(), "100.3 inf 0 0\n100.3 1 0\n100.3 1 0 0x\n");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "htetro_sim/sensors.hpp"
 
 using namespace htetro::host;
@@ -14,7 +15,7 @@ TEST(SteeringEncoder, QuantisesToTwelveBits) {
   const double lsb = 2 * M_PI / 4096;
   for (double b = -3.0; b < 3.0; b += 0.0123) {
     const double r = e.read(b);
-    EXPECT_NEAR(r / lsb, std::round(r / lsb), 1e-9);
+    EXPECT_NEAR(r / lsb, std::round(r / lsb), htetro_test::kDoubleAccumulated);
     EXPECT_LE(std::fabs(r - b), lsb / 2 + 1e-12);
   }
 }
@@ -30,8 +31,8 @@ TEST(SteeringEncoder, OncePerTurnNonlinearityHasItsAmplitudeAndPhase) {
   EXPECT_NEAR(peak, c.nonlinearity_amp, 1e-5);
   EXPECT_GE(c.nonlinearity_amp, 2.0 * M_PI / 180);  // issue 3: >= 2 deg
   // Module 2's phase is shifted by 90 deg: at beta = 0 its error is A sin(pi/2).
-  EXPECT_NEAR(e1.read(0.0), c.nonlinearity_amp, 1e-9);
-  EXPECT_NEAR(e0.read(0.0), 0.0, 1e-9);
+  EXPECT_NEAR(e1.read(0.0), c.nonlinearity_amp, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(e0.read(0.0), 0.0, htetro_test::kDoubleAccumulated);
 }
 
 TEST(SteeringEncoder, NoiseHasItsSigma) {
@@ -57,8 +58,8 @@ TEST(PoseSensor, DeliversAtItsRateWithItsLatency) {
     s.update(t, Pose2{t, 0.0, 0.0});
     if (auto m = s.take()) {
       ++arrivals;
-      EXPECT_NEAR(t - m->stamp, 0.05, 1e-9);
-      EXPECT_NEAR(m->pose.x, m->stamp, 1e-9);  // the pose of the stamp time
+      EXPECT_NEAR(t - m->stamp, 0.05, htetro_test::kDoubleAccumulated);
+      EXPECT_NEAR(m->pose.x, m->stamp, htetro_test::kDoubleAccumulated);  // the pose of the stamp time
     }
   }
   EXPECT_EQ(arrivals, 10);  // stamps 0.0 .. 0.9 arrive by t = 0.95

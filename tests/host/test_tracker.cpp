@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "htetro_host/tracker.hpp"
 
 using namespace htetro::host;
@@ -18,23 +19,24 @@ TEST(Trapezoid, RespectsLimitsAndEndsAtRest) {
     prev_v = p.speed;
     prev_s = p.position;
   }
-  EXPECT_NEAR(t.at(t.duration()).position, 1.3, 1e-12);
-  EXPECT_NEAR(t.duration(), 1.3 / 0.2 + 0.2 / 0.25, 1e-12);  // cruise time + one ramp time
+  EXPECT_NEAR(t.at(t.duration()).position, 1.3, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(t.duration(), 1.3 / 0.2 + 0.2 / 0.25,
+              htetro_test::kDoubleRoundoff);  // cruise time + one ramp time
 }
 
 TEST(Trapezoid, ShortDistanceIsTriangular) {
   const Trapezoid t(0.04, 0.2, 0.25);
-  EXPECT_NEAR(t.at(t.duration() / 2).speed, std::sqrt(0.04 * 0.25), 1e-12);
-  EXPECT_NEAR(t.at(t.duration()).position, 0.04, 1e-12);
+  EXPECT_NEAR(t.at(t.duration() / 2).speed, std::sqrt(0.04 * 0.25), htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(t.at(t.duration()).position, 0.04, htetro_test::kDoubleRoundoff);
 }
 
 TEST(CrossTrackError, IsTheOffsetToTheNearestPointOfTheSegment) {
   Segment s{{0, 0, 0}, {0, 1.2, 0}};
   auto e = cross_track_error(s, 0.05, 0.6);
-  EXPECT_NEAR(e.x, 0.05, 1e-12);
-  EXPECT_NEAR(e.y, 0.0, 1e-12);
+  EXPECT_NEAR(e.x, 0.05, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(e.y, 0.0, htetro_test::kDoubleRoundoff);
   e = cross_track_error(s, 0.0, 1.3);  // past the end: distance to the end point
-  EXPECT_NEAR(e.y, 0.1, 1e-12);
+  EXPECT_NEAR(e.y, 0.1, htetro_test::kDoubleRoundoff);
 }
 
 TEST(WaypointTracker, AdvancesOnlyWithinPositionAndHeadingTolerance) {
@@ -71,8 +73,9 @@ TEST(WaypointTracker, ReferenceFollowsTheStraightSegmentWithOrientation) {
   tr.on_pose(m, 0.0, &aligned);
   for (double t = 0.0; t < 5.0; t += 0.1) {
     const Reference r = tr.reference(t);
-    EXPECT_NEAR(r.x, r.y, 1e-12);                      // on the diagonal
-    EXPECT_NEAR(r.theta, r.x / 1.0 * M_PI / 2, 1e-9);  // orientation in step with progress
+    EXPECT_NEAR(r.x, r.y, htetro_test::kDoubleRoundoff);  // on the diagonal
+    EXPECT_NEAR(r.theta, r.x / 1.0 * M_PI / 2,
+                htetro_test::kDoubleAccumulated);  // orientation in step with progress
     EXPECT_LE(std::hypot(r.vx, r.vy), TrackerConfig{}.speed_max + 1e-12);
     EXPECT_LE(std::fabs(r.omega), TrackerConfig{}.yaw_rate_max + 1e-12);
   }

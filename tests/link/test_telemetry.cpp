@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../support/tolerances.hpp"
 #include "htetro/link/send.hpp"
 #include "htetro/link/telemetry.hpp"
 #include "link_test_util.hpp"
@@ -54,7 +55,8 @@ TEST(Telemetry, RoundTripsWithinHalfAnLsb) {
   for (int w = 0; w < 8; ++w) {
     EXPECT_EQ(out.encoder[w], in.encoder[w]);
     EXPECT_EQ(out.wheel_mrad[w], in.wheel_mrad[w]) << w;  // integers: exact
-    EXPECT_NEAR(out.wheel_rate(static_cast<uint8_t>(w)), in.wheel_mrad[w] * 1e-3, 1e-6) << w;
+    EXPECT_NEAR(out.wheel_rate(static_cast<uint8_t>(w)), in.wheel_mrad[w] * 1e-3, htetro_test::kFloatRoundoff)
+        << w;
   }
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.beta_d[i], in.beta_d[i], 0.5e-4 + 1e-7) << i;
   EXPECT_EQ(out.transient, 2);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "../support/tolerances.hpp"
 #include "app/config.hpp"
 #include "drivers/crc16.hpp"
 #include "htetro_sim/plant_devices.hpp"
@@ -100,9 +101,9 @@ TEST(RoboClawModel, Cmd38And39RampToTheSpeedAtTheGivenAcceleration) {
   EXPECT_NEAR(d.plant().right(0).command(), 0.50 * 2.0 * M_PI, 0.03);
   run(d, 0.35);  // t = 0.6 s: M2 has arrived, M1 still ramps
   EXPECT_NEAR(d.plant().left(0).command(), 0.6 * 2.0 * M_PI, 0.02);
-  EXPECT_NEAR(d.plant().right(0).command(), 2.0 * M_PI, 1e-9);
+  EXPECT_NEAR(d.plant().right(0).command(), 2.0 * M_PI, htetro_test::kDoubleAccumulated);
   run(d, 0.6);
-  EXPECT_NEAR(d.plant().left(0).command(), 2.0 * M_PI, 1e-9);
+  EXPECT_NEAR(d.plant().left(0).command(), 2.0 * M_PI, htetro_test::kDoubleAccumulated);
 }
 
 // 1. cmd 40: both motors, one acceleration; a later cmd 40 ramps down from where the ramp is.
@@ -113,7 +114,7 @@ TEST(RoboClawModel, Cmd40RampsBothMotorsAndRampsDownFromTheCurrentSetpoint) {
   EXPECT_NEAR(d.plant().left(2).command(), 0.2 * 2.0 * M_PI, 0.02);
   EXPECT_NEAR(d.plant().right(2).command(), 0.2 * 2.0 * M_PI, 0.02);
   run(d, 0.5);
-  EXPECT_NEAR(d.plant().left(2).command(), M_PI, 1e-9);
+  EXPECT_NEAR(d.plant().left(2).command(), M_PI, htetro_test::kDoubleAccumulated);
   ASSERT_EQ(write_cmd(d, 1, packet(0x82, 40, {61440, 0, 0})), kAck);
   run(d, 0.25);
   EXPECT_NEAR(d.plant().left(2).command(), 0.25 * 2.0 * M_PI, 0.02);
@@ -208,8 +209,9 @@ TEST(RoboClawModel, AnyValidPacketToTheUnitRefreshesTheSerialTimeout) {
     }
   }
   run(d, 0.1);
-  EXPECT_NEAR(d.plant().left(0).command(), M_PI, 1e-9) << "still driving after 1.1 s without cmd 37";
-  EXPECT_NEAR(d.plant().right(0).command(), M_PI, 1e-9);
+  EXPECT_NEAR(d.plant().left(0).command(), M_PI, htetro_test::kDoubleAccumulated)
+      << "still driving after 1.1 s without cmd 37";
+  EXPECT_NEAR(d.plant().right(0).command(), M_PI, htetro_test::kDoubleAccumulated);
   // Traffic to the other unit on the line keeps only that unit alive.
   for (int k = 0; k < 4; ++k) {
     run(d, 0.1);
