@@ -76,7 +76,7 @@ ContinuousFollower::ContinuousFollower(const Course& course, const Pose2& start,
   waypoint_count_ = course.waypoints.size();
   course_ = course;
   goal_ = start;
-  segment_.a = segment_.b = {start.x, start.y, start.theta};
+  segment_.a = segment_.b = {{start.x, start.y, start.theta}};
   plan(course, start, 0);
   if (legs_.empty()) phase_ = TrackerPhase::Done;
 }
@@ -312,7 +312,7 @@ htetro::BodyTwist<double> ContinuousFollower::leg_creep(const Leg& leg, double t
 void ContinuousFollower::update_segment(const Pose2& p, double t) {
   const Leg& leg = legs_[leg_];
   if (leg.spin) {
-    segment_.a = segment_.b = {leg.at.x, leg.at.y, leg.at.theta};
+    segment_.a = segment_.b = {{leg.at.x, leg.at.y, leg.at.theta}};
     return;
   }
   // The sample nearest p within +-0.3 m of arc length of the reference.
@@ -336,8 +336,8 @@ void ContinuousFollower::update_segment(const Pose2& p, double t) {
   // The tangent line, cut where the path ends (the cross-track error is then
   // the distance to the end point, as on the segment tracker's segment).
   const double back = std::min(0.5, q.s), ahead = std::min(0.5, path.back().s - q.s);
-  segment_.a = {q.x - back * c, q.y - back * s, q.theta};
-  segment_.b = {q.x + ahead * c, q.y + ahead * s, q.theta};
+  segment_.a = {{q.x - back * c, q.y - back * s, q.theta}};
+  segment_.b = {{q.x + ahead * c, q.y + ahead * s, q.theta}};
 }
 
 htetro::BodyTwist<double> ContinuousFollower::on_pose(const PoseMeasurement& pose, double now,

@@ -169,7 +169,8 @@ CourseResult load_course(const std::string& path) {
 
 Course default_course() {
   Course c;
-  c.waypoints = {{0.0, 1.2, 0.0}, {0.5, 1.2, 0.0}, {0.8, 2.5, 0.0}, {0.3, 2.5, 0.0}, {0.0, 5.0, 0.0}};
+  c.waypoints = {
+      {{0.0, 1.2, 0.0}}, {{0.5, 1.2, 0.0}}, {{0.8, 2.5, 0.0}}, {{0.3, 2.5, 0.0}}, {{0.0, 5.0, 0.0}}};
   return c;
 }
 

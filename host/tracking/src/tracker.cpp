@@ -18,7 +18,7 @@ WaypointTracker::WaypointTracker(const Course& course, const Pose2& start, htetr
       params_(params),
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
       config_(config) {
-  segment_.a = {start.x, start.y, start.theta};
+  segment_.a = {{start.x, start.y, start.theta}};
   index_ = 0;
   if (course_.waypoints.empty()) {
     phase_ = TrackerPhase::Done;
@@ -112,7 +112,7 @@ void WaypointTracker::restart_from(const Pose2& pose, double now, htetro::Shape 
   geometry_ = htetro::shape_geometry<double>(shape, params_.block_side);
   pose_ = PosePredictor(pose, config_);
   if (index_ >= course_.waypoints.size()) return;
-  segment_.a = {pose.x, pose.y, pose.theta};
+  segment_.a = {{pose.x, pose.y, pose.theta}};
   start_segment(now);
 }
 
