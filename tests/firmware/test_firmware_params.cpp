@@ -48,6 +48,13 @@ float other_value(uint8_t id, float now) {
   return v;
 }
 
+// fw::Firmware has virtual functions (the CommandInterface) and no virtual
+// destructor; clang rejects deleting such a class unless it is final
+// (-Wdelete-non-abstract-non-virtual-dtor). The fixture owns this final one.
+struct BootedFirmware final : fw::Firmware {
+  using fw::Firmware::Firmware;
+};
+
 class ParamBoardTest : public ::testing::Test {
  protected:
   ParamBoardTest() : board(Shape::O, RobotParams<double>(), host::SimConfig::ideal(), host::Pose2{}) {
@@ -56,7 +63,7 @@ class ParamBoardTest : public ::testing::Test {
   /// A fresh fw::Firmware on the same board (same EEPROM): a reset.
   void boot() {
     firmware.reset();
-    firmware = std::make_unique<fw::Firmware>(board.hal(), board.encoder());
+    firmware = std::make_unique<BootedFirmware>(board.hal(), board.encoder());
     firmware->begin();
   }
   float get(uint8_t id) {
@@ -73,7 +80,7 @@ class ParamBoardTest : public ::testing::Test {
   }
 
   sim::SitlBoard board;
-  std::unique_ptr<fw::Firmware> firmware;
+  std::unique_ptr<BootedFirmware> firmware;
 };
 
 TEST_F(ParamBoardTest, EveryWritableIdRoundTripsThroughTheFirmware) {

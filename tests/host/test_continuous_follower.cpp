@@ -48,7 +48,7 @@ TrackerConfig continuous() {
 TEST(ContinuousFollowerPlan, CornersAreBlendedWithinHalfTheShorterSegment) {
   // A 90 deg corner between 1 m legs: arc radius 0.25 m, cut 0.25 (sqrt 2 - 1).
   Course c;
-  c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
+  c.waypoints = {{{1.0, 0.0, 0.0}}, {{1.0, 1.0, 0.0}}};
   ContinuousFollower f(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, continuous());
   ASSERT_EQ(f.leg_count(), 1u);
   EXPECT_NEAR(f.corner_cut(), 0.25 * (std::sqrt(2.0) - 1.0), htetro_test::kDoubleAccumulated);
@@ -56,11 +56,11 @@ TEST(ContinuousFollowerPlan, CornersAreBlendedWithinHalfTheShorterSegment) {
   for (const auto& q : f.legs()[0].path) kappa_max = std::max(kappa_max, std::fabs(q.kappa));
   EXPECT_NEAR(kappa_max, 4.0, htetro_test::kDoubleAccumulated);
   // Short legs (0.2 m): the tangent length is 0.1 m, the radius 0.1 m.
-  c.waypoints = {{0.2, 0.0, 0.0}, {0.2, 0.2, 0.0}};
+  c.waypoints = {{{0.2, 0.0, 0.0}}, {{0.2, 0.2, 0.0}}};
   ContinuousFollower g(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, continuous());
   EXPECT_NEAR(g.corner_cut(), 0.1 * (std::sqrt(2.0) - 1.0), htetro_test::kDoubleAccumulated);
   // A corner tolerance of 2 cm cuts the radius of the 1 m corner to 0.02 / (sqrt 2 - 1).
-  c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
+  c.waypoints = {{{1.0, 0.0, 0.0}}, {{1.0, 1.0, 0.0}}};
   TrackerConfig tight = continuous();
   tight.corner_tolerance = 0.02;
   ContinuousFollower h(c, Pose2{}, Shape::I, htetro::RobotParams<double>{}, tight);
@@ -119,7 +119,7 @@ TEST(ContinuousFollowerPlan, AWaypointWithAShapeColumnIsAStop) {
   // Without a shape column the corner at (1, 0) is blended: one leg. With
   // one the path stops on the waypoint (two legs, the first ending there).
   Course c;
-  c.waypoints = {{1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}};
+  c.waypoints = {{{1.0, 0.0, 0.0}}, {{1.0, 1.0, 0.0}}};
   const htetro::RobotParams<double> p{};
   EXPECT_EQ(ContinuousFollower(c, Pose2{}, Shape::O, p, continuous()).leg_count(), 1u);
   c.waypoints[0].has_shape = true;

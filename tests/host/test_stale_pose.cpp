@@ -79,7 +79,7 @@ class ScriptedRobot final : public RobotInterface {
 
 RunOptions options(std::ostream* notices) {
   RunOptions o;
-  o.course.waypoints = {{0.0, 1.0, 0.0}};
+  o.course.waypoints = {{{0.0, 1.0, 0.0}}};
   o.timeout = 60.0;
   o.notices = notices;
   return o;

@@ -31,7 +31,7 @@ TEST(Trapezoid, ShortDistanceIsTriangular) {
 }
 
 TEST(CrossTrackError, IsTheOffsetToTheNearestPointOfTheSegment) {
-  Segment s{{0, 0, 0}, {0, 1.2, 0}};
+  Segment s{{{0, 0, 0}}, {{0, 1.2, 0}}};
   auto e = cross_track_error(s, 0.05, 0.6);
   EXPECT_NEAR(e.x, 0.05, htetro_test::kDoubleRoundoff);
   EXPECT_NEAR(e.y, 0.0, htetro_test::kDoubleRoundoff);
@@ -41,7 +41,7 @@ TEST(CrossTrackError, IsTheOffsetToTheNearestPointOfTheSegment) {
 
 TEST(WaypointTracker, AdvancesOnlyWithinPositionAndHeadingTolerance) {
   Course c;
-  c.waypoints = {{1.0, 0.0, 0.0}, {2.0, 0.0, 0.0}};
+  c.waypoints = {{{1.0, 0.0, 0.0}}, {{2.0, 0.0, 0.0}}};
   TrackerConfig cfg;
   WaypointTracker tr(c, Pose2{}, htetro::Shape::O, htetro::RobotParams<double>{}, cfg);
   ModuleTelemetry aligned;  // beta == beta_d
@@ -65,7 +65,7 @@ TEST(WaypointTracker, AdvancesOnlyWithinPositionAndHeadingTolerance) {
 
 TEST(WaypointTracker, ReferenceFollowsTheStraightSegmentWithOrientation) {
   Course c;
-  c.waypoints = {{1.0, 1.0, M_PI / 2}};
+  c.waypoints = {{{1.0, 1.0, M_PI / 2}}};
   WaypointTracker tr(c, Pose2{}, htetro::Shape::I, htetro::RobotParams<double>{}, TrackerConfig{});
   ModuleTelemetry aligned;
   aligned.stamp = 1.0;

@@ -98,11 +98,11 @@ TEST(TransformationsHardware, AllFortyTwoCompleteUnderTheHardwareProfile) {
 TEST(TransformationsOnACourse, TwoTransformationsAtWaypoints) {
   RunOptions o;
   Course c;
-  c.waypoints = {{0.0, 1.2, 0.0},
-                 {0.5, 1.2, 0.0, true, Shape::I},
-                 {0.8, 2.5, 0.0},
-                 {0.3, 2.5, 0.0, true, Shape::O},
-                 {0.0, 5.0, 0.0}};
+  c.waypoints = {{{0.0, 1.2, 0.0}},
+                 {{0.5, 1.2, 0.0}, true, Shape::I},
+                 {{0.8, 2.5, 0.0}},
+                 {{0.3, 2.5, 0.0}, true, Shape::O},
+                 {{0.0, 5.0, 0.0}}};
   o.course = c;
   o.shape = Shape::O;
   o.timeout = 150.0;
