@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -131,7 +132,7 @@ TEST_P(IcrPathTransientTest, EveryCommandedSetIsConcurrentWithinTheRateLimitAndT
   const double rate_max = htetro::RobotParams<double>{}.steer_rate_max;
   for (int a = 0; a < 4; ++a) {
     for (int b = 0; b < 4; ++b) {
-      htetro_test::Rng rng(1000 + 17 * static_cast<int>(GetParam()) + 4 * a + b);
+      htetro_test::Rng rng(static_cast<uint64_t>(1000 + 17 * static_cast<int>(GetParam()) + 4 * a + b));
       Stats st;
       for (int n = 0; n < 25; ++n) run_one(GetParam(), kinds[a], kinds[b], rng, &st);
       SCOPED_TRACE(std::string(names[a]) + " -> " + names[b]);
@@ -241,7 +242,7 @@ TEST_P(IcrPathTransientTest, LaggingMisalignedSteeringNeverDrivesANonConcurrentS
   int waited = 0;
   for (int a = 0; a < 4; ++a) {
     for (int b = 0; b < 4; ++b) {
-      htetro_test::Rng rng(5000 + 17 * static_cast<int>(GetParam()) + 4 * a + b);
+      htetro_test::Rng rng(static_cast<uint64_t>(5000 + 17 * static_cast<int>(GetParam()) + 4 * a + b));
       Stats st;
       for (int n = 0; n < 25; ++n) {
         int w = 0;
@@ -284,9 +285,9 @@ TEST(IcrPathTransient, DrivesThePathTwistAndReachesTheCommand) {
     for (int i = 0; i < 4; ++i) beta[i] += out.transient.beta_dot[i] * kDt;
   }
   EXPECT_GT(min_speed, 0.1);  // cos(remaining arc) keeps most of the 0.225 m/s
-  EXPECT_NEAR(out.executed.vx, target.vx, 1e-9);
-  EXPECT_NEAR(out.executed.vy, target.vy, 1e-9);
-  EXPECT_NEAR(out.executed.omega, target.omega, 1e-9);
+  EXPECT_NEAR(out.executed.vx, target.vx, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(out.executed.vy, target.vy, htetro_test::kDoubleAccumulated);
+  EXPECT_NEAR(out.executed.omega, target.omega, htetro_test::kDoubleAccumulated);
   EXPECT_EQ(mc.icr_path().transients_started(), 1u);
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../support/tolerances.hpp"
 #include "test_support.hpp"
 
 using htetro::BodyTwist;
@@ -33,7 +34,7 @@ class ModuleTargetsTest : public testing::TestWithParam<Shape> {
     for (int n = 0; n < 2000; ++n) {
       const Vec2<T> icr{static_cast<T>(rng.uniform(-10, 10)), static_cast<T>(rng.uniform(-10, 10))};
       const T omega = static_cast<T>(rng.uniform(-1, 1));
-      if (std::fabs(omega) < 1e-3) continue;
+      if (static_cast<double>(std::fabs(omega)) < 1e-3) continue;
       const BodyTwist<T> t = htetro::twist_from_icr_point(icr, omega);
       T beta_now[4];
       for (auto& b : beta_now) b = static_cast<T>(rng.uniform(-M_PI, M_PI));
@@ -45,8 +46,9 @@ class ModuleTargetsTest : public testing::TestWithParam<Shape> {
         ASSERT_TRUE(m.moving);
         const T phi = m.beta_d + g.alpha[i];
         // Heading perpendicular to (ICR - p_i): E4.
-        const double dot =
-            (std::cos(static_cast<double>(phi)) * dx + std::sin(static_cast<double>(phi)) * dy) / dist;
+        const double dot = (std::cos(static_cast<double>(phi)) * static_cast<double>(dx) +
+                            std::sin(static_cast<double>(phi)) * static_cast<double>(dy)) /
+                           dist;
         EXPECT_NEAR(dot, 0.0, Tol<T>::angle) << "module " << i + 1;
         // Signed radius: ICR = p_i + r_i n_i and v_i = r_i omega (E10).
         const T r = htetro::signed_radius(g.axis[i], phi, icr);
@@ -78,8 +80,9 @@ TEST_P(ModuleTargetsTest, PureTranslationLimitGivesParallelHeadingsAndEqualSpeed
   const BodyTwist<double> t{0.2, -0.1, 0.0};
   for (int i = 0; i < 4; ++i) {
     const auto m = htetro::module_target(t, g.axis[i], g.alpha[i], 0.0, 1e-6);
-    EXPECT_NEAR(std::remainder(m.beta_d + g.alpha[i] - std::atan2(-0.1, 0.2), M_PI), 0.0, 1e-12);
-    EXPECT_NEAR(std::fabs(m.speed), std::hypot(0.2, 0.1), 1e-12);
+    EXPECT_NEAR(std::remainder(m.beta_d + g.alpha[i] - std::atan2(-0.1, 0.2), M_PI), 0.0,
+                htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(std::fabs(m.speed), std::hypot(0.2, 0.1), htetro_test::kDoubleRoundoff);
   }
 }
 
@@ -91,10 +94,10 @@ TEST_P(ModuleTargetsTest, RotationInPlaceLimitPutsHeadingsTangentToTheCentroidCi
     if (rad < 1e-9) continue;
     const auto m = htetro::module_target(t, g.axis[i], g.alpha[i], 0.0, 1e-6);
     const double phi = m.beta_d + g.alpha[i];
-    EXPECT_NEAR(std::cos(phi) * g.axis[i].x + std::sin(phi) * g.axis[i].y, 0.0, 1e-12);
-    EXPECT_NEAR(std::fabs(m.speed), 0.5 * rad, 1e-12);
+    EXPECT_NEAR(std::cos(phi) * g.axis[i].x + std::sin(phi) * g.axis[i].y, 0.0, htetro_test::kDoubleRoundoff);
+    EXPECT_NEAR(std::fabs(m.speed), 0.5 * rad, htetro_test::kDoubleRoundoff);
     // CCW rotation: the module's velocity is omega z x p_i.
-    EXPECT_NEAR(m.speed * std::cos(phi), -0.5 * g.axis[i].y, 1e-12);
+    EXPECT_NEAR(m.speed * std::cos(phi), -0.5 * g.axis[i].y, htetro_test::kDoubleRoundoff);
   }
 }
 
@@ -130,9 +133,9 @@ TEST(ModuleTargets, HysteresisKeepsTheDirectionNearNinetyDegrees) {
   const auto plain = htetro::module_target(t, g.axis[0], g.alpha[0], -5 * M_PI / 180, 1e-6, 0.0);
   const auto hyst = htetro::module_target(t, g.axis[0], g.alpha[0], -5 * M_PI / 180, 1e-6, 10 * M_PI / 180);
   EXPECT_LT(plain.speed, 0.0);
-  EXPECT_NEAR(plain.beta_d, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(plain.beta_d, -M_PI / 2, htetro_test::kDoubleRoundoff);
   EXPECT_GT(hyst.speed, 0.0);
-  EXPECT_NEAR(hyst.beta_d, M_PI / 2, 1e-12);
+  EXPECT_NEAR(hyst.beta_d, M_PI / 2, htetro_test::kDoubleRoundoff);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllShapes, ModuleTargetsTest, testing::ValuesIn(htetro_test::kAllShapes),

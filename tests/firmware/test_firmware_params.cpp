@@ -42,10 +42,18 @@ float other_value(uint8_t id, float now) {
   float v = info.min + 0.375f * (info.max - info.min);
   if (info.integer) v = static_cast<float>(static_cast<int32_t>(v));
   // Three decimals: a value the scaled fields (watchdog_timeout in ms) hold exactly.
-  if (!info.integer && info.max - info.min > 0.01f) v = static_cast<float>(std::round(v * 1000.0f) / 1000.0);
+  if (!info.integer && info.max - info.min > 0.01f)
+    v = static_cast<float>(static_cast<double>(std::round(v * 1000.0f)) / 1000.0);
   if (v == now) v = info.integer ? v + 1.0f : info.min + 0.625f * (info.max - info.min);
   return v;
 }
+
+// fw::Firmware has virtual functions (the CommandInterface) and no virtual
+// destructor; clang rejects deleting such a class unless it is final
+// (-Wdelete-non-abstract-non-virtual-dtor). The fixture owns this final one.
+struct BootedFirmware final : fw::Firmware {
+  using fw::Firmware::Firmware;
+};
 
 class ParamBoardTest : public ::testing::Test {
  protected:
@@ -55,7 +63,7 @@ class ParamBoardTest : public ::testing::Test {
   /// A fresh fw::Firmware on the same board (same EEPROM): a reset.
   void boot() {
     firmware.reset();
-    firmware = std::make_unique<fw::Firmware>(board.hal(), board.encoder());
+    firmware = std::make_unique<BootedFirmware>(board.hal(), board.encoder());
     firmware->begin();
   }
   float get(uint8_t id) {
@@ -70,7 +78,7 @@ class ParamBoardTest : public ::testing::Test {
   }
 
   sim::SitlBoard board;
-  std::unique_ptr<fw::Firmware> firmware;
+  std::unique_ptr<BootedFirmware> firmware;
 };
 
 TEST_F(ParamBoardTest, EveryWritableIdRoundTripsThroughTheFirmware) {

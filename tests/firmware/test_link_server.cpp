@@ -411,7 +411,8 @@ TEST_F(TelemetryRoundTripTest, CarriesTheFirmwaresValuesInSiUnits) {
     EXPECT_NEAR(host_view.wheel_left(m), fw.output().left[m], 1e-6) << int(m);
     EXPECT_NEAR(host_view.wheel_right(m), fw.output().right[m], 1e-6) << int(m);
     EXPECT_NE(received.wheel_mrad[2 * m], 0) << int(m);
-    EXPECT_NEAR(host_view.speed[m], 0.05 * 0.5 * (fw.output().left[m] + fw.output().right[m]), 1e-6);
+    EXPECT_NEAR(host_view.speed[m],
+                0.05 * 0.5 * static_cast<double>(fw.output().left[m] + fw.output().right[m]), 1e-6);
     EXPECT_TRUE(std::isfinite(host_view.beta_d(m))) << int(m);
   }
   EXPECT_EQ(received.switches, fw.config().lock.shape[static_cast<uint8_t>(Shape::T)].switches);

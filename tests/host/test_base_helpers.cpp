@@ -6,6 +6,7 @@
 #include <cmath>
 #include <deque>
 
+#include "../support/tolerances.hpp"
 #include "htetro_host/mask_text.hpp"
 #include "htetro_host/robot_stop.hpp"
 
@@ -58,7 +59,7 @@ TEST(StopAndWaitForZeroWheels, StopsAndReturnsTheTimeToTheFirstFrameAtRest) {
   const double took = stop_and_wait_for_zero_wheels(r, 1.0);
   EXPECT_EQ(r.stops, 1);
   EXPECT_EQ(r.waits, 4);  // the 4th frame is the first at rest
-  EXPECT_NEAR(took, 0.04, 1e-12);
+  EXPECT_NEAR(took, 0.04, htetro_test::kDoubleRoundoff);
 }
 
 TEST(StopAndWaitForZeroWheels, ARightWheelStillTurningIsNotAtRest) {
@@ -66,7 +67,7 @@ TEST(StopAndWaitForZeroWheels, ARightWheelStillTurningIsNotAtRest) {
   ModuleTelemetry right;
   right.frame.wheel_mrad[7] = 100;  // module 4's right wheel, 0.1 rad/s
   r.frames = {right, wheels(0.0)};
-  EXPECT_NEAR(stop_and_wait_for_zero_wheels(r, 1.0), 0.02, 1e-12);
+  EXPECT_NEAR(stop_and_wait_for_zero_wheels(r, 1.0), 0.02, htetro_test::kDoubleRoundoff);
 }
 
 TEST(StopAndWaitForZeroWheels, GivesUpAfterTheBoundWithoutAFrameAtRest) {

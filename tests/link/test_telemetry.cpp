@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../support/tolerances.hpp"
 #include "htetro/link/send.hpp"
 #include "htetro/link/telemetry.hpp"
 #include "link_test_util.hpp"
@@ -55,20 +56,21 @@ TEST(Telemetry, RoundTripsExactly) {
   EXPECT_EQ(out.time_us, in.time_us);
   for (uint8_t i = 0; i < 4; ++i) {
     EXPECT_EQ(out.beta_e4[i], in.beta_e4[i]) << int(i);  // integers: exact
-    EXPECT_NEAR(out.beta(i), in.beta_e4[i] * 1e-4, 1e-12) << int(i);
+    EXPECT_NEAR(out.beta(i), in.beta_e4[i] * 1e-4, htetro_test::kDoubleRoundoff) << int(i);
   }
   for (uint8_t w = 0; w < 8; ++w) {
     EXPECT_EQ(out.encoder[w], in.encoder[w]);
     EXPECT_EQ(out.wheel_mrad[w], in.wheel_mrad[w]) << w;  // integers: exact
-    EXPECT_NEAR(out.wheel_rate(w), in.wheel_mrad[w] * 1e-3, 1e-12) << int(w);
+    EXPECT_NEAR(out.wheel_rate(w), in.wheel_mrad[w] * 1e-3, htetro_test::kDoubleRoundoff) << int(w);
   }
-  for (uint8_t i = 0; i < 4; ++i) EXPECT_NEAR(out.beta_d(i), in.beta_d_e4[i] * 1e-4, 1e-12) << int(i);
+  for (uint8_t i = 0; i < 4; ++i)
+    EXPECT_NEAR(out.beta_d(i), in.beta_d_e4[i] * 1e-4, htetro_test::kDoubleRoundoff) << int(i);
   EXPECT_EQ(out.transient, 2);
-  EXPECT_NEAR(out.residual_rad(), 0.0123, 1e-12);
-  EXPECT_NEAR(out.propulsion_scale(), 0.75, 1e-12);
+  EXPECT_NEAR(out.residual_rad(), 0.0123, htetro_test::kDoubleRoundoff);
+  EXPECT_NEAR(out.propulsion_scale(), 0.75, htetro_test::kDoubleRoundoff);
   EXPECT_EQ(out.move_hinge(), 1);
   EXPECT_EQ(out.move_phase(), 3);
-  EXPECT_NEAR(out.hinge_estimate(), M_PI / 2, 1e-12);
+  EXPECT_NEAR(out.hinge_estimate(), M_PI / 2, htetro_test::kDoubleRoundoff);
   EXPECT_EQ(out.lattice, 13);
   EXPECT_EQ(out.bus_refused, 0xBEEF);
   EXPECT_EQ(out.switches, 0xA5);

@@ -89,7 +89,8 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
       client_.get_param(static_cast<uint8_t>(hl::ParamId::GearRatio), &gear) != LinkStatus::Ok) {
     return failed(LinkStatus::Timeout, "cannot read the motor parameters: " + client_.nack_text());
   }
-  odometry_ = std::make_unique<Odometry>(shape_, params_, static_cast<double>(cpr) * gear, start_);
+  odometry_ = std::make_unique<Odometry>(shape_, params_,
+                                         static_cast<double>(cpr) * static_cast<double>(gear), start_);
   if (config_.udp_port > 0) {
     UdpPoseConfig uc;
     uc.port = config_.udp_port;
