@@ -30,9 +30,10 @@ target_compile_options(htetro_warnings INTERFACE -Wall -Wextra -Wshadow -Werror)
 add_library(htetro_conversion_warnings INTERFACE)
 add_library(htetro::conversion_warnings ALIAS htetro_conversion_warnings)
 target_link_libraries(htetro_warnings INTERFACE htetro::conversion_warnings)
-# The sanitizer build (preset asan) turns them off: UBSan's shift and overflow
-# instrumentation hides value ranges from gcc, which then reports expressions
-# it accepts in the normal build (e.g. (w >> i) & 1u on a uint16_t).
+# The clang build (preset clang-asan) turns them off: they are the gcc build's
+# check (clang's -Wconversion is a different, wider set), and with UBSan's
+# shift and overflow instrumentation gcc itself reports expressions it
+# accepts in the normal build (e.g. (w >> i) & 1u on a uint16_t).
 option(HTETRO_CONVERSION_WARNINGS "-Wconversion -Wsign-conversion -Wdouble-promotion on htetro::conversion_warnings" ON)
 if(HTETRO_CONVERSION_WARNINGS AND NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   target_compile_options(htetro_conversion_warnings INTERFACE -Wconversion -Wsign-conversion -Wdouble-promotion)
@@ -50,7 +51,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 option(HTETRO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HTETRO_BUILD_AVR "Cross-build the AVR firmware as a sub-build" ON)
-option(HTETRO_SANITIZER_TESTS "ctest 'sanitizers': builds and runs the unit suites under ASan+UBSan (preset asan)" ON)
+option(HTETRO_SANITIZER_TESTS "ctest 'sanitizers': builds and runs the unit suites with clang under ASan+UBSan (preset clang-asan)" ON)
 
 if(HTETRO_BUILD_TESTS)
   # Before any add_subdirectory, so every part can register ctests.
@@ -66,11 +67,13 @@ add_subdirectory(tools)
 if(HTETRO_BUILD_TESTS)
   add_subdirectory(tests)
   if(HTETRO_SANITIZER_TESTS)
-    # The README's test command runs the unit suites a second time under
-    # AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json
-    # "asan": build-asan/, real-time suites excluded). Labelled fuzz too, so
-    # the quick suite (ctest -LE fuzz) leaves it out.
-    add_test(NAME sanitizers COMMAND ${CMAKE_COMMAND} --workflow --preset asan WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    # The README's test command runs the unit suites a second time, built by
+    # clang under AddressSanitizer + UndefinedBehaviorSanitizer
+    # (CMakePresets.json "clang-asan": build-clang-asan/, real-time suites
+    # excluded): the tests under gcc (this build) and clang without a third
+    # build. Labelled fuzz too, so the quick suite (ctest -LE fuzz) leaves it out.
+    add_test(NAME sanitizers COMMAND ${CMAKE_COMMAND} --workflow --preset clang-asan
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(sanitizers PROPERTIES LABELS "fuzz;sanitize" TIMEOUT 1500 RUN_SERIAL ON)
   endif()
 endif()
