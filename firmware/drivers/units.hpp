@@ -15,6 +15,8 @@
 
 #include <stdint.h>
 
+#include "htetro/fixed/fixed_math.hpp"  // mul16
+
 namespace htetro {
 namespace fw {
 
@@ -39,11 +41,15 @@ struct QppsScale {
 QppsScale qpps_scale(float counts_per_wheel_rev);
 /// mrad [mrad/s] -> QPPS, rounded to nearest (within one count of the exact
 /// product), saturated at +-kQppsLimit.
+/// The products by inline 16 x 16 multiplies (fixed::mul16; the plain
+/// expressions are library calls on the AVR, sixteen a tick); exact, the
+/// same value as a * whole + ((a * frac + 2^15) >> 16).
 inline int32_t mrad_s_to_qpps(int16_t mrad, const QppsScale& s) {
   const uint16_t a = static_cast<uint16_t>(mrad < 0 ? -static_cast<int32_t>(mrad) : mrad);
   if (a >= s.sat_mrad) return mrad < 0 ? -kQppsLimit : kQppsLimit;
-  const uint32_t q =
-      static_cast<uint32_t>(a) * s.whole + ((static_cast<uint32_t>(a) * s.frac + 0x8000u) >> 16);
+  const uint32_t whole = fixed::mul16(a, static_cast<uint16_t>(s.whole)) +
+                         (fixed::mul16(a, static_cast<uint16_t>(s.whole >> 16)) << 16);
+  const uint32_t q = whole + ((fixed::mul16(a, s.frac) + 0x8000u) >> 16);
   return mrad < 0 ? -static_cast<int32_t>(q) : static_cast<int32_t>(q);
 }
 

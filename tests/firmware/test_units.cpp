@@ -47,6 +47,11 @@ TEST(Units, IntegerQppsMatchesTheExactProductWithinOneCount) {
     for (int32_t m = -32767; m <= 32767; m += 7) {
       const double exact = m * per_mrad;
       const int32_t q = mrad_s_to_qpps(static_cast<int16_t>(m), s);
+      const uint64_t a = static_cast<uint64_t>(std::abs(m));
+      if (a < s.sat_mrad) {  // the integer formula itself (64-bit), bit for bit
+        const uint64_t r = a * s.whole + ((a * s.frac + 0x8000u) >> 16);
+        ASSERT_EQ(q, m < 0 ? -static_cast<int64_t>(r) : static_cast<int64_t>(r)) << cpr << " " << m;
+      }
       if (exact >= kQppsLimit || exact <= -kQppsLimit) {
         EXPECT_EQ(q, exact > 0 ? kQppsLimit : -kQppsLimit) << cpr << " " << m;
       } else if (std::abs(exact) < kQppsLimit * 0.999) {
