@@ -241,9 +241,11 @@ class FixedController {
     }
   }
 
-  static Angle clamp_angle(Angle x, Angle lo, Angle hi) { return x < lo ? lo : (x > hi ? hi : x); }
+  HTETRO_FIXED_INLINE static Angle clamp_angle(Angle x, Angle lo, Angle hi) {
+    return x < lo ? lo : (x > hi ? hi : x);
+  }
   /// Clamps a step to +-step_max and never past the remaining error.
-  static Angle limit_step(int32_t proposed, Angle remaining, Angle step_max) {
+  HTETRO_FIXED_INLINE static Angle limit_step(int32_t proposed, Angle remaining, Angle step_max) {
     const Angle s = clamp_angle(proposed, -step_max, step_max);
     return remaining >= 0 ? clamp_angle(s, 0, remaining) : clamp_angle(s, remaining, 0);
   }
@@ -268,7 +270,7 @@ class FixedController {
 
   /// e kp dt [Angle], saturated: one 32 x 16 multiply while kp dt < 0.5
   /// (kp 10, dt 0.02 s: 0.2), where the product cannot overflow.
-  int32_t mul_kp_dt(Angle e) const {
+  HTETRO_FIXED_INLINE int32_t mul_kp_dt(Angle e) const {
     return kp_dt_small_ ? mul_s16<16>(e, static_cast<int16_t>(kp_dt_)) : mul_shift_sat<16>(e, kp_dt_);
   }
 

@@ -467,7 +467,7 @@ inline int32_t max32(int32_t a, int32_t b) {
   return a > b ? a : b;
 }
 /// a + b saturated to +-(2^31 - 1) (the overflow from the signs, no int64).
-inline int32_t sat_add32(int32_t a, int32_t b) {
+HTETRO_FIXED_INLINE int32_t sat_add32(int32_t a, int32_t b) {
   const uint32_t r = static_cast<uint32_t>(a) + static_cast<uint32_t>(b);
   const bool overflow = ((a < 0) == (b < 0)) && ((static_cast<int32_t>(r) < 0) != (a < 0));
   if (overflow) return a < 0 ? -kInt32Max : kInt32Max;
