@@ -213,12 +213,16 @@ void Firmware::run_tick(uint8_t ticks) {
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
     // The non-concurrency figure (telemetry only; fixed point after a fixed
-    // tick, CoreController::measure_residual): measured on one tick in
-    // kResidualEveryTicks, outside the core's markers, under its own.
-    if (residual_phase_ == 0) {
+    // tick, CoreController::measure_residual): due on one tick in
+    // kResidualEveryTicks, measured on the first tick from then whose work so
+    // far leaves room for it (kResidualSlackUs), outside the core's markers,
+    // under its own.
+    if (residual_phase_ == 0) residual_due_ = true;
+    if (residual_due_ && hal_.clock->micros() - t0 <= kResidualSlackUs) {
       probe(kResidualBegin);
       residual_rad_ = controller_.measure_residual();
       probe(kResidualEnd);
+      residual_due_ = false;
     }
     // The core's wheel rates in mrad/s (converted at its boundary).
     for (uint8_t i = 0; i < 4; ++i) {

@@ -54,6 +54,11 @@ class Firmware : public CommandInterface {
   static constexpr uint8_t kFailsafeEveryTicks = 10;
   /// Ticks between two measurements of the commanded non-concurrency (telemetry).
   static constexpr uint8_t kResidualEveryTicks = 10;
+  /// A due measurement (~1.5 ms on the ATmega2560) runs only while the tick
+  /// has used at most this much before it [us]; else on the next tick with
+  /// room: it never joins the longest core steps (lambda ticks), which keeps
+  /// the worst tick under 30 % of the 20 ms period.
+  static constexpr uint32_t kResidualSlackUs = 2800;
 
   Firmware(const hal::Hal& hal, AbsoluteEncoder& encoder);
 
@@ -174,6 +179,7 @@ class Firmware : public CommandInterface {
   uint8_t failsafe_phase_ = 0;      ///< tick_count_ % kFailsafeEveryTicks
   uint8_t failsafe_slot_ = 0;       ///< (tick_count_ / kFailsafeEveryTicks) % 4
   uint8_t residual_phase_ = 0;      ///< tick_count_ % kResidualEveryTicks
+  bool residual_due_ = false;       ///< a measurement waits for a tick with room (kResidualSlackUs)
   uint8_t housekeeping_phase_ = 0;  ///< tick_count_ % housekeeping_every
   uint8_t housekeeping_slot_ = 0;   ///< (tick_count_ / housekeeping_every) % 8
   uint16_t overruns_ = 0;

@@ -353,6 +353,38 @@ TEST_F(FirmwareTest, MissedTicksAndLongTicksCountAsOverruns) {
   EXPECT_EQ(t.tick_count, 2u);
 }
 
+// The non-concurrency measurement waits for a tick with room: on ticks that
+// have used more than kResidualSlackUs before it (here every clock read
+// inside the tick takes 1 ms) it is postponed, and it runs on the first
+// tick with room, then on its schedule again (one tick in ten).
+TEST_F(FirmwareTest, NonConcurrencyMeasurementIsPostponedOnLongTicks) {
+  static int measured;
+  measured = 0;
+  start_moving();
+  g_probe_hook = [](uint8_t m) {
+    if (m == kResidualBegin) ++measured;
+  };
+  const auto one_tick = [this](uint32_t step_us) {
+    fw.set_twist({0.2f, 0.0f, 0.0f});
+    for (int i = 0; i < 20; ++i) {
+      clock.advance_us(1000);
+      fw.poll();
+    }
+    ticks.pending = 1;
+    clock.step_per_read = step_us;  // the tick's own reads
+    fw.poll();
+    clock.step_per_read = 0;
+  };
+  for (int k = 0; k < 3 * Firmware::kResidualEveryTicks; ++k) one_tick(1000);
+  EXPECT_EQ(measured, 0) << "measured on a tick past its slack";
+  EXPECT_EQ(fw.mode(), link::RunMode::Twist);  // the slow ticks kept driving
+  one_tick(0);
+  EXPECT_EQ(measured, 1) << "the postponed measurement runs on the first tick with room";
+  for (int k = 0; k < Firmware::kResidualEveryTicks; ++k) one_tick(0);
+  EXPECT_EQ(measured, 2) << "then one tick in ten";
+  g_probe_hook = nullptr;
+}
+
 TEST_F(FirmwareTest, ProbeMarkersBracketTheLoopAndTheCore) {
   static std::vector<uint8_t> marks;
   marks.clear();

@@ -14,13 +14,20 @@ namespace htetro {
 namespace fw {
 namespace fake {
 
-/// Clock whose time only moves when the test says so (delay_us moves it).
+/// Clock whose time only moves when the test says so (delay_us moves it;
+/// step_per_read > 0 also moves it by that much after every read: code that
+/// takes time).
 class Clock : public hal::Clock {
  public:
-  uint32_t micros() const override { return now_us; }
+  uint32_t micros() const override {
+    const uint32_t t = now_us;
+    now_us += step_per_read;
+    return t;
+  }
   void delay_us(uint16_t us) override { now_us += us; }
   void advance_us(uint32_t us) { now_us += us; }
-  uint32_t now_us = 0;
+  mutable uint32_t now_us = 0;
+  uint32_t step_per_read = 0;
 };
 
 // Tick source and EEPROM of the firmware suites: the SITL board's
