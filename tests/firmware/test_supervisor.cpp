@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "app/core_controller.hpp"
 #include "app/supervisor.hpp"
+#include "htetro/concurrency.hpp"
+#include "htetro/shape.hpp"
 
 using namespace htetro::fw;
 
@@ -136,4 +139,66 @@ TEST(Supervisor, StopByDeadlineFallsLinearlyToZeroAtTheDeadline) {
     EXPECT_NEAR(w.right[3], -expect[k] / 2, 2) << "tick " << k;
   }
   EXPECT_TRUE(all_zero(w));
+}
+
+// The ICR path under the supervisor's slew (issue 13): the core is told the
+// last output and this tick's track step, so on every tick the body drives
+// the supervisor passes the core's wheel rates unchanged and the steering set
+// that reaches the wheels is the commanded, concurrent one. Shape Z from the
+// simulation's misaligned start angles to the paper's first segment (+y),
+// with steering lagging the wheels (first order, 60 ms) as the plant's
+// motors do. Before the core knew the slew, the supervisor changed the
+// core's wheel rates on driving ticks and the set that reached the wheels
+// was up to 0.06 m from concurrent (htetro sim, first Align of Z).
+TEST(Supervisor, IcrPathCommandsPassTheSlewUnchangedWhileDriving) {
+  CoreController core;
+  htetro::RobotParams<float> p = core.params();
+  p.transient_mode = 1.0f;
+  core.set_params(p);
+  core.set_shape(htetro::Shape::Z);
+  const htetro::ShapeGeometry<double> g = htetro::shape_geometry<double>(htetro::Shape::Z, p.block_side);
+  const RateLimits lim = {15000, 3000, 600};  // 150 rad/s^2 at 20 ms
+  const double dt = 0.02, tau = 0.06;
+  const double k = static_cast<double>(p.wheel_radius) / (2.0 * static_cast<double>(p.wheel_to_centre));
+  double beta[4] = {0.0061, 0.0414, 0.0015, -0.046};
+  double rate[4] = {0, 0, 0, 0};
+  WheelRates output = zero_rates();
+  int driving_ticks = 0, changed_while_driving = 0;
+  double worst_m = 0.0;
+  for (int tick = 0; tick < 400; ++tick) {
+    htetro::fixed::Angle b[4];
+    for (int i = 0; i < 4; ++i) b[i] = htetro::fixed::angle_from_rad(static_cast<float>(beta[i]));
+    CoreOutput out;
+    core.step(htetro::BodyTwist<float>{0.0f, 0.2f, 0.0f}, b, 20000, &out, &output, lim.track_step);
+    const WheelRates target = rates_from(WheelSet{{out.left[0], out.left[1], out.left[2], out.left[3]},
+                                                  {out.right[0], out.right[1], out.right[2], out.right[3]}});
+    const WheelRates applied = limit_outputs(output, target, OutputMode::Track, lim);
+    double phi[4];
+    bool use[4];
+    bool driving = false, changed = false;
+    for (int i = 0; i < 4; ++i) {
+      // The steering rate the applied wheels carry: the core's plus what the
+      // supervisor changed in the wheels' difference.
+      const double d_applied = applied.right[i] - applied.left[i],
+                   d_target = target.right[i] - target.left[i];
+      const double r = static_cast<double>(out.beta_dot[i]) + (d_applied - d_target) * 1e-3 * k;
+      const double a = htetro::fixed::angle_to_rad(b[i]);
+      phi[i] = g.alpha[i] + a + r * dt;
+      use[i] = applied.left[i] + applied.right[i] != 0;
+      driving = driving || use[i];
+      changed = changed || applied.left[i] != target.left[i] || applied.right[i] != target.right[i];
+      rate[i] += (r - rate[i]) * dt / tau;
+      beta[i] += rate[i] * dt;
+    }
+    if (driving) {
+      ++driving_ticks;
+      if (changed) ++changed_while_driving;
+      const htetro::Concurrency<double> c = htetro::normals_concurrency(g, phi, use, 0.0);
+      if (!c.at_infinity) worst_m = std::max(worst_m, c.residual_m);
+    }
+    output = applied;
+  }
+  EXPECT_GT(driving_ticks, 200);  // it does get going
+  EXPECT_EQ(changed_while_driving, 0);
+  EXPECT_LE(worst_m, 1e-3);
 }
