@@ -219,7 +219,13 @@ class IcrPathTransient {
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       pl.step_i[i] = pl.step_max;
       if (slew == nullptr || !(k_steer > zero) || pl.b_norm[i] < kAtIcr()) continue;
-      const T decel = kPlanShare() * slew->step / (k_steer * dt * dt);  // [rad/s^2]
+      // The braking deceleration [rad/s^2]: kPlanShare of the slew step over
+      // the steering gain k_steer, per dt^2. That is 1/dt (50 at 50 Hz) times
+      // the deceleration the slew itself allows ((step / k_steer) / dt), so
+      // the bound brakes only in the last tick or two before the line; the
+      // variant with the slew's own deceleration brakes earlier and measured
+      // on the paper's course I -1.8 s, S +1.0 s, J +0.5 s (README): not taken.
+      const T decel = kPlanShare() * slew->step / (k_steer * dt * dt);
       const T cr = sm::abs(cross(pl.h[i], pl.b[i]));
       const T dp = sm::abs(pl.h[i].x * pl.b[i].x + pl.h[i].y * pl.b[i].y);
       const T e = sm::atan2(cr, dp);  // the remaining turn to the target line [rad]
