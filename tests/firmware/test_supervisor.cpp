@@ -170,8 +170,11 @@ TEST(Supervisor, IcrPathCommandsPassTheSlewUnchangedWhileDriving) {
     for (int i = 0; i < 4; ++i) b[i] = htetro::fixed::angle_from_rad(static_cast<float>(beta[i]));
     CoreOutput out;
     core.step(htetro::BodyTwist<float>{0.0f, 0.2f, 0.0f}, b, 20000, &out, &output, lim.track_step);
-    const WheelRates target = rates_from(WheelSet{{out.left[0], out.left[1], out.left[2], out.left[3]},
-                                                  {out.right[0], out.right[1], out.right[2], out.right[3]}});
+    WheelRates target;  // the core's rates in mrad/s, as the firmware takes them
+    for (int i = 0; i < 4; ++i) {
+      target.left[i] = out.left_mrad[i];
+      target.right[i] = out.right_mrad[i];
+    }
     const WheelRates applied = limit_outputs(output, target, OutputMode::Track, lim);
     double phi[4];
     bool use[4];
