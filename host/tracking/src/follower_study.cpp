@@ -2,19 +2,18 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 #include <vector>
 
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/continuous_follower.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/exit_status.hpp"
+#include "htetro_host/parallel_jobs.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/transient_mode.hpp"
@@ -143,14 +142,7 @@ int run_follower_study(const std::string& dir, const RunConfig& cfg, unsigned jo
       }
     }
   }
-  std::atomic<size_t> next{0};
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < jobs_n; ++w) {
-    pool.emplace_back([&] {
-      for (size_t k = next++; k < jobs.size(); k = next++) run_job(jobs[k], courses[jobs[k].course], cfg);
-    });
-  }
-  for (std::thread& t : pool) t.join();
+  run_parallel(jobs.size(), jobs_n, [&](size_t k) { run_job(jobs[k], courses[jobs[k].course], cfg); });
 
   std::ofstream csv(dir + "/follower.csv");
   csv << "course,follower,speed_max,shape,completed,time_s,rms_cross_x_m,rms_cross_y_m,rms_cross_m,err_max_m,"

@@ -16,18 +16,17 @@
 #include "htetro_host/transients_study.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <thread>
 #include <vector>
 
 #include "htetro_host/config_file.hpp"
 #include "htetro_host/course.hpp"
 #include "htetro_host/exit_status.hpp"
+#include "htetro_host/parallel_jobs.hpp"
 #include "htetro_host/plotting.hpp"
 #include "htetro_host/runner.hpp"
 
@@ -157,22 +156,15 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
   for (htetro::Shape s : kOrder) {
     for (bool icr : {false, true}) jobs.push_back({s, icr, {}});
   }
-  std::atomic<size_t> next{0};
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < jobs_n; ++w) {
-    pool.emplace_back([&] {
-      for (size_t k = next++; k < jobs.size(); k = next++) {
-        RunOptions o;
-        o.course = default_course();
-        o.shape = jobs[k].shape;
-        o.params = cfg.robot;
-        o.params.transient_mode = jobs[k].icr ? 1.0 : 0.0;
-        o.tracker = cfg.tracker;
-        jobs[k].s = run_simulation(o, cfg.sim);
-      }
-    });
-  }
-  for (std::thread& t : pool) t.join();
+  run_parallel(jobs.size(), jobs_n, [&](size_t k) {
+    RunOptions o;
+    o.course = default_course();
+    o.shape = jobs[k].shape;
+    o.params = cfg.robot;
+    o.params.transient_mode = jobs[k].icr ? 1.0 : 0.0;
+    o.tracker = cfg.tracker;
+    jobs[k].s = run_simulation(o, cfg.sim);
+  });
 
   std::ofstream csv(dir + "/transients.csv");
   csv << "shape,rule,core_rms_m,core_max_m,duration_mean_s,duration_max_s,arrived,count,course_completed,"
