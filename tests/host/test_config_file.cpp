@@ -225,7 +225,7 @@ TEST(ConfigFile, TrackTakesTheFusionSectionAndTheCommandLineWins) {
   f.pose_xy_std = 0.2;  // as if --pose-std 0.2,... was given
   std::ostringstream notes;
   std::string e;
-  ASSERT_TRUE(apply_fusion_config(path, false, true, &f, notes, &e)) << e;
+  ASSERT_TRUE(apply_fusion_config(path, false, true, &f, "htetro track", notes, &e)) << e;
   EXPECT_EQ(f.odom_xy_std, 0.04);
   EXPECT_EQ(f.pose_xy_std, 0.2);
   EXPECT_EQ(f.pose_theta_std, FusionConfig().pose_theta_std);

@@ -151,7 +151,7 @@ int run_track(const TrackArgs& a, const char* cmd, std::ostream& out, std::ostre
   const std::string& log_path = a.run.log_path;
   if (!config_path.empty()) {
     std::string e;
-    if (!apply_fusion_config(config_path, odom_std_given, pose_std_given, &rc.fusion, err, &e)) {
+    if (!apply_fusion_config(config_path, odom_std_given, pose_std_given, &rc.fusion, name, err, &e)) {
       return err << name << ": " << e << '\n', kExitBadInput;
     }
   }

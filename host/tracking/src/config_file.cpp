@@ -266,7 +266,7 @@ bool load_config_file(const std::string& path, const std::string& base_profile, 
 }
 
 bool apply_fusion_config(const std::string& path, bool keep_odom, bool keep_pose, FusionConfig* fusion,
-                         std::ostream& notices, std::string* error) {
+                         const std::string& command, std::ostream& notices, std::string* error) {
   RunConfig c, defaults;
   if (!load_config_file(path, "default", &c, error)) return false;
   config_for_profile(c.profile, &defaults);
@@ -275,7 +275,7 @@ bool apply_fusion_config(const std::string& path, bool keep_odom, bool keep_pose
     if (k.section != "fusion" && k.get(c) != k.get(defaults)) ignored += " " + k.section + "." + k.key;
   }
   if (!ignored.empty())
-    notices << "htetro track: " << path << ": only [fusion] applies to track; ignored:" << ignored << '\n';
+    notices << command << ": " << path << ": only [fusion] applies to track; ignored:" << ignored << '\n';
   FusionConfig f = c.fusion;
   if (keep_odom) {
     f.odom_xy_std = fusion->odom_xy_std;

@@ -118,9 +118,11 @@ bool load_config_text(const std::string& text, const std::string& name, const st
 /// the default profile), keeping the odometry std devs already in *fusion
 /// when keep_odom and the localiser's when keep_pose (given on the command
 /// line). Keys FILE sets in other sections do not apply to track: one notice
-/// line on `notices` names them. false with *error = "path:line: key: what".
+/// line on `notices`, starting with `command` (the command the user typed,
+/// e.g. "htetro track" or "htetro sim --sil"), names them. false with
+/// *error = "path:line: key: what".
 bool apply_fusion_config(const std::string& path, bool keep_odom, bool keep_pose, FusionConfig* fusion,
-                         std::ostream& notices, std::string* error);
+                         const std::string& command, std::ostream& notices, std::string* error);
 
 /// c as a commented TOML file: every key with its unit, range and doc;
 /// loading it back gives c again (values printed round-trip exact).
