@@ -15,7 +15,7 @@
 // tick runs there (the fixed tick implements the paper's modes).
 //
 // The non-concurrency of the commanded headings (telemetry's residual_rad)
-// is not part of the fixed tick: measure_residual() computes it from the
+// is not part of the fixed tick: measure_residual_e4() computes it from the
 // last step, on the ticks the firmware chooses (one in ten), in fixed point
 // (htetro/fixed/fixed_concurrency.hpp) after a fixed tick and with the float
 // reference (normals_concurrency) after the ICR-path mode's float tick.
@@ -67,12 +67,20 @@ class CoreController {
   /// (ModuleController::step), the fixed tick ignores them.
   void step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
             CoreOutput* out, const WheelRates* applied = nullptr, int32_t step_mrad = 0);
-  /// Non-concurrency [rad] of the headings the last step commands (float).
-  float measure_residual() const;
+  /// Non-concurrency of the headings the last step commands, in
+  /// telemetry's residual_e4 unit [1e-4 rad], rounded to nearest: in
+  /// integers after a fixed tick (e4_from_angle), quantised from the float
+  /// reference after the ICR-path mode's float tick.
+  int16_t measure_residual_e4() const;
 
  private:
+  __attribute__((noinline)) void step_icr_path(const BodyTwist<float>& cmd,
+                                               const fixed::Angle beta[kModuleCount], uint32_t dt_us,
+                                               CoreOutput* out, const WheelRates* applied, int32_t step_mrad);
+
   RobotParams<float> params_;
   ShapeGeometry<float> geometry_;
+  bool icr_path_;  ///< transient_mode_is_icr_path(params_), kept with params_
   fixed::FixedController fixed_;
   fixed::FixedCommand last_;
   fixed::Angle last_beta_[kModuleCount] = {0, 0, 0, 0};
@@ -84,21 +92,31 @@ class CoreController {
 
 /// Q16 rad/s -> mrad/s rounded half away from zero (mrad_from_rad's
 /// rounding, exact: q16 x 1000 / 2^16 = q16 x 125 / 2^13), saturated to
-/// +-kMradMax. No float: two 32 x 16 multiplies' worth.
-inline int16_t mrad_from_q16(int32_t q16) {
+/// +-kMradMax. No float: one inline 32 x 16 multiply (inline: eight a tick,
+/// the call and its register saves cost more than the body).
+HTETRO_FIXED_INLINE int16_t mrad_from_q16(int32_t q16) {
   const int32_t m = q16 < 0 ? -q16 : q16;  // |q16| < 2^31 (the core clamps to +-wheel_rate_max)
   // floor(2 x) by one 32 x 16 multiply (x = m x 1000 / 2^16), then floor(x + 1/2).
   const int32_t r = (fixed::mul_s16<15>(m, 1000) + 1) >> 1;
   const int32_t c = r > 32767 ? 32767 : r;
   return static_cast<int16_t>(q16 < 0 ? -c : c);
 }
+/// hi x b for a signed 16-bit hi and an unsigned 16-bit b, exact (the
+/// product fits int32 for |hi| < 2^15, b < 2^16): one inline 16 x 16
+/// multiply and the sign's correction (avr-gcc calls __mulsi3 or
+/// __muluhisi3 for the plain expression).
+HTETRO_FIXED_INLINE int32_t mul_s16_u16(int16_t hi, uint16_t b) {
+  const uint32_t p = fixed::mul16(static_cast<uint16_t>(hi), b);
+  return static_cast<int32_t>(hi < 0 ? p - (static_cast<uint32_t>(b) << 16) : p);
+}
 /// Binary angle (2^32 a turn) -> 1e-4 rad, rounded to nearest, in integers:
 /// a x 2 pi 1e4 / 2^32 with a = hi 2^16 + lo, 2 pi 1e4 = 62832 - 9629 / 2^16.
 inline int16_t e4_from_angle(fixed::Angle a) {
-  const int32_t hi = a >> 16;  // arithmetic shift: -32768 .. 32767
-  const uint32_t lo = static_cast<uint32_t>(a) & 0xFFFFu;
-  const int32_t scaled =
-      hi * int32_t{62832} + static_cast<int32_t>((lo * uint32_t{62832}) >> 16) - ((hi * int32_t{9629}) >> 16);
+  const uint32_t u = static_cast<uint32_t>(a);
+  const int16_t hi = static_cast<int16_t>(static_cast<uint16_t>(u >> 16));  // -32768 .. 32767
+  const uint16_t lo = static_cast<uint16_t>(u);
+  const int32_t scaled = mul_s16_u16(hi, 62832u) + static_cast<int32_t>(fixed::mul16(lo, 62832u) >> 16) -
+                         (mul_s16_u16(hi, 9629u) >> 16);
   return static_cast<int16_t>((scaled + int32_t{0x8000}) >> 16);
 }
 /// Q30 propulsion scale in [0, 1] -> 1e-4, rounded: s x 1e4 / 2^30 = (s / 2^10) x 625 / 2^16.

@@ -224,14 +224,14 @@ void Firmware::run_tick(uint8_t ticks) {
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
     // The non-concurrency figure (telemetry only; fixed point after a fixed
-    // tick, CoreController::measure_residual): due on one tick in
+    // tick, CoreController::measure_residual_e4): due on one tick in
     // kResidualEveryTicks, measured on the first tick from then whose work so
     // far leaves room for it (kResidualSlackUs), outside the core's markers,
     // under its own.
     if (residual_phase_ == 0) residual_due_ = true;
     if (residual_due_ && hal_.clock->micros() - t0 <= kResidualSlackUs) {
       probe(kResidualBegin);
-      residual_e4_ = link::quantize(controller_.measure_residual(), link::kScalePerLsb);  // one tick in ten
+      residual_e4_ = controller_.measure_residual_e4();  // one tick in ten
       probe(kResidualEnd);
       residual_due_ = false;
     }

@@ -354,6 +354,65 @@ TEST(FixedConversions, ScalePow2EqualsTheFloatMultiply) {
   EXPECT_EQ(fixed::from_q16(0), 0.0f);
 }
 
+// The boundary's float -> Q16 in integers: x 2^16 (exact in double) rounded
+// half away from zero, on random bit patterns of every exponent, the
+// saturation beyond 2^15 and the ties; Q16 -> float equals the float
+// conversion and division bit for bit.
+TEST(FixedConversions, Q16FromFloatBitsIsExactlyRounded) {
+  uint32_t x = 11;
+  long checked = 0;
+  for (int n = 0; n < 2000000; ++n) {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    float f;
+    std::memcpy(&f, &x, sizeof f);
+    if (std::isnan(f)) continue;
+    const double scaled = static_cast<double>(f) * 65536.0;
+    int32_t want;
+    if (std::fabs(f) >= 32768.0f)
+      want = f < 0.0f ? -fixed::kInt32Max : fixed::kInt32Max;
+    else
+      want = static_cast<int32_t>(scaled >= 0.0 ? std::floor(scaled + 0.5) : -std::floor(-scaled + 0.5));
+    ASSERT_EQ(fixed::to_q16(f), want) << f;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1900000);
+  // Ties and the edges of the Q16 range.
+  EXPECT_EQ(fixed::to_q16(0.5f / 65536.0f), 1);
+  EXPECT_EQ(fixed::to_q16(-0.5f / 65536.0f), -1);
+  EXPECT_EQ(fixed::to_q16(0.49999997f / 65536.0f), 0);
+  EXPECT_EQ(fixed::to_q16(1.5f / 65536.0f), 2);
+  EXPECT_EQ(fixed::to_q16(32767.998f), 2147483520);
+  EXPECT_EQ(fixed::to_q16(-0.0f), 0);
+  EXPECT_EQ(fixed::to_q16(1e-40f), 0);
+  EXPECT_EQ(fixed::to_q16(INFINITY), fixed::kInt32Max);
+  EXPECT_EQ(fixed::to_q16(-INFINITY), -fixed::kInt32Max);
+}
+
+TEST(FixedConversions, FloatFromQ16EqualsTheFloatDivision) {
+  auto same = [](float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  uint32_t x = 5;
+  for (int n = 0; n < 2000000; ++n) {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    const int32_t q = static_cast<int32_t>(x) >> (n % 32);  // every magnitude
+    ASSERT_TRUE(same(fixed::from_q16(q), static_cast<float>(q) / 65536.0f)) << q;
+  }
+  const int32_t edges[] = {0,
+                           1,
+                           -1,
+                           (1L << 23) - 1,
+                           1L << 23,
+                           (1L << 24) - 1,
+                           1L << 24,
+                           -(1L << 24),
+                           fixed::kInt32Max,
+                           fixed::kInt32Min};
+  for (int32_t q : edges) EXPECT_TRUE(same(fixed::from_q16(q), static_cast<float>(q) / 65536.0f)) << q;
+}
+
 TEST(FixedConversions, AngleFromE4IsTheCalibrationUnitRoundedDown) {
   // Every calibrated angle: e4 2^32 / (2 pi 1e4) rounded down, within the
   // constant's rounding (+3e-5 units per e4, +0.95 at pi), modulo 2^32

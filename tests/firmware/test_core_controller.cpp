@@ -4,6 +4,7 @@
 // rounds exactly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 
@@ -45,6 +46,36 @@ TEST(CoreBoundary, MradFromQ16IsExactlyRoundedAndAgreesWithTheFloatConversion) {
   // Saturation: 40 rad/s is beyond the int16 mrad range.
   EXPECT_EQ(mrad_from_q16(40 * 65536), kMradMax);
   EXPECT_EQ(mrad_from_q16(-40 * 65536), -kMradMax);
+}
+
+// Binary angle -> 1e-4 rad in integers: the exact value rounded to nearest
+// except within 1e-4 of a tie (the constant and the dropped low products,
+// < 3e-5 units), on random angles of every sign and the extremes.
+TEST(CoreBoundary, E4FromAngleIsRoundedToNearest) {
+  const double per_unit = 2.0 * 3.14159265358979323846 * 1e4 / 4294967296.0;
+  uint32_t x = 3;
+  long near_tie = 0;
+  for (int n = 0; n < 1000000; ++n) {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    const int32_t a = static_cast<int32_t>(x) >> (n % 20);
+    const double exact = static_cast<double>(a) * per_unit;
+    const double rounded = std::floor(exact + 0.5);
+    const int got = e4_from_angle(a);
+    if (std::fabs(exact - std::floor(exact) - 0.5) < 1e-4) {
+      ++near_tie;
+      ASSERT_LE(std::fabs(got - exact), 0.5001) << a;
+    } else {
+      ASSERT_EQ(got, static_cast<int>(rounded)) << a;
+    }
+  }
+  EXPECT_LT(near_tie, 1000);
+  EXPECT_EQ(e4_from_angle(0), 0);
+  EXPECT_EQ(e4_from_angle(1 << 30), 15708);  // pi / 2
+  EXPECT_EQ(e4_from_angle(-(1 << 30)), -15708);
+  EXPECT_EQ(e4_from_angle(htetro::fixed::kInt32Min), -31416);  // -pi
+  EXPECT_EQ(e4_from_angle(htetro::fixed::kInt32Max), 31416);
 }
 
 }  // namespace

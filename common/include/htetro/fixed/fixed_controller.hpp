@@ -99,13 +99,68 @@ inline float scale_pow2(float x) {
   return x * kFactor;
 }
 
-/// x * 2^16 rounded to nearest (exact scaling, one rounding).
+/// x * 2^16 rounded to nearest, ties away from zero, from the float's bits
+/// in integers (the float path, scale + add + convert, took ~600 cycles on
+/// the AVR; the twist's three values cross here every tick). |x| >= 2^15
+/// (and infinities, NaN) saturate to +-(2^31 - 1); zero and denormals give 0.
 inline int32_t to_q16(float x) {
-  const float s = scale_pow2<16>(x);
-  return static_cast<int32_t>(s >= 0.0f ? s + 0.5f : s - 0.5f);
+  uint32_t b;
+  __builtin_memcpy(&b, &x, sizeof b);
+  const bool negative = static_cast<uint8_t>(b >> 24) >= 0x80u;
+  const int16_t e = static_cast<int16_t>(bits16<23>(b) & 0xFFu);  // biased exponent
+  if (e == 0) return 0;                                           // zero, denormal: |x| < 2^-126
+  uint32_t m = (b & 0x7FFFFFUL) | 0x800000UL;                     // x = +-m 2^(e - 150)
+  // x 2^16 = m 2^(e - 134).
+  int16_t shift = static_cast<int16_t>(e - 134);
+  uint32_t r;
+  if (shift > 7) {
+    r = 0x7FFFFFFFUL;  // |x| >= 2^15 (m < 2^24: m << 7 still fits)
+  } else if (shift >= 0) {
+    r = m << shift;
+  } else if (shift < -24) {
+    r = 0;  // |x 2^16| < 2^-1: rounds to 0
+  } else {
+    // m >> (k - 1), then the last bit rounds: floor((m / 2^(k-1) + 1) / 2).
+    // Byte moves first (a variable 32-bit shift is a bit loop on the AVR).
+    uint8_t k1 = static_cast<uint8_t>(-shift - 1);  // 0..23
+    if (k1 >= 16) {
+      m >>= 16;
+      k1 = static_cast<uint8_t>(k1 - 16);
+    }
+    if (k1 >= 8) {
+      m >>= 8;
+      k1 = static_cast<uint8_t>(k1 - 8);
+    }
+    for (; k1 != 0; --k1) m >>= 1;
+    r = (m + 1u) >> 1;
+  }
+  return negative ? static_cast<int32_t>(0u - r) : static_cast<int32_t>(r);
 }
+/// q / 2^16 as a float, exact for |q| < 2^24 (built from its bits in
+/// integers: __floatsisf and the scale cost ~300 cycles on the AVR), the
+/// float conversion's rounding above.
 inline float from_q16(int32_t q) {
-  return scale_pow2<-16>(static_cast<float>(q));
+  if (q == 0) return 0.0f;
+  uint32_t a = magnitude(q);
+  if (a >= (1UL << 24)) return scale_pow2<-16>(static_cast<float>(q));
+  // Normalise a to [2^23, 2^24): exponent 2^(23 - 16) there, biased 134.
+  uint8_t e = 134;
+  if (a < (1UL << 16)) {
+    a <<= 8;
+    e = static_cast<uint8_t>(e - 8);
+  }
+  if (a < (1UL << 16)) {
+    a <<= 8;
+    e = static_cast<uint8_t>(e - 8);
+  }
+  while (a < (1UL << 23)) {
+    a <<= 1;
+    --e;
+  }
+  const uint32_t b = (q < 0 ? 0x80000000UL : 0u) | (static_cast<uint32_t>(e) << 23) | (a & 0x7FFFFFUL);
+  float r;
+  __builtin_memcpy(&r, &b, sizeof r);
+  return r;
 }
 /// rad in Q16 -> Angle: q16 * 2^32 / (2 pi 2^16) = q16 * 10430.378..., in integers.
 inline Angle angle_from_rad_q16(int32_t q16) {
