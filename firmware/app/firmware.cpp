@@ -77,7 +77,6 @@ void Firmware::read_encoders() {
     if (bits && encoder_.read(i, &c) == EncoderStatus::Ok) {
       beta_raw_[i] = c;
       const int16_t e4 = apply_calibration_counts(cal_.module[i], c, bits);
-      beta_[i] = static_cast<float>(e4) * 1e-4f;
       beta_e4_[i] = e4;
       beta_angle_[i] = fixed::angle_from_e4(e4);
     } else {
@@ -88,6 +87,12 @@ void Firmware::read_encoders() {
 }
 
 namespace {
+/// The tick length [s] for the float hinge mover: `merged` periods of
+/// period_us (transform ticks only: no float on the closed-loop tick).
+float tick_seconds(uint32_t period_us, uint8_t merged) {
+  return static_cast<float>(period_us) * 1e-6f * static_cast<float>(merged);
+}
+
 /// a x b rounded to nearest, a, b >= 0 (configuration time: float).
 __attribute__((noinline)) int32_t rounded_product(float a, float b) {
   return static_cast<int32_t>(a * b + 0.5f);
@@ -156,7 +161,6 @@ void Firmware::run_tick(uint8_t ticks) {
   const uint32_t period_us = hal_.ticks->period_us();
   const uint8_t merged = ticks > 5 ? 5 : ticks;  ///< periods this tick stands for
   const uint32_t dt_us = period_us * merged;
-  const float dt = static_cast<float>(period_us) * 1e-6f * static_cast<float>(merged);
   ++tick_count_;
   advance_phases();
 
@@ -179,7 +183,7 @@ void Firmware::run_tick(uint8_t ticks) {
   // hinge move owns the lock and the magnets while it runs.
   sample_switches(hal_.clock->micros());
   const uint8_t opened = debouncer_.take_opened();
-  if (mode_ == link::RunMode::Transform) measure_wheel_rates(dt);
+  if (mode_ == link::RunMode::Transform) measure_wheel_rates(tick_seconds(period_us, merged));
   const LockEvent ev = mode_ == link::RunMode::Transform
                            ? LockEvent::None
                            : lock_.update(debouncer_.stable(), t0, cfg_.lock,
@@ -257,7 +261,7 @@ void Firmware::run_tick(uint8_t ticks) {
     if (hard || ramp) {
       abort_move();  // another fault (or the watchdog) ends the move; the wheels stop below
     } else {
-      target = rates_from(run_move(dt, opened));
+      target = rates_from(run_move(tick_seconds(period_us, merged), opened));
     }
   }
 

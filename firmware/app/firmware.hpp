@@ -176,9 +176,8 @@ class Firmware : public CommandInterface {
   uint8_t bus_fault_modules_ = 0;
   uint8_t failsafe_pending_ = 0;  ///< modules due a cmd 14 (clear_faults, rotation)
 
-  float beta_[4] = {0, 0, 0, 0};
+  int16_t beta_e4_[4] = {0, 0, 0, 0};          ///< calibrated steering angles [1e-4 rad]
   fixed::Angle beta_angle_[4] = {0, 0, 0, 0};  ///< the same angles for the core
-  int16_t beta_e4_[4] = {0, 0, 0, 0};          ///< the same angles in telemetry's 1e-4 rad
   int16_t beta_d_e4_[4] = {0, 0, 0, 0};        ///< the core's last steering targets [1e-4 rad]
   float beta_dot_[4] = {0, 0, 0, 0};
   uint8_t transient_mode_ = 0;

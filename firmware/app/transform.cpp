@@ -64,8 +64,10 @@ void Firmware::measure_wheel_rates(float dt) {
 }
 
 WheelSet Firmware::run_move(float dt, uint8_t opened) {
-  const MoveInputs in = {beta_, wheel_rate_left_,    wheel_rate_right_, debouncer_.stable(), opened,
-                         dt,    hal_.clock->micros()};
+  float beta[4];  // the calibrated angles in rad (float only on transform ticks)
+  for (uint8_t i = 0; i < 4; ++i) beta[i] = static_cast<float>(beta_e4_[i]) * 1e-4f;
+  const MoveInputs in = {beta, wheel_rate_left_,    wheel_rate_right_, debouncer_.stable(), opened,
+                         dt,   hal_.clock->micros()};
   WheelSet w;
   const MoveEnd end = mover_.update(in, controller_.params(), &w);
   lock_.set_magnets(mover_.magnets());
