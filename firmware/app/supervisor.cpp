@@ -1,5 +1,6 @@
 #include "app/supervisor.hpp"
 
+#include "htetro/fixed/fixed_math.hpp"  // mul16
 #include "htetro/scalar_math.hpp"
 
 namespace htetro {
@@ -51,47 +52,87 @@ WheelSet wheels_from(const WheelRates& r) {
   return w;
 }
 
+namespace {
+/// floor(num x 2^16 / den) for num < den (the result fits 16 bits): a
+/// 16-step restoring division, ~4x cheaper on the AVR than libgcc's 32-bit
+/// __udivmodsi4 (which would run 32 steps).
+uint16_t q16_ratio(uint16_t num, uint16_t den) {
+  uint32_t r = num;  // < den: r << 1 < 2^17
+  uint16_t q = 0;
+  for (uint8_t b = 0; b < 16; ++b) {
+    r <<= 1;
+    q = static_cast<uint16_t>(q << 1);
+    if (r >= den) {
+      r -= den;
+      q = static_cast<uint16_t>(q | 1u);
+    }
+  }
+  return q;
+}
+
+/// |goal - prev| (< 2^16) and its sign into bit `bit` of *negative.
+inline uint16_t change_of(int16_t prev, int16_t goal, uint8_t bit, uint8_t* negative) {
+  if (goal >= prev) return static_cast<uint16_t>(static_cast<uint16_t>(goal) - static_cast<uint16_t>(prev));
+  *negative = static_cast<uint8_t>(*negative | bit);
+  return static_cast<uint16_t>(static_cast<uint16_t>(prev) - static_cast<uint16_t>(goal));
+}
+
+inline int16_t clamp_rate(int16_t v, int16_t m) {
+  return v > m ? m : (v < -m ? static_cast<int16_t>(-m) : v);
+}
+
+/// prev moved by m (negative when `neg`), clamped to +-m_max.
+inline int16_t moved(int16_t prev, uint16_t m, bool neg, int16_t m_max) {
+  const int32_t v = neg ? static_cast<int32_t>(prev) - m : static_cast<int32_t>(prev) + m;
+  return clamp16(v, m_max);
+}
+}  // namespace
+
 WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, OutputMode mode,
                          const RateLimits& lim) {
   WheelRates out = zero_rates();
   if (mode == OutputMode::HardStop) return out;
-  const int32_t step = mode == OutputMode::Ramp ? lim.ramp_step : lim.track_step;
-  // The eight wheels as two sides of four (one loop body: small flash).
-  const int16_t* const prev[2] = {previous.left, previous.right};
-  const int16_t* const goal[2] = {target.left, target.right};
-  int16_t* const res[2] = {out.left, out.right};
+  const bool ramp = mode == OutputMode::Ramp;
+  const int32_t step = ramp ? lim.ramp_step : lim.track_step;
+  const int16_t rate_max = lim.rate_max;
   // Targets, clamped to the rate limit; each change as a magnitude (<= 65534:
-  // 16 bits) and a sign; the largest change any wheel asks.
-  uint16_t mag[2][4];
-  uint8_t negative = 0;  ///< bit 4 s + i: that change is negative
+  // 16 bits) and a sign (bit i: left wheel i, bit 4 + i: right wheel i); the
+  // largest change any wheel asks. Left and right side by side in one loop
+  // (16-bit arithmetic: the AVR's native width).
+  uint16_t mag_l[4], mag_r[4];
+  uint8_t negative = 0;
   uint16_t largest = 0;
-  for (uint8_t s = 0; s < 2; ++s) {
-    for (uint8_t i = 0; i < 4; ++i) {
-      const int16_t g = mode == OutputMode::Ramp ? 0 : clamp16(goal[s][i], lim.rate_max);
-      const int32_t d = static_cast<int32_t>(g) - prev[s][i];
-      if (d < 0) negative |= static_cast<uint8_t>(1u << (4 * s + i));
-      mag[s][i] = static_cast<uint16_t>(d < 0 ? -d : d);
-      if (mag[s][i] > largest) largest = mag[s][i];
-    }
+  for (uint8_t i = 0; i < 4; ++i) {
+    const int16_t gl = ramp ? 0 : clamp_rate(target.left[i], rate_max);
+    const int16_t gr = ramp ? 0 : clamp_rate(target.right[i], rate_max);
+    mag_l[i] = change_of(previous.left[i], gl, static_cast<uint8_t>(1u << i), &negative);
+    mag_r[i] = change_of(previous.right[i], gr, static_cast<uint8_t>(0x10u << i), &negative);
+    if (mag_l[i] > largest) largest = mag_l[i];
+    if (mag_r[i] > largest) largest = mag_r[i];
   }
   // One common fraction of the change for all eight wheels: clipping each
   // wheel on its own would change the ratios between the wheels (the
   // module speeds and steering rates the core computed together, section
   // III-C) and make the modules scrub against each other. k = step /
-  // largest in Q16, rounded down (step < largest <= 65534: no overflow in
-  // 32 unsigned bits); the wheels with the largest change move by exactly
-  // step, the others by their change x k rounded to nearest, which is
-  // below step (an integer above a smaller real never rounds past it).
-  const bool slew = static_cast<int32_t>(largest) > step;
-  const uint32_t k = slew ? (static_cast<uint32_t>(step) << 16) / largest : 0;
-  for (uint8_t s = 0; s < 2; ++s) {
-    for (uint8_t i = 0; i < 4; ++i) {
-      uint16_t m = mag[s][i];
-      if (slew)
-        m = m == largest ? static_cast<uint16_t>(step) : static_cast<uint16_t>((m * k + 0x8000u) >> 16);
-      const int32_t d = (negative & (1u << (4 * s + i))) ? -static_cast<int32_t>(m) : m;
-      res[s][i] = clamp16(prev[s][i] + d, lim.rate_max);
+  // largest in Q16, rounded down (0 <= step < largest <= 65534: k < 2^16);
+  // the wheels with the largest change move by exactly step, the others by
+  // their change x k rounded to nearest (m x k + 2^15 < step x 2^16 + 2^15
+  // < 2^32: one inline 16 x 16 multiply), which is below step (an integer
+  // above a smaller real never rounds past it). A negative step (outside
+  // the contract) holds every wheel.
+  const int32_t held_step = step < 0 ? 0 : step;
+  const bool slew = static_cast<int32_t>(largest) > held_step;
+  const uint16_t k = slew ? q16_ratio(static_cast<uint16_t>(held_step), largest) : 0;
+  for (uint8_t i = 0; i < 4; ++i) {
+    uint16_t ml = mag_l[i], mr = mag_r[i];
+    if (slew) {
+      ml = ml == largest ? static_cast<uint16_t>(held_step)
+                         : static_cast<uint16_t>((fixed::mul16(ml, k) + 0x8000u) >> 16);
+      mr = mr == largest ? static_cast<uint16_t>(held_step)
+                         : static_cast<uint16_t>((fixed::mul16(mr, k) + 0x8000u) >> 16);
     }
+    out.left[i] = moved(previous.left[i], ml, (negative >> i) & 1u, rate_max);
+    out.right[i] = moved(previous.right[i], mr, (negative >> (4 + i)) & 1u, rate_max);
   }
   return out;
 }

@@ -205,3 +205,76 @@ TEST(Supervisor, IcrPathCommandsPassTheSlewUnchangedWhileDriving) {
   EXPECT_EQ(changed_while_driving, 0);
   EXPECT_LE(worst_m, 1e-3);
 }
+
+namespace {
+/// The slew in plain 64-bit arithmetic with a true division: the contract
+/// of limit_outputs (one common Q16 fraction, rounded down; each change
+/// times it rounded to nearest; the largest change moves by the step).
+WheelRates reference_limit(const WheelRates& prev, const WheelRates& goal, OutputMode mode,
+                           const RateLimits& lim) {
+  WheelRates out = zero_rates();
+  if (mode == OutputMode::HardStop) return out;
+  const int64_t step = mode == OutputMode::Ramp ? lim.ramp_step : lim.track_step;
+  const int64_t rmax = lim.rate_max;
+  auto clamp = [rmax](int64_t v) { return std::max<int64_t>(-rmax, std::min<int64_t>(rmax, v)); };
+  const int16_t* const p[2] = {prev.left, prev.right};
+  const int16_t* const g[2] = {goal.left, goal.right};
+  int16_t* const o[2] = {out.left, out.right};
+  int64_t d[2][4];
+  int64_t largest = 0;
+  for (int s = 0; s < 2; ++s) {
+    for (int i = 0; i < 4; ++i) {
+      d[s][i] = (mode == OutputMode::Ramp ? 0 : clamp(g[s][i])) - p[s][i];
+      largest = std::max<int64_t>(largest, d[s][i] < 0 ? -d[s][i] : d[s][i]);
+    }
+  }
+  const bool slew = largest > step;
+  const int64_t k = slew ? (step << 16) / largest : 0;
+  for (int s = 0; s < 2; ++s) {
+    for (int i = 0; i < 4; ++i) {
+      int64_t m = d[s][i] < 0 ? -d[s][i] : d[s][i];
+      if (slew) m = m == largest ? step : (m * k + 0x8000) >> 16;
+      o[s][i] = static_cast<int16_t>(clamp(p[s][i] + (d[s][i] < 0 ? -m : m)));
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Supervisor, IntegerSlewEqualsTheExactReferenceOverTheFullRange) {
+  // Full int16 starts and targets (outside the limits too), steps from 0 to
+  // past any change, every rate limit: the 16-step division and the 16 x 16
+  // multiplies give exactly the reference's wheels.
+  uint32_t x = 987654321u;
+  auto next = [&x]() {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    return x;
+  };
+  auto near = [](int16_t v, uint32_t r) {  // v moved by -64 .. 64, within int16
+    const int32_t t = v + static_cast<int32_t>(r % 129u) - 64;
+    return static_cast<int16_t>(std::max<int32_t>(-32768, std::min<int32_t>(32767, t)));
+  };
+  for (int n = 0; n < 200000; ++n) {
+    WheelRates prev, target;
+    const bool small = (n & 3) == 0;  // a quarter with small changes: few slews, many ties
+    for (int i = 0; i < 4; ++i) {
+      prev.left[i] = static_cast<int16_t>(next());
+      prev.right[i] = static_cast<int16_t>(next());
+      target.left[i] = small ? near(prev.left[i], next()) : static_cast<int16_t>(next());
+      target.right[i] = small ? near(prev.right[i], next()) : static_cast<int16_t>(next());
+    }
+    RateLimits lim;
+    lim.rate_max = static_cast<int16_t>(next() % 32768u);
+    lim.track_step = static_cast<int32_t>(next() % 70000u);
+    lim.ramp_step = static_cast<int32_t>(next() % 70000u);
+    const OutputMode mode = (n % 3) == 0 ? OutputMode::Ramp : OutputMode::Track;
+    const WheelRates got = limit_outputs(prev, target, mode, lim);
+    const WheelRates want = reference_limit(prev, target, mode, lim);
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_EQ(got.left[i], want.left[i]) << "case " << n << " wheel L" << i;
+      ASSERT_EQ(got.right[i], want.right[i]) << "case " << n << " wheel R" << i;
+    }
+  }
+}
