@@ -36,8 +36,11 @@ bool MotorBus::request_battery(uint8_t module) {
 }
 
 void MotorBus::poll() {
-  lines_[0]->poll();
-  lines_[1]->poll();
+  // One clock read for both lines' idle checks (the two lines run on the
+  // board's one clock; a line that has work reads the clock again itself).
+  const uint32_t now_us = lines_[0]->now_us();
+  lines_[0]->poll_at(now_us);
+  lines_[1]->poll_at(now_us);
 }
 
 bool MotorBus::idle() const {

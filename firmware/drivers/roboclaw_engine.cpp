@@ -126,7 +126,7 @@ bool Engine::take_byte(uint8_t b) {
   return true;
 }
 
-void Engine::poll() {
+void Engine::step() {
   // Bounded: each pass either makes progress or returns.
   for (uint8_t guard = 0; guard < 2 * kQueueDepth + 2; ++guard) {
     switch (state_) {

@@ -79,7 +79,23 @@ class Engine {
   /// starving the other units on its line.
   uint8_t cancel_address(uint8_t address);
   /// Advances the engine; call as often as possible. Never blocks.
-  void poll();
+  void poll() { poll_at(clock_.micros()); }
+  /// poll() with the time read by the caller (now_us, at or before the
+  /// call: MotorBus reads the clock once for both lines). The idle pass is
+  /// inline and cheap: nothing queued, or a reply awaited with no byte in
+  /// and its timeout not yet passed (by now_us) returns at once; anything
+  /// else runs the state machine (step()), which reads the clock itself.
+  void poll_at(uint32_t now_us) {
+    if (state_ == State::Idle) {
+      if (count_ == 0) return;
+    } else if (state_ == State::Waiting && now_us - wait_start_us_ <= wait_us_ && line_.available() <= 0) {
+      return;
+    }
+    step();
+  }
+
+  /// The engine's clock now [us].
+  uint32_t now_us() const { return clock_.micros(); }
 
   /// Requests queued or in flight.
   uint8_t pending() const { return count_; }
@@ -107,6 +123,8 @@ class Engine {
     uint8_t max_tries;  ///< 0: EngineConfig::max_tries
   };
 
+  /// The state machine: what poll() did before its idle pass was inlined.
+  void step();
   void begin_attempt();
   void fail_attempt(TxStatus st);
   /// Enters Settling after a failed attempt; then retries or goes Idle.

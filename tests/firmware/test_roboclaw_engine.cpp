@@ -311,3 +311,30 @@ TEST_F(EngineTest, AQueuedRequestWithTheSameTagIsReplacedByTheNewerOne) {
   for (int i = 0; i < 20; ++i) EXPECT_TRUE(engine.submit(drive_speeds(0x80, i, -i), &rec, 2));
   EXPECT_EQ(engine.pending(), 3u);
 }
+
+TEST_F(EngineTest, PollAtAnEarlierTimeNeverTimesOutAndStillTakesTheReply) {
+  // The idle pass judges the timeout by the caller's now_us: a time at or
+  // before the deadline does not fail the attempt, even when the clock is
+  // past it; a reply that is in is taken whatever now_us says.
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 4);
+  const uint32_t t0 = clock.micros();
+  engine.poll();  // sent: waiting for the ACK
+  clock.advance_us(50000);
+  engine.poll_at(t0);
+  EXPECT_TRUE(rec.got.empty());
+  EXPECT_EQ(engine.retries(), 0);
+  line.push_rx({0xFF});
+  engine.poll_at(t0);
+  ASSERT_EQ(rec.got.size(), 1u);
+  EXPECT_EQ(rec.got[0].status, TxStatus::Ok);
+}
+
+TEST_F(EngineTest, PollAtPastTheDeadlineFailsTheSilentAttempt) {
+  engine.submit(drive_speeds(0x80, 1000, -1000), &rec, 5);
+  engine.poll();
+  // 10 ms + 12 bytes x 87 us after the last byte entered the ring.
+  clock.advance_us(10000 + 12 * 87 + 1);
+  engine.poll_at(clock.micros());
+  EXPECT_EQ(engine.retries(), 1);  // the first attempt failed (NoReply), a retry settles
+  EXPECT_EQ(engine.last_error(), TxStatus::NoReply);
+}

@@ -97,12 +97,18 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
   const double link_poll_share = all_cycles > 0 ? link_total / all_cycles : 0.0;
   // Firmware::poll's MotorBus::poll between ticks (0x91/0x92), measured like
   // the link: what its passes cost above the idle pass.
-  double bus_busy = 0.0;
+  double bus_busy = 0.0, bus_total = 0.0;
   if (!s.bus_poll_cycles.empty()) {
     const uint64_t bus_min = *std::min_element(s.bus_poll_cycles.begin(), s.bus_poll_cycles.end());
-    for (uint64_t c : s.bus_poll_cycles) bus_busy += static_cast<double>(c - bus_min);
+    for (uint64_t c : s.bus_poll_cycles) {
+      bus_busy += static_cast<double>(c - bus_min);
+      bus_total += static_cast<double>(c);
+    }
   }
   const double bus_poll_load = all_cycles > 0 ? bus_busy / all_cycles : 0.0;
+  // The same passes with their idle part (like link_poll_share): the CPU
+  // the bus poll takes between ticks in all.
+  const double bus_poll_share = all_cycles > 0 ? bus_total / all_cycles : 0.0;
   // ISR bodies outside the tick, the link poll and the bus poll (the encoder sampler).
   const double isr_outside_load =
       all_cycles > 0 ? static_cast<double>(s.isr_cycles_outside) / all_cycles : 0.0;
@@ -134,7 +140,7 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
     << ", \"cpu_load_with_link\": " << num(load + link_load)
     << ", \"isr_load_outside\": " << num(isr_outside_load)
     << ", \"bus_poll_cycles\": " << min_med_max(s.bus_poll_cycles)
-    << ", \"bus_poll_load\": " << num(bus_poll_load)
+    << ", \"bus_poll_load\": " << num(bus_poll_load) << ", \"bus_poll_share\": " << num(bus_poll_share)
     << ", \"cpu_load_all\": " << num(load + link_load + bus_poll_load + isr_outside_load)
     << ", \"missed_ticks\": " << missed << ", \"bus_occupancy\": " << bus.str()
     << ", \"stack_high_water_bytes\": " << sim.stack_high_water_bytes()
