@@ -6,33 +6,49 @@ namespace fw {
 using roboclaw::Request;
 using roboclaw::TxStatus;
 
-bool MotorBus::submit(uint8_t module, const Request& r, Kind kind) {
+Request* MotorBus::claim(uint8_t module, Kind kind) {
   const uint8_t line = cfg_.line[module] ? 1 : 0;
-  const bool offline = (offline_ & (1u << module)) != 0;
-  // An offline unit still gets its writes (zero speeds, failsafe), one try
-  // each; its reads are skipped until reset_offline().
-  if (offline && r.kind != roboclaw::ReplyKind::Ack) return true;
-  return lines_[line]->submit(r, this, static_cast<uint8_t>((kind << 2) | (module & 3)), offline ? 1 : 0);
+  return lines_[line]->claim(this, static_cast<uint8_t>((kind << 2) | (module & 3)),
+                             is_offline(module) ? 1 : 0);
+}
+
+// An offline unit still gets its writes (zero speeds, failsafe), one try
+// each; its reads are skipped until reset_offline().
+bool MotorBus::request_read(uint8_t module, uint8_t cmd, uint8_t reply_len, Kind kind) {
+  if (is_offline(module)) return true;
+  Request* r = claim(module, kind);
+  if (!r) return false;
+  roboclaw::fill_read(r, cfg_.address[module], cmd, reply_len);
+  return true;
+}
+
+bool MotorBus::send_write(uint8_t module, uint8_t cmd, const uint8_t* data, uint8_t n, Kind kind) {
+  Request* r = claim(module, kind);
+  if (!r) return false;
+  roboclaw::fill_write(r, cfg_.address[module], cmd, data, n);
+  return true;
 }
 
 bool MotorBus::send_speeds(uint8_t module, int32_t left, int32_t right) {
   int32_t m1 = inverted(module, 0) ? -left : left;
   int32_t m2 = inverted(module, 1) ? -right : right;
-  if (offline_ & (1u << module)) m1 = m2 = 0;  // an offline unit is only ever told to stop
-  return submit(module, roboclaw::drive_speeds(cfg_.address[module], m1, m2), kSpeeds);
+  if (is_offline(module)) m1 = m2 = 0;  // an offline unit is only ever told to stop
+  Request* r = claim(module, kSpeeds);
+  if (!r) return false;
+  roboclaw::fill_drive_speeds(r, cfg_.address[module], m1, m2);
+  return true;
 }
 bool MotorBus::send_serial_timeout(uint8_t module) {
-  return submit(module, roboclaw::set_serial_timeout(cfg_.address[module], cfg_.serial_timeout_tenths),
-                kTimeout);
+  return send_write(module, roboclaw::kSetSerialTimeout, &cfg_.serial_timeout_tenths, 1, kTimeout);
 }
 bool MotorBus::request_encoders(uint8_t module) {
-  return submit(module, roboclaw::read_encoders(cfg_.address[module]), kEncoders);
+  return request_read(module, roboclaw::kReadEncoders, 8, kEncoders);
 }
 bool MotorBus::request_status(uint8_t module) {
-  return submit(module, roboclaw::read_status(cfg_.address[module], cfg_.status_bytes), kStatus);
+  return request_read(module, roboclaw::kReadStatus, roboclaw::status_reply_len(cfg_.status_bytes), kStatus);
 }
 bool MotorBus::request_battery(uint8_t module) {
-  return submit(module, roboclaw::read_battery(cfg_.address[module]), kBattery);
+  return request_read(module, roboclaw::kReadBattery, 2, kBattery);
 }
 
 void MotorBus::poll() {

@@ -65,7 +65,15 @@ class MotorBus : public roboclaw::ReplySink {
 
  private:
   enum Kind : uint8_t { kSpeeds = 0, kTimeout = 1, kEncoders = 2, kStatus = 3, kBattery = 4 };
-  bool submit(uint8_t module, const roboclaw::Request& r, Kind kind);
+  /// The queue slot for module's request of `kind` on its line (a unit
+  /// offline gets a single try), to fill in place; nullptr when the line's
+  /// queue is full.
+  roboclaw::Request* claim(uint8_t module, Kind kind);
+  bool is_offline(uint8_t module) const { return (offline_ & (1u << module)) != 0; }
+  /// A read of reply_len bytes by command cmd, skipped (true) while the unit is offline.
+  bool request_read(uint8_t module, uint8_t cmd, uint8_t reply_len, Kind kind);
+  /// A write of data[0..n) by command cmd.
+  bool send_write(uint8_t module, uint8_t cmd, const uint8_t* data, uint8_t n, Kind kind);
   bool inverted(uint8_t module, uint8_t motor) const {
     if (!motor_) return false;
     const unsigned mask = motor ? motor_->invert_right_mask : motor_->invert_left_mask;

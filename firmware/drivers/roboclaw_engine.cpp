@@ -8,27 +8,32 @@ constexpr uint8_t Engine::kQueueDepth;
 constexpr uint32_t Engine::kNoReplyGapUs;
 
 bool Engine::submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t max_tries) {
+  Request* r = claim(sink, tag, max_tries);
+  if (!r) return false;
+  *r = req;
+  return true;
+}
+
+Request* Engine::claim(ReplySink* sink, uint8_t tag, uint8_t max_tries) {
   // The head is in flight unless the engine is Idle or settling before going Idle.
   const uint8_t first = (state_ == State::Idle || (state_ == State::Settling && !settle_retry_)) ? 0 : 1;
   for (uint8_t i = first; i < count_; ++i) {
     Slot& q = queue_[slot(i)];
     if (q.sink == sink && q.tag == tag) {
-      q.req = req;
       q.max_tries = max_tries;
-      return true;
+      return &q.req;
     }
   }
   if (count_ >= kQueueDepth) {
     ++refused_;
-    return false;
+    return nullptr;
   }
   Slot& s = queue_[slot(count_)];
-  s.req = req;
   s.sink = sink;
   s.tag = tag;
   s.max_tries = max_tries;
   ++count_;
-  return true;
+  return &s.req;
 }
 
 uint8_t Engine::cancel_address(uint8_t address) {

@@ -74,6 +74,11 @@ class Engine {
   /// kind wins, so a line that falls behind (a long control tick on the AVR)
   /// sends fresh values instead of filling up with stale ones.
   bool submit(const Request& req, ReplySink* sink, uint8_t tag, uint8_t max_tries = 0);
+  /// submit() without the copy: the queue slot the request of (sink, tag)
+  /// goes to (the waiting one of that key, else a new one at the tail),
+  /// for the caller to fill before the next poll() (roboclaw_packet.hpp's
+  /// fill_* builders); nullptr (refused, counted) when the queue is full.
+  Request* claim(ReplySink* sink, uint8_t tag, uint8_t max_tries = 0);
   /// Drops the queued (not in-flight) requests to address, without
   /// notifying their sinks; returns how many. Keeps a dead unit from
   /// starving the other units on its line.

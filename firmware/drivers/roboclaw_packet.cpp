@@ -6,13 +6,6 @@ namespace htetro {
 namespace fw {
 namespace roboclaw {
 
-void put_be32(uint8_t* p, uint32_t v) {
-  p[0] = static_cast<uint8_t>(v >> 24);
-  p[1] = static_cast<uint8_t>(v >> 16);
-  p[2] = static_cast<uint8_t>(v >> 8);
-  p[3] = static_cast<uint8_t>(v);
-}
-
 uint32_t be_u32(const uint8_t* p) {
   return (static_cast<uint32_t>(p[0]) << 24) | (static_cast<uint32_t>(p[1]) << 16) |
          (static_cast<uint32_t>(p[2]) << 8) | static_cast<uint32_t>(p[3]);
@@ -26,28 +19,51 @@ uint16_t be_u16(const uint8_t* p) {
   return static_cast<uint16_t>((p[0] << 8) | p[1]);
 }
 
+namespace {
+/// Appends the CRC of r->bytes[0..n) and makes *r a write of n + 2 bytes.
+void seal_write(Request* r, uint8_t n) {
+  const uint16_t crc = crc16_xmodem(r->bytes, n);
+  r->bytes[n] = static_cast<uint8_t>(crc >> 8);
+  r->bytes[n + 1] = static_cast<uint8_t>(crc);
+  r->length = static_cast<uint8_t>(n + 2);
+  r->kind = ReplyKind::Ack;
+  r->reply_len = 0;
+}
+}  // namespace
+
+void fill_write(Request* r, uint8_t address, uint8_t command, const uint8_t* data, uint8_t n) {
+  r->bytes[0] = address;
+  r->bytes[1] = command;
+  if (n > kMaxRequest - 4) n = kMaxRequest - 4;
+  for (uint8_t i = 0; i < n; ++i) r->bytes[2 + i] = data[i];
+  seal_write(r, static_cast<uint8_t>(2 + n));
+}
+
+void fill_read(Request* r, uint8_t address, uint8_t command, uint8_t reply_len) {
+  r->bytes[0] = address;
+  r->bytes[1] = command;
+  r->length = 2;
+  r->kind = ReplyKind::Fixed;
+  r->reply_len = reply_len;
+}
+
+void fill_drive_speeds(Request* r, uint8_t address, int32_t m1_qpps, int32_t m2_qpps) {
+  r->bytes[0] = address;
+  r->bytes[1] = kDriveSpeeds;
+  put_be32(r->bytes + 2, static_cast<uint32_t>(m1_qpps));
+  put_be32(r->bytes + 6, static_cast<uint32_t>(m2_qpps));
+  seal_write(r, 10);
+}
+
 Request make_write(uint8_t address, uint8_t command, const uint8_t* data, uint8_t n) {
   Request r;
-  r.bytes[0] = address;
-  r.bytes[1] = command;
-  if (n > kMaxRequest - 4) n = kMaxRequest - 4;
-  for (uint8_t i = 0; i < n; ++i) r.bytes[2 + i] = data[i];
-  const uint16_t crc = crc16_xmodem(r.bytes, static_cast<uint16_t>(2 + n));
-  r.bytes[2 + n] = static_cast<uint8_t>(crc >> 8);
-  r.bytes[3 + n] = static_cast<uint8_t>(crc);
-  r.length = static_cast<uint8_t>(4 + n);
-  r.kind = ReplyKind::Ack;
-  r.reply_len = 0;
+  fill_write(&r, address, command, data, n);
   return r;
 }
 
 Request make_read(uint8_t address, uint8_t command, uint8_t reply_len) {
   Request r;
-  r.bytes[0] = address;
-  r.bytes[1] = command;
-  r.length = 2;
-  r.kind = ReplyKind::Fixed;
-  r.reply_len = reply_len;
+  fill_read(&r, address, command, reply_len);
   return r;
 }
 
@@ -69,10 +85,9 @@ Request drive_speed_m2(uint8_t address, int32_t qpps) {
 }
 
 Request drive_speeds(uint8_t address, int32_t m1_qpps, int32_t m2_qpps) {
-  uint8_t d[8];
-  put_be32(d, static_cast<uint32_t>(m1_qpps));
-  put_be32(d + 4, static_cast<uint32_t>(m2_qpps));
-  return make_write(address, kDriveSpeeds, d, 8);
+  Request r;
+  fill_drive_speeds(&r, address, m1_qpps, m2_qpps);
+  return r;
 }
 
 static Request drive_accel_one(uint8_t address, uint8_t command, uint32_t accel, int32_t qpps) {
@@ -133,7 +148,7 @@ Request read_version(uint8_t address) {
 }
 
 Request read_status(uint8_t address, uint8_t status_bytes) {
-  return make_read(address, kReadStatus, status_bytes == 2 ? 2 : 4);
+  return make_read(address, kReadStatus, status_reply_len(status_bytes));
 }
 
 bool reply_crc_ok(const Request& req, const uint8_t* reply, uint8_t n) {

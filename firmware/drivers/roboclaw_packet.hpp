@@ -59,6 +59,16 @@ Request make_write(uint8_t address, uint8_t command, const uint8_t* data, uint8_
 /// A read of reply_len data bytes (ReplyKind::Fixed).
 Request make_read(uint8_t address, uint8_t command, uint8_t reply_len);
 
+// In-place builders (the tick's path: the request is written straight into
+// a queue slot, Engine::claim(), no temporary and no copy). Each leaves *r
+// exactly as the by-value builder of the same name returns it.
+/// make_write into *r.
+void fill_write(Request* r, uint8_t address, uint8_t command, const uint8_t* data, uint8_t n);
+/// make_read into *r.
+void fill_read(Request* r, uint8_t address, uint8_t command, uint8_t reply_len);
+/// drive_speeds (cmd 37) into *r.
+void fill_drive_speeds(Request* r, uint8_t address, int32_t m1_qpps, int32_t m2_qpps);
+
 Request set_serial_timeout(uint8_t address, uint8_t tenths_of_second);                          // 14
 Request drive_speed_m1(uint8_t address, int32_t qpps);                                          // 35
 Request drive_speed_m2(uint8_t address, int32_t qpps);                                          // 36
@@ -77,6 +87,10 @@ Request read_battery(uint8_t address);                 // 24: u16 [0.1 V]
 Request read_version(uint8_t address);                 // 21: text
 /// cmd 90: status_bytes is 2 (older firmware) or 4 (newer).
 Request read_status(uint8_t address, uint8_t status_bytes);
+/// cmd 90's reply data bytes for a status_bytes setting: 2, else 4.
+inline uint8_t status_reply_len(uint8_t status_bytes) {
+  return status_bytes == 2 ? 2 : 4;
+}
 
 // --- replies -------------------------------------------------------------
 /// True when the last two bytes of reply[0..n) are the XMODEM CRC of the
@@ -86,7 +100,12 @@ bool reply_crc_ok(const Request& req, const uint8_t* reply, uint8_t n);
 int32_t be_s32(const uint8_t* p);
 uint32_t be_u32(const uint8_t* p);
 uint16_t be_u16(const uint8_t* p);
-void put_be32(uint8_t* p, uint32_t v);
+inline void put_be32(uint8_t* p, uint32_t v) {
+  p[0] = static_cast<uint8_t>(v >> 24);
+  p[1] = static_cast<uint8_t>(v >> 16);
+  p[2] = static_cast<uint8_t>(v >> 8);
+  p[3] = static_cast<uint8_t>(v);
+}
 
 struct EncoderReading {
   int32_t count;

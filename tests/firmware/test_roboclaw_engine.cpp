@@ -312,6 +312,30 @@ TEST_F(EngineTest, AQueuedRequestWithTheSameTagIsReplacedByTheNewerOne) {
   EXPECT_EQ(engine.pending(), 3u);
 }
 
+TEST_F(EngineTest, ClaimFillsTheQueueSlotInPlaceAndReplacesAWaitingOne) {
+  // In flight: tag 1. A claimed slot filled in place is what goes out, and a
+  // second claim of the same (sink, tag) returns that same waiting slot.
+  ASSERT_TRUE(engine.submit(read_encoders(0x80), &rec, 1));
+  engine.poll();
+  Request* r = engine.claim(&rec, 2);
+  ASSERT_NE(r, nullptr);
+  fill_drive_speeds(r, 0x80, 7, 7);
+  Request* again = engine.claim(&rec, 2);
+  EXPECT_EQ(again, r);
+  fill_drive_speeds(again, 0x80, 1000, -1000);
+  EXPECT_EQ(engine.pending(), 2u);
+  line.push_rx(kEncReply);
+  engine.poll();
+  EXPECT_EQ(std::vector<uint8_t>(line.tx.begin() + 2, line.tx.end()), kCmd37);
+}
+
+TEST_F(EngineTest, ClaimOnAFullQueueIsRefusedAndCounted) {
+  for (uint8_t t = 0; t < Engine::kQueueDepth; ++t) ASSERT_NE(engine.claim(&rec, t), nullptr);
+  EXPECT_EQ(engine.claim(&rec, 200), nullptr);
+  EXPECT_EQ(engine.refused(), 1u);
+  EXPECT_EQ(engine.pending(), Engine::kQueueDepth);
+}
+
 TEST_F(EngineTest, PollAtAnEarlierTimeNeverTimesOutAndStillTakesTheReply) {
   // The idle pass judges the timeout by the caller's now_us: a time at or
   // before the deadline does not fail the attempt, even when the clock is

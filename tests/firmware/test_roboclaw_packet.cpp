@@ -1,6 +1,7 @@
 // Byte-exact against independently computed vectors (protocol: docs/hardware.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "drivers/roboclaw_packet.hpp"
@@ -111,4 +112,28 @@ TEST(RoboClawPacket, ReplyCrcCoversAddressAndCommand) {
   bad[6] ^= 1;
   EXPECT_FALSE(reply_crc_ok(read_encoder(0x80, 1), bad, 7));
   EXPECT_FALSE(reply_crc_ok(read_encoder(0x80, 1), a, 1));
+}
+
+TEST(RoboClawPacket, InPlaceBuildersOverwriteEveryFieldTheyOwn) {
+  // A slot that held another request (every byte 0xAA) ends up exactly as
+  // the by-value builders and the RoboClaw vectors say.
+  Request r;
+  std::fill(reinterpret_cast<uint8_t*>(&r), reinterpret_cast<uint8_t*>(&r) + sizeof r, 0xAA);
+  fill_drive_speeds(&r, 0x80, 1000, -1000);
+  EXPECT_EQ(bytes(r),
+            (std::vector<uint8_t>{0x80, 0x25, 0x00, 0x00, 0x03, 0xE8, 0xFF, 0xFF, 0xFC, 0x18, 0x82, 0x90}));
+  EXPECT_EQ(r.kind, ReplyKind::Ack);
+  EXPECT_EQ(r.reply_len, 0);
+  const uint8_t ten = 10;
+  fill_write(&r, 0x80, kSetSerialTimeout, &ten, 1);
+  EXPECT_EQ(bytes(r), (std::vector<uint8_t>{0x80, 0x0E, 0x0A, 0xB9, 0x1F}));
+  EXPECT_EQ(r.kind, ReplyKind::Ack);
+  fill_read(&r, 0x80, kReadEncoders, 8);
+  EXPECT_EQ(bytes(r), (std::vector<uint8_t>{0x80, 0x4E}));
+  EXPECT_EQ(r.kind, ReplyKind::Fixed);
+  EXPECT_EQ(r.reply_len, 8);
+  fill_read(&r, 0x81, kReadStatus, status_reply_len(2));
+  EXPECT_EQ(r.reply_len, 2);
+  EXPECT_EQ(status_reply_len(4), 4);
+  EXPECT_EQ(status_reply_len(3), 4);
 }
