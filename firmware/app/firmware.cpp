@@ -107,6 +107,10 @@ void Firmware::refresh_output_scales() {
   limits_one_tick_.rate_max = mrad_toward_zero(controller_.params().wheel_rate_max);
   limits_one_tick_.track_step = rounded_product(cfg_.safety.wheel_accel_max, mrad_per_period);
   limits_one_tick_.ramp_step = rounded_product(cfg_.safety.watchdog_ramp, mrad_per_period);
+  // The safety timeouts in us (a 32-bit multiply is a library call on the AVR).
+  lock_timeout_us_ = static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u;
+  command_timeout_us_ = static_cast<uint32_t>(cfg_.safety.command_timeout_ms) * 1000u;
+  stop_window_us_ = static_cast<uint32_t>(cfg_.safety.command_stop_window_ms) * 1000u;
 }
 
 void Firmware::send_outputs() {
@@ -160,7 +164,7 @@ void Firmware::run_tick(uint8_t ticks) {
   if (ticks > 1) overruns_ = static_cast<uint16_t>(overruns_ + ticks - 1);
   const uint32_t period_us = hal_.ticks->period_us();
   const uint8_t merged = ticks > 5 ? 5 : ticks;  ///< periods this tick stands for
-  const uint32_t dt_us = period_us * merged;
+  const uint32_t dt_us = merged == 1 ? period_us : period_us * merged;
   ++tick_count_;
   advance_phases();
 
@@ -186,16 +190,15 @@ void Firmware::run_tick(uint8_t ticks) {
   if (mode_ == link::RunMode::Transform) measure_wheel_rates(tick_seconds(period_us, merged));
   const LockEvent ev = mode_ == link::RunMode::Transform
                            ? LockEvent::None
-                           : lock_.update(debouncer_.stable(), t0, cfg_.lock,
-                                          static_cast<uint32_t>(cfg_.safety.lock_timeout_ms) * 1000u, opened);
+                           : lock_.update(debouncer_.stable(), t0, cfg_.lock, lock_timeout_us_, opened);
   if (ev == LockEvent::Lost) latch(link::fault::kShapeMismatch);
   if (ev == LockEvent::Timeout) latch(link::fault::kLock);
   hal_.magnets->set_mask(lock_.magnets());
 
   // 3. command watchdog: stop-by in its last stop window (wheels at zero at
   // the timeout), then the latched fault.
-  const uint32_t timeout_us = static_cast<uint32_t>(cfg_.safety.command_timeout_ms) * 1000u;
-  const uint32_t window_us = static_cast<uint32_t>(cfg_.safety.command_stop_window_ms) * 1000u;
+  const uint32_t timeout_us = command_timeout_us_;
+  const uint32_t window_us = stop_window_us_;
   // The deadline holds whatever the mode: Idle with the wheels still turning
   // (a ClearFaults while driving ends the motion but leaves the gentle ramp)
   // is watched too, so the wheels are at zero by the timeout after the last
@@ -223,7 +226,9 @@ void Firmware::run_tick(uint8_t ticks) {
     // The supervisor's track step this tick (the core keeps the ICR path's
     // wheel rates within it, so the steering set that reaches the wheels is
     // the commanded one).
-    controller_.step(cmd, beta_angle_, dt_us, &out, &output_, limits_one_tick_.track_step * merged);
+    const int32_t track_step =
+        merged == 1 ? limits_one_tick_.track_step : limits_one_tick_.track_step * merged;
+    controller_.step(cmd, beta_angle_, dt_us, &out, &output_, track_step);
     core_us_last_ = static_cast<uint16_t>(hal_.clock->micros() - c0);
     probe(kCoreEnd);
     probe(static_cast<uint8_t>(kCoreMode + out.transient_mode));
@@ -276,8 +281,10 @@ void Firmware::run_tick(uint8_t ticks) {
     output_ = stop_by_deadline(output_, remaining_us - static_cast<int32_t>(dt_us), dt_us);
   } else {
     RateLimits lim = limits_one_tick_;  // for the `merged` periods this tick stands for
-    lim.track_step *= merged;
-    lim.ramp_step *= merged;
+    if (merged > 1) {
+      lim.track_step *= merged;
+      lim.ramp_step *= merged;
+    }
     output_ = limit_outputs(output_, target, om, lim);
   }
   stop_now_ = false;

@@ -119,7 +119,8 @@ class Firmware : public CommandInterface {
   void sample_switches(uint32_t now_us);
   void send_outputs();
   /// The integer output scales from the parameters (boot, set_param): QPPS
-  /// per mrad/s and the supervisor's per-tick limits. Float, off the tick.
+  /// per mrad/s, the supervisor's per-tick limits and the safety timeouts in
+  /// us. Float and 32-bit multiplies, off the tick.
   void refresh_output_scales();
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
   bool at_rest() const { return mode_ == link::RunMode::Idle && all_zero(output_); }
@@ -169,6 +170,9 @@ class Firmware : public CommandInterface {
   WheelRates core_target_ = zero_rates();
   QppsScale qpps_scale_ = {0, 0, 32768};
   RateLimits limits_one_tick_ = {0, 0, 0};  ///< for one period
+  uint32_t lock_timeout_us_ = 0;            ///< cfg_.safety.lock_timeout_ms [us]
+  uint32_t command_timeout_us_ = 0;         ///< cfg_.safety.command_timeout_ms [us]
+  uint32_t stop_window_us_ = 0;             ///< cfg_.safety.command_stop_window_ms [us]
   bool stop_now_ = false;
   uint32_t last_command_us_ = 0;
   uint16_t faults_ = 0;

@@ -1,6 +1,7 @@
 #include "drivers/calibration.hpp"
 
 #include "drivers/crc16.hpp"
+#include "htetro/fixed/fixed_math.hpp"  // mul16
 #include "htetro/scalar_math.hpp"
 
 namespace htetro {
@@ -115,17 +116,25 @@ int16_t apply_counts(const ModuleCalibration& c, uint16_t counts) {
   // < 0.9 fine unit; a single per-count factor rounded to an integer would
   // be off by up to 2.4e-6 relative, 2.5 units over a turn).
   constexpr uint8_t kIdxShift = kBits - 4;  // kCalPoints = 16 = 2^4
-  const uint32_t c16 = static_cast<uint32_t>(counts) << (16 - kBits);
-  const int32_t raw = static_cast<int32_t>(c16 * 15u + ((c16 * 22270u + 32768u) >> 16));
+  // The products by inline 16 x 16 multiplies (fixed::mul16; the plain
+  // expressions are libgcc's __muluhisi3 calls on the AVR, three a module);
+  // the same exact values.
+  const uint16_t c16 = static_cast<uint16_t>(static_cast<uint32_t>(counts) << (16 - kBits));
+  const int32_t raw =
+      static_cast<int32_t>(fixed::mul16(c16, 15u) + ((fixed::mul16(c16, 22270u) + 32768u) >> 16));
   // Correction: linear between the two neighbouring points (periodic).
   const uint8_t i = static_cast<uint8_t>(counts >> kIdxShift);
   const uint8_t j = static_cast<uint8_t>((i + 1) & (kCalPoints - 1));
   const int32_t frac = static_cast<int32_t>(counts & ((1u << kIdxShift) - 1u));  // of 2^kIdxShift
   const int32_t d = static_cast<int32_t>(c.correction[j]) - c.correction[i];
-  // d * frac / 2^kIdxShift in fine units = d * frac / 2^(kIdxShift - 4), rounded.
+  // d * frac / 2^kIdxShift in fine units = d * frac / 2^(kIdxShift - 4), rounded
+  // (|d| < 2^16, frac < 2^12: |d| * frac by mul16, then the sign).
   constexpr uint8_t kS = kIdxShift - 4;
   constexpr int32_t kHalf = kS ? static_cast<int32_t>(static_cast<int32_t>(1) << ((kS - 1) & 31)) : 0;
-  const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d * frac + kHalf) >> kS);
+  const uint32_t d_frac_mag =
+      fixed::mul16(static_cast<uint16_t>(d < 0 ? -d : d), static_cast<uint16_t>(frac));
+  const int32_t d_frac = d < 0 ? -static_cast<int32_t>(d_frac_mag) : static_cast<int32_t>(d_frac_mag);
+  const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d_frac + kHalf) >> kS);
   int32_t b = raw - static_cast<int32_t>(c.offset) * kFine - corr;
   // raw in [0, 2 pi), offset and correction within +-3.28 rad: at most two turns.
   while (b > kPiFine) b -= kTwoPiFine;

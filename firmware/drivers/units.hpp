@@ -47,9 +47,11 @@ QppsScale qpps_scale(float counts_per_wheel_rev);
 inline int32_t mrad_s_to_qpps(int16_t mrad, const QppsScale& s) {
   const uint16_t a = static_cast<uint16_t>(mrad < 0 ? -static_cast<int32_t>(mrad) : mrad);
   if (a >= s.sat_mrad) return mrad < 0 ? -kQppsLimit : kQppsLimit;
-  const uint32_t whole = fixed::mul16(a, static_cast<uint16_t>(s.whole)) +
-                         (fixed::mul16(a, static_cast<uint16_t>(s.whole >> 16)) << 16);
-  const uint32_t q = whole + ((fixed::mul16(a, s.frac) + 0x8000u) >> 16);
+  uint32_t q = fixed::mul16(a, static_cast<uint16_t>(s.whole)) + ((fixed::mul16(a, s.frac) + 0x8000u) >> 16);
+  // The high half of the scale is zero for any real motor (< 65,536 QPPS
+  // per mrad/s): its multiply only when it is not.
+  const uint16_t whole_hi = static_cast<uint16_t>(s.whole >> 16);
+  if (whole_hi) q += fixed::mul16(a, whole_hi) << 16;
   return mrad < 0 ? -static_cast<int32_t>(q) : static_cast<int32_t>(q);
 }
 

@@ -154,3 +154,49 @@ TEST(Calibration, CountsBitsRejectsWhatTheIntegerPathCannotTake) {
   EXPECT_EQ(calibration_counts_bits(128), 0);
   EXPECT_EQ(calibration_counts_bits(1UL << 17), 0);
 }
+
+namespace {
+/// apply_calibration_counts' integer formula in plain 64-bit arithmetic
+/// (fine unit 1e-4 / 16 rad; raw = c16 x 15 + c16 x 22270 / 2^16 rounded;
+/// the correction interpolated and rounded half up; wrapped to (-pi, pi]).
+int16_t reference_counts(const ModuleCalibration& c, uint32_t counts, int bits) {
+  const int64_t c16 = static_cast<int64_t>(counts) << (16 - bits);
+  const int64_t raw = c16 * 15 + ((c16 * 22270 + 32768) >> 16);
+  const int shift = bits - 4;
+  const uint32_t i = counts >> shift, j = (i + 1) & 15u;
+  const int64_t frac = counts & ((1u << shift) - 1u);
+  const int64_t d = static_cast<int64_t>(c.correction[j]) - c.correction[i];
+  const int s = shift - 4;
+  const int64_t half = s ? (int64_t{1} << (s - 1)) : 0;
+  const int64_t corr = static_cast<int64_t>(c.correction[i]) * 16 + ((d * frac + half) >> s);
+  int64_t b = raw - static_cast<int64_t>(c.offset) * 16 - corr;
+  while (b > 502655) b -= 1005310;
+  while (b <= -502655) b += 1005310;
+  return static_cast<int16_t>((b + 8) >> 4);
+}
+}  // namespace
+
+// Bit for bit (not only within the rounding): the inline 16 x 16 multiplies
+// of the AVR path give the exact products for every counts width the integer
+// path takes, every count, extreme corrections (neighbours 65,534 apart) too.
+TEST(Calibration, IntegerPathEqualsItsFormulaBitForBitForEveryWidth) {
+  uint32_t x = 4242u;
+  for (int bits = 8; bits <= 16; ++bits) {
+    for (int table = 0; table < 3; ++table) {
+      ModuleCalibration c;
+      x = x * 1664525u + 1013904223u;
+      c.offset = static_cast<int16_t>(x >> 16);
+      for (uint8_t k = 0; k < kCalPoints; ++k) {
+        x = x * 1664525u + 1013904223u;
+        c.correction[k] =
+            table == 2 ? static_cast<int16_t>((k & 1) ? 32767 : -32767) : static_cast<int16_t>(x >> 16);
+      }
+      const uint32_t n = 1UL << bits;
+      for (uint32_t counts = 0; counts < n; ++counts) {
+        ASSERT_EQ(apply_calibration_counts(c, static_cast<uint16_t>(counts), static_cast<uint8_t>(bits)),
+                  reference_counts(c, counts, bits))
+            << "bits " << bits << " counts " << counts << " table " << table;
+      }
+    }
+  }
+}
