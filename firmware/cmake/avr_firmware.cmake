@@ -2,7 +2,11 @@
 # AVR toolchain): htetro-fw.elf, .hex, size print + budget check, `flash`.
 set(HTETRO_FW_PORT "/dev/ttyACM0" CACHE STRING "serial port of the Mega for `flash`")
 
-set(HTETRO_FW_AVR_OPTS -ffunction-sections -fdata-sections -mcall-prologues)
+# No -mcall-prologues: its shared register save/restore routines cost
+# ~5 % of the tick and link (ticks + link 0.2035 -> 0.1984 without it, the
+# core median -635 cycles, outputs -1k) for 5.3 KB less flash; the flash
+# budget has room (README, issue 12).
+set(HTETRO_FW_AVR_OPTS -ffunction-sections -fdata-sections)
 target_compile_options(htetro_fw_app PRIVATE ${HTETRO_FW_AVR_OPTS})
 
 add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp avr/encoder_sampler.cpp)
