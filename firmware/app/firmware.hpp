@@ -119,7 +119,8 @@ class Firmware : public CommandInterface {
   void sample_switches(uint32_t now_us);
   void send_outputs();
   /// The integer output scales from the parameters (boot, set_param): QPPS
-  /// per mrad/s and the supervisor's per-tick limits. Float, off the tick.
+  /// per mrad/s, the supervisor's per-tick limits and the safety timeouts in
+  /// us. Float and 32-bit multiplies, off the tick.
   void refresh_output_scales();
   void latch(uint16_t bits) { faults_ = static_cast<uint16_t>(faults_ | bits); }
   bool at_rest() const { return mode_ == link::RunMode::Idle && all_zero(output_); }
@@ -169,6 +170,9 @@ class Firmware : public CommandInterface {
   WheelRates core_target_ = zero_rates();
   QppsScale qpps_scale_ = {0, 0, 32768};
   RateLimits limits_one_tick_ = {0, 0, 0};  ///< for one period
+  uint32_t lock_timeout_us_ = 0;            ///< cfg_.safety.lock_timeout_ms [us]
+  uint32_t command_timeout_us_ = 0;         ///< cfg_.safety.command_timeout_ms [us]
+  uint32_t stop_window_us_ = 0;             ///< cfg_.safety.command_stop_window_ms [us]
   bool stop_now_ = false;
   uint32_t last_command_us_ = 0;
   uint16_t faults_ = 0;
@@ -176,9 +180,8 @@ class Firmware : public CommandInterface {
   uint8_t bus_fault_modules_ = 0;
   uint8_t failsafe_pending_ = 0;  ///< modules due a cmd 14 (clear_faults, rotation)
 
-  float beta_[4] = {0, 0, 0, 0};
+  int16_t beta_e4_[4] = {0, 0, 0, 0};          ///< calibrated steering angles [1e-4 rad]
   fixed::Angle beta_angle_[4] = {0, 0, 0, 0};  ///< the same angles for the core
-  int16_t beta_e4_[4] = {0, 0, 0, 0};          ///< the same angles in telemetry's 1e-4 rad
   int16_t beta_d_e4_[4] = {0, 0, 0, 0};        ///< the core's last steering targets [1e-4 rad]
   float beta_dot_[4] = {0, 0, 0, 0};
   uint8_t transient_mode_ = 0;
