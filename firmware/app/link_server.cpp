@@ -13,35 +13,57 @@ namespace {
 constexpr uint8_t kOutOfRangeDetail = 3;
 }  // namespace
 
-LinkServer::LinkServer(CommandInterface& commands, hal::ByteStream& host)
-    : commands_(commands), host_(host) {}
+namespace {
+/// The compiler must not move the ring's byte stores past the head store
+/// that publishes them to the stream's interrupt.
+inline void memory_barrier() {
+#if defined(__GNUC__)
+  __asm__ __volatile__("" ::: "memory");
+#endif
+}
+}  // namespace
 
-bool LinkServer::queue_bytes(const uint8_t* b, size_t n) {
-  if (n == 0 || n > static_cast<size_t>(kTxRing - tx_used_)) {
+LinkServer::LinkServer(CommandInterface& commands, hal::ByteStream& host) : commands_(commands), host_(host) {
+  stream_drains_ = host_.attach_tx_ring(&ring_);
+}
+
+bool LinkServer::reserve(size_t payload_size) {
+  const uint8_t free_bytes = static_cast<uint8_t>(kTxCapacity - tx_pending());
+  if (payload_size == 0 || payload_size > link::kMaxPayload ||
+      link::max_wire_size(payload_size) > free_bytes) {
     ++tx_dropped_;
     return false;
   }
-  for (size_t i = 0; i < n; ++i) tx_[tx_head_++] = b[i];
-  tx_used_ = static_cast<uint16_t>(tx_used_ + n);
   return true;
+}
+
+void LinkServer::publish(uint8_t head) {
+  memory_barrier();
+  ring_.head = head;
+  if (stream_drains_) host_.tx_ring_written();
 }
 
 template <typename M>
 bool LinkServer::queue(const M& m) {
-  uint8_t wire[link::kMaxWireFrame];
-  return queue_bytes(wire, link::encode_message_frame(m, wire, sizeof wire));
+  uint8_t payload[link::kMaxPayload];
+  const size_t n = link::encode(m, payload, sizeof payload);
+  if (!reserve(n)) return false;
+  const uint8_t head = ring_.head;
+  publish(static_cast<uint8_t>(head + link::encode_frame_ring(payload, n, ring_.buf, head)));
+  return true;
 }
 
 void LinkServer::drain() {
-  while (tx_used_ > 0) {
+  for (;;) {
+    const uint8_t tail = ring_.tail;
+    const uint8_t used = static_cast<uint8_t>(ring_.head - tail);
+    if (used == 0) return;
     // Contiguous run from the tail, at most to the ring's end.
-    uint16_t run = static_cast<uint16_t>(kTxRing - tx_tail_);
-    if (run > tx_used_) run = tx_used_;
-    if (run > 255) run = 255;
-    const uint8_t took = host_.write(tx_ + tx_tail_, static_cast<uint8_t>(run));
+    const uint16_t to_end = static_cast<uint16_t>(kTxRing - tail);
+    const uint8_t run = to_end < used ? static_cast<uint8_t>(to_end) : used;
+    const uint8_t took = host_.write(ring_.buf + tail, run);
     if (took == 0) return;
-    tx_tail_ = static_cast<uint8_t>(tx_tail_ + took);
-    tx_used_ = static_cast<uint16_t>(tx_used_ - took);
+    ring_.tail = static_cast<uint8_t>(tail + took);
   }
 }
 
@@ -202,7 +224,7 @@ void LinkServer::send_telemetry() {
 }
 
 void LinkServer::poll() {
-  drain();
+  if (!stream_drains_) drain();
   // Bounded work per call: at most one frame handled or one telemetry
   // frame encoded, never both; bytes after a complete frame wait in the
   // receive ring for the next pass (microseconds later).
@@ -215,11 +237,16 @@ void LinkServer::poll() {
       handled = true;
     }
   }
-  if (!handled &&
-      (commands_.tick_count() - last_tick_ >= commands_.telemetry_every_ticks() || !sent_any_telemetry_)) {
-    send_telemetry();
+  if (!handled) {
+    // A frame can only fall due on a new tick: one check a tick
+    // (poll_when_needed skips the passes in between).
+    const uint32_t now = commands_.tick_count();
+    if (now != checked_tick_) {
+      if (now - last_tick_ >= commands_.telemetry_every_ticks() || !sent_any_telemetry_) send_telemetry();
+      checked_tick_ = now;
+    }
   }
-  drain();
+  if (!stream_drains_) drain();
 }
 
 }  // namespace fw

@@ -5,8 +5,11 @@
 //
 // Portable (HAL only, no heap, C++14): the same object runs on the AVR
 // (avr/main.cpp, statically allocated) and natively (tests, htetro-fw-sim).
-// RAM: the decoder's frame buffer (98 B) + the transmit ring (256 B) + a few
-// counters; no other buffers live between calls.
+// RAM: the decoder's frame buffer (98 B) + the transmit ring (256 B, 255
+// usable) + a few counters; no other buffers live between calls. Frames are
+// encoded straight into the ring (link::RingFrameWriter, no staging copy).
+// The ring is drained by write() each poll, or, when the stream accepts it
+// (ByteStream::attach_tx_ring: the AVR's host UART), by the stream itself.
 //
 // Rules it enforces on top of the parser (docs/protocol.md, "Handshake" and
 // "Sequence numbers"):
@@ -46,7 +49,8 @@ namespace fw {
 
 class LinkServer {
  public:
-  static constexpr uint16_t kTxRing = 256;  ///< transmit ring [bytes]; uint8_t indices wrap at it
+  static constexpr uint16_t kTxRing = 256;     ///< transmit ring [bytes]; uint8_t indices wrap at it
+  static constexpr uint8_t kTxCapacity = 255;  ///< bytes the ring holds (head == tail: empty)
   /// Received bytes handled per poll() at most (the AVR's receive ring is 64).
   static constexpr uint8_t kMaxRxPerPoll = 96;
 
@@ -60,6 +64,17 @@ class LinkServer {
   /// bytes of decoding and the ring's drain.
   void poll();
 
+  /// The main loop's pass: poll() only when it has work, else a few loads
+  /// and compares (inline). rx_waiting: the host stream has received bytes;
+  /// tick_count: the firmware's tick counter (both read inline by the
+  /// caller, who knows the concrete objects). Work is: bytes received, a
+  /// tick since the last telemetry check (a frame may be due), or ring bytes
+  /// to drain by write() (none when the stream drains the ring itself).
+  /// Equivalent to calling poll() every pass.
+  void poll_when_needed(bool rx_waiting, uint32_t tick_count) {
+    if (rx_waiting || tick_count != checked_tick_ || (!stream_drains_ && ring_.head != ring_.tail)) poll();
+  }
+
   /// Test hook: the protocol version this server speaks and advertises
   /// (default link::kProtocolVersion), to play an older or newer firmware.
   void set_protocol_version(uint16_t v) { protocol_ = v; }
@@ -69,6 +84,8 @@ class LinkServer {
   uint16_t rejected() const { return rejected_; }      ///< commands NACKed (wraps)
   uint16_t accepted() const { return accepted_; }      ///< commands ACKed / answered (wraps)
   uint16_t tx_dropped() const { return tx_dropped_; }  ///< frames not queued: ring full (wraps)
+  /// Bytes queued and not yet taken by the stream.
+  uint8_t tx_pending() const { return static_cast<uint8_t>(ring_.head - ring_.tail); }
   uint16_t last_seq() const { return last_accepted_seq_; }
 
  private:
@@ -78,17 +95,17 @@ class LinkServer {
   void send_telemetry();
   template <typename M>
   bool queue(const M& m);
-  bool queue_bytes(const uint8_t* b, size_t n);
+  bool reserve(size_t payload_size);
+  void publish(uint8_t head);
   void drain();
 
   CommandInterface& commands_;
   hal::ByteStream& host_;
   link::FrameDecoder decoder_;
   link::SeqTracker seq_;
-  uint8_t tx_[kTxRing];
-  uint8_t tx_head_ = 0;  ///< next byte written
-  uint8_t tx_tail_ = 0;  ///< next byte sent
-  uint16_t tx_used_ = 0;
+  hal::TxRing ring_;                     ///< head: next byte written; tail: next byte sent
+  bool stream_drains_ = false;           ///< host_ took the ring (attach_tx_ring): no write() drain
+  uint32_t checked_tick_ = 0xFFFFFFFFu;  ///< tick_count() of the last telemetry check
   uint16_t protocol_ = link::kProtocolVersion;
   bool handshake_ = false;
   bool sent_any_telemetry_ = false;

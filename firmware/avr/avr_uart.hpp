@@ -32,11 +32,12 @@ class Uart : public hal::ByteStream {
   uint8_t available() const override;
   int16_t read() override;
 
-  // Called from the USART's ISRs only. Inline (defined here) so that each
+  // Called from the USART's ISRs only. Inline (defined here, always_inline:
+  // -Os otherwise shares one out-of-line copy among the ISRs) so that each
   // ISR in avr/main.cpp compiles to straight-line code on a static object:
   // an out-of-line call makes the ISR save every call-clobbered register
   // (~130 cycles a byte measured, against ~50 inline).
-  void on_rx_complete() {
+  __attribute__((always_inline)) inline void on_rx_complete() {
     const uint8_t b = *r_.udr;
     const uint8_t head = rx_head_;
     const uint8_t next = static_cast<uint8_t>((head + 1) & (kRing - 1));
@@ -48,7 +49,7 @@ class Uart : public hal::ByteStream {
     barrier();
     rx_head_ = next;
   }
-  void on_data_register_empty() {
+  __attribute__((always_inline)) inline void on_data_register_empty() {
     const uint8_t tail = tx_tail_;
     if (tx_head_ == tail) {
       *r_.ucsrb = static_cast<uint8_t>(*r_.ucsrb & ~(1 << UDRIE0));
@@ -60,6 +61,13 @@ class Uart : public hal::ByteStream {
   }
 
   uint8_t rx_overflows() const { return rx_overflows_; }
+  /// Received bytes are waiting (inline, for the main loop's idle check).
+  bool rx_waiting() const { return rx_head_ != rx_tail_; }
+
+ protected:
+  void send(uint8_t b) { *r_.udr = b; }
+  void enable_udre() { *r_.ucsrb |= static_cast<uint8_t>(1 << UDRIE0); }
+  void disable_udre() { *r_.ucsrb = static_cast<uint8_t>(*r_.ucsrb & ~(1 << UDRIE0)); }
 
  private:
   // The indices are volatile, the ring buffers are not: without this the
@@ -73,6 +81,42 @@ class Uart : public hal::ByteStream {
   volatile uint8_t rx_head_ = 0, rx_tail_ = 0;
   volatile uint8_t tx_head_ = 0, tx_tail_ = 0;
   volatile uint8_t rx_overflows_ = 0;
+};
+
+/// The host link's USART: besides the Uart's own rings it sends the bytes of
+/// a 256-byte hal::TxRing it is given (the LinkServer's, attach_tx_ring), so
+/// a frame is encoded once into that ring and the interrupt takes it from
+/// there: no copy into the 64-byte ring, no poll pass a byte to move it.
+/// Once attached, write() must not be used (the interrupt serves the ring).
+class HostUart : public Uart {
+ public:
+  explicit HostUart(const UartRegs& r) : Uart(r) {}
+
+  bool attach_tx_ring(hal::TxRing* ring) override {
+    ring_ = ring;
+    return true;
+  }
+  void tx_ring_written() override { enable_udre(); }
+
+  /// USART data register empty, attached: the ring's next byte, or the
+  /// interrupt off when it is empty. Inline in the ISR (avr/main.cpp).
+  __attribute__((always_inline)) inline void on_ring_data_register_empty() {
+    hal::TxRing* const ring = ring_;
+    if (ring == nullptr) {  // not attached: the Uart's own ring
+      on_data_register_empty();
+      return;
+    }
+    const uint8_t tail = ring->tail;
+    if (ring->head == tail) {
+      disable_udre();
+      return;
+    }
+    send(ring->buf[tail]);
+    ring->tail = static_cast<uint8_t>(tail + 1);
+  }
+
+ private:
+  hal::TxRing* ring_ = nullptr;
 };
 
 }  // namespace avr

@@ -19,7 +19,8 @@ using namespace htetro::fw;
 
 namespace {
 
-avr::Uart serial0({&UCSR0A, &UCSR0B, &UCSR0C, &UBRR0L, &UBRR0H, &UDR0});  // host (USB)
+// host (USB): its interrupt sends the LinkServer's transmit ring
+avr::HostUart serial0({&UCSR0A, &UCSR0B, &UCSR0C, &UBRR0L, &UBRR0H, &UDR0});
 avr::Uart serial1({&UCSR1A, &UCSR1B, &UCSR1C, &UBRR1L, &UBRR1H, &UDR1});  // RoboClaw line 0
 avr::Uart serial2({&UCSR2A, &UCSR2B, &UCSR2C, &UBRR2L, &UBRR2H, &UDR2});  // RoboClaw line 1
 #if defined(HTETRO_FW_ENCODER_AS5048A)
@@ -58,7 +59,7 @@ LinkServer host_link(app, serial0);
     GPIOR0 = kIsrEnd;               \
   }
 HTETRO_UART_ISR(USART0_RX_vect, serial0.on_rx_complete())
-HTETRO_UART_ISR(USART0_UDRE_vect, serial0.on_data_register_empty())
+HTETRO_UART_ISR(USART0_UDRE_vect, serial0.on_ring_data_register_empty())  // the LinkServer's ring
 HTETRO_UART_ISR(USART1_RX_vect, serial1.on_rx_complete())
 HTETRO_UART_ISR(USART1_UDRE_vect, serial1.on_data_register_empty())
 HTETRO_UART_ISR(USART2_RX_vect, serial2.on_rx_complete())
@@ -87,7 +88,9 @@ int main() {
   for (;;) {
     app.poll();
     GPIOR0 = 0x21;  // probe: LinkServer::poll begins (simavr harness, docs/avr_sim.md)
-    host_link.poll();
+    // The idle pass is a few inline loads and compares; poll() runs when
+    // bytes came in or a tick passed (the ring drains by interrupt).
+    host_link.poll_when_needed(serial0.rx_waiting(), app.tick_count());
     GPIOR0 = 0x22;  // probe: LinkServer::poll ends
   }
 }

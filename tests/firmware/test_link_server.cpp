@@ -298,6 +298,125 @@ TEST_F(LinkServerTest, PollHandlesOneFrameACallAndDefersTelemetry) {
   EXPECT_EQ(of_type(hl::MsgType::Telemetry).size(), 1u);
 }
 
+// A full transmit ring drops whole frames, counted, never a part of one:
+// the host still reads only intact frames once the stream takes bytes again.
+TEST_F(LinkServerTest, FullTransmitRingDropsWholeFramesOnly) {
+  fw.begin();
+  ASSERT_TRUE(fw.set_telemetry_hz(50));
+  host.tx_capacity = 0;  // the stream takes nothing: the ring fills
+  for (int i = 0; i < 6; ++i) link_tick();
+  const size_t frame = hl::max_wire_size(hl::kTelemetrySize);
+  const size_t fit = LinkServer::kTxCapacity / frame;  // 2 telemetry frames of 100 B
+  EXPECT_EQ(server.tx_pending(), fit * frame);
+  EXPECT_GE(server.tx_dropped(), 1u);
+  host.tx_capacity = 64;
+  server.poll();
+  server.poll();
+  server.poll();
+  server.poll();
+  EXPECT_EQ(server.tx_pending(), 0u);
+  EXPECT_EQ(of_type(hl::MsgType::Telemetry).size(), fit);
+  EXPECT_EQ(decoder.counters().bad_crc, 0u);
+  EXPECT_EQ(decoder.counters().bad_frame, 0u);
+}
+
+/// A stream that drains the server's ring itself, as the AVR host UART's
+/// interrupt does: take(k) sends up to k bytes from the ring's tail.
+class RingDrainingStream : public fake::ByteStream {
+ public:
+  bool attach_tx_ring(hal::TxRing* r) override {
+    ring = r;
+    return true;
+  }
+  void tx_ring_written() override { ++kicks; }
+  uint8_t write(const uint8_t* data, uint8_t n) override {
+    ++writes;
+    return fake::ByteStream::write(data, n);
+  }
+  void take(size_t k) {
+    while (k-- > 0 && ring->tail != ring->head) {
+      tx.push_back(ring->buf[ring->tail]);
+      ring->tail = static_cast<uint8_t>(ring->tail + 1);
+    }
+  }
+  hal::TxRing* ring = nullptr;
+  int kicks = 0;
+  int writes = 0;
+};
+
+// The zero-copy path: frames encoded into the ring are taken by the stream
+// (random chunks, the ring wrapping ~100 times) and decode intact, one
+// telemetry frame a tick; write() is never used, every frame kicks the stream.
+TEST_F(LinkServerTest, AStreamThatDrainsTheRingGetsEveryFrameIntact) {
+  RingDrainingStream ring_host;
+  LinkServer ring_server(fw, ring_host);
+  ASSERT_NE(ring_host.ring, nullptr);
+  fw.begin();
+  ASSERT_TRUE(fw.set_telemetry_hz(50));
+  uint32_t seed = 7u;
+  const int ticks_run = 260;
+  for (int t = 0; t < ticks_run; ++t) {
+    for (int i = 0; i < 20; ++i) {
+      clock.advance_us(1000);
+      fw.poll();
+      ring_server.poll_when_needed(!ring_host.rx.empty(), fw.tick_count());
+      seed = seed * 1664525u + 1013904223u;
+      ring_host.take(seed >> 28);  // 0..15 bytes a ms (the UART sends ~11.5)
+    }
+    ticks.pending = 1;
+    fw.poll();
+    ring_server.poll_when_needed(!ring_host.rx.empty(), fw.tick_count());
+  }
+  ring_host.take(1000);
+  size_t telemetry = 0;
+  for (uint8_t b : ring_host.tx) {
+    if (decoder.feed(b) == hl::FrameStatus::Frame) {
+      hl::Reply r;
+      ASSERT_TRUE(hl::parse_reply(decoder.payload(), decoder.payload_size(), &r).ok());
+      if (r.type == hl::MsgType::Telemetry) ++telemetry;
+    }
+  }
+  EXPECT_EQ(decoder.counters().bad_crc, 0u);
+  EXPECT_EQ(decoder.counters().bad_frame, 0u);
+  EXPECT_EQ(ring_server.tx_dropped(), 0u);
+  EXPECT_EQ(telemetry, static_cast<size_t>(ticks_run) + 1);  // + the first poll's frame
+  EXPECT_EQ(ring_host.writes, 0);
+  EXPECT_EQ(ring_host.kicks, static_cast<int>(telemetry));
+  EXPECT_GT(ring_host.tx.size(), 100u * 256u);  // the indices wrapped ~100 times
+}
+
+// poll_when_needed is poll() on every pass, minus the passes with nothing to
+// do: the same bytes reach the host as with poll() on every pass.
+TEST_F(LinkServerTest, PollWhenNeededSendsWhatPollSends) {
+  fw.begin();
+  lock(Shape::O);
+  handshake();
+  replies();
+  std::vector<uint8_t> every_pass, when_needed;
+  for (int variant = 0; variant < 2; ++variant) {
+    fake::ByteStream stream;
+    LinkServer s(fw, stream);
+    for (int t = 0; t < 12; ++t) {
+      if (t == 3) {
+        uint8_t wire[hl::kMaxWireFrame];
+        const size_t n = hl::encode_message_frame(hl::HelloCmd{100, hl::kProtocolVersion}, wire, sizeof wire);
+        stream.push_rx(std::vector<uint8_t>(wire, wire + n));
+      }
+      for (int i = 0; i < 20; ++i) {
+        if (variant == 0)
+          s.poll();
+        else
+          s.poll_when_needed(!stream.rx.empty(), fw.tick_count());
+      }
+      ticks.pending = 1;
+      fw.poll();
+    }
+    (variant == 0 ? every_pass : when_needed) = stream.tx;
+  }
+  EXPECT_GT(every_pass.size(), 0u);
+  EXPECT_EQ(when_needed, every_pass);
+}
+
 TEST_F(LinkServerTest, TelemetryRateIsTheParameterTelemetryHz) {
   fw.begin();
   float v = 0.0f;

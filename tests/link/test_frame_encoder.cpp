@@ -55,3 +55,39 @@ TEST(FrameEncoder, TooSmallBufferReturnsZeroAndStaysInBounds) {
   uint8_t out[32];
   EXPECT_EQ(hl::encode_frame(payload, 5, out, need), need);
 }
+
+// The ring encoder writes encode_frame's bytes from any head, wrapping at 256,
+// and touches nothing outside the frame (random payloads, every head, zeros
+// at random places so COBS blocks end everywhere, the ring's end included).
+TEST(FrameEncoder, RingFramesEqualEncodeFrameFromEveryHead) {
+  uint32_t seed = 12345u;
+  auto next = [&seed]() {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<uint8_t>(seed >> 24);
+  };
+  for (size_t head = 0; head < 256; ++head) {
+    for (int rep = 0; rep < 4; ++rep) {
+      const size_t n = 1u + next() % hl::kMaxPayload;
+      uint8_t payload[hl::kMaxPayload];
+      const uint8_t zero_every = static_cast<uint8_t>(1 + next() % 8);
+      for (size_t i = 0; i < n; ++i) payload[i] = (next() % zero_every == 0) ? 0 : next();
+      uint8_t flat[hl::kMaxWireFrame];
+      const size_t want = hl::encode_frame(payload, n, flat, sizeof flat);
+      ASSERT_EQ(want, hl::max_wire_size(n));
+      uint8_t ring[256];
+      for (uint8_t& b : ring) b = 0xA5;
+      ASSERT_EQ(hl::encode_frame_ring(payload, n, ring, static_cast<uint8_t>(head)), want);
+      for (size_t i = 0; i < want; ++i)
+        ASSERT_EQ(ring[(head + i) & 0xFF], flat[i]) << "head " << head << " n " << n << " byte " << i;
+      for (size_t i = want; i < 256; ++i) ASSERT_EQ(ring[(head + i) & 0xFF], 0xA5) << "wrote past the frame";
+    }
+  }
+}
+
+TEST(FrameEncoder, RingEncoderRefusesEmptyAndOversizePayloads) {
+  uint8_t ring[256] = {};
+  uint8_t payload[hl::kMaxPayload + 1] = {1};
+  EXPECT_EQ(hl::encode_frame_ring(payload, 0, ring, 250), 0u);
+  EXPECT_EQ(hl::encode_frame_ring(payload, hl::kMaxPayload + 1, ring, 250), 0u);
+  for (uint8_t b : ring) EXPECT_EQ(b, 0);
+}
