@@ -547,11 +547,17 @@ class FixedController {
   }
 
   // Section III-C: wheel rates with one common propulsion scale.
+  //
+  // The per-module terms in one pass; in the common case (no steering
+  // saturation, no wheel that limits the propulsion: scale 1) the rates
+  // straight from them, any other tick through wheel_rates_limited (out of
+  // line: its products and divisions stay off the common path's registers).
   void wheel_rates(int32_t omega, FixedCommand* out) const {
     const int32_t w = p_.wheel_rate_max;
     const int32_t k_omega = mul_s32<16>(p_.k_steer, omega);
     int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
     int32_t steer_peak = 0;
+    bool limited = false;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const int32_t v = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
       out->speed[i] = v;
@@ -560,20 +566,44 @@ class FixedController {
       const int32_t vi = (v > -65536 && v < 65536)
                              ? mul_s16<15>(p_.inv_wheel_radius, static_cast<int16_t>(v >> 1))
                              : mul_s32<16>(v, p_.inv_wheel_radius);
-      prop_l[i] = vi - k_omega;
-      prop_r[i] = vi + k_omega;
+      const int32_t pl = vi - k_omega, pr = vi + k_omega;
+      prop_l[i] = pl;
+      prop_r[i] = pr;
       // k beta_dot [rad/s Q16]: beta_dot in Q12 (|beta_dot| <= steer_rate_max
       // <= 6 rad/s < 8, within 2.4e-4 rad/s), k_steer x 4 (d / r_w <= 100).
-      steer[i] = mul_s16<14>(k_steer_x4_, static_cast<int16_t>(out->beta_dot[i] >> 4));
-      steer_peak = max32(steer_peak, abs32(steer[i]));
+      const int32_t st = mul_s16<14>(k_steer_x4_, static_cast<int16_t>(out->beta_dot[i] >> 4));
+      steer[i] = st;
+      steer_peak = max32(steer_peak, abs32(st));
+      // The wheel limits the scale when |P| > w -+ sign(P) S (what
+      // wheel_rates_limited's search finds, while |S| <= w).
+      limited = limited || (pl < 0 ? w - st : w + st) < abs32(pl) || (pr < 0 ? w + st : w - st) < abs32(pr);
     }
     out->steering_saturated = steer_peak > w;
+    if (out->steering_saturated || limited) {
+      wheel_rates_limited(prop_l, prop_r, steer, steer_peak, out);
+      return;
+    }
+    out->propulsion_scale = kQ30One;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      out->left[i] = clamp32(prop_l[i] - steer[i], -w, w);
+      out->right[i] = clamp32(prop_r[i] + steer[i], -w, w);
+    }
+  }
+
+  /// The steering terms scaled into the limit when one exceeds it (peak >
+  /// w), then s = min(1, min over wheels of (w -+ sign(P) S) / |P|) on the
+  /// propulsion terms and the speeds.
+  HTETRO_FIXED_NOINLINE void wheel_rates_limited(const int32_t prop_l[kModuleCount],
+                                                 const int32_t prop_r[kModuleCount],
+                                                 int32_t steer[kModuleCount], int32_t steer_peak,
+                                                 FixedCommand* out) const {
+    const int32_t w = p_.wheel_rate_max;
     if (out->steering_saturated) {
       const int32_t scale = ratio_q30(w, steer_peak);
       for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_q30_shared(steer[i], scale);
     }
-    // s = min(1, min over wheels of (w -+ sign(P) S) / |P|), as num/den.
-    // While no wheel has limited it (num = den = 1) the comparison is n < d.
+    // As num/den; while no wheel has limited it (num = den = 1) the
+    // comparison is n < d.
     int32_t num = 1, den = 1;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const int32_t pl = prop_l[i], pr = prop_r[i];

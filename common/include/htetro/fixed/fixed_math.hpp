@@ -583,7 +583,7 @@ const int32_t Tables<Tag>::atan_unit[257] HTETRO_FIXED_FLASH = {
     536870912L,
 };
 
-inline int32_t table_read(const int32_t* t, uint16_t i) {
+HTETRO_FIXED_INLINE int32_t table_read(const int32_t* t, uint16_t i) {
 #if defined(__AVR__)
   return static_cast<int32_t>(pgm_read_dword(t + i));
 #else
@@ -593,21 +593,21 @@ inline int32_t table_read(const int32_t* t, uint16_t i) {
 
 /// (a * f) / 2^16 rounded toward zero for a 16-bit f: two 16 x 16 products
 /// (equal to mul_shift<16>(a, f)).
-inline int32_t mul_u16_shift16(int32_t a, uint16_t f) {
+HTETRO_FIXED_INLINE int32_t mul_u16_shift16(int32_t a, uint16_t f) {
   const uint32_t m = magnitude(a);
   const uint32_t r = mul16(static_cast<uint16_t>(m >> 16), f) + (mul16(static_cast<uint16_t>(m), f) >> 16);
   return a < 0 ? static_cast<int32_t>(0u - r) : static_cast<int32_t>(r);
 }
 
 /// t[i] + (t[i+1] - t[i]) * frac / 2^16, frac in [0, 2^16).
-inline int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
+HTETRO_FIXED_INLINE int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
   const int32_t a = table_read(t, i);
   const int32_t b = table_read(t, static_cast<uint16_t>(i + 1));
   return a + mul_u16_shift16(b - a, frac);
 }
 
 /// sin of the first quarter: x in [0, 2^30] (0 .. pi/2), Q30.
-inline int32_t sin_first_quarter(uint32_t x) {
+HTETRO_FIXED_INLINE int32_t sin_first_quarter(uint32_t x) {
   if (x >= (1UL << 30)) return kQ30One;
   return table_lerp(Tables<>::sin_quarter, bits16<22>(x), bits16<6>(x));
 }
@@ -640,7 +640,7 @@ inline void sincos(Angle a, int32_t* s, int32_t* c) {
 }
 
 /// cos of an angle, Q30, from one table interpolation (sincos needs two).
-inline int32_t cos_q30(Angle a) {
+HTETRO_FIXED_INLINE int32_t cos_q30(Angle a) {
   const uint32_t u = static_cast<uint32_t>(a) + (1UL << 30);  // cos a = sin(a + pi/2)
   const uint8_t quadrant = static_cast<uint8_t>(bits16<30>(u));
   const uint32_t x = u & ((1UL << 30) - 1u);
@@ -654,7 +654,7 @@ struct Octant {
   uint32_t ratio;  ///< min(|x|, |y|) / max(|x|, |y|), Q20
   bool swap;       ///< |y| > |x|
 };
-inline Octant octant(int32_t y, int32_t x) {
+HTETRO_FIXED_INLINE Octant octant(int32_t y, int32_t x) {
   // Magnitudes in uint32 (|kInt32Min| fits).
   uint32_t ax = magnitude(x);
   uint32_t ay = magnitude(y);
@@ -672,12 +672,12 @@ inline Octant octant(int32_t y, int32_t x) {
   return o;
 }
 /// A table at a Q20 ratio in [0, 1].
-inline int32_t table_at_ratio(const int32_t* t, uint32_t r) {
+HTETRO_FIXED_INLINE int32_t table_at_ratio(const int32_t* t, uint32_t r) {
   return r >= (1UL << 20) ? table_read(t, 256)
                           : table_lerp(t, bits16<12>(r), static_cast<uint16_t>(bits16<0>(r) << 4));
 }
 /// The octant's angle, atan(ratio) folded out to the quadrants of (x, y).
-inline Angle octant_angle(const Octant& o, int32_t y, int32_t x) {
+HTETRO_FIXED_INLINE Angle octant_angle(const Octant& o, int32_t y, int32_t x) {
   uint32_t t = static_cast<uint32_t>(table_at_ratio(Tables<>::atan_unit, o.ratio));
   if (o.swap) t = (1UL << 30) - t;  // atan(1/q) = pi/2 - atan(q)
   uint32_t a = t;
@@ -696,7 +696,7 @@ inline Angle atan2(int32_t y, int32_t x) {
 /// ratio q: the larger component cos(atan q) = 1 / sqrt(1 + q^2) by table
 /// (within 2e-6), the smaller q times it (within 3e-6), instead
 /// of a sincos of the angle. (x, y) != (0, 0).
-inline Angle atan2_unit(int32_t y, int32_t x, int32_t* c, int32_t* s) {
+HTETRO_FIXED_INLINE Angle atan2_unit(int32_t y, int32_t x, int32_t* c, int32_t* s) {
   const Octant o = octant(y, x);
   const int32_t major = table_at_ratio(Tables<>::inv_hypot, o.ratio);
   // Q30 x Q20 >> 20 (a Q15 q, ~4e-5, moved lambda ticks across their branch
