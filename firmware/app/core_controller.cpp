@@ -77,13 +77,12 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
   }
   const fixed::FixedTwist t = {fixed::to_q16(cmd.vx), fixed::to_q16(cmd.vy), fixed::to_q16(cmd.omega)};
   fixed_.step(t, beta, dt_q16_from_us(dt_us), &last_);
-  for (uint8_t i = 0; i < kModuleCount; ++i) {
-    last_beta_[i] = beta[i];
-    out->left_mrad[i] = mrad_from_q16(last_.left[i]);
-    out->right_mrad[i] = mrad_from_q16(last_.right[i]);
-    out->beta_d_e4[i] = e4_from_angle(last_.beta_d[i]);
-    out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
-  }
+  // One conversion a loop: few values live at once (no stack spills on the AVR).
+  for (uint8_t i = 0; i < kModuleCount; ++i) last_beta_[i] = beta[i];
+  for (uint8_t i = 0; i < kModuleCount; ++i) out->left_mrad[i] = mrad_from_q16(last_.left[i]);
+  for (uint8_t i = 0; i < kModuleCount; ++i) out->right_mrad[i] = mrad_from_q16(last_.right[i]);
+  for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_d_e4[i] = e4_from_angle(last_.beta_d[i]);
+  for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
   out->finite = true;  // integers
   out->scale_e4 = e4_from_scale_q30(last_.propulsion_scale);
   out->transient_mode = static_cast<uint8_t>(last_.mode);

@@ -111,7 +111,7 @@ HTETRO_FIXED_INLINE int32_t mul_s16_u16(int16_t hi, uint16_t b) {
 }
 /// Binary angle (2^32 a turn) -> 1e-4 rad, rounded to nearest, in integers:
 /// a x 2 pi 1e4 / 2^32 with a = hi 2^16 + lo, 2 pi 1e4 = 62832 - 9629 / 2^16.
-inline int16_t e4_from_angle(fixed::Angle a) {
+HTETRO_FIXED_INLINE int16_t e4_from_angle(fixed::Angle a) {
   const uint32_t u = static_cast<uint32_t>(a);
   const int16_t hi = static_cast<int16_t>(static_cast<uint16_t>(u >> 16));  // -32768 .. 32767
   const uint16_t lo = static_cast<uint16_t>(u);
@@ -119,11 +119,13 @@ inline int16_t e4_from_angle(fixed::Angle a) {
                          (mul_s16_u16(hi, 9629u) >> 16);
   return static_cast<int16_t>((scaled + int32_t{0x8000}) >> 16);
 }
-/// Q30 propulsion scale in [0, 1] -> 1e-4, rounded: s x 1e4 / 2^30 = (s / 2^10) x 625 / 2^16.
+/// Q30 propulsion scale in [0, 1] -> 1e-4, rounded: s x 1e4 / 2^30 as
+/// floor(s x 10000 / 2^16) (one inline 32 x 16 multiply), then / 2^14
+/// rounded half up from its bytes (no library multiply, no shift loop).
 inline int16_t e4_from_scale_q30(int32_t s) {
-  return static_cast<int16_t>(((s >> 10) * int32_t{625} + int32_t{0x8000}) >> 16);
+  const int32_t x = fixed::mul_s16<16>(s, 10000);  // 0 .. 163840000
+  return static_cast<int16_t>(fixed::bits16<14>(static_cast<uint32_t>(x) + 8192u));
 }
-
 /// dt [us] -> Q16 s, rounded (no division).
 inline int32_t dt_q16_from_us(uint32_t dt_us) {
   // 2^16 / 1e6 = 0.065536 = 4295 / 65536 (+0.0001 %); dt_us <= 10^6.

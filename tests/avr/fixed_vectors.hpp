@@ -87,6 +87,11 @@ inline void hash_multiplies(Hash* hash, uint16_t count) {
     hash->add(static_cast<uint32_t>(fixed::bits16<22>(static_cast<uint32_t>(a))) |
               (static_cast<uint32_t>(fixed::bits16<6>(static_cast<uint32_t>(c))) << 16));
     hash->add(static_cast<uint32_t>(fixed::sat_add32(a, c)));
+    // The restoring division (asm on the AVR) on num < den < 2^31 of every size.
+    const uint32_t den = (fixed::magnitude(c) >> 1) | 1u, num = (fixed::magnitude(a) >> 1) % den;
+    hash->add(fixed::fraction_bits(num, den, 20));
+    hash->add(fixed::fraction_bits(num, den, 30));
+    hash->add(fixed::fraction_bits(num, den, static_cast<uint8_t>(n % 33)));
   }
 }
 

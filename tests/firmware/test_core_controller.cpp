@@ -78,4 +78,25 @@ TEST(CoreBoundary, E4FromAngleIsRoundedToNearest) {
   EXPECT_EQ(e4_from_angle(htetro::fixed::kInt32Max), 31416);
 }
 
+// The propulsion scale [Q30, 0..1] -> 1e-4: rounded to nearest except
+// within 1e-4 of a tie (the multiply's floor, < 6e-5 units), 0 and 1 exact.
+TEST(CoreBoundary, E4FromScaleIsRoundedToNearest) {
+  long near_tie = 0, checked = 0;
+  for (int64_t s = 0; s <= (1LL << 30); s += 997) {
+    const double exact = static_cast<double>(s) * 1e4 / 1073741824.0;
+    const int got = e4_from_scale_q30(static_cast<int32_t>(s));
+    if (std::fabs(exact - std::floor(exact) - 0.5) < 1e-4) {
+      ++near_tie;
+      ASSERT_LE(std::fabs(got - exact), 0.5001) << s;
+    } else {
+      ASSERT_EQ(got, static_cast<int>(std::floor(exact + 0.5))) << s;
+    }
+    ++checked;
+  }
+  EXPECT_LT(near_tie * 1000, checked);
+  EXPECT_EQ(e4_from_scale_q30(0), 0);
+  EXPECT_EQ(e4_from_scale_q30(1 << 30), 10000);
+  EXPECT_EQ(e4_from_scale_q30(1 << 29), 5000);
+}
+
 }  // namespace

@@ -29,7 +29,7 @@ namespace fixed {
 
 /// Spread of headings [Angle] as lines (mod pi) over the used modules,
 /// measured from the first used one (htetro::heading_spread).
-inline Angle heading_spread(const Angle phi[kModuleCount], const bool use[kModuleCount]) {
+HTETRO_FIXED_INLINE Angle heading_spread(const Angle phi[kModuleCount], const bool use[kModuleCount]) {
   Angle lo = 0, hi = 0, base = 0;
   bool first = true;
   for (uint8_t i = 0; i < kModuleCount; ++i) {

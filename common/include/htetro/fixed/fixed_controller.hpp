@@ -310,7 +310,7 @@ class FixedController {
   /// (kp e + ki integral + kd (e - prev) / dt) dt = kp dt e + ki dt integral + kd (e - prev).
   /// No 64-bit arithmetic: avr-gcc calls library routines for every int64
   /// compare and add.
-  int32_t pid_step(Angle e) {
+  HTETRO_FIXED_INLINE int32_t pid_step(Angle e) {
     // integral += e dt, clamped [Angle s].
     integral_ = clamp32(sat_add32(integral_, mul_s16<16>(e, dt16_)), -p_.integral_max, p_.integral_max);
     // Saturating: kp dt reaches 5 (kp 50, dt 0.1 s).
@@ -340,6 +340,7 @@ class FixedController {
         static_cast<int16_t>(dt_q16 < 32768 ? dt_q16 : 32767);  // dt < 0.5 s (the firmware caps it at 0.1 s)
     ki_dt_ = mul_q16(p_.ki, dt_q16);
     step_max_ = angle_from_rad_q16(mul_q16(p_.steer_rate_max, dt_q16));
+    sincos(step_max_, &sin_step_max_, &cos_step_max_);  // the lambda rule's rate limits
     // beta_dot [rad/s, Q16] = delta [Angle] x (2 pi / 2^32) / dt x 2^16 = delta x k / 2^32,
     // k = 2 pi 2^32 / dt_q16 (one 64-bit division per dt change).
     rate_per_angle_ = static_cast<int32_t>(26986075409LL / dt_q16);
@@ -471,10 +472,12 @@ class FixedController {
   }
 
   /// Rule (*) of steering_transient.hpp in the body or the cot frame.
-  static bool lambda_steps(const int32_t hx[kModuleCount], const int32_t hy[kModuleCount],
-                           const int32_t dir_x[kModuleCount], const int32_t dir_y[kModuleCount],
-                           const Angle err[kModuleCount], const bool use[kModuleCount], uint8_t m, Angle dm,
-                           bool cot, Angle step_max, Angle delta[kModuleCount]) {
+  bool lambda_steps(const int32_t hx[kModuleCount], const int32_t hy[kModuleCount],
+                    const int32_t dir_x[kModuleCount], const int32_t dir_y[kModuleCount],
+                    const Angle err[kModuleCount], const bool use[kModuleCount], uint8_t m, Angle dm,
+                    bool cot, Angle step_max, Angle delta[kModuleCount]) const {
+    // sin and cos of step_max (set_dt), for the rate limits.
+    const int32_t sin_st = sin_step_max_, cos_st = cos_step_max_;
     const int32_t near_singular = 53687091L;  // 0.05 in Q30
     // e[i] = sin(a_i,d - a_i) = sd c - cd s, shared by the rate limits and the steps.
     int32_t s[kModuleCount], c[kModuleCount], sd[kModuleCount], cd[kModuleCount], e[kModuleCount];
@@ -504,14 +507,8 @@ class FixedController {
       w_ref = ratio_q30(static_cast<int32_t>(magnitude(n_ref)), static_cast<int32_t>(magnitude(d_ref)));
     }
     int32_t w = w_ref;
-    int32_t sin_st = 0, cos_st = kQ30One;
-    bool have_st = false;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       if (!use[i] || i == m || angle_abs(err[i]) <= step_max) continue;
-      if (!have_st) {
-        sincos(step_max, &sin_st, &cos_st);
-        have_st = true;
-      }
       const int32_t sst = err[i] > 0 ? sin_st : -sin_st;
       const int32_t cn = mul_q30_shared(c[i], cos_st) - mul_q30_shared(s[i], sst);
       if (cn < near_singular) return false;
@@ -634,13 +631,14 @@ class FixedController {
   int32_t integral_ = 0;  ///< [Angle s]
   Angle previous_ = 0;
   bool has_previous_ = false;
-  int32_t dt_q16_ = 0;             ///< dt of the cached constants (0: none)
-  int32_t kp_dt_ = 0, ki_dt_ = 0;  ///< gains x dt, Q16
-  bool kp_dt_small_ = false;       ///< kp_dt_ fits int16 (mul_kp_dt)
-  int16_t dt16_ = 0;               ///< dt [s] Q16 as int16
-  Angle step_max_ = 0;             ///< steer_rate_max dt
-  int32_t rate_per_angle_ = 0;     ///< 2 pi 2^32 / dt_q16 (set_dt)
-  int32_t k_steer_x4_ = 0;         ///< d / r_w, Q18 (wheel_rates)
+  int32_t dt_q16_ = 0;                                 ///< dt of the cached constants (0: none)
+  int32_t kp_dt_ = 0, ki_dt_ = 0;                      ///< gains x dt, Q16
+  bool kp_dt_small_ = false;                           ///< kp_dt_ fits int16 (mul_kp_dt)
+  int16_t dt16_ = 0;                                   ///< dt [s] Q16 as int16
+  Angle step_max_ = 0;                                 ///< steer_rate_max dt
+  int32_t sin_step_max_ = 0, cos_step_max_ = kQ30One;  ///< of step_max_, Q30
+  int32_t rate_per_angle_ = 0;                         ///< 2 pi 2^32 / dt_q16 (set_dt)
+  int32_t k_steer_x4_ = 0;                             ///< d / r_w, Q18 (wheel_rates)
   TransientMode last_mode_ = TransientMode::Idle;
   uint8_t last_reference_ = 0xFF;
 };

@@ -442,10 +442,49 @@ inline int32_t sat32(int64_t x) {
   return x > kInt32Max ? kInt32Max : (x < kInt32Min ? kInt32Min : static_cast<int32_t>(x));
 }
 
-/// floor(num 2^bits / den) for 0 <= num < den < 2^31 by restoring division
-/// (bits steps of shift-compare-subtract: the same bits on every target, no
-/// library division).
-inline uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
+/// floor(num 2^bits / den) for 0 <= num < den < 2^31 and bits <= 32 by
+/// restoring division (bits steps of shift-compare-subtract: the same bits
+/// on every target, no library division). On the AVR the loop in asm, the
+/// quotient bits shifted in inverted from the compare's carry: ~18 cycles a
+/// step (the compiled loop ~21).
+HTETRO_FIXED_INLINE uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
+#if defined(__AVR__)
+  if (bits == 0) return 0;
+  uint32_t q;
+  uint8_t steps = bits;
+  __asm__(
+      "clr %A0\n\t"
+      "clr %B0\n\t"
+      "clr %C0\n\t"
+      "clr %D0\n\t"
+      "1:\n\t"
+      "lsl %A1\n\t"
+      "rol %B1\n\t"
+      "rol %C1\n\t"
+      "rol %D1\n\t"
+      "cp %A1, %A3\n\t"
+      "cpc %B1, %B3\n\t"
+      "cpc %C1, %C3\n\t"
+      "cpc %D1, %D3\n\t"
+      "brcs 2f\n\t"
+      "sub %A1, %A3\n\t"
+      "sbc %B1, %B3\n\t"
+      "sbc %C1, %C3\n\t"
+      "sbc %D1, %D3\n\t"
+      "2:\n\t"
+      "rol %A0\n\t"
+      "rol %B0\n\t"
+      "rol %C0\n\t"
+      "rol %D0\n\t"
+      "dec %2\n\t"
+      "brne 1b\n\t"
+      : "=&r"(q), "+r"(num), "+r"(steps)
+      : "r"(den));
+  // The carry was set where the bit is 0; above the quotient's bits only 1s
+  // came in (the register started at 0, complemented now).
+  q = ~q;
+  return bits >= 32 ? q : q & ((1UL << (bits & 31)) - 1u);
+#else
   uint32_t r = 0;
   for (uint8_t k = 0; k < bits; ++k) {
     num <<= 1;
@@ -456,6 +495,7 @@ inline uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
     }
   }
   return r;
+#endif
 }
 
 /// clamp(num / den, 0, 1) in Q30 for den > 0 (30-step restoring division).
@@ -700,8 +740,17 @@ HTETRO_FIXED_INLINE Angle atan2_unit(int32_t y, int32_t x, int32_t* c, int32_t* 
   const Octant o = octant(y, x);
   const int32_t major = table_at_ratio(Tables<>::inv_hypot, o.ratio);
   // Q30 x Q20 >> 20 (a Q15 q, ~4e-5, moved lambda ticks across their branch
-  // thresholds).
-  const int32_t minor = mul_s32<20>(major, static_cast<int32_t>(o.ratio));
+  // thresholds), both >= 0: the high word of major x (ratio 2^12), the
+  // shift a byte move and a 16-bit one (mul_s32<20>'s 32-bit shifts by 12
+  // and 20 are bit loops under avr-gcc 5.4), exactly floor(major ratio / 2^20).
+  int32_t minor = major;
+  if (o.ratio < (1UL << 20)) {
+    const uint32_t r12 = (static_cast<uint32_t>(bits16<4>(o.ratio)) << 16) |
+                         static_cast<uint16_t>(static_cast<uint16_t>(o.ratio) << 12);
+    uint32_t hi, lo;
+    umul32(static_cast<uint32_t>(major), r12, &hi, &lo);
+    minor = static_cast<int32_t>(hi);
+  }
   const int32_t ux = o.swap ? minor : major;
   const int32_t uy = o.swap ? major : minor;
   *c = x < 0 ? -ux : ux;
