@@ -442,10 +442,49 @@ inline int32_t sat32(int64_t x) {
   return x > kInt32Max ? kInt32Max : (x < kInt32Min ? kInt32Min : static_cast<int32_t>(x));
 }
 
-/// floor(num 2^bits / den) for 0 <= num < den < 2^31 by restoring division
-/// (bits steps of shift-compare-subtract: the same bits on every target, no
-/// library division).
-inline uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
+/// floor(num 2^bits / den) for 0 <= num < den < 2^31 and bits <= 32 by
+/// restoring division (bits steps of shift-compare-subtract: the same bits
+/// on every target, no library division). On the AVR the loop in asm, the
+/// quotient bits shifted in inverted from the compare's carry: ~18 cycles a
+/// step (the compiled loop ~21).
+HTETRO_FIXED_INLINE uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
+#if defined(__AVR__)
+  if (bits == 0) return 0;
+  uint32_t q;
+  uint8_t steps = bits;
+  __asm__(
+      "clr %A0\n\t"
+      "clr %B0\n\t"
+      "clr %C0\n\t"
+      "clr %D0\n\t"
+      "1:\n\t"
+      "lsl %A1\n\t"
+      "rol %B1\n\t"
+      "rol %C1\n\t"
+      "rol %D1\n\t"
+      "cp %A1, %A3\n\t"
+      "cpc %B1, %B3\n\t"
+      "cpc %C1, %C3\n\t"
+      "cpc %D1, %D3\n\t"
+      "brcs 2f\n\t"
+      "sub %A1, %A3\n\t"
+      "sbc %B1, %B3\n\t"
+      "sbc %C1, %C3\n\t"
+      "sbc %D1, %D3\n\t"
+      "2:\n\t"
+      "rol %A0\n\t"
+      "rol %B0\n\t"
+      "rol %C0\n\t"
+      "rol %D0\n\t"
+      "dec %2\n\t"
+      "brne 1b\n\t"
+      : "=&r"(q), "+r"(num), "+r"(steps)
+      : "r"(den));
+  // The carry was set where the bit is 0; above the quotient's bits only 1s
+  // came in (the register started at 0, complemented now).
+  q = ~q;
+  return bits >= 32 ? q : q & ((1UL << (bits & 31)) - 1u);
+#else
   uint32_t r = 0;
   for (uint8_t k = 0; k < bits; ++k) {
     num <<= 1;
@@ -456,6 +495,7 @@ inline uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t bits) {
     }
   }
   return r;
+#endif
 }
 
 /// clamp(num / den, 0, 1) in Q30 for den > 0 (30-step restoring division).
@@ -583,7 +623,7 @@ const int32_t Tables<Tag>::atan_unit[257] HTETRO_FIXED_FLASH = {
     536870912L,
 };
 
-inline int32_t table_read(const int32_t* t, uint16_t i) {
+HTETRO_FIXED_INLINE int32_t table_read(const int32_t* t, uint16_t i) {
 #if defined(__AVR__)
   return static_cast<int32_t>(pgm_read_dword(t + i));
 #else
@@ -593,21 +633,21 @@ inline int32_t table_read(const int32_t* t, uint16_t i) {
 
 /// (a * f) / 2^16 rounded toward zero for a 16-bit f: two 16 x 16 products
 /// (equal to mul_shift<16>(a, f)).
-inline int32_t mul_u16_shift16(int32_t a, uint16_t f) {
+HTETRO_FIXED_INLINE int32_t mul_u16_shift16(int32_t a, uint16_t f) {
   const uint32_t m = magnitude(a);
   const uint32_t r = mul16(static_cast<uint16_t>(m >> 16), f) + (mul16(static_cast<uint16_t>(m), f) >> 16);
   return a < 0 ? static_cast<int32_t>(0u - r) : static_cast<int32_t>(r);
 }
 
 /// t[i] + (t[i+1] - t[i]) * frac / 2^16, frac in [0, 2^16).
-inline int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
+HTETRO_FIXED_INLINE int32_t table_lerp(const int32_t* t, uint16_t i, uint16_t frac) {
   const int32_t a = table_read(t, i);
   const int32_t b = table_read(t, static_cast<uint16_t>(i + 1));
   return a + mul_u16_shift16(b - a, frac);
 }
 
 /// sin of the first quarter: x in [0, 2^30] (0 .. pi/2), Q30.
-inline int32_t sin_first_quarter(uint32_t x) {
+HTETRO_FIXED_INLINE int32_t sin_first_quarter(uint32_t x) {
   if (x >= (1UL << 30)) return kQ30One;
   return table_lerp(Tables<>::sin_quarter, bits16<22>(x), bits16<6>(x));
 }
@@ -640,7 +680,7 @@ inline void sincos(Angle a, int32_t* s, int32_t* c) {
 }
 
 /// cos of an angle, Q30, from one table interpolation (sincos needs two).
-inline int32_t cos_q30(Angle a) {
+HTETRO_FIXED_INLINE int32_t cos_q30(Angle a) {
   const uint32_t u = static_cast<uint32_t>(a) + (1UL << 30);  // cos a = sin(a + pi/2)
   const uint8_t quadrant = static_cast<uint8_t>(bits16<30>(u));
   const uint32_t x = u & ((1UL << 30) - 1u);
@@ -654,7 +694,7 @@ struct Octant {
   uint32_t ratio;  ///< min(|x|, |y|) / max(|x|, |y|), Q20
   bool swap;       ///< |y| > |x|
 };
-inline Octant octant(int32_t y, int32_t x) {
+HTETRO_FIXED_INLINE Octant octant(int32_t y, int32_t x) {
   // Magnitudes in uint32 (|kInt32Min| fits).
   uint32_t ax = magnitude(x);
   uint32_t ay = magnitude(y);
@@ -672,12 +712,12 @@ inline Octant octant(int32_t y, int32_t x) {
   return o;
 }
 /// A table at a Q20 ratio in [0, 1].
-inline int32_t table_at_ratio(const int32_t* t, uint32_t r) {
+HTETRO_FIXED_INLINE int32_t table_at_ratio(const int32_t* t, uint32_t r) {
   return r >= (1UL << 20) ? table_read(t, 256)
                           : table_lerp(t, bits16<12>(r), static_cast<uint16_t>(bits16<0>(r) << 4));
 }
 /// The octant's angle, atan(ratio) folded out to the quadrants of (x, y).
-inline Angle octant_angle(const Octant& o, int32_t y, int32_t x) {
+HTETRO_FIXED_INLINE Angle octant_angle(const Octant& o, int32_t y, int32_t x) {
   uint32_t t = static_cast<uint32_t>(table_at_ratio(Tables<>::atan_unit, o.ratio));
   if (o.swap) t = (1UL << 30) - t;  // atan(1/q) = pi/2 - atan(q)
   uint32_t a = t;
@@ -696,12 +736,21 @@ inline Angle atan2(int32_t y, int32_t x) {
 /// ratio q: the larger component cos(atan q) = 1 / sqrt(1 + q^2) by table
 /// (within 2e-6), the smaller q times it (within 3e-6), instead
 /// of a sincos of the angle. (x, y) != (0, 0).
-inline Angle atan2_unit(int32_t y, int32_t x, int32_t* c, int32_t* s) {
+HTETRO_FIXED_INLINE Angle atan2_unit(int32_t y, int32_t x, int32_t* c, int32_t* s) {
   const Octant o = octant(y, x);
   const int32_t major = table_at_ratio(Tables<>::inv_hypot, o.ratio);
   // Q30 x Q20 >> 20 (a Q15 q, ~4e-5, moved lambda ticks across their branch
-  // thresholds).
-  const int32_t minor = mul_s32<20>(major, static_cast<int32_t>(o.ratio));
+  // thresholds), both >= 0: the high word of major x (ratio 2^12), the
+  // shift a byte move and a 16-bit one (mul_s32<20>'s 32-bit shifts by 12
+  // and 20 are bit loops under avr-gcc 5.4), exactly floor(major ratio / 2^20).
+  int32_t minor = major;
+  if (o.ratio < (1UL << 20)) {
+    const uint32_t r12 = (static_cast<uint32_t>(bits16<4>(o.ratio)) << 16) |
+                         static_cast<uint16_t>(static_cast<uint16_t>(o.ratio) << 12);
+    uint32_t hi, lo;
+    umul32(static_cast<uint32_t>(major), r12, &hi, &lo);
+    minor = static_cast<int32_t>(hi);
+  }
   const int32_t ux = o.swap ? minor : major;
   const int32_t uy = o.swap ? major : minor;
   *c = x < 0 ? -ux : ux;
