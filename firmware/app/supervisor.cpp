@@ -102,11 +102,12 @@ WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, O
   uint16_t mag_l[4], mag_r[4];
   uint8_t negative = 0;
   uint16_t largest = 0;
-  for (uint8_t i = 0; i < 4; ++i) {
+  uint8_t bit = 1;  // 1 << i (a variable shift is a loop on the AVR)
+  for (uint8_t i = 0; i < 4; ++i, bit = static_cast<uint8_t>(bit << 1)) {
     const int16_t gl = ramp ? 0 : clamp_rate(target.left[i], rate_max);
     const int16_t gr = ramp ? 0 : clamp_rate(target.right[i], rate_max);
-    mag_l[i] = change_of(previous.left[i], gl, static_cast<uint8_t>(1u << i), &negative);
-    mag_r[i] = change_of(previous.right[i], gr, static_cast<uint8_t>(0x10u << i), &negative);
+    mag_l[i] = change_of(previous.left[i], gl, bit, &negative);
+    mag_r[i] = change_of(previous.right[i], gr, static_cast<uint8_t>(bit << 4), &negative);
     if (mag_l[i] > largest) largest = mag_l[i];
     if (mag_r[i] > largest) largest = mag_r[i];
   }
@@ -131,8 +132,9 @@ WheelRates limit_outputs(const WheelRates& previous, const WheelRates& target, O
       mr = mr == largest ? static_cast<uint16_t>(held_step)
                          : static_cast<uint16_t>((fixed::mul16(mr, k) + 0x8000u) >> 16);
     }
-    out.left[i] = moved(previous.left[i], ml, (negative >> i) & 1u, rate_max);
-    out.right[i] = moved(previous.right[i], mr, (negative >> (4 + i)) & 1u, rate_max);
+    out.left[i] = moved(previous.left[i], ml, (negative & 0x01u) != 0, rate_max);
+    out.right[i] = moved(previous.right[i], mr, (negative & 0x10u) != 0, rate_max);
+    negative = static_cast<uint8_t>(negative >> 1);  // wheel i + 1's signs to bits 0 and 4
   }
   return out;
 }
