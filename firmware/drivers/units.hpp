@@ -44,7 +44,7 @@ QppsScale qpps_scale(float counts_per_wheel_rev);
 /// The products by inline 16 x 16 multiplies (fixed::mul16; the plain
 /// expressions are library calls on the AVR, sixteen a tick); exact, the
 /// same value as a * whole + ((a * frac + 2^15) >> 16).
-inline int32_t mrad_s_to_qpps(int16_t mrad, const QppsScale& s) {
+HTETRO_FIXED_INLINE int32_t mrad_s_to_qpps(int16_t mrad, const QppsScale& s) {
   const uint16_t a = static_cast<uint16_t>(mrad < 0 ? -static_cast<int32_t>(mrad) : mrad);
   if (a >= s.sat_mrad) return mrad < 0 ? -kQppsLimit : kQppsLimit;
   uint32_t q = fixed::mul16(a, static_cast<uint16_t>(s.whole)) + ((fixed::mul16(a, s.frac) + 0x8000u) >> 16);
