@@ -52,6 +52,8 @@ bool MotorBus::request_battery(uint8_t module) {
 }
 
 void MotorBus::poll() {
+  // Most passes between ticks find both lines done: no clock read then.
+  if (lines_[0]->quiescent() && lines_[1]->quiescent()) return;
   // One clock read for both lines' idle checks (the two lines run on the
   // board's one clock; a line that has work reads the clock again itself).
   const uint32_t now_us = lines_[0]->now_us();

@@ -90,7 +90,8 @@ class Engine {
   /// inline and cheap: nothing queued, or a reply awaited with no byte in
   /// and its timeout not yet passed (by now_us) returns at once; anything
   /// else runs the state machine (step()), which reads the clock itself.
-  void poll_at(uint32_t now_us) {
+  /// Always inline (-Os would make it a call with register saves).
+  __attribute__((always_inline)) void poll_at(uint32_t now_us) {
     if (state_ == State::Idle) {
       if (count_ == 0) return;
     } else if (state_ == State::Waiting && now_us - wait_start_us_ <= wait_us_ && line_.available() <= 0) {
@@ -101,6 +102,10 @@ class Engine {
 
   /// The engine's clock now [us].
   uint32_t now_us() const { return clock_.micros(); }
+
+  /// Nothing queued and nothing to settle: poll() would return at once
+  /// without reading the clock.
+  bool quiescent() const { return state_ == State::Idle && count_ == 0; }
 
   /// Requests queued or in flight.
   uint8_t pending() const { return count_; }
