@@ -64,6 +64,31 @@ TEST(TransientMode, TheIcrPathCompletesThePapersCourse) {
   EXPECT_LT(s.rms_y, 0.01);
 }
 
+/// Where the course's slip comes from (README, "Steering transients"): on
+/// the paper's course in the default simulation, shape L, either rule, the
+/// encoders' once-per-turn error (a module truly off the line it reads) is
+/// most of the true module slip: with it off the slip RMS falls below a
+/// quarter (measured: lambda 0.0045 -> 0.0007, ICR path 0.0051 -> 0.0005 m/s).
+TEST(TransientMode, TheEncodersOncePerTurnErrorIsMostOfTheCourseSlip) {
+  RunConfig cfg;
+  ASSERT_TRUE(config_for_profile("default", &cfg));
+  ASSERT_GT(cfg.sim.encoder.nonlinearity_amp, 0.0);
+  for (double mode : {0.0, 1.0}) {
+    RunOptions o;
+    o.course = default_course();
+    o.shape = htetro::Shape::L;
+    o.params = cfg.robot;
+    o.params.transient_mode = mode;
+    o.tracker = cfg.tracker;
+    const RunSummary with_error = run_simulation(o, cfg.sim);
+    SimConfig exact = cfg.sim;
+    exact.encoder.nonlinearity_amp = 0.0;
+    const RunSummary without = run_simulation(o, exact);
+    ASSERT_TRUE(with_error.completed && without.completed);
+    EXPECT_LT(without.slip_rms, 0.25 * with_error.slip_rms) << "transient_mode " << mode;
+  }
+}
+
 /// The ICR path on the paper's course, default disturbances: the steering
 /// set that reaches the wheels (the supervisor's output: measured angle plus
 /// the rate its wheels carry, SimRobot::on_tick) is concurrent within 1 mm on

@@ -126,6 +126,9 @@ struct CourseJob {
   htetro::Shape shape;
   bool icr;
   RunSummary s;
+  /// The same run with the encoders' once-per-turn error off
+  /// (EncoderConfig::nonlinearity_amp = 0): the slip the rule itself causes.
+  RunSummary exact;
 };
 
 }  // namespace
@@ -154,16 +157,23 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
   // 2. The course in the simulation, both rules.
   std::vector<CourseJob> jobs;
   for (htetro::Shape s : kOrder) {
-    for (bool icr : {false, true}) jobs.push_back({s, icr, {}});
+    for (bool icr : {false, true}) jobs.push_back({s, icr, {}, {}});
   }
-  run_parallel(jobs.size(), jobs_n, [&](size_t k) {
+  run_parallel(2 * jobs.size(), jobs_n, [&](size_t n) {
+    const size_t k = n / 2;
     RunOptions o;
     o.course = default_course();
     o.shape = jobs[k].shape;
     o.params = cfg.robot;
     o.params.transient_mode = jobs[k].icr ? 1.0 : 0.0;
     o.tracker = cfg.tracker;
-    jobs[k].s = run_simulation(o, cfg.sim);
+    if (n % 2 == 0) {
+      jobs[k].s = run_simulation(o, cfg.sim);
+    } else {
+      SimConfig exact = cfg.sim;
+      exact.encoder.nonlinearity_amp = 0.0;
+      jobs[k].exact = run_simulation(o, exact);
+    }
   });
 
   std::ofstream csv(dir + "/transients.csv");
@@ -210,6 +220,29 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
                     c.duration_max, c.arrived, c.count, s.completed ? 1 : 0, s.time, track, s.slip_rms,
                     s.slip_max, s.residual_rms_m, s.residual_max_m);
       csv << b;
+    }
+  }
+  // The slip the rule itself causes: the same course with the encoders'
+  // once-per-turn error off. With it on, a module whose encoder reads A
+  // sin(beta + phase) steers that far off its line unseen, and the error's
+  // sign flips with the way the module points (beta + pi), so which way each
+  // rule leaves each module pointing decides most of the slip above.
+  f << "\nThe same course with the encoders' once-per-turn error off (nonlinearity_amp = 0; else as above): "
+       "with it on, a module steers A sin(beta + phase) off its line without seeing it (A = "
+    << cfg.sim.encoder.nonlinearity_amp
+    << " rad here), and the sign of that error flips with the way the module points (beta + pi), so "
+       "which way each rule leaves each module pointing decides most of the slip above; this table is "
+       "the slip the steering rule itself causes.\n\n"
+       "| shape | rule | course time [s] | slip RMS [m/s] | slip max [m/s] |\n|---|---|---|---|---|\n";
+  for (int si = 0; si < 7; ++si) {
+    for (int mode = 0; mode < 2; ++mode) {
+      const RunSummary& s = jobs[static_cast<size_t>(si * 2 + mode)].exact;
+      all = all && s.completed;
+      char b[200];
+      std::snprintf(b, sizeof b, "| %c | %s | %s%.2f | %.4f | %.4f |\n", htetro::shape_letter(kOrder[si]),
+                    mode ? "ICR path" : "lambda", s.completed ? "" : "NOT completed ", s.time, s.slip_rms,
+                    s.slip_max);
+      f << b;
     }
   }
   f << "\nFigure: transients.png. Data: transients.csv.\n";
