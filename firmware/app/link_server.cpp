@@ -219,7 +219,10 @@ void LinkServer::send_telemetry() {
   m.bad_crc = k.bad_crc;
   m.rejected = rejected_;
   m.last_seq = last_accepted_seq_;
-  queue(m);
+  if (reserve(link::kTelemetrySize)) {
+    const uint8_t head = ring_.head;
+    publish(static_cast<uint8_t>(head + link::encode_telemetry_frame_ring(m, ring_.buf, head)));
+  }
   probe(kTelemetryEnd);
 }
 

@@ -40,7 +40,7 @@ uint8_t Uart::tx_free() const {
 }
 
 uint8_t Uart::available() const {
-  return static_cast<uint8_t>((rx_head_ - rx_tail_) & (kRing - 1));
+  return available_inline();
 }
 
 int16_t Uart::read() {

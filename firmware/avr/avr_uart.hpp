@@ -37,17 +37,20 @@ class Uart : public hal::ByteStream {
   // ISR in avr/main.cpp compiles to straight-line code on a static object:
   // an out-of-line call makes the ISR save every call-clobbered register
   // (~130 cycles a byte measured, against ~50 inline).
-  __attribute__((always_inline)) inline void on_rx_complete() {
+  // on_rx_complete returns the byte stored, or -1 when the ring was full
+  // (the byte is dropped and counted); the ISRs that do not need it ignore it.
+  __attribute__((always_inline)) inline int16_t on_rx_complete() {
     const uint8_t b = *r_.udr;
     const uint8_t head = rx_head_;
     const uint8_t next = static_cast<uint8_t>((head + 1) & (kRing - 1));
     if (next == rx_tail_) {
       rx_overflows_ = static_cast<uint8_t>(rx_overflows_ + 1);
-      return;
+      return -1;
     }
     rx_[head] = b;
     barrier();
     rx_head_ = next;
+    return b;
   }
   __attribute__((always_inline)) inline void on_data_register_empty() {
     const uint8_t tail = tx_tail_;
@@ -63,13 +66,13 @@ class Uart : public hal::ByteStream {
   uint8_t rx_overflows() const { return rx_overflows_; }
   /// Received bytes are waiting (inline, for the main loop's idle check).
   bool rx_waiting() const { return rx_head_ != rx_tail_; }
+  uint8_t available_inline() const { return static_cast<uint8_t>((rx_head_ - rx_tail_) & (kRing - 1)); }
 
  protected:
   void send(uint8_t b) { *r_.udr = b; }
   void enable_udre() { *r_.ucsrb |= static_cast<uint8_t>(1 << UDRIE0); }
   void disable_udre() { *r_.ucsrb = static_cast<uint8_t>(*r_.ucsrb & ~(1 << UDRIE0)); }
 
- private:
   // The indices are volatile, the ring buffers are not: without this the
   // compiler may move a buffer access past the index update that publishes
   // (or frees) the slot to the other side (main loop vs ISR).
@@ -88,9 +91,34 @@ class Uart : public hal::ByteStream {
 /// a frame is encoded once into that ring and the interrupt takes it from
 /// there: no copy into the 64-byte ring, no poll pass a byte to move it.
 /// Once attached, write() must not be used (the interrupt serves the ring).
+/// It also counts the frame delimiters (0x00) received and read, so the main
+/// loop wakes the link for a complete frame, not for every byte of one.
 class HostUart : public Uart {
  public:
+  /// Received bytes that wake the link without a delimiter: the decoder
+  /// still drains undelimited bytes long before the 64-byte ring overflows.
+  static constexpr uint8_t kRxWakeBytes = kRing / 2;
+
   explicit HostUart(const UartRegs& r) : Uart(r) {}
+
+  int16_t read() override {
+    const uint8_t tail = rx_tail_;
+    if (rx_head_ == tail) return -1;
+    const uint8_t b = rx_[tail];
+    barrier();
+    rx_tail_ = static_cast<uint8_t>((tail + 1) & (kRing - 1));
+    if (b == 0) rx_delimiters_read_ = static_cast<uint8_t>(rx_delimiters_read_ + 1);
+    return b;
+  }
+  /// A frame's delimiter is waiting in the receive ring, or kRxWakeBytes
+  /// bytes are (inline, for the main loop's idle check).
+  bool rx_frame_waiting() const {
+    return rx_delimiters_in_ != rx_delimiters_read_ || available_inline() >= kRxWakeBytes;
+  }
+  /// USART receive complete: the Uart's ring, plus the delimiter count.
+  __attribute__((always_inline)) inline void on_host_rx_complete() {
+    if (on_rx_complete() == 0) rx_delimiters_in_ = static_cast<uint8_t>(rx_delimiters_in_ + 1);
+  }
 
   bool attach_tx_ring(hal::TxRing* ring) override {
     ring_ = ring;
@@ -117,6 +145,8 @@ class HostUart : public Uart {
 
  private:
   hal::TxRing* ring_ = nullptr;
+  volatile uint8_t rx_delimiters_in_ = 0;  ///< stored by the receive interrupt (wraps)
+  uint8_t rx_delimiters_read_ = 0;         ///< returned by read() (wraps)
 };
 
 }  // namespace avr

@@ -58,7 +58,7 @@ LinkServer host_link(app, serial0);
     call;                           \
     GPIOR0 = kIsrEnd;               \
   }
-HTETRO_UART_ISR(USART0_RX_vect, serial0.on_rx_complete())
+HTETRO_UART_ISR(USART0_RX_vect, serial0.on_host_rx_complete())
 HTETRO_UART_ISR(USART0_UDRE_vect, serial0.on_ring_data_register_empty())  // the LinkServer's ring
 HTETRO_UART_ISR(USART1_RX_vect, serial1.on_rx_complete())
 HTETRO_UART_ISR(USART1_UDRE_vect, serial1.on_data_register_empty())
@@ -88,9 +88,9 @@ int main() {
   for (;;) {
     app.poll();
     GPIOR0 = 0x21;  // probe: LinkServer::poll begins (simavr harness, docs/avr_sim.md)
-    // The idle pass is a few inline loads and compares; poll() runs when
-    // bytes came in or a tick passed (the ring drains by interrupt).
-    host_link.poll_when_needed(serial0.rx_waiting(), app.tick_count());
+    // The idle pass is a few inline loads and compares; poll() runs when a
+    // frame came in or a tick passed (the ring drains by interrupt).
+    host_link.poll_when_needed(serial0.rx_frame_waiting(), app.tick_count());
     GPIOR0 = 0x22;  // probe: LinkServer::poll ends
   }
 }

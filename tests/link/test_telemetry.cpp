@@ -158,3 +158,28 @@ TEST(Telemetry, FieldNamesAndOffsetsComeFromTheOneList) {
   EXPECT_EQ(hl::telemetry_at::beta_d_e4, 78);
   EXPECT_EQ(hl::telemetry_at::lattice, 95);
 }
+
+// The ring encoders of send.hpp give encode_message_frame's bytes from any
+// head: the telemetry frame (the path of this build), and the streaming
+// path the AVR takes for it (type byte + the struct's bytes, no payload copy).
+TEST(Telemetry, RingFramesEqualEncodeMessageFrameFromEveryHead) {
+  const hl::Telemetry t = sample();
+  uint8_t flat[hl::kMaxWireFrame];
+  const size_t want = hl::encode_message_frame(t, flat, sizeof flat);
+  ASSERT_EQ(want, hl::max_wire_size(hl::kTelemetrySize));
+  const Bytes p = payload_of(t);
+  for (size_t head = 0; head < 256; ++head) {
+    uint8_t ring[256];
+    uint8_t typed[256];
+    for (size_t i = 0; i < 256; ++i) ring[i] = typed[i] = 0xA5;
+    ASSERT_EQ(hl::encode_telemetry_frame_ring(t, ring, static_cast<uint8_t>(head)), want);
+    ASSERT_EQ(
+        hl::encode_typed_frame_ring(p[0], p.data() + 1, p.size() - 1, typed, static_cast<uint8_t>(head)),
+        want);
+    for (size_t i = 0; i < want; ++i) {
+      ASSERT_EQ(ring[(head + i) & 0xFF], flat[i]) << "head " << head << " byte " << i;
+      ASSERT_EQ(typed[(head + i) & 0xFF], flat[i]) << "head " << head << " byte " << i;
+    }
+    for (size_t i = want; i < 256; ++i) ASSERT_EQ(ring[(head + i) & 0xFF], 0xA5);
+  }
+}

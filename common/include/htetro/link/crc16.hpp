@@ -59,8 +59,10 @@ const uint16_t Crc16Table<Tag>::entry[256] HTETRO_CRC16_FLASH = {
     0x9FF8, 0x6E17, 0x7E36, 0x4E55, 0x5E74, 0x2E93, 0x3EB2, 0x0ED1, 0x1EF0,
 };
 
-/// Folds one byte into a running CRC (table lookup).
-inline uint16_t crc16_update(uint16_t crc, uint8_t byte) {
+/// Folds one byte into a running CRC (table lookup). Always inlined: a call
+/// a byte costs more than the lookup (-Os on the AVR otherwise shares one
+/// out-of-line copy among the CRC loops).
+__attribute__((always_inline)) inline uint16_t crc16_update(uint16_t crc, uint8_t byte) {
   const uint8_t i = static_cast<uint8_t>((crc >> 8) ^ byte);
 #if defined(__AVR__)
   const uint16_t t = pgm_read_word(&Crc16Table<>::entry[i]);

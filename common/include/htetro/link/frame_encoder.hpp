@@ -56,8 +56,9 @@ class RingCobsWriter {
     code_at_ = w_++;
     code_ = 1;
   }
-  /// Closes the last block; the index after the encoded bytes.
-  uint8_t finish() {
+  /// Closes the last block; the index after the encoded bytes. Inline like
+  /// put(): an out-of-line call would keep the writer in memory, not registers.
+  __attribute__((always_inline)) inline uint8_t finish() {
     ring_[code_at_] = code_;
     return w_;
   }
@@ -82,7 +83,7 @@ class RingFrameWriter {
     cobs_.put(b);
   }
   /// The index after the frame's delimiter (the ring's new head).
-  uint8_t finish() {
+  __attribute__((always_inline)) inline uint8_t finish() {
     cobs_.put(static_cast<uint8_t>(crc_ & 0xFFu));
     cobs_.put(static_cast<uint8_t>(crc_ >> 8));
     const uint8_t end = cobs_.finish();

@@ -91,6 +91,24 @@ enum : uint8_t {
 }  // namespace telemetry_at
 static_assert(telemetry_at::kEnd == kTelemetrySize, "telemetry fields and kTelemetrySize disagree");
 
+/// True where a Telemetry's bytes in memory are its wire bytes after the
+/// type byte: little-endian, one-byte enums, no padding (the AVR; not x86-64,
+/// whose alignment pads). Encoding is then the struct's bytes as they are.
+constexpr bool kTelemetryStructIsWire =
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    sizeof(Telemetry) + 1 == kTelemetrySize
+#define HTETRO_TELEMETRY_SAME_AT(T, name, ...) &&__builtin_offsetof(Telemetry, name) + 1 == telemetry_at::name
+                                 HTETRO_TELEMETRY_FIELDS(HTETRO_TELEMETRY_SAME_AT, HTETRO_TELEMETRY_SAME_AT)
+#undef HTETRO_TELEMETRY_SAME_AT
+#else
+    false
+#endif
+    ;
+#if defined(__AVR__)
+static_assert(kTelemetryStructIsWire,
+              "on the AVR a Telemetry's bytes are its wire bytes (send.hpp relies on it)");
+#endif
+
 #define HTETRO_TELEMETRY_COUNT(...) +1
 /// Rows of HTETRO_TELEMETRY_FIELDS.
 constexpr uint8_t kTelemetryFieldCount =
