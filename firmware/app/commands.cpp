@@ -147,7 +147,7 @@ void Firmware::telemetry(link::Telemetry* t) const {
   // The mover's estimate is a float: quantised here, on frames after a hinge move only.
   t->hinge_deg =
       mover_.phase() == MovePhase::Idle ? link::kNoHinge : link::quantize_hinge(mover_.estimate_rad());
-  t->lattice = lock_.locked() ? lattice_state_index(lock_.lattice()) : link::kNoLattice;
+  t->lattice = lock_.locked() ? lattice_state_index_by_compare(lock_.lattice()) : link::kNoLattice;
 }
 
 void Firmware::diagnostics(Diagnostics* d) const {

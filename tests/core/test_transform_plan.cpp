@@ -308,3 +308,20 @@ TEST(TransformPlan, ConstantGraphGivesTheSamePlansAsTheBuiltOne) {
     }
   }
 }
+
+// The division-free lattice index (telemetry) equals lattice_state_index on
+// every lattice state and on each angle from -400 to 400 deg in every slot.
+TEST(LatticeIndex, ByCompareEqualsTheDivision) {
+  for (int s = 0; s < htetro::kLatticeStateCount; ++s) {
+    const HingeAnglesDeg h = htetro::lattice_state_angles(static_cast<uint8_t>(s));
+    EXPECT_EQ(htetro::lattice_state_index_by_compare(h), s);
+    for (int k = 0; k < 3; ++k) {
+      for (int deg = -400; deg <= 400; ++deg) {
+        HingeAnglesDeg t = h;
+        t.h[k] = static_cast<int16_t>(deg);
+        ASSERT_EQ(htetro::lattice_state_index_by_compare(t), htetro::lattice_state_index(t))
+            << "state " << s << " hinge " << k << " at " << deg;
+      }
+    }
+  }
+}

@@ -138,6 +138,22 @@ inline uint8_t lattice_state_index(const HingeAnglesDeg& h) {
                               kLatticeValues * kLatticeValues * (h.h[2] / kLatticeStepDeg));
 }
 
+/// lattice_state_index without its three 16-bit divisions (~190 cycles each
+/// on the AVR; the telemetry frame carries the index): each angle's digit by
+/// comparisons on [0, 270) deg, the lattice's range, by the division
+/// elsewhere. Equal to lattice_state_index for every input.
+inline int16_t lattice_digit(int16_t deg) {
+  if (deg >= 0 && deg < kLatticeValues * kLatticeStepDeg) {
+    return static_cast<int16_t>(deg >= 2 * kLatticeStepDeg ? 2 : (deg >= kLatticeStepDeg ? 1 : 0));
+  }
+  return static_cast<int16_t>(deg / kLatticeStepDeg);
+}
+inline uint8_t lattice_state_index_by_compare(const HingeAnglesDeg& h) {
+  static_assert(kLatticeValues == 3, "lattice_digit compares against the three lattice values");
+  return static_cast<uint8_t>(lattice_digit(h.h[0]) + kLatticeValues * lattice_digit(h.h[1]) +
+                              kLatticeValues * kLatticeValues * lattice_digit(h.h[2]));
+}
+
 inline HingeAnglesDeg lattice_state_angles(uint8_t s) {
   HingeAnglesDeg h;
   for (uint8_t k = 0; k < kHingeCount; ++k) {
