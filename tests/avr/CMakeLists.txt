@@ -29,6 +29,15 @@ target_compile_definitions(fixed_core_avr_test PRIVATE HTETRO_FIXED_VECTORS_ELF=
 if(TARGET htetro_fw_avr)
   add_dependencies(fixed_core_avr_test htetro_fw_avr)
 endif()
+# The ICR path's fixed-point tick on the AVR (fixed-icr-vectors.elf) against
+# the host build: bit-identical, cycles per shape and rule.
+set(HTETRO_ICR_VECTOR_CASES 140)
+htetro_test(fixed_icr_avr_test SOURCES test_fixed_icr_avr.cpp LIBS htetro_avr_sim htetro::core)
+target_compile_definitions(fixed_icr_avr_test PRIVATE HTETRO_ICR_VECTORS_ELF="${fw_avr_bin}/fixed-icr-vectors.elf"
+                                                      HTETRO_ICR_VECTOR_CASES=${HTETRO_ICR_VECTOR_CASES})
+if(TARGET htetro_fw_avr)
+  add_dependencies(fixed_icr_avr_test htetro_fw_avr)
+endif()
 target_compile_definitions(avr_sim_test PRIVATE HTETRO_AVR_SIM_FIRMWARE="${HTETRO_AVR_SIM_FIRMWARE}")
 if(TARGET htetro_fw_avr)
   add_dependencies(avr_sim_test htetro_fw_avr)

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "htetro_host/config_file.hpp"
@@ -128,6 +129,24 @@ struct CourseJob {
   RunSummary s;
 };
 
+/// The "AVR cycles" column: "median / max" per shape and rule from
+/// avr_cycles.csv in the study's directory (written by fixed_icr_avr_test
+/// with HTETRO_AVR_CYCLES_CSV; lines "shape,rule,ticks,min,median,max"),
+/// "-" where the file or the line is absent.
+std::string avr_cycles(const std::string& dir, char shape, const char* rule) {
+  std::ifstream in(dir + "/avr_cycles.csv");
+  std::string line;
+  const std::string key = std::string(1, shape) + "," + rule + ",";
+  while (std::getline(in, line)) {
+    if (line.compare(0, key.size(), key) != 0) continue;
+    unsigned long long ticks = 0, mn = 0, med = 0, mx = 0;
+    if (std::sscanf(line.c_str() + key.size(), "%llu,%llu,%llu,%llu", &ticks, &mn, &med, &mx) == 4) {
+      return std::to_string(med) + " / " + std::to_string(mx);
+    }
+  }
+  return "-";
+}
+
 }  // namespace
 
 int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_shape, unsigned jobs_n,
@@ -182,8 +201,13 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
        "reaches the wheels (the supervisor's output: measured angle plus the steering rate its wheel rates "
        "carry, over the modules it drives). Duration: until every module is "
        "within 1 mrad of its target line. Slip: true module slip speed in the plant. Tracking: RMS distance "
-       "of the centroid from the moving reference. AVR cycles per tick: not measured in this study; "
-       "`htetro-avr-sim --bench --transient lambda|icr-path` measures them (README).\n\n"
+       "of the centroid from the moving reference. AVR cycles per tick (median / max): the core step on the "
+       "ATmega2560 under simavr, from avr_cycles.csv beside this file, made by "
+       "`HTETRO_AVR_CYCLES_CSV=docs/results/transients/avr_cycles.csv build/bin/fixed_icr_avr_test` (random "
+       "transients per shape: the lambda core's first tick of each, the ICR path's fixed-point ticks with "
+       "and "
+       "without the slew; tests/avr/icr_vectors.hpp); the firmware's whole tick on the course: "
+       "`htetro-avr-sim --bench --transient lambda|icr-path` (README).\n\n"
        "| shape | rule | non-conc. RMS [m] | non-conc. max [m] | duration mean [s] | duration max [s] | "
        "arrived "
        "| course time [s] | RMS tracking [m] | slip RMS [m/s] | slip max [m/s] | course non-conc. RMS [m] "
@@ -198,12 +222,13 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
       const double track = std::hypot(s.rms_track_x, s.rms_track_y);
       const double mean = c.arrived > 0 ? c.duration_sum / c.arrived : 0.0;
       char b[600];
-      std::snprintf(
-          b, sizeof b,
-          "| %c | %s | %.2e | %.2e | %.2f | %.2f | %d/%d | %s%.2f | %.4f | %.4f | %.4f | %.2e | %.2e | - |\n",
-          htetro::shape_letter(kOrder[si]), mode ? "ICR path" : "lambda", c.rms(), c.max_m, mean,
-          c.duration_max, c.arrived, c.count, s.completed ? "" : "NOT completed ", s.time, track, s.slip_rms,
-          s.slip_max, s.residual_rms_m, s.residual_max_m);
+      std::snprintf(b, sizeof b,
+                    "| %c | %s | %.2e | %.2e | %.2f | %.2f | %d/%d | %s%.2f | %.4f | %.4f | %.4f | %.2e | "
+                    "%.2e | %s |\n",
+                    htetro::shape_letter(kOrder[si]), mode ? "ICR path" : "lambda", c.rms(), c.max_m, mean,
+                    c.duration_max, c.arrived, c.count, s.completed ? "" : "NOT completed ", s.time, track,
+                    s.slip_rms, s.slip_max, s.residual_rms_m, s.residual_max_m,
+                    avr_cycles(dir, htetro::shape_letter(kOrder[si]), mode ? "icr-path" : "lambda").c_str());
       f << b;
       std::snprintf(b, sizeof b, "%c,%s,%.6e,%.6e,%.4f,%.4f,%d,%d,%d,%.3f,%.6f,%.6f,%.6f,%.6e,%.6e\n",
                     htetro::shape_letter(kOrder[si]), mode ? "icr-path" : "lambda", c.rms(), c.max_m, mean,
