@@ -100,36 +100,60 @@ inline int32_t sdiv_frac(int32_t num, uint32_t den, uint8_t k) {
   return num < 0 ? -r : r;
 }
 
-/// The unit vector of v[0..n) (n <= 3) in Q30 and |v| in v's own format.
-/// false (unit and norm untouched) when v is zero.
-inline bool unit_vector(const int32_t* v, uint8_t n, int32_t* unit, uint32_t* norm) {
+/// The largest |v[j]|, j < n (0 for the zero vector).
+inline uint32_t max_magnitude(const int32_t* v, uint8_t n) {
   uint32_t m = 0;
   for (uint8_t j = 0; j < n; ++j) {
     const uint32_t a = magnitude(v[j]);
     m = a > m ? a : m;
   }
-  if (m == 0) return false;
-  // w = v 2^sh with max |w| in [2^27, 2^28).
+  return m;
+}
+
+/// The shift sh with m 2^sh in [2^top, 2^(top + 1)), m > 0, 8 <= top <= 30
+/// (bytes first: avr-gcc shifts a 32-bit value one bit per loop step).
+inline int8_t normalising_shift(uint32_t m, uint8_t top) {
   int8_t sh = 0;
-  while (m >= (1UL << 28)) {
+  while (m >= (2UL << top)) {
     m >>= 1;
     --sh;
   }
-  while (m < (1UL << 19)) {  // bytes first (one-bit shifts are loops on the AVR)
+  while (m < (1UL << (top - 8))) {
     m <<= 8;
     sh += 8;
   }
-  while (m < (1UL << 27)) {
+  while (m < (1UL << top)) {
     m <<= 1;
     ++sh;
   }
-  int32_t w[3];
+  return sh;
+}
+
+/// v 2^sh (arithmetic for sh < 0; the result must fit).
+inline int32_t shifted(int32_t v, int8_t sh) {
+  return sh >= 0 ? static_cast<int32_t>(static_cast<uint32_t>(v) << sh) : (v >> (-sh));
+}
+
+/// w = v 2^sh with max |w| in [2^27, 2^28) and |w| (|v| 2^sh); returns sh.
+/// v is not zero.
+inline int8_t scaled_norm(const int32_t* v, uint8_t n, int32_t* w, uint32_t* nw) {
+  const int8_t sh = normalising_shift(max_magnitude(v, n), 27);
   uint32_t n2 = 0;  // sum w^2 / 2^28 < 3 2^28
   for (uint8_t j = 0; j < n; ++j) {
-    w[j] = sh >= 0 ? static_cast<int32_t>(static_cast<uint32_t>(v[j]) << sh) : (v[j] >> (-sh));
+    w[j] = shifted(v[j], sh);
     n2 += static_cast<uint32_t>(mul_s32<28>(w[j], w[j]));
   }
-  const uint32_t nw = sqrt_q<28>(n2);  // |w| (in [2^27, 2^28 sqrt 3))
+  *nw = sqrt_q<28>(n2);  // in [2^27, 2^28 sqrt 3)
+  return sh;
+}
+
+/// The unit vector of v[0..n) (n <= 3) in Q30 and |v| in v's own format.
+/// false (unit and norm untouched) when v is zero.
+inline bool unit_vector(const int32_t* v, uint8_t n, int32_t* unit, uint32_t* norm) {
+  if (max_magnitude(v, n) == 0) return false;
+  int32_t w[3];
+  uint32_t nw;
+  const int8_t sh = scaled_norm(v, n, w, &nw);
   // 2^58 / |w| by 32 restoring steps from 2^26 < |w|: < 2^31.
   uint32_t inv = fraction_bits(1UL << 26, nw, 32);
   if (inv > static_cast<uint32_t>(kInt32Max)) inv = static_cast<uint32_t>(kInt32Max);
@@ -141,31 +165,10 @@ inline bool unit_vector(const int32_t* v, uint8_t n, int32_t* unit, uint32_t* no
 /// |v[0..n)| (n <= 3) in v's own format (0 for the zero vector): the norm
 /// half of unit_vector, without the division.
 inline uint32_t norm_n(const int32_t* v, uint8_t n) {
-  uint32_t m = 0;
-  for (uint8_t j = 0; j < n; ++j) {
-    const uint32_t a = magnitude(v[j]);
-    m = a > m ? a : m;
-  }
-  if (m == 0) return 0;
-  int8_t sh = 0;
-  while (m >= (1UL << 28)) {
-    m >>= 1;
-    --sh;
-  }
-  while (m < (1UL << 19)) {  // bytes first (one-bit shifts are loops on the AVR)
-    m <<= 8;
-    sh += 8;
-  }
-  while (m < (1UL << 27)) {
-    m <<= 1;
-    ++sh;
-  }
-  uint32_t n2 = 0;
-  for (uint8_t j = 0; j < n; ++j) {
-    const int32_t w = sh >= 0 ? static_cast<int32_t>(static_cast<uint32_t>(v[j]) << sh) : (v[j] >> (-sh));
-    n2 += static_cast<uint32_t>(mul_s32<28>(w, w));
-  }
-  const uint32_t nw = sqrt_q<28>(n2);
+  if (max_magnitude(v, n) == 0) return 0;
+  int32_t w[3];
+  uint32_t nw;
+  const int8_t sh = scaled_norm(v, n, w, &nw);
   return sh >= 0 ? nw >> sh : nw << (-sh);
 }
 inline uint32_t hypot2(int32_t x, int32_t y) {
@@ -178,28 +181,10 @@ inline uint32_t hypot2(int32_t x, int32_t y) {
 /// (shift 0 then).
 inline bool scale_to_q28(int32_t* v, uint8_t n, int8_t* shift = nullptr) {
   if (shift != nullptr) *shift = 0;
-  uint32_t m = 0;
-  for (uint8_t j = 0; j < n; ++j) {
-    const uint32_t a = magnitude(v[j]);
-    m = a > m ? a : m;
-  }
+  const uint32_t m = max_magnitude(v, n);
   if (m == 0) return false;
-  int8_t sh = 0;
-  while (m >= (1UL << 29)) {
-    m >>= 1;
-    --sh;
-  }
-  while (m < (1UL << 20)) {
-    m <<= 8;
-    sh += 8;
-  }
-  while (m < (1UL << 28)) {
-    m <<= 1;
-    ++sh;
-  }
-  for (uint8_t j = 0; j < n; ++j) {
-    v[j] = sh >= 0 ? static_cast<int32_t>(static_cast<uint32_t>(v[j]) << sh) : (v[j] >> (-sh));
-  }
+  const int8_t sh = normalising_shift(m, 28);
+  for (uint8_t j = 0; j < n; ++j) v[j] = shifted(v[j], sh);
   if (shift != nullptr) *shift = sh;
   return true;
 }
