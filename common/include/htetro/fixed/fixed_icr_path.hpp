@@ -20,6 +20,19 @@
 //     inequality is homogeneous in them);
 //   - fit_speed_to_slew keeps its bounds as ratios compared by cross
 //     products (one division at the end, as constrained_wheel_rates does).
+//
+// Cost on the ATmega2560 (tests/avr/test_fixed_icr_avr.cpp, 700 random
+// ticks): ~231,000 cycles median without the slew, ~295,000 with it and up
+// to 1.5 M where the slew's bisection runs (eight more path points, each a
+// full emit with its fit_start): it does not fit the 320,000-cycle tick yet
+// and is not wired into the firmware (app/core_controller.cpp still runs
+// the float ModuleController for this mode). Where the cycles go (profile):
+// fit_start (~35k a call: the normal matrix, the exact adjugate, four 3x3
+// products), every mul_s32 (~170 cycles; most operands would do as Q15 with
+// mul_s16, ~60), the unit vectors of emit (a sqrt and a 32-step division
+// each), three divisions per module in largest_step, and the bisection's
+// repeated emits (only beta_dot, speed_full and the twist are needed to test
+// a path point; fit_start's family choice could be kept from t = 0).
 #pragma once
 
 #include <stdint.h>
