@@ -82,6 +82,7 @@ inline void hash_multiplies(Hash* hash, uint16_t count) {
     const int32_t c = static_cast<int32_t>(rng.next()) >> static_cast<uint8_t>((n / 31) % 31);
     hash->add(static_cast<uint32_t>(fixed::mul_s32<16>(a >> 8, c)));
     hash->add(static_cast<uint32_t>(fixed::mul_s32<30>(a, c >> 2)));
+    hash->add(static_cast<uint32_t>(fixed::mul_q30_shared(a >> 1, c >> 1)));  // |a b| / 2^30 < 2^30
     hash->add(static_cast<uint32_t>(fixed::mul_s32<32>(a, c)));
     hash->add(fixed::mul_s32<32>(a, c) == fixed::mul_shift<32>(a, c) ? 1u : 0u);
     hash->add(static_cast<uint32_t>(fixed::bits16<22>(static_cast<uint32_t>(a))) |

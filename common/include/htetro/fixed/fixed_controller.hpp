@@ -406,41 +406,52 @@ class FixedController {
         }
       }
     } else {
-      if (last_mode_ == TransientMode::Idle || last_mode_ == TransientMode::Parallel ||
-          last_reference_ != m) {
-        reset_pid();
-      }
-      const Angle em = err[m];
-      Angle dm = limit_step(pid_step(em), em, step_max);
-      if (angle_abs(em - dm) < p_.steer_settle && angle_abs(em) <= step_max) dm = em;
-      if (em == 0 || dm == em) {
-        // f >= 1: the reference arrives this tick, and with it every module (c1).
-        out->mode = TransientMode::LambdaTan;
-        for (uint8_t i = 0; i < kModuleCount; ++i) {
-          if (use[i]) delta[i] = clamp_angle(err[i], -step_max, step_max);
-        }
-      } else {
-        int32_t hx[kModuleCount], hy[kModuleCount];
-        heading_vectors(phi, use, hx, hy);
-        if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, false, step_max, delta)) {
-          out->mode = TransientMode::LambdaTan;
-        } else if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, true, step_max, delta)) {
-          out->mode = TransientMode::LambdaCot;
-        } else {
-          out->mode = TransientMode::Proportional;
-          // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
-          const int32_t f =
-              ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
-          for (uint8_t i = 0; i < kModuleCount; ++i) {
-            if (use[i]) delta[i] = clamp_angle(mul_q30_shared(err[i], f), -step_max, step_max);
-          }
-        }
-      }
+      steer_reference(phi, err, use, dir_x, dir_y, m, out);
     }
     last_mode_ = out->mode;
     last_reference_ = m;
     // beta_dot = delta / dt [rad/s, Q16] (set_dt).
     for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = mul_s32<32>(delta[i], rate_per_angle_);
+  }
+
+  /// The moving, non-parallel tick: the reference module's PID step, then
+  /// the lambda rule in the body frame, the cot frame, or the proportional
+  /// fallback (out->mode). Out of line: its vectors stay off the parallel
+  /// tick's frame.
+  HTETRO_FIXED_NOINLINE void steer_reference(const Angle phi[kModuleCount], const Angle err[kModuleCount],
+                                             const bool use[kModuleCount], const int32_t dir_x[kModuleCount],
+                                             const int32_t dir_y[kModuleCount], uint8_t m,
+                                             FixedCommand* out) {
+    const Angle step_max = step_max_;
+    Angle* delta = out->delta;
+    if (last_mode_ == TransientMode::Idle || last_mode_ == TransientMode::Parallel || last_reference_ != m) {
+      reset_pid();
+    }
+    const Angle em = err[m];
+    Angle dm = limit_step(pid_step(em), em, step_max);
+    if (angle_abs(em - dm) < p_.steer_settle && angle_abs(em) <= step_max) dm = em;
+    if (em == 0 || dm == em) {
+      // f >= 1: the reference arrives this tick, and with it every module (c1).
+      out->mode = TransientMode::LambdaTan;
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        if (use[i]) delta[i] = clamp_angle(err[i], -step_max, step_max);
+      }
+    } else {
+      int32_t hx[kModuleCount], hy[kModuleCount];
+      heading_vectors(phi, use, hx, hy);
+      if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, false, step_max, delta)) {
+        out->mode = TransientMode::LambdaTan;
+      } else if (lambda_steps(hx, hy, dir_x, dir_y, err, use, m, dm, true, step_max, delta)) {
+        out->mode = TransientMode::LambdaCot;
+      } else {
+        out->mode = TransientMode::Proportional;
+        // f err_i with f = dm / em in [0, 1) (dm has em's sign, |dm| < |em|).
+        const int32_t f = ratio_q30(static_cast<int32_t>(magnitude(dm)), static_cast<int32_t>(magnitude(em)));
+        for (uint8_t i = 0; i < kModuleCount; ++i) {
+          if (use[i]) delta[i] = clamp_angle(mul_q30_shared(err[i], f), -step_max, step_max);
+        }
+      }
+    }
   }
 
   /// Unit vectors of the current headings (Q30).

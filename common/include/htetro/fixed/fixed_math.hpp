@@ -320,6 +320,19 @@ inline uint16_t bits16(uint32_t x) {
 template <uint8_t S>
 inline uint32_t shift_pair(uint32_t hi, uint32_t lo) {
   if (S == 32) return hi;
+#if defined(__AVR__)
+  if (S > 24) {
+    // hi and the low word's top byte shifted left together 32 - S < 8 times
+    // (five cycles each; the compiled shifts are loops of ~7 a bit on both
+    // words: ~45 cycles for S = 30).
+    uint32_t r = hi;
+    uint8_t x = static_cast<uint8_t>(lo >> 24);
+    for (uint8_t k = 0; k < static_cast<uint8_t>(32 - S); ++k) {
+      __asm__("lsl %1\n\trol %A0\n\trol %B0\n\trol %C0\n\trol %D0" : "+r"(r), "+r"(x));
+    }
+    return r;
+  }
+#endif
   const uint32_t top = hi << ((32 - S) & 31);
   if (S >= 24)
     return top | static_cast<uint32_t>(
