@@ -413,6 +413,29 @@ TEST(FixedConversions, FloatFromQ16EqualsTheFloatDivision) {
   for (int32_t q : edges) EXPECT_TRUE(same(fixed::from_q16(q), static_cast<float>(q) / 65536.0f)) << q;
 }
 
+// The lambda rule's shared Q30 multiply rounds down (floor), on operands
+// of every size and sign whose result fits (the AVR build's bits equal
+// these: tests/avr/fixed_vectors.hpp hashes it).
+TEST(FixedMath, MulQ30SharedIsTheFlooredProduct) {
+  uint32_t x = 17;
+  for (int n = 0; n < 1000000; ++n) {
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    const int32_t a = static_cast<int32_t>(x) >> (1 + n % 31);
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    const int32_t b = static_cast<int32_t>(x) >> 1;
+    const int64_t p = static_cast<int64_t>(a) * b;
+    const int64_t want = p >= 0 ? p / (1LL << 30) : -((-p + (1LL << 30) - 1) / (1LL << 30));
+    ASSERT_EQ(fixed::mul_q30_shared(a, b), want) << a << " " << b;
+  }
+  EXPECT_EQ(fixed::mul_q30_shared(-1, 1), -1);  // down, not toward zero
+  EXPECT_EQ(fixed::mul_q30_shared(fixed::kQ30One, -5), -5);
+  EXPECT_EQ(fixed::mul_q30_shared(fixed::kQ30One >> 1, fixed::kQ30One >> 1), fixed::kQ30One >> 2);
+}
+
 TEST(FixedConversions, AngleFromE4IsTheCalibrationUnitRoundedDown) {
   // Every calibrated angle: e4 2^32 / (2 pi 1e4) rounded down, within the
   // constant's rounding (+3e-5 units per e4, +0.95 at pi), modulo 2^32

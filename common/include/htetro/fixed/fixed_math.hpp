@@ -403,10 +403,22 @@ inline int32_t mul_q16(int32_t a, int32_t b) {
 #else
 #define HTETRO_FIXED_NOINLINE
 #endif
-/// mul_s32<30> out of line: the lambda rule's and the scales' twenty call
-/// sites share one copy (inline, ~400 B of flash each).
+/// floor(a b / 2^30) (rounded down; the caller keeps the result in range),
+/// out of line: the lambda rule's and the scales' twenty call sites share
+/// one copy (inline, ~400 B of flash each). Rounded down rather than toward
+/// zero as mul_s32<30>: no sticky test of the low 30 bits (~20 cycles of
+/// ~120 a call, ~90 calls in a lambda tick); the results differ by one Q30
+/// LSB (1e-9) on negative inexact products.
 HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
-  return mul_s32<30>(a, b);
+#if defined(__AVR__)
+  uint32_t hi, lo;
+  umul32(static_cast<uint32_t>(a), static_cast<uint32_t>(b), &hi, &lo);
+  if (a < 0) hi -= static_cast<uint32_t>(b);
+  if (b < 0) hi -= static_cast<uint32_t>(a);
+  return static_cast<int32_t>(shift_pair<30>(hi, lo));
+#else
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 30);
+#endif
 }
 
 /// a^2 + b^2 >= r^2, exactly (r >= 0).
