@@ -320,6 +320,19 @@ inline uint16_t bits16(uint32_t x) {
 template <uint8_t S>
 inline uint32_t shift_pair(uint32_t hi, uint32_t lo) {
   if (S == 32) return hi;
+#if defined(__AVR__)
+  if (S > 24) {
+    // hi and the low word's top byte shifted left together 32 - S < 8 times
+    // (five cycles each; the compiled shifts are loops of ~7 a bit on both
+    // words: ~45 cycles for S = 30).
+    uint32_t r = hi;
+    uint8_t x = static_cast<uint8_t>(lo >> 24);
+    for (uint8_t k = 0; k < static_cast<uint8_t>(32 - S); ++k) {
+      __asm__("lsl %1\n\trol %A0\n\trol %B0\n\trol %C0\n\trol %D0" : "+r"(r), "+r"(x));
+    }
+    return r;
+  }
+#endif
   const uint32_t top = hi << ((32 - S) & 31);
   if (S >= 24)
     return top | static_cast<uint32_t>(
@@ -390,10 +403,22 @@ inline int32_t mul_q16(int32_t a, int32_t b) {
 #else
 #define HTETRO_FIXED_NOINLINE
 #endif
-/// mul_s32<30> out of line: the lambda rule's and the scales' twenty call
-/// sites share one copy (inline, ~400 B of flash each).
+/// floor(a b / 2^30) (rounded down; the caller keeps the result in range),
+/// out of line: the lambda rule's and the scales' twenty call sites share
+/// one copy (inline, ~400 B of flash each). Rounded down rather than toward
+/// zero as mul_s32<30>: no sticky test of the low 30 bits (~20 cycles of
+/// ~120 a call, ~90 calls in a lambda tick); the results differ by one Q30
+/// LSB (1e-9) on negative inexact products.
 HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
-  return mul_s32<30>(a, b);
+#if defined(__AVR__)
+  uint32_t hi, lo;
+  umul32(static_cast<uint32_t>(a), static_cast<uint32_t>(b), &hi, &lo);
+  if (a < 0) hi -= static_cast<uint32_t>(b);
+  if (b < 0) hi -= static_cast<uint32_t>(a);
+  return static_cast<int32_t>(shift_pair<30>(hi, lo));
+#else
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 30);
+#endif
 }
 
 /// a^2 + b^2 >= r^2, exactly (r >= 0).
