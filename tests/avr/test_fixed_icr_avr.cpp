@@ -6,19 +6,14 @@
 // ticks, with and without the slew). HTETRO_AVR_CYCLES_CSV=file writes the
 // per-shape, per-rule figures as CSV (docs/results/transients/avr_cycles.csv).
 #include <gtest/gtest.h>
-#include <simavr/sim_avr.h>
-#include <simavr/sim_elf.h>
-#include <simavr/sim_io.h>
 
 #include <algorithm>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <vector>
 
-#include "elf_firmware.hpp"
 #include "icr_vectors.hpp"
+#include "vector_elf_run.hpp"
 
 namespace {
 
@@ -27,33 +22,7 @@ struct VectorRun {
   uint64_t last = 0;
   std::vector<uint64_t> cycles[2][htetro::kShapeCount];  ///< [rule][shape]
   std::vector<uint64_t> icr_by_slew[2];                  ///< ICR path without / with the slew
-  uint32_t hash = 0;
-  int hash_bytes = 0;
-  bool done = false;
 };
-
-void gpior0(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
-  avr->data[addr] = v;
-  VectorRun* r = static_cast<VectorRun*>(param);
-  if (v == 0x21) r->begin = avr->cycle;
-  if (v == 0x22) r->last = avr->cycle - r->begin;
-  if (v >= 0x80 && v < 0x80 + 32) {
-    const int rule = (v - 0x80) / 16, shape = ((v - 0x80) % 16) / 2, slewed = (v - 0x80) % 2;
-    if (shape < htetro::kShapeCount) r->cycles[rule][shape].push_back(r->last);
-    if (rule == 1) r->icr_by_slew[slewed].push_back(r->last);
-  }
-  if (v == 0xEE) r->done = true;
-}
-
-void gpior1(avr_t* avr, avr_io_addr_t addr, uint8_t v, void* param) {
-  avr->data[addr] = v;
-  VectorRun* r = static_cast<VectorRun*>(param);
-  r->hash |= static_cast<uint32_t>(v) << (8 * r->hash_bytes++);
-}
-
-void quiet(avr_t*, const int level, const char* format, va_list ap) {
-  if (level <= LOG_ERROR) std::vfprintf(stderr, format, ap);
-}
 
 struct Stats {
   uint64_t min = 0, median = 0, max = 0;
@@ -71,44 +40,23 @@ Stats stats(std::vector<uint64_t> v) {
 }
 
 TEST(FixedIcrPathOnAvr, BitIdenticalToTheHostBuildAndCyclesPerShape) {
-  avr_global_logger_set(quiet);
-  elf_firmware_t fw;
-  std::memset(&fw, 0, sizeof fw);
-  ASSERT_EQ(elf_read_firmware(HTETRO_ICR_VECTORS_ELF, &fw), 0) << "cannot read " << HTETRO_ICR_VECTORS_ELF;
-  avr_t* avr = avr_make_mcu_by_name("atmega2560");
-  ASSERT_NE(avr, nullptr);
-  avr_init(avr);
-  avr->frequency = 16000000;
-  avr_load_firmware(avr, &fw);
-  htetro::avrsim::free_firmware(&fw, avr);
   VectorRun run;
-  avr_register_io_write(avr, 0x3E, gpior0, &run);  // GPIOR0
-  avr_register_io_write(avr, 0x4A, gpior1, &run);  // GPIOR1
-  int state = cpu_Running;
-  // HTETRO_FIXED_PROFILE=file: cycles per program address ("core byte_address
-  // cycles", what tools/avr_profile.py reads with --region core).
-  const char* profile = std::getenv("HTETRO_FIXED_PROFILE");
-  std::vector<uint64_t> by_pc(profile ? 0x40000 : 0, 0);
-  while (!run.done && state != cpu_Done && state != cpu_Crashed && avr->cycle < 4000000000ULL) {
-    const uint32_t pc = avr->pc;
-    const uint64_t c0 = avr->cycle;
-    state = avr_run(avr);
-    if (profile && pc < by_pc.size()) by_pc[pc] += avr->cycle - c0;
-  }
-  if (profile) {
-    FILE* f = std::fopen(profile, "w");
-    for (size_t a = 0; f && a < by_pc.size(); ++a) {
-      if (by_pc[a]) std::fprintf(f, "core %zx %llu\n", a, static_cast<unsigned long long>(by_pc[a]));
-    }
-    if (f) std::fclose(f);
-  }
-  ASSERT_TRUE(run.done) << "the AVR program did not finish (state " << state << ", cycle " << avr->cycle
-                        << ")";
-  for (int k = 0; k < 100 && run.hash_bytes < 4; ++k) avr_run(avr);
-  ASSERT_EQ(run.hash_bytes, 4);
+  const htetro::avrsim::VectorElfResult r =
+      htetro::avrsim::run_vector_elf(HTETRO_ICR_VECTORS_ELF, [&run](uint8_t v, uint64_t cycle) {
+        if (v == 0x21) run.begin = cycle;
+        if (v == 0x22) run.last = cycle - run.begin;
+        if (v >= 0x80 && v < 0x80 + 32) {
+          const int rule = (v - 0x80) / 16, shape = ((v - 0x80) % 16) / 2, slewed = (v - 0x80) % 2;
+          if (shape < htetro::kShapeCount) run.cycles[rule][shape].push_back(run.last);
+          if (rule == 1) run.icr_by_slew[slewed].push_back(run.last);
+        }
+      });
+  ASSERT_TRUE(r.loaded) << r.error;
+  ASSERT_TRUE(r.done) << "the AVR program did not finish (state " << r.state << ", cycle " << r.cycle << ")";
+  ASSERT_EQ(r.hash_bytes, 4);
   const uint32_t host = htetro::icr_vectors::run(
       HTETRO_ICR_VECTOR_CASES, [] {}, [](uint8_t, uint8_t, bool) {});
-  EXPECT_EQ(run.hash, host) << "the AVR build's outputs differ from the host build's";
+  EXPECT_EQ(r.hash, host) << "the AVR build's outputs differ from the host build's";
 
   const char* rules[2] = {"lambda", "icr-path"};
   size_t icr_ticks = 0;
@@ -142,7 +90,6 @@ TEST(FixedIcrPathOnAvr, BitIdenticalToTheHostBuildAndCyclesPerShape) {
                 static_cast<unsigned long long>(st.median), static_cast<unsigned long long>(st.max));
   }
   EXPECT_EQ(icr_ticks, static_cast<size_t>(HTETRO_ICR_VECTOR_CASES) * htetro::icr_vectors::kTicksPerCase);
-  avr_terminate(avr);
 }
 
 }  // namespace
