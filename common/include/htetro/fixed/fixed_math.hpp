@@ -408,14 +408,125 @@ inline int32_t mul_q16(int32_t a, int32_t b) {
 /// one copy (inline, ~400 B of flash each). Rounded down rather than toward
 /// zero as mul_s32<30>: no sticky test of the low 30 bits (~20 cycles of
 /// ~120 a call, ~90 calls in a lambda tick); the results differ by one Q30
-/// LSB (1e-9) on negative inexact products.
+/// LSB (1e-9) on negative inexact products. Out of range: the low 32 bits
+/// of floor(a b / 2^30) on every target.
 HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
 #if defined(__AVR__)
-  uint32_t hi, lo;
-  umul32(static_cast<uint32_t>(a), static_cast<uint32_t>(b), &hi, &lo);
-  if (a < 0) hi -= static_cast<uint32_t>(b);
-  if (b < 0) hi -= static_cast<uint32_t>(a);
-  return static_cast<int32_t>(shift_pair<30>(hi, lo));
+  // Column by column as umul32, but byte 0 of the product is never stored
+  // and bytes 1, 2 live in the registers bytes 6, 7 take later: five
+  // accumulator bytes and a zero (umul32's eight, its (hi, lo) pair and the
+  // shift needed eight call-saved registers pushed and popped, ~30 cycles a
+  // call). Then the two's-complement corrections on bytes 4..7 (a's sign:
+  // - b 2^32, b's sign: - a 2^32) and bits 30..61 by two 5-byte shifts.
+  uint32_t r;         // bytes 4..7 of the product (early on: bytes 1, 2 in C, D)
+  uint8_t b3, zero;   // byte 3 of the product, a zero for the carries
+  __asm__(
+      "clr %2\n\t"
+      // byte 0 (discarded) and 1
+      "mul %A3, %A4\n\t"
+      "mov %C0, r1\n\t"
+      "clr %D0\n\t"
+      "clr %1\n\t"
+      // column 1 -> bytes 1, 2, carry 3
+      "mul %A3, %B4\n\t"
+      "add %C0, r0\n\t"
+      "adc %D0, r1\n\t"
+      "adc %1, %2\n\t"
+      "mul %B3, %A4\n\t"
+      "add %C0, r0\n\t"
+      "adc %D0, r1\n\t"
+      "adc %1, %2\n\t"
+      // column 2 -> bytes 2, 3, carry 4
+      "clr %A0\n\t"
+      "mul %A3, %C4\n\t"
+      "add %D0, r0\n\t"
+      "adc %1, r1\n\t"
+      "adc %A0, %2\n\t"
+      "mul %B3, %B4\n\t"
+      "add %D0, r0\n\t"
+      "adc %1, r1\n\t"
+      "adc %A0, %2\n\t"
+      "mul %C3, %A4\n\t"
+      "add %D0, r0\n\t"
+      "adc %1, r1\n\t"
+      "adc %A0, %2\n\t"
+      // column 3 -> bytes 3, 4, carry 5
+      "clr %B0\n\t"
+      "mul %A3, %D4\n\t"
+      "add %1, r0\n\t"
+      "adc %A0, r1\n\t"
+      "adc %B0, %2\n\t"
+      "mul %B3, %C4\n\t"
+      "add %1, r0\n\t"
+      "adc %A0, r1\n\t"
+      "adc %B0, %2\n\t"
+      "mul %C3, %B4\n\t"
+      "add %1, r0\n\t"
+      "adc %A0, r1\n\t"
+      "adc %B0, %2\n\t"
+      "mul %D3, %A4\n\t"
+      "add %1, r0\n\t"
+      "adc %A0, r1\n\t"
+      "adc %B0, %2\n\t"
+      // column 4 -> bytes 4, 5, carry 6
+      "clr %C0\n\t"
+      "mul %B3, %D4\n\t"
+      "add %A0, r0\n\t"
+      "adc %B0, r1\n\t"
+      "adc %C0, %2\n\t"
+      "mul %C3, %C4\n\t"
+      "add %A0, r0\n\t"
+      "adc %B0, r1\n\t"
+      "adc %C0, %2\n\t"
+      "mul %D3, %B4\n\t"
+      "add %A0, r0\n\t"
+      "adc %B0, r1\n\t"
+      "adc %C0, %2\n\t"
+      // column 5 -> bytes 5, 6, carry 7
+      "clr %D0\n\t"
+      "mul %C3, %D4\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "adc %D0, %2\n\t"
+      "mul %D3, %C4\n\t"
+      "add %B0, r0\n\t"
+      "adc %C0, r1\n\t"
+      "adc %D0, %2\n\t"
+      // column 6 -> bytes 6, 7 (no carry out of an unsigned 64-bit product)
+      "mul %D3, %D4\n\t"
+      "add %C0, r0\n\t"
+      "adc %D0, r1\n\t"
+      "clr r1\n\t"
+      // signed: - b 2^32 when a < 0, - a 2^32 when b < 0
+      "sbrs %D3, 7\n\t"
+      "rjmp 1f\n\t"
+      "sub %A0, %A4\n\t"
+      "sbc %B0, %B4\n\t"
+      "sbc %C0, %C4\n\t"
+      "sbc %D0, %D4\n\t"
+      "1:\n\t"
+      "sbrs %D4, 7\n\t"
+      "rjmp 2f\n\t"
+      "sub %A0, %A3\n\t"
+      "sbc %B0, %B3\n\t"
+      "sbc %C0, %C3\n\t"
+      "sbc %D0, %D3\n\t"
+      "2:\n\t"
+      // bits 30..61: bytes 3..7 shifted left twice, the top four kept
+      "lsl %1\n\t"
+      "rol %A0\n\t"
+      "rol %B0\n\t"
+      "rol %C0\n\t"
+      "rol %D0\n\t"
+      "lsl %1\n\t"
+      "rol %A0\n\t"
+      "rol %B0\n\t"
+      "rol %C0\n\t"
+      "rol %D0\n\t"
+      : "=&r"(r), "=&r"(b3), "=&r"(zero)
+      : "r"(a), "r"(b)
+      : "r0");
+  return static_cast<int32_t>(r);
 #else
   return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 30);
 #endif
