@@ -83,6 +83,11 @@ inline void hash_multiplies(Hash* hash, uint16_t count) {
     hash->add(static_cast<uint32_t>(fixed::mul_s32<16>(a >> 8, c)));
     hash->add(static_cast<uint32_t>(fixed::mul_s32<30>(a, c >> 2)));
     hash->add(static_cast<uint32_t>(fixed::mul_q30_shared(a >> 1, c >> 1)));  // |a b| / 2^30 < 2^30
+    // Full range (the AVR's hand-written routine): the low 32 bits of
+    // floor(a b / 2^30), also against the edges (-2^31 x -2^31: 2^62).
+    hash->add(static_cast<uint32_t>(fixed::mul_q30_shared(a, c)));
+    hash->add(static_cast<uint32_t>(fixed::mul_q30_shared(c, edge_a[n % 4])));
+    hash->add(static_cast<uint32_t>(fixed::mul_q30_shared(edge_a[n % 4], edge_a[(n / 4) % 4])));
     hash->add(static_cast<uint32_t>(fixed::mul_s32<32>(a, c)));
     hash->add(fixed::mul_s32<32>(a, c) == fixed::mul_shift<32>(a, c) ? 1u : 0u);
     hash->add(static_cast<uint32_t>(fixed::bits16<22>(static_cast<uint32_t>(a))) |

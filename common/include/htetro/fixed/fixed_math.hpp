@@ -410,127 +410,137 @@ inline int32_t mul_q16(int32_t a, int32_t b) {
 /// ~120 a call, ~90 calls in a lambda tick); the results differ by one Q30
 /// LSB (1e-9) on negative inexact products. Out of range: the low 32 bits
 /// of floor(a b / 2^30) on every target.
-HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
 #if defined(__AVR__)
-  // Column by column as umul32, but byte 0 of the product is never stored
-  // and bytes 1, 2 live in the registers bytes 6, 7 take later: five
-  // accumulator bytes and a zero (umul32's eight, its (hi, lo) pair and the
-  // shift needed eight call-saved registers pushed and popped, ~30 cycles a
-  // call). Then the two's-complement corrections on bytes 4..7 (a's sign:
-  // - b 2^32, b's sign: - a 2^32) and bits 30..61 by two 5-byte shifts.
-  uint32_t r;         // bytes 4..7 of the product (early on: bytes 1, 2 in C, D)
-  uint8_t b3, zero;   // byte 3 of the product, a zero for the carries
-  __asm__(
-      "clr %2\n\t"
-      // byte 0 (discarded) and 1
-      "mul %A3, %A4\n\t"
-      "mov %C0, r1\n\t"
-      "clr %D0\n\t"
-      "clr %1\n\t"
+// Hand-written (naked: the compiled forms moved a into call-saved registers
+// and pushed four to eight of them, ~30 cycles of ~110 a call). avr-gcc's
+// ABI: a in r22..r25, b in r18..r21, the result in r22..r25; r26, r27, r30,
+// r31 and r0 are free to clobber, r1 must be zero on return. Column by
+// column as umul32 (byte k + 2 holds only carries while column k adds),
+// but byte 0 of the product is never stored, bytes 1..3 rotate through the
+// four free registers, and byte 3 waits on the stack while bytes 4..7 take
+// the two's-complement corrections (a's sign: - b 2^32, b's sign: - a 2^32)
+// and columns 4..6 (a0, b0 free then: a0 is the zero; the corrections left
+// any value in bytes 6, 7, so column 4's carries ripple to byte 7). Bits
+// 30..61 by two 5-byte shifts.
+__attribute__((naked, noinline)) inline int32_t mul_q30_shared(int32_t, int32_t) {
+  __asm__ volatile(
+      // column 0: byte 1 -> r30; byte 2 r31, byte 3 r27, zero r26
+      "mul r22, r18\n\t"
+      "mov r30, r1\n\t"
+      "clr r31\n\t"
+      "clr r27\n\t"
+      "clr r26\n\t"
       // column 1 -> bytes 1, 2, carry 3
-      "mul %A3, %B4\n\t"
-      "add %C0, r0\n\t"
-      "adc %D0, r1\n\t"
-      "adc %1, %2\n\t"
-      "mul %B3, %A4\n\t"
-      "add %C0, r0\n\t"
-      "adc %D0, r1\n\t"
-      "adc %1, %2\n\t"
-      // column 2 -> bytes 2, 3, carry 4
-      "clr %A0\n\t"
-      "mul %A3, %C4\n\t"
-      "add %D0, r0\n\t"
-      "adc %1, r1\n\t"
-      "adc %A0, %2\n\t"
-      "mul %B3, %B4\n\t"
-      "add %D0, r0\n\t"
-      "adc %1, r1\n\t"
-      "adc %A0, %2\n\t"
-      "mul %C3, %A4\n\t"
-      "add %D0, r0\n\t"
-      "adc %1, r1\n\t"
-      "adc %A0, %2\n\t"
-      // column 3 -> bytes 3, 4, carry 5
-      "clr %B0\n\t"
-      "mul %A3, %D4\n\t"
-      "add %1, r0\n\t"
-      "adc %A0, r1\n\t"
-      "adc %B0, %2\n\t"
-      "mul %B3, %C4\n\t"
-      "add %1, r0\n\t"
-      "adc %A0, r1\n\t"
-      "adc %B0, %2\n\t"
-      "mul %C3, %B4\n\t"
-      "add %1, r0\n\t"
-      "adc %A0, r1\n\t"
-      "adc %B0, %2\n\t"
-      "mul %D3, %A4\n\t"
-      "add %1, r0\n\t"
-      "adc %A0, r1\n\t"
-      "adc %B0, %2\n\t"
-      // column 4 -> bytes 4, 5, carry 6
-      "clr %C0\n\t"
-      "mul %B3, %D4\n\t"
-      "add %A0, r0\n\t"
-      "adc %B0, r1\n\t"
-      "adc %C0, %2\n\t"
-      "mul %C3, %C4\n\t"
-      "add %A0, r0\n\t"
-      "adc %B0, r1\n\t"
-      "adc %C0, %2\n\t"
-      "mul %D3, %B4\n\t"
-      "add %A0, r0\n\t"
-      "adc %B0, r1\n\t"
-      "adc %C0, %2\n\t"
-      // column 5 -> bytes 5, 6, carry 7
-      "clr %D0\n\t"
-      "mul %C3, %D4\n\t"
-      "add %B0, r0\n\t"
-      "adc %C0, r1\n\t"
-      "adc %D0, %2\n\t"
-      "mul %D3, %C4\n\t"
-      "add %B0, r0\n\t"
-      "adc %C0, r1\n\t"
-      "adc %D0, %2\n\t"
-      // column 6 -> bytes 6, 7 (no carry out of an unsigned 64-bit product)
-      "mul %D3, %D4\n\t"
-      "add %C0, r0\n\t"
-      "adc %D0, r1\n\t"
-      "clr r1\n\t"
-      // signed: - b 2^32 when a < 0, - a 2^32 when b < 0
-      "sbrs %D3, 7\n\t"
+      "mul r22, r19\n\t"
+      "add r30, r0\n\t"
+      "adc r31, r1\n\t"
+      "adc r27, r26\n\t"
+      "mul r23, r18\n\t"
+      "add r30, r0\n\t"
+      "adc r31, r1\n\t"
+      "adc r27, r26\n\t"
+      // column 2 -> bytes 2, 3, carry 4 (r26); zero r30 (byte 1 done)
+      "clr r30\n\t"
+      "mul r22, r20\n\t"
+      "add r31, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r26, r30\n\t"
+      "mul r23, r19\n\t"
+      "add r31, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r26, r30\n\t"
+      "mul r24, r18\n\t"
+      "add r31, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r26, r30\n\t"
+      // column 3 -> bytes 3, 4, carry 5 (r30); zero r31 (byte 2 done)
+      "clr r31\n\t"
+      "mul r22, r21\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      "mul r23, r20\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      "mul r24, r19\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      "mul r25, r18\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      // byte 3 to the stack; bytes 4..7 in r26, r27, r30, r31
+      "push r27\n\t"
+      "mov r27, r30\n\t"
+      "clr r30\n\t"
+      "sbrs r25, 7\n\t"
       "rjmp 1f\n\t"
-      "sub %A0, %A4\n\t"
-      "sbc %B0, %B4\n\t"
-      "sbc %C0, %C4\n\t"
-      "sbc %D0, %D4\n\t"
+      "sub r26, r18\n\t"
+      "sbc r27, r19\n\t"
+      "sbc r30, r20\n\t"
+      "sbc r31, r21\n\t"
       "1:\n\t"
-      "sbrs %D4, 7\n\t"
+      "sbrs r21, 7\n\t"
       "rjmp 2f\n\t"
-      "sub %A0, %A3\n\t"
-      "sbc %B0, %B3\n\t"
-      "sbc %C0, %C3\n\t"
-      "sbc %D0, %D3\n\t"
+      "sub r26, r22\n\t"
+      "sbc r27, r23\n\t"
+      "sbc r30, r24\n\t"
+      "sbc r31, r25\n\t"
       "2:\n\t"
-      // bits 30..61: bytes 3..7 shifted left twice, the top four kept
-      "lsl %1\n\t"
-      "rol %A0\n\t"
-      "rol %B0\n\t"
-      "rol %C0\n\t"
-      "rol %D0\n\t"
-      "lsl %1\n\t"
-      "rol %A0\n\t"
-      "rol %B0\n\t"
-      "rol %C0\n\t"
-      "rol %D0\n\t"
-      : "=&r"(r), "=&r"(b3), "=&r"(zero)
-      : "r"(a), "r"(b)
-      : "r0");
-  return static_cast<int32_t>(r);
-#else
-  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 30);
-#endif
+      "clr r22\n\t"
+      // column 4 -> bytes 4, 5, carries 6, 7
+      "mul r23, r21\n\t"
+      "add r26, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r30, r22\n\t"
+      "adc r31, r22\n\t"
+      "mul r24, r20\n\t"
+      "add r26, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r30, r22\n\t"
+      "adc r31, r22\n\t"
+      "mul r25, r19\n\t"
+      "add r26, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r30, r22\n\t"
+      "adc r31, r22\n\t"
+      // column 5 -> bytes 5, 6, carry 7
+      "mul r24, r21\n\t"
+      "add r27, r0\n\t"
+      "adc r30, r1\n\t"
+      "adc r31, r22\n\t"
+      "mul r25, r20\n\t"
+      "add r27, r0\n\t"
+      "adc r30, r1\n\t"
+      "adc r31, r22\n\t"
+      // column 6 -> bytes 6, 7 (modulo 2^32: what leaves byte 7 is dropped)
+      "mul r25, r21\n\t"
+      "add r30, r0\n\t"
+      "adc r31, r1\n\t"
+      "clr r1\n\t"
+      // bits 30..61: bytes 3..7 shifted left twice, the top four returned
+      "pop r0\n\t"
+      "lsl r0\n\t"
+      "rol r26\n\t"
+      "rol r27\n\t"
+      "rol r30\n\t"
+      "rol r31\n\t"
+      "lsl r0\n\t"
+      "rol r26\n\t"
+      "rol r27\n\t"
+      "rol r30\n\t"
+      "rol r31\n\t"
+      "movw r22, r26\n\t"
+      "movw r24, r30\n\t"
+      "ret\n\t");
 }
+#else
+HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 30);
+}
+#endif
 
 /// a^2 + b^2 >= r^2, exactly (r >= 0).
 inline bool at_least(int32_t a, int32_t b, uint32_t r) {
