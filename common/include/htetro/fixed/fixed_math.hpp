@@ -542,10 +542,9 @@ HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
 }
 #endif
 
-/// a^2 + b^2 >= r^2, exactly (r >= 0).
-inline bool at_least(int32_t a, int32_t b, uint32_t r) {
-  const uint32_t ax = magnitude(a), ay = magnitude(b);
-  if (ax >= r || ay >= r) return true;
+/// ax^2 + ay^2 >= r^2 for ax, ay < r < 2^31, exactly: at_least's slow path,
+/// out of line (three 64-bit products; the moving ticks rarely get here).
+HTETRO_FIXED_NOINLINE inline bool at_least_products(uint32_t ax, uint32_t ay, uint32_t r) {
   if (ax + ay < r) return false;  // |(a, b)| <= |a| + |b| (no overflow: both < r < 2^32 / 2)
   uint32_t h1, l1, h2, l2, hr, lr;
   umul32(ax, ax, &h1, &l1);
@@ -554,6 +553,14 @@ inline bool at_least(int32_t a, int32_t b, uint32_t r) {
   const uint32_t l = l1 + l2;
   const uint32_t h = h1 + h2 + (l < l1 ? 1u : 0u);
   return h > hr || (h == hr && l >= lr);
+}
+/// a^2 + b^2 >= r^2, exactly (r >= 0). The common answer, a component at
+/// least r, inline (the call and its register saves were ~110 cycles, four
+/// a tick); the products out of line.
+HTETRO_FIXED_INLINE bool at_least(int32_t a, int32_t b, uint32_t r) {
+  const uint32_t ax = magnitude(a), ay = magnitude(b);
+  if (ax >= r || ay >= r) return true;
+  return at_least_products(ax, ay, r);
 }
 
 /// a * b < c * d for non-negative operands (exact, 64-bit products).
