@@ -605,6 +605,36 @@ HTETRO_FIXED_INLINE uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t b
   if (bits == 0) return 0;
   uint32_t q;
   uint8_t steps = bits;
+  if (bits <= 24 && den < (1UL << 23)) {
+    // The remainder stays below den < 2^23, shifted below 2^24, and the
+    // quotient has at most 24 bits: the same steps on three bytes (~15
+    // cycles a step; atan2's ratios of components below 0.5 m/s in Q24).
+    __asm__(
+        "clr %A0\n\t"
+        "clr %B0\n\t"
+        "clr %C0\n\t"
+        "1:\n\t"
+        "lsl %A1\n\t"
+        "rol %B1\n\t"
+        "rol %C1\n\t"
+        "cp %A1, %A3\n\t"
+        "cpc %B1, %B3\n\t"
+        "cpc %C1, %C3\n\t"
+        "brcs 2f\n\t"
+        "sub %A1, %A3\n\t"
+        "sbc %B1, %B3\n\t"
+        "sbc %C1, %C3\n\t"
+        "2:\n\t"
+        "rol %A0\n\t"
+        "rol %B0\n\t"
+        "rol %C0\n\t"
+        "dec %2\n\t"
+        "brne 1b\n\t"
+        : "=&r"(q), "+r"(num), "+r"(steps)
+        : "r"(den));
+    // As below; the top byte (never written) is masked off (bits <= 24).
+    return ~q & ((1UL << (bits & 31)) - 1u);
+  }
   __asm__(
       "clr %A0\n\t"
       "clr %B0\n\t"
