@@ -408,23 +408,143 @@ inline int32_t mul_q16(int32_t a, int32_t b) {
 /// one copy (inline, ~400 B of flash each). Rounded down rather than toward
 /// zero as mul_s32<30>: no sticky test of the low 30 bits (~20 cycles of
 /// ~120 a call, ~90 calls in a lambda tick); the results differ by one Q30
-/// LSB (1e-9) on negative inexact products.
-HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
+/// LSB (1e-9) on negative inexact products. Out of range: the low 32 bits
+/// of floor(a b / 2^30) on every target.
 #if defined(__AVR__)
-  uint32_t hi, lo;
-  umul32(static_cast<uint32_t>(a), static_cast<uint32_t>(b), &hi, &lo);
-  if (a < 0) hi -= static_cast<uint32_t>(b);
-  if (b < 0) hi -= static_cast<uint32_t>(a);
-  return static_cast<int32_t>(shift_pair<30>(hi, lo));
-#else
-  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 30);
-#endif
+// Hand-written (naked: the compiled forms moved a into call-saved registers
+// and pushed four to eight of them, ~30 cycles of ~110 a call). avr-gcc's
+// ABI: a in r22..r25, b in r18..r21, the result in r22..r25; r26, r27, r30,
+// r31 and r0 are free to clobber, r1 must be zero on return. Column by
+// column as umul32 (byte k + 2 holds only carries while column k adds),
+// but byte 0 of the product is never stored, bytes 1..3 rotate through the
+// four free registers, and byte 3 waits on the stack while bytes 4..7 take
+// the two's-complement corrections (a's sign: - b 2^32, b's sign: - a 2^32)
+// and columns 4..6 (a0, b0 free then: a0 is the zero; the corrections left
+// any value in bytes 6, 7, so column 4's carries ripple to byte 7). Bits
+// 30..61 by two 5-byte shifts.
+__attribute__((naked, noinline)) inline int32_t mul_q30_shared(int32_t, int32_t) {
+  __asm__ volatile(
+      // column 0: byte 1 -> r30; byte 2 r31, byte 3 r27, zero r26
+      "mul r22, r18\n\t"
+      "mov r30, r1\n\t"
+      "clr r31\n\t"
+      "clr r27\n\t"
+      "clr r26\n\t"
+      // column 1 -> bytes 1, 2, carry 3
+      "mul r22, r19\n\t"
+      "add r30, r0\n\t"
+      "adc r31, r1\n\t"
+      "adc r27, r26\n\t"
+      "mul r23, r18\n\t"
+      "add r30, r0\n\t"
+      "adc r31, r1\n\t"
+      "adc r27, r26\n\t"
+      // column 2 -> bytes 2, 3, carry 4 (r26); zero r30 (byte 1 done)
+      "clr r30\n\t"
+      "mul r22, r20\n\t"
+      "add r31, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r26, r30\n\t"
+      "mul r23, r19\n\t"
+      "add r31, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r26, r30\n\t"
+      "mul r24, r18\n\t"
+      "add r31, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r26, r30\n\t"
+      // column 3 -> bytes 3, 4, carry 5 (r30); zero r31 (byte 2 done)
+      "clr r31\n\t"
+      "mul r22, r21\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      "mul r23, r20\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      "mul r24, r19\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      "mul r25, r18\n\t"
+      "add r27, r0\n\t"
+      "adc r26, r1\n\t"
+      "adc r30, r31\n\t"
+      // byte 3 to the stack; bytes 4..7 in r26, r27, r30, r31
+      "push r27\n\t"
+      "mov r27, r30\n\t"
+      "clr r30\n\t"
+      "sbrs r25, 7\n\t"
+      "rjmp 1f\n\t"
+      "sub r26, r18\n\t"
+      "sbc r27, r19\n\t"
+      "sbc r30, r20\n\t"
+      "sbc r31, r21\n\t"
+      "1:\n\t"
+      "sbrs r21, 7\n\t"
+      "rjmp 2f\n\t"
+      "sub r26, r22\n\t"
+      "sbc r27, r23\n\t"
+      "sbc r30, r24\n\t"
+      "sbc r31, r25\n\t"
+      "2:\n\t"
+      "clr r22\n\t"
+      // column 4 -> bytes 4, 5, carries 6, 7
+      "mul r23, r21\n\t"
+      "add r26, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r30, r22\n\t"
+      "adc r31, r22\n\t"
+      "mul r24, r20\n\t"
+      "add r26, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r30, r22\n\t"
+      "adc r31, r22\n\t"
+      "mul r25, r19\n\t"
+      "add r26, r0\n\t"
+      "adc r27, r1\n\t"
+      "adc r30, r22\n\t"
+      "adc r31, r22\n\t"
+      // column 5 -> bytes 5, 6, carry 7
+      "mul r24, r21\n\t"
+      "add r27, r0\n\t"
+      "adc r30, r1\n\t"
+      "adc r31, r22\n\t"
+      "mul r25, r20\n\t"
+      "add r27, r0\n\t"
+      "adc r30, r1\n\t"
+      "adc r31, r22\n\t"
+      // column 6 -> bytes 6, 7 (modulo 2^32: what leaves byte 7 is dropped)
+      "mul r25, r21\n\t"
+      "add r30, r0\n\t"
+      "adc r31, r1\n\t"
+      "clr r1\n\t"
+      // bits 30..61: bytes 3..7 shifted left twice, the top four returned
+      "pop r0\n\t"
+      "lsl r0\n\t"
+      "rol r26\n\t"
+      "rol r27\n\t"
+      "rol r30\n\t"
+      "rol r31\n\t"
+      "lsl r0\n\t"
+      "rol r26\n\t"
+      "rol r27\n\t"
+      "rol r30\n\t"
+      "rol r31\n\t"
+      "movw r22, r26\n\t"
+      "movw r24, r30\n\t"
+      "ret\n\t");
 }
+#else
+HTETRO_FIXED_NOINLINE inline int32_t mul_q30_shared(int32_t a, int32_t b) {
+  return static_cast<int32_t>((static_cast<int64_t>(a) * b) >> 30);
+}
+#endif
 
-/// a^2 + b^2 >= r^2, exactly (r >= 0).
-inline bool at_least(int32_t a, int32_t b, uint32_t r) {
-  const uint32_t ax = magnitude(a), ay = magnitude(b);
-  if (ax >= r || ay >= r) return true;
+/// ax^2 + ay^2 >= r^2 for ax, ay < r < 2^31, exactly: at_least's slow path,
+/// out of line (three 64-bit products; the moving ticks rarely get here).
+HTETRO_FIXED_NOINLINE inline bool at_least_products(uint32_t ax, uint32_t ay, uint32_t r) {
   if (ax + ay < r) return false;  // |(a, b)| <= |a| + |b| (no overflow: both < r < 2^32 / 2)
   uint32_t h1, l1, h2, l2, hr, lr;
   umul32(ax, ax, &h1, &l1);
@@ -433,6 +553,14 @@ inline bool at_least(int32_t a, int32_t b, uint32_t r) {
   const uint32_t l = l1 + l2;
   const uint32_t h = h1 + h2 + (l < l1 ? 1u : 0u);
   return h > hr || (h == hr && l >= lr);
+}
+/// a^2 + b^2 >= r^2, exactly (r >= 0). The common answer, a component at
+/// least r, inline (the call and its register saves were ~110 cycles, four
+/// a tick); the products out of line.
+HTETRO_FIXED_INLINE bool at_least(int32_t a, int32_t b, uint32_t r) {
+  const uint32_t ax = magnitude(a), ay = magnitude(b);
+  if (ax >= r || ay >= r) return true;
+  return at_least_products(ax, ay, r);
 }
 
 /// a * b < c * d for non-negative operands (exact, 64-bit products).
@@ -477,6 +605,36 @@ HTETRO_FIXED_INLINE uint32_t fraction_bits(uint32_t num, uint32_t den, uint8_t b
   if (bits == 0) return 0;
   uint32_t q;
   uint8_t steps = bits;
+  if (bits <= 24 && den < (1UL << 23)) {
+    // The remainder stays below den < 2^23, shifted below 2^24, and the
+    // quotient has at most 24 bits: the same steps on three bytes (~15
+    // cycles a step; atan2's ratios of components below 0.5 m/s in Q24).
+    __asm__(
+        "clr %A0\n\t"
+        "clr %B0\n\t"
+        "clr %C0\n\t"
+        "1:\n\t"
+        "lsl %A1\n\t"
+        "rol %B1\n\t"
+        "rol %C1\n\t"
+        "cp %A1, %A3\n\t"
+        "cpc %B1, %B3\n\t"
+        "cpc %C1, %C3\n\t"
+        "brcs 2f\n\t"
+        "sub %A1, %A3\n\t"
+        "sbc %B1, %B3\n\t"
+        "sbc %C1, %C3\n\t"
+        "2:\n\t"
+        "rol %A0\n\t"
+        "rol %B0\n\t"
+        "rol %C0\n\t"
+        "dec %2\n\t"
+        "brne 1b\n\t"
+        : "=&r"(q), "+r"(num), "+r"(steps)
+        : "r"(den));
+    // As below; the top byte (never written) is masked off (bits <= 24).
+    return ~q & ((1UL << (bits & 31)) - 1u);
+  }
   __asm__(
       "clr %A0\n\t"
       "clr %B0\n\t"
