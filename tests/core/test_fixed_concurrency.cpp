@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fixed_test_support.hpp"
 #include "htetro/concurrency.hpp"
 #include "htetro/fixed/fixed_concurrency.hpp"
 #include "htetro/fixed/fixed_controller.hpp"
@@ -28,13 +29,12 @@ namespace {
 using namespace htetro;
 using htetro::fixed::Angle;
 
-constexpr double kPi = 3.14159265358979323846;
+using htetro::fixed_test::angle_rad;
+using htetro::fixed_test::kPi;
+
 constexpr double kBar = 1e-4;    // [rad]
 constexpr double kNudge = 5e-5;  // [rad]
 
-double angle_rad(Angle a) {
-  return static_cast<double>(a) * (2.0 * kPi / 4294967296.0);
-}
 Angle angle_of(double rad) {
   return fixed::angle_from_rad_q16(static_cast<int32_t>(std::lround(rad * 65536.0)));
 }

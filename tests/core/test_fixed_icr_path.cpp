@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "fixed_test_support.hpp"
 #include "htetro/fixed/fixed_icr_path.hpp"
 #include "htetro/icr_path_transient.hpp"
 #include "test_support.hpp"
@@ -30,22 +31,13 @@ namespace {
 using namespace htetro;
 using htetro::fixed::Angle;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kSteerTol = 0.05 * kPi / 180.0;  // [rad]
-
-double angle_rad(Angle a) {
-  return static_cast<double>(a) * (2.0 * kPi / 4294967296.0);
-}
-double q16(int32_t q) {
-  return static_cast<double>(q) / 65536.0;
-}
+using htetro::fixed_test::angle_rad;
+using htetro::fixed_test::kPi;
+using htetro::fixed_test::kSteerTol;
+using htetro::fixed_test::q16;
+using htetro::fixed_test::wrap;
 int32_t to_q(double x) {
   return static_cast<int32_t>(std::lround(x * 65536.0));
-}
-double wrap(double a) {
-  while (a > kPi) a -= 2.0 * kPi;
-  while (a <= -kPi) a += 2.0 * kPi;
-  return a;
 }
 
 /// The parameters as the fixed tick decodes them, in double.
