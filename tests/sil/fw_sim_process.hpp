@@ -6,10 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -60,6 +62,27 @@ class FwSim {
   }
   bool alive() const {
     return pid_ > 0 && ::kill(pid_, 0) == 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0;
+  }
+  /// Stops the simulator and returns its real-time margin line
+  /// ("longest gap between host bytes under a motion, ended in time, N ms of the 250 ms
+  /// watchdog, ...", docs/sil.md "Real-time margins"), or "" if it printed
+  /// none (htetro-avr-sim prints its pacing report instead).
+  std::string stop_and_margin() {
+    stop();
+    const std::string s = stderr_text();
+    const size_t a = s.find("margin: ");
+    if (a == std::string::npos) return "";
+    return s.substr(a, s.find('\n', a) - a);
+  }
+  /// True once the simulator's stderr holds `text`; false after `seconds`
+  /// (a give-up bound, not a claim about the firmware).
+  bool wait_for_stderr(const std::string& text, double seconds) const {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < until) {
+      if (stderr_text().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return stderr_text().find(text) != std::string::npos;
   }
   const std::string& path() const {
     return path_;

@@ -137,7 +137,10 @@ TEST(SilLink, LinkLossMidCourseStopsTheRobotAndTheHostExitsNonZero) {
   const int rc = run_cli({"track", "--port", sim.path(), "--quiet"}, out, err, false);
   EXPECT_EQ(rc, kExitLinkError);
   EXPECT_NE(err.str().find("link lost"), std::string::npos) << err.str();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The simulator reports the trip and the stop after the host has gone:
+  // wait for both lines (a give-up bound) instead of a fixed sleep.
+  EXPECT_TRUE(sim.wait_for_stderr("watchdog tripped ", 20.0) &&
+              sim.wait_for_stderr("wheels commanded to zero ", 20.0));
   const std::string s = sim.stderr_text();
   int tripped = -1, still = -1;
   const size_t a = s.find("watchdog tripped ");
@@ -155,6 +158,7 @@ TEST(SilLink, LinkLossMidCourseStopsTheRobotAndTheHostExitsNonZero) {
       tripped);
   EXPECT_GE(still, 150);  // not a hard stop at the first silent tick: a ramp
   EXPECT_LE(still, 250);
+  std::printf("real-time %s\n", sim.stop_and_margin().c_str());
 }
 
 // `htetro shape` transforms the firmware on a pty by the core's plan: O -> I
@@ -174,6 +178,7 @@ TEST(SilLink, ShapeCommandTransformsOToIAndBack) {
   std::ostringstream out, err;
   ASSERT_EQ(run_cli({"shape", "--port", sim.path(), "O"}, out, err, false), kExitOk) << err.str();
   EXPECT_NE(out.str().find("already latched in shape O"), std::string::npos) << out.str();
+  std::printf("real-time %s\n", sim.stop_and_margin().c_str());
 }
 
 // `htetro param` against the real firmware on a pty: list, set (stored), get.

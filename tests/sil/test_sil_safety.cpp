@@ -100,6 +100,24 @@ bool wait_for_text(const HtetroProcess& p, const std::string& text, double secon
   return false;
 }
 
+/// Whole rows (newline-terminated, after the header) in the CSV log at `path`.
+size_t log_rows(const std::string& path) {
+  const std::string text = slurp(path);
+  const long lines = std::count(text.begin(), text.end(), '\n');
+  return lines > 1 ? static_cast<size_t>(lines - 1) : 0u;
+}
+
+/// True once the log at `path` holds more than `rows` whole rows; false
+/// after `seconds` (a give-up bound).
+bool wait_for_log_rows(const std::string& path, size_t rows, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    if (log_rows(path) > rows) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 class TrackSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(TrackSignal, StopsTheRobotKeepsWholeLogRowsPrintsTheSummaryAndExits128PlusSignal) {
@@ -110,7 +128,9 @@ TEST_P(TrackSignal, StopsTheRobotKeepsWholeLogRowsPrintsTheSummaryAndExits128Plu
   HtetroProcess track({"track", "--port", sim.path(), "--log", log});
   // Under way: progress shows the second waypoint (the first leg is driving).
   ASSERT_TRUE(wait_for_text(track, "connected to", 10.0)) << track.err();
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // Under way with a log long enough to check: the rows, not a fixed sleep
+  // (a loaded machine takes longer to get there; 30 s is a give-up bound).
+  ASSERT_TRUE(wait_for_log_rows(log, 60, 30.0)) << track.err();
   ASSERT_EQ(::kill(track.pid(), sig), 0);
   const int st = track.wait(5.0);
   ASSERT_NE(st, -1) << "htetro track did not end within 5 s of the signal";
@@ -129,6 +149,7 @@ TEST_P(TrackSignal, StopsTheRobotKeepsWholeLogRowsPrintsTheSummaryAndExits128Plu
   for (; std::getline(lines, line); ++rows) EXPECT_EQ(std::count(line.begin(), line.end(), ','), commas);
   EXPECT_GT(rows, 50u);
   std::remove(log.c_str());
+  std::printf("real-time %s\n", sim.stop_and_margin().c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, TrackSignal, ::testing::Values(SIGINT, SIGTERM),
@@ -192,7 +213,13 @@ TEST(TrackFaults, LatchedFaultsAreReportedAndKeptUnlessClearFaultsIsGiven) {
     ASSERT_EQ(c.confirm_shape(htetro::Shape::O), LinkStatus::Ok);
     settle(c, 0.3);
     ASSERT_EQ(c.send_twist(0.05f, 0.0f, 0.0f), LinkStatus::Ok);
-    const std::optional<hl::Telemetry> t = settle(c, 0.8);
+    // The watchdog trips 250 ms of the firmware's time after the twist; the
+    // firmware's time runs slower than the wall clock when the machine is
+    // loaded (its pacing drops lag): wait for the fault, 10 s a give-up bound.
+    std::optional<hl::Telemetry> t;
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < give_up && !(t && (t->faults & hl::fault::kWatchdog)))
+      if (const std::optional<hl::Telemetry> u = settle(c, 0.05)) t = u;
     ASSERT_TRUE(t);
     ASSERT_NE(t->faults & hl::fault::kWatchdog, 0) << fault_names(t->faults);
   }
@@ -218,6 +245,8 @@ TEST(TrackFaults, LatchedFaultsAreReportedAndKeptUnlessClearFaultsIsGiven) {
             kExitTimeout)
       << err2.str();
   EXPECT_NE(err2.str().find("cleared latched faults: "), std::string::npos) << err2.str();
+  // One trip is the one this test latched; the margin is that of the runs after it.
+  std::printf("real-time %s\n", sim.stop_and_margin().c_str());
 }
 
 int free_udp_port() {
@@ -304,6 +333,7 @@ TEST(TrackUdpPoses, SpoofedAndBadPosesAreCountedAndLostPosesStopTheRobot) {
             std::string::npos)
       << out.str();
   EXPECT_NE(out.str().find("NOT completed (poses lost)"), std::string::npos) << out.str();
+  std::printf("real-time %s\n", sim.stop_and_margin().c_str());
 }
 
 /// TIOCGEXCL of path opened without the exclusive check (root bypasses it).

@@ -27,10 +27,17 @@ class TruthReceiver {
   /// a tick is 20 ms, so none is missed). Stamps are moved onto the
   /// receiver's clock as track does (a constant offset, pose_input.hpp).
   std::vector<htetro::host::PoseMeasurement> collect(double seconds) {
+    return collect_count(static_cast<size_t>(-1), seconds);
+  }
+  /// Poses until `count` have come, polled as collect() does; fewer only
+  /// after `give_up_s` of wall time (a bound, not a rate claim: a loaded
+  /// machine runs the simulator behind the wall clock, so a fixed window
+  /// holds fewer ticks).
+  std::vector<htetro::host::PoseMeasurement> collect_count(size_t count, double give_up_s) {
     std::vector<htetro::host::PoseMeasurement> out;
     const auto t0 = std::chrono::steady_clock::now();
-    const auto until = t0 + std::chrono::duration<double>(seconds);
-    while (std::chrono::steady_clock::now() < until) {
+    const auto until = t0 + std::chrono::duration<double>(give_up_s);
+    while (out.size() < count && std::chrono::steady_clock::now() < until) {
       const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (auto p = in_->take(now)) out.push_back(*p);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));

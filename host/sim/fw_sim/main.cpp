@@ -15,6 +15,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -144,6 +145,14 @@ int main(int argc, char** argv) {
   uint64_t ticks_run = 0;
   double first_motion = -1.0, cut_at = -1.0, last_rx = -1.0, tripped = -1.0, still = -1.0;
   uint64_t rx_seen = 0;
+  // Real-time margin figures (docs/sil.md "Real-time margins"): the longest
+  // gap between host bytes that the host ended before the watchdog tripped
+  // while a motion was commanded [firmware s] (the watchdog allows 250 ms),
+  // how often the watchdog tripped, and the wall-clock lag the pacing
+  // dropped [s].
+  double max_watched_silence = 0.0, dropped_lag = 0.0;
+  unsigned watchdog_trips = 0, resyncs = 0;
+  bool was_tripped = false, watched_gap = false;  // watched_gap: a motion ran since the last host byte
   // Real-time pacing that drops a lag instead of catching it up: after a
   // stall of the machine the firmware must not see a burst of simulated time
   // in which the host (stalled too) could not send its keep-alive.
@@ -154,6 +163,8 @@ int main(int argc, char** argv) {
     const auto target = base + std::chrono::milliseconds(ms - base_ms);
     const auto now = std::chrono::steady_clock::now();
     if (now > target + std::chrono::milliseconds(10)) {
+      dropped_lag += std::chrono::duration<double>(now - target).count();
+      ++resyncs;
       base = now;
       base_ms = ms;
     } else {
@@ -165,6 +176,9 @@ int main(int argc, char** argv) {
     if (truth && ms % 20 == 0) truth->update(t, devices.plant().pose());
     pty.pump();
     if (pty.bytes_in() != rx_seen) {
+      // A silence the host ended in time while a motion ran: its margin.
+      if (watched_gap && last_rx >= 0.0) max_watched_silence = std::max(max_watched_silence, t - last_rx);
+      watched_gap = false;
       rx_seen = pty.bytes_in();
       last_rx = t;
     }
@@ -172,6 +186,11 @@ int main(int argc, char** argv) {
       firmware.poll();
       server.poll();
     }
+    const bool tripped_now = (firmware.faults() & htetro::link::fault::kWatchdog) != 0;
+    if (tripped_now && !was_tripped) ++watchdog_trips;
+    was_tripped = tripped_now;
+    if (firmware.mode() != htetro::link::RunMode::Idle) watched_gap = true;
+    if (tripped_now) watched_gap = false;
     if (first_motion < 0.0 && devices.max_wheel_command() > 0.0) first_motion = t;
     if (cut_after >= 0.0 && first_motion >= 0.0 && cut_at < 0.0 && t >= first_motion + cut_after) {
       cut_at = t;
@@ -204,5 +223,12 @@ int main(int argc, char** argv) {
       static_cast<unsigned>(server.counters().bad_frame + server.counters().overlong),
       static_cast<unsigned>(server.counters().bad_crc), static_cast<unsigned>(server.rejected()),
       static_cast<unsigned>(server.tx_dropped()));
+  std::fprintf(stderr,
+               "htetro-fw-sim: margin: longest gap between host bytes under a motion, ended in time, "
+               "%.0f ms of the %u ms watchdog, watchdog trips %u; pacing dropped %.0f ms of lag in %u "
+               "resyncs\n",
+               max_watched_silence * 1e3,
+               static_cast<unsigned>(fw::FirmwareConfig().safety.command_timeout_ms), watchdog_trips,
+               dropped_lag * 1e3, resyncs);
   return 0;
 }
