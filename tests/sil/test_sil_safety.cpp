@@ -269,23 +269,66 @@ void send_line(int fd, int port, const std::string& text) {
   ::sendto(fd, text.data(), text.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
 }
 
-/// Waits until another socket holds UDP `port` on loopback (our own bind then
-/// fails with EADDRINUSE), so that datagrams sent after it are not lost before
-/// the receiver listens. False after `seconds`.
+/// True when a UDP socket is bound to `port` on any IPv4 address: read from
+/// /proc/net/udp ("sl local_address(hex IP:hex port) ..."), so the probe
+/// never holds the port itself.
+bool udp_port_bound(int port) {
+  std::ifstream f("/proc/net/udp");
+  std::string line;
+  std::getline(f, line);  // the header
+  while (std::getline(f, line)) {
+    std::istringstream fields(line);
+    std::string slot, local;
+    fields >> slot >> local;
+    const size_t colon = local.find(':');
+    if (colon != std::string::npos && std::stoi(local.substr(colon + 1), nullptr, 16) == port) return true;
+  }
+  return false;
+}
+
+/// Waits until a socket holds UDP `port`, so that datagrams sent after it
+/// are not lost before the receiver listens. False after `seconds`. (It
+/// used to probe by binding the port itself for an instant: a `track`
+/// binding in that instant failed with EADDRINUSE, likelier the more the
+/// probing thread was descheduled while it held the port.)
 bool wait_until_udp_port_bound(int port, double seconds) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < until) {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const bool taken = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE;
-    ::close(fd);
-    if (taken) return true;
+    if (udp_port_bound(port)) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
+}
+
+// The probe the localiser below waits with must never hold the port: a
+// receiver binding it meanwhile (here: bind and close in a loop for 0.5 s)
+// must never find it taken.
+TEST(UdpPortProbe, NeverTakesThePortItWatches) {
+  const int port = free_udp_port();
+  std::atomic<bool> done{false};
+  std::thread probe([&] {
+    while (!done) wait_until_udp_port_bound(port, 0.02);
+  });
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  int taken = 0, binds = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  while (std::chrono::steady_clock::now() < until) {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE) ++taken;
+    ++binds;
+    ::close(fd);
+  }
+  done = true;
+  probe.join();
+  EXPECT_EQ(taken, 0) << "of " << binds << " binds";
+  const int held = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_EQ(::bind(held, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  EXPECT_TRUE(udp_port_bound(port));
+  ::close(held);
+  EXPECT_FALSE(udp_port_bound(port));
 }
 
 TEST(TrackUdpPoses, SpoofedAndBadPosesAreCountedAndLostPosesStopTheRobot) {
