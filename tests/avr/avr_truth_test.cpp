@@ -23,9 +23,12 @@ TEST(AvrSimTruth, PublishesThePlantPoseEveryTick) {
   const auto w0 = std::chrono::steady_clock::now();
   const std::vector<htetro::host::PoseMeasurement> poses = rx.collect_count(60u, 30.0);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  std::printf("real-time margin: %zu ticks (%.2f s simulated) took %.2f s of wall time (%.2fx real time)\n",
-              poses.size(), 0.02 * static_cast<double>(poses.size()), wall,
-              0.02 * static_cast<double>(poses.size()) / wall);
+  std::printf(
+      "real-time margin: %zu ticks (%.2f s simulated) took %.2f s of wall time (%.2fx real time); "
+      "%ld received, so %ld replaced before the receiver polled\n",
+      poses.size(), 0.02 * static_cast<double>(poses.size()), wall,
+      0.02 * static_cast<double>(poses.size()) / wall, rx.received(),
+      rx.received() - static_cast<long>(poses.size()));
   htetro_test::expect_one_pose_per_tick(poses, 60u);
   ASSERT_FALSE(HasFatalFailure()) << sim.stderr_text();
   // Nobody drives it: the plant stands at the start pose (the origin).

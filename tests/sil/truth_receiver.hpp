@@ -23,6 +23,9 @@ class TruthReceiver {
   }
   bool ok() const { return in_->ok(); }
   int port() const { return in_->bound_port(); }
+  /// Poses received and accepted so far, including those a newer one
+  /// replaced before a poll took it (UdpPoseInput::take gives the newest).
+  long received() const { return in_->accepted(); }
   /// Every pose received within `seconds` of wall time (polled every 2 ms;
   /// a tick is 20 ms, so none is missed). Stamps are moved onto the
   /// receiver's clock as track does (a constant offset, pose_input.hpp).
