@@ -142,28 +142,38 @@ struct FixedIcrCommand {
   uint8_t reference;
 };
 
-/// constrained_wheel_rates in fixed point: v [m/s] and beta_dot [rad/s],
-/// omega [rad/s], all Q16.
-inline FixedWheels fixed_constrained_wheel_rates(const int32_t v[kModuleCount],
-                                                 const int32_t beta_dot[kModuleCount], int32_t omega,
-                                                 const FixedIcrParams& p) {
+/// The steering part of constrained_wheel_rates (wheel_rates.hpp): each
+/// module's k_steer beta_dot [rad/s] Q16, scaled by one common factor to
+/// wheel_rate_max when the largest exceeds it (*saturated then).
+inline void fixed_steering_parts(const int32_t beta_dot[kModuleCount], const FixedIcrParams& p,
+                                 int32_t steer[kModuleCount], bool* saturated) {
+  int32_t steer_peak = 0;
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    steer[i] = mul_s32<16>(p.k_steer, beta_dot[i]);
+    steer_peak = max32(steer_peak, abs32(steer[i]));
+  }
+  *saturated = steer_peak > p.wheel_rate_max;
+  if (*saturated) {
+    const int32_t sc = ratio_q30(p.wheel_rate_max, steer_peak);
+    for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_s32<30>(steer[i], sc);
+  }
+}
+
+/// constrained_wheel_rates for given steering parts (fixed_steering_parts):
+/// v [m/s] and omega [rad/s], Q16.
+inline FixedWheels fixed_wheels_with_steering(const int32_t v[kModuleCount],
+                                              const int32_t steer[kModuleCount], bool steering_saturated,
+                                              int32_t omega, const FixedIcrParams& p) {
   const int32_t w = p.wheel_rate_max;
   const int32_t k_omega = mul_s32<16>(p.k_steer, omega);
-  int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
-  int32_t steer_peak = 0;
+  int32_t prop_l[kModuleCount], prop_r[kModuleCount];
   for (uint8_t i = 0; i < kModuleCount; ++i) {
     const int32_t vi = mul_s32<16>(v[i], p.inv_wheel_radius);
     prop_l[i] = sat_add32(vi, -k_omega);
     prop_r[i] = sat_add32(vi, k_omega);
-    steer[i] = mul_s32<16>(p.k_steer, beta_dot[i]);
-    steer_peak = max32(steer_peak, abs32(steer[i]));
   }
   FixedWheels out;
-  out.steering_saturated = steer_peak > w;
-  if (out.steering_saturated) {
-    const int32_t sc = ratio_q30(w, steer_peak);
-    for (uint8_t i = 0; i < kModuleCount; ++i) steer[i] = mul_s32<30>(steer[i], sc);
-  }
+  out.steering_saturated = steering_saturated;
   // s = min(1, min (w - sign(P) S) / |P|) as a ratio num / den.
   int32_t num = 1, den = 1;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -182,8 +192,36 @@ inline FixedWheels fixed_constrained_wheel_rates(const int32_t v[kModuleCount],
   const int32_t s = ratio_q30(num, den);
   out.propulsion_scale = s;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    out.left[i] = clamp32(sat_add32(mul_s32<30>(prop_l[i], s), -steer[i]), -w, w);
-    out.right[i] = clamp32(sat_add32(mul_s32<30>(prop_r[i], s), steer[i]), -w, w);
+    // s = 1 (no propulsion limit): the products are the parts themselves.
+    const int32_t sl = s == kQ30One ? prop_l[i] : mul_s32<30>(prop_l[i], s);
+    const int32_t sr = s == kQ30One ? prop_r[i] : mul_s32<30>(prop_r[i], s);
+    out.left[i] = clamp32(sat_add32(sl, -steer[i]), -w, w);
+    out.right[i] = clamp32(sat_add32(sr, steer[i]), -w, w);
+  }
+  return out;
+}
+
+/// constrained_wheel_rates in fixed point: v [m/s] and beta_dot [rad/s],
+/// omega [rad/s], all Q16.
+inline FixedWheels fixed_constrained_wheel_rates(const int32_t v[kModuleCount],
+                                                 const int32_t beta_dot[kModuleCount], int32_t omega,
+                                                 const FixedIcrParams& p) {
+  int32_t steer[kModuleCount];
+  bool saturated = false;
+  fixed_steering_parts(beta_dot, p, steer, &saturated);
+  return fixed_wheels_with_steering(v, steer, saturated, omega, p);
+}
+
+/// constrained_wheel_rates of a module set with no propulsion: the steering
+/// parts alone (left -S, right +S; the propulsion scale 1).
+inline FixedWheels fixed_steering_wheel_rates(const int32_t steer[kModuleCount], bool steering_saturated,
+                                              const FixedIcrParams& p) {
+  FixedWheels out;
+  out.steering_saturated = steering_saturated;
+  out.propulsion_scale = kQ30One;
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    out.left[i] = clamp32(-steer[i], -p.wheel_rate_max, p.wheel_rate_max);
+    out.right[i] = clamp32(steer[i], -p.wheel_rate_max, p.wheel_rate_max);
   }
   return out;
 }
@@ -232,7 +270,7 @@ class FixedIcrPath {
     out->progress = 0;
     out->executed = FixedTwist{0, 0, 0};
     const int32_t zeros[kModuleCount] = {0, 0, 0, 0};
-    out->wheels = fixed_constrained_wheel_rates(zeros, zeros, 0, p_);
+    out->wheels = fixed_steering_wheel_rates(zeros, false, p_);
 
     // (v_x, v_y, omega L) in Q24 (omega L rounded in Q16 would move the
     // ICR of a slow command by 1e-4).
@@ -784,11 +822,12 @@ class FixedIcrPath {
   /// The share sigma in [0, 1] (Q30) nearest kappa that keeps every wheel
   /// within the slew and wheel_rate_max; bounds kept as ratios n / d, d > 0.
   bool fit_speed_to_slew(Emit* e, const FixedSlew& slew, FixedWheels* w) const {
-    const int32_t none[kModuleCount] = {0, 0, 0, 0};
-    const FixedWheels s = fixed_constrained_wheel_rates(none, e->beta_dot, 0, p_);
-    const FixedWheels f =
-        fixed_constrained_wheel_rates(e->speed_full, e->beta_dot, e->executed_full.omega, p_);
-    if (f.steering_saturated) return false;
+    int32_t steer[kModuleCount];
+    bool saturated = false;
+    fixed_steering_parts(e->beta_dot, p_, steer, &saturated);
+    if (saturated) return false;
+    const FixedWheels s = fixed_steering_wheel_rates(steer, false, p_);
+    const FixedWheels f = fixed_wheels_with_steering(e->speed_full, steer, false, e->executed_full.omega, p_);
     int32_t lo_n = 0, hi_n = 1;
     uint32_t lo_d = 1, hi_d = 1;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
