@@ -217,9 +217,18 @@ inline Wide wide_sub(Wide x, Wide y) {
   r.hi = x.hi - y.hi - (x.lo < y.lo ? 1u : 0u);
   return r;
 }
+inline Wide wide_add(Wide x, Wide y) {
+  Wide r;
+  r.lo = x.lo + y.lo;
+  r.hi = x.hi + y.hi + (r.lo < x.lo ? 1u : 0u);
+  return r;
+}
+inline bool wide_negative(Wide x) {
+  return (x.hi & 0x80000000UL) != 0;
+}
 /// The number of significant bits of |x| (0 for 0).
 inline uint8_t wide_bits(Wide x) {
-  if (x.hi & 0x80000000UL) x = wide_sub(Wide{0, 0}, x);
+  if (wide_negative(x)) x = wide_sub(Wide{0, 0}, x);
   uint8_t n = 0;
   uint32_t w = x.hi;
   if (w != 0) {

@@ -649,19 +649,52 @@ class FixedIcrPath {
     return min32(first, kQ30One);
   }
 
-  /// The least-squares ICR of the lines h (inverse iteration from `from`).
-  FixedVec3 fit_start(const FixedVec2 h[kModuleCount], const FixedVec3& from) const {
-    int32_t m00 = 0, m01 = 0, m02 = 0, m11 = 0, m12 = 0, m22 = 0;  // Q26 (entries <= ~10)
+  /// The normal matrix M = sum r_i r_i^T of the lines h (fit_start), Q26
+  /// (entries <= ~10).
+  struct Normal {
+    int32_t m00, m01, m02, m11, m12, m22;
+  };
+  Normal normal_matrix(const FixedVec2 h[kModuleCount]) const {
+    Normal m = {0, 0, 0, 0, 0, 0};
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const int32_t r0 = -(h[i].y >> 2), r1 = h[i].x >> 2;  // Q28
       const int32_t r2 = mul_s32<30>(h[i].y, g_.py[i]) + mul_s32<30>(h[i].x, g_.px[i]);
-      m00 += mul_s32<30>(r0, r0);
-      m01 += mul_s32<30>(r0, r1);
-      m02 += mul_s32<30>(r0, r2);
-      m11 += mul_s32<30>(r1, r1);
-      m12 += mul_s32<30>(r1, r2);
-      m22 += mul_s32<30>(r2, r2);
+      m.m00 += mul_s32<30>(r0, r0);
+      m.m01 += mul_s32<30>(r0, r1);
+      m.m02 += mul_s32<30>(r0, r2);
+      m.m11 += mul_s32<30>(r1, r1);
+      m.m12 += mul_s32<30>(r1, r2);
+      m.m22 += mul_s32<30>(r2, r2);
     }
+    return m;
+  }
+
+  /// For lines known to meet in one point (M's null vector is that ICR):
+  /// true when M's two other eigenvalues are both at least 1/64 of its
+  /// trace (lambda2 lambda3 = the sum of M's principal 2x2 minors >=
+  /// trace^2 / 64 - 1/64^2 trace^2, i.e. lambda2 >= ~0.016 trace), so that
+  /// fit_start's inverse iteration (shift 1e-4 / 3 of the trace, three
+  /// steps) leaves less than (2.1e-3)^3 of any other direction, times the
+  /// start's tangent to the point (< ~200: a start nearer orthogonal is
+  /// replaced by the adjugate's column): the fit is that point within 2e-6.
+  static bool fixes_the_icr(const Normal& m) {
+    const int32_t tr = m.m00 + m.m11 + m.m22;
+    if (tr <= 0) return false;
+    // Q52: minors, and tr^2 (1/64 - 1/4096) = tr^2 63 / 4096.
+    const Wide minors = wide_add(wide_add(wide_sub(wide_mul(m.m11, m.m22), wide_mul(m.m12, m.m12)),
+                                          wide_sub(wide_mul(m.m00, m.m22), wide_mul(m.m02, m.m02))),
+                                 wide_sub(wide_mul(m.m00, m.m11), wide_mul(m.m01, m.m01)));
+    const Wide bar = wide_mul(tr, mul_s32<16>(tr, 1008));  // tr (tr 63 / 4096): 1008 / 2^16 = 63 / 4096
+    return !wide_negative(wide_sub(minors, bar));
+  }
+
+  /// The least-squares ICR of the lines h (inverse iteration from `from`).
+  FixedVec3 fit_start(const FixedVec2 h[kModuleCount], const FixedVec3& from) const {
+    return fit_normal(normal_matrix(h), from);
+  }
+  /// fit_start for the normal matrix of its lines.
+  static FixedVec3 fit_normal(Normal nm, const FixedVec3& from) {
+    int32_t m00 = nm.m00, m01 = nm.m01, m02 = nm.m02, m11 = nm.m11, m12 = nm.m12, m22 = nm.m22;
     // 1e-4 of the mean eigenvalue (1e-4 / 3 = 35791 / 2^30).
     const int32_t eps = mul_s32<30>(m00 + m11 + m22, 35791L);
     m00 += eps;
@@ -779,16 +812,23 @@ class FixedIcrPath {
     if (!e->valid) return;
     FixedVec3 xn = {xu[0], xu[1], xu[2]};
     FixedVec3 xh = xn;
-    FixedVec3 xf = fit_start(h_next, pl.x1);
-    if (dot(xf, xn) < 0) xf = neg(xf);
-    bool same_lines = true;
-    for (uint8_t i = 0; i < kModuleCount && same_lines; ++i) {
-      if (held[i]) continue;
-      const FixedVec2 uf = axis_velocity(xf, i);
-      same_lines =
-          abs32(cross(h_next[i], uf)) <= mul_s32<30>(kSameLinesTol, static_cast<int32_t>(hypot2(uf.x, uf.y)));
+    // With no module held every line is u_i(X(t))'s, all through X(t)'s
+    // ICR: where they fix it, the fit is X(t) (fixes_the_icr) and is not run.
+    bool any_held = false;
+    for (uint8_t i = 0; i < kModuleCount; ++i) any_held = any_held || held[i];
+    const Normal nm = normal_matrix(h_next);
+    if (any_held || !fixes_the_icr(nm)) {
+      FixedVec3 xf = fit_normal(nm, pl.x1);
+      if (dot(xf, xn) < 0) xf = neg(xf);
+      bool same_lines = true;
+      for (uint8_t i = 0; i < kModuleCount && same_lines; ++i) {
+        if (held[i]) continue;
+        const FixedVec2 uf = axis_velocity(xf, i);
+        same_lines = abs32(cross(h_next[i], uf)) <=
+                     mul_s32<30>(kSameLinesTol, static_cast<int32_t>(hypot2(uf.x, uf.y)));
+      }
+      if (same_lines) xh = xf;
     }
-    if (same_lines) xh = xf;
     e->lines = xn;
     e->xh = xh;
     e->kappa = wait ? 0 : max32(0, dot(xh, pl.x1));
