@@ -783,27 +783,27 @@ class FixedIcrPath {
       h_next[i] = pl.h[i];
       FixedVec2 u = {mul_s32<30>(omt, pl.a[i].x) + mul_s32<30>(t, pl.b[i].x),
                      mul_s32<30>(omt, pl.a[i].y) + mul_s32<30>(t, pl.b[i].y)};
-      const int32_t uv[2] = {u.x, u.y};
-      int32_t uu[2] = {0, 0};
-      uint32_t un = 0;
-      const bool u_ok = unit_vector(uv, 2, uu, &un);
-      held[i] = !u_ok || static_cast<int32_t>(un) < at_icr_xn;
+      // |u| < kAtIcr |X(t)| (exactly, by squares), or u = 0.
+      held[i] = (u.x == 0 && u.y == 0) || !at_least(u.x, u.y, static_cast<uint32_t>(at_icr_xn));
+      Angle angle_u;
       if (held[i]) {
         u = {pl.b[i].x - pl.a[i].x, pl.b[i].y - pl.a[i].y};
-        if (static_cast<int32_t>(hypot2(u.x, u.y)) < kAtIcr) continue;
+        if (!at_least(u.x, u.y, static_cast<uint32_t>(kAtIcr))) continue;
+        angle_u = atan2(u.y, u.x);
       } else {
         e->use[i] = !wait;
+        // u's line and its unit vector from one ratio (atan2_unit).
+        angle_u = atan2_unit(u.y, u.x, &h_next[i].x, &h_next[i].y);
       }
       // The turn from the measured line to u's line: atan2(h x u, h . u)
       // folded to a line is angle(u) - phi folded to [-pi/2, pi/2); from
       // angle(u) itself, so modules with one u get bit-identical lines
       // (a translation's set is exactly parallel).
-      Angle delta = angle_half_wrap(angle_sub(atan2(u.y, u.x), pl.phi[i]));
+      Angle delta = angle_half_wrap(angle_sub(angle_u, pl.phi[i]));
       delta = clamp32(delta, -pl.step_i[i], pl.step_i[i]);
       e->delta[i] = delta;
       e->beta_dot[i] = mul_s32<32>(delta, rate_per_angle_);
       e->phi_next[i] = angle_add(pl.phi[i], delta);
-      if (!held[i]) h_next[i] = {uu[0], uu[1]};
     }
     e->executed = FixedTwist{0, 0, 0};
     e->executed_full = e->executed;
