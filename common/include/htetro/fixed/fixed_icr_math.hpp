@@ -77,11 +77,21 @@ inline uint32_t sqrt_q(uint32_t v) {
 }
 
 /// floor(num 2^K / den) for num, den > 0 when the quotient fits 32 bits:
-/// the integer part by one library division, the fraction by K restoring
-/// steps (K <= 31).
+/// the integer part by subtraction when it is below 4 (the roots' and
+/// ratios' usual case), else by one library division (~650 cycles on the
+/// AVR, with a 32-bit multiply for the remainder), the fraction by K
+/// restoring steps (K <= 31).
 inline uint32_t udiv_frac(uint32_t num, uint32_t den, uint8_t k) {
-  const uint32_t q = num / den;
-  const uint32_t rem = num - q * den;
+  uint32_t q = 0, rem = num;
+  if ((num >> 2) < den) {
+    while (rem >= den) {
+      rem -= den;
+      ++q;
+    }
+  } else {
+    q = num / den;
+    rem = num % den;
+  }
   if (den >= (1UL << 31)) {
     // fraction_bits needs den < 2^31: halve both (one bit of the fraction).
     return (q << k) | fraction_bits(rem >> 1, den >> 1, k);
