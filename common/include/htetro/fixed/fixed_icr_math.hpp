@@ -236,7 +236,23 @@ inline Wide wide_add(Wide x, Wide y) {
 inline bool wide_negative(Wide x) {
   return (x.hi & 0x80000000UL) != 0;
 }
-/// The number of significant bits of |x| (0 for 0).
+/// a < b for unsigned pairs.
+inline bool wide_below(Wide a, Wide b) {
+  return a.hi < b.hi || (a.hi == b.hi && a.lo < b.lo);
+}
+/// sum v[j]^2, j < n, exactly as an unsigned pair (n <= 3, |v[j]| < 2^31).
+inline Wide sum_squares(const int32_t* v, uint8_t n) {
+  Wide s = {0, 0};
+  for (uint8_t j = 0; j < n; ++j) {
+    const uint32_t m = magnitude(v[j]);
+    Wide p;
+    umul32(m, m, &p.hi, &p.lo);
+    s = wide_add(s, p);
+  }
+  return s;
+}
+/// The number of significant bits of |x| (0 for 0); bytes first (avr-gcc
+/// shifts a 32-bit value one bit per loop step).
 inline uint8_t wide_bits(Wide x) {
   if (wide_negative(x)) x = wide_sub(Wide{0, 0}, x);
   uint8_t n = 0;
@@ -245,6 +261,10 @@ inline uint8_t wide_bits(Wide x) {
     n = 32;
   } else {
     w = x.lo;
+  }
+  while (w >= (1UL << 8)) {
+    w >>= 8;
+    n += 8;
   }
   while (w != 0) {
     w >>= 1;

@@ -720,20 +720,25 @@ class FixedIcrPath {
     int32_t x[3] = {from.x, from.y, from.z};  // any scale: only the direction counts
     {
       const int32_t col[3][3] = {{c00, c01, c02}, {c01, c11, c12}, {c02, c12, c22}};
+      // The squared norms exactly, as the reference compares them.
       uint8_t best = 0;
-      uint32_t best_n = 0;
+      Wide best_n = {0, 0};
       for (uint8_t k = 0; k < 3; ++k) {
-        const uint32_t n = norm_n(col[k], 3);
-        if (n > best_n) {
+        const Wide n = sum_squares(col[k], 3);
+        if (wide_below(best_n, n)) {
           best_n = n;
           best = k;
         }
       }
       int32_t y[3];
       apply(c00, c01, c02, c11, c12, c22, x, y);
-      // |y|^2 < 1e-4 |col|^2, i.e. |y| < 0.01 |col| (y = C from, from unit).
-      if (norm_n(y, 3) <
-          2u * static_cast<uint32_t>(mul_s32<30>(static_cast<int32_t>(best_n >> 1), 10737418L))) {
+      // |y|^2 < 1e-4 |col|^2 (y = C from, from unit), in units of 2^28:
+      // |col|^2 >= 2^56 (its largest entry >= 2^28), so the bar keeps 15
+      // bits; |y|^2 >= 2^60 is far above it.
+      const Wide yn = sum_squares(y, 3);
+      uint32_t bar_hi, bar_lo;
+      umul32(shift_pair<28>(best_n.hi, best_n.lo), 107374UL, &bar_hi, &bar_lo);  // 1e-4 in Q30
+      if (yn.hi < (1UL << 28) && shift_pair<28>(yn.hi, yn.lo) < shift_pair<30>(bar_hi, bar_lo)) {
         const FixedVec3 cb = {col[best][0], col[best][1], col[best][2]};
         const bool flip = dot(cb, from) < 0;
         for (uint8_t j = 0; j < 3; ++j) x[j] = flip ? -col[best][j] : col[best][j];
