@@ -326,7 +326,11 @@ class FixedIcrPath {
     int32_t s_i[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       int32_t c;
-      sincos(pl.step_i[i], &s_i[i], &c);
+      if (pl.step_i[i] == step_max_) {
+        s_i[i] = sin_step_max_;  // set_dt's
+      } else {
+        sincos(pl.step_i[i], &s_i[i], &c);
+      }
     }
     uint8_t limiting = 0;
     int32_t t = path_step(pl.h, xs, pl.b, s_i, t_cap, &limiting);
@@ -471,6 +475,8 @@ class FixedIcrPath {
     // dt as Angle per rad (dt 2^32 / (2 pi)), then steer_rate_max dt as an Angle.
     dt_angle_ = mul_s32<16>(dt_q16_, 683565276L);
     step_max_ = mul_s32<16>(p_.steer_rate_max, dt_angle_);
+    int32_t c;
+    sincos(step_max_, &sin_step_max_, &c);
     kp_dt_q30_ = static_cast<int32_t>(min32(kQ30One, sat32(static_cast<int64_t>(p_.kp) * dt_q16_ >> 2)));
     // 2 pi 2^32 / dt_q16: Angle -> rad/s Q16 by mul_s32<32> (2 pi 2^28 = 1686629713).
     rate_per_angle_ = sdiv_frac(1686629713L, static_cast<uint32_t>(dt_q16_), 4);
@@ -555,7 +561,7 @@ class FixedIcrPath {
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const FixedVec2 a = axis_velocity(xs, i);
       const FixedVec2 d = {b[i].x - a.x, b[i].y - a.y};
-      if (static_cast<int32_t>(hypot2(a.x, a.y)) < kAtIcr) {
+      if (!at_least(a.x, a.y, static_cast<uint32_t>(kAtIcr))) {  // |a| < kAtIcr
         const int32_t dn = static_cast<int32_t>(hypot2(d.x, d.y));
         if (dn >= kAtIcr && abs32(cross(h[i], d)) > mul_s32<30>(s_i[i], dn) && t > 0) {
           t = 0;
@@ -961,7 +967,8 @@ class FixedIcrPath {
   FixedIcrGeometry g_ = FixedIcrGeometry();
   int32_t dt_q16_ = 0;
   Angle step_max_ = 0;
-  int32_t dt_angle_ = 0;  ///< dt 2^32 / (2 pi) [Angle per rad/s]
+  int32_t sin_step_max_ = 0;  ///< sin(step_max_), Q30
+  int32_t dt_angle_ = 0;      ///< dt 2^32 / (2 pi) [Angle per rad/s]
   int32_t kp_dt_q30_ = 0;
   int32_t rate_per_angle_ = 0;
   FixedVec3 prev_ = {kQ30One, 0, 0};
