@@ -1,11 +1,14 @@
 // The ICR path's fixed-point tick's test vectors on the ATmega2560 (run under
 // simavr by fixed_icr_avr_test): GPIOR0 0x21/0x22 around every tick, then
 // 0x80 + 16 rule + 2 shape + slewed (rule 0 the lambda core, 1 the ICR
-// path); at the end the 32-bit hash to GPIOR1 (low byte first), then 0xEE
-// to GPIOR0, and the core sleeps with interrupts off (simavr: done).
+// path), and inside an ICR tick 0x30 + k at the end of its phase k; at the
+// end the 32-bit hash to GPIOR1 (low byte first), then 0xEE to GPIOR0, and
+// the core sleeps with interrupts off (simavr: done).
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
+// The ICR tick marks its phases (fixed_icr_path.hpp) on GPIOR0 as 0x30 + k.
+#define HTETRO_ICR_PHASE(n) (GPIOR0 = (n))
 
 #include "icr_vectors.hpp"
 

@@ -5,6 +5,8 @@
 // and rule (the lambda core's first tick of a transient and the ICR path's
 // ticks, with and without the slew). HTETRO_AVR_CYCLES_CSV=file writes the
 // per-shape, per-rule figures as CSV (docs/results/transients/avr_cycles.csv).
+// It also prints where an ICR tick's cycles go, phase by phase (the
+// HTETRO_ICR_PHASE markers of fixed_icr_path.hpp, GPIOR0 0x30 + k).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +24,11 @@ struct VectorRun {
   uint64_t last = 0;
   std::vector<uint64_t> cycles[2][htetro::kShapeCount];  ///< [rule][shape]
   std::vector<uint64_t> icr_by_slew[2];                  ///< ICR path without / with the slew
+  // The ICR tick's phases (HTETRO_ICR_PHASE markers 0x30 + k in
+  // fixed_icr_path.hpp): cycles since the marker before, summed; kRest the
+  // last marker to the tick's end (targets and state).
+  static constexpr int kRest = 15;
+  uint64_t mark = 0, rest = 0, phase[16] = {}, phase_n[16] = {};
 };
 
 struct Stats {
@@ -43,12 +50,24 @@ TEST(FixedIcrPathOnAvr, BitIdenticalToTheHostBuildAndCyclesPerShape) {
   VectorRun run;
   const htetro::avrsim::VectorElfResult r =
       htetro::avrsim::run_vector_elf(HTETRO_ICR_VECTORS_ELF, [&run](uint8_t v, uint64_t cycle) {
-        if (v == 0x21) run.begin = cycle;
-        if (v == 0x22) run.last = cycle - run.begin;
+        if (v == 0x21) run.begin = run.mark = cycle;
+        if (v >= 0x30 && v < 0x30 + VectorRun::kRest) {
+          run.phase[v - 0x30] += cycle - run.mark;
+          run.phase_n[v - 0x30] += 1;
+          run.mark = cycle;
+        }
+        if (v == 0x22) {
+          run.last = cycle - run.begin;
+          run.rest = cycle - run.mark;
+        }
         if (v >= 0x80 && v < 0x80 + 32) {
           const int rule = (v - 0x80) / 16, shape = ((v - 0x80) % 16) / 2, slewed = (v - 0x80) % 2;
           if (shape < htetro::kShapeCount) run.cycles[rule][shape].push_back(run.last);
-          if (rule == 1) run.icr_by_slew[slewed].push_back(run.last);
+          if (rule == 1) {
+            run.icr_by_slew[slewed].push_back(run.last);
+            run.phase[VectorRun::kRest] += run.rest;
+            run.phase_n[VectorRun::kRest] += 1;
+          }
         }
       });
   ASSERT_TRUE(r.loaded) << r.error;
@@ -88,6 +107,30 @@ TEST(FixedIcrPathOnAvr, BitIdenticalToTheHostBuildAndCyclesPerShape) {
     std::printf("AVR icr-path %s the slew: %4zu ticks, cycles min %llu median %llu max %llu\n",
                 slewed ? "with   " : "without", st.n, static_cast<unsigned long long>(st.min),
                 static_cast<unsigned long long>(st.median), static_cast<unsigned long long>(st.max));
+  }
+  // Where an ICR tick's cycles go (the markers' order in FixedIcrPath::step).
+  const char* phases[16] = {"set-up and the command's unit vector",
+                            "fit of the measured lines",
+                            "end lines and the flip",
+                            "step limits and settling",
+                            "path step",
+                            "emit",
+                            "wheel rates",
+                            "slew fit, bisection and wait (the rest)",
+                            nullptr,
+                            nullptr,
+                            "bisection: to the probe",
+                            "bisection: emit",
+                            "bisection: fit_speed_to_slew",
+                            nullptr,
+                            nullptr,
+                            "targets and state"};
+  for (int k = 0; k < 16; ++k) {
+    if (run.phase_n[k] == 0 || phases[k] == nullptr) continue;
+    std::printf("AVR icr-path phase %-40s %5llu times, mean %6llu cycles, %6llu per tick\n", phases[k],
+                static_cast<unsigned long long>(run.phase_n[k]),
+                static_cast<unsigned long long>(run.phase[k] / run.phase_n[k]),
+                static_cast<unsigned long long>(run.phase[k] / (icr_ticks ? icr_ticks : 1)));
   }
   EXPECT_EQ(icr_ticks, static_cast<size_t>(HTETRO_ICR_VECTOR_CASES) * htetro::icr_vectors::kTicksPerCase);
 }

@@ -45,6 +45,12 @@
 #include "htetro/shape.hpp"
 #include "htetro/steering_transient.hpp"  // TransientMode
 
+// HTETRO_ICR_PHASE(k): a hook at the end of each phase of step() (k =
+// 0x30.., see tests/avr/test_fixed_icr_avr.cpp, which names them); the AVR
+// vector program defines it as a GPIOR0 write, everything else as nothing.
+#ifndef HTETRO_ICR_PHASE
+#define HTETRO_ICR_PHASE(n)
+#endif
 namespace htetro {
 namespace fixed {
 
@@ -287,9 +293,11 @@ class FixedIcrPath {
     }
     pl.norm = static_cast<int32_t>(norm >> 4);  // Q20
     pl.x1 = {x1[0], x1[1], x1[2]};
+    HTETRO_ICR_PHASE(0x30);
 
     // 1. Where the path starts.
     FixedVec3 xs = fit_start(pl.h, pl.x1);
+    HTETRO_ICR_PHASE(0x31);
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       pl.b[i] = axis_velocity(pl.x1, i);
       pl.b_norm[i] = static_cast<int32_t>(hypot2(pl.b[i].x, pl.b[i].y));
@@ -304,6 +312,7 @@ class FixedIcrPath {
       ++started_;
     }
 
+    HTETRO_ICR_PHASE(0x32);
     // The per-module step limit (braking bound with the slew).
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       pl.step_i[i] = pl.step_max;
@@ -332,6 +341,7 @@ class FixedIcrPath {
         sincos(pl.step_i[i], &s_i[i], &c);
       }
     }
+    HTETRO_ICR_PHASE(0x33);
     uint8_t limiting = 0;
     int32_t t = path_step(pl.h, xs, pl.b, s_i, t_cap, &limiting);
     bool wait = false;
@@ -351,10 +361,13 @@ class FixedIcrPath {
     pl.xs = xs;
     for (uint8_t i = 0; i < kModuleCount; ++i) pl.a[i] = axis_velocity(xs, i);
 
+    HTETRO_ICR_PHASE(0x34);
     // 5./6. The commanded lines of X(t) and the twist driven.
     Emit e;
     emit(pl, t, wait, &e);
+    HTETRO_ICR_PHASE(0x35);
     FixedWheels wheels = fixed_constrained_wheel_rates(e.speed, e.beta_dot, e.executed.omega, p_);
+    HTETRO_ICR_PHASE(0x36);
     if (slew != nullptr && !within_slew(wheels, *slew)) {
       bool ok = !wait && fit_speed_to_slew(&e, *slew, &wheels);
       if (!ok && !wait && t > 0) {
@@ -368,9 +381,13 @@ class FixedIcrPath {
           for (uint8_t k = 0; k < kBisections; ++k) {
             const int32_t mid = (lo >> 1) + (hi >> 1) + (lo & hi & 1);
             Emit em;
+            HTETRO_ICR_PHASE(0x3a);
             emit(pl, mid, false, &em);
+            HTETRO_ICR_PHASE(0x3b);
             FixedWheels wm;
-            if (fit_speed_to_slew(&em, *slew, &wm)) {
+            const bool fits = fit_speed_to_slew(&em, *slew, &wm);
+            HTETRO_ICR_PHASE(0x3c);
+            if (fits) {
               lo = mid;
               e = em;
               wheels = wm;
@@ -392,6 +409,7 @@ class FixedIcrPath {
         ++slew_waits_;
       }
     }
+    HTETRO_ICR_PHASE(0x37);
     if (wait) ++infeasible_;
 
     // State for the next tick.
