@@ -186,11 +186,12 @@ inline FixedWheels fixed_wheels_with_steering(const int32_t v[kModuleCount],
     const int32_t pl = prop_l[i], pr = prop_r[i];
     const int32_t nl = w + (pl < 0 ? -steer[i] : steer[i]), dl = abs32(pl);
     const int32_t nr = w - (pr < 0 ? -steer[i] : steer[i]), dr = abs32(pr);
-    if (dl > 0 && ratio_less(nl, static_cast<uint32_t>(dl), num, static_cast<uint32_t>(den))) {
+    // n / d >= 1 >= num / den (n >= d) cannot lower s: no products then.
+    if (dl > 0 && nl < dl && ratio_less(nl, static_cast<uint32_t>(dl), num, static_cast<uint32_t>(den))) {
       num = nl;
       den = dl;
     }
-    if (dr > 0 && ratio_less(nr, static_cast<uint32_t>(dr), num, static_cast<uint32_t>(den))) {
+    if (dr > 0 && nr < dr && ratio_less(nr, static_cast<uint32_t>(dr), num, static_cast<uint32_t>(den))) {
       num = nr;
       den = dr;
     }
@@ -908,23 +909,25 @@ class FixedIcrPath {
                                       {-p_.wheel_rate_max, p_.wheel_rate_max}};
         for (uint8_t b = 0; b < 2; ++b) {
           const int32_t l = bounds[b][0] - st, u = bounds[b][1] - st;
+          // lo >= 0 and hi <= 1 throughout: a candidate bound <= 0 for lo,
+          // or >= 1 for hi, changes nothing (no products then).
           if (pr > 0) {
             const uint32_t d = static_cast<uint32_t>(pr);
-            if (ratio_less(lo_n, lo_d, l, d)) {
+            if (l > 0 && ratio_less(lo_n, lo_d, l, d)) {
               lo_n = l;
               lo_d = d;
             }
-            if (ratio_less(u, d, hi_n, hi_d)) {
+            if (u < pr && ratio_less(u, d, hi_n, hi_d)) {
               hi_n = u;
               hi_d = d;
             }
           } else if (pr < 0) {
             const uint32_t d = magnitude(pr);  // u / pr = -u / |pr|
-            if (ratio_less(lo_n, lo_d, -u, d)) {
+            if (u < 0 && ratio_less(lo_n, lo_d, -u, d)) {
               lo_n = -u;
               lo_d = d;
             }
-            if (ratio_less(-l, d, hi_n, hi_d)) {
+            if (-l < -pr && ratio_less(-l, d, hi_n, hi_d)) {
               hi_n = -l;
               hi_d = d;
             }
