@@ -19,20 +19,25 @@
 //   - largest_step scales a and d by a common power of two first (the
 //     inequality is homogeneous in them);
 //   - fit_speed_to_slew keeps its bounds as ratios compared by cross
-//     products (one division at the end, as constrained_wheel_rates does).
+//     products (one division at the end, as constrained_wheel_rates does);
+//   - emit takes X(t) itself as the fit of its commanded lines where no
+//     module is held and the lines fix their ICR (fixes_the_icr: the
+//     reference's inverse iteration returns X(t) within 2e-6 there).
 //
 // Cost on the ATmega2560 (tests/avr/test_fixed_icr_avr.cpp, 700 random
-// ticks): ~231,000 cycles median without the slew, ~295,000 with it and up
-// to 1.5 M where the slew's bisection runs (eight more path points, each a
-// full emit with its fit_start): it does not fit the 320,000-cycle tick yet
-// and is not wired into the firmware (app/core_controller.cpp still runs
-// the float ModuleController for this mode). Where the cycles go (profile):
-// fit_start (~35k a call: the normal matrix, the exact adjugate, four 3x3
-// products), every mul_s32 (~170 cycles; most operands would do as Q15 with
-// mul_s16, ~60), the unit vectors of emit (a sqrt and a 32-step division
-// each), three divisions per module in largest_step, and the bisection's
-// repeated emits (only beta_dot, speed_full and the twist are needed to test
-// a path point; fit_start's family choice could be kept from t = 0).
+// ticks, which also prints the cycles phase by phase): ~133,000 cycles
+// median without the slew, ~172,000 with it and up to ~1.0 M where the
+// slew's bisection runs (eight more path points, each an emit, ~34k, and a
+// fit_speed_to_slew, ~18k): it does not fit the 320,000-cycle tick in the
+// worst case and is not wired into the firmware (app/core_controller.cpp
+// still runs the float ModuleController for this mode). Where a tick's
+// cycles go (means): the fit of the measured lines ~29k (the normal matrix,
+// the exact adjugate, four 3x3 products), the path step ~33k (four
+// largest_step quadratics), emit ~32k (its fit is skipped where the
+// commanded lines fix their ICR: fixes_the_icr), the end lines and the flip
+// ~13k, the slew's braking bounds ~15k. The bisection's probes compute only
+// what depends on their t (emit and fit_speed_to_slew); fewer probes need
+// a different search in the reference.
 #pragma once
 
 #include <stdint.h>
