@@ -320,14 +320,14 @@ class FixedIcrPath {
 
     HTETRO_ICR_PHASE(0x32);
     // The per-module step limit (braking bound with the slew).
+    const Braking brake = braking(slew != nullptr ? slew->step : 0);
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       pl.step_i[i] = pl.step_max;
       if (slew == nullptr || !(p_.k_steer > 0) || pl.b_norm[i] < kAtIcr) continue;
       const int32_t cr = abs32(cross(pl.h[i], pl.b[i]));
       const int32_t dp = abs32(mul_s32<30>(pl.h[i].x, pl.b[i].x) + mul_s32<30>(pl.h[i].y, pl.b[i].y));
       const Angle e = atan2(cr, dp);  // in [0, pi/2]
-      pl.step_i[i] =
-          min32(pl.step_max, max32(braking_step(e, slew->step), mul_s32<30>(pl.step_max, kMinStep)));
+      pl.step_i[i] = min32(pl.step_max, max32(braking_step(e, brake), mul_s32<30>(pl.step_max, kMinStep)));
     }
 
     // 3./4. Time scaling.
@@ -518,22 +518,31 @@ class FixedIcrPath {
     return {(x.x >> 2) - mul_s32<30>(x.z, g_.py[i]), (x.y >> 2) + mul_s32<30>(x.z, g_.px[i])};
   }
 
-  /// The braking bound's step [Angle] for the remaining turn e: 2 e D /
-  /// (sqrt(D^2 + 2 e D) + D), D = kPlanShare slew_step / k_steer [rad]
-  /// (decel dt^2), in Q28 for D < 1 rad, else in Q24 with D capped at 8 rad.
-  Angle braking_step(Angle e, int32_t slew_step) const {
-    if (slew_step <= 0 || p_.k_steer <= 0) return 0;
+  /// D = kPlanShare slew_step / k_steer [rad] (decel dt^2), once a tick:
+  /// in Q28 for D < 1 rad, else in Q24 capped at 8 rad; 0 without braking.
+  struct Braking {
+    int32_t D;
+    bool q28;
+  };
+  Braking braking(int32_t slew_step) const {
+    if (slew_step <= 0 || p_.k_steer <= 0) return {0, true};
     const uint32_t st = static_cast<uint32_t>(slew_step), k = static_cast<uint32_t>(p_.k_steer);
     // D = kPlanShare step / k = step / (2 k): D < 1 iff step < 2 k.
-    if (st < 2u * k) {
-      const int32_t D = static_cast<int32_t>(udiv_frac(st, k, 27));  // Q28
+    if (st < 2u * k) return {static_cast<int32_t>(udiv_frac(st, k, 27)), true};  // Q28
+    return {(st >> 4) >= k ? static_cast<int32_t>(8L << 24) : static_cast<int32_t>(udiv_frac(st, k, 23)),
+            false};  // Q24
+  }
+  /// The braking bound's step [Angle] for the remaining turn e: 2 e D /
+  /// (sqrt(D^2 + 2 e D) + D), D from braking().
+  static Angle braking_step(Angle e, const Braking& b) {
+    if (b.D <= 0) return 0;
+    if (b.q28) {
       const int32_t e28 =
           mul_s32<29>(e >> 3, 1686629713L);  // [rad] Q28 = e pi / 2^3: (e / 8) (pi / 2) 2^30 / 2^29
-      return braking_step_q<28>(e28, D);
+      return braking_step_q<28>(e28, b.D);
     }
-    const int32_t D = (st >> 4) >= k ? (8L << 24) : static_cast<int32_t>(udiv_frac(st, k, 23));  // Q24
     const int32_t e24 = mul_s32<29>(e >> 7, 1686629713L);  // [rad] Q24 = e pi / 2^7
-    return braking_step_q<24>(e24, D);
+    return braking_step_q<24>(e24, b.D);
   }
   /// 2 e D / (sqrt(D^2 + 2 e D) + D) for e, D [rad] in Q (D^2 + 2 e D < 2^(31 - Q)).
   template <uint8_t Q>
