@@ -25,8 +25,8 @@
 //     reference's inverse iteration returns X(t) within 2e-6 there).
 //
 // Cost on the ATmega2560 (tests/avr/test_fixed_icr_avr.cpp, 700 random
-// ticks, which also prints the cycles phase by phase): ~133,000 cycles
-// median without the slew, ~172,000 with it and up to ~1.0 M where the
+// ticks, which also prints the cycles phase by phase): ~133,500 cycles
+// median without the slew, ~169,000 with it and up to ~1.0 M where the
 // slew's bisection runs (eight more path points, each an emit, ~34k, and a
 // fit_speed_to_slew, ~18k): it does not fit the 320,000-cycle tick in the
 // worst case and is not wired into the firmware (app/core_controller.cpp
@@ -35,7 +35,7 @@
 // the exact adjugate, four 3x3 products), the path step ~33k (four
 // largest_step quadratics), emit ~32k (its fit is skipped where the
 // commanded lines fix their ICR: fixes_the_icr), the end lines and the flip
-// ~13k, the slew's braking bounds ~15k. The bisection's probes compute only
+// ~13k, the slew's braking bounds ~13k. The bisection's probes compute only
 // what depends on their t (emit and fit_speed_to_slew); fewer probes need
 // a different search in the reference.
 #pragma once
