@@ -29,6 +29,9 @@ struct VectorRun {
   // last marker to the tick's end (targets and state).
   static constexpr int kRest = 15;
   uint64_t mark = 0, rest = 0, phase[16] = {}, phase_n[16] = {};
+  static constexpr int kProbe = 0x0A;            ///< the marker before a bisection probe (0x3A)
+  bool probed = false;                           ///< this tick ran the slew's bisection
+  std::vector<uint64_t> slewed_by_bisection[2];  ///< with the slew: without / with the bisection
 };
 
 struct Stats {
@@ -50,7 +53,11 @@ TEST(FixedIcrPathOnAvr, BitIdenticalToTheHostBuildAndCyclesPerShape) {
   VectorRun run;
   const htetro::avrsim::VectorElfResult r =
       htetro::avrsim::run_vector_elf(HTETRO_ICR_VECTORS_ELF, [&run](uint8_t v, uint64_t cycle) {
-        if (v == 0x21) run.begin = run.mark = cycle;
+        if (v == 0x21) {
+          run.begin = run.mark = cycle;
+          run.probed = false;
+        }
+        if (v == 0x30 + VectorRun::kProbe) run.probed = true;
         if (v >= 0x30 && v < 0x30 + VectorRun::kRest) {
           run.phase[v - 0x30] += cycle - run.mark;
           run.phase_n[v - 0x30] += 1;
@@ -65,6 +72,7 @@ TEST(FixedIcrPathOnAvr, BitIdenticalToTheHostBuildAndCyclesPerShape) {
           if (shape < htetro::kShapeCount) run.cycles[rule][shape].push_back(run.last);
           if (rule == 1) {
             run.icr_by_slew[slewed].push_back(run.last);
+            if (slewed) run.slewed_by_bisection[run.probed ? 1 : 0].push_back(run.last);
             run.phase[VectorRun::kRest] += run.rest;
             run.phase_n[VectorRun::kRest] += 1;
           }
@@ -107,6 +115,13 @@ TEST(FixedIcrPathOnAvr, BitIdenticalToTheHostBuildAndCyclesPerShape) {
     std::printf("AVR icr-path %s the slew: %4zu ticks, cycles min %llu median %llu max %llu\n",
                 slewed ? "with   " : "without", st.n, static_cast<unsigned long long>(st.min),
                 static_cast<unsigned long long>(st.median), static_cast<unsigned long long>(st.max));
+  }
+  for (int probed = 0; probed < 2; ++probed) {
+    const Stats st = stats(run.slewed_by_bisection[probed]);
+    std::printf(
+        "AVR icr-path with the slew, %s the bisection: %4zu ticks, cycles min %llu median %llu max %llu\n",
+        probed ? "with   " : "without", st.n, static_cast<unsigned long long>(st.min),
+        static_cast<unsigned long long>(st.median), static_cast<unsigned long long>(st.max));
   }
   // Where an ICR tick's cycles go (the markers' order in FixedIcrPath::step).
   const char* phases[16] = {"set-up and the command's unit vector",
