@@ -343,4 +343,67 @@ TEST(FixedIcrPath, MatchesTheDoubleReferenceOnRandomCases) {
   EXPECT_GE(driving * 4, ticks) << "too few ticks drive";
 }
 
+// The shortcut emit takes (fixes_the_icr): for lines through one point -
+// every shape, the point finite within 3 m, at infinity or 2-30 mm from a
+// module (no module nearer than 1e-3 L) - where the test says the lines
+// fix it, the full fit from any start is that point within 2e-6; and the
+// test does say so for most such sets.
+TEST(FixedIcrPath, FitOfConcurrentLinesIsTheirPointWhereTheyFixIt) {
+  htetro_test::Rng rng(20261216);
+  IcrGen icr{&rng};
+  const RobotParams<double> base;
+  const fixed::FixedIcrParams fp = fixed::fixed_icr_params(base);
+  long sets = 0, fixed_sets = 0;
+  double worst = 0.0;
+  for (int n = 0; n < 14000; ++n) {
+    const Shape shape = static_cast<Shape>(n % 7);
+    const ShapeGeometry<double> g0 = shape_geometry<double>(shape, base.block_side);
+    const fixed::FixedIcrGeometry fg = fixed::fixed_icr_geometry(fixed::fixed_geometry(g0), fp.L);
+    fixed::FixedIcrPath fx;
+    fx.set_params(fp);
+    fx.set_geometry(fg);
+    double vx, vy, w;
+    icr.twist(static_cast<int>(icr.u(0, 3)), g0, 0.3, &vx, &vy, &w);
+    // X = (v_x, v_y, omega L) / |.|, positions over L as the fixed tick has them.
+    const double L = q16(fp.L);
+    const double xn = std::sqrt(vx * vx + vy * vy + w * L * w * L);
+    const double X[3] = {vx / xn, vy / xn, w * L / xn};
+    fixed::FixedVec2 h[kModuleCount];
+    bool near = false;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const double px = fg.px[i] / 268435456.0, py = fg.py[i] / 268435456.0;
+      const double ux = X[0] - X[2] * py, uy = X[1] + X[2] * px;  // u_i(X)
+      const double un = std::hypot(ux, uy);
+      near = near || un < 1e-3;
+      const double sgn = icr.u(0, 1) < 0.5 ? -1.0 : 1.0;  // a line, either way
+      h[i] = {static_cast<int32_t>(std::lround(sgn * ux / un * 1073741824.0)),
+              static_cast<int32_t>(std::lround(sgn * uy / un * 1073741824.0))};
+    }
+    if (near) continue;
+    ++sets;
+    if (!fx.lines_fix_their_icr(h)) continue;
+    ++fixed_sets;
+    double f[3] = {icr.u(-1, 1), icr.u(-1, 1), icr.u(-1, 1)};
+    const double fn = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    const fixed::FixedVec3 from = {static_cast<int32_t>(f[0] / fn * 1e9),
+                                   static_cast<int32_t>(f[1] / fn * 1e9),
+                                   static_cast<int32_t>(f[2] / fn * 1e9)};
+    const fixed::FixedVec3 x = fx.fit_of_lines(h, from);
+    const double r[3] = {x.x / 1073741824.0, x.y / 1073741824.0, x.z / 1073741824.0};
+    // The direction's error (the angle between the fit and the point's X;
+    // the fit's length, a unit vector by sqrt_q's table, is within 4e-6).
+    const double c[3] = {r[1] * X[2] - r[2] * X[1], r[2] * X[0] - r[0] * X[2], r[0] * X[1] - r[1] * X[0]};
+    const double err = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) /
+                       std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    worst = std::max(worst, err);
+    ASSERT_LE(err, 2e-6) << "case " << n << " shape " << shape_letter(shape);
+  }
+  std::printf(
+      "concurrent line sets: %ld, %ld fix their point (the fit skipped), worst angle between the fit and the "
+      "point %.3g rad\n",
+      sets, fixed_sets, worst);
+  EXPECT_GE(sets, 10000);
+  EXPECT_GE(fixed_sets * 2, sets) << "the shortcut applies to fewer than half the sets";
+}
+
 }  // namespace

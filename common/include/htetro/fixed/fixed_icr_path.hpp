@@ -257,6 +257,14 @@ class FixedIcrPath {
   uint32_t slew_waits() const { return slew_waits_; }
   FixedVec3 commanded_icr() const { return lines_icr_; }
   FixedVec3 executed_icr() const { return prev_; }
+  /// The least-squares ICR of unit lines h (Q30) of this geometry, by
+  /// inverse iteration from `from` (step's fit of the measured lines), and
+  /// whether lines known to meet in one point fix it well enough that
+  /// this fit is that point within 2e-6 (emit then takes X(t) itself).
+  FixedVec3 fit_of_lines(const FixedVec2 h[kModuleCount], const FixedVec3& from) const {
+    return fit_start(h, from);
+  }
+  bool lines_fix_their_icr(const FixedVec2 h[kModuleCount]) const { return fixes_the_icr(normal_matrix(h)); }
 
   /// One tick (IcrPathTransient::step): cmd Q16, measured angles, dt Q16 s
   /// (> 0), slew (nullptr: none).
