@@ -492,6 +492,7 @@ class FixedIcrPath {
   static constexpr int32_t kAtIcr = 26844;            ///< 1e-4 per unit X, Q28
   static constexpr int32_t kAtIcrQ30 = 107374;        ///< 1e-4, Q30
   static constexpr int32_t kSameLinesTol = 1073742L;  ///< 1e-3, Q30
+  static constexpr int32_t kFlipTie = 107374L;        ///< 1e-4, Q30: choose_flip's unrefined margin
 
   /// An angle x [rad] in Q (16 <= Q <= 28, |x| < pi) as an Angle:
   /// x 2^(32 - Q) / (2 pi) = mul_s32<Q>(x, 683565276), 683565276 = 2^28 16 / (2 pi).
@@ -576,23 +577,41 @@ class FixedIcrPath {
   FixedVec3 choose_flip(FixedVec3 xs, const FixedVec3& x1, const FixedVec2 b[kModuleCount],
                         const int32_t b_norm[kModuleCount]) const {
     if (dot(xs, x1) < 0) xs = neg(xs);
-    int32_t cmin = kQ30One, cmax = -kQ30One;
-    bool any = false;
+    // (a . b) / (|a| |b|), Q30: Q28 x Q28 >> 28 over Q28 x Q28 >> 28. The
+    // sign of cmin + cmax decides a flip of pi, and a near tie needs more
+    // than the table's 4e-6: the norms refined by a Newton step, unless
+    // every norm is >= 1/16 (then each cosine is within 1.5e-5 either way)
+    // and the unrefined sum is more than 1e-4 from the tie.
+    FixedVec2 a[kModuleCount];
+    int32_t an[kModuleCount], ab[kModuleCount];
+    bool use[kModuleCount];
+    bool large = true;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      const FixedVec2 ai = axis_velocity(xs, i);
-      const int32_t an = static_cast<int32_t>(hypot2(ai.x, ai.y));
-      if (an < kAtIcr || b_norm[i] < kAtIcr) continue;
-      // (a . b) / (|a| |b|), Q30: Q28 x Q28 >> 28 over Q28 x Q28 >> 28, the
-      // norms refined by a Newton step (the sign of cmin + cmax decides a
-      // flip of pi: a near tie needs more than the table's 4e-6).
-      const int32_t ab = mul_s32<28>(ai.x, b[i].x) + mul_s32<28>(ai.y, b[i].y);
-      const int32_t nn = mul_s32<28>(refine_norm(an, ai), refine_norm(b_norm[i], b[i]));
-      const int32_t c = nn > 0 ? clamp32(sdiv_frac(ab, static_cast<uint32_t>(nn), 30), -kQ30One, kQ30One) : 0;
-      cmin = min32(cmin, c);
-      cmax = max32(cmax, c);
-      any = true;
+      a[i] = axis_velocity(xs, i);
+      an[i] = static_cast<int32_t>(hypot2(a[i].x, a[i].y));
+      use[i] = !(an[i] < kAtIcr || b_norm[i] < kAtIcr);
+      if (!use[i]) continue;
+      ab[i] = mul_s32<28>(a[i].x, b[i].x) + mul_s32<28>(a[i].y, b[i].y);
+      large = large && an[i] >= (1L << 24) && b_norm[i] >= (1L << 24);
     }
-    if (any && (cmin >> 1) + (cmax >> 1) < 0) xs = neg(xs);  // halves: 1 + 1 overflows Q30
+    for (uint8_t refined = large ? 0 : 1; refined < 2; ++refined) {
+      int32_t cmin = kQ30One, cmax = -kQ30One;
+      bool any = false;
+      for (uint8_t i = 0; i < kModuleCount; ++i) {
+        if (!use[i]) continue;
+        const int32_t nn = refined ? mul_s32<28>(refine_norm(an[i], a[i]), refine_norm(b_norm[i], b[i]))
+                                   : mul_s32<28>(an[i], b_norm[i]);
+        const int32_t c =
+            nn > 0 ? clamp32(sdiv_frac(ab[i], static_cast<uint32_t>(nn), 30), -kQ30One, kQ30One) : 0;
+        cmin = min32(cmin, c);
+        cmax = max32(cmax, c);
+        any = true;
+      }
+      const int32_t sum = (cmin >> 1) + (cmax >> 1);  // halves: 1 + 1 overflows Q30
+      if (!refined && any && abs32(sum) <= kFlipTie) continue;
+      if (any && sum < 0) xs = neg(xs);
+      return xs;
+    }
     return xs;
   }
 
