@@ -35,7 +35,7 @@
 // the exact adjugate, four 3x3 products), the path step ~33k (four
 // largest_step quadratics), emit ~32k (its fit is skipped where the
 // commanded lines fix their ICR: fixes_the_icr), the end lines and the flip
-// ~13k, the slew's braking bounds ~13k. The bisection's probes compute only
+// ~12k, the slew's braking bounds ~13k. The bisection's probes compute only
 // what depends on their t (emit and fit_speed_to_slew); fewer probes need
 // a different search in the reference.
 #pragma once
