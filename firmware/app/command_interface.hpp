@@ -33,7 +33,7 @@ struct Diagnostics {
   uint32_t tick_count;
   uint16_t tick_us_last;  ///< execution time of the last tick [us]
   uint16_t tick_us_max;
-  uint16_t core_us_last;          ///< ModuleController::step() time [us]
+  uint16_t core_us_last;          ///< CoreController::step() time [us]
   uint8_t encoder_fault_modules;  ///< bit i: module i's encoder faulted
   uint8_t bus_fault_modules;      ///< bit i: module i's RoboClaw faulted
   uint8_t lock_state;             ///< LockState

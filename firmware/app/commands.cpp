@@ -160,7 +160,7 @@ void Firmware::diagnostics(Diagnostics* d) const {
   d->lock_state = static_cast<uint8_t>(lock_.state());
   d->lock_shape = lock_.shape();
   for (uint8_t i = 0; i < 4; ++i) {
-    d->beta_dot[i] = beta_dot_[i];
+    d->beta_dot[i] = beta_dot_rad_s(beta_dot_[i]);
     d->beta_raw[i] = beta_raw_[i];
     d->battery_dv[i] = bus_.battery_decivolts(i);
     d->driver_status[i] = bus_.status(i);

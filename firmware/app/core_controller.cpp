@@ -1,77 +1,70 @@
 #include "app/core_controller.hpp"
 
-#include "app/supervisor.hpp"  // mrad_from_rad
-#include "htetro/link/telemetry.hpp"
-
 namespace htetro {
 namespace fw {
 
 CoreController::CoreController()
     : geometry_(shape_geometry<float>(Shape::O, params_.block_side)),
-      icr_path_(transient_mode_is_icr_path(params_)) {
+      icr_path_(transient_mode_is_icr_path(params_)),
+      last_icr_() {
   fixed_.set_params(fixed::fixed_params(params_));
   fixed_.set_geometry(fixed::fixed_geometry(geometry_));
-  float_.set_params(params_);
-  float_.set_shape(Shape::O);
+  icr_.set_params(fixed::fixed_icr_params(params_));
+  set_icr_geometry();
   last_ = fixed::FixedCommand();
 }
 
+// Both ticks get the new parameters and start afresh (set_params and
+// set_geometry reset their transients), so a switch of transient_mode in the
+// middle of a transient starts the new mode's from the measured angles.
 void CoreController::set_params(const RobotParams<float>& p) {
   params_ = p;
   geometry_ = shape_geometry<float>(geometry_.shape, params_.block_side);
   icr_path_ = transient_mode_is_icr_path(params_);
   fixed_.set_params(fixed::fixed_params(params_));
   fixed_.set_geometry(fixed::fixed_geometry(geometry_));
-  float_.set_params(params_);
-  float_.set_shape(geometry_.shape);
+  icr_.set_params(fixed::fixed_icr_params(params_));
+  set_icr_geometry();
 }
 
 void CoreController::set_shape(Shape s) {
   geometry_ = shape_geometry<float>(s, params_.block_side);
   fixed_.set_geometry(fixed::fixed_geometry(geometry_));
-  float_.set_shape(s);
+  set_icr_geometry();
 }
 
-// The ICR-path mode's float tick (out of line: its frame, ModuleCommand and
-// the float conversions, would otherwise widen the fixed tick's).
 void CoreController::step_icr_path(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount],
                                    uint32_t dt_us, CoreOutput* out, const WheelRates* applied,
                                    int32_t step_mrad) {
-  float b[kModuleCount];
-  for (uint8_t i = 0; i < kModuleCount; ++i) b[i] = fixed::angle_to_rad(beta[i]);
-  const float dt = static_cast<float>(dt_us) * 1e-6f;
   // The supervisor's slew as the core sees it: one mrad/s less than its
-  // step, for the rounding of the float rates to mrad/s.
-  WheelSlew<float> slew;
+  // step, for the rounding of the Q16 rates to mrad/s (half a mrad/s) and of
+  // the applied rates to Q16 (below 0.02 mrad/s).
+  fixed::FixedSlew slew;
   if (applied != nullptr) {
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      slew.left[i] = static_cast<float>(applied->left[i]) * 1e-3f;
-      slew.right[i] = static_cast<float>(applied->right[i]) * 1e-3f;
+      slew.left[i] = q16_from_mrad(applied->left[i]);
+      slew.right[i] = q16_from_mrad(applied->right[i]);
     }
-    slew.step = static_cast<float>(step_mrad > 1 ? step_mrad - 1 : 0) * 1e-3f;
+    slew.step = q16_from_mrad(step_mrad > 1 ? step_mrad - 1 : 0);
   }
-  const ModuleCommand<float> c = float_.step(cmd, b, dt, applied != nullptr ? &slew : nullptr);
-  out->finite = true;
+  const fixed::FixedTwist t = {fixed::to_q16(cmd.vx), fixed::to_q16(cmd.vy), fixed::to_q16(cmd.omega)};
+  icr_.step(t, beta, dt_q16_from_us(dt_us), applied != nullptr ? &slew : nullptr, &last_icr_);
+  const fixed::FixedIcrCommand& c = last_icr_;
   for (uint8_t i = 0; i < kModuleCount; ++i) {
-    out->finite = out->finite && sm::is_finite(c.wheels.left[i]) && sm::is_finite(c.wheels.right[i]);
-    out->left_mrad[i] = mrad_from_rad(c.wheels.left[i]);
-    out->right_mrad[i] = mrad_from_rad(c.wheels.right[i]);
-    out->beta_d_e4[i] = link::quantize(c.target[i].beta_d, link::kSteerPerLsb);
-    out->beta_dot[i] = c.transient.beta_dot[i];
-    last_phi_[i] = geometry_.alpha[i] + b[i] + c.transient.beta_dot[i] * dt;
-    last_moving_[i] = c.speed[i] != 0.0f || c.transient.beta_dot[i] != 0.0f;
+    out->left_mrad[i] = mrad_from_q16(c.wheels.left[i]);
+    out->right_mrad[i] = mrad_from_q16(c.wheels.right[i]);
+    out->beta_d_e4[i] = e4_from_angle(c.beta_d[i]);
+    out->beta_dot[i] = c.beta_dot[i];
   }
-  out->scale_e4 = link::quantize(c.wheels.propulsion_scale, link::kScalePerLsb);
-  out->transient_mode = static_cast<uint8_t>(c.transient.mode);
-  if (!out->finite) {
-    for (uint8_t i = 0; i < kModuleCount; ++i) out->left_mrad[i] = out->right_mrad[i] = 0;
-  }
+  out->finite = true;  // integers
+  out->scale_e4 = e4_from_scale_q30(c.wheels.propulsion_scale);
+  out->transient_mode = static_cast<uint8_t>(c.mode);
 }
 
 void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
                           CoreOutput* out, const WheelRates* applied, int32_t step_mrad) {
-  last_was_float_ = icr_path_;
-  if (last_was_float_) {
+  last_was_icr_ = icr_path_;
+  if (last_was_icr_) {
     step_icr_path(cmd, beta, dt_us, out, applied, step_mrad);
     return;
   }
@@ -82,20 +75,19 @@ void CoreController::step(const BodyTwist<float>& cmd, const fixed::Angle beta[k
   for (uint8_t i = 0; i < kModuleCount; ++i) out->left_mrad[i] = mrad_from_q16(last_.left[i]);
   for (uint8_t i = 0; i < kModuleCount; ++i) out->right_mrad[i] = mrad_from_q16(last_.right[i]);
   for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_d_e4[i] = e4_from_angle(last_.beta_d[i]);
-  for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = fixed::from_q16(last_.beta_dot[i]);
+  for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_dot[i] = last_.beta_dot[i];
   out->finite = true;  // integers
   out->scale_e4 = e4_from_scale_q30(last_.propulsion_scale);
   out->transient_mode = static_cast<uint8_t>(last_.mode);
 }
 
 int16_t CoreController::measure_residual_e4() const {
-  if (last_was_float_) {
-    return link::quantize(
-        normals_concurrency(geometry_, last_phi_, last_moving_, params_.parallel_tolerance).residual_rad,
-        link::kScalePerLsb);
+  const fixed::FixedGeometry& g = fixed_.geometry();
+  if (last_was_icr_) {  // the headings the ICR path commands for the end of the tick
+    return e4_from_angle(
+        fixed::residual_angle(g.x, g.y, last_icr_.phi_next, last_icr_.use, icr_.params().parallel_tolerance));
   }
   fixed::Angle phi_next[kModuleCount];
-  const fixed::FixedGeometry& g = fixed_.geometry();
   for (uint8_t i = 0; i < kModuleCount; ++i) {
     phi_next[i] = fixed::angle_add(fixed::angle_add(last_beta_[i], g.alpha[i]), last_.delta[i]);
   }

@@ -1,33 +1,33 @@
-// The firmware's door to the core: the fixed-point layer-2 tick
-// (htetro/fixed/fixed_controller.hpp) behind the interface the firmware and
-// its parameter code use (params(), set_params(), set_shape(), reset()).
-// The same code runs on the AVR and natively (SITL, tests), so the
-// simulated firmware computes what the board computes.
+// The firmware's door to the core: the fixed-point layer-2 ticks behind
+// the interface the firmware and its parameter code use (params(),
+// set_params(), set_shape(), reset()): the paper's transients
+// (htetro/fixed/fixed_controller.hpp) and, with transient_mode 1, the
+// ICR-path transients (htetro/fixed/fixed_icr_path.hpp, the port of
+// icr_path_transient.hpp). No float on either tick. The same code runs on
+// the AVR and natively (SITL, tests), so the simulated firmware computes
+// what the board computes.
 //
 // Conversions at the boundary: the twist [m/s, rad/s] and dt in; wheel
 // rates out in integer mrad/s for the supervisor (from Q16 without float),
-// steering rates as floats for the hinge mover, the targets and the
-// propulsion scale in telemetry's integer units (no float on the way). The steering angles come in as
-// binary angles (the integer calibration's 1e-4 rad steps converted without float).
-//
-// The ICR-path transients (transient_mode 1, icr_path_transient.hpp) exist
-// only in the core's float ModuleController: with that mode selected the
-// tick runs there (the fixed tick implements the paper's modes).
+// steering rates in Q16 rad/s (the hinge mover's and the diagnostics' float
+// only where they read them), the targets and the propulsion scale in
+// telemetry's integer units (no float on the way). The steering angles come
+// in as binary angles (the integer calibration's 1e-4 rad steps converted
+// without float). The ICR path's slew input (the supervisor's last output
+// and track step, mrad/s) goes in as Q16 rad/s, also without float.
 //
 // The non-concurrency of the commanded headings (telemetry's residual_rad)
-// is not part of the fixed tick: measure_residual_e4() computes it from the
-// last step, on the ticks the firmware chooses (one in ten), in fixed point
-// (htetro/fixed/fixed_concurrency.hpp) after a fixed tick and with the float
-// reference (normals_concurrency) after the ICR-path mode's float tick.
+// is not part of the ticks: measure_residual_e4() computes it from the last
+// step, on the ticks the firmware chooses (one in ten), in fixed point
+// (htetro/fixed/fixed_concurrency.hpp) after either tick.
 #pragma once
 
 #include <stdint.h>
 
 #include "app/supervisor.hpp"
-#include "htetro/concurrency.hpp"
 #include "htetro/fixed/fixed_concurrency.hpp"
 #include "htetro/fixed/fixed_controller.hpp"
-#include "htetro/module_controller.hpp"
+#include "htetro/fixed/fixed_icr_path.hpp"
 #include "htetro/params.hpp"
 #include "htetro/shape.hpp"
 #include "htetro/twist.hpp"
@@ -38,12 +38,29 @@ namespace fw {
 struct CoreOutput {
   int16_t left_mrad[kModuleCount];  ///< wheel rates [mrad/s], rounded half away from zero
   int16_t right_mrad[kModuleCount];
-  bool finite;  ///< false: the float tick produced a non-finite wheel rate (the rates are 0 then)
+  bool finite;  ///< always true: both ticks are integer (kept for the firmware's fault check)
   int16_t beta_d_e4[kModuleCount];  ///< steering targets [1e-4 rad] (telemetry's unit)
-  float beta_dot[kModuleCount];     ///< steering rates [rad/s]
+  int32_t beta_dot[kModuleCount];   ///< steering rates [rad/s], Q16 (x / 65536 rad/s)
   int16_t scale_e4;                 ///< propulsion scale [1e-4] (telemetry's unit)
   uint8_t transient_mode;           ///< htetro::TransientMode
 };
+
+/// A steering rate of CoreOutput (Q16 rad/s) in rad/s, for the consumers
+/// that work in float (hinge mover, diagnostics, host tools).
+inline float beta_dot_rad_s(int32_t q16) {
+  return static_cast<float>(q16) * (1.0f / 65536.0f);
+}
+
+/// mrad/s -> Q16 rad/s (x 65.536 = x 66 - x 30409 / 2^16: one inline
+/// 32 x 16 multiply, no float), within 1 + |mrad| / 200,000 Q16 units of
+/// the exact value (two, 3e-5 rad/s, up to 200,000 mrad/s), odd
+/// (q16_from_mrad(-m) = -q16_from_mrad(m)). For the ICR path's slew input
+/// (|mrad| < 2^22).
+inline int32_t q16_from_mrad(int32_t mrad) {
+  const int32_t m = mrad < 0 ? -mrad : mrad;
+  const int32_t q = m * 66 - fixed::mul_s16<16>(m, 30409);
+  return mrad < 0 ? -q : q;
+}
 
 class CoreController {
  public:
@@ -54,29 +71,37 @@ class CoreController {
   void set_params(const RobotParams<float>& p);
   /// Sets the active shape; resets the transient state.
   void set_shape(Shape s);
+  /// Resets the transient state of both ticks.
   void reset() {
     fixed_.reset();
-    float_.reset();
+    icr_.reset();
   }
   const ShapeGeometry<float>& geometry() const { return geometry_; }
 
   /// One tick: twist [m/s, rad/s], measured angles, dt = period_us x ticks [us].
   /// applied: the wheel rates the supervisor sent on the last tick and
-  /// step_mrad its track step this tick (nullptr: unknown); the ICR-path
-  /// mode then commands only what the supervisor passes unchanged
-  /// (ModuleController::step), the fixed tick ignores them.
+  /// step_mrad its track step this tick [mrad/s] (nullptr: unknown); the
+  /// ICR-path mode then commands only what the supervisor passes unchanged
+  /// (FixedIcrPath::step's slew), the paper's tick ignores them.
   void step(const BodyTwist<float>& cmd, const fixed::Angle beta[kModuleCount], uint32_t dt_us,
             CoreOutput* out, const WheelRates* applied = nullptr, int32_t step_mrad = 0);
   /// Non-concurrency of the headings the last step commands, in
-  /// telemetry's residual_e4 unit [1e-4 rad], rounded to nearest: in
-  /// integers after a fixed tick (e4_from_angle), quantised from the float
-  /// reference after the ICR-path mode's float tick.
+  /// telemetry's residual_e4 unit [1e-4 rad], rounded to nearest, in
+  /// integers (residual_angle, e4_from_angle): after the paper's tick its
+  /// moving modules, after the ICR path's the set it drives (use).
   int16_t measure_residual_e4() const;
 
  private:
+  // Out of line: its frame (FixedIcrPath::step's plan and emits) would
+  // otherwise widen the paper's tick's.
   __attribute__((noinline)) void step_icr_path(const BodyTwist<float>& cmd,
                                                const fixed::Angle beta[kModuleCount], uint32_t dt_us,
                                                CoreOutput* out, const WheelRates* applied, int32_t step_mrad);
+
+  /// The ICR path's geometry from the paper's tick's (set-up time).
+  void set_icr_geometry() {
+    icr_.set_geometry(fixed::fixed_icr_geometry(fixed_.geometry(), icr_.params().L));
+  }
 
   RobotParams<float> params_;
   ShapeGeometry<float> geometry_;
@@ -84,10 +109,9 @@ class CoreController {
   fixed::FixedController fixed_;
   fixed::FixedCommand last_;
   fixed::Angle last_beta_[kModuleCount] = {0, 0, 0, 0};
-  ModuleController<float> float_;  ///< the ICR-path mode's tick
-  bool last_was_float_ = false;
-  float last_phi_[kModuleCount] = {0, 0, 0, 0};  ///< float tick: commanded headings in F_b [rad]
-  bool last_moving_[kModuleCount] = {false, false, false, false};
+  fixed::FixedIcrPath icr_;  ///< the ICR-path mode's tick
+  fixed::FixedIcrCommand last_icr_;
+  bool last_was_icr_ = false;
 };
 
 /// Q16 rad/s -> mrad/s rounded half away from zero (mrad_from_rad's

@@ -183,7 +183,7 @@ class Firmware : public CommandInterface {
   int16_t beta_e4_[4] = {0, 0, 0, 0};          ///< calibrated steering angles [1e-4 rad]
   fixed::Angle beta_angle_[4] = {0, 0, 0, 0};  ///< the same angles for the core
   int16_t beta_d_e4_[4] = {0, 0, 0, 0};        ///< the core's last steering targets [1e-4 rad]
-  float beta_dot_[4] = {0, 0, 0, 0};
+  int32_t beta_dot_[4] = {0, 0, 0, 0};         ///< the core's last steering rates [rad/s], Q16
   uint8_t transient_mode_ = 0;
   uint32_t tick_start_us_ = 0;
   uint16_t beta_raw_[4] = {0, 0, 0, 0};

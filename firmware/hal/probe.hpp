@@ -5,7 +5,7 @@
 //
 // Markers (docs/firmware.md, docs/avr_sim.md): kLoopBegin/kLoopEnd bracket
 // one control-loop iteration, kCoreBegin/kCoreEnd the core's
-// ModuleController::step(), followed by kCoreMode + the TransientMode it
+// CoreController::step(), followed by kCoreMode + the TransientMode it
 // ran; kEncodersBegin/End the steering-encoder reads and calibration;
 // kOutputsBegin/End the supervisor limits and the RoboClaw requests;
 // kTelemetryBegin/End one telemetry frame (LinkServer); kIsrBegin/End the
@@ -41,7 +41,7 @@ enum ProbeMarker : uint8_t {
   kResidualEnd = 0x82,
   kBusPollBegin = 0x91,  ///< Firmware::poll's bus_.poll() outside the tick
   kBusPollEnd = 0x92,
-  kCoreMode = 0x70,  ///< 0x70 + TransientMode (0..4), right after kCoreEnd
+  kCoreMode = 0x70,  ///< 0x70 + TransientMode (0..5), right after kCoreEnd
 };
 
 #if defined(__AVR__)

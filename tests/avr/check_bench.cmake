@@ -65,7 +65,7 @@ check("encoders and outputs are inside the loop" NOT enc_max GREATER loop_cycles
 # Per-mode core cycles: the counts add up to the core's count.
 get(core_count core_tick_cycles count)
 set(mode_total 0)
-foreach(m idle parallel lambda_tan lambda_cot proportional)
+foreach(m idle parallel lambda_tan lambda_cot proportional icr_path)
   get(c core_tick_cycles_by_mode ${m} count)
   get(mx core_tick_cycles_by_mode ${m} max)
   check("mode ${m} max <= core max" NOT mx GREATER core_tick_cycles_max)

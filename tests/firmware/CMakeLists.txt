@@ -6,6 +6,6 @@ foreach(t crc16 roboclaw_packet roboclaw_engine amt20x as5048a calibration debou
         core_controller)
   htetro_test(fw_${t}_test SOURCES test_${t}.cpp LIBS htetro_test_doubles)
 endforeach()
-foreach(t firmware_safety firmware_commands firmware_params link_server)
+foreach(t firmware_safety firmware_commands firmware_params link_server core_icr_path)
   htetro_test(fw_${t}_test SOURCES test_${t}.cpp LIBS htetro_test_doubles htetro_sim)
 endforeach()

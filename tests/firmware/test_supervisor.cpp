@@ -184,7 +184,7 @@ TEST(Supervisor, IcrPathCommandsPassTheSlewUnchangedWhileDriving) {
       // supervisor changed in the wheels' difference.
       const double d_applied = applied.right[i] - applied.left[i],
                    d_target = target.right[i] - target.left[i];
-      const double r = static_cast<double>(out.beta_dot[i]) + (d_applied - d_target) * 1e-3 * k;
+      const double r = out.beta_dot[i] / 65536.0 + (d_applied - d_target) * 1e-3 * k;  // Q16 rad/s
       const double a = htetro::fixed::angle_to_rad(b[i]);
       phi[i] = g.alpha[i] + a + r * dt;
       use[i] = applied.left[i] + applied.right[i] != 0;

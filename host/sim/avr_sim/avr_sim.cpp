@@ -411,6 +411,7 @@ void AvrSim::on_gpior0(uint8_t v) {
     case 0x72:
     case 0x73:
     case 0x74:
+    case 0x75:
       // The mode of the step that just ended (its cycles are the last entry).
       if (!stats_.core_cycles.empty())
         stats_.core_cycles_by_mode[v - 0x70].push_back(stats_.core_cycles.back());

@@ -55,8 +55,8 @@ struct Stats {
   std::vector<uint64_t> core_cycles;  ///< 0x11 -> 0x12
   std::vector<uint64_t> link_cycles;  ///< 0x21 -> 0x22 (LinkServer::poll, every main-loop pass)
   /// Core cycles by the TransientMode the step ran (0x70 + mode after 0x12):
-  /// Idle, Parallel, LambdaTan, LambdaCot, Proportional.
-  std::array<std::vector<uint64_t>, 5> core_cycles_by_mode;
+  /// Idle, Parallel, LambdaTan, LambdaCot, Proportional, IcrPath.
+  std::array<std::vector<uint64_t>, 6> core_cycles_by_mode;
   std::vector<uint64_t> encoder_cycles;    ///< 0x31 -> 0x32 (reads + calibration)
   std::vector<uint64_t> output_cycles;     ///< 0x41 -> 0x42 (supervisor + RoboClaw requests)
   std::vector<uint64_t> telemetry_cycles;  ///< 0x51 -> 0x52 (one telemetry frame)

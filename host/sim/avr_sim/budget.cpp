@@ -122,10 +122,10 @@ std::string budget_json(const AvrSim& sim, const BenchExtra& extra) {
   }
 
   // Per-mode core cycles and the tick's other regions (probe markers, hal/probe.hpp).
-  const char* mode_names[5] = {"idle", "parallel", "lambda_tan", "lambda_cot", "proportional"};
+  const char* mode_names[6] = {"idle", "parallel", "lambda_tan", "lambda_cot", "proportional", "icr_path"};
   std::ostringstream by_mode;
   by_mode << "{";
-  for (size_t m = 0; m < 5; ++m) {
+  for (size_t m = 0; m < 6; ++m) {
     by_mode << (m ? ", " : "") << "\"" << mode_names[m] << "\": " << min_med_max(s.core_cycles_by_mode[m]);
   }
   by_mode << "}";
