@@ -152,7 +152,8 @@ TEST_P(IcrPathTransientTest, EveryCommandedSetIsConcurrentWithinTheRateLimitAndT
 }
 
 TEST_P(IcrPathTransientTest, FloatControllerCommandsConcurrentSetsWithinOneMillimetre) {
-  // The firmware's build: ModuleController<float> with transient_mode = 1,
+  // The float build: ModuleController<float> with transient_mode = 1 (the
+  // firmware runs the fixed-point port, tests/firmware/test_core_icr_path.cpp),
   // ideal steering, random finite ICRs.
   htetro::RobotParams<float> p;
   p.transient_mode = 1.0f;
