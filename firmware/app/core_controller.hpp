@@ -77,6 +77,8 @@ class CoreController {
     icr_.reset();
   }
   const ShapeGeometry<float>& geometry() const { return geometry_; }
+  /// The ICR-path mode's tick (its counters, for tests and studies).
+  const fixed::FixedIcrPath& icr_path() const { return icr_; }
 
   /// One tick: twist [m/s, rad/s], measured angles, dt = period_us x ticks [us].
   /// applied: the wheel rates the supervisor sent on the last tick and

@@ -198,9 +198,12 @@ INSTANTIATE_TEST_SUITE_P(AllShapes, CoreIcrPath, testing::ValuesIn(htetro_test::
 // transient_mode (set_params) in the middle of a transient starts the new
 // mode's tick afresh from the measured angles: the paper's tick as a fresh
 // FixedController, the ICR path as a fresh FixedIcrPath (not one continuing
-// the state of its last run: the flip, the last commanded ICR), and the
-// residual and the reported mode follow the tick that ran.
-TEST(CoreModeSwitch, ASwitchMidTransientStartsTheNewModesTickAfresh) {
+// the state of its last run: the flip's sign, the last commanded ICR it
+// falls back to when the lines are not within a step of a concurrent set),
+// and the residual and the reported mode follow the tick that ran. One run:
+// the ICR path 6 ticks toward `arc`, the paper's rule `lambda_ticks` toward
+// `other`, the ICR path 20 ticks toward `arc` again.
+void switch_mid_transient(const BodyTwist<float>& other, int lambda_ticks) {
   const Shape shape = Shape::Z;
   RobotParams<float> lambda_p;  // transient_mode 0
   const RobotParams<float> icr_p = icr_params();
@@ -209,51 +212,48 @@ TEST(CoreModeSwitch, ASwitchMidTransientStartsTheNewModesTickAfresh) {
   core.set_shape(shape);
   LaggingSteering steer;
   steer.k = static_cast<double>(icr_p.wheel_radius) / (2.0 * static_cast<double>(icr_p.wheel_to_centre));
-  const BodyTwist<float> arc = {0.15f, 0.0f, 0.3f}, line = {0.0f, 0.2f, 0.0f};
+  const BodyTwist<float> arc = {0.15f, 0.0f, 0.3f};
   WheelRates output = zero_rates();
-  auto run = [&](const BodyTwist<float>& cmd, int ticks, CoreOutput* out) {
-    for (int k = 0; k < ticks; ++k) {
-      Angle b[4];
-      steer.angles(b);
-      core.step(cmd, b, kDtUs, out, &output, kLimits.track_step);
-      const WheelRates applied = limit_outputs(output, rates_of(*out), OutputMode::Track, kLimits);
-      steer.advance(*out, applied);
-      output = applied;
-    }
-  };
   CoreOutput out;
+  auto advance = [&]() {
+    const WheelRates applied = limit_outputs(output, rates_of(out), OutputMode::Track, kLimits);
+    steer.advance(out, applied);
+    output = applied;
+  };
   // The ICR path well into a transient toward the arc (its flip and ICR memory set).
-  run(arc, 6, &out);
+  for (int k = 0; k < 6; ++k) {
+    Angle b[4];
+    steer.angles(b);
+    core.step(arc, b, kDtUs, &out, &output, kLimits.track_step);
+    advance();
+  }
   ASSERT_EQ(out.transient_mode, static_cast<uint8_t>(TransientMode::IcrPath));
   // Mid-transient to the paper's rule, toward another twist: a fresh FixedController.
   core.set_params(lambda_p);
-  {
-    fixed::FixedController fresh;
-    fresh.set_params(fixed::fixed_params(lambda_p));
-    fresh.set_geometry(fixed::fixed_geometry(shape_geometry<float>(shape, lambda_p.block_side)));
-    for (int k = 0; k < 4; ++k) {
-      Angle b[4];
-      steer.angles(b);
-      core.step(line, b, kDtUs, &out, &output, kLimits.track_step);
-      fixed::FixedCommand f;
-      fresh.step(q16_twist(line), b, dt_q16_from_us(kDtUs), &f);
-      SCOPED_TRACE(testing::Message() << "lambda tick " << k);
-      for (int i = 0; i < 4; ++i) {
-        EXPECT_EQ(out.left_mrad[i], mrad_from_q16(f.left[i])) << i;
-        EXPECT_EQ(out.right_mrad[i], mrad_from_q16(f.right[i])) << i;
-        EXPECT_EQ(out.beta_dot[i], f.beta_dot[i]) << i;
-        EXPECT_EQ(out.beta_d_e4[i], e4_from_angle(f.beta_d[i])) << i;
-      }
-      EXPECT_EQ(out.transient_mode, static_cast<uint8_t>(f.mode));
-      EXPECT_NE(out.transient_mode, static_cast<uint8_t>(TransientMode::IcrPath));
-      const WheelRates applied = limit_outputs(output, rates_of(out), OutputMode::Track, kLimits);
-      steer.advance(out, applied);
-      output = applied;
+  fixed::FixedController fresh_lambda;
+  fresh_lambda.set_params(fixed::fixed_params(lambda_p));
+  fresh_lambda.set_geometry(fixed::fixed_geometry(shape_geometry<float>(shape, lambda_p.block_side)));
+  for (int k = 0; k < lambda_ticks; ++k) {
+    Angle b[4];
+    steer.angles(b);
+    core.step(other, b, kDtUs, &out, &output, kLimits.track_step);
+    fixed::FixedCommand f;
+    fresh_lambda.step(q16_twist(other), b, dt_q16_from_us(kDtUs), &f);
+    SCOPED_TRACE(testing::Message() << "lambda tick " << k);
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_EQ(out.left_mrad[i], mrad_from_q16(f.left[i])) << i;
+      ASSERT_EQ(out.right_mrad[i], mrad_from_q16(f.right[i])) << i;
+      ASSERT_EQ(out.beta_dot[i], f.beta_dot[i]) << i;
+      ASSERT_EQ(out.beta_d_e4[i], e4_from_angle(f.beta_d[i])) << i;
     }
+    ASSERT_EQ(out.transient_mode, static_cast<uint8_t>(f.mode));
+    ASSERT_NE(out.transient_mode, static_cast<uint8_t>(TransientMode::IcrPath));
+    advance();
   }
-  // Back to the ICR path mid-way through the lambda transient, toward the
-  // arc again: the arc's ICR is still the last one the path ran toward, but
-  // the lines have moved: a fresh FixedIcrPath from here.
+  // Back to the ICR path toward the arc again: the arc's ICR is still the
+  // last one the path ran toward, but the lines have moved: a fresh
+  // FixedIcrPath from here.
+  const uint32_t started = core.icr_path().transients_started();
   core.set_params(icr_p);
   DirectIcrPath fresh(icr_p, shape);
   for (int k = 0; k < 20; ++k) {
@@ -263,15 +263,32 @@ TEST(CoreModeSwitch, ASwitchMidTransientStartsTheNewModesTickAfresh) {
     const fixed::FixedIcrCommand c = fresh.step(arc, b, output, kLimits.track_step);
     SCOPED_TRACE(testing::Message() << "icr tick " << k);
     expect_same(out, c);
+    if (testing::Test::HasFailure()) return;
+    // A new transient on the first tick (the old run's target is the same
+    // arc: only the reset makes it one), none after.
+    ASSERT_EQ(core.icr_path().transients_started(), started + 1);
     const fixed::FixedGeometry& fg = fresh.path.geometry().g;
-    EXPECT_EQ(core.measure_residual_e4(),
+    ASSERT_EQ(core.measure_residual_e4(),
               e4_from_angle(fixed::residual_angle(fg.x, fg.y, c.phi_next, c.use,
                                                   fresh.path.params().parallel_tolerance)));
-    const WheelRates applied = limit_outputs(output, rates_of(out), OutputMode::Track, kLimits);
-    steer.advance(out, applied);
-    output = applied;
+    advance();
   }
-  EXPECT_EQ(fresh.path.transients_started(), 1u);
+}
+
+TEST(CoreModeSwitch, ASwitchMidTransientStartsTheNewModesTickAfresh) {
+  const BodyTwist<float> line = {0.0f, 0.2f, 0.0f}, back = {0.0f, -0.2f, 0.0f}, spin = {0.0f, 0.0f, -0.5f};
+  {
+    SCOPED_TRACE("a line, 4 ticks");
+    switch_mid_transient(line, 4);
+  }
+  {
+    SCOPED_TRACE("back along the line, 15 ticks");
+    switch_mid_transient(back, 15);
+  }
+  {
+    SCOPED_TRACE("a spin in place, 30 ticks");
+    switch_mid_transient(spin, 30);
+  }
 }
 
 // The boundary's slew conversion: mrad/s -> Q16 rad/s within
