@@ -157,7 +157,13 @@ inline float from_q16(int32_t q) {
     a <<= 1;
     --e;
   }
-  const uint32_t b = (q < 0 ? 0x80000000UL : 0u) | (static_cast<uint32_t>(e) << 23) | (a & 0x7FFFFFUL);
+  // sign | e << 23 | mantissa from bytes (e << 23 as a uint32 was a
+  // 23-step shift loop on the AVR, ~110 cycles a call).
+  const uint8_t top = static_cast<uint8_t>((q < 0 ? 0x80u : 0u) | shr8<1>(e));
+  const uint8_t third = static_cast<uint8_t>((e & 1u) != 0 ? (static_cast<uint8_t>(a >> 16) | 0x80u)
+                                                           : (static_cast<uint8_t>(a >> 16) & 0x7Fu));
+  const uint32_t b =
+      (static_cast<uint32_t>(top) << 24) | (static_cast<uint32_t>(third) << 16) | static_cast<uint16_t>(a);
   float r;
   __builtin_memcpy(&r, &b, sizeof r);
   return r;
@@ -579,7 +585,8 @@ class FixedController {
       prop_r[i] = pr;
       // k beta_dot [rad/s Q16]: beta_dot in Q12 (|beta_dot| <= steer_rate_max
       // <= 6 rad/s < 8, within 2.4e-4 rad/s), k_steer x 4 (d / r_w <= 100).
-      const int32_t st = mul_s16<14>(k_steer_x4_, static_cast<int16_t>(out->beta_dot[i] >> 4));
+      const int32_t st =
+          mul_s16<14>(k_steer_x4_, static_cast<int16_t>(bits16<4>(static_cast<uint32_t>(out->beta_dot[i]))));
       steer[i] = st;
       steer_peak = max32(steer_peak, abs32(st));
       // The wheel limits the scale when |P| > w -+ sign(P) S (what

@@ -296,22 +296,67 @@ inline T opaque(T x) {
   return x;
 }
 
+/// x >> N, x << N (16 bits) and x >> N (8 bits) for a constant N, the bit
+/// steps unrolled: avr-gcc 5.4 at -Os compiles a 16-bit shift by more than
+/// two (and an 8-bit one, promoted to int) as a loop of single-bit steps
+/// (~5 cycles a bit against 2; cos_q30's three shifts by 6 cost ~100).
+template <uint8_t N>
+HTETRO_FIXED_INLINE uint16_t shr16(uint16_t x) {
+  static_assert(N < 16, "shr16: N < 16");
+#if defined(__AVR__)
+  if (N >= 8) x = static_cast<uint16_t>(static_cast<uint8_t>(x >> 8));  // a byte move
+  if (N & 4)
+    __asm__("lsr %B0\n\tror %A0\n\tlsr %B0\n\tror %A0\n\tlsr %B0\n\tror %A0\n\tlsr %B0\n\tror %A0" : "+r"(x));
+  if (N & 2) __asm__("lsr %B0\n\tror %A0\n\tlsr %B0\n\tror %A0" : "+r"(x));
+  if (N & 1) __asm__("lsr %B0\n\tror %A0" : "+r"(x));
+  return x;
+#else
+  return static_cast<uint16_t>(x >> N);
+#endif
+}
+template <uint8_t N>
+HTETRO_FIXED_INLINE uint16_t shl16(uint16_t x) {
+  static_assert(N < 16, "shl16: N < 16");
+#if defined(__AVR__)
+  if (N >= 8) x = static_cast<uint16_t>(static_cast<uint16_t>(static_cast<uint8_t>(x)) << 8);  // a byte move
+  if (N & 4)
+    __asm__("lsl %A0\n\trol %B0\n\tlsl %A0\n\trol %B0\n\tlsl %A0\n\trol %B0\n\tlsl %A0\n\trol %B0" : "+r"(x));
+  if (N & 2) __asm__("lsl %A0\n\trol %B0\n\tlsl %A0\n\trol %B0" : "+r"(x));
+  if (N & 1) __asm__("lsl %A0\n\trol %B0" : "+r"(x));
+  return x;
+#else
+  return static_cast<uint16_t>(x << N);
+#endif
+}
+template <uint8_t N>
+HTETRO_FIXED_INLINE uint8_t shr8(uint8_t x) {
+  static_assert(N < 8, "shr8: N < 8");
+#if defined(__AVR__)
+  if (N & 4) __asm__("lsr %0\n\tlsr %0\n\tlsr %0\n\tlsr %0" : "+r"(x));
+  if (N & 2) __asm__("lsr %0\n\tlsr %0" : "+r"(x));
+  if (N & 1) __asm__("lsr %0" : "+r"(x));
+  return x;
+#else
+  return static_cast<uint8_t>(x >> N);
+#endif
+}
+
 /// (uint16_t)(x >> S) for a constant S, from x's bytes: avr-gcc 5.4
 /// compiles a 32-bit shift by a constant as a loop of single-bit shifts
-/// (x >> 22 alone ~150 cycles); here at most one byte move and a 16-bit
-/// shift by < 8 (and for S < 16 the byte shifted in from above).
+/// (x >> 22 alone ~150 cycles); here at most one byte move and unrolled
+/// 16- and 8-bit shifts by < 8 (and for S < 16 the byte shifted in from above).
 template <uint8_t S>
-inline uint16_t bits16(uint32_t x) {
+HTETRO_FIXED_INLINE uint16_t bits16(uint32_t x) {
   static_assert(S <= 16 + 15, "bits16: S < 32");
-  if (S >= 24) return static_cast<uint16_t>(opaque(static_cast<uint8_t>(x >> 24)) >> ((S - 24) & 7));
-  if (S >= 16) return static_cast<uint16_t>(opaque(static_cast<uint16_t>(x >> 16)) >> ((S - 16) & 15));
+  if (S >= 24) return shr8<((S - 24) & 7)>(opaque(static_cast<uint8_t>(x >> 24)));
+  if (S >= 16) return shr16<((S - 16) & 15)>(opaque(static_cast<uint16_t>(x >> 16)));
   if (S >= 8) {
-    const uint16_t mid = static_cast<uint16_t>(opaque(static_cast<uint16_t>(x >> 8)) >> ((S - 8) & 7));
-    const uint16_t top = static_cast<uint16_t>(opaque(static_cast<uint8_t>(x >> 24)) << ((24 - S) & 15));
+    const uint16_t mid = shr16<((S - 8) & 7)>(opaque(static_cast<uint16_t>(x >> 8)));
+    const uint16_t top = shl16<((24 - S) & 15)>(static_cast<uint16_t>(opaque(static_cast<uint8_t>(x >> 24))));
     return S == 8 ? mid : static_cast<uint16_t>(mid | top);
   }
-  const uint16_t mid = static_cast<uint16_t>(opaque(static_cast<uint16_t>(x >> 8)) << ((8 - S) & 15));
-  return static_cast<uint16_t>(mid | (static_cast<uint8_t>(x) >> (S & 7)));
+  const uint16_t mid = shl16<((8 - S) & 15)>(opaque(static_cast<uint16_t>(x >> 8)));
+  return static_cast<uint16_t>(mid | shr8<(S & 7)>(static_cast<uint8_t>(x)));
 }
 
 /// (hi:lo) >> S, low 32 bits, 1 <= S <= 32. The low word's shift starts from
@@ -896,8 +941,7 @@ HTETRO_FIXED_INLINE Octant octant(int32_t y, int32_t x) {
 }
 /// A table at a Q20 ratio in [0, 1].
 HTETRO_FIXED_INLINE int32_t table_at_ratio(const int32_t* t, uint32_t r) {
-  return r >= (1UL << 20) ? table_read(t, 256)
-                          : table_lerp(t, bits16<12>(r), static_cast<uint16_t>(bits16<0>(r) << 4));
+  return r >= (1UL << 20) ? table_read(t, 256) : table_lerp(t, bits16<12>(r), shl16<4>(bits16<0>(r)));
 }
 /// The octant's angle, atan(ratio) folded out to the quadrants of (x, y).
 HTETRO_FIXED_INLINE Angle octant_angle(const Octant& o, int32_t y, int32_t x) {
