@@ -354,20 +354,29 @@ class FixedController {
 
   void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount],
                  const int32_t dir_y[kModuleCount], FixedCommand* out) {
-    Angle phi[kModuleCount], phi_d[kModuleCount], err[kModuleCount];
-    bool use[kModuleCount];
+    // One short loop a quantity: a loop over many arrays keeps a pointer
+    // per array, more than the AVR's registers hold, and spilled pointers
+    // beyond the frame's 64-byte reach cost ~16 cycles an access.
+    // The frame within the 64 bytes Y+q reaches: phi holds the target
+    // headings for their spread, then the current ones (steer_reference's).
+    Angle phi[kModuleCount], err[kModuleCount];
+    const bool* use = out->moving;
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_error[i] = angle_sub(out->beta_d[i], beta[i]);
+    for (uint8_t i = 0; i < kModuleCount; ++i) err[i] = angle_half_wrap(out->beta_error[i]);
+    for (uint8_t i = 0; i < kModuleCount; ++i) phi[i] = angle_add(out->beta_d[i], g_.alpha[i]);
+    const bool targets_parallel = heading_spread(phi, use) <= p_.parallel_tolerance;
+    for (uint8_t i = 0; i < kModuleCount; ++i) phi[i] = angle_add(beta[i], g_.alpha[i]);
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->delta[i] = 0;
     uint8_t moving = 0, m = 0;
+    Angle m_error = 0;  // |err[m]|
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->beta_error[i] = angle_sub(out->beta_d[i], beta[i]);
-      err[i] = angle_half_wrap(out->beta_error[i]);
-      phi[i] = angle_add(beta[i], g_.alpha[i]);
-      phi_d[i] = angle_add(out->beta_d[i], g_.alpha[i]);
-      use[i] = out->moving[i];
-      if (use[i]) {
-        if (moving == 0 || angle_abs(err[i]) > angle_abs(err[m])) m = i;
-        ++moving;
+      if (!use[i]) continue;
+      const Angle e = angle_abs(err[i]);
+      if (moving == 0 || e > m_error) {
+        m = i;
+        m_error = e;
       }
-      out->delta[i] = 0;
+      ++moving;
     }
     out->reference = m;
     // alignment = current heading . target heading = cos(beta_error): one
@@ -381,8 +390,7 @@ class FixedController {
       out->mode = TransientMode::Idle;
       integral_ = 0;
       has_previous_ = false;
-    } else if (heading_spread(phi, use) <= p_.parallel_tolerance &&
-               heading_spread(phi_d, use) <= p_.parallel_tolerance) {
+    } else if (targets_parallel && heading_spread(phi, use) <= p_.parallel_tolerance) {
       out->mode = TransientMode::Parallel;
       if (last_mode_ != TransientMode::Parallel) reset_pid();
       // gamma_e = mean of the used errors: the sum of quarters (|err| <=
