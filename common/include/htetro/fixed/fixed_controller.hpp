@@ -577,26 +577,32 @@ class FixedController {
   void wheel_rates(int32_t omega, FixedCommand* out) const {
     const int32_t w = p_.wheel_rate_max;
     const int32_t k_omega = mul_s32<16>(p_.k_steer, omega);
+    // Short loops, a few arrays each (transient's note: no spilled pointers).
     int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
-    int32_t steer_peak = 0;
-    bool limited = false;
+    for (uint8_t i = 0; i < kModuleCount; ++i)
+      out->speed[i] = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      const int32_t v = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
-      out->speed[i] = v;
+      const int32_t v = out->speed[i];
       // v / r_w [rad/s Q16]: one 32 x 16 multiply with v in Q15 while
       // |v| < 1 m/s (within 2^-15 m/s), the full one above.
       const int32_t vi = (v > -65536 && v < 65536)
                              ? mul_s16<15>(p_.inv_wheel_radius, static_cast<int16_t>(v >> 1))
                              : mul_s32<16>(v, p_.inv_wheel_radius);
-      const int32_t pl = vi - k_omega, pr = vi + k_omega;
-      prop_l[i] = pl;
-      prop_r[i] = pr;
+      prop_l[i] = vi - k_omega;
+      prop_r[i] = vi + k_omega;
+    }
+    int32_t steer_peak = 0;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
       // k beta_dot [rad/s Q16]: beta_dot in Q12 (|beta_dot| <= steer_rate_max
       // <= 6 rad/s < 8, within 2.4e-4 rad/s), k_steer x 4 (d / r_w <= 100).
       const int32_t st =
           mul_s16<14>(k_steer_x4_, static_cast<int16_t>(bits16<4>(static_cast<uint32_t>(out->beta_dot[i]))));
       steer[i] = st;
       steer_peak = max32(steer_peak, abs32(st));
+    }
+    bool limited = false;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const int32_t pl = prop_l[i], pr = prop_r[i], st = steer[i];
       // The wheel limits the scale when |P| > w -+ sign(P) S (what
       // wheel_rates_limited's search finds, while |S| <= w).
       limited = limited || (pl < 0 ? w - st : w + st) < abs32(pl) || (pr < 0 ? w + st : w - st) < abs32(pr);
@@ -607,10 +613,8 @@ class FixedController {
       return;
     }
     out->propulsion_scale = kQ30One;
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->left[i] = clamp32(prop_l[i] - steer[i], -w, w);
-      out->right[i] = clamp32(prop_r[i] + steer[i], -w, w);
-    }
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->left[i] = clamp32(prop_l[i] - steer[i], -w, w);
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->right[i] = clamp32(prop_r[i] + steer[i], -w, w);
   }
 
   /// The steering terms scaled into the limit when one exceeds it (peak >
