@@ -122,14 +122,19 @@ HTETRO_FIXED_INLINE int16_t e4_from_angle(fixed::Angle a) {
 /// Q30 propulsion scale in [0, 1] -> 1e-4, rounded: s x 1e4 / 2^30 as
 /// floor(s x 10000 / 2^16) (one inline 32 x 16 multiply), then / 2^14
 /// rounded half up from its bytes (no library multiply, no shift loop).
-inline int16_t e4_from_scale_q30(int32_t s) {
+/// Inline, and the common scale 1 without the multiply (a call of ~120
+/// cycles a tick before).
+HTETRO_FIXED_INLINE int16_t e4_from_scale_q30(int32_t s) {
+  if (s == fixed::kQ30One) return 10000;
   const int32_t x = fixed::mul_s16<16>(s, 10000);  // 0 .. 163840000
   return static_cast<int16_t>(fixed::bits16<14>(static_cast<uint32_t>(x) + 8192u));
 }
 /// dt [us] -> Q16 s, rounded (no division).
 inline int32_t dt_q16_from_us(uint32_t dt_us) {
   // 2^16 / 1e6 = 0.065536 = 4295 / 65536 (+0.0001 %); dt_us <= 10^6.
-  return static_cast<int32_t>((dt_us * 4295u + 32768u) >> 16);
+  // floor((dt_us 4295 + 2^15) / 2^16) = (floor(dt_us 4295 / 2^15) + 1) >> 1:
+  // one inline 32 x 16 multiply (the plain product called __muluhisi3).
+  return (fixed::mul_s16<15>(static_cast<int32_t>(dt_us), 4295) + 1) >> 1;
 }
 
 }  // namespace fw

@@ -99,4 +99,14 @@ TEST(CoreBoundary, E4FromScaleIsRoundedToNearest) {
   EXPECT_EQ(e4_from_scale_q30(1 << 29), 5000);
 }
 
+// dt [us] -> Q16 s by its inline multiply: the rounded 4295 / 2^16 over
+// every dt the firmware can pass (1 us .. 1 s).
+TEST(CoreBoundary, DtQ16FromUsIsTheRoundedProduct) {
+  for (uint32_t us = 0; us <= 1000000u; ++us) {
+    ASSERT_EQ(dt_q16_from_us(us), static_cast<int32_t>((static_cast<uint64_t>(us) * 4295u + 32768u) >> 16))
+        << us;
+  }
+  EXPECT_EQ(dt_q16_from_us(20000), 1311);
+}
+
 }  // namespace
