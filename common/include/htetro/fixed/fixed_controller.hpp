@@ -357,9 +357,11 @@ class FixedController {
     // One short loop a quantity: a loop over many arrays keeps a pointer
     // per array, more than the AVR's registers hold, and spilled pointers
     // beyond the frame's 64-byte reach cost ~16 cycles an access.
-    // The frame within the 64 bytes Y+q reaches: phi holds the target
-    // headings for their spread, then the current ones (steer_reference's).
-    Angle phi[kModuleCount], err[kModuleCount];
+    // phi holds the target headings for their spread, then the current ones
+    // (steer_reference's); phi and err are members, first in the object (a
+    // frame beyond the 64 bytes Y+q reaches costs ~16 cycles a spill).
+    Angle* phi = scratch_phi_;
+    Angle* err = scratch_err_;
     const bool* use = out->moving;
     for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_error[i] = angle_sub(out->beta_d[i], beta[i]);
     for (uint8_t i = 0; i < kModuleCount; ++i) err[i] = angle_half_wrap(out->beta_error[i]);
@@ -578,7 +580,11 @@ class FixedController {
     const int32_t w = p_.wheel_rate_max;
     const int32_t k_omega = mul_s32<16>(p_.k_steer, omega);
     // Short loops, a few arrays each (transient's note: no spilled pointers).
-    int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
+    // The propulsion terms in out->left / right themselves, each replaced by
+    // its wheel's rate at the end: the frame stays within Y+q's 64 bytes.
+    int32_t* prop_l = out->left;
+    int32_t* prop_r = out->right;
+    int32_t steer[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i)
       out->speed[i] = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
     for (uint8_t i = 0; i < kModuleCount; ++i) {
@@ -613,13 +619,14 @@ class FixedController {
       return;
     }
     out->propulsion_scale = kQ30One;
-    for (uint8_t i = 0; i < kModuleCount; ++i) out->left[i] = clamp32(prop_l[i] - steer[i], -w, w);
-    for (uint8_t i = 0; i < kModuleCount; ++i) out->right[i] = clamp32(prop_r[i] + steer[i], -w, w);
+    for (uint8_t i = 0; i < kModuleCount; ++i) prop_l[i] = clamp32(prop_l[i] - steer[i], -w, w);
+    for (uint8_t i = 0; i < kModuleCount; ++i) prop_r[i] = clamp32(prop_r[i] + steer[i], -w, w);
   }
 
   /// The steering terms scaled into the limit when one exceeds it (peak >
   /// w), then s = min(1, min over wheels of (w -+ sign(P) S) / |P|) on the
-  /// propulsion terms and the speeds.
+  /// propulsion terms and the speeds. prop_l, prop_r may be out->left,
+  /// out->right (each element read before its wheel's rate replaces it).
   HTETRO_FIXED_NOINLINE void wheel_rates_limited(const int32_t prop_l[kModuleCount],
                                                  const int32_t prop_r[kModuleCount],
                                                  int32_t steer[kModuleCount], int32_t steer_peak,
@@ -656,6 +663,8 @@ class FixedController {
     }
   }
 
+  Angle scratch_phi_[kModuleCount] = {0, 0, 0, 0};  ///< transient's headings (no state: scratch)
+  Angle scratch_err_[kModuleCount] = {0, 0, 0, 0};  ///< transient's folded errors (scratch)
   FixedParams p_ = FixedParams();
   FixedGeometry g_ = FixedGeometry();
   int32_t integral_ = 0;  ///< [Angle s]
