@@ -157,7 +157,13 @@ inline float from_q16(int32_t q) {
     a <<= 1;
     --e;
   }
-  const uint32_t b = (q < 0 ? 0x80000000UL : 0u) | (static_cast<uint32_t>(e) << 23) | (a & 0x7FFFFFUL);
+  // sign | e << 23 | mantissa from bytes (e << 23 as a uint32 was a
+  // 23-step shift loop on the AVR, ~110 cycles a call).
+  const uint8_t top = static_cast<uint8_t>((q < 0 ? 0x80u : 0u) | shr8<1>(e));
+  const uint8_t third = static_cast<uint8_t>((e & 1u) != 0 ? (static_cast<uint8_t>(a >> 16) | 0x80u)
+                                                           : (static_cast<uint8_t>(a >> 16) & 0x7Fu));
+  const uint32_t b =
+      (static_cast<uint32_t>(top) << 24) | (static_cast<uint32_t>(third) << 16) | static_cast<uint16_t>(a);
   float r;
   __builtin_memcpy(&r, &b, sizeof r);
   return r;
@@ -348,20 +354,31 @@ class FixedController {
 
   void transient(const Angle beta[kModuleCount], const int32_t dir_x[kModuleCount],
                  const int32_t dir_y[kModuleCount], FixedCommand* out) {
-    Angle phi[kModuleCount], phi_d[kModuleCount], err[kModuleCount];
-    bool use[kModuleCount];
+    // One short loop a quantity: a loop over many arrays keeps a pointer
+    // per array, more than the AVR's registers hold, and spilled pointers
+    // beyond the frame's 64-byte reach cost ~16 cycles an access.
+    // phi holds the target headings for their spread, then the current ones
+    // (steer_reference's); phi and err are members, first in the object (a
+    // frame beyond the 64 bytes Y+q reaches costs ~16 cycles a spill).
+    Angle* phi = scratch_phi_;
+    Angle* err = scratch_err_;
+    const bool* use = out->moving;
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->beta_error[i] = angle_sub(out->beta_d[i], beta[i]);
+    for (uint8_t i = 0; i < kModuleCount; ++i) err[i] = angle_half_wrap(out->beta_error[i]);
+    for (uint8_t i = 0; i < kModuleCount; ++i) phi[i] = angle_add(out->beta_d[i], g_.alpha[i]);
+    const bool targets_parallel = heading_spread(phi, use) <= p_.parallel_tolerance;
+    for (uint8_t i = 0; i < kModuleCount; ++i) phi[i] = angle_add(beta[i], g_.alpha[i]);
+    for (uint8_t i = 0; i < kModuleCount; ++i) out->delta[i] = 0;
     uint8_t moving = 0, m = 0;
+    Angle m_error = 0;  // |err[m]|
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->beta_error[i] = angle_sub(out->beta_d[i], beta[i]);
-      err[i] = angle_half_wrap(out->beta_error[i]);
-      phi[i] = angle_add(beta[i], g_.alpha[i]);
-      phi_d[i] = angle_add(out->beta_d[i], g_.alpha[i]);
-      use[i] = out->moving[i];
-      if (use[i]) {
-        if (moving == 0 || angle_abs(err[i]) > angle_abs(err[m])) m = i;
-        ++moving;
+      if (!use[i]) continue;
+      const Angle e = angle_abs(err[i]);
+      if (moving == 0 || e > m_error) {
+        m = i;
+        m_error = e;
       }
-      out->delta[i] = 0;
+      ++moving;
     }
     out->reference = m;
     // alignment = current heading . target heading = cos(beta_error): one
@@ -375,8 +392,7 @@ class FixedController {
       out->mode = TransientMode::Idle;
       integral_ = 0;
       has_previous_ = false;
-    } else if (heading_spread(phi, use) <= p_.parallel_tolerance &&
-               heading_spread(phi_d, use) <= p_.parallel_tolerance) {
+    } else if (targets_parallel && heading_spread(phi, use) <= p_.parallel_tolerance) {
       out->mode = TransientMode::Parallel;
       if (last_mode_ != TransientMode::Parallel) reset_pid();
       // gamma_e = mean of the used errors: the sum of quarters (|err| <=
@@ -563,25 +579,36 @@ class FixedController {
   void wheel_rates(int32_t omega, FixedCommand* out) const {
     const int32_t w = p_.wheel_rate_max;
     const int32_t k_omega = mul_s32<16>(p_.k_steer, omega);
-    int32_t prop_l[kModuleCount], prop_r[kModuleCount], steer[kModuleCount];
-    int32_t steer_peak = 0;
-    bool limited = false;
+    // Short loops, a few arrays each (transient's note: no spilled pointers).
+    // The propulsion terms in out->left / right themselves, each replaced by
+    // its wheel's rate at the end: the frame stays within Y+q's 64 bytes.
+    int32_t* prop_l = out->left;
+    int32_t* prop_r = out->right;
+    int32_t steer[kModuleCount];
+    for (uint8_t i = 0; i < kModuleCount; ++i)
+      out->speed[i] = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
     for (uint8_t i = 0; i < kModuleCount; ++i) {
-      const int32_t v = mul_s16<15>(out->speed_d[i], q15(out->alignment[i]));  // m/s Q16
-      out->speed[i] = v;
+      const int32_t v = out->speed[i];
       // v / r_w [rad/s Q16]: one 32 x 16 multiply with v in Q15 while
       // |v| < 1 m/s (within 2^-15 m/s), the full one above.
       const int32_t vi = (v > -65536 && v < 65536)
                              ? mul_s16<15>(p_.inv_wheel_radius, static_cast<int16_t>(v >> 1))
                              : mul_s32<16>(v, p_.inv_wheel_radius);
-      const int32_t pl = vi - k_omega, pr = vi + k_omega;
-      prop_l[i] = pl;
-      prop_r[i] = pr;
+      prop_l[i] = vi - k_omega;
+      prop_r[i] = vi + k_omega;
+    }
+    int32_t steer_peak = 0;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
       // k beta_dot [rad/s Q16]: beta_dot in Q12 (|beta_dot| <= steer_rate_max
       // <= 6 rad/s < 8, within 2.4e-4 rad/s), k_steer x 4 (d / r_w <= 100).
-      const int32_t st = mul_s16<14>(k_steer_x4_, static_cast<int16_t>(out->beta_dot[i] >> 4));
+      const int32_t st =
+          mul_s16<14>(k_steer_x4_, static_cast<int16_t>(bits16<4>(static_cast<uint32_t>(out->beta_dot[i]))));
       steer[i] = st;
       steer_peak = max32(steer_peak, abs32(st));
+    }
+    bool limited = false;
+    for (uint8_t i = 0; i < kModuleCount; ++i) {
+      const int32_t pl = prop_l[i], pr = prop_r[i], st = steer[i];
       // The wheel limits the scale when |P| > w -+ sign(P) S (what
       // wheel_rates_limited's search finds, while |S| <= w).
       limited = limited || (pl < 0 ? w - st : w + st) < abs32(pl) || (pr < 0 ? w + st : w - st) < abs32(pr);
@@ -592,15 +619,14 @@ class FixedController {
       return;
     }
     out->propulsion_scale = kQ30One;
-    for (uint8_t i = 0; i < kModuleCount; ++i) {
-      out->left[i] = clamp32(prop_l[i] - steer[i], -w, w);
-      out->right[i] = clamp32(prop_r[i] + steer[i], -w, w);
-    }
+    for (uint8_t i = 0; i < kModuleCount; ++i) prop_l[i] = clamp32(prop_l[i] - steer[i], -w, w);
+    for (uint8_t i = 0; i < kModuleCount; ++i) prop_r[i] = clamp32(prop_r[i] + steer[i], -w, w);
   }
 
   /// The steering terms scaled into the limit when one exceeds it (peak >
   /// w), then s = min(1, min over wheels of (w -+ sign(P) S) / |P|) on the
-  /// propulsion terms and the speeds.
+  /// propulsion terms and the speeds. prop_l, prop_r may be out->left,
+  /// out->right (each element read before its wheel's rate replaces it).
   HTETRO_FIXED_NOINLINE void wheel_rates_limited(const int32_t prop_l[kModuleCount],
                                                  const int32_t prop_r[kModuleCount],
                                                  int32_t steer[kModuleCount], int32_t steer_peak,
@@ -637,6 +663,8 @@ class FixedController {
     }
   }
 
+  Angle scratch_phi_[kModuleCount] = {0, 0, 0, 0};  ///< transient's headings (no state: scratch)
+  Angle scratch_err_[kModuleCount] = {0, 0, 0, 0};  ///< transient's folded errors (scratch)
   FixedParams p_ = FixedParams();
   FixedGeometry g_ = FixedGeometry();
   int32_t integral_ = 0;  ///< [Angle s]
