@@ -14,7 +14,10 @@ set_target_properties(htetro-fw PROPERTIES SUFFIX ".elf")
 target_link_libraries(htetro-fw PRIVATE htetro::warnings)
 target_compile_options(htetro-fw PRIVATE ${HTETRO_FW_AVR_OPTS})
 target_link_libraries(htetro-fw PRIVATE htetro_fw_app m)
-target_link_options(htetro-fw PRIVATE -Wl,--gc-sections -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/htetro-fw.map)
+# -mrelax: the linker turns each CALL / JMP whose target is within +-4 KB into
+# RCALL / RJMP (2 bytes and a cycle less each; the vector table's JMPs stay):
+# flash 124,036 -> 122,506 B, the bench's figures unchanged (ticks + link 0.1353).
+target_link_options(htetro-fw PRIVATE -mrelax -Wl,--gc-sections -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/htetro-fw.map)
 if(HTETRO_FW_ENCODER STREQUAL "AS5048A")
   target_compile_definitions(htetro-fw PRIVATE HTETRO_FW_ENCODER_AS5048A)
 elseif(NOT HTETRO_FW_ENCODER STREQUAL "AMT20X")
