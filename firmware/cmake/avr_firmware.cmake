@@ -10,6 +10,14 @@ set(HTETRO_FW_AVR_OPTS -ffunction-sections -fdata-sections)
 target_compile_options(htetro_fw_app PRIVATE ${HTETRO_FW_AVR_OPTS})
 
 add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp avr/encoder_sampler.cpp)
+# Link-time optimisation of the application, drivers and board code (avr-gcc 5.4's
+# -flto, the static library archived by avr-gcc-ar): one program to inline and
+# discard across files. Flash 122,506 -> 116,200 B; the bench faster throughout
+# (ticks + link 0.1358 -> 0.1278) but the stack deeper (high water 672 -> 1,237 B:
+# bigger frames inlined into the main loop; static RAM + stack 4.8 KB of 6 KB).
+# The ISRs (ISR(): used, externally visible) and the naked / inline-asm
+# multiplies survive it; the simavr tests run this ELF.
+set_property(TARGET htetro_fw_app htetro-fw PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
 set_target_properties(htetro-fw PROPERTIES SUFFIX ".elf")
 target_link_libraries(htetro-fw PRIVATE htetro::warnings)
 target_compile_options(htetro-fw PRIVATE ${HTETRO_FW_AVR_OPTS})
