@@ -106,35 +106,35 @@ constexpr int32_t kFine = 16;
 constexpr int32_t kTwoPiFine = 1005310;  // 2 pi [fine units], rounded
 constexpr int32_t kPiFine = 502655;      // pi [fine units], rounded
 
-/// apply_calibration_counts for a compile-time counts_bits: every shift by a
+/// apply_calibration_counts on the counts scaled to 16 bits (c16 = counts x
+/// 2^(16 - counts_bits)): one body for every encoder width, every shift by a
 /// constant (the AVR has no barrel shifter; variable shifts are loops).
-template <uint8_t kBits>
-int16_t apply_counts(const ModuleCalibration& c, uint16_t counts) {
-  static_assert(kBits >= 8 && kBits <= 16, "counts bits 8..16");
-  // Raw angle: counts scaled to 16 bits (c16 < 2^16) x 2 pi / 2^16 in fine
-  // units, i.e. c16 x 15.3398079, as c16 x 15 + c16 x 22270 / 2^16 (error
-  // < 0.9 fine unit; a single per-count factor rounded to an integer would
-  // be off by up to 2.4e-6 relative, 2.5 units over a turn).
-  constexpr uint8_t kIdxShift = kBits - 4;  // kCalPoints = 16 = 2^4
-  // The products by inline 16 x 16 multiplies (fixed::mul16; the plain
-  // expressions are libgcc's __muluhisi3 calls on the AVR, three a module);
-  // the same exact values.
-  const uint16_t c16 = static_cast<uint16_t>(static_cast<uint32_t>(counts) << (16 - kBits));
+/// Equal bit for bit to the per-width form it replaced (nine template copies,
+/// 3.5 KB of flash): the table index c16 >> 12 is counts >> (bits - 4), and the
+/// interpolation d frac / 2^(bits - 8), rounded half up, is
+/// (d frac16 + 2^7) >> 8 with frac16 = frac x 2^(16 - bits), exactly: the
+/// scaled sum floors to the same integer, and at 8 bits (no rounding) the
+/// added 2^7 stays below 2^8.
+int16_t apply_counts16(const ModuleCalibration& c, uint16_t c16) {
+  // Raw angle: c16 x 2 pi / 2^16 in fine units, i.e. c16 x 15.3398079, as
+  // c16 x 15 + c16 x 22270 / 2^16 (error < 0.9 fine unit; a single per-count
+  // factor rounded to an integer would be off by up to 2.4e-6 relative, 2.5
+  // units over a turn). The products by inline 16 x 16 multiplies
+  // (fixed::mul16; the plain expressions are libgcc's __muluhisi3 calls on
+  // the AVR, three a module); the same exact values.
   const int32_t raw =
       static_cast<int32_t>(fixed::mul16(c16, 15u) + ((fixed::mul16(c16, 22270u) + 32768u) >> 16));
-  // Correction: linear between the two neighbouring points (periodic).
-  const uint8_t i = static_cast<uint8_t>(counts >> kIdxShift);
+  // Correction: linear between the two neighbouring points (periodic);
+  // kCalPoints = 16 = 2^4, so the index is the top four bits.
+  const uint8_t i = static_cast<uint8_t>(static_cast<uint8_t>(c16 >> 8) >> 4);
   const uint8_t j = static_cast<uint8_t>((i + 1) & (kCalPoints - 1));
-  const int32_t frac = static_cast<int32_t>(counts & ((1u << kIdxShift) - 1u));  // of 2^kIdxShift
+  const uint16_t frac16 = static_cast<uint16_t>(c16 & 0x0FFFu);  // of 2^12
   const int32_t d = static_cast<int32_t>(c.correction[j]) - c.correction[i];
-  // d * frac / 2^kIdxShift in fine units = d * frac / 2^(kIdxShift - 4), rounded
-  // (|d| < 2^16, frac < 2^12: |d| * frac by mul16, then the sign).
-  constexpr uint8_t kS = kIdxShift - 4;
-  constexpr int32_t kHalf = kS ? static_cast<int32_t>(static_cast<int32_t>(1) << ((kS - 1) & 31)) : 0;
-  const uint32_t d_frac_mag =
-      fixed::mul16(static_cast<uint16_t>(d < 0 ? -d : d), static_cast<uint16_t>(frac));
+  // d * frac16 / 2^12 in fine units = d * frac16 / 2^8, rounded half up
+  // (|d| < 2^16, frac16 < 2^12: |d| * frac16 by mul16, then the sign).
+  const uint32_t d_frac_mag = fixed::mul16(static_cast<uint16_t>(d < 0 ? -d : d), frac16);
   const int32_t d_frac = d < 0 ? -static_cast<int32_t>(d_frac_mag) : static_cast<int32_t>(d_frac_mag);
-  const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d_frac + kHalf) >> kS);
+  const int32_t corr = static_cast<int32_t>(c.correction[i]) * kFine + ((d_frac + 128) >> 8);
   int32_t b = raw - static_cast<int32_t>(c.offset) * kFine - corr;
   // raw in [0, 2 pi), offset and correction within +-3.28 rad: at most two turns.
   while (b > kPiFine) b -= kTwoPiFine;
@@ -145,26 +145,38 @@ int16_t apply_counts(const ModuleCalibration& c, uint16_t counts) {
 }  // namespace
 
 int16_t apply_calibration_counts(const ModuleCalibration& c, uint16_t counts, uint8_t counts_bits) {
+  // Counts to 16 bits by a constant shift per width (a variable shift is a loop).
+  uint16_t c16;
   switch (counts_bits) {
     case 8:
-      return apply_counts<8>(c, counts);
+      c16 = static_cast<uint16_t>(counts << 8);
+      break;
     case 9:
-      return apply_counts<9>(c, counts);
+      c16 = static_cast<uint16_t>(counts << 7);
+      break;
     case 10:
-      return apply_counts<10>(c, counts);
+      c16 = static_cast<uint16_t>(counts << 6);
+      break;
     case 11:
-      return apply_counts<11>(c, counts);
+      c16 = static_cast<uint16_t>(counts << 5);
+      break;
     case 12:
-      return apply_counts<12>(c, counts);  // AMT20x
+      c16 = static_cast<uint16_t>(counts << 4);  // AMT20x
+      break;
     case 13:
-      return apply_counts<13>(c, counts);
+      c16 = static_cast<uint16_t>(counts << 3);
+      break;
     case 14:
-      return apply_counts<14>(c, counts);  // AS5048A
+      c16 = static_cast<uint16_t>(counts << 2);  // AS5048A
+      break;
     case 15:
-      return apply_counts<15>(c, counts);
+      c16 = static_cast<uint16_t>(counts << 1);
+      break;
     default:
-      return apply_counts<16>(c, counts);
+      c16 = counts;
+      break;
   }
+  return apply_counts16(c, c16);
 }
 
 }  // namespace fw
