@@ -45,6 +45,21 @@ HTETRO_FIXED_INLINE Angle heading_spread(const Angle phi[kModuleCount], const bo
   return static_cast<Angle>(static_cast<uint32_t>(hi) - static_cast<uint32_t>(lo));
 }
 
+namespace residual_detail {
+// residual_angle runs one tick in ten (the firmware's non-concurrency
+// measurement): its ~40 products go through one out-of-line copy of each
+// multiply instead of the always-inline ones (the same results; on the
+// AVR ~5 KB less flash for a call and return per product).
+template <uint8_t S>
+HTETRO_FIXED_NOINLINE int32_t mul32(int32_t a, int32_t b) {
+  return mul_s32<S>(a, b);
+}
+template <uint8_t S>
+HTETRO_FIXED_NOINLINE int32_t mul16(int32_t a, int16_t b) {
+  return mul_s16<S>(a, b);
+}
+}  // namespace residual_detail
+
 /// normals_concurrency(...).residual_rad as an Angle in [0, pi/2]: phi[i]
 /// the wheel headings in F_b, use[i] the modules that count, x[i], y[i] the
 /// steering axes [m, Q14, |x|, |y| <= 1.5 m], parallel_tolerance as an Angle.
@@ -61,17 +76,17 @@ inline Angle residual_angle(const int16_t x[kModuleCount], const int16_t y[kModu
     // The table's linear interpolation leaves |(c, s)| up to ~5e-6 short of
     // 1, which weights the lines unevenly and moves an ill-conditioned q*:
     // one Newton step to unit length, (c, s) (1 + eps / 2), eps = 1 - c^2 - s^2.
-    const int32_t eps =
-        static_cast<int32_t>(1L << 28) - mul_s32<32>(c[i], c[i]) - mul_s32<32>(s[i], s[i]);  // Q28
-    c[i] += mul_s32<29>(c[i], eps);
-    s[i] += mul_s32<29>(s[i], eps);
+    const int32_t eps = static_cast<int32_t>(1L << 28) - residual_detail::mul32<32>(c[i], c[i]) -
+                        residual_detail::mul32<32>(s[i], s[i]);  // Q28
+    c[i] += residual_detail::mul32<29>(c[i], eps);
+    s[i] += residual_detail::mul32<29>(s[i], eps);
     // hp = h . p [m], Q30 x Q14 >> 16 = Q28 (|hp| <= 1.5 m * sqrt 2).
-    const int32_t hp = mul_s16<16>(c[i], x[i]) + mul_s16<16>(s[i], y[i]);
-    m00 += mul_s32<32>(c[i], c[i]);
-    m01 += mul_s32<32>(c[i], s[i]);
-    m11 += mul_s32<32>(s[i], s[i]);
-    b0 += mul_s32<31>(c[i], hp);
-    b1 += mul_s32<31>(s[i], hp);
+    const int32_t hp = residual_detail::mul16<16>(c[i], x[i]) + residual_detail::mul16<16>(s[i], y[i]);
+    m00 += residual_detail::mul32<32>(c[i], c[i]);
+    m01 += residual_detail::mul32<32>(c[i], s[i]);
+    m11 += residual_detail::mul32<32>(s[i], s[i]);
+    b0 += residual_detail::mul32<31>(c[i], hp);
+    b1 += residual_detail::mul32<31>(s[i], hp);
     ++lines;
   }
   // det = m00 m11 - m01^2 as the sum over pairs of the squared cross
@@ -82,8 +97,8 @@ inline Angle residual_angle(const int16_t x[kModuleCount], const int16_t y[kModu
     if (!use[i]) continue;
     for (uint8_t j = static_cast<uint8_t>(i + 1); j < kModuleCount; ++j) {
       if (!use[j]) continue;
-      const int32_t cross = mul_s32<30>(c[i], s[j]) - mul_s32<30>(s[i], c[j]);
-      det += mul_s32<32>(cross, cross);
+      const int32_t cross = residual_detail::mul32<30>(c[i], s[j]) - residual_detail::mul32<30>(s[i], c[j]);
+      det += residual_detail::mul32<32>(cross, cross);
     }
   }
   Angle residual = 0;
@@ -104,17 +119,17 @@ inline Angle residual_angle(const int16_t x[kModuleCount], const int16_t y[kModu
   // det q* = (m11 b0 - m01 b1, m00 b1 - m01 b0) [m], Q28 x Q27 >> 29 = Q26:
   // |m11 b0| <= m11 sqrt(m00) sqrt(sum hp^2) <= 3.08 x 4.24 = 13 (m00 + m11
   // <= 4, |hp| <= 2.12 m), and det |p_i| <= 6: |det (q* - p_i)| < 19 < 2^5.
-  const int32_t nx = mul_s32<29>(m11, b0) - mul_s32<29>(m01, b1);
-  const int32_t ny = mul_s32<29>(m00, b1) - mul_s32<29>(m01, b0);
+  const int32_t nx = residual_detail::mul32<29>(m11, b0) - residual_detail::mul32<29>(m01, b1);
+  const int32_t ny = residual_detail::mul32<29>(m00, b1) - residual_detail::mul32<29>(m01, b0);
   for (uint8_t i = 0; i < kModuleCount; ++i) {
     if (!use[i]) continue;
     // det (q* - p_i): Q28 x Q14 >> 16 = Q26.
-    const int32_t dx = nx - mul_s16<16>(det, x[i]);
-    const int32_t dy = ny - mul_s16<16>(det, y[i]);
+    const int32_t dx = nx - residual_detail::mul16<16>(det, x[i]);
+    const int32_t dy = ny - residual_detail::mul16<16>(det, y[i]);
     const int16_t ci = q15(c[i]), si = q15(s[i]);
     // sin and cos of (phi_i - need_i), scaled by det |q* - p_i|: Q26 x Q15 >> 15.
-    const int32_t sin_e = mul_s16<15>(dx, ci) + mul_s16<15>(dy, si);
-    const int32_t cos_e = mul_s16<15>(dx, si) - mul_s16<15>(dy, ci);
+    const int32_t sin_e = residual_detail::mul16<15>(dx, ci) + residual_detail::mul16<15>(dy, si);
+    const int32_t cos_e = residual_detail::mul16<15>(dx, si) - residual_detail::mul16<15>(dy, ci);
     const Angle e =
         atan2(static_cast<int32_t>(magnitude(sin_e) >> 1), static_cast<int32_t>(magnitude(cos_e) >> 1));
     residual = e > residual ? e : residual;
