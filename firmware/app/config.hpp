@@ -1,7 +1,7 @@
 // Firmware configuration: motor drivers, bus layout, safety limits and the
 // per-shape lock table. The fields that are link parameters (the `firmware`
 // and `lock` rows of htetro/param_list.hpp: units, ranges, defaults) take
-// their defaults from that list through param_default_*() below; the others
+// their defaults from that list through FieldDefault (param_default_*()) below; the others
 // are the project's assumptions (docs/firmware.md). Compile-time defaults
 // may be overridden with -D (grbl-style #ifndef).
 #pragma once
@@ -42,16 +42,29 @@ constexpr float param_default_field(link::ParamId id) {
 constexpr uint32_t param_default_whole(link::ParamId id) {
   return static_cast<uint32_t>(param_default_field(id) + 0.5f);
 }
+/// param_default_field / param_default_whole of one id as compile-time
+/// constants: an initialiser that calls the constexpr functions directly is
+/// evaluated at boot by avr-gcc -Os (a switch and a float division per field,
+/// their lookup tables in SRAM).
+template <link::ParamId kId>
+struct FieldDefault {
+  static constexpr float value = param_default_field(kId);
+  static constexpr uint32_t whole = param_default_whole(kId);
+};
+template <link::ParamId kId>
+constexpr float FieldDefault<kId>::value;
+template <link::ParamId kId>
+constexpr uint32_t FieldDefault<kId>::whole;
 
 struct MotorConfig {
   float counts_per_motor_rev =
-      param_default_field(link::ParamId::CountsPerMotorRev);         ///< counts (x4) per motor rev
-  float gear_ratio = param_default_field(link::ParamId::GearRatio);  ///< motor revs per wheel rev
+      FieldDefault<link::ParamId::CountsPerMotorRev>::value;         ///< counts (x4) per motor rev
+  float gear_ratio = FieldDefault<link::ParamId::GearRatio>::value;  ///< motor revs per wheel rev
   /// Bit i set: module i's motor runs backwards for a positive (forward)
   /// wheel rate. Default: right motors mirrored. Left wheel = RoboClaw M1,
   /// right wheel = M2.
-  uint8_t invert_left_mask = static_cast<uint8_t>(param_default_whole(link::ParamId::InvertLeftMask));
-  uint8_t invert_right_mask = static_cast<uint8_t>(param_default_whole(link::ParamId::InvertRightMask));
+  uint8_t invert_left_mask = static_cast<uint8_t>(FieldDefault<link::ParamId::InvertLeftMask>::whole);
+  uint8_t invert_right_mask = static_cast<uint8_t>(FieldDefault<link::ParamId::InvertRightMask>::whole);
 
   float counts_per_wheel_rev() const { return counts_per_motor_rev * gear_ratio; }
 };
@@ -61,7 +74,7 @@ struct BusConfig {
   uint8_t address[4] = {0x80, 0x81, 0x82, 0x83};
   /// RoboClaw cmd 14 failsafe [x 100 ms]
   uint8_t serial_timeout_tenths =
-      static_cast<uint8_t>(param_default_whole(link::ParamId::SerialTimeoutTenths));
+      static_cast<uint8_t>(FieldDefault<link::ParamId::SerialTimeoutTenths>::whole);
   uint8_t status_bytes = 4;  ///< cmd 90 reply size: 2 (old firmware) or 4
   uint8_t housekeeping_every =
       2;  ///< ticks between status/battery reads (8 slots: each unit's status every 16 ticks)
@@ -69,20 +82,20 @@ struct BusConfig {
 
 struct SafetyConfig {
   /// Command watchdog: the wheels are at zero by then [ms] (link: watchdog_timeout [s]).
-  uint16_t command_timeout_ms = static_cast<uint16_t>(param_default_whole(link::ParamId::WatchdogTimeout));
+  uint16_t command_timeout_ms = static_cast<uint16_t>(FieldDefault<link::ParamId::WatchdogTimeout>::whole);
   /// The watchdog starts stopping the wheels this long before it expires, so
   /// that they reach zero at command_timeout_ms (a command in between resumes
   /// motion; only the expiry latches the fault) [ms].
   uint16_t command_stop_window_ms = 100;
   float watchdog_ramp =
-      param_default_field(link::ParamId::WatchdogRamp);  ///< after a command timeout [rad/s^2]
-  float wheel_accel_max = param_default_field(link::ParamId::WheelAccelMax);  ///< slew limit [rad/s^2]
+      FieldDefault<link::ParamId::WatchdogRamp>::value;  ///< after a command timeout [rad/s^2]
+  float wheel_accel_max = FieldDefault<link::ParamId::WheelAccelMax>::value;  ///< slew limit [rad/s^2]
   uint16_t lock_timeout_ms =
-      static_cast<uint16_t>(param_default_whole(link::ParamId::LockTimeoutMs));                ///< [ms]
-  uint8_t debounce_ms = static_cast<uint8_t>(param_default_whole(link::ParamId::DebounceMs));  ///< [ms]
+      static_cast<uint16_t>(FieldDefault<link::ParamId::LockTimeoutMs>::whole);                ///< [ms]
+  uint8_t debounce_ms = static_cast<uint8_t>(FieldDefault<link::ParamId::DebounceMs>::whole);  ///< [ms]
   /// Manual mode: direct drive while the hinges are unlocked, each wheel at
   /// most this [rad/s]; 0 (default) refuses direct drive while unlocked.
-  float manual_wheel_rate = param_default_field(link::ParamId::ManualWheelRate);
+  float manual_wheel_rate = FieldDefault<link::ParamId::ManualWheelRate>::value;
 };
 
 /// Which magnets a shape energises and which switches must be closed.
@@ -111,7 +124,7 @@ inline bool switches_watch_every_hinge(uint8_t switches) {
 struct LinkConfig {
   /// Telemetry rate [Hz]: 50, 25 or 10 (anything else is taken as 50); the
   /// link parameter telemetry_hz (default 25: docs/protocol.md, "Link budget").
-  uint8_t telemetry_hz = static_cast<uint8_t>(param_default_whole(link::ParamId::TelemetryHz));
+  uint8_t telemetry_hz = static_cast<uint8_t>(FieldDefault<link::ParamId::TelemetryHz>::whole);
 };
 
 /// Control ticks between two telemetry frames at the 50 Hz control rate:

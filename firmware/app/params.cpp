@@ -143,7 +143,7 @@ void Firmware::load_params() {
   }
   // Corrupt, another version, or a value the table refuses: all defaults.
 #define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC) \
-  HTETRO_PARAM_IF_FIRMWARE_##KIND(assign(&cfg_.F, param_default_field(ParamId::E));)
+  HTETRO_PARAM_IF_FIRMWARE_##KIND(assign(&cfg_.F, FieldDefault<ParamId::E>::value);)
   HTETRO_PARAM_LIST(HTETRO_X)
 #undef HTETRO_X
   cfg_.lock = default_lock_table();
