@@ -10,11 +10,22 @@ set(HTETRO_FW_AVR_OPTS -ffunction-sections -fdata-sections)
 target_compile_options(htetro_fw_app PRIVATE ${HTETRO_FW_AVR_OPTS})
 
 add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp avr/encoder_sampler.cpp)
+# Link-time optimisation of the application, drivers and board code (avr-gcc 5.4's
+# -flto, the static library archived by avr-gcc-ar): one program to inline and
+# discard across files. Flash 122,506 -> 116,200 B; the bench faster throughout
+# (ticks + link 0.1358 -> 0.1278) but the stack deeper (high water 672 -> 1,237 B:
+# bigger frames inlined into the main loop; static RAM + stack 4.8 KB of 6 KB).
+# The ISRs (ISR(): used, externally visible) and the naked / inline-asm
+# multiplies survive it; the simavr tests run this ELF.
+set_property(TARGET htetro_fw_app htetro-fw PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
 set_target_properties(htetro-fw PROPERTIES SUFFIX ".elf")
 target_link_libraries(htetro-fw PRIVATE htetro::warnings)
 target_compile_options(htetro-fw PRIVATE ${HTETRO_FW_AVR_OPTS})
 target_link_libraries(htetro-fw PRIVATE htetro_fw_app m)
-target_link_options(htetro-fw PRIVATE -Wl,--gc-sections -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/htetro-fw.map)
+# -mrelax: the linker turns each CALL / JMP whose target is within +-4 KB into
+# RCALL / RJMP (2 bytes and a cycle less each; the vector table's JMPs stay):
+# flash 124,036 -> 122,506 B, the bench's figures unchanged (ticks + link 0.1353).
+target_link_options(htetro-fw PRIVATE -mrelax -Wl,--gc-sections -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/htetro-fw.map)
 if(HTETRO_FW_ENCODER STREQUAL "AS5048A")
   target_compile_definitions(htetro-fw PRIVATE HTETRO_FW_ENCODER_AS5048A)
 elseif(NOT HTETRO_FW_ENCODER STREQUAL "AMT20X")
