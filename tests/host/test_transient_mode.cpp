@@ -3,6 +3,7 @@
 // interface, and the firmware's telemetry then reports the ICR-path mode.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "htetro_host/config_file.hpp"
@@ -63,6 +64,61 @@ TEST(TransientMode, TheIcrPathCompletesThePapersCourse) {
   EXPECT_LT(s.rms_x, 0.01);
   EXPECT_LT(s.rms_y, 0.01);
 }
+
+/// Only the ICR path takes the looser aligned test (icr_align_tolerance):
+/// the lambda rule's modules push across their wheels until aligned.
+TEST(TransientMode, OnlyTheIcrPathEndsAlignWithTheLooserTolerance) {
+  RunConfig cfg;
+  std::string e;
+  ASSERT_TRUE(load_config_text("[tracker]\nalign_tolerance = 0.05\nicr_align_tolerance = 0.5\n", "t.toml",
+                               "default", &cfg, &e))
+      << e;
+  htetro::RobotParams<double> p = cfg.robot;
+  p.transient_mode = 0.0;
+  EXPECT_DOUBLE_EQ(align_tolerance(cfg.tracker, p), 0.05);
+  p.transient_mode = 1.0;
+  EXPECT_DOUBLE_EQ(align_tolerance(cfg.tracker, p), 0.5);
+  EXPECT_FALSE(load_config_text("[tracker]\nicr_align_tolerance = 2\n", "t.toml", "default", &cfg, &e));
+  EXPECT_NE(e.find("icr_align_tolerance"), std::string::npos) << e;
+}
+
+/// The paper's course, default disturbances: the ICR path takes no longer
+/// than the lambda rule (issue 13), its tracking within 15 % of the lambda
+/// rule's (shape I excepted: README, the core's fit of the collinear modules'
+/// ICR). Before the ICR path ended Align at the lambda rule's 4 deg (the
+/// core's slow last degrees, with the body waiting): I 40.45 against 39.05 s,
+/// Z 38.65/38.55, O 38.65/38.55, S 39.35/39.05. Shape T is not here: its
+/// first Align (the core's wait leg from the start's non-concurrent lines)
+/// still costs 0.5 s (README).
+class IcrPathCourseTime : public testing::TestWithParam<htetro::Shape> {};
+
+TEST_P(IcrPathCourseTime, IsNoLongerThanTheLambdaRules) {
+  RunConfig cfg;
+  ASSERT_TRUE(config_for_profile("default", &cfg));
+  RunSummary s[2];
+  for (int mode = 0; mode < 2; ++mode) {
+    RunOptions o;
+    o.course = default_course();
+    o.shape = GetParam();
+    o.params = cfg.robot;
+    o.params.transient_mode = mode;
+    o.tracker = cfg.tracker;
+    s[mode] = run_simulation(o, cfg.sim);
+    ASSERT_TRUE(s[mode].completed) << "transient_mode " << mode;
+  }
+  EXPECT_LE(s[1].time, s[0].time);
+  if (GetParam() != htetro::Shape::I) {
+    EXPECT_LE(std::hypot(s[1].rms_track_x, s[1].rms_track_y),
+              1.15 * std::hypot(s[0].rms_track_x, s[0].rms_track_y));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllButT, IcrPathCourseTime,
+                         testing::Values(htetro::Shape::I, htetro::Shape::L, htetro::Shape::Z,
+                                         htetro::Shape::O, htetro::Shape::S, htetro::Shape::J),
+                         [](const testing::TestParamInfo<htetro::Shape>& i) {
+                           return std::string(1, htetro::shape_letter(i.param));
+                         });
 
 /// Where the course's slip comes from (README, "Steering transients"): on
 /// the paper's course in the default simulation, shape L, either rule, the

@@ -97,6 +97,7 @@ std::vector<ConfigKey> make_keys() {
       HTETRO_CONFIG_KEY("tracker", "heading_tolerance", 1e-4, 1.0, "rad", "and |theta - theta_wp| below", tracker.heading_tolerance),
       HTETRO_CONFIG_KEY("tracker", "hold_radius", 0.0, 1.0, "m", "in Settle, no translation fed back inside this", tracker.hold_radius),
       HTETRO_CONFIG_KEY("tracker", "align_tolerance", 1e-4, 1.5, "rad", "modules aligned: |beta_d - beta| below", tracker.align_tolerance),
+      HTETRO_CONFIG_KEY("tracker", "icr_align_tolerance", 1e-4, 1.5, "rad", "the segment tracker's with the ICR-path transients", tracker.icr_align_tolerance),
       HTETRO_CONFIG_KEY("tracker", "align_speed", 0.0, 0.5, "m/s", "module creep speed while aligning", tracker.align_speed),
       HTETRO_CONFIG_KEY("tracker", "align_timeout", 0.0, 60.0, "s", "give up aligning after", tracker.align_timeout),
       HTETRO_CONFIG_KEY("tracker", "align_settle_time", 0.0, 5.0, "s", "only telemetry this long after Align began counts", tracker.align_settle_time),

@@ -69,7 +69,7 @@ void add_arc(std::vector<ContinuousFollower::Sample>& out, double r, double phi)
 
 ContinuousFollower::ContinuousFollower(const Course& course, const Pose2& start, htetro::Shape shape,
                                        const htetro::RobotParams<double>& params, const TrackerConfig& config)
-    : FollowerBase(start, config),
+    : FollowerBase(start, config, config.align_tolerance),
       params_(params),
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)),
       config_(config) {

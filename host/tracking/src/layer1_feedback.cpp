@@ -68,11 +68,16 @@ htetro::BodyTwist<double> creep_twist(const htetro::BodyTwist<double>& direction
   return {direction.vx * s, direction.vy * s, direction.omega * s};
 }
 
-bool modules_aligned(const ModuleTelemetry* t, double since, double now, const TrackerConfig& config) {
+double align_tolerance(const TrackerConfig& config, const htetro::RobotParams<double>& params) {
+  return htetro::transient_mode_is_icr_path(params) ? config.icr_align_tolerance : config.align_tolerance;
+}
+
+bool modules_aligned(const ModuleTelemetry* t, double since, double now, const TrackerConfig& config,
+                     double tolerance) {
   if (now - since >= config.align_timeout) return true;
   if (t == nullptr || t->stamp < since + config.align_settle_time) return false;
   for (size_t i = 0; i < 4; ++i) {
-    if (std::fabs(sm::wrap_half_pi(t->beta_d(i) - t->beta(i))) > config.align_tolerance) return false;
+    if (std::fabs(sm::wrap_half_pi(t->beta_d(i) - t->beta(i))) > tolerance) return false;
   }
   return true;
 }

@@ -26,7 +26,8 @@ void FollowerBase::resume(double held_since, double now) {
 const Pose2& FollowerBase::update_estimate(const PoseMeasurement& pose, double now,
                                            const ModuleTelemetry* telemetry, const TrackerConfig& config) {
   pose_.update(pose, now);
-  if (phase_ == TrackerPhase::Align && modules_aligned(telemetry, phase_start_, now, config)) {
+  if (phase_ == TrackerPhase::Align &&
+      modules_aligned(telemetry, phase_start_, now, config, align_tolerance_)) {
     phase_ = TrackerPhase::Track;
     phase_start_ = now;
   }

@@ -13,7 +13,7 @@ constexpr double kInf = 1e300;
 
 WaypointTracker::WaypointTracker(const Course& course, const Pose2& start, htetro::Shape shape,
                                  const htetro::RobotParams<double>& params, const TrackerConfig& config)
-    : FollowerBase(start, config),
+    : FollowerBase(start, config, align_tolerance(config, params)),
       course_(course),
       params_(params),
       geometry_(htetro::shape_geometry<double>(shape, params.block_side)),

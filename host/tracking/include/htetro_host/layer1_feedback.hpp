@@ -54,8 +54,14 @@ htetro::IcrCommand<double> layer1_command(const Reference& r, const Pose2& estim
 htetro::BodyTwist<double> creep_twist(const htetro::BodyTwist<double>& direction,
                                       const htetro::ShapeGeometry<double>& geometry, double module_speed);
 
+/// The steering error below which the segment tracker counts the modules as
+/// aligned [rad]: icr_align_tolerance with the ICR-path transients, else
+/// align_tolerance.
+double align_tolerance(const TrackerConfig& config, const htetro::RobotParams<double>& params);
+
 /// True when telemetry stamped at least align_settle_time after `since` shows
-/// every steering error below align_tolerance, or align_timeout has passed.
-bool modules_aligned(const ModuleTelemetry* t, double since, double now, const TrackerConfig& config);
+/// every steering error below `tolerance` [rad], or align_timeout has passed.
+bool modules_aligned(const ModuleTelemetry* t, double since, double now, const TrackerConfig& config,
+                     double tolerance);
 
 }  // namespace htetro::host

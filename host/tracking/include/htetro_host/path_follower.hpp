@@ -72,14 +72,18 @@ class FollowerBase : public PathFollower {
   const Pose2& estimate() const override { return pose_.estimate(); }
 
  protected:
-  FollowerBase(const Pose2& start, const TrackerConfig& config) : pose_(start, config) {}
+  /// tolerance: the steering error below which Align ends [rad].
+  FollowerBase(const Pose2& start, const TrackerConfig& config, double tolerance)
+      : pose_(start, config), align_tolerance_(tolerance) {}
   /// The start of every on_pose: folds the pose into the estimate and ends
-  /// Align (-> Track, the phase clock restarted) once the modules are aligned.
+  /// Align (-> Track, the phase clock restarted) once the modules are aligned
+  /// (within align_tolerance_).
   const Pose2& update_estimate(const PoseMeasurement& pose, double now, const ModuleTelemetry* telemetry,
                                const TrackerConfig& config);
   PosePredictor pose_;
   TrackerPhase phase_ = TrackerPhase::Align;
   double phase_start_ = 0.0;  ///< time the current phase began [s]
+  double align_tolerance_;    ///< Align ends below this steering error [rad]
 };
 
 /// The follower config.follower names (0: WaypointTracker, 1: ContinuousFollower).

@@ -8,7 +8,9 @@
 // orientation arrive together. Per segment:
 //   Align  - the robot holds still while the modules steer to the segment's
 //            first twist (a creep twist, module speeds <= align_speed), until
-//            telemetry reports every steering error below align_tolerance;
+//            telemetry reports every steering error below align_tolerance
+//            (icr_align_tolerance with the ICR-path transients: that core
+//            keeps every driven set concurrent, the turn ends on the move);
 //   Track  - the reference runs along the profile;
 //   Settle - the reference waits at B until the pose is within
 //            position_tolerance AND heading_tolerance of it; then the next

@@ -17,8 +17,17 @@ struct TrackerConfig {
   double heading_tolerance = 0.035;   ///< and |theta - theta_wp| below [rad] (2 deg)
   double hold_radius = 0.01;          ///< in Settle, no translation fed back inside this [m]
   double align_tolerance = 0.07;      ///< modules aligned: |beta_d - beta| below [rad] (4 deg)
-  double align_speed = 0.003;         ///< module creep speed while aligning [m/s]
-  double align_timeout = 3.0;         ///< give up aligning after [s]
+  /// The segment tracker's test with the ICR-path transients (robot
+  /// transient_mode = 1) [rad]: that core commands only concurrent sets
+  /// while it drives and scales the body's speed by how far the path still
+  /// has to go, so the modules can finish turning on the move. The lambda
+  /// rule (whose modules push across their wheels until aligned) and the
+  /// continuous follower (at its cruise speed, shape I's tracking measured
+  /// 0.014 -> 0.070 m with it) keep align_tolerance. Measured on the paper's
+  /// course (README, "Steering transients").
+  double icr_align_tolerance = 0.6;
+  double align_speed = 0.003;  ///< module creep speed while aligning [m/s]
+  double align_timeout = 3.0;  ///< give up aligning after [s]
   /// Only telemetry stamped this long after Align began counts: older frames
   /// still show the targets of the previous command [s].
   double align_settle_time = 0.1;
