@@ -145,6 +145,23 @@ TEST(TransientMode, TheEncodersOncePerTurnErrorIsMostOfTheCourseSlip) {
   }
 }
 
+/// The slip energy (RunSummary::slip_energy) is the sum over the four modules
+/// of slip^2 dt: on the 50 Hz ticks of a whole course it is 4 slip_rms^2
+/// times the course time, to the one tick the RMS counts without a dt.
+TEST(TransientMode, TheSlipEnergyIsTheModulesSlipSquaredOverTime) {
+  RunConfig cfg;
+  ASSERT_TRUE(config_for_profile("default", &cfg));
+  RunOptions o;
+  o.course = default_course();
+  o.shape = htetro::Shape::O;
+  o.params = cfg.robot;
+  o.tracker = cfg.tracker;
+  const RunSummary s = run_simulation(o, cfg.sim);
+  ASSERT_TRUE(s.completed);
+  ASSERT_GT(s.slip_rms, 0.0);
+  EXPECT_NEAR(s.slip_energy, 4.0 * s.slip_rms * s.slip_rms * s.time, 0.01 * s.slip_energy);
+}
+
 /// The ICR path on the paper's course, default disturbances: the steering
 /// set that reaches the wheels (the supervisor's output: measured angle plus
 /// the rate its wheels carry, SimRobot::on_tick) is concurrent within 1 mm on

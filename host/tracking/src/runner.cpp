@@ -103,8 +103,11 @@ void accumulate(RunMetrics& m, const LogRow& r) {
   m.err_max = std::max(m.err_max, std::hypot(r.ex, r.ey));
   m.track_x.add(r.x - r.x_ref);
   m.track_y.add(r.y - r.y_ref);
+  const double dt = m.last_tick_t >= 0.0 ? r.t - m.last_tick_t : 0.0;
+  m.last_tick_t = r.t;
   for (size_t i = 0; i < 4; ++i) {
     m.slip.add(r.slip[i]);
+    m.slip_energy += r.slip[i] * r.slip[i] * dt;
     m.slip_max = std::max(m.slip_max, r.slip[i]);
     m.wheel_rate_peak = std::max({m.wheel_rate_peak, std::fabs(r.wl[i]), std::fabs(r.wr[i])});
     m.wheel_cmd_peak = std::max({m.wheel_cmd_peak, std::fabs(r.wl_cmd[i]), std::fabs(r.wr_cmd[i])});
@@ -239,6 +242,7 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
       const Waypoint& w = o.course.waypoints[reached++];
       if (!w.has_shape) continue;
       transform_failed = !transform_during_run(robot, truth, o, tracker, &shape, w.shape, &s);
+      metrics.last_tick_t = -1.0;  // the transformation's time is not in the slip energy
       last_pose_arrival = robot.now();
       stale = false;
       if (transform_failed) break;
@@ -274,6 +278,7 @@ RunSummary run_course(RobotInterface& robot, const Plant* truth, const RunOption
   s.err_max = metrics.err_max;
   s.slip_rms = metrics.slip.rms();
   s.slip_max = metrics.slip_max;
+  s.slip_energy = metrics.slip_energy;
   s.wheel_rate_peak = metrics.wheel_rate_peak;
   s.wheel_cmd_peak = metrics.wheel_cmd_peak;
   s.residual_max_m = metrics.residual_max_m;

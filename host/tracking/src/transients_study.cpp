@@ -197,7 +197,9 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
 
   std::ofstream csv(dir + "/transients.csv");
   csv << "shape,rule,core_rms_m,core_max_m,duration_mean_s,duration_max_s,arrived,count,course_completed,"
-         "course_time_s,rms_track_m,slip_rms,slip_max,course_residual_rms_m,course_residual_max_m\n";
+         "course_time_s,rms_track_m,slip_rms,slip_max,course_residual_rms_m,course_residual_max_m,slip_"
+         "energy,"
+         "exact_slip_rms,exact_slip_energy\n";
   std::ofstream f(dir + "/transients.md");
   f << "# Steering transients: the paper's lambda rule vs the ICR path\n\n"
     << per_shape
@@ -240,10 +242,12 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
                     s.slip_rms, s.slip_max, s.residual_rms_m, s.residual_max_m,
                     avr_cycles(dir, htetro::shape_letter(kOrder[si]), mode ? "icr-path" : "lambda").c_str());
       f << b;
-      std::snprintf(b, sizeof b, "%c,%s,%.6e,%.6e,%.4f,%.4f,%d,%d,%d,%.3f,%.6f,%.6f,%.6f,%.6e,%.6e\n",
+      const RunSummary& x = jobs[static_cast<size_t>(si * 2 + mode)].exact;
+      std::snprintf(b, sizeof b,
+                    "%c,%s,%.6e,%.6e,%.4f,%.4f,%d,%d,%d,%.3f,%.6f,%.6f,%.6f,%.6e,%.6e,%.6e,%.6f,%.6e\n",
                     htetro::shape_letter(kOrder[si]), mode ? "icr-path" : "lambda", c.rms(), c.max_m, mean,
                     c.duration_max, c.arrived, c.count, s.completed ? 1 : 0, s.time, track, s.slip_rms,
-                    s.slip_max, s.residual_rms_m, s.residual_max_m);
+                    s.slip_max, s.residual_rms_m, s.residual_max_m, s.slip_energy, x.slip_rms, x.slip_energy);
       csv << b;
     }
   }
@@ -269,6 +273,23 @@ int run_transients_study(const std::string& dir, const RunConfig& cfg, int per_s
                     s.slip_max);
       f << b;
     }
+  }
+  // The slip RMS is over every tick of the run, so a run that ends sooner
+  // has fewer of Align's and Settle's near-zero ticks in it; the energy is
+  // not divided by the run's length.
+  f << "\nSlip energy: the sum over the modules of slip^2 dt over the course [m^2/s] (the RMS above is "
+       "over every tick of the run, so a run that ends sooner has fewer of Align's and Settle's near-zero "
+       "ticks in it; the energy is not divided by the run's length), with the encoders' once-per-turn "
+       "error on (the first table's runs) and off (the second's).\n\n"
+       "| shape | lambda: error on | lambda: error off | ICR path: error on | ICR path: error off |\n"
+       "|---|---|---|---|---|\n";
+  for (int si = 0; si < 7; ++si) {
+    const CourseJob& l = jobs[static_cast<size_t>(si * 2)];
+    const CourseJob& r = jobs[static_cast<size_t>(si * 2 + 1)];
+    char b[200];
+    std::snprintf(b, sizeof b, "| %c | %.2e | %.2e | %.2e | %.2e |\n", htetro::shape_letter(kOrder[si]),
+                  l.s.slip_energy, l.exact.slip_energy, r.s.slip_energy, r.exact.slip_energy);
+    f << b;
   }
   f << "\nFigure: transients.png. Data: transients.csv.\n";
   f.close();

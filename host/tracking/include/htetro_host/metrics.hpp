@@ -37,6 +37,11 @@ struct RunMetrics {
   double residual_max_m = 0.0;      ///< max commanded non-concurrency [m]
   double residual_rms_m = 0.0;      ///< filled at the end
   RmsAccumulator residual;          ///< [m]
+  /// Sum over the modules of slip^2 times the time since the last tick
+  /// accumulated [m^2/s]; unlike slip.rms() not divided by the run's length.
+  double slip_energy = 0.0;
+  /// Time of the last tick accumulated [s]; < 0: none yet, or after a gap.
+  double last_tick_t = -1.0;
 };
 
 }  // namespace htetro::host

@@ -57,6 +57,10 @@ struct RunSummary {
   double pose_error_rms = 0.0;              ///< |estimate - truth| per tick [m]
   bool slip_measured = false;               ///< a plant was there (slip, metre non-concurrency)
   double final_true_error = -1.0;  ///< true distance to the last waypoint at the end [m]; < 0: unknown
+  /// Sum over the modules of slip^2 dt over the run [m^2/s] (with a plant):
+  /// unlike slip_rms not divided by the run's length, so a run that ends
+  /// sooner (fewer near-zero ticks of Align and Settle) is not charged for it.
+  double slip_energy = 0.0;
 };
 
 struct RunOptions {
