@@ -26,6 +26,18 @@ uint8_t mode_after_a_few_ticks(const RunConfig& cfg) {
   return mode;
 }
 
+/// The paper's course in shape `shape` with the transients `mode` (0 lambda,
+/// 1 ICR path), everything else from cfg.
+RunOptions papers_course(const RunConfig& cfg, htetro::Shape shape, double mode) {
+  RunOptions o;
+  o.course = default_course();
+  o.shape = shape;
+  o.params = cfg.robot;
+  o.params.transient_mode = mode;
+  o.tracker = cfg.tracker;
+  return o;
+}
+
 TEST(TransientMode, TheConfigFileSelectsTheIcrPathInTheFirmware) {
   RunConfig cfg;
   std::string e;
@@ -97,13 +109,7 @@ TEST_P(IcrPathCourseTime, IsNoLongerThanTheLambdaRules) {
   ASSERT_TRUE(config_for_profile("default", &cfg));
   RunSummary s[2];
   for (int mode = 0; mode < 2; ++mode) {
-    RunOptions o;
-    o.course = default_course();
-    o.shape = GetParam();
-    o.params = cfg.robot;
-    o.params.transient_mode = mode;
-    o.tracker = cfg.tracker;
-    s[mode] = run_simulation(o, cfg.sim);
+    s[mode] = run_simulation(papers_course(cfg, GetParam(), mode), cfg.sim);
     ASSERT_TRUE(s[mode].completed) << "transient_mode " << mode;
   }
   EXPECT_LE(s[1].time, s[0].time);
@@ -151,12 +157,7 @@ TEST(TransientMode, TheEncodersOncePerTurnErrorIsMostOfTheCourseSlip) {
 TEST(TransientMode, TheSlipEnergyIsTheModulesSlipSquaredOverTime) {
   RunConfig cfg;
   ASSERT_TRUE(config_for_profile("default", &cfg));
-  RunOptions o;
-  o.course = default_course();
-  o.shape = htetro::Shape::O;
-  o.params = cfg.robot;
-  o.tracker = cfg.tracker;
-  const RunSummary s = run_simulation(o, cfg.sim);
+  const RunSummary s = run_simulation(papers_course(cfg, htetro::Shape::O, 0.0), cfg.sim);
   ASSERT_TRUE(s.completed);
   ASSERT_GT(s.slip_rms, 0.0);
   EXPECT_NEAR(s.slip_energy, 4.0 * s.slip_rms * s.slip_rms * s.time, 0.01 * s.slip_energy);
