@@ -43,6 +43,35 @@ TEST(ParamTable, EveryIdHasAUniqueNameAUnitADocAndADefaultInsideItsRange) {
   EXPECT_EQ(known, 17u + 1u + 4u + 6u + 1u /* telemetry_hz */ + 2u * htetro::kShapeCount);
 }
 
+// param_info reads a table (in flash on the AVR) through an id -> row map:
+// every id's answer is its row of the list, field by field, and every id
+// outside the rows is unknown.
+TEST(ParamTable, InfoOfEveryIdIsItsRowOfTheList) {
+  int known = 0;
+  for (int id = 0; id < 256; ++id) {
+    bool listed = false;
+    hl::ParamInfo want{};
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                               \
+  if (id >= (ID) && id < (ID) + HTETRO_PARAM_SPAN_##KIND) {                                     \
+    EXPECT_FALSE(listed) << "id " << id << " in two rows";                                      \
+    listed = true;                                                                              \
+    want = {static_cast<float>(MN), static_cast<float>(MX), static_cast<float>(DEF), (W), (I)}; \
+  }
+    HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+    hl::ParamInfo got{};
+    ASSERT_EQ(hl::param_info(static_cast<uint8_t>(id), &got), listed) << "id " << id;
+    if (!listed) continue;
+    ++known;
+    EXPECT_EQ(got.min, want.min) << "id " << id;
+    EXPECT_EQ(got.max, want.max) << "id " << id;
+    EXPECT_EQ(got.def, want.def) << "id " << id;
+    EXPECT_EQ(got.writable, want.writable) << "id " << id;
+    EXPECT_EQ(got.integer, want.integer) << "id " << id;
+  }
+  EXPECT_EQ(known, 17 + 1 + 4 + 6 + 1 + 2 * htetro::kShapeCount);
+}
+
 // Wire compatibility: the ids of protocol version 2 never change. A renumbered
 // or renamed row of param_list.hpp fails here.
 TEST(ParamTable, TheWireIdsOfProtocol2AreUnchanged) {

@@ -8,8 +8,9 @@
 //   - the firmware's get_param/set_param and its config defaults
 //     (firmware/app/params.cpp, firmware/app/config.hpp),
 //   - the host's TOML [robot] section (host/tracking/src/config_file.cpp).
-// The expansions are switch statements and in-class initialisers, never
-// arrays: on the AVR the limits stay immediates in flash (no .data).
+// The expansions are switch statements, in-class initialisers and
+// param_info's row table, which the AVR keeps in flash (PROGMEM): no
+// constant of the list takes SRAM (.data).
 //
 // To add a parameter: add one row with a FREE id (ids are the wire protocol:
 // never renumber or reuse one), raise kParamIdLimit (link/param_table.hpp)

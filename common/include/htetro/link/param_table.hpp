@@ -3,11 +3,12 @@
 // firmware's CommandInterface::get_param/set_param take these ids
 // (fw::ParamId is this enum) and check values with check_param_value() below.
 //
-// Expanded as switch statements rather than an array so that, on the AVR, the
-// limits are immediates in flash (0 bytes of .data, checked by the ctest
-// link_avr_footprint) and the name strings are only linked (into SRAM) by a
-// build that calls param_name()/param_unit()/param_doc() - the host does, the
-// firmware need not.
+// param_info reads one row of a constant table (ranges, default, flags) that
+// lives in flash on the AVR (PROGMEM: 0 bytes of .data, checked by the ctest
+// link_avr_footprint; ~500 B against ~1.3 KB of immediates in a switch); the
+// rest is expanded as switch statements, so that the name strings are only
+// linked (into SRAM) by a build that calls param_name()/param_unit()/param_doc()
+// - the host does, the firmware need not.
 #pragma once
 
 #include <stdint.h>
@@ -17,6 +18,13 @@
 #include "htetro/link/protocol.hpp"
 #include "htetro/param_list.hpp"
 #include "htetro/shape.hpp"
+
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define HTETRO_PARAM_FLASH PROGMEM
+#else
+#define HTETRO_PARAM_FLASH
+#endif
 
 namespace htetro {
 namespace link {
@@ -50,32 +58,81 @@ struct ParamInfo {
 };
 
 namespace detail {
-/// Field by field, so the constants are immediates: `*out = {...}` would make
-/// a constant object that avr-gcc places in .data (SRAM).
-inline bool fill(ParamInfo* out, float min, float max, float def, bool writable, bool integer) {
-  out->min = min;
-  out->max = max;
-  out->def = def;
-  out->writable = writable;
-  out->integer = integer;
-  return true;
+/// One row of the list as data: range and default, W and INT as flag bits
+/// (the ids of a row: param_row_of).
+struct ParamRow {
+  float min;
+  float max;
+  float def;
+  uint8_t flags;
+};
+constexpr uint8_t kRowWritable = 1;
+constexpr uint8_t kRowInteger = 2;
+#define HTETRO_X(...) +1
+constexpr uint8_t kParamRowCount = 0 HTETRO_PARAM_LIST(HTETRO_X);
+#undef HTETRO_X
+/// Index of the row that holds id (table order), kParamRowCount for an
+/// unknown id; evaluated by the compiler for the id map below.
+constexpr uint8_t param_row_of(uint8_t id) {
+  uint8_t r = 0;
+#define HTETRO_X(KIND, E, ID, ...)                                          \
+  if (static_cast<uint8_t>(id - (ID)) < HTETRO_PARAM_SPAN_##KIND) return r; \
+  ++r;
+  HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+  return kParamRowCount;
 }
+
+/// The rows and the id -> row map, a template only so that a header can
+/// define them once for the whole program (C++14 has no inline variables).
+template <typename Tag = void>
+struct ParamTables {
+  static const ParamRow row[kParamRowCount];
+  static const uint8_t row_of_id[kParamIdLimit];
+};
+
+template <typename Tag>
+const ParamRow ParamTables<Tag>::row[kParamRowCount] HTETRO_PARAM_FLASH = {
+#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)           \
+  {static_cast<float>(MN), static_cast<float>(MX), static_cast<float>(DEF), \
+   static_cast<uint8_t>(((W) ? kRowWritable : 0) | ((I) ? kRowInteger : 0))},
+    HTETRO_PARAM_LIST(HTETRO_X)
+#undef HTETRO_X
+};
+
+static_assert(kParamIdLimit == 47, "row_of_id lists ids 0 .. 46: extend it with kParamIdLimit");
+#define HTETRO_ROWS_OF_8(B)                                                                   \
+  param_row_of((B) + 0), param_row_of((B) + 1), param_row_of((B) + 2), param_row_of((B) + 3), \
+      param_row_of((B) + 4), param_row_of((B) + 5), param_row_of((B) + 6), param_row_of((B) + 7)
+template <typename Tag>
+const uint8_t ParamTables<Tag>::row_of_id[kParamIdLimit] HTETRO_PARAM_FLASH = {
+    HTETRO_ROWS_OF_8(0),  HTETRO_ROWS_OF_8(8), HTETRO_ROWS_OF_8(16), HTETRO_ROWS_OF_8(24),
+    HTETRO_ROWS_OF_8(32), param_row_of(40),    param_row_of(41),     param_row_of(42),
+    param_row_of(43),     param_row_of(44),    param_row_of(45),     param_row_of(46)};
+#undef HTETRO_ROWS_OF_8
 }  // namespace detail
 
 /// The table's row for parameter id (range, default, flags), used by the
 /// parser (SetParam), the firmware's set_param and the host. false for an
 /// unknown id.
 inline bool param_info(uint8_t id, ParamInfo* out) {
-  switch (id) {
-#define HTETRO_X(KIND, E, ID, N, U, MN, MX, DEF, W, I, F, S, DOC)                                        \
-  HTETRO_PARAM_CASES_##KIND(ID) return detail::fill(out, static_cast<float>(MN), static_cast<float>(MX), \
-                                                    static_cast<float>(DEF), W, I);
-    HTETRO_PARAM_LIST(HTETRO_X)
-#undef HTETRO_X
-    default:
-      break;
-  }
-  return false;
+  if (id >= kParamIdLimit) return false;
+  detail::ParamRow row;
+#if defined(__AVR__)
+  const uint8_t r = pgm_read_byte(&detail::ParamTables<>::row_of_id[id]);
+  if (r >= detail::kParamRowCount) return false;
+  memcpy_P(&row, &detail::ParamTables<>::row[r], sizeof row);
+#else
+  const uint8_t r = detail::ParamTables<>::row_of_id[id];
+  if (r >= detail::kParamRowCount) return false;
+  row = detail::ParamTables<>::row[r];
+#endif
+  out->min = row.min;
+  out->max = row.max;
+  out->def = row.def;
+  out->writable = (row.flags & detail::kRowWritable) != 0;
+  out->integer = (row.flags & detail::kRowInteger) != 0;
+  return true;
 }
 
 /// Default of parameter id (0 for an unknown id); a constant expression, for
