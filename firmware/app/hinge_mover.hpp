@@ -74,50 +74,57 @@ class HingeMover {
   /// One control tick: wheel rates for the four modules in *wheels.
   MoveEnd update(const MoveInputs& in, const RobotParams<float>& p, WheelSet* wheels);
   /// Ends the move now (another fault stopped the robot): Failed.
-  void abort() { phase_ = MovePhase::Failed; }
+  void abort() { s_.phase = MovePhase::Failed; }
 
   bool active() const {
-    return phase_ == MovePhase::Steering || phase_ == MovePhase::Turning || phase_ == MovePhase::Latching;
+    return s_.phase == MovePhase::Steering || s_.phase == MovePhase::Turning ||
+           s_.phase == MovePhase::Latching;
   }
-  MovePhase phase() const { return phase_; }
-  uint8_t hinge() const { return hinge_; }
-  int16_t target_deg() const { return to_deg_; }
+  MovePhase phase() const { return s_.phase; }
+  uint8_t hinge() const { return s_.hinge; }
+  int16_t target_deg() const { return s_.to_deg; }
   /// Magnets to energise now: the start state's sets; without the moving
   /// hinge's from Turning on; plus the target set once Latching/Done.
-  uint8_t magnets() const { return magnets_; }
+  uint8_t magnets() const { return s_.magnets; }
   /// The switches that must stay closed (the other hinges' sets).
-  uint8_t watched() const { return watch_; }
+  uint8_t watched() const { return s_.watch; }
   /// Estimated angle of the moving hinge [rad].
-  float estimate_rad() const { return h_[hinge_]; }
+  float estimate_rad() const { return s_.h[s_.hinge]; }
   /// Lattice state after a completed move (the start state while moving).
-  const HingeAnglesDeg& lattice() const { return lattice_; }
+  const HingeAnglesDeg& lattice() const { return s_.lattice; }
 
  private:
   MoveEnd fail(MoveEnd why, WheelSet* wheels);
 
-  MovePhase phase_ = MovePhase::Idle;
-  HingeAnglesDeg from_ = {{0, 0, 0}};
-  HingeAnglesDeg lattice_ = {{0, 0, 0}};
-  uint8_t hinge_ = 0;
-  int16_t to_deg_ = 0;
-  float h_[3] = {0.0f, 0.0f, 0.0f};  ///< estimated hinge angles [rad]
-  float target_rad_ = 0.0f;
-  float direction_ = 1.0f;  ///< sign of the move
-  float rate_ = 0.0f;       ///< hinge rate commanded last tick [rad/s]
-  float beta_d_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  uint8_t moving_ = 0;
-  uint8_t magnets_ = 0;
-  uint8_t watch_ = 0;
-  uint8_t target_bit_ = 0;
-  bool target_seen_open_ = false;  ///< the target switch opened since the turn began (same set at both ends)
-  bool steering_chosen_ = false;
-  float overshoot_margin_ = 0.0f;  ///< [rad]
-  float rate_max_ = 0.0f;          ///< hinge_rate_limit of the move [rad/s] (the levers are constant)
-  float unit_left_[4] = {0.0f, 0.0f, 0.0f, 0.0f};  ///< wheel rates per unit hinge rate, from the turn's start
-  float unit_right_[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  uint32_t phase_since_us_ = 0;
-  uint32_t time_limit_us_ = 0;
-  uint8_t latch_ticks_ = 0;
+  /// The move's state: an aggregate without member initialisers, so that
+  /// `s_{}` zero-fills it as a block (field by field, ~110 single-byte
+  /// stores in the firmware's static constructor on the AVR).
+  struct State {
+    MovePhase phase;  ///< Idle (0) until start()
+    HingeAnglesDeg from;
+    HingeAnglesDeg lattice;
+    uint8_t hinge;
+    int16_t to_deg;
+    float h[3];  ///< estimated hinge angles [rad]
+    float target_rad;
+    float direction;  ///< sign of the move (set by start())
+    float rate;       ///< hinge rate commanded last tick [rad/s]
+    float beta_d[4];
+    uint8_t moving;
+    uint8_t magnets;
+    uint8_t watch;
+    uint8_t target_bit;
+    bool target_seen_open;  ///< the target switch opened since the turn began (same set at both ends)
+    bool steering_chosen;
+    float overshoot_margin;  ///< [rad]
+    float rate_max;          ///< hinge_rate_limit of the move [rad/s] (the levers are constant)
+    float unit_left[4];      ///< wheel rates per unit hinge rate, from the turn's start
+    float unit_right[4];
+    uint32_t phase_since_us;
+    uint32_t time_limit_us;
+    uint8_t latch_ticks;
+  };
+  State s_{};
 };
 
 }  // namespace fw
