@@ -16,6 +16,10 @@ set(HTETRO_FW_FLASH_TARGET 65536 CACHE STRING "firmware flash target, printed by
 set(HTETRO_FW_RAM_BUDGET 4096 CACHE STRING "firmware static RAM (data + bss) budget [bytes]")
 set(HTETRO_FW_ENCODER "AMT20X" CACHE STRING "steering encoder: AMT20X (default) or AS5048A")
 set_property(CACHE HTETRO_FW_ENCODER PROPERTY STRINGS AMT20X AS5048A)
+# The ICR-path transient mode (app/icr_path_tick.hpp) in the AVR image: OFF
+# by default there (avr_firmware.cmake says why); the native library always
+# has it (SITL, tests, `htetro sim`). Passed on to the AVR sub-build.
+option(HTETRO_FW_ICR_PATH "build the ICR-path transient mode into the AVR firmware image" OFF)
 
 add_library(htetro_fw_app STATIC
   hal/probe.cpp
@@ -33,6 +37,7 @@ add_library(htetro_fw_app STATIC
   app/supervisor.cpp
   app/motor_bus.cpp
   app/core_controller.cpp
+  app/icr_path_tick.cpp
   app/firmware.cpp
   app/commands.cpp
   app/params.cpp
@@ -48,4 +53,6 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   return()
 endif()
 
+# The native library: the ICR-path mode built (the AVR image: avr_firmware.cmake).
+target_compile_definitions(htetro_fw_app PUBLIC HTETRO_FW_ICR_PATH=1)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/avr_subbuild.cmake)

@@ -5,7 +5,9 @@
 // ICR-path transients (htetro/fixed/fixed_icr_path.hpp, the port of
 // icr_path_transient.hpp). No float on either tick. The same code runs on
 // the AVR and natively (SITL, tests), so the simulated firmware computes
-// what the board computes.
+// what the board computes. The ICR-path mode is a build capability
+// (HTETRO_FW_ICR_PATH, app/icr_path_tick.hpp): built without it the
+// controller runs the paper's tick whatever transient_mode says.
 //
 // Conversions at the boundary: the twist [m/s, rad/s] and dt in; wheel
 // rates out in integer mrad/s for the supervisor (from Q16 without float),
@@ -24,10 +26,10 @@
 
 #include <stdint.h>
 
+#include "app/icr_path_tick.hpp"
 #include "app/supervisor.hpp"
 #include "htetro/fixed/fixed_concurrency.hpp"
 #include "htetro/fixed/fixed_controller.hpp"
-#include "htetro/fixed/fixed_icr_path.hpp"
 #include "htetro/params.hpp"
 #include "htetro/shape.hpp"
 #include "htetro/twist.hpp"
@@ -77,8 +79,8 @@ class CoreController {
     icr_.reset();
   }
   const ShapeGeometry<float>& geometry() const { return geometry_; }
-  /// The ICR-path mode's tick (its counters, for tests and studies).
-  const fixed::FixedIcrPath& icr_path() const { return icr_; }
+  /// The ICR-path mode's part (built with it: its tick is icr_path().path()).
+  const IcrPathTick& icr_path() const { return icr_; }
 
   /// One tick: twist [m/s, rad/s], measured angles, dt = period_us x ticks [us].
   /// applied: the wheel rates the supervisor sent on the last tick and
@@ -94,25 +96,16 @@ class CoreController {
   int16_t measure_residual_e4() const;
 
  private:
-  // Out of line: its frame (FixedIcrPath::step's plan and emits) would
-  // otherwise widen the paper's tick's.
-  __attribute__((noinline)) void step_icr_path(const BodyTwist<float>& cmd,
-                                               const fixed::Angle beta[kModuleCount], uint32_t dt_us,
-                                               CoreOutput* out, const WheelRates* applied, int32_t step_mrad);
-
   /// The ICR path's geometry from the paper's tick's (set-up time).
-  void set_icr_geometry() {
-    icr_.set_geometry(fixed::fixed_icr_geometry(fixed_.geometry(), icr_.params().L));
-  }
+  void set_icr_geometry() { icr_.set_geometry(fixed_.geometry()); }
 
   RobotParams<float> params_;
   ShapeGeometry<float> geometry_;
-  bool icr_path_;  ///< transient_mode_is_icr_path(params_), kept with params_
+  bool icr_path_;  ///< transient_mode_is_icr_path(params_) and the mode built, kept with params_
   fixed::FixedController fixed_;
   fixed::FixedCommand last_;
   fixed::Angle last_beta_[kModuleCount] = {0, 0, 0, 0};
-  fixed::FixedIcrPath icr_;  ///< the ICR-path mode's tick
-  fixed::FixedIcrCommand last_icr_;
+  IcrPathTick icr_;  ///< the ICR-path mode's tick (empty when not built)
   bool last_was_icr_ = false;
 };
 

@@ -70,6 +70,7 @@ link::Error Firmware::get_param(ParamId id, float* v) const {
 
 bool Firmware::param_allowed(uint8_t k, float v) const {
   if (link::check_param_value(k, v) != link::Error::Ok) return false;
+  if (k == static_cast<uint8_t>(ParamId::TransientMode) && v > 0.5f && !IcrPathTick::kBuilt) return false;
   // A shape's switch mask must watch every hinge (one switch or more in
   // each block's group), else the lock confirms and never reports Lost.
   // The telemetry rate is one of the three whole-tick divisors of 50 Hz.

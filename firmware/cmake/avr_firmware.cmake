@@ -9,6 +9,17 @@ set(HTETRO_FW_PORT "/dev/ttyACM0" CACHE STRING "serial port of the Mega for `fla
 set(HTETRO_FW_AVR_OPTS -ffunction-sections -fdata-sections)
 target_compile_options(htetro_fw_app PRIVATE ${HTETRO_FW_AVR_OPTS})
 
+# The ICR-path transient mode (option HTETRO_FW_ICR_PATH, firmware/CMakeLists.txt):
+# OFF by default in the image until its tick fits the board. Measured on the
+# ATmega2560 (simavr, docs/avr_sim.md): FixedIcrPath's tick with the
+# supervisor's slew costs 169k cycles median and up to ~990k (the slew's
+# bisection) against the 320k-cycle tick period (20 ms at 16 MHz), so the
+# mode misses ticks and the icr-path bench fails (an encoder fault after a
+# late tick, 0/5 waypoints); and it takes ~50 KB of flash (image 150,566 B
+# with it, against the 64 KB target HTETRO_FW_FLASH_TARGET). Without it the
+# firmware refuses transient_mode = icr-path (link error OutOfRange).
+target_compile_definitions(htetro_fw_app PUBLIC HTETRO_FW_ICR_PATH=$<BOOL:${HTETRO_FW_ICR_PATH}>)
+
 add_executable(htetro-fw avr/main.cpp avr/avr_uart.cpp avr/avr_board.cpp avr/encoder_sampler.cpp)
 set_target_properties(htetro-fw PROPERTIES SUFFIX ".elf")
 target_link_libraries(htetro-fw PRIVATE htetro::warnings)

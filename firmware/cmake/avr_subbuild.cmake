@@ -23,6 +23,7 @@ ExternalProject_Add(htetro_fw_avr
              -DHTETRO_FW_FLASH_BUDGET=${HTETRO_FW_FLASH_BUDGET}
              -DHTETRO_FW_FLASH_TARGET=${HTETRO_FW_FLASH_TARGET}
              -DHTETRO_FW_RAM_BUDGET=${HTETRO_FW_RAM_BUDGET}
+             -DHTETRO_FW_ICR_PATH=${HTETRO_FW_ICR_PATH}
   BUILD_COMMAND ${CMAKE_COMMAND} --build ${HTETRO_FW_AVR_DIR} --target htetro-fw fixed-core-vectors fixed-icr-vectors
   INSTALL_COMMAND ""
   BUILD_ALWAYS ON)

@@ -253,7 +253,7 @@ void switch_mid_transient(const BodyTwist<float>& other, int lambda_ticks) {
   // Back to the ICR path toward the arc again: the arc's ICR is still the
   // last one the path ran toward, but the lines have moved: a fresh
   // FixedIcrPath from here.
-  const uint32_t started = core.icr_path().transients_started();
+  const uint32_t started = core.icr_path().path().transients_started();
   core.set_params(icr_p);
   DirectIcrPath fresh(icr_p, shape);
   for (int k = 0; k < 20; ++k) {
@@ -266,7 +266,7 @@ void switch_mid_transient(const BodyTwist<float>& other, int lambda_ticks) {
     if (testing::Test::HasFailure()) return;
     // A new transient on the first tick (the old run's target is the same
     // arc: only the reset makes it one), none after.
-    ASSERT_EQ(core.icr_path().transients_started(), started + 1);
+    ASSERT_EQ(core.icr_path().path().transients_started(), started + 1);
     const fixed::FixedGeometry& fg = fresh.path.geometry().g;
     ASSERT_EQ(core.measure_residual_e4(),
               e4_from_angle(fixed::residual_angle(fg.x, fg.y, c.phi_next, c.use,
