@@ -7,6 +7,7 @@ add_library(htetro_host_link STATIC
   src/pose_estimator.cpp
   src/pose_input.cpp
   src/serial_robot.cpp
+  src/transient_mode_refusal.cpp
 )
 target_include_directories(htetro_host_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(htetro_host_link PUBLIC htetro_host_base htetro::core Threads::Threads)

@@ -57,6 +57,19 @@ add_test(NAME avr_sim_bench_json
                  -DREQUIRE_COURSE=${HTETRO_AVR_COURSE_COMPLETES} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.cmake)
 set_tests_properties(avr_sim_bench_json PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
 
+# The sub-build's image without the ICR-path mode (HTETRO_FW_ICR_PATH OFF, the
+# default): `--bench --transient icr-path` exits 2 with one line saying the
+# image lacks the mode and how to build one with it (a few seconds: refused
+# right after the handshake).
+if(NOT HTETRO_FW_ICR_PATH)
+  add_test(NAME avr_icr_path_refused
+           COMMAND sh -c "out=$(\"$0\" --bench --transient icr-path \"$1\" 2>&1 >/dev/null); rc=$?; echo \"$out\";
+                          test $rc -eq 2 && test $(printf '%s\\n' \"$out\" | wc -l) -eq 1 &&
+                          printf '%s' \"$out\" | grep -q 'built without the ICR-path mode.*-DHTETRO_FW_ICR_PATH=ON'"
+                   $<TARGET_FILE:htetro-avr-sim> ${HTETRO_AVR_SIM_FIRMWARE})
+  set_tests_properties(avr_icr_path_refused PROPERTIES TIMEOUT 60 RUN_SERIAL ON)
+endif()
+
 # The course with `htetro track` on the harness's pseudo-terminal, real time
 # (~40 s each). RUN_SERIAL: real time; the harness drops (does not catch up)
 # any lag behind the wall clock, so a loaded machine cannot stretch the

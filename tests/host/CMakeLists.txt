@@ -1,6 +1,6 @@
 # Host tests: simulator parts, tracker, CLI, and the full course runs.
 foreach(t rng course plant plant_hinges sensors disturbances tracker cli plan_cli stale_pose pose_input pose_estimator config_file
-        transformations transform_faults transient_mode reshape_study localised_sim_robot base_helpers sim_telemetry)
+        transformations transform_faults transient_mode transient_mode_refusal reshape_study localised_sim_robot base_helpers sim_telemetry)
   htetro_test(test_host_${t} SOURCES test_${t}.cpp LIBS htetro::host)
   target_compile_features(test_host_${t} PRIVATE cxx_std_17)
 endforeach()

@@ -18,6 +18,7 @@
 #include "htetro_host/serial_robot.hpp"
 #include "htetro_host/stop_signal.hpp"
 #include "htetro_host/track_command.hpp"
+#include "htetro_host/transient_mode_refusal.hpp"
 
 namespace htetro::host {
 
@@ -177,11 +178,15 @@ int run_track(const TrackArgs& a, const char* cmd, std::ostream& out, std::ostre
   SerialRobot robot(client, o.shape, o.params, o.start, rc);
   std::string e;
   if (robot.connect(&e) != LinkStatus::Ok) return err << name << ": " << e << '\n', kExitLinkError;
-  if (transient_mode >= 0.0 && client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode),
-                                                static_cast<float>(transient_mode)) != LinkStatus::Ok) {
+  if (const LinkStatus ts = transient_mode < 0.0
+                                ? LinkStatus::Ok
+                                : client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode),
+                                                   static_cast<float>(transient_mode));
+      ts != LinkStatus::Ok) {
     client.stop();
-    return err << name << ": the firmware refused transient_mode = " << transient_mode << '\n',
-           kExitLinkError;
+    // An image without the ICR-path mode asked for it: bad input (2), like an unknown option.
+    return err << name << ": " << transient_mode_refusal(ts, client.nack(), transient_mode) << '\n',
+           firmware_lacks_icr_path(ts, client.nack(), transient_mode) ? kExitBadInput : kExitLinkError;
   }
   // The log is created only now that the run starts: a failed connection
   // leaves an existing log untouched.

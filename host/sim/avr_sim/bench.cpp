@@ -13,6 +13,7 @@
 #include "htetro_host/link_client.hpp"
 #include "htetro_host/runner.hpp"
 #include "htetro_host/serial_robot.hpp"
+#include "htetro_host/transient_mode_refusal.hpp"
 #include "pacing.hpp"
 
 namespace htetro::avrsim {
@@ -58,6 +59,7 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err, double t
   BenchExtra x;
   x.shape = std::string(1, htetro::shape_letter(opt.shape));
   host::RunSummary s;
+  bool lacks_mode = false;  // an image without the ICR-path mode asked for it: bad input, exit 2
   {
     // The in-process pipe cannot lose frames: the only silence the host can
     // see is simavr lagging behind the wall clock on a loaded machine (CI saw
@@ -69,10 +71,15 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err, double t
     host::SerialRobot robot(client, ro.shape, ro.params, ro.start, host::SerialRobotConfig{});
     if (robot.connect(&e) != host::LinkStatus::Ok) {
       err << "htetro-avr-sim --bench: " << e << "\n";
-    } else if (transient_mode >= 0.0 &&
-               client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode),
-                                static_cast<float>(transient_mode)) != host::LinkStatus::Ok) {
-      err << "htetro-avr-sim --bench: the firmware refused transient_mode = " << transient_mode << "\n";
+    } else if (const host::LinkStatus ts =
+                   transient_mode < 0.0 ? host::LinkStatus::Ok
+                                        : client.set_param(static_cast<uint8_t>(link::ParamId::TransientMode),
+                                                           static_cast<float>(transient_mode));
+               ts != host::LinkStatus::Ok) {
+      lacks_mode = host::firmware_lacks_icr_path(ts, client.nack(), transient_mode);
+      err << "htetro-avr-sim --bench: " << opt.elf << ": "
+          << host::transient_mode_refusal(ts, client.nack(), transient_mode) << "\n";
+      client.stop();
     } else {
       s = host::run_course(robot, nullptr, ro);
       if (robot.last_raw()) x.firmware_overruns = robot.last_raw()->overruns;
@@ -82,6 +89,7 @@ int run_bench(const Options& opt, std::ostream& out, std::ostream& err, double t
   }
   stop = true;
   runner.join();
+  if (lacks_mode) return 2;
   if (!core_ok) err << "htetro-avr-sim --bench: the core stopped (crash)\n";
   x.course_completed = s.completed && core_ok;
   x.course_time_s = s.time;
