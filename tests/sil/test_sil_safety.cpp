@@ -157,6 +157,42 @@ INSTANTIATE_TEST_SUITE_P(Signals, TrackSignal, ::testing::Values(SIGINT, SIGTERM
                            return i.param == SIGINT ? "SIGINT" : "SIGTERM";
                          });
 
+// A host stalled mid-course (SIGSTOP for 400 ms: longer than the firmware's
+// 250 ms command watchdog, as a loaded machine can stall it): the firmware
+// still stops the robot (its watchdog trips: the simulator counts it), and
+// `track` then recovers (warning, clears the trip, resends its twist) and
+// drives on instead of abandoning the course; the summary counts the trip.
+TEST(TrackStall, AHostStalledLongerThanTheWatchdogIsStoppedByTheFirmwareThenRecoversAndDrivesOn) {
+  FwSim sim({"--ideal"});
+  ASSERT_FALSE(sim.path().empty());
+  const std::string log = ::testing::TempDir() + "htetro_stall.csv";
+  HtetroProcess track({"track", "--port", sim.path(), "--log", log});
+  ASSERT_TRUE(wait_for_text(track, "connected to", 10.0)) << track.err();
+  ASSERT_TRUE(wait_for_log_rows(log, 30, 30.0)) << track.err();
+  ASSERT_EQ(::kill(track.pid(), SIGSTOP), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_EQ(::kill(track.pid(), SIGCONT), 0);
+  // The trip is seen and recovered from; the course goes on (rows keep
+  // coming while the robot drives; 30 s a give-up bound).
+  ASSERT_TRUE(
+      wait_for_text(track, "warning: link stall: the firmware's command watchdog stopped the robot", 10.0))
+      << track.err();
+  const size_t rows_after = log_rows(log);
+  ASSERT_TRUE(wait_for_log_rows(log, rows_after + 60, 30.0)) << track.err() << sim.stderr_text();
+  EXPECT_EQ(track.wait(0.0), -1) << "track ended: " << track.err();
+  ASSERT_EQ(::kill(track.pid(), SIGINT), 0);
+  const int st = track.wait(5.0);
+  ASSERT_NE(st, -1);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGINT) << track.err();
+  EXPECT_NE(track.err().find("(1 of at most 3)"), std::string::npos) << track.err();
+  EXPECT_NE(track.out().find("link stalls recovered: 1 "), std::string::npos) << track.out();
+  std::remove(log.c_str());
+  const std::string margin = sim.stop_and_margin();
+  EXPECT_NE(margin.find("watchdog trips 1;"), std::string::npos) << margin;  // the firmware did stop it
+  std::printf("real-time %s\n", margin.c_str());
+}
+
 /// The pid of p's only child, or -1.
 pid_t child_of(pid_t p) {
   std::ifstream f("/proc/" + std::to_string(p) + "/task/" + std::to_string(p) + "/children");

@@ -244,6 +244,13 @@ int run_track(const TrackArgs& a, const char* cmd, std::ostream& out, std::ostre
         << f->counts().too_old << " too old; estimate std " << f->xy_std() << " m\n";
   }
   if (s.pose_stale_stops > 0) out << "  stale-pose stops: " << s.pose_stale_stops << '\n';
+  if (robot.watchdog_recoveries() > 0) {
+    std::snprintf(b, sizeof b,
+                  "  link stalls recovered: %d (the firmware's watchdog stopped the robot; host silent up to "
+                  "%.0f ms)\n",
+                  robot.watchdog_recoveries(), robot.longest_host_silence() * 1e3);
+    out << b;
+  }
   if (s.interrupted_by != 0) {
     err << name << ": stopped by signal " << s.interrupted_by << '\n';
     return 128 + s.interrupted_by;

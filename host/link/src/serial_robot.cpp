@@ -1,6 +1,8 @@
 #include "htetro_host/serial_robot.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 namespace htetro::host {
@@ -125,7 +127,7 @@ LinkStatus SerialRobot::connect(std::string* error, double lock_timeout) {
   const auto until = LinkClient::Clock::now() + std::chrono::duration<double>(lock_timeout);
   auto keep_alive = LinkClient::Clock::now();
   while (LinkClient::Clock::now() < until) {
-    if (LinkClient::Clock::now() - keep_alive > std::chrono::milliseconds(100)) {
+    if (LinkClient::Clock::now() - keep_alive > std::chrono::milliseconds(50)) {
       keep_alive = LinkClient::Clock::now();
       if (client_.stop() != LinkStatus::Ok)
         return failed(LinkStatus::Timeout, "stop refused: " + client_.nack_text());
@@ -183,7 +185,9 @@ LinkStatus SerialRobot::move_hinge(uint8_t hinge, int16_t to_deg) {
 LinkStatus SerialRobot::send_twist(const htetro::BodyTwist<double>& t) {
   stopped_ = false;
   twist_ = {static_cast<float>(t.vx), static_cast<float>(t.vy), static_cast<float>(t.omega)};
-  last_twist_sent_ = now();
+  const double at = now();
+  if (last_twist_sent_ > 0.0) longest_silence_ = std::max(longest_silence_, at - last_twist_sent_);
+  last_twist_sent_ = at;
   if (client_.send_twist(twist_.vx, twist_.vy, twist_.omega) != LinkStatus::Ok) {
     return fail(LinkStatus::Closed, "the link closed");
   }
@@ -229,12 +233,21 @@ LinkStatus SerialRobot::wait_for(double seconds) {
         pose_ = p;
       }
     }
+    // Judge the link's silence only on input read just now: a host stalled
+    // (descheduled, stopped) between the read above and this check would
+    // otherwise count its own stall as the firmware's silence while the
+    // telemetry sits unread in the port.
+    if (client_.telemetry_lost()) {
+      if (client_.poll(0.0) == LinkStatus::Closed)
+        return fail(LinkStatus::Closed, "link lost: the serial device closed");
+      for (const hl::Telemetry& t : client_.take_telemetry()) on_telemetry(t);
+    }
     if (client_.telemetry_lost()) {
       char b[120];
       std::snprintf(b, sizeof b, "link lost: no telemetry for %.0f ms", client_.since_telemetry() * 1e3);
       return fail(LinkStatus::Timeout, b);
     }
-    if (last_raw_ && last_raw_->mode == hl::RunMode::Faulted) {
+    if (last_raw_ && last_raw_->mode == hl::RunMode::Faulted && !recover_watchdog_trip()) {
       return fail(LinkStatus::Rejected, "the firmware faulted: " + fault_names(last_raw_->faults));
     }
     const bool transforming = last_raw_ && last_raw_->mode == hl::RunMode::Transform;
@@ -243,6 +256,30 @@ LinkStatus SerialRobot::wait_for(double seconds) {
     }
     if (now() >= until) return LinkStatus::Ok;
   }
+}
+
+bool SerialRobot::recover_watchdog_trip() {
+  const double at = now();
+  // Only the watchdog alone: any other fault (encoder, bus, lock) is the
+  // robot's, not the link's, and ends the run.
+  if (last_raw_->faults != hl::fault::kWatchdog) return false;
+  if (at < ignore_trip_until_) return true;  // a frame sent before the ClearFaults below
+  if (recovered_trips_ >= config_.watchdog_recoveries) return false;
+  const double silent = at - last_twist_sent_;
+  if (client_.clear_faults() != LinkStatus::Ok) return false;
+  ++recovered_trips_;
+  ignore_trip_until_ = now() + 0.3;  // frames in flight: telemetry every 20 ms, the pty's buffer
+  if (config_.notices) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "warning: link stall: the firmware's command watchdog stopped the robot (host silent "
+                  "%.0f ms since its last twist); cleared, resuming (%d of at most %d)\n",
+                  silent * 1e3, recovered_trips_, config_.watchdog_recoveries);
+    *config_.notices << b << std::flush;
+  }
+  // The firmware went Idle with ClearFaults: the held twist again.
+  if (!stopped_) return send_twist({twist_.vx, twist_.vy, twist_.omega}) == LinkStatus::Ok;
+  return true;
 }
 
 bool SerialRobot::await_telemetry(double seconds) {

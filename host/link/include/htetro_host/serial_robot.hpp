@@ -57,7 +57,15 @@ struct SerialRobotConfig {
   bool clear_faults = false;        ///< connect() clears latched faults; false: it refuses to run with any
   std::ostream* notices = nullptr;  ///< optional: warnings (other pose senders, cleared faults)
   double odom_pose_rate_hz = 10;    ///< odometry poses handed to the tracker per second
-  double twist_resend = 0.1;        ///< the held twist is resent at least this often [s] (watchdog 0.25 s)
+  double twist_resend = 0.05;       ///< the held twist is resent at least this often [s] (watchdog 0.25 s)
+  /// A command-watchdog trip while the link is alive (the host was stalled,
+  /// or its bytes were lost, for longer than the watchdog; the firmware has
+  /// already ramped the wheels to zero and latched the fault): wait_for
+  /// clears it, resends the held twist and carries on, with a warning on
+  /// `notices`, at most this many times per run; the next trip is an error
+  /// (Rejected) as before. 0: every trip is an error. Only a watchdog fault
+  /// alone is recovered; any other fault still ends the run.
+  int watchdog_recoveries = 3;
 };
 
 class SerialRobot final : public RobotInterface {
@@ -89,6 +97,11 @@ class SerialRobot final : public RobotInterface {
   std::string last_error() const override { return error_; }
   const Odometry& odometry() const { return *odometry_; }
   std::optional<link::Telemetry> last_raw() const { return last_raw_; }
+  /// Watchdog trips wait_for recovered from (SerialRobotConfig::watchdog_recoveries).
+  int watchdog_recoveries() const { return recovered_trips_; }
+  /// The longest the host went without sending a motion command while one
+  /// was held, in its own wall time [s] (the stall a trip came from).
+  double longest_host_silence() const { return longest_silence_; }
   /// UDP pose input (nullptr in odometry mode).
   const UdpPoseInput* pose_input() const { return udp_.get(); }
   /// The fusion (nullptr unless fusing UDP poses with odometry).
@@ -98,6 +111,10 @@ class SerialRobot final : public RobotInterface {
   void on_telemetry(const link::Telemetry& t);
   /// Gates a UDP pose against the last accepted one moved by odometry since.
   bool accept_udp_pose(const PoseMeasurement& p);
+  /// The firmware reports Faulted: true when it was a watchdog trip this run
+  /// may recover from and the recovery (ClearFaults, the held twist again)
+  /// was acknowledged; false: the run must end (error_ set by the caller).
+  bool recover_watchdog_trip();
   /// Reads telemetry for up to `seconds` until a frame arrives.
   bool await_telemetry(double seconds);
   LinkStatus fail(LinkStatus s, const std::string& e) {
@@ -122,6 +139,11 @@ class SerialRobot final : public RobotInterface {
   std::optional<ModuleTelemetry> telemetry_;
   std::optional<link::Telemetry> last_raw_;
   uint16_t rejected_seen_ = 0;
+  int recovered_trips_ = 0;
+  double longest_silence_ = 0.0;
+  /// After a recovery: frames still reporting the cleared trip (sent before
+  /// the firmware saw ClearFaults) are ignored until this host time [s].
+  double ignore_trip_until_ = -1.0;
   bool have_fix_ = false;
   Pose2 fix_;          ///< last accepted UDP pose
   Pose2 odom_at_fix_;  ///< odometry when it arrived

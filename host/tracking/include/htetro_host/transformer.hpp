@@ -19,7 +19,7 @@
 namespace htetro::host {
 
 struct TransformOptions {
-  double keep_alive = 0.1;     ///< the running move is resent this often [s] (firmware watchdog 0.25 s)
+  double keep_alive = 0.05;    ///< the running move is resent this often [s] (firmware watchdog 0.25 s)
   double poll = 0.01;          ///< robot time between telemetry checks [s]
   double step_timeout = 40.0;  ///< robot time limit of one step, beyond the firmware's own [s]
 };
