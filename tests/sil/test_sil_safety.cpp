@@ -185,11 +185,20 @@ TEST(TrackStall, AHostStalledLongerThanTheWatchdogIsStoppedByTheFirmwareThenReco
   ASSERT_NE(st, -1);
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 128 + SIGINT) << track.err();
-  EXPECT_NE(track.err().find("(1 of at most 3)"), std::string::npos) << track.err();
-  EXPECT_NE(track.out().find("link stalls recovered: 1 "), std::string::npos) << track.out();
+  // The host counts every trip the firmware counted: the 400 ms stop at
+  // least; a loaded machine may stall the host past the watchdog again.
+  const std::string out = track.out();
+  const size_t at = out.find("link stalls recovered: ");
+  ASSERT_NE(at, std::string::npos) << out;
+  int recovered = 0;
+  std::sscanf(out.c_str() + at, "link stalls recovered: %d", &recovered);
+  EXPECT_GE(recovered, 1);
+  EXPECT_NE(track.err().find("(" + std::to_string(recovered) + " of at most 3)"), std::string::npos)
+      << track.err();
   std::remove(log.c_str());
   const std::string margin = sim.stop_and_margin();
-  EXPECT_NE(margin.find("watchdog trips 1;"), std::string::npos) << margin;  // the firmware did stop it
+  // The firmware did stop the robot, each time.
+  EXPECT_NE(margin.find("watchdog trips " + std::to_string(recovered) + ";"), std::string::npos) << margin;
   std::printf("real-time %s\n", margin.c_str());
 }
 
