@@ -130,7 +130,7 @@ TEST_P(TrackSignal, StopsTheRobotKeepsWholeLogRowsPrintsTheSummaryAndExits128Plu
   ASSERT_TRUE(wait_for_text(track, "connected to", 10.0)) << track.err();
   // Under way with a log long enough to check: the rows, not a fixed sleep
   // (a loaded machine takes longer to get there; 30 s is a give-up bound).
-  ASSERT_TRUE(wait_for_log_rows(log, 60, 30.0)) << track.err();
+  ASSERT_TRUE(wait_for_log_rows(log, 60, 30.0)) << track.err() << sim.stderr_text();
   ASSERT_EQ(::kill(track.pid(), sig), 0);
   const int st = track.wait(5.0);
   ASSERT_NE(st, -1) << "htetro track did not end within 5 s of the signal";

@@ -163,7 +163,13 @@ int main(int argc, char** argv) {
     const auto target = base + std::chrono::milliseconds(ms - base_ms);
     const auto now = std::chrono::steady_clock::now();
     if (now > target + std::chrono::milliseconds(10)) {
-      dropped_lag += std::chrono::duration<double>(now - target).count();
+      const double lag = std::chrono::duration<double>(now - target).count();
+      dropped_lag += lag;
+      // A stall of the simulator this long is seen by the host as silence
+      // (its telemetry_timeout is 0.5 s): say when it happened.
+      if (lag > 0.1)
+        std::fprintf(stderr, "htetro-fw-sim: pacing: dropped %.0f ms of lag at t = %.3f s\n", lag * 1e3,
+                     board.time());
       ++resyncs;
       base = now;
       base_ms = ms;
