@@ -130,7 +130,7 @@ TEST_P(TrackSignal, StopsTheRobotKeepsWholeLogRowsPrintsTheSummaryAndExits128Plu
   ASSERT_TRUE(wait_for_text(track, "connected to", 10.0)) << track.err();
   // Under way with a log long enough to check: the rows, not a fixed sleep
   // (a loaded machine takes longer to get there; 30 s is a give-up bound).
-  ASSERT_TRUE(wait_for_log_rows(log, 60, 30.0)) << track.err();
+  ASSERT_TRUE(wait_for_log_rows(log, 60, 30.0)) << track.err() << sim.stderr_text();
   ASSERT_EQ(::kill(track.pid(), sig), 0);
   const int st = track.wait(5.0);
   ASSERT_NE(st, -1) << "htetro track did not end within 5 s of the signal";
@@ -156,6 +156,51 @@ INSTANTIATE_TEST_SUITE_P(Signals, TrackSignal, ::testing::Values(SIGINT, SIGTERM
                          [](const ::testing::TestParamInfo<int>& i) {
                            return i.param == SIGINT ? "SIGINT" : "SIGTERM";
                          });
+
+// A host stalled mid-course (SIGSTOP for 400 ms: longer than the firmware's
+// 250 ms command watchdog, as a loaded machine can stall it): the firmware
+// still stops the robot (its watchdog trips: the simulator counts it), and
+// `track` then recovers (warning, clears the trip, resends its twist) and
+// drives on instead of abandoning the course; the summary counts the trip.
+TEST(TrackStall, AHostStalledLongerThanTheWatchdogIsStoppedByTheFirmwareThenRecoversAndDrivesOn) {
+  FwSim sim({"--ideal"});
+  ASSERT_FALSE(sim.path().empty());
+  const std::string log = ::testing::TempDir() + "htetro_stall.csv";
+  HtetroProcess track({"track", "--port", sim.path(), "--log", log});
+  ASSERT_TRUE(wait_for_text(track, "connected to", 10.0)) << track.err();
+  ASSERT_TRUE(wait_for_log_rows(log, 30, 30.0)) << track.err();
+  ASSERT_EQ(::kill(track.pid(), SIGSTOP), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_EQ(::kill(track.pid(), SIGCONT), 0);
+  // The trip is seen and recovered from; the course goes on (rows keep
+  // coming while the robot drives; 30 s a give-up bound).
+  ASSERT_TRUE(
+      wait_for_text(track, "warning: link stall: the firmware's command watchdog stopped the robot", 10.0))
+      << track.err();
+  const size_t rows_after = log_rows(log);
+  ASSERT_TRUE(wait_for_log_rows(log, rows_after + 60, 30.0)) << track.err() << sim.stderr_text();
+  EXPECT_EQ(track.wait(0.0), -1) << "track ended: " << track.err();
+  ASSERT_EQ(::kill(track.pid(), SIGINT), 0);
+  const int st = track.wait(5.0);
+  ASSERT_NE(st, -1);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 128 + SIGINT) << track.err();
+  // The host counts every trip the firmware counted: the 400 ms stop at
+  // least; a loaded machine may stall the host past the watchdog again.
+  const std::string out = track.out();
+  const size_t at = out.find("link stalls recovered: ");
+  ASSERT_NE(at, std::string::npos) << out;
+  int recovered = 0;
+  std::sscanf(out.c_str() + at, "link stalls recovered: %d", &recovered);
+  EXPECT_GE(recovered, 1);
+  EXPECT_NE(track.err().find("(" + std::to_string(recovered) + " of at most 3)"), std::string::npos)
+      << track.err();
+  std::remove(log.c_str());
+  const std::string margin = sim.stop_and_margin();
+  // The firmware did stop the robot, each time.
+  EXPECT_NE(margin.find("watchdog trips " + std::to_string(recovered) + ";"), std::string::npos) << margin;
+  std::printf("real-time %s\n", margin.c_str());
+}
 
 /// The pid of p's only child, or -1.
 pid_t child_of(pid_t p) {
