@@ -58,8 +58,16 @@
 // within a step of every module, no concurrent set can be commanded within
 // the rate limit: the body waits - no propulsion, every speed exactly 0 -
 // while the modules turn toward the measured ICR's lines at the limit
-// (counted in infeasible_ticks). A module at the ICR (1e-4 L from it) does
-// not drive either. So every set of lines commanded WITH propulsion is
+// (counted in infeasible_ticks). "A step" is each module's braking-bounded
+// step first (the slew's look-ahead, below); when neither start is within
+// it, the same starts are tried with the rate limit's step: a module beyond
+// its braking-bounded step but within steer_rate_max dt of the start's line
+// lets the path advance only while its line gets no farther from the
+// measured one than at the start, so the braking bound limits how far the
+// path advances, never the catch-up (before, such a tick waited, and a wait
+// within the slew leaves propulsion larger than one step on lines that are
+// not concurrent). A module at the ICR (1e-4 L from it) does not drive
+// either. So every set of lines commanded WITH propulsion is
 // exactly concurrent.
 //
 // The supervisor's slew limit. The firmware's supervisor moves every wheel
@@ -252,17 +260,28 @@ class IcrPathTransient {
     T s_i[kModuleCount];
     for (uint8_t i = 0; i < kModuleCount; ++i) s_i[i] = sm::sin(pl.step_i[i]);
     uint8_t limiting = 0;
-    T t = path_step(g, pl.h, xs, pl.b, inv_L, s_i, t_cap, &limiting);
-    bool wait = false;
-    if (t < zero && have_prev_) {
-      Vec3<T> xm = lines_icr_;
-      if (dot(xm, xs) < zero) xm = neg(xm);
-      const T tm = path_step(g, pl.h, xm, pl.b, inv_L, s_i, t_cap, &limiting);
-      if (tm >= zero) {
-        xs = xm;
-        t = tm;
+    // First with every module within its braking-bounded step of the
+    // start's lines (X_s, then the last commanded ICR); if neither, the
+    // same starts held (t = 0) with a module up to the rate limit's step
+    // from its line: the braking bound limits the advance, not the catch-up.
+    const T s_max = sm::sin(pl.step_max);
+    const Vec3<T> xs0 = xs;
+    T t = -one;
+    for (uint8_t pass = 0; pass < 2 && t < zero; ++pass) {
+      const bool hold = pass == 1;
+      t = path_step(g, pl.h, xs0, pl.b, inv_L, s_i, s_max, hold, t_cap, &limiting);
+      xs = xs0;
+      if (t < zero && have_prev_) {
+        Vec3<T> xm = lines_icr_;
+        if (dot(xm, xs0) < zero) xm = neg(xm);
+        const T tm = path_step(g, pl.h, xm, pl.b, inv_L, s_i, s_max, hold, t_cap, &limiting);
+        if (tm >= zero) {
+          xs = xm;
+          t = tm;
+        }
       }
     }
+    bool wait = false;
     if (t < zero) {
       wait = true;
       t = zero;
@@ -422,9 +441,12 @@ class IcrPathTransient {
       }
       T delta = sm::atan2(cr, dt_);
       // Driving modules are within their step by construction (the clamp
-      // only removes rounding at the boundary); while the body waits, or
-      // for a module at the ICR, a module is turned at its limit.
-      delta = sm::clamp(delta, -pl.step_i[i], pl.step_i[i]);
+      // only removes rounding at the boundary): the braking bound's step,
+      // or at t = 0 the rate limit's (path_step holds the path at the
+      // start for a module between the two); while the body waits, or for
+      // a module at the ICR, a module is turned at its braking-bounded limit.
+      const T lim = e->use[i] ? pl.step_max : pl.step_i[i];
+      delta = sm::clamp(delta, -lim, lim);
       e->beta_dot[i] = delta / pl.dt;
       e->phi_next[i] = pl.phi[i] + delta;
       if (!held[i]) h_next[i] = {u.x / un, u.y / un};
@@ -598,14 +620,20 @@ class IcrPathTransient {
   }
 
   /// The largest t in [0, t_cap] such that, for every module not at the
-  /// ICR of X_s, the line of u_i(X(t')) stays within asin(s) of the measured
-  /// line h_i for all t' in [0, t]; *limiting is the module that sets it.
-  /// A module at the start's ICR constrains nothing (its line is free; it
-  /// does not drive until it leaves the ICR within a step of its line).
-  /// -1 when some module is farther than asin(s) from its line at X_s.
+  /// ICR of X_s, the line of u_i(X(t')) stays within asin(s_i) of the
+  /// measured line h_i for all t' in [0, t]; *limiting is the module that
+  /// sets it. A module at the start's ICR constrains nothing (its line is
+  /// free; it does not drive until it leaves the ICR within a step of its
+  /// line). s_i is each module's step with the braking bound, s_max the
+  /// rate limit's (s_i <= s_max). -1 when some module is farther than
+  /// asin(s_i) from its line at X_s; with hold, the braking bound limits
+  /// only how far the path advances: a module farther than asin(s_i) but
+  /// within asin(s_max) lets the path advance only while its line gets no
+  /// farther than at the start (largest_step; the module turning at up to
+  /// steer_rate_max), -1 only beyond asin(s_max).
   static T path_step(const ShapeGeometry<T>& g, const Vec2<T> h[kModuleCount], const Vec3<T>& xs,
-                     const Vec2<T> b[kModuleCount], T inv_L, const T s_i[kModuleCount], T t_cap,
-                     uint8_t* limiting) {
+                     const Vec2<T> b[kModuleCount], T inv_L, const T s_i[kModuleCount], T s_max, bool hold,
+                     T t_cap, uint8_t* limiting) {
     T t = t_cap;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const Vec2<T> a = axis_velocity(xs, g.axis[i], inv_L);
@@ -620,7 +648,7 @@ class IcrPathTransient {
         }
         continue;
       }
-      const T ti = largest_step(h[i], a, d, s_i[i]);
+      const T ti = largest_step(h[i], a, d, s_i[i], hold ? s_max : s_i[i]);
       if (ti < static_cast<T>(0)) return static_cast<T>(-1);
       if (ti < t) {
         t = ti;
@@ -637,17 +665,26 @@ class IcrPathTransient {
 
   /// Largest t in [0, 1] such that the line of a + t' d stays within asin(s)
   /// of the line h for every t' in [0, t]; 1 if it always does; -1 when it
-  /// is not within at t = 0. (cross(h, a + t d))^2 <= s^2 |a + t d|^2 is the
-  /// quadratic A t^2 + B t + C <= 0.
-  static T largest_step(Vec2<T> h, Vec2<T> a, Vec2<T> d, T s) {
+  /// is farther than asin(s_hold) at t = 0 (s <= s_hold). Between the two
+  /// (the start's line reachable, but beyond the braking bound's step) the
+  /// bound is the start's own offset: the path advances while the line
+  /// stays no farther than it is at t = 0 (0 if it moves away at once).
+  /// (cross(h, a + t d))^2 <= s^2 |a + t d|^2 is the quadratic
+  /// A t^2 + B t + C <= 0.
+  static T largest_step(Vec2<T> h, Vec2<T> a, Vec2<T> d, T s, T s_hold) {
     const T zero = static_cast<T>(0);
     const T one = static_cast<T>(1);
     const T c0 = cross(h, a), c1 = cross(h, d);
-    const T s2 = s * s;
+    const T aa = a.x * a.x + a.y * a.y;
+    T s2 = s * s;
+    T C = c0 * c0 - s2 * aa;
+    if (C > zero) {
+      if (c0 * c0 - s_hold * s_hold * aa > zero) return -one;
+      s2 = c0 * c0 / aa;  // the start's offset, sin^2
+      C = zero;
+    }
     const T A = c1 * c1 - s2 * (d.x * d.x + d.y * d.y);
     const T B = static_cast<T>(2) * (c0 * c1 - s2 * (a.x * d.x + a.y * d.y));
-    const T C = c0 * c0 - s2 * (a.x * a.x + a.y * a.y);
-    if (C > zero) return -one;
     // The first root above 0 of A t^2 + B t + C (f(0) = C <= 0).
     T first = static_cast<T>(2);  // none in (0, 1]
     if (A == zero) {

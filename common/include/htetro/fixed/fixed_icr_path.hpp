@@ -357,17 +357,25 @@ class FixedIcrPath {
     }
     HTETRO_ICR_PHASE(0x33);
     uint8_t limiting = 0;
-    int32_t t = path_step(pl.h, xs, pl.b, s_i, t_cap, &limiting);
-    bool wait = false;
-    if (t < 0 && have_prev_) {
-      FixedVec3 xm = lines_icr_;
-      if (dot(xm, xs) < 0) xm = neg(xm);
-      const int32_t tm = path_step(pl.h, xm, pl.b, s_i, t_cap, &limiting);
-      if (tm >= 0) {
-        xs = xm;
-        t = tm;
+    // First within the braking-bounded steps (X_s, then the last commanded
+    // ICR); if neither, the same starts held with the rate limit's step.
+    const FixedVec3 xs0 = xs;
+    int32_t t = -kQ30One;
+    for (uint8_t pass = 0; pass < 2 && t < 0; ++pass) {
+      const bool hold = pass == 1;
+      t = path_step(pl.h, xs0, pl.b, s_i, hold, t_cap, &limiting);
+      xs = xs0;
+      if (t < 0 && have_prev_) {
+        FixedVec3 xm = lines_icr_;
+        if (dot(xm, xs0) < 0) xm = neg(xm);
+        const int32_t tm = path_step(pl.h, xm, pl.b, s_i, hold, t_cap, &limiting);
+        if (tm >= 0) {
+          xs = xm;
+          t = tm;
+        }
       }
     }
+    bool wait = false;
     if (t < 0) {
       wait = true;
       t = 0;
@@ -615,8 +623,9 @@ class FixedIcrPath {
     return xs;
   }
 
+  /// IcrPathTransient::path_step (s_max: sin_step_max_).
   int32_t path_step(const FixedVec2 h[kModuleCount], const FixedVec3& xs, const FixedVec2 b[kModuleCount],
-                    const int32_t s_i[kModuleCount], int32_t t_cap, uint8_t* limiting) const {
+                    const int32_t s_i[kModuleCount], bool hold, int32_t t_cap, uint8_t* limiting) const {
     int32_t t = t_cap;
     for (uint8_t i = 0; i < kModuleCount; ++i) {
       const FixedVec2 a = axis_velocity(xs, i);
@@ -629,7 +638,7 @@ class FixedIcrPath {
         }
         continue;
       }
-      const int32_t ti = largest_step(h[i], a, d, s_i[i]);
+      const int32_t ti = largest_step(h[i], a, d, s_i[i], hold ? sin_step_max_ : s_i[i]);
       if (ti < 0) return -kQ30One;
       if (ti < t) {
         t = ti;
@@ -657,8 +666,10 @@ class FixedIcrPath {
   }
 
   /// Largest t in [0, 1] (Q30) such that the line of a + t' d stays within
-  /// asin(s) of the line h for t' in [0, t]; -1 when it is not within at 0.
-  static int32_t largest_step(FixedVec2 h, FixedVec2 a, FixedVec2 d, int32_t s) {
+  /// asin(s) of the line h for t' in [0, t]; -1 when it is farther than
+  /// asin(s_hold) at 0 (s <= s_hold); between the two, within the start's
+  /// own offset (IcrPathTransient::largest_step).
+  static int32_t largest_step(FixedVec2 h, FixedVec2 a, FixedVec2 d, int32_t s, int32_t s_hold) {
     const int32_t kTwo = kInt32Max;  // "none in (0, 1]": 2 - 2^-30
     // a and d each times a power of two (largest component in [2^27,
     // 2^28)): a + t d = 2^-sa (a' + tau d'), tau = t 2^(sa - sd), so the
@@ -673,14 +684,19 @@ class FixedIcrPath {
     d = {vd[0] >> 1, vd[1] >> 1};
     const int8_t to_t = static_cast<int8_t>(sd - sa);  // t = tau 2^to_t
     const int32_t c0 = cross(h, a), c1 = cross(h, d);  // Q28
-    const int32_t s2 = mul_s32<30>(s, s);              // Q30
+    int32_t s2 = mul_s32<30>(s, s);                    // Q30
     const int32_t dd = mul_s32<28>(d.x, d.x) + mul_s32<28>(d.y, d.y);
     const int32_t ad = mul_s32<28>(a.x, d.x) + mul_s32<28>(a.y, d.y);
     const int32_t aa = mul_s32<28>(a.x, a.x) + mul_s32<28>(a.y, a.y);
+    const int32_t c00 = mul_s32<28>(c0, c0);
+    int32_t C = c00 - mul_s32<30>(s2, aa);
+    if (C > 0) {
+      if (c00 - mul_s32<30>(mul_s32<30>(s_hold, s_hold), aa) > 0) return -kQ30One;
+      s2 = sdiv_frac(c00, static_cast<uint32_t>(aa), 30);  // the start's offset, sin^2 (c00 < aa)
+      C = 0;
+    }
     int32_t A = mul_s32<28>(c1, c1) - mul_s32<30>(s2, dd);  // Q28
     int32_t B = 2 * (mul_s32<28>(c0, c1) - mul_s32<30>(s2, ad));
-    int32_t C = mul_s32<28>(c0, c0) - mul_s32<30>(s2, aa);
-    if (C > 0) return -kQ30One;
     // The roots do not change with a common scale of A, B, C: the largest in
     // [2^28, 2^29) (they are of the order of s^2, small), so the
     // discriminant keeps its bits.
@@ -871,7 +887,10 @@ class FixedIcrPath {
       // angle(u) itself, so modules with one u get bit-identical lines
       // (a translation's set is exactly parallel).
       Angle delta = angle_half_wrap(angle_sub(angle_u, pl.phi[i]));
-      delta = clamp32(delta, -pl.step_i[i], pl.step_i[i]);
+      // Driving: the rate limit's step (a held path's catch-up; within
+      // the braking bound's otherwise); else the braking bound's.
+      const Angle lim = e->use[i] ? pl.step_max : pl.step_i[i];
+      delta = clamp32(delta, -lim, lim);
       e->delta[i] = delta;
       e->beta_dot[i] = mul_s32<32>(delta, rate_per_angle_);
       e->phi_next[i] = angle_add(pl.phi[i], delta);
