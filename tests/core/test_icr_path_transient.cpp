@@ -292,6 +292,43 @@ TEST(IcrPathTransient, DrivesThePathTwistAndReachesTheCommand) {
   EXPECT_EQ(mc.icr_path().transients_started(), 1u);
 }
 
+TEST(IcrPathTransient, AModuleBeyondItsBrakingStepButWithinTheRateLimitDoesNotStopTheBody) {
+  // Driving straight along +x at the slew's wheel rates (a 6 rad/s step),
+  // one module off its line by 0.8 of steer_rate_max dt: the measured
+  // lines' ICR is then farther than the braking-bounded step (0.2 of the
+  // rate limit's: their target lines are on them) from the other modules'
+  // lines, but within the rate limit. The tick must not wait (within the
+  // slew a wait keeps propulsion on lines that are not concurrent); it
+  // drives a concurrent set within the slew and the rate limit.
+  htetro::RobotParams<double> p;
+  p.transient_mode = 1;
+  const auto g = htetro::shape_geometry<double>(Shape::T, p.block_side);
+  const double step_max = p.steer_rate_max * kDt;
+  double beta[4];
+  for (int i = 0; i < 4; ++i) beta[i] = -g.alpha[i];
+  beta[1] += 0.8 * step_max;
+  const BodyTwist<double> cmd{0.2, 0.0, 0.0};
+  htetro::WheelSlew<double> slew;
+  for (int i = 0; i < 4; ++i) slew.left[i] = slew.right[i] = cmd.vx / p.wheel_radius;
+  slew.step = 6.0;
+  htetro::IcrPathTransient<double> path;
+  htetro::TransientOutput<double> out;
+  htetro::ModuleTarget<double> target[4];
+  BodyTwist<double> executed;
+  double speed[4];
+  htetro::WheelRates<double> wheels;
+  path.step(cmd, g, beta, kDt, p, &slew, &out, target, &executed, speed, &wheels);
+  EXPECT_EQ(path.slew_waits(), 0u);
+  EXPECT_EQ(path.infeasible_ticks(), 0u);
+  EXPECT_GT(executed.vx, 0.1);
+  EXPECT_LE(out.commanded.residual_m, 1e-3);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LE(std::fabs(wheels.left[i] - slew.left[i]), slew.step);
+    EXPECT_LE(std::fabs(wheels.right[i] - slew.right[i]), slew.step);
+    EXPECT_LE(std::fabs(out.beta_dot[i]), p.steer_rate_max * (1.0 + 1e-12));
+  }
+}
+
 TEST(IcrPathTransient, TheLambdaRuleStaysTheDefault) {
   const htetro::RobotParams<double> p;
   EXPECT_FALSE(htetro::transient_mode_is_icr_path(p));
