@@ -406,4 +406,42 @@ TEST(FixedIcrPath, FitOfConcurrentLinesIsTheirPointWhereTheyFixIt) {
   EXPECT_GE(fixed_sets * 2, sets) << "the shortcut applies to fewer than half the sets";
 }
 
+TEST(FixedIcrPath, AModuleBeyondItsBrakingStepButWithinTheRateLimitDoesNotStopTheBody) {
+  // The reference's case (test_icr_path_transient.cpp) on the fixed tick:
+  // straight along +x at the slew's wheel rates (6 rad/s step), one module
+  // 0.8 of steer_rate_max dt off its line. No wait: every module drives,
+  // within the slew, on a concurrent set (fails before the braking bound's
+  // hold: the tick waited).
+  const RobotParams<double> base;
+  const fixed::FixedIcrParams fp = fixed::fixed_icr_params(base);
+  const ShapeGeometry<double> g0 = shape_geometry<double>(Shape::T, base.block_side);
+  const fixed::FixedIcrGeometry fg = fixed::fixed_icr_geometry(fixed::fixed_geometry(g0), fp.L);
+  fixed::FixedIcrPath fx;
+  fx.set_params(fp);
+  fx.set_geometry(fg);
+  const double dt = q16(1311);
+  Angle beta[kModuleCount];
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    double b = -g0.alpha[i];
+    if (i == 1) b += 0.8 * base.steer_rate_max * dt;
+    beta[i] = fixed::angle_from_rad_q16(to_q(wrap(b)));
+  }
+  const fixed::FixedTwist cmd = {to_q(0.2), 0, 0};
+  const int32_t wheel = to_q(0.2 / base.wheel_radius);
+  const fixed::FixedSlew slew = {{wheel, wheel, wheel, wheel}, {wheel, wheel, wheel, wheel}, to_q(6.0)};
+  fixed::FixedIcrCommand f;
+  fx.step(cmd, beta, 1311, &slew, &f);
+  EXPECT_EQ(fx.slew_waits(), 0u);
+  EXPECT_EQ(fx.infeasible_ticks(), 0u);
+  for (uint8_t i = 0; i < kModuleCount; ++i) {
+    EXPECT_TRUE(f.use[i]) << "module " << int(i);
+    EXPECT_LE(std::abs(f.wheels.left[i] - slew.left[i]), slew.step);
+    EXPECT_LE(std::abs(f.wheels.right[i] - slew.right[i]), slew.step);
+    EXPECT_GT(f.wheels.left[i] + f.wheels.right[i], wheel);  // driving forward, more than half the rate
+  }
+  const double residual =
+      angle_rad(fixed::residual_angle(fg.g.x, fg.g.y, f.phi_next, f.use, fp.parallel_tolerance));
+  EXPECT_LE(residual, kSteerTol);
+}
+
 }  // namespace
