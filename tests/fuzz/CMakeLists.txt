@@ -32,6 +32,10 @@ if(HTETRO_LINK_CLANGXX)
       ${PROJECT_SOURCE_DIR}/host/sim/src/roboclaw_model.cpp)
   set(_fuzz_includes ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common/include ${PROJECT_SOURCE_DIR}/firmware
       ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/host/sim/include ${PROJECT_SOURCE_DIR}/host/base/include)
+  # The library's own compile definitions (HTETRO_FW_ICR_PATH): the fuzzer
+  # compiles its sources outside the target, so it passes them itself.
+  get_target_property(_fuzz_defines htetro_fw_app INTERFACE_COMPILE_DEFINITIONS)
+  string(REPLACE ";" "|" _fuzz_defines "${_fuzz_defines}")
   string(REPLACE ";" "|" _fuzz_sources "${_fuzz_sources}")
   string(REPLACE ";" "|" _fuzz_includes "${_fuzz_includes}")
   add_test(NAME fw_fuzz
@@ -40,6 +44,7 @@ if(HTETRO_LINK_CLANGXX)
                    -DCLANGXX=${HTETRO_LINK_CLANGXX}
                    -DSOURCE=${_fuzz_sources}
                    -DINCLUDE_DIR=${_fuzz_includes}
+                   -DDEFINES=${_fuzz_defines}
                    -DSTD=c++17
                    -DSEEDS_EXE=$<TARGET_FILE:fw_fuzz_seeds>
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz

@@ -2,7 +2,8 @@
 # corpus and runs the fuzzer for a bounded time. Used as a ctest (link_fuzz,
 # fw_fuzz). Inputs: CLANGXX, SOURCE and INCLUDE_DIR ('|'-separated lists),
 # SEEDS_EXE, WORK_DIR, SECONDS; optional NAME (default link), STD (default
-# c++14), MAX_LEN (default 512 bytes).
+# c++14), MAX_LEN (default 512 bytes), DEFINES ('|'-separated NAME=VALUE
+# compile definitions the sources need, e.g. the firmware library's).
 if(NOT NAME)
   set(NAME link)
 endif()
@@ -15,13 +16,15 @@ endif()
 string(REPLACE "|" ";" sources "${SOURCE}")
 string(REPLACE "|" ";" include_dirs "${INCLUDE_DIR}")
 list(TRANSFORM include_dirs PREPEND -I)
+string(REPLACE "|" ";" defines "${DEFINES}")
+list(TRANSFORM defines PREPEND -D)
 set(exe ${WORK_DIR}/${NAME}_fuzzer)
 file(REMOVE_RECURSE ${WORK_DIR}/seeds)
 file(MAKE_DIRECTORY ${WORK_DIR}/seeds ${WORK_DIR}/corpus ${WORK_DIR}/artifacts)
 string(TIMESTAMP t0 "%s")
 execute_process(COMMAND ${CLANGXX} -std=${STD} -g -O1 -Wall -Wextra -Wshadow -Werror
                         -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-                        ${include_dirs} ${sources} -o ${exe}
+                        ${defines} ${include_dirs} ${sources} -o ${exe}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${NAME} fuzzer does not build with ${CLANGXX} (is libclang-rt-14-dev installed?):\n${err}")
